@@ -1,0 +1,21 @@
+configure_file(src/build_info.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/build_info.h @ONLY)
+
+add_library(jammap_engine STATIC
+  src/scene_json.cpp
+  src/contact_law.cpp
+  src/run_file.cpp
+  src/plates.cpp
+  src/neighbour_list.cpp
+  src/system.cpp
+  src/simulation.cpp
+  src/prepare.cpp
+  src/protocol.cpp
+  src/commands.cpp
+)
+target_include_directories(jammap_engine PUBLIC src ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_include_directories(jammap_engine SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
+target_link_libraries(jammap_engine PUBLIC ${HDF5_C_LIBRARIES} nlohmann_json::nlohmann_json Threads::Threads)
+target_compile_definitions(jammap_engine PUBLIC ${HDF5_DEFINITIONS})
+
+add_executable(jamsim src/main.cpp)
+target_link_libraries(jamsim PRIVATE jammap_engine)

@@ -1,0 +1,24 @@
+// The jamsim subcommands, from a validated scene to a committed output file.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+#include "scene.h"
+
+namespace jammap {
+
+// A NaN or Inf in the state: exit code 3. The message names step, particle and quantity.
+struct NumericalError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// `jamsim prepare`: frictionless inflation and relaxation -> packing file.
+void prepare_command(const Scene& scene, const std::string& output);
+
+// `jamsim run`: start from `from` (a packing or run file; empty = prepare first or use
+// the scene's explicit particles), switch friction on with zero springs, apply the
+// protocol until stop.t_max or the early stop, write the run file.
+void run_command(const Scene& scene, const std::string& from, const std::string& output);
+
+}  // namespace jammap

@@ -1,0 +1,131 @@
+#include "neighbour_list.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace jammap {
+
+namespace {
+
+int cells_along(double length, double cutoff) {
+  return std::max(1, static_cast<int>(std::floor(length / cutoff)));
+}
+
+}  // namespace
+
+void carry_springs_over(const PairList& previous, PairList& next) {
+  next.spring.assign(next.pairs.size(), Vec3{});
+  std::size_t a = 0;
+  for (std::size_t b = 0; b < next.pairs.size() && a < previous.pairs.size(); ++b) {
+    const std::uint64_t key = next.pairs[b].key();
+    while (a < previous.pairs.size() && previous.pairs[a].key() < key) ++a;
+    if (a < previous.pairs.size() && previous.pairs[a].key() == key) next.spring[b] = previous.spring[a];
+  }
+}
+
+bool NeighbourBuilder::needs_rebuild(const System& s) const {
+  double max2 = norm2(s.top.drift_since_build);
+  for (std::size_t i = 0; i < s.n_grains; ++i)
+    max2 = std::max(max2, norm2(s.position[i] - position_at_build_[i]));
+  const double growth = s.grain_diameter - diameter_at_build_;
+  return 2.0 * std::sqrt(max2) + growth > skin_;
+}
+
+void NeighbourBuilder::bin_particles(const System& s, double cutoff) {
+  const std::size_t n = s.n_particles();
+  double zlo = INFINITY, zhi = -INFINITY;
+  for (const Vec3& p : s.position) { zlo = std::min(zlo, p.z); zhi = std::max(zhi, p.z); }
+  nx_ = cells_along(s.box[0], cutoff);
+  ny_ = cells_along(s.box[1], cutoff);
+  nz_ = std::min(cells_along(zhi - zlo + 1e-9, cutoff), 1 << 16);
+  z_min_ = zlo;
+  cell_z_ = std::max(cutoff, (zhi - zlo + 1e-9) / nz_);
+  const std::size_t n_cells = static_cast<std::size_t>(nx_) * ny_ * nz_;
+
+  // Counting sort by cell: members of a cell stay in increasing id order.
+  particle_cell_.resize(n);
+  cell_start_.assign(n_cells + 1, 0);
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec3& p = s.position[k];
+    const int cx = std::min(nx_ - 1, static_cast<int>(p.x / s.box[0] * nx_));
+    const int cy = std::min(ny_ - 1, static_cast<int>(p.y / s.box[1] * ny_));
+    const int cz = std::min(nz_ - 1, static_cast<int>((p.z - z_min_) / cell_z_));
+    particle_cell_[k] = static_cast<std::uint32_t>((cz * ny_ + cy) * nx_ + cx);
+    ++cell_start_[particle_cell_[k] + 1];
+  }
+  for (std::size_t c = 0; c < n_cells; ++c) cell_start_[c + 1] += cell_start_[c];
+  cell_members_.resize(n);
+  std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::size_t k = 0; k < n; ++k) cell_members_[fill[particle_cell_[k]]++] = static_cast<std::uint32_t>(k);
+}
+
+void NeighbourBuilder::build_list_for(const System& s, double cutoff, NeighbourLists& lists) {
+  const double lx = s.box[0], ly = s.box[1], cut2 = cutoff * cutoff;
+  lists.grain_grain.pairs.clear();
+  lists.grain_bottom.pairs.clear();
+  lists.grain_top.pairs.clear();
+  std::vector<std::uint32_t> neighbour_cells;
+  neighbour_cells.reserve(27);
+  for (std::uint32_t i = 0; i < s.n_grains; ++i) {
+    const std::uint32_t c = particle_cell_[i];
+    const int cx = static_cast<int>(c % nx_), cy = static_cast<int>((c / nx_) % ny_),
+              cz = static_cast<int>(c / (nx_ * ny_));
+    // Unique neighbour cells: with fewer than three cells along a periodic axis the
+    // same cell would otherwise be visited twice.
+    neighbour_cells.clear();
+    for (int dz = -1; dz <= 1; ++dz) {
+      const int z = cz + dz;
+      if (z < 0 || z >= nz_) continue;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int x = (cx + dx + nx_) % nx_, y = (cy + dy + ny_) % ny_;
+          neighbour_cells.push_back(static_cast<std::uint32_t>((z * ny_ + y) * nx_ + x));
+        }
+    }
+    std::sort(neighbour_cells.begin(), neighbour_cells.end());
+    neighbour_cells.erase(std::unique(neighbour_cells.begin(), neighbour_cells.end()), neighbour_cells.end());
+
+    candidates_.clear();
+    const Vec3 pi = s.position[i];
+    for (std::uint32_t cell : neighbour_cells)
+      for (std::uint32_t m = cell_start_[cell]; m < cell_start_[cell + 1]; ++m) {
+        const std::uint32_t j = cell_members_[m];
+        if (j <= i) continue;
+        const Vec3 raw = pi - s.position[j];
+        const double sx = -lx * std::round(raw.x / lx), sy = -ly * std::round(raw.y / ly);
+        const Vec3 r{raw.x + sx, raw.y + sy, raw.z};
+        if (norm2(r) < cut2) candidates_.push_back({i, j, sx, sy});
+      }
+    std::sort(candidates_.begin(), candidates_.end(), [](const Pair& a, const Pair& b) { return a.j < b.j; });
+    for (const Pair& p : candidates_) {
+      if (p.j < s.n_grains) lists.grain_grain.pairs.push_back(p);
+      else if (p.j < s.top_begin()) lists.grain_bottom.pairs.push_back(p);
+      else lists.grain_top.pairs.push_back(p);
+    }
+  }
+}
+
+void NeighbourBuilder::build(System& s, NeighbourLists& lists) {
+  // Range: the largest contact distance in the system plus the skin.
+  const double contact = std::max(s.grain_diameter, 0.5 * (s.grain_diameter + s.plate_diameter));
+  const double cutoff = contact + skin_;
+  if (s.box[0] < 2 * cutoff || s.box[1] < 2 * cutoff)
+    throw std::invalid_argument("system.box: expected l_x, l_y >= 2 (D + integration.skin) = " +
+                                std::to_string(2 * cutoff) + " for the minimum-image convention");
+  s.wrap_into_box();
+  if (with_springs_) std::swap(previous_, lists);
+  bin_particles(s, cutoff);
+  build_list_for(s, cutoff, lists);
+  if (with_springs_) {
+    carry_springs_over(previous_.grain_grain, lists.grain_grain);
+    carry_springs_over(previous_.grain_bottom, lists.grain_bottom);
+    carry_springs_over(previous_.grain_top, lists.grain_top);
+  }
+  position_at_build_.assign(s.position.begin(), s.position.begin() + static_cast<std::ptrdiff_t>(s.n_grains));
+  diameter_at_build_ = s.grain_diameter;
+  ++builds_;
+}
+
+}  // namespace jammap

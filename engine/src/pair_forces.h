@@ -1,0 +1,128 @@
+// The pair loop, written once with the contact law and the kind of partner as
+// template parameters (the HOOMD "evaluator" pattern): a frictionless law never
+// touches springs or angular velocities, a fixed plate never loads a velocity, and
+// observables (contact count, energy, virial, contact records) are computed only
+// on the steps that asked for them.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include "contact_law.h"
+#include "neighbour_list.h"
+#include "state_record.h"
+#include "vec3.h"
+
+namespace jammap {
+
+enum class Partner { grain, fixed_plate, moving_plate };
+
+// Velocities the kernels read. Springs advance with the half-step velocities (the
+// exact displacement of velocity Verlet over the step); dashpots use the predicted
+// end-of-step velocities v(t+dt) ~ v(t+dt/2) + dt/2 a(t), which removes the
+// first-order error a half-step dashpot velocity makes (physics.md §2).
+struct Kinematics {
+  const Vec3* v_half = nullptr;
+  const Vec3* v_pred = nullptr;
+  const Vec3* w_half = nullptr;
+  const Vec3* w_pred = nullptr;  // only read when gamma_t != 0
+  Vec3 plate_v_half, plate_v_pred;
+};
+
+struct PairGeometry {
+  double contact_distance = 1;  // (d_i + d_j) / 2
+  double m_eff = 0.5;
+  double radius_i = 0.5, radius_j = 0.5;  // lever arms
+};
+
+struct Observation {
+  std::size_t contacts = 0;
+  double elastic_energy = 0;
+  std::array<double, 9> virial{};  // sum over contacts of r_ij (x) F_ij, row-major
+  std::vector<ContactRecord>* records = nullptr;  // filled when non-null
+};
+
+template <Partner P, bool Observe, class Law>
+void add_pair_forces(const Law& law, PairList& list, const Vec3* position, const Kinematics& k,
+                     const PairGeometry& g, double slip_dt, Vec3* force, Vec3* torque, Vec3& partner_force,
+                     Observation* obs) {
+  constexpr bool frictional = Law::frictional;
+  const double sigma2 = g.contact_distance * g.contact_distance;
+  const std::size_t n = list.pairs.size();
+  for (std::size_t p = 0; p < n; ++p) {
+    const Pair& pair = list.pairs[p];
+    const std::uint32_t i = pair.i, j = pair.j;
+    Vec3 r = position[i] - position[j];
+    r.x += pair.shift_x;
+    r.y += pair.shift_y;
+    const double r2 = norm2(r);
+    if (r2 >= sigma2) {
+      // The history of a contact dies with the overlap.
+      if constexpr (frictional) list.spring[p] = Vec3{};
+      continue;
+    }
+    const double dist = std::sqrt(r2);
+    const Vec3 nrm = (1.0 / dist) * r;
+    const double delta = g.contact_distance - dist;
+
+    Vec3 v_pred = k.v_pred[i];
+    if constexpr (P == Partner::grain) v_pred -= k.v_pred[j];
+    if constexpr (P == Partner::moving_plate) v_pred -= k.plate_v_pred;
+    const double fn = law.normal.magnitude(delta, dot(v_pred, nrm), g.m_eff);
+    Vec3 f = fn * nrm;
+
+    [[maybe_unused]] Vec3 ft;
+    if constexpr (frictional) {
+      const auto& tan = law.tangential;
+      // Contact-point velocity at the half step: (v_i - v_j) - (R_i w_i + R_j w_j) x n.
+      Vec3 v_half = k.v_half[i];
+      Vec3 w_sum = g.radius_i * k.w_half[i];
+      if constexpr (P == Partner::grain) {
+        v_half -= k.v_half[j];
+        w_sum += g.radius_j * k.w_half[j];
+      }
+      if constexpr (P == Partner::moving_plate) v_half -= k.plate_v_half;
+      Vec3 vc = v_half - cross(w_sum, nrm);
+      const Vec3 vt_half = vc - dot(vc, nrm) * nrm;
+      Vec3 u = tan.advance_spring(list.spring[p], nrm, slip_dt * vt_half);
+
+      Vec3 vt_pred{};
+      if (tan.gamma_t != 0) {
+        Vec3 w_pred = g.radius_i * k.w_pred[i];
+        if constexpr (P == Partner::grain) w_pred += g.radius_j * k.w_pred[j];
+        const Vec3 vcp = v_pred - cross(w_pred, nrm);
+        vt_pred = vcp - dot(vcp, nrm) * nrm;
+      }
+      ft = tan.force(u, vt_pred, g.m_eff, fn, law.normal.k_n * delta);
+      list.spring[p] = u;
+      f += ft;
+      const Vec3 n_x_ft = cross(nrm, ft);
+      torque[i] -= g.radius_i * n_x_ft;
+      if constexpr (P == Partner::grain) torque[j] -= g.radius_j * n_x_ft;
+    }
+
+    force[i] += f;
+    if constexpr (P == Partner::grain) force[j] -= f;
+    else partner_force -= f;
+
+    if constexpr (Observe) {
+      ++obs->contacts;
+      obs->elastic_energy += 0.5 * law.normal.k_n * delta * delta;
+      if constexpr (frictional) obs->elastic_energy += 0.5 * law.tangential.k_t * norm2(list.spring[p]);
+      const double ra[3] = {r.x, r.y, r.z}, fa[3] = {f.x, f.y, f.z};
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) obs->virial[3 * a + b] += ra[a] * fa[b];
+      if (obs->records) {
+        ContactRecord rec;
+        rec.pair = {static_cast<std::int64_t>(i), static_cast<std::int64_t>(j)};
+        const Vec3 fnv = fn * nrm;
+        rec.normal_force = {fnv.x, fnv.y, fnv.z};
+        if constexpr (frictional) rec.tangential_force = {ft.x, ft.y, ft.z};
+        obs->records->push_back(rec);
+      }
+    }
+  }
+}
+
+}  // namespace jammap

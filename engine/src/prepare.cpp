@@ -1,0 +1,197 @@
+#include "prepare.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "contact_law.h"
+#include "contact_numbers.h"
+#include "plates.h"
+#include "progress.h"
+#include "random.h"
+#include "simulation.h"
+
+namespace jammap {
+
+namespace {
+
+Triple to_triple(const Vec3& v) { return {v.x, v.y, v.z}; }
+
+// Random non-overlapping spheres of diameter d in the gap, by random sequential
+// addition on a cell grid (cells of edge >= d: check the 27 around a candidate).
+std::vector<Vec3> place_small_grains(std::size_t n, double d, const Triple& box, double z_lo, double z_hi,
+                                     Random& random) {
+  const int nx = std::max(1, static_cast<int>(box[0] / d)), ny = std::max(1, static_cast<int>(box[1] / d)),
+            nz = std::max(1, static_cast<int>((z_hi - z_lo) / d));
+  std::vector<std::vector<std::size_t>> cells(static_cast<std::size_t>(nx * ny * nz));
+  auto cell_of = [&](const Vec3& p, int& cx, int& cy, int& cz) {
+    cx = std::min(nx - 1, static_cast<int>(p.x / box[0] * nx));
+    cy = std::min(ny - 1, static_cast<int>(p.y / box[1] * ny));
+    cz = std::clamp(static_cast<int>((p.z - z_lo) / (z_hi - z_lo) * nz), 0, nz - 1);
+  };
+  std::vector<Vec3> points;
+  points.reserve(n);
+  const std::size_t max_attempts = 1000 * n + 100000;
+  for (std::size_t attempt = 0; points.size() < n; ++attempt) {
+    if (attempt > max_attempts)
+      throw std::invalid_argument("prepare.phi_initial: expected a value low enough to place " + std::to_string(n) +
+                                  " grains at random; only " + std::to_string(points.size()) + " fitted");
+    const Vec3 p{random.uniform(0, box[0]), random.uniform(0, box[1]), random.uniform(z_lo, z_hi)};
+    int cx, cy, cz;
+    cell_of(p, cx, cy, cz);
+    bool free = true;
+    for (int dz = -1; dz <= 1 && free; ++dz) {
+      const int z = cz + dz;
+      if (z < 0 || z >= nz) continue;
+      for (int dy = -1; dy <= 1 && free; ++dy)
+        for (int dx = -1; dx <= 1 && free; ++dx) {
+          const int x = (cx + dx + nx) % nx, y = (cy + dy + ny) % ny;
+          for (std::size_t k : cells[static_cast<std::size_t>((z * ny + y) * nx + x)]) {
+            Vec3 r = p - points[k];
+            r.x -= box[0] * std::round(r.x / box[0]);
+            r.y -= box[1] * std::round(r.y / box[1]);
+            if (norm2(r) < d * d) { free = false; break; }
+          }
+        }
+    }
+    if (!free) continue;
+    cells[static_cast<std::size_t>((cz * ny + cy) * nx + cx)].push_back(points.size());
+    points.push_back(p);
+  }
+  return points;
+}
+
+// Volume fraction of grain centres in the slab at least 2 D away from both plates:
+// a measure of phi that does not depend on where the gap is measured from.
+double bulk_volume_fraction(const StateRecord& s) {
+  const double z_lo = 2, z_hi = s.box[2] - 2;
+  if (z_hi <= z_lo) return NAN;
+  std::size_t inside = 0;
+  for (const Triple& p : s.position) inside += (p[2] >= z_lo && p[2] < z_hi);
+  return static_cast<double>(inside) * (M_PI / 6) / (s.box[0] * s.box[1] * (z_hi - z_lo));
+}
+
+StateRecord plates_and_box(const Scene& scene) {
+  StateRecord r;
+  r.box = scene.system.box;
+  if (!scene.plates.enabled) return r;
+  Random bottom_rng(scene.system.seed, RandomStream::bottom_plate);
+  Random top_rng(scene.system.seed, RandomStream::top_plate);
+  const double lx = r.box[0], ly = r.box[1];
+  for (const Vec3& p : make_rough_plate(scene.plates, lx, ly, -0.5, bottom_rng)) r.bottom_plate.push_back(to_triple(p));
+  for (const Vec3& p : make_rough_plate(scene.plates, lx, ly, r.box[2] + 0.5, top_rng))
+    r.top_plate_reference.push_back(to_triple(p));
+  r.top_mass = scene.plates.top_mass > 0 ? scene.plates.top_mass : static_cast<double>(r.top_plate_reference.size());
+  return r;
+}
+
+}  // namespace
+
+std::size_t grain_count(const SystemSpec& system) {
+  const auto& b = system.box;
+  return static_cast<std::size_t>(std::llround(system.phi * b[0] * b[1] * b[2] / (M_PI / 6)));
+}
+
+PreparedState initial_state(const Scene& scene) {
+  if (scene.system.particles.empty()) return prepare_packing(scene);
+  PreparedState out;
+  out.state = plates_and_box(scene);
+  for (const ParticleSpec& p : scene.system.particles) {
+    out.state.position.push_back(p.position);
+    out.state.image.push_back({0, 0, 0});
+    out.state.velocity.push_back(p.velocity);
+    out.state.angular_velocity.push_back(p.angular_velocity);
+  }
+  out.summary = {{"grains", scene.system.particles.size()}, {"prepared", false}};
+  return out;
+}
+
+PreparedState prepare_packing(const Scene& scene) {
+  const double dt = effective_time_step(scene.integration.dt, scene.integration.dt_over_tc, scene.contact.k_n,
+                                        scene.contact.gamma_n);
+  const PrepareSpec& prep = scene.prepare;
+  StateRecord start = plates_and_box(scene);
+  const std::size_t n = grain_count(scene.system);
+  const double d0 = std::cbrt(prep.phi_initial / scene.system.phi);
+  // Small grains go between the plates' surfaces (plate sphere tops reach roughness/2 in).
+  const double reach = scene.plates.enabled ? 0.5 * scene.plates.roughness : 0.0;
+  const double z_lo = reach + 0.5 * d0, z_hi = scene.system.box[2] - reach - 0.5 * d0;
+  if (z_hi <= z_lo) throw std::invalid_argument("system.box[2]: expected a gap wider than the plates' roughness");
+  Random grain_rng(scene.system.seed, RandomStream::grains);
+  for (const Vec3& p : place_small_grains(n, d0, start.box, z_lo, z_hi, grain_rng)) {
+    start.position.push_back(to_triple(p));
+    start.image.push_back({0, 0, 0});
+    start.velocity.push_back({0, 0, 0});
+    start.angular_velocity.push_back({0, 0, 0});
+  }
+  start.grain_diameter = d0;
+
+  ContactSpec frictionless = scene.contact;
+  frictionless.mu = 0;
+  SimulationSettings settings;
+  settings.law = make_contact_law(frictionless);
+  settings.dt = dt;
+  settings.skin = scene.integration.skin;
+  settings.drag = prep.drag;
+  settings.top_plate_free = false;  // both plates hold still while the grains grow
+  Simulation sim(System::from_record(start), settings);
+
+  const auto grow_steps = static_cast<std::int64_t>(std::ceil(prep.t_grow / dt));
+  const auto relax_steps = static_cast<std::int64_t>(std::ceil(prep.t_relax_max / dt));
+  ProgressLine progress("prepare", prep.t_grow + prep.t_relax_max);
+  for (std::int64_t k = 1; k <= grow_steps; ++k) {
+    sim.set_grain_diameter(d0 + (1.0 - d0) * static_cast<double>(k) / static_cast<double>(grow_steps));
+    sim.step();
+    progress.update(sim.time(), sim.step_count());
+  }
+  sim.set_grain_diameter(1.0);
+  // The top plate is released in x and y for the relaxation, so that a jammed packing
+  // starts from zero shear stress: the applied sigma is then the only shear stress.
+  if (scene.plates.enabled && sim.system().n_top > 0) sim.set_top_plate_free(true);
+  // Relax until the kinetic energy per grain is below ke_tol (checked every 100 steps).
+  const double n_grains = static_cast<double>(std::max<std::size_t>(n, 1));
+  bool relaxed = sim.kinetic_energy() / n_grains < prep.ke_tol;
+  std::int64_t k = 0;
+  for (; k < relax_steps && !relaxed; ++k) {
+    sim.step();
+    if (k % 100 == 99) relaxed = sim.kinetic_energy() / n_grains < prep.ke_tol;
+    progress.update(sim.time(), sim.step_count());
+  }
+  std::vector<ContactRecord> contacts;
+  sim.step(true, &contacts);
+  double max_overlap = 0;
+  for (const ContactRecord& c : contacts) {
+    const auto& f = c.normal_force;
+    max_overlap = std::max(max_overlap, std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]) / scene.contact.k_n);
+  }
+
+  PreparedState out;
+  out.state = sim.system().to_record(0, 0.0);
+  // The run starts from rest; the residual kinetic energy is recorded below.
+  for (auto& v : out.state.velocity) v = {0, 0, 0};
+  out.state.top.velocity = {0, 0};
+  const SeriesRow row = sim.series_row();
+  out.summary = {
+      {"prepared", true},
+      {"grains", n},
+      {"phi", static_cast<double>(n) * (M_PI / 6) / (start.box[0] * start.box[1] * start.box[2])},
+      {"phi_bulk", bulk_volume_fraction(out.state)},
+      {"gap_definition", "l_z between the plates' surfaces: planes through the inner faces of plate spheres "
+                         "centred at z = -D/2 and z = l_z + D/2 (+- roughness/2)"},
+      {"initial_diameter", d0},
+      {"grow_time", static_cast<double>(grow_steps) * dt},
+      {"relax_time", static_cast<double>(k) * dt},
+      {"relaxed", relaxed},
+      {"relax_top_plate", "free in x and y (zero shear stress)"},
+      {"top_plate_offset", {out.state.top.unwrapped(0, out.state.box), out.state.top.unwrapped(1, out.state.box)}},
+      {"kinetic_energy_per_grain", row.kinetic_energy / n_grains},
+      {"max_overlap_estimate", max_overlap},
+      {"mean_contact_number", row.mean_contact_number},
+      {"bottom_plate_spheres", out.state.bottom_plate.size()},
+      {"top_plate_spheres", out.state.top_plate_reference.size()},
+      {"top_mass", out.state.top_mass},
+      {"neighbour_builds", sim.neighbour_builds()},
+  };
+  return out;
+}
+
+}  // namespace jammap

@@ -1,0 +1,25 @@
+// Preparation of a packing (physics.md §3): friction off, small grains placed at
+// random between the rough plates, inflated to D with dissipation, then relaxed.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "scene.h"
+#include "state_record.h"
+
+namespace jammap {
+
+struct PreparedState {
+  StateRecord state;
+  nlohmann::json summary;  // how the preparation went: N, phi, bulk phi, relaxation outcome
+};
+
+// Number of grains for the target phi: N = round(phi l_x l_y l_z / (pi/6)).
+std::size_t grain_count(const SystemSpec& system);
+
+// The state a run starts from when no file is given: the scene's explicit particles
+// (no preparation), or a freshly prepared packing.
+PreparedState initial_state(const Scene& scene);
+PreparedState prepare_packing(const Scene& scene);
+
+}  // namespace jammap

@@ -1,0 +1,1108 @@
+// Run and packing files on the HDF5 C API, laid out along H5MD 1.1.
+//
+// Layout (T = snapshots, R = series rows, N grains, Nb/Nt plate particles, M contacts):
+//   /h5md                      version = [1, 1]; author{name}; creator{name, version}
+//   /jammap                    kind = "packing" | "run"; summary (JSON); timing{profile} (wall clock)
+//   /parameters                scene (JSON text), seed, version, git_sha; scene_json dataset
+//   /particles/grains          box{dimension, boundary, edges[3]}; id, mass, diameter [N]
+//       position, image, velocity, angular_velocity      {step, time, value [T, N, 3]}
+//   /particles/bottom_plate    box (hard link), position [Nb, 3], mass, id
+//   /particles/top_plate       box (hard link), position [Nt, 3] (reference), mass, id,
+//                              top_mass; motion_image, motion_fraction, motion_velocity
+//                              {step, time, value [T, 2]}
+//   /connectivity/contacts     {step, time, value int64 [T, M, 2], padded with -1}
+//   /observables/<SeriesRow field>           {step, time, value [R, ...]}
+//   /observables/contacts/normal_force, tangential_force {..., value [T, M, 3], NaN padding}
+//   /observables/contacts/count              {..., value int64 [T]}
+//
+// Everything sampled together shares one pair of step/time datasets through hard
+// links (H5MD allows this): series elements share those stored in
+// /observables/kinetic_energy, snapshot elements those in /particles/grains/position.
+// Each instant is thus stored once and the elements cannot disagree about it.
+//
+// Strings are fixed-length, null-terminated UTF-8: no global heap, so the bytes of a
+// file depend only on the calls that made it. Plate particles get mass 1 like grains;
+// the top plate's rigid-body mass is the top_mass attribute.
+//
+// The HDF5 library used here is serial: a writer and the readers must not be used
+// from several threads at once.
+#include "run_file.h"
+
+#include <fcntl.h>
+#include <hdf5.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+#include <optional>
+#include <string_view>
+#include <utility>
+
+#include "build_info.h"
+
+namespace jammap {
+namespace {
+
+using Dims = std::vector<hsize_t>;
+
+constexpr hsize_t kSeriesChunkRows = 1024;    // ~100 chunks per column for 1e5 rows
+constexpr hsize_t kFrameChunkRows = 1;        // per-particle snapshot data: one frame a chunk
+constexpr hsize_t kSmallFrameChunkRows = 64;  // clocks, counts, plate motion: tiny rows
+constexpr hsize_t kContactChunkWidth = 1024;  // contacts per chunk along the padded axis
+constexpr std::size_t kCompactBytes = 8192;   // H5MD advises compact layout for small data
+
+constexpr const char* kGrains = "/particles/grains";
+constexpr const char* kBottomPlate = "/particles/bottom_plate";
+constexpr const char* kTopPlate = "/particles/top_plate";
+
+// A failure described without the file name; the public entry points prefix the
+// path and rethrow it as a RunFileError.
+struct Failure : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// HDF5 would otherwise print its whole error stack to stderr on every failed call,
+// including the expected ones (probing a file that is not HDF5).
+void quiet_hdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+
+// The innermost message on the HDF5 error stack: the most specific cause.
+std::string hdf5_cause() {
+  std::string cause;
+  auto innermost = [](unsigned depth, const H5E_error2_t* error, void* out) -> herr_t {
+    if (depth == 0 && error->desc != nullptr) *static_cast<std::string*>(out) = error->desc;
+    return 0;
+  };
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, innermost, &cause);
+  return cause;
+}
+
+[[noreturn]] void fail(std::string_view what, std::string_view object) {
+  std::string message(what);
+  if (!object.empty()) message.append(" ").append(object);
+  const std::string cause = hdf5_cause();
+  if (!cause.empty()) message.append(" (").append(cause).append(")");
+  throw Failure(message);
+}
+
+// Messages are built only on failure: appends run 1e6 times in a long run.
+void check(herr_t status, std::string_view what, std::string_view object = {}) {
+  if (status < 0) fail(what, object);
+}
+
+// Owns one HDF5 identifier and closes it with the matching H5?close.
+class Handle {
+ public:
+  using Closer = herr_t (*)(hid_t);
+  Handle() = default;
+  Handle(hid_t id, Closer closer) : id_(id), closer_(closer) {}
+  Handle(Handle&& other) noexcept
+      : id_(std::exchange(other.id_, H5I_INVALID_HID)), closer_(other.closer_) {}
+  Handle& operator=(Handle&& other) noexcept {
+    if (this != &other) {
+      close();
+      id_ = std::exchange(other.id_, H5I_INVALID_HID);
+      closer_ = other.closer_;
+    }
+    return *this;
+  }
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  ~Handle() { close(); }
+
+  hid_t get() const { return id_; }
+  // False if HDF5 reported an error while closing (commit must know).
+  bool close() {
+    if (id_ < 0) return true;
+    const herr_t status = closer_(id_);
+    id_ = H5I_INVALID_HID;
+    return status >= 0;
+  }
+
+ private:
+  hid_t id_ = H5I_INVALID_HID;
+  Closer closer_ = nullptr;
+};
+
+Handle checked(hid_t id, Handle::Closer closer, std::string_view what,
+               std::string_view object = {}) {
+  if (id < 0) fail(what, object);
+  return Handle(id, closer);
+}
+
+// ---- types -------------------------------------------------------------------
+
+// Files are little-endian whatever the host; memory types are native.
+template <typename T>
+struct Hdf5Type;
+template <>
+struct Hdf5Type<double> {
+  static hid_t file() { return H5T_IEEE_F64LE; }
+  static hid_t memory() { return H5T_NATIVE_DOUBLE; }
+};
+template <>
+struct Hdf5Type<std::int64_t> {
+  static hid_t file() { return H5T_STD_I64LE; }
+  static hid_t memory() { return H5T_NATIVE_INT64; }
+};
+template <>
+struct Hdf5Type<std::int32_t> {
+  static hid_t file() { return H5T_STD_I32LE; }
+  static hid_t memory() { return H5T_NATIVE_INT32; }
+};
+template <>
+struct Hdf5Type<std::uint64_t> {
+  static hid_t file() { return H5T_STD_U64LE; }
+  static hid_t memory() { return H5T_NATIVE_UINT64; }
+};
+
+Handle string_type(std::size_t bytes_with_terminator) {
+  Handle type = checked(H5Tcopy(H5T_C_S1), H5Tclose, "cannot create a string type");
+  check(H5Tset_size(type.get(), bytes_with_terminator), "cannot size a string type");
+  check(H5Tset_strpad(type.get(), H5T_STR_NULLTERM), "cannot set string padding");
+  check(H5Tset_cset(type.get(), H5T_CSET_UTF8), "cannot set string encoding");
+  return type;
+}
+
+// ---- spaces, property lists, groups --------------------------------------------
+
+hsize_t element_count(const Dims& shape) {
+  hsize_t count = 1;
+  for (const hsize_t d : shape) count *= d;
+  return count;
+}
+
+Handle dataspace(const Dims& shape) {
+  if (shape.empty()) return checked(H5Screate(H5S_SCALAR), H5Sclose, "cannot create a dataspace");
+  return checked(H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr), H5Sclose,
+                 "cannot create a dataspace");
+}
+
+Handle dataspace(const Dims& shape, const Dims& max_shape) {
+  return checked(H5Screate_simple(static_cast<int>(shape.size()), shape.data(), max_shape.data()),
+                 H5Sclose, "cannot create a dataspace");
+}
+
+// Creation property list with object timestamps off: they would make two runs of
+// the same scene differ byte for byte.
+Handle untimed_creation(hid_t property_class) {
+  Handle list = checked(H5Pcreate(property_class), H5Pclose, "cannot create a property list");
+  check(H5Pset_obj_track_times(list.get(), 0), "cannot turn off object timestamps");
+  return list;
+}
+
+bool link_exists(hid_t file, const std::string& path) {
+  // Walk from the root: H5Lexists fails, rather than answering no, when an
+  // intermediate group is missing.
+  for (std::size_t slash = path.find('/', 1);; slash = path.find('/', slash + 1)) {
+    const std::string prefix = path.substr(0, slash);
+    const htri_t exists = H5Lexists(file, prefix.c_str(), H5P_DEFAULT);
+    if (exists < 0) fail("cannot look up", prefix);
+    if (exists == 0) return false;
+    if (slash == std::string::npos) return true;
+  }
+}
+
+// Creates the group and any missing ancestors (all untimed, which HDF5's own
+// intermediate-group creation would not be), then opens it.
+Handle make_group(hid_t file, const std::string& path) {
+  const Handle gcpl = untimed_creation(H5P_GROUP_CREATE);
+  for (std::size_t slash = path.find('/', 1);; slash = path.find('/', slash + 1)) {
+    const std::string prefix = path.substr(0, slash);
+    if (!link_exists(file, prefix)) {
+      checked(H5Gcreate2(file, prefix.c_str(), H5P_DEFAULT, gcpl.get(), H5P_DEFAULT), H5Gclose,
+              "cannot create group", prefix);
+    }
+    if (slash == std::string::npos) break;
+  }
+  return checked(H5Gopen2(file, path.c_str(), H5P_DEFAULT), H5Gclose, "cannot open group", path);
+}
+
+// Returns the path, for use in constructor initialiser lists.
+std::string created_group(hid_t file, const std::string& path) {
+  make_group(file, path);
+  return path;
+}
+
+void hard_link(hid_t file, const std::string& target, const std::string& link) {
+  check(H5Lcreate_hard(file, target.c_str(), file, link.c_str(), H5P_DEFAULT, H5P_DEFAULT),
+        "cannot create link", link);
+}
+
+// ---- attributes and fixed datasets ---------------------------------------------
+
+template <typename T>
+void write_attribute(hid_t object, const char* name, const Dims& shape, const T* values) {
+  const Handle space = dataspace(shape);
+  const Handle attribute =
+      checked(H5Acreate2(object, name, Hdf5Type<T>::file(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
+              H5Aclose, "cannot create attribute", name);
+  check(H5Awrite(attribute.get(), Hdf5Type<T>::memory(), values), "cannot write attribute", name);
+}
+
+// Fixed-length strings, all as wide as the longest plus its terminator.
+std::string pack_strings(const std::vector<std::string>& texts, std::size_t& width) {
+  width = 1;
+  for (const auto& text : texts) width = std::max(width, text.size() + 1);
+  std::string packed(width * texts.size(), '\0');
+  for (std::size_t i = 0; i < texts.size(); ++i) texts[i].copy(&packed[i * width], texts[i].size());
+  return packed;
+}
+
+void write_strings_attribute(hid_t object, const char* name, const std::vector<std::string>& texts,
+                             bool scalar) {
+  std::size_t width = 0;
+  const std::string packed = pack_strings(texts, width);
+  const Handle type = string_type(width);
+  const Handle space = scalar ? dataspace({}) : dataspace({texts.size()});
+  const Handle attribute =
+      checked(H5Acreate2(object, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+              "cannot create attribute", name);
+  check(H5Awrite(attribute.get(), type.get(), packed.data()), "cannot write attribute", name);
+}
+
+void write_string_attribute(hid_t object, const char* name, const std::string& text) {
+  write_strings_attribute(object, name, {text}, true);
+}
+
+Handle fixed_layout(std::size_t bytes) {
+  Handle dcpl = untimed_creation(H5P_DATASET_CREATE);
+  if (bytes > 0 && bytes <= kCompactBytes) {
+    check(H5Pset_layout(dcpl.get(), H5D_COMPACT), "cannot set compact layout");
+  }
+  return dcpl;
+}
+
+// A time-independent dataset, written whole.
+template <typename T>
+void write_fixed(hid_t file, const std::string& name, const Dims& shape, const T* values) {
+  const hsize_t count = element_count(shape);
+  const Handle dcpl = fixed_layout(count * sizeof(T));
+  const Handle space = dataspace(shape);
+  const Handle dataset = checked(H5Dcreate2(file, name.c_str(), Hdf5Type<T>::file(), space.get(),
+                                            H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+                                 H5Dclose, "cannot create dataset", name);
+  if (count == 0) return;
+  check(H5Dwrite(dataset.get(), Hdf5Type<T>::memory(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values),
+        "cannot write dataset", name);
+}
+
+void write_string_dataset(hid_t file, const std::string& name, const std::string& text) {
+  std::size_t width = 0;
+  const std::string packed = pack_strings({text}, width);
+  const Handle type = string_type(width);
+  const Handle dcpl = fixed_layout(width);
+  const Handle space = dataspace({});
+  const Handle dataset = checked(
+      H5Dcreate2(file, name.c_str(), type.get(), space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+      H5Dclose, "cannot create dataset", name);
+  check(H5Dwrite(dataset.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, packed.data()),
+        "cannot write dataset", name);
+}
+
+// ---- extensible tables ---------------------------------------------------------
+
+// An extensible dataset [rows, ...] that grows by one row per append. The trailing
+// dimensions are fixed, except in a `ragged` table (contact lists), whose first
+// trailing dimension widens to the widest row so far; the remainder of narrower
+// rows reads as the fill value.
+template <typename T>
+class Table {
+ public:
+  Table(hid_t file, std::string name, const Dims& row_shape, hsize_t chunk_rows, T fill,
+        bool ragged = false)
+      : name_(std::move(name)), ragged_(ragged) {
+    Dims max_shape{H5S_UNLIMITED};
+    Dims chunk{chunk_rows};
+    extent_ = {0};
+    for (std::size_t i = 0; i < row_shape.size(); ++i) {
+      const bool widens = ragged && i == 0;
+      extent_.push_back(widens ? 0 : row_shape[i]);
+      // HDF5 wants chunk <= max and chunk > 0, so an empty axis (no grains) is unlimited.
+      max_shape.push_back(widens || row_shape[i] == 0 ? H5S_UNLIMITED : row_shape[i]);
+      chunk.push_back(widens ? kContactChunkWidth : std::max<hsize_t>(row_shape[i], 1));
+    }
+    const Handle dcpl = untimed_creation(H5P_DATASET_CREATE);
+    check(H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data()),
+          "cannot set chunking for", name_);
+    check(H5Pset_fill_value(dcpl.get(), Hdf5Type<T>::memory(), &fill), "cannot set fill value for",
+          name_);
+    // Fill whole chunks when they are allocated, so no byte of a chunk is left to chance.
+    check(H5Pset_fill_time(dcpl.get(), H5D_FILL_TIME_ALLOC), "cannot set fill time for", name_);
+    const Handle space = dataspace(extent_, max_shape);
+    dataset_ = checked(H5Dcreate2(file, name_.c_str(), Hdf5Type<T>::file(), space.get(),
+                                  H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+                       H5Dclose, "cannot create dataset", name_);
+  }
+
+  void append(const T* row) { append(row, ragged_ ? extent_[1] : 0); }
+
+  // `width`: entries of the ragged axis in this row (ignored for regular tables).
+  void append(const T* row, hsize_t width) {
+    Dims grown = extent_;
+    grown[0] += 1;
+    Dims count = grown;
+    count[0] = 1;
+    if (ragged_) {
+      grown[1] = std::max(grown[1], width);
+      count[1] = width;
+    }
+    Dims start(grown.size(), 0);
+    start[0] = extent_[0];
+    check(H5Dset_extent(dataset_.get(), grown.data()), "cannot extend", name_);
+    extent_ = grown;
+    if (element_count(count) == 0) return;
+    const Handle file_space =
+        checked(H5Dget_space(dataset_.get()), H5Sclose, "no dataspace for", name_);
+    check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(),
+                              nullptr),
+          "cannot select a row of", name_);
+    const Handle memory_space = dataspace(count);
+    check(H5Dwrite(dataset_.get(), Hdf5Type<T>::memory(), memory_space.get(), file_space.get(),
+                   H5P_DEFAULT, row),
+          "cannot write", name_);
+  }
+
+ private:
+  std::string name_;
+  bool ragged_ = false;
+  Dims extent_;
+  Handle dataset_;
+};
+
+// The step and time datasets of one sampling schedule, stored in `owner` and shared
+// by hard links with every element sampled on the same schedule.
+class Clock {
+ public:
+  Clock(hid_t file, const std::string& owner, hsize_t chunk_rows)
+      : file_(file),
+        owner_(created_group(file, owner)),
+        step_(file, owner + "/step", {}, chunk_rows, std::int64_t{0}),
+        time_(file, owner + "/time", {}, chunk_rows, 0.0) {}
+
+  void share_with(const std::string& group) const {
+    hard_link(file_, owner_ + "/step", group + "/step");
+    hard_link(file_, owner_ + "/time", group + "/time");
+  }
+
+  void tick(std::int64_t step, double time) {
+    step_.append(&step);
+    time_.append(&time);
+  }
+
+ private:
+  hid_t file_;
+  std::string owner_;
+  Table<std::int64_t> step_;
+  Table<double> time_;
+};
+
+// An H5MD time-dependent element on an existing clock: group {step, time, value}.
+template <typename T>
+Table<T> element(hid_t file, const std::string& group, const Clock& clock, const Dims& row_shape,
+                 hsize_t chunk_rows, T fill, bool ragged = false) {
+  make_group(file, group);
+  clock.share_with(group);
+  return Table<T>(file, group + "/value", row_shape, chunk_rows, fill, ragged);
+}
+
+// ---- the series ----------------------------------------------------------------
+
+struct SeriesField {
+  const char* name;
+  Dims shape;
+  const double* (*values)(const SeriesRow&);
+};
+
+const std::vector<SeriesField>& series_fields() {
+  static const std::vector<SeriesField> fields{
+      {"plate_position", {2}, [](const SeriesRow& r) { return r.plate_position.data(); }},
+      {"plate_velocity", {2}, [](const SeriesRow& r) { return r.plate_velocity.data(); }},
+      {"applied_stress", {2}, [](const SeriesRow& r) { return r.applied_stress.data(); }},
+      {"top_wall_stress", {2}, [](const SeriesRow& r) { return r.top_wall_stress.data(); }},
+      {"bottom_wall_stress", {2}, [](const SeriesRow& r) { return r.bottom_wall_stress.data(); }},
+      {"kinetic_energy", {}, [](const SeriesRow& r) { return &r.kinetic_energy; }},
+      {"elastic_energy", {}, [](const SeriesRow& r) { return &r.elastic_energy; }},
+      {"mean_contact_number", {}, [](const SeriesRow& r) { return &r.mean_contact_number; }},
+      {"stress", {3, 3}, [](const SeriesRow& r) { return r.stress.data(); }},
+  };
+  return fields;
+}
+
+class SeriesTables {
+ public:
+  explicit SeriesTables(hid_t file)
+      : clock_(file, "/observables/kinetic_energy", kSeriesChunkRows) {
+    for (const SeriesField& field : series_fields()) {
+      const std::string group = std::string("/observables/") + field.name;
+      if (group != "/observables/kinetic_energy") {
+        make_group(file, group);
+        clock_.share_with(group);
+      }
+      columns_.emplace_back(file, group + "/value", field.shape, kSeriesChunkRows, 0.0);
+    }
+  }
+
+  void append(const SeriesRow& row) {
+    clock_.tick(row.step, row.time);
+    const auto& fields = series_fields();
+    for (std::size_t i = 0; i < fields.size(); ++i) columns_[i].append(fields[i].values(row));
+  }
+
+ private:
+  Clock clock_;
+  std::vector<Table<double>> columns_;  // in series_fields() order
+};
+
+// ---- snapshots -----------------------------------------------------------------
+
+template <typename T>
+const T* flat(const std::vector<std::array<T, 3>>& values) {
+  static_assert(sizeof(std::array<T, 3>) == 3 * sizeof(T), "triples must be packed");
+  return values.empty() ? nullptr : values.front().data();
+}
+
+std::string top(const char* name) { return std::string(kTopPlate) + "/" + name; }
+std::string grains(const char* name) { return std::string(kGrains) + "/" + name; }
+
+class MotionTables {
+ public:
+  MotionTables(hid_t file, const Clock& clock)
+      : image_(
+            element<std::int64_t>(file, top("motion_image"), clock, {2}, kSmallFrameChunkRows, 0)),
+        fraction_(
+            element<double>(file, top("motion_fraction"), clock, {2}, kSmallFrameChunkRows, 0.0)),
+        velocity_(
+            element<double>(file, top("motion_velocity"), clock, {2}, kSmallFrameChunkRows, 0.0)) {}
+
+  void append(const PlateMotion& motion) {
+    image_.append(motion.image.data());
+    fraction_.append(motion.frac.data());
+    velocity_.append(motion.velocity.data());
+  }
+
+ private:
+  Table<std::int64_t> image_;
+  Table<double> fraction_;
+  Table<double> velocity_;
+};
+
+class SnapshotTables {
+ public:
+  SnapshotTables(hid_t file, hsize_t n, bool top_plate)
+      : clock_(file, grains("position"), kSmallFrameChunkRows),
+        position_(file, grains("position/value"), {n, 3}, kFrameChunkRows, 0.0),
+        image_(element<std::int32_t>(file, grains("image"), clock_, {n, 3}, kFrameChunkRows, 0)),
+        velocity_(element<double>(file, grains("velocity"), clock_, {n, 3}, kFrameChunkRows, 0.0)),
+        angular_velocity_(element<double>(file, grains("angular_velocity"), clock_, {n, 3},
+                                          kFrameChunkRows, 0.0)),
+        pairs_(element<std::int64_t>(file, "/connectivity/contacts", clock_, {0, 2},
+                                     kFrameChunkRows, -1, true)),
+        normal_force_(element<double>(file, "/observables/contacts/normal_force", clock_, {0, 3},
+                                      kFrameChunkRows, std::numeric_limits<double>::quiet_NaN(),
+                                      true)),
+        tangential_force_(element<double>(file, "/observables/contacts/tangential_force", clock_,
+                                          {0, 3}, kFrameChunkRows,
+                                          std::numeric_limits<double>::quiet_NaN(), true)),
+        count_(element<std::int64_t>(file, "/observables/contacts/count", clock_, {},
+                                     kSmallFrameChunkRows, 0)) {
+    if (top_plate) motion_.emplace(file, clock_);
+  }
+
+  void append(const StateRecord& state, const std::vector<ContactRecord>& contacts) {
+    clock_.tick(state.step, state.time);
+    position_.append(flat(state.position));
+    image_.append(flat(state.image));
+    velocity_.append(flat(state.velocity));
+    angular_velocity_.append(flat(state.angular_velocity));
+    if (motion_) motion_->append(state.top);
+    append_contacts(contacts);
+  }
+
+ private:
+  void append_contacts(const std::vector<ContactRecord>& contacts) {
+    std::vector<std::int64_t> pairs;
+    std::vector<double> normal, tangential;
+    pairs.reserve(2 * contacts.size());
+    normal.reserve(3 * contacts.size());
+    tangential.reserve(3 * contacts.size());
+    for (const ContactRecord& c : contacts) {
+      pairs.insert(pairs.end(), c.pair.begin(), c.pair.end());
+      normal.insert(normal.end(), c.normal_force.begin(), c.normal_force.end());
+      tangential.insert(tangential.end(), c.tangential_force.begin(), c.tangential_force.end());
+    }
+    const hsize_t m = contacts.size();
+    pairs_.append(pairs.data(), m);
+    normal_force_.append(normal.data(), m);
+    tangential_force_.append(tangential.data(), m);
+    const auto count = static_cast<std::int64_t>(m);
+    count_.append(&count);
+  }
+
+  Clock clock_;
+  Table<double> position_;
+  Table<std::int32_t> image_;
+  Table<double> velocity_;
+  Table<double> angular_velocity_;
+  Table<std::int64_t> pairs_;
+  Table<double> normal_force_;
+  Table<double> tangential_force_;
+  Table<std::int64_t> count_;
+  std::optional<MotionTables> motion_;
+};
+
+// ---- the file as a whole --------------------------------------------------------
+
+std::string creator_version() { return std::string(JAMMAP_VERSION) + " (" + JAMMAP_GIT_SHA + ")"; }
+
+// `<path>.tmp.<pid>`, removed on destruction unless kept (committed).
+class TemporaryFile {
+ public:
+  explicit TemporaryFile(const std::string& final_path)
+      : path_(final_path + ".tmp." + std::to_string(::getpid())) {}
+  TemporaryFile(const TemporaryFile&) = delete;
+  TemporaryFile& operator=(const TemporaryFile&) = delete;
+  ~TemporaryFile() {
+    if (!kept_) ::unlink(path_.c_str());
+  }
+  const std::string& path() const { return path_; }
+  void keep() { kept_ = true; }
+
+ private:
+  std::string path_;
+  bool kept_ = false;
+};
+
+Handle create_file(const std::string& path) {
+  // One format version for every object (that of HDF5 1.8, as H5MD advises), so
+  // the layout does not depend on which library features happen to be used.
+  const Handle fapl =
+      checked(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "cannot create a property list");
+  check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_V18),
+        "cannot set the file format version");
+  // Closing the file fails while objects are open: a leaked handle shows up at commit.
+  check(H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_SEMI), "cannot set the close degree");
+  const Handle fcpl = untimed_creation(H5P_FILE_CREATE);  // the root group's timestamps
+  return checked(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()), H5Fclose,
+                 "cannot create temporary file", path);
+}
+
+// Data reach the disk before the rename publishes them.
+void sync_to_disk(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  if (fd < 0 || ::fsync(fd) != 0) {
+    const std::string reason = std::strerror(errno);
+    if (fd >= 0) ::close(fd);
+    throw Failure("cannot sync " + path + ": " + reason);
+  }
+  ::close(fd);
+}
+
+}  // namespace
+
+// ---- writer ---------------------------------------------------------------------
+
+struct RunFileWriter::Impl {
+  Impl(const std::string& final_path, const std::string& kind)
+      : path(final_path), temporary(final_path), file(create_file(temporary.path())) {
+    write_header(kind);
+  }
+
+  // Declaration order is destruction order reversed: tables close before the file,
+  // and the file before its temporary name is removed.
+  std::string path;
+  TemporaryFile temporary;
+  Handle file;
+  bool broken = false;
+  bool committed = false;
+  bool parameters_written = false;
+  bool plates_written = false;
+  bool has_top_plate = false;
+  std::optional<Triple> box;
+  std::optional<std::size_t> grain_count;
+  double grain_diameter = 0;
+  std::optional<SeriesTables> series;
+  std::optional<SnapshotTables> snapshots;
+
+  // Runs one public operation: failures name the file, and leave the writer unusable
+  // so that a half-written file can never be committed.
+  template <typename Action>
+  void guard(Action&& action) {
+    quiet_hdf5();
+    if (committed) throw RunFileError(path + ": writer already committed");
+    if (broken) throw RunFileError(path + ": writer unusable after an earlier error");
+    try {
+      action();
+    } catch (const Failure& e) {
+      broken = true;
+      throw RunFileError(path + ": " + e.what());
+    } catch (...) {
+      broken = true;
+      throw;
+    }
+  }
+
+  void write_header(const std::string& kind) {
+    const Handle h5md = make_group(file.get(), "/h5md");
+    const std::int32_t version[2] = {1, 1};
+    write_attribute<std::int32_t>(h5md.get(), "version", {2}, version);
+    const Handle author = make_group(file.get(), "/h5md/author");
+    write_string_attribute(author.get(), "name", "jammap");
+    const Handle creator = make_group(file.get(), "/h5md/creator");
+    write_string_attribute(creator.get(), "name", "jammap");
+    write_string_attribute(creator.get(), "version", creator_version());
+    const Handle jammap = make_group(file.get(), "/jammap");
+    write_string_attribute(jammap.get(), "kind", kind);
+  }
+
+  void write_parameters(const nlohmann::json& scene, std::uint64_t seed) {
+    if (parameters_written) throw Failure("parameters already written");
+    std::string text;
+    try {
+      text = scene.dump(2);
+    } catch (const nlohmann::json::exception& e) {
+      throw Failure(std::string("effective scene is not serialisable: ") + e.what());
+    }
+    const Handle parameters = make_group(file.get(), "/parameters");
+    write_string_attribute(parameters.get(), "scene", text);
+    write_attribute<std::uint64_t>(parameters.get(), "seed", {}, &seed);
+    write_string_attribute(parameters.get(), "version", JAMMAP_VERSION);
+    write_string_attribute(parameters.get(), "git_sha", JAMMAP_GIT_SHA);
+    write_string_dataset(file.get(), "/parameters/scene_json", text);
+    parameters_written = true;
+  }
+
+  // The box is time-independent: written once, and every later state must agree.
+  void use_box(const Triple& edges) {
+    if (box) {
+      if (*box != edges) throw Failure("box edges changed; a file holds one box");
+      return;
+    }
+    const Handle group = make_group(file.get(), grains("box"));
+    const std::int32_t dimension = 3;
+    write_attribute<std::int32_t>(group.get(), "dimension", {}, &dimension);
+    write_strings_attribute(group.get(), "boundary", {"periodic", "periodic", "none"}, false);
+    write_fixed<double>(file.get(), grains("box/edges"), {3}, edges.data());
+    box = edges;
+  }
+
+  void use_grain_count(std::size_t n) {
+    if (grain_count && *grain_count != n) {
+      throw Failure("grain count changed from " + std::to_string(*grain_count) + " to " +
+                    std::to_string(n) + "; a file holds a fixed number of grains");
+    }
+    grain_count = n;
+  }
+
+  void write_plates(const StateRecord& state) {
+    if (plates_written || snapshots) {
+      throw Failure("plates must be written once, before the first snapshot");
+    }
+    use_box(state.box);
+    use_grain_count(state.position.size());
+    const auto n = static_cast<std::int64_t>(state.position.size());
+    const auto nb = static_cast<std::int64_t>(state.bottom_plate.size());
+    if (!state.bottom_plate.empty()) write_plate(kBottomPlate, state.bottom_plate, n);
+    if (!state.top_plate_reference.empty()) {
+      write_plate(kTopPlate, state.top_plate_reference, n + nb);
+      const Handle group = make_group(file.get(), kTopPlate);
+      write_attribute<double>(group.get(), "top_mass", {}, &state.top_mass);
+      has_top_plate = true;
+    }
+    plates_written = true;
+  }
+
+  void write_plate(const std::string& group, const std::vector<Triple>& positions,
+                   std::int64_t first_id) {
+    make_group(file.get(), group);
+    hard_link(file.get(), grains("box"), group + "/box");  // H5MD: a box in every particles group
+    write_fixed<double>(file.get(), group + "/position", {positions.size(), 3}, flat(positions));
+    write_particle_constants(group, positions.size(), first_id, 1.0);
+  }
+
+  void write_particle_constants(const std::string& group, std::size_t count, std::int64_t first_id,
+                                double mass) {
+    std::vector<std::int64_t> ids(count);
+    for (std::size_t i = 0; i < count; ++i) ids[i] = first_id + static_cast<std::int64_t>(i);
+    const std::vector<double> masses(count, mass);
+    write_fixed<std::int64_t>(file.get(), group + "/id", {count}, ids.data());
+    write_fixed<double>(file.get(), group + "/mass", {count}, masses.data());
+  }
+
+  static void require_grain_arrays(const StateRecord& s) {
+    const std::size_t n = s.position.size();
+    if (s.image.size() != n || s.velocity.size() != n || s.angular_velocity.size() != n) {
+      throw Failure("state has " + std::to_string(n) + " positions but " +
+                    std::to_string(s.image.size()) + " images, " +
+                    std::to_string(s.velocity.size()) + " velocities and " +
+                    std::to_string(s.angular_velocity.size()) + " angular velocities");
+    }
+  }
+
+  // The first snapshot fixes what is time-independent: grain count, diameter,
+  // ids and masses, and (if write_plates was not called) the plates.
+  void start_snapshots(const StateRecord& s) {
+    if (!plates_written) write_plates(s);
+    use_grain_count(s.position.size());
+    grain_diameter = s.grain_diameter;
+    const std::size_t n = s.position.size();
+    write_particle_constants(kGrains, n, 0, 1.0);
+    const std::vector<double> diameters(n, s.grain_diameter);
+    write_fixed<double>(file.get(), grains("diameter"), {n}, diameters.data());
+    snapshots.emplace(file.get(), n, has_top_plate);
+  }
+
+  void append_snapshot(const StateRecord& s, const std::vector<ContactRecord>& contacts) {
+    require_grain_arrays(s);
+    use_box(s.box);
+    if (!snapshots) {
+      start_snapshots(s);
+    } else {
+      use_grain_count(s.position.size());
+      if (s.grain_diameter != grain_diameter) {
+        throw Failure(
+            "grain diameter changed between snapshots; /particles/grains/diameter is "
+            "time-independent");
+      }
+    }
+    snapshots->append(s, contacts);
+  }
+
+  void append_series(const SeriesRow& row) {
+    if (!series) series.emplace(file.get());
+    series->append(row);
+  }
+
+  // A JSON text attribute on `group`, replacing an earlier one of the same name.
+  void replace_json_attribute(const std::string& group_path, const char* name, const nlohmann::json& value) {
+    const std::string text = value.dump(2);
+    const Handle group = make_group(file.get(), group_path);
+    const htri_t exists = H5Aexists(group.get(), name);
+    if (exists < 0) fail("cannot look up attribute", name);
+    if (exists > 0) check(H5Adelete(group.get(), name), "cannot replace attribute", name);
+    write_string_attribute(group.get(), name, text);
+  }
+
+  // Physics outcome: part of the reproducible content.
+  void write_summary(const nlohmann::json& summary) { replace_json_attribute("/jammap", "summary", summary); }
+
+  // Wall-clock content: rewritten on every call, so the last profile wins.
+  void write_timing(const nlohmann::json& timing) { replace_json_attribute("/jammap/timing", "profile", timing); }
+
+  void commit() {
+    series.reset();
+    snapshots.reset();
+    if (!file.close()) fail("cannot close", temporary.path());
+    sync_to_disk(temporary.path());
+    if (std::rename(temporary.path().c_str(), path.c_str()) != 0) {
+      throw Failure("cannot rename " + temporary.path() + " onto it: " + std::strerror(errno));
+    }
+    temporary.keep();
+    committed = true;
+  }
+};
+
+RunFileWriter::RunFileWriter(const std::string& path, const std::string& kind) {
+  quiet_hdf5();
+  if (kind != "packing" && kind != "run") {
+    throw RunFileError(path + ": kind must be \"packing\" or \"run\", got \"" + kind + "\"");
+  }
+  try {
+    impl_ = std::make_unique<Impl>(path, kind);
+  } catch (const Failure& e) {
+    throw RunFileError(path + ": " + e.what());
+  }
+}
+
+// The Impl's members close the file and remove the temporary unless committed.
+RunFileWriter::~RunFileWriter() = default;
+
+void RunFileWriter::write_parameters(const nlohmann::json& effective_scene, std::uint64_t seed) {
+  impl_->guard([&] { impl_->write_parameters(effective_scene, seed); });
+}
+
+void RunFileWriter::write_plates(const StateRecord& state) {
+  impl_->guard([&] { impl_->write_plates(state); });
+}
+
+void RunFileWriter::append_series(const SeriesRow& row) {
+  impl_->guard([&] { impl_->append_series(row); });
+}
+
+void RunFileWriter::append_snapshot(const StateRecord& state,
+                                    const std::vector<ContactRecord>& contacts) {
+  impl_->guard([&] { impl_->append_snapshot(state, contacts); });
+}
+
+void RunFileWriter::write_summary(const nlohmann::json& summary) {
+  impl_->guard([&] { impl_->write_summary(summary); });
+}
+
+void RunFileWriter::write_timing(const nlohmann::json& timing) {
+  impl_->guard([&] { impl_->write_timing(timing); });
+}
+
+void RunFileWriter::commit() {
+  impl_->guard([&] { impl_->commit(); });
+}
+
+// ---- readers --------------------------------------------------------------------
+
+namespace {
+
+std::string shape_text(const Dims& shape) {
+  std::string text = "[";
+  for (std::size_t i = 0; i < shape.size(); ++i) {
+    if (i > 0) text += ", ";
+    text += std::to_string(shape[i]);
+  }
+  return text + "]";
+}
+
+std::vector<Triple> to_triples(const std::vector<double>& flat_values) {
+  std::vector<Triple> triples(flat_values.size() / 3);
+  for (std::size_t i = 0; i < triples.size(); ++i) {
+    triples[i] = {flat_values[3 * i], flat_values[3 * i + 1], flat_values[3 * i + 2]};
+  }
+  return triples;
+}
+
+std::vector<std::array<std::int32_t, 3>> to_int_triples(
+    const std::vector<std::int32_t>& flat_values) {
+  std::vector<std::array<std::int32_t, 3>> triples(flat_values.size() / 3);
+  for (std::size_t i = 0; i < triples.size(); ++i) {
+    triples[i] = {flat_values[3 * i], flat_values[3 * i + 1], flat_values[3 * i + 2]};
+  }
+  return triples;
+}
+
+// An open input file; every lookup failure names the missing object.
+class InputFile {
+ public:
+  explicit InputFile(const std::string& path) {
+    std::error_code error;
+    if (!std::filesystem::exists(path, error)) throw Failure("no such file");
+    const htri_t is_hdf5 = H5Fis_hdf5(path.c_str());
+    if (is_hdf5 == 0) throw Failure("not an HDF5 file");
+    if (is_hdf5 < 0) fail("cannot read the file", "");
+    file_ = checked(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose,
+                    "cannot open: truncated or corrupt HDF5 file");
+  }
+
+  bool has(const std::string& name) const { return link_exists(file_.get(), name); }
+
+  Handle group(const std::string& name) const {
+    if (!has(name)) throw Failure("missing group " + name);
+    return checked(H5Gopen2(file_.get(), name.c_str(), H5P_DEFAULT), H5Gclose, "cannot open group",
+                   name);
+  }
+
+  Handle dataset(const std::string& name) const {
+    if (!has(name)) throw Failure("missing dataset " + name);
+    return checked(H5Dopen2(file_.get(), name.c_str(), H5P_DEFAULT), H5Dclose,
+                   "cannot open dataset", name);
+  }
+
+ private:
+  Handle file_;
+};
+
+Dims shape_of(hid_t dataset, const std::string& name) {
+  const Handle space = checked(H5Dget_space(dataset), H5Sclose, "no dataspace for", name);
+  const int rank = H5Sget_simple_extent_ndims(space.get());
+  if (rank < 0) fail("cannot read the shape of", name);
+  Dims shape(static_cast<std::size_t>(rank));
+  if (H5Sget_simple_extent_dims(space.get(), shape.data(), nullptr) < 0) {
+    fail("cannot read the shape of", name);
+  }
+  return shape;
+}
+
+void expect_shape(const std::string& name, const Dims& actual, const Dims& expected) {
+  if (actual != expected) {
+    throw Failure(name + " has shape " + shape_text(actual) + ", expected " + shape_text(expected));
+  }
+}
+
+// A named dataset of known shape, read whole or one row (leading index) at a time.
+struct InputDataset {
+  InputDataset(const InputFile& in, std::string dataset_name, const Dims& expected)
+      : name(std::move(dataset_name)),
+        handle(in.dataset(name)),
+        shape(shape_of(handle.get(), name)) {
+    if (!expected.empty()) expect_shape(name, shape, expected);
+  }
+
+  template <typename T>
+  std::vector<T> all() const {
+    std::vector<T> values(element_count(shape));
+    if (values.empty()) return values;
+    check(
+        H5Dread(handle.get(), Hdf5Type<T>::memory(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()),
+        "cannot read", name);
+    return values;
+  }
+
+  template <typename T>
+  std::vector<T> row(hsize_t index) const {
+    Dims start(shape.size(), 0), count = shape;
+    start[0] = index;
+    count[0] = 1;
+    std::vector<T> values(element_count(count));
+    if (values.empty()) return values;
+    const Handle file_space =
+        checked(H5Dget_space(handle.get()), H5Sclose, "no dataspace for", name);
+    check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(),
+                              nullptr),
+          "cannot select a row of", name);
+    const Handle memory_space = dataspace(count);
+    check(H5Dread(handle.get(), Hdf5Type<T>::memory(), memory_space.get(), file_space.get(),
+                  H5P_DEFAULT, values.data()),
+          "cannot read", name);
+    return values;
+  }
+
+  std::string name;
+  Handle handle;
+  Dims shape;
+};
+
+template <typename T>
+T read_scalar_attribute(hid_t object, const std::string& object_name, const char* name) {
+  const std::string where = object_name + " attribute " + name;
+  const htri_t exists = H5Aexists(object, name);
+  if (exists < 0) fail("cannot look up", where);
+  if (exists == 0) throw Failure("missing " + where);
+  const Handle attribute =
+      checked(H5Aopen(object, name, H5P_DEFAULT), H5Aclose, "cannot open", where);
+  const Handle space = checked(H5Aget_space(attribute.get()), H5Sclose, "no dataspace for", where);
+  if (H5Sget_simple_extent_npoints(space.get()) != 1) throw Failure(where + " is not a scalar");
+  T value{};
+  check(H5Aread(attribute.get(), Hdf5Type<T>::memory(), &value), "cannot read", where);
+  return value;
+}
+
+// Fixed-length (as written here) or variable-length (as h5py writes) strings.
+std::string read_string_attribute(hid_t object, const std::string& object_name, const char* name) {
+  const std::string where = object_name + " attribute " + name;
+  const htri_t exists = H5Aexists(object, name);
+  if (exists < 0) fail("cannot look up", where);
+  if (exists == 0) throw Failure("missing " + where);
+  const Handle attribute =
+      checked(H5Aopen(object, name, H5P_DEFAULT), H5Aclose, "cannot open", where);
+  const Handle type = checked(H5Aget_type(attribute.get()), H5Tclose, "no type for", where);
+  if (H5Tget_class(type.get()) != H5T_STRING) throw Failure(where + " is not a string");
+  const htri_t variable = H5Tis_variable_str(type.get());
+  if (variable < 0) fail("cannot inspect", where);
+  if (variable > 0) {
+    char* text = nullptr;
+    check(H5Aread(attribute.get(), type.get(), &text), "cannot read", where);
+    std::string result = text != nullptr ? text : "";
+    H5free_memory(text);
+    return result;
+  }
+  std::string buffer(H5Tget_size(type.get()), '\0');
+  check(H5Aread(attribute.get(), type.get(), buffer.data()), "cannot read", where);
+  buffer.resize(std::strlen(buffer.c_str()));
+  return buffer;
+}
+
+// Reads the grains' last snapshot; returns the number of snapshots.
+hsize_t read_grains(const InputFile& in, StateRecord& s) {
+  const InputDataset position(in, grains("position/value"), {});
+  const Dims& shape = position.shape;
+  if (shape.size() != 3 || shape[2] != 3) {
+    throw Failure(position.name + " has shape " + shape_text(shape) + ", expected [T, N, 3]");
+  }
+  if (shape[0] == 0) throw Failure("no snapshot");
+  const hsize_t frames = shape[0], last = frames - 1, n = shape[1];
+  s.position = to_triples(position.row<double>(last));
+  s.image = to_int_triples(InputDataset(in, grains("image/value"), shape).row<std::int32_t>(last));
+  s.velocity = to_triples(InputDataset(in, grains("velocity/value"), shape).row<double>(last));
+  s.angular_velocity =
+      to_triples(InputDataset(in, grains("angular_velocity/value"), shape).row<double>(last));
+  s.step = InputDataset(in, grains("position/step"), {frames}).row<std::int64_t>(last).at(0);
+  s.time = InputDataset(in, grains("position/time"), {frames}).row<double>(last).at(0);
+  const auto edges = InputDataset(in, grains("box/edges"), {3}).all<double>();
+  s.box = {edges[0], edges[1], edges[2]};
+  const auto diameters = InputDataset(in, grains("diameter"), {n}).all<double>();
+  if (!diameters.empty()) s.grain_diameter = diameters[0];
+  return frames;
+}
+
+std::vector<Triple> read_positions(const InputFile& in, const std::string& group) {
+  const InputDataset positions(in, group + "/position", {});
+  if (positions.shape.size() != 2 || positions.shape[1] != 3) {
+    throw Failure(positions.name + " has shape " + shape_text(positions.shape) +
+                  ", expected [n, 3]");
+  }
+  return to_triples(positions.all<double>());
+}
+
+PlateMotion read_motion(const InputFile& in, hsize_t frames) {
+  const hsize_t last = frames - 1;
+  const auto image =
+      InputDataset(in, top("motion_image/value"), {frames, 2}).row<std::int64_t>(last);
+  const auto fraction =
+      InputDataset(in, top("motion_fraction/value"), {frames, 2}).row<double>(last);
+  const auto velocity =
+      InputDataset(in, top("motion_velocity/value"), {frames, 2}).row<double>(last);
+  PlateMotion motion;
+  motion.image = {image[0], image[1]};
+  motion.frac = {fraction[0], fraction[1]};
+  motion.velocity = {velocity[0], velocity[1]};
+  return motion;
+}
+
+void read_plates(const InputFile& in, hsize_t frames, StateRecord& s) {
+  if (in.has(kBottomPlate)) s.bottom_plate = read_positions(in, kBottomPlate);
+  if (!in.has(kTopPlate)) return;
+  s.top_plate_reference = read_positions(in, kTopPlate);
+  const Handle group = in.group(kTopPlate);
+  s.top_mass = read_scalar_attribute<double>(group.get(), kTopPlate, "top_mass");
+  s.top = read_motion(in, frames);
+}
+
+// Runs one reader: failures name the file, on one line.
+template <typename Read>
+auto guarded_read(const std::string& path, Read&& read) -> decltype(read()) {
+  quiet_hdf5();
+  try {
+    return read();
+  } catch (const Failure& e) {
+    throw RunFileError(path + ": " + e.what());
+  }
+}
+
+}  // namespace
+
+StateRecord read_final_state(const std::string& path) {
+  return guarded_read(path, [&] {
+    const InputFile in(path);
+    StateRecord state;
+    const hsize_t frames = read_grains(in, state);
+    read_plates(in, frames, state);
+    return state;
+  });
+}
+
+nlohmann::json read_effective_scene(const std::string& path) {
+  return guarded_read(path, [&] {
+    const InputFile in(path);
+    const Handle parameters = in.group("/parameters");
+    const std::string text = read_string_attribute(parameters.get(), "/parameters", "scene");
+    try {
+      return nlohmann::json::parse(text);
+    } catch (const nlohmann::json::exception& e) {
+      throw Failure(std::string("/parameters attribute scene is not valid JSON: ") + e.what());
+    }
+  });
+}
+
+std::string jammap_version() { return JAMMAP_VERSION; }
+std::string jammap_git_revision() { return JAMMAP_GIT_SHA; }
+
+}  // namespace jammap

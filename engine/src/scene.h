@@ -1,0 +1,122 @@
+// The scene: every input of a run as plain structs with defaults.
+//
+// Physics code reads these structs and nothing else; parsing and validation of
+// the JSON form live in scene_json.{h,cpp}. Units: D = m = 1, time tau with
+// k_n = 2e5 m/tau^2 in the paper's parameter set (physics.md §1).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace jammap {
+
+// How the tangential force is capped at the Coulomb limit.
+enum class CoulombCap {
+  total,    // |F_t| <= mu |F_n|, F_n including the dashpot (LAMMPS, Silbert)
+  elastic,  // |F_t| <= mu k_n delta (elastic part only)
+};
+
+// What happens to the tangential spring when the contact frame turns.
+enum class SpringRotation {
+  project,          // u_t -= (u_t . n) n  (LAMMPS)
+  project_rescale,  // project, then restore the length |u_t| had before
+};
+
+// One explicitly placed grain (examples, tests). Positions in D, velocities in D/tau.
+struct ParticleSpec {
+  std::array<double, 3> position{0, 0, 0};
+  std::array<double, 3> velocity{0, 0, 0};
+  std::array<double, 3> angular_velocity{0, 0, 0};
+};
+
+struct SystemSpec {
+  // Box edges l_x, l_y (periodic) and l_z. With plates, l_z is the gap between the
+  // plates' surfaces (the planes touching the plate spheres' inner faces).
+  std::array<double, 3> box{16, 16, 8};
+  // Target volume fraction of mobile grains in l_x l_y l_z. Ignored when
+  // `particles` is given.
+  double phi = 0.62;
+  std::uint64_t seed = 1;
+  // Explicit grains instead of a prepared packing (no preparation is done then).
+  std::vector<ParticleSpec> particles;
+};
+
+struct ContactSpec {
+  double k_n = 2e5;          // normal stiffness, m/tau^2
+  double kt_over_kn = 2.0 / 7.0;
+  double gamma_n = 50;       // normal damping per unit reduced mass, 1/tau
+  double gamma_t = 0;        // tangential damping per unit reduced mass, 1/tau
+  double mu = 0.8;           // Coulomb friction coefficient; 0 = frictionless law
+  CoulombCap cap = CoulombCap::total;
+  SpringRotation rotation = SpringRotation::project;
+};
+
+struct PlateSpec {
+  bool enabled = true;
+  // Plate spheres (diameter D) are placed by random sequential addition in the
+  // plate plane with this minimum centre distance, in D. Smaller = denser plate.
+  double spacing = 0.85;
+  // Centres are jittered normal to the plate uniformly in [-roughness/2, roughness/2].
+  double roughness = 0.2;
+  // Mass of the top plate; <= 0 means the sum of its particles' masses (paper).
+  double top_mass = 0;
+};
+
+struct PrepareSpec {
+  double phi_initial = 0.1;  // volume fraction at which small grains are placed
+  double t_grow = 10;        // time to inflate the grains to D, tau
+  double drag = 5;           // viscous drag during preparation, 1/tau
+  double ke_tol = 1e-12;     // relaxed when kinetic energy per grain < ke_tol, m D^2/tau^2
+  double t_relax_max = 50;   // give up relaxing after this time, tau (recorded)
+};
+
+enum class ProtocolKind { none, constant, ramp, cycle, rotate };
+
+struct ProtocolSpec {
+  ProtocolKind kind = ProtocolKind::constant;
+  double sigma = 0.5;        // shear stress sigma_zx, m/(D tau^2)
+  double sigma_max = 0;      // cycle: peak stress
+  double rate = 0;           // ramp/cycle: d sigma / dt, m/(D tau^3)
+  double delta_sigma = 0;    // rotate: perturbation amplitude
+  double t_hold = 0;         // rotate: time at theta = 0 before turning, tau
+  double period = 0;         // rotate: time for one turn of theta, tau
+  double turns = 1;          // rotate: number of turns
+};
+
+struct IntegrationSpec {
+  // Time step, tau. If dt_over_tc > 0 it wins: dt = dt_over_tc * t_c.
+  double dt = 1e-4;
+  double dt_over_tc = 0;
+  double skin = 0.2;  // Verlet skin, D
+};
+
+struct StopSpec {
+  double t_max = 1;  // simulated time, tau
+  // Stop early once the plate has stayed below `jam_velocity` for `jam_duration`.
+  bool early = false;
+  double jam_velocity = 1e-5;  // D/tau
+  double jam_duration = 5;     // tau
+};
+
+struct OutputSpec {
+  double series_interval = 0.01;    // tau between time-series rows
+  double snapshot_interval = 0;     // tau between snapshots; 0 = only the final state
+  double checkpoint_interval = 0;   // tau between checkpoints; 0 = none
+};
+
+struct Scene {
+  std::string fidelity;  // "", "draft", "standard" or "paper" (already applied)
+  SystemSpec system;
+  ContactSpec contact;
+  PlateSpec plates;
+  PrepareSpec prepare;
+  ProtocolSpec protocol;
+  IntegrationSpec integration;
+  StopSpec stop;
+  OutputSpec output;
+};
+
+}  // namespace jammap

@@ -1,0 +1,769 @@
+// Scene <-> JSON: reading, fidelity presets, validation and writing (docs/scene.md).
+//
+// Parsing runs in three passes so that every range check sees the effective value:
+//   1. the fidelity preset overwrites the struct defaults,
+//   2. explicit JSON values overwrite those (unknown keys and wrong types fail here),
+//   3. ranges and cross-field rules are checked on the finished Scene.
+// Numeric fields are described once, in tables (key, member, allowed range), which
+// the reader, the checker and the writer all walk, so the three cannot drift apart.
+#include "scene_json.h"
+
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <fstream>
+#include <initializer_list>
+#include <limits>
+#include <set>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "contact_numbers.h"
+
+namespace jammap {
+namespace {
+
+using nlohmann::json;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// ---- Message text -------------------------------------------------------------
+
+// Shortest text that reads back as the same double: "-1", "0.001", "200000".
+std::string format_number(double x) {
+  char buf[32];
+  const auto result = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, result.ptr);
+}
+
+// Computed bounds with four significant digits: "9.129e-04".
+std::string format_bound(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3e", x);
+  return buf;
+}
+
+// A parameter exactly, in the form people write stiffnesses: "2e+05".
+std::string format_parameter(double x) {
+  char buf[32];
+  const auto result = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::scientific);
+  return std::string(buf, result.ptr);
+}
+
+// The offending JSON value as one short line (dump() escapes newlines in strings).
+std::string format_json(const json& v) {
+  constexpr std::size_t kMaxChars = 60;
+  std::string text = v.dump(-1, ' ', false, json::error_handler_t::replace);
+  if (text.size() > kMaxChars) text = text.substr(0, kMaxChars) + "...";
+  return text;
+}
+
+std::string index_path(const std::string& path, std::size_t i) {
+  return path + "[" + std::to_string(i) + "]";
+}
+
+[[noreturn]] void fail(const std::string& path, const std::string& expected,
+                       const std::string& got) {
+  throw SceneError(path + ": expected " + expected + ", got " + got);
+}
+
+// ---- Allowed ranges -------------------------------------------------------------
+
+// An interval of the real line; open or closed at each end, possibly unbounded.
+struct Range {
+  double lo = -kInf;
+  double hi = kInf;
+  bool lo_open = false;
+  bool hi_open = false;
+
+  bool contains(double x) const {  // false for NaN
+    const bool above_lo = lo_open ? x > lo : x >= lo;
+    const bool below_hi = hi_open ? x < hi : x <= hi;
+    return above_lo && below_hi;
+  }
+
+  // "a number > 0", "a number in (0, 2]", ...: the <what> of an error message.
+  std::string describe() const {
+    const bool has_lo = lo > -kInf;
+    const bool has_hi = hi < kInf;
+    if (has_lo && has_hi) {
+      return std::string("a number in ") + (lo_open ? "(" : "[") + format_number(lo) + ", " +
+             format_number(hi) + (hi_open ? ")" : "]");
+    }
+    if (has_lo) return std::string("a number ") + (lo_open ? "> " : ">= ") + format_number(lo);
+    if (has_hi) return std::string("a number ") + (hi_open ? "< " : "<= ") + format_number(hi);
+    return "a number";
+  }
+};
+
+constexpr Range kAnyNumber{};
+constexpr Range kPositive{.lo = 0, .lo_open = true};
+constexpr Range kNonNegative{.lo = 0};
+// Random close packing of monodisperse spheres is ~0.64 and no packing exceeds
+// pi/sqrt(18) = 0.7405; 0.74 is the hard ceiling.
+constexpr Range kPhi{.lo = 0, .hi = 0.74, .lo_open = true, .hi_open = true};
+// Small grains must be placeable by random insertion before they are inflated.
+constexpr Range kPhiInitial{.lo = 0, .hi = 0.3, .lo_open = true};
+constexpr Range kPlateSpacing{.lo = 0, .hi = 2, .lo_open = true};
+constexpr Range kUnitInterval{.lo = 0, .hi = 1};
+// A skin above one diameter only makes neighbour lists longer.
+constexpr Range kSkin{.lo = 0, .hi = 1, .lo_open = true};
+// Rough plates need at least two diameters along every edge of the box.
+constexpr Range kPlateBoxEdge{.lo = 2};
+
+// ---- Where each value came from -------------------------------------------------
+
+// Lets a failed check say "(default)" or "(from fidelity ...)" when the user never
+// wrote the offending field, which otherwise reads as a mystery value.
+class Provenance {
+ public:
+  void set_explicit(const std::string& path) { explicit_.insert(path); }
+  bool is_explicit(const std::string& path) const { return explicit_.contains(path); }
+
+  void set_preset(std::string_view name, std::initializer_list<std::string_view> paths) {
+    preset_ = name;
+    for (std::string_view path : paths) preset_paths_.emplace(path);
+  }
+
+  // Suffix for the "got <value>" part of a message about `path`.
+  std::string note(const std::string& path) const {
+    if (is_explicit(path)) return "";
+    if (preset_paths_.contains(path)) return " (from fidelity \"" + preset_ + "\")";
+    return " (default)";
+  }
+
+ private:
+  std::set<std::string> explicit_;
+  std::set<std::string> preset_paths_;
+  std::string preset_;
+};
+
+// ---- Reading JSON values ----------------------------------------------------------
+
+// One JSON object read into a struct. It records every key the code asks for, so
+// finish() can reject the keys nobody asked for and list the ones that exist.
+class ObjectReader {
+ public:
+  // `provenance` may be null where nothing needs to know (particles).
+  ObjectReader(const json& object, std::string path, Provenance* provenance)
+      : object_(object), path_(std::move(path)), provenance_(provenance) {
+    if (!object_.is_object()) fail(path_, "an object", format_json(object_));
+  }
+
+  // The value under `key`, or nullptr when it is absent.
+  const json* find(std::string_view key) {
+    known_.push_back(key);
+    const auto it = object_.find(key);
+    if (it == object_.end()) return nullptr;
+    if (provenance_) provenance_->set_explicit(path_of(key));
+    return &*it;
+  }
+
+  std::string path_of(std::string_view key) const {
+    return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
+  }
+
+  void finish() const {
+    for (const auto& item : object_.items()) {
+      if (!is_known(item.key())) {
+        throw SceneError(path_of(item.key()) + ": unknown key (expected one of " + known_list() +
+                         ")");
+      }
+    }
+  }
+
+ private:
+  bool is_known(const std::string& key) const {
+    for (std::string_view k : known_) {
+      if (k == key) return true;
+    }
+    return false;
+  }
+
+  std::string known_list() const {
+    std::string list;
+    for (std::string_view k : known_) list += (list.empty() ? "" : ", ") + std::string(k);
+    return list;
+  }
+
+  const json& object_;
+  std::string path_;
+  Provenance* provenance_;
+  std::vector<std::string_view> known_;
+};
+
+// `range` only names the expectation here; it is checked later, on the effective value.
+double read_number(const json& v, const std::string& path, const Range& range) {
+  if (!v.is_number()) fail(path, range.describe(), format_json(v));
+  const double x = v.get<double>();
+  // Only a json built in code can hold inf or NaN (the parser rejects 1e999).
+  if (!std::isfinite(x)) fail(path, "a finite number", format_json(v));
+  return x;
+}
+
+bool read_bool(const json& v, const std::string& path) {
+  if (!v.is_boolean()) fail(path, "true or false", format_json(v));
+  return v.get<bool>();
+}
+
+std::array<double, 3> read_vec3(const json& v, const std::string& path, const Range& element) {
+  if (!v.is_array() || v.size() != 3) fail(path, "an array of 3 numbers", format_json(v));
+  std::array<double, 3> out{};
+  for (std::size_t i = 0; i < 3; ++i) out[i] = read_number(v[i], index_path(path, i), element);
+  return out;
+}
+
+std::uint64_t read_seed(const json& v, const std::string& path) {
+  // JSON integers >= 0 parse as unsigned; a json built in code may hold a signed one.
+  const bool ok = v.is_number_unsigned() || (v.is_number_integer() && v.get<std::int64_t>() >= 0);
+  if (!ok) fail(path, "a non-negative integer", format_json(v));
+  return v.get<std::uint64_t>();
+}
+
+// ---- Enumerations as strings ------------------------------------------------------
+
+template <class E>
+struct EnumName {
+  std::string_view name;
+  E value;
+};
+
+constexpr std::array<EnumName<CoulombCap>, 2> kCapNames{{
+    {"total", CoulombCap::total},
+    {"elastic", CoulombCap::elastic},
+}};
+constexpr std::array<EnumName<SpringRotation>, 2> kRotationNames{{
+    {"project", SpringRotation::project},
+    {"project_rescale", SpringRotation::project_rescale},
+}};
+constexpr std::array<EnumName<ProtocolKind>, 5> kProtocolNames{{
+    {"none", ProtocolKind::none},
+    {"constant", ProtocolKind::constant},
+    {"ramp", ProtocolKind::ramp},
+    {"cycle", ProtocolKind::cycle},
+    {"rotate", ProtocolKind::rotate},
+}};
+
+template <class E, std::size_t N>
+std::string quoted_names(const std::array<EnumName<E>, N>& names) {
+  std::string list;
+  for (const auto& n : names) list += (list.empty() ? "\"" : ", \"") + std::string(n.name) + "\"";
+  return list;
+}
+
+template <class E, std::size_t N>
+E read_choice(const json& v, const std::string& path, const std::array<EnumName<E>, N>& names) {
+  if (v.is_string()) {
+    for (const auto& n : names) {
+      if (n.name == v.get_ref<const std::string&>()) return n.value;
+    }
+  }
+  fail(path, "one of " + quoted_names(names), format_json(v));
+}
+
+template <class E, std::size_t N>
+std::string name_of(E value, const std::array<EnumName<E>, N>& names) {
+  for (const auto& n : names) {
+    if (n.value == value) return std::string(n.name);
+  }
+  throw SceneError("scene_to_json: enumeration value out of range");
+}
+
+// ---- Numeric field tables ---------------------------------------------------------
+
+template <class Spec>
+struct NumberField {
+  std::string_view key;
+  double Spec::*member;
+  Range range;  // checked on the effective value; also names a type error's expectation
+};
+
+template <class Spec>
+using NumberTable = std::span<const NumberField<Spec>>;
+
+constexpr NumberField<ContactSpec> kContactNumbers[] = {
+    {"k_n", &ContactSpec::k_n, kPositive},
+    {"kt_over_kn", &ContactSpec::kt_over_kn, kNonNegative},
+    {"gamma_n", &ContactSpec::gamma_n, kNonNegative},
+    {"gamma_t", &ContactSpec::gamma_t, kNonNegative},
+    {"mu", &ContactSpec::mu, kNonNegative},
+};
+constexpr NumberField<PlateSpec> kPlateNumbers[] = {
+    {"spacing", &PlateSpec::spacing, kPlateSpacing},
+    {"roughness", &PlateSpec::roughness, kUnitInterval},
+    {"top_mass", &PlateSpec::top_mass, kNonNegative},
+};
+constexpr NumberField<PrepareSpec> kPrepareNumbers[] = {
+    {"phi_initial", &PrepareSpec::phi_initial, kPhiInitial},
+    {"t_grow", &PrepareSpec::t_grow, kPositive},
+    {"drag", &PrepareSpec::drag, kNonNegative},
+    {"ke_tol", &PrepareSpec::ke_tol, kPositive},
+    {"t_relax_max", &PrepareSpec::t_relax_max, kNonNegative},
+};
+// Protocol numbers are constrained only by the protocol that uses them (below).
+constexpr NumberField<ProtocolSpec> kProtocolNumbers[] = {
+    {"sigma", &ProtocolSpec::sigma, kAnyNumber},
+    {"sigma_max", &ProtocolSpec::sigma_max, kAnyNumber},
+    {"rate", &ProtocolSpec::rate, kAnyNumber},
+    {"delta_sigma", &ProtocolSpec::delta_sigma, kAnyNumber},
+    {"t_hold", &ProtocolSpec::t_hold, kAnyNumber},
+    {"period", &ProtocolSpec::period, kAnyNumber},
+    {"turns", &ProtocolSpec::turns, kAnyNumber},
+};
+constexpr NumberField<IntegrationSpec> kIntegrationNumbers[] = {
+    {"dt", &IntegrationSpec::dt, kPositive},
+    {"dt_over_tc", &IntegrationSpec::dt_over_tc, kNonNegative},
+    {"skin", &IntegrationSpec::skin, kSkin},
+};
+constexpr NumberField<StopSpec> kStopNumbers[] = {
+    {"t_max", &StopSpec::t_max, kPositive},
+    {"jam_velocity", &StopSpec::jam_velocity, kPositive},
+    {"jam_duration", &StopSpec::jam_duration, kPositive},
+};
+constexpr NumberField<OutputSpec> kOutputNumbers[] = {
+    {"series_interval", &OutputSpec::series_interval, kPositive},
+    {"snapshot_interval", &OutputSpec::snapshot_interval, kNonNegative},
+    {"checkpoint_interval", &OutputSpec::checkpoint_interval, kNonNegative},
+};
+
+// What each protocol needs; a protocol ignores the numbers it does not list.
+constexpr NumberField<ProtocolSpec> kConstantNeeds[] = {
+    {"sigma", &ProtocolSpec::sigma, kNonNegative},
+};
+constexpr NumberField<ProtocolSpec> kRampNeeds[] = {
+    {"sigma", &ProtocolSpec::sigma, kPositive},
+    {"rate", &ProtocolSpec::rate, kPositive},
+};
+constexpr NumberField<ProtocolSpec> kCycleNeeds[] = {
+    {"sigma_max", &ProtocolSpec::sigma_max, kPositive},
+    {"rate", &ProtocolSpec::rate, kPositive},
+};
+constexpr NumberField<ProtocolSpec> kRotateNeeds[] = {
+    {"sigma", &ProtocolSpec::sigma, kNonNegative},
+    {"delta_sigma", &ProtocolSpec::delta_sigma, kPositive},
+    {"period", &ProtocolSpec::period, kPositive},
+    {"t_hold", &ProtocolSpec::t_hold, kNonNegative},
+    {"turns", &ProtocolSpec::turns, kPositive},
+};
+
+NumberTable<ProtocolSpec> protocol_needs(ProtocolKind kind) {
+  switch (kind) {
+    case ProtocolKind::none:
+      return {};
+    case ProtocolKind::constant:
+      return kConstantNeeds;
+    case ProtocolKind::ramp:
+      return kRampNeeds;
+    case ProtocolKind::cycle:
+      return kCycleNeeds;
+    case ProtocolKind::rotate:
+      return kRotateNeeds;
+  }
+  return {};
+}
+
+template <class Spec>
+void read_numbers(ObjectReader& reader, Spec& spec, NumberTable<Spec> fields) {
+  for (const auto& f : fields) {
+    if (const json* v = reader.find(f.key)) {
+      spec.*f.member = read_number(*v, reader.path_of(f.key), f.range);
+    }
+  }
+}
+
+template <class Spec>
+void write_numbers(json& out, const Spec& spec, NumberTable<Spec> fields) {
+  for (const auto& f : fields) out[std::string(f.key)] = spec.*f.member;
+}
+
+// `why` qualifies the expectation when the rule depends on another field.
+void check_range(double x, const std::string& path, const Range& range, const std::string& note,
+                 const std::string& why = "") {
+  if (!range.contains(x)) fail(path, range.describe() + why, format_number(x) + note);
+}
+
+template <class Spec>
+void check_numbers(const Spec& spec, const std::string& section, NumberTable<Spec> fields,
+                   const Provenance& provenance, const std::string& why = "") {
+  for (const auto& f : fields) {
+    const std::string path = section + "." + std::string(f.key);
+    check_range(spec.*f.member, path, f.range, provenance.note(path), why);
+  }
+}
+
+// ---- Fidelity presets -------------------------------------------------------------
+
+// Provisional until an accuracy study fixes them (docs/scene.md). The softer presets
+// scale gamma_n by sqrt(k_n / 2e5), which keeps the restitution coefficient exactly:
+// omega_d^2 = 2 k_n - gamma_n^2 / 4 then scales with k_n, so gamma_n t_c is unchanged.
+struct FidelityPreset {
+  std::string_view name;
+  std::array<double, 3> box;
+  double k_n;
+  double gamma_n;
+  double dt_over_tc;
+};
+
+const FidelityPreset kFidelityPresets[] = {
+    {"draft", {8, 8, 8}, 2e4, 50 * std::sqrt(0.1), 1.0 / 25},
+    {"standard", {16, 16, 8}, 2e4, 50 * std::sqrt(0.1), 1.0 / 50},
+    {"paper", {16, 16, 8}, 2e5, 50, 1.0 / 50},
+};
+
+const FidelityPreset& read_fidelity(const json& v) {
+  if (v.is_string()) {
+    for (const auto& preset : kFidelityPresets) {
+      if (preset.name == v.get_ref<const std::string&>()) return preset;
+    }
+  }
+  fail("fidelity", "one of \"draft\", \"standard\", \"paper\"", format_json(v));
+}
+
+void apply_preset(const FidelityPreset& preset, Scene& s, Provenance& provenance) {
+  s.fidelity = std::string(preset.name);
+  s.system.box = preset.box;
+  s.contact.k_n = preset.k_n;
+  s.contact.gamma_n = preset.gamma_n;
+  s.integration.dt_over_tc = preset.dt_over_tc;
+  provenance.set_preset(preset.name,
+                        {"system.box", "contact.k_n", "contact.gamma_n", "integration.dt_over_tc"});
+}
+
+// A preset's dt_over_tc would silently override an explicit dt (dt_over_tc > 0 wins),
+// so an explicit dt switches it off unless dt_over_tc was also written explicitly.
+void let_explicit_dt_win(Scene& s, const Provenance& provenance) {
+  if (!s.fidelity.empty() && provenance.is_explicit("integration.dt") &&
+      !provenance.is_explicit("integration.dt_over_tc")) {
+    s.integration.dt_over_tc = 0;
+  }
+}
+
+// ---- Section readers --------------------------------------------------------------
+
+ParticleSpec read_particle(const json& v, const std::string& path) {
+  ObjectReader reader(v, path, nullptr);
+  ParticleSpec particle;
+  const json* position = reader.find("position");
+  if (!position) fail(reader.path_of("position"), "an array of 3 numbers", "nothing");
+  particle.position = read_vec3(*position, reader.path_of("position"), kAnyNumber);
+  if (const json* w = reader.find("velocity")) {
+    particle.velocity = read_vec3(*w, reader.path_of("velocity"), kAnyNumber);
+  }
+  if (const json* w = reader.find("angular_velocity")) {
+    particle.angular_velocity = read_vec3(*w, reader.path_of("angular_velocity"), kAnyNumber);
+  }
+  reader.finish();
+  return particle;
+}
+
+std::vector<ParticleSpec> read_particles(const json& v, const std::string& path) {
+  if (!v.is_array()) fail(path, "an array of particle objects", format_json(v));
+  std::vector<ParticleSpec> particles;
+  particles.reserve(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    particles.push_back(read_particle(v[i], index_path(path, i)));
+  }
+  return particles;
+}
+
+void read_system(const json& j, Scene& s, Provenance& provenance) {
+  ObjectReader reader(j, "system", &provenance);
+  SystemSpec& sys = s.system;
+  if (const json* v = reader.find("box")) sys.box = read_vec3(*v, reader.path_of("box"), kPositive);
+  if (const json* v = reader.find("phi")) sys.phi = read_number(*v, reader.path_of("phi"), kPhi);
+  if (const json* v = reader.find("seed")) sys.seed = read_seed(*v, reader.path_of("seed"));
+  if (const json* v = reader.find("particles")) {
+    sys.particles = read_particles(*v, reader.path_of("particles"));
+  }
+  reader.finish();
+}
+
+void read_contact(const json& j, Scene& s, Provenance& provenance) {
+  ObjectReader reader(j, "contact", &provenance);
+  read_numbers<ContactSpec>(reader, s.contact, kContactNumbers);
+  if (const json* v = reader.find("cap")) {
+    s.contact.cap = read_choice(*v, reader.path_of("cap"), kCapNames);
+  }
+  if (const json* v = reader.find("rotation")) {
+    s.contact.rotation = read_choice(*v, reader.path_of("rotation"), kRotationNames);
+  }
+  reader.finish();
+}
+
+void read_plates(const json& j, Scene& s, Provenance& provenance) {
+  // `"plates": null` and `"plates": false` are short for a box without plates.
+  if (j.is_null() || (j.is_boolean() && !j.get<bool>())) {
+    s.plates.enabled = false;
+    provenance.set_explicit("plates.enabled");
+    return;
+  }
+  if (!j.is_object()) fail("plates", "an object, null or false", format_json(j));
+  ObjectReader reader(j, "plates", &provenance);
+  if (const json* v = reader.find("enabled")) {
+    s.plates.enabled = read_bool(*v, reader.path_of("enabled"));
+  }
+  read_numbers<PlateSpec>(reader, s.plates, kPlateNumbers);
+  reader.finish();
+}
+
+void read_prepare(const json& j, Scene& s, Provenance& provenance) {
+  ObjectReader reader(j, "prepare", &provenance);
+  read_numbers<PrepareSpec>(reader, s.prepare, kPrepareNumbers);
+  reader.finish();
+}
+
+void read_protocol(const json& j, Scene& s, Provenance& provenance) {
+  ObjectReader reader(j, "protocol", &provenance);
+  if (const json* v = reader.find("type")) {
+    s.protocol.kind = read_choice(*v, reader.path_of("type"), kProtocolNames);
+  }
+  read_numbers<ProtocolSpec>(reader, s.protocol, kProtocolNumbers);
+  reader.finish();
+}
+
+void read_integration(const json& j, Scene& s, Provenance& provenance) {
+  ObjectReader reader(j, "integration", &provenance);
+  read_numbers<IntegrationSpec>(reader, s.integration, kIntegrationNumbers);
+  reader.finish();
+}
+
+void read_stop(const json& j, Scene& s, Provenance& provenance) {
+  ObjectReader reader(j, "stop", &provenance);
+  read_numbers<StopSpec>(reader, s.stop, kStopNumbers);
+  if (const json* v = reader.find("early")) s.stop.early = read_bool(*v, reader.path_of("early"));
+  reader.finish();
+}
+
+void read_output(const json& j, Scene& s, Provenance& provenance) {
+  ObjectReader reader(j, "output", &provenance);
+  read_numbers<OutputSpec>(reader, s.output, kOutputNumbers);
+  reader.finish();
+}
+
+struct SectionReader {
+  std::string_view key;
+  void (*read)(const json&, Scene&, Provenance&);
+};
+
+constexpr SectionReader kSections[] = {
+    {"system", read_system},   {"contact", read_contact},   {"plates", read_plates},
+    {"prepare", read_prepare}, {"protocol", read_protocol}, {"integration", read_integration},
+    {"stop", read_stop},       {"output", read_output},
+};
+
+// ---- Checks on the effective scene ----------------------------------------------
+
+void check_box(const Scene& s, const Provenance& provenance) {
+  const std::string note = provenance.note("system.box");
+  for (std::size_t i = 0; i < 3; ++i) {
+    const std::string path = index_path("system.box", i);
+    check_range(s.system.box[i], path, kPositive, note);
+    if (s.plates.enabled) {
+      check_range(s.system.box[i], path, kPlateBoxEdge, note, " with plates enabled");
+    }
+  }
+}
+
+// Periodic in x and y, so the upper face belongs to the next image; z is bounded by
+// the plate surfaces (or the box) at 0 and l_z.
+void check_particles(const SystemSpec& sys) {
+  const Range axes[3] = {
+      {.lo = 0, .hi = sys.box[0], .hi_open = true},
+      {.lo = 0, .hi = sys.box[1], .hi_open = true},
+      {.lo = 0, .hi = sys.box[2]},
+  };
+  for (std::size_t i = 0; i < sys.particles.size(); ++i) {
+    const std::string path = index_path("system.particles", i) + ".position";
+    for (std::size_t a = 0; a < 3; ++a) {
+      check_range(sys.particles[i].position[a], index_path(path, a), axes[a], "",
+                  " (inside system.box)");
+    }
+  }
+}
+
+void check_system(const Scene& s, const Provenance& provenance) {
+  check_box(s, provenance);
+  // Explicit grains fix N, so phi is not used and not checked.
+  if (s.system.particles.empty()) {
+    check_range(s.system.phi, "system.phi", kPhi, provenance.note("system.phi"));
+  }
+  check_particles(s.system);
+}
+
+// Neighbour search uses the minimum-image convention in the periodic plane, so an edge
+// must span two interaction ranges (contact distance D plus the Verlet skin).
+void check_minimum_image(const Scene& s, const Provenance& provenance) {
+  const Range wide_enough{.lo = 2 * (1 + s.integration.skin)};
+  for (std::size_t i = 0; i < 2; ++i) {
+    check_range(s.system.box[i], index_path("system.box", i), wide_enough,
+                provenance.note("system.box"), " (2 (D + integration.skin), minimum image)");
+  }
+}
+
+void check_prepare(const Scene& s, const Provenance& provenance) {
+  check_numbers<PrepareSpec>(s.prepare, "prepare", kPrepareNumbers, provenance);
+  if (!s.system.particles.empty()) return;  // no preparation with explicit grains
+  // Inflation only grows the grains, so it must start below the target.
+  const std::string path = "prepare.phi_initial";
+  if (!(s.prepare.phi_initial < s.system.phi)) {
+    fail(path, "a number < system.phi = " + format_number(s.system.phi),
+         format_number(s.prepare.phi_initial) + provenance.note(path));
+  }
+}
+
+void check_protocol(const Scene& s, const Provenance& provenance) {
+  const std::string why = " for protocol.type \"" + name_of(s.protocol.kind, kProtocolNames) + "\"";
+  check_numbers<ProtocolSpec>(s.protocol, "protocol", protocol_needs(s.protocol.kind), provenance,
+                              why);
+}
+
+// The effective step must respect the velocity-Verlet stability bound of the stiffest
+// plausible grain (12 contacts); above it the integration blows up.
+void check_time_step(const Scene& s, const Provenance& provenance) {
+  const double k_n = s.contact.k_n;
+  const double bound = stable_time_step(k_n);
+  const std::string stability =
+      "velocity-Verlet stability bound 2/(sqrt(12) omega_0) for contact.k_n = " +
+      format_parameter(k_n);
+  const double ratio = s.integration.dt_over_tc;
+  if (ratio <= 0) {
+    const std::string path = "integration.dt";
+    if (!(s.integration.dt <= bound)) {
+      fail(path, "<= " + format_bound(bound) + " (" + stability + ")",
+           format_number(s.integration.dt) + provenance.note(path));
+    }
+    return;
+  }
+  const std::string path = "integration.dt_over_tc";
+  const double t_c = collision_time(k_n, s.contact.gamma_n);
+  if (!std::isfinite(t_c)) {
+    fail(path,
+         "0 (no collision time: contact.gamma_n = " + format_parameter(s.contact.gamma_n) +
+             " overdamps contact.k_n = " + format_parameter(k_n) + "; give integration.dt instead)",
+         format_number(ratio) + provenance.note(path));
+  }
+  if (!(ratio * t_c <= bound)) {
+    fail(path,
+         "<= " + format_bound(bound / t_c) + " (t_c = " + format_bound(t_c) +
+             ", so that dt = dt_over_tc t_c stays <= " + format_bound(bound) + ", the " +
+             stability + ")",
+         format_number(ratio) + provenance.note(path));
+  }
+}
+
+void check_scene(const Scene& s, const Provenance& provenance) {
+  check_system(s, provenance);
+  check_numbers<ContactSpec>(s.contact, "contact", kContactNumbers, provenance);
+  check_numbers<PlateSpec>(s.plates, "plates", kPlateNumbers, provenance);
+  check_prepare(s, provenance);
+  check_protocol(s, provenance);
+  check_numbers<IntegrationSpec>(s.integration, "integration", kIntegrationNumbers, provenance);
+  check_time_step(s, provenance);
+  check_minimum_image(s, provenance);
+  check_numbers<StopSpec>(s.stop, "stop", kStopNumbers, provenance);
+  check_numbers<OutputSpec>(s.output, "output", kOutputNumbers, provenance);
+}
+
+// ---- Writers ----------------------------------------------------------------------
+
+json vec3_json(const std::array<double, 3>& v) { return json::array({v[0], v[1], v[2]}); }
+
+json system_json(const SystemSpec& sys) {
+  json particles = json::array();
+  for (const auto& p : sys.particles) {
+    particles.push_back({{"position", vec3_json(p.position)},
+                         {"velocity", vec3_json(p.velocity)},
+                         {"angular_velocity", vec3_json(p.angular_velocity)}});
+  }
+  return {
+      {"box", vec3_json(sys.box)}, {"phi", sys.phi}, {"seed", sys.seed}, {"particles", particles}};
+}
+
+json contact_json(const ContactSpec& c) {
+  json out = json::object();
+  write_numbers<ContactSpec>(out, c, kContactNumbers);
+  out["cap"] = name_of(c.cap, kCapNames);
+  out["rotation"] = name_of(c.rotation, kRotationNames);
+  return out;
+}
+
+json plates_json(const PlateSpec& p) {
+  json out = {{"enabled", p.enabled}};
+  write_numbers<PlateSpec>(out, p, kPlateNumbers);
+  return out;
+}
+
+json protocol_json(const ProtocolSpec& p) {
+  json out = {{"type", name_of(p.kind, kProtocolNames)}};
+  write_numbers<ProtocolSpec>(out, p, kProtocolNumbers);
+  return out;
+}
+
+json stop_json(const StopSpec& st) {
+  json out = {{"early", st.early}};
+  write_numbers<StopSpec>(out, st, kStopNumbers);
+  return out;
+}
+
+template <class Spec>
+json numbers_json(const Spec& spec, NumberTable<Spec> fields) {
+  json out = json::object();
+  write_numbers<Spec>(out, spec, fields);
+  return out;
+}
+
+}  // namespace
+
+Scene scene_from_json(const json& j) {
+  if (!j.is_object()) fail("scene", "a JSON object", format_json(j));
+  Scene s;
+  Provenance provenance;
+  ObjectReader root(j, "", &provenance);
+  if (const json* v = root.find("fidelity")) apply_preset(read_fidelity(*v), s, provenance);
+  for (const auto& section : kSections) {
+    if (const json* v = root.find(section.key)) section.read(*v, s, provenance);
+  }
+  root.finish();
+  let_explicit_dt_win(s, provenance);
+  check_scene(s, provenance);
+  return s;
+}
+
+Scene load_scene(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw SceneError(path + ": cannot open");
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for 1e999
+    // Keep the parser's own words but drop its "[json.exception.parse_error.101] " tag.
+    std::string message = e.what();
+    message = message.substr(0, message.find('\n'));
+    if (const auto tag_end = message.find("] ");
+        message.starts_with("[") && tag_end != std::string::npos) {
+      message = message.substr(tag_end + 2);
+    }
+    throw SceneError(path + ": invalid JSON: " + message);
+  }
+  return scene_from_json(j);
+}
+
+json scene_to_json(const Scene& s) {
+  json out = json::object();
+  if (!s.fidelity.empty()) out["fidelity"] = s.fidelity;
+  out["system"] = system_json(s.system);
+  out["contact"] = contact_json(s.contact);
+  out["plates"] = plates_json(s.plates);
+  out["prepare"] = numbers_json<PrepareSpec>(s.prepare, kPrepareNumbers);
+  out["protocol"] = protocol_json(s.protocol);
+  out["integration"] = numbers_json<IntegrationSpec>(s.integration, kIntegrationNumbers);
+  out["stop"] = stop_json(s.stop);
+  out["output"] = numbers_json<OutputSpec>(s.output, kOutputNumbers);
+  return out;
+}
+
+}  // namespace jammap

@@ -1,0 +1,198 @@
+#include "simulation.h"
+
+#include <stdexcept>
+#include <variant>
+
+namespace jammap {
+
+namespace {
+
+bool law_is_frictional(const AnyContactLaw& law) {
+  return std::visit([](const auto& l) { return std::decay_t<decltype(l)>::frictional; }, law);
+}
+
+}  // namespace
+
+Simulation::Simulation(System system, SimulationSettings settings)
+    : system_(std::move(system)),
+      settings_(std::move(settings)),
+      builder_(settings_.skin, law_is_frictional(settings_.law)) {
+  if (settings_.top_plate_free && system_.n_top > 0 && !(system_.top.mass > 0))
+    throw std::invalid_argument("plates.top_mass: expected a top plate of positive mass");
+  system_.force.assign(system_.n_grains, Vec3{});
+  system_.torque.assign(system_.n_grains, Vec3{});
+  v_pred_.resize(system_.n_grains);
+  w_pred_.resize(system_.n_grains);
+  builder_.build(system_, lists_);
+  // Forces of the initial state, with no slip: springs advance only during steps.
+  plate_v_pred_ = {system_.top.motion.velocity[0], system_.top.motion.velocity[1], 0};
+  v_pred_ = system_.velocity;
+  w_pred_ = system_.angular_velocity;
+  std::visit([&](const auto& law) { compute_forces(law, 0.0, true, nullptr); }, settings_.law);
+}
+
+void Simulation::step(bool observe, std::vector<ContactRecord>* records) {
+  std::visit([&](const auto& law) { step_with(law, observe || records, records); }, settings_.law);
+}
+
+void Simulation::predict_velocities(bool need_angular) {
+  const double h = 0.5 * settings_.dt, inv_m = 1.0 / system_.grain_mass;
+  for (std::size_t i = 0; i < system_.n_grains; ++i)
+    v_pred_[i] = system_.velocity[i] + (h * inv_m) * system_.force[i];
+  if (need_angular) {
+    const double inv_i = 1.0 / system_.grain_inertia();
+    for (std::size_t i = 0; i < system_.n_grains; ++i)
+      w_pred_[i] = system_.angular_velocity[i] + (h * inv_i) * system_.torque[i];
+  }
+  if (settings_.top_plate_free && system_.n_top > 0) {
+    const auto& m = system_.top.motion;
+    plate_v_pred_ = {m.velocity[0] + h * system_.top.force[0] / system_.top.mass,
+                     m.velocity[1] + h * system_.top.force[1] / system_.top.mass, 0};
+  }
+}
+
+template <class Law>
+void Simulation::compute_forces(const Law& law, double slip_dt, bool observe,
+                                std::vector<ContactRecord>* records) {
+  System& s = system_;
+  {
+    StageProfile::Scope timer(profile_, Stage::pair_forces);
+    std::fill(s.force.begin(), s.force.end(), Vec3{});
+    if constexpr (Law::frictional) std::fill(s.torque.begin(), s.torque.end(), Vec3{});
+
+    Kinematics k;
+    k.v_half = s.velocity.data();
+    k.v_pred = v_pred_.data();
+    k.w_half = s.angular_velocity.data();
+    k.w_pred = w_pred_.data();
+    k.plate_v_half = {s.top.motion.velocity[0], s.top.motion.velocity[1], 0};
+    k.plate_v_pred = plate_v_pred_;
+
+    const double rg = 0.5 * s.grain_diameter, rp = 0.5 * s.plate_diameter;
+    const double m = s.grain_mass;
+    const PairGeometry gg{s.grain_diameter, 0.5 * m, rg, rg};
+    const PairGeometry gb{rg + rp, m, rg, rp};
+    const double m_top = settings_.top_plate_free ? m * s.top.mass / (m + s.top.mass) : m;
+    const PairGeometry gt{rg + rp, m_top, rg, rp};
+
+    Observation obs_gg, obs_gb, obs_gt;
+    obs_gg.records = obs_gb.records = obs_gt.records = records;
+    Vec3 unused, bottom_force, top_force;
+    const Vec3* pos = s.position.data();
+    auto run = [&](auto observe_tag) {
+      constexpr bool obs = decltype(observe_tag)::value;
+      add_pair_forces<Partner::grain, obs>(law, lists_.grain_grain, pos, k, gg, slip_dt, s.force.data(),
+                                           s.torque.data(), unused, &obs_gg);
+      add_pair_forces<Partner::fixed_plate, obs>(law, lists_.grain_bottom, pos, k, gb, slip_dt,
+                                                 s.force.data(), s.torque.data(), bottom_force, &obs_gb);
+      add_pair_forces<Partner::moving_plate, obs>(law, lists_.grain_top, pos, k, gt, slip_dt, s.force.data(),
+                                                  s.torque.data(), top_force, &obs_gt);
+    };
+    if (observe) run(std::true_type{});
+    else run(std::false_type{});
+
+    if (settings_.drag > 0) {
+      const double c = settings_.drag * s.grain_mass;
+      for (std::size_t i = 0; i < s.n_grains; ++i) s.force[i] -= c * v_pred_[i];
+    }
+    if (observe) {
+      observation_.contacts_grain_grain = obs_gg.contacts;
+      observation_.contacts_bottom = obs_gb.contacts;
+      observation_.contacts_top = obs_gt.contacts;
+      observation_.elastic_energy = obs_gg.elastic_energy + obs_gb.elastic_energy + obs_gt.elastic_energy;
+      for (int a = 0; a < 9; ++a) observation_.virial[a] = obs_gg.virial[a] + obs_gb.virial[a] + obs_gt.virial[a];
+      observation_.bottom_force = bottom_force;
+      observation_.top_force = top_force;
+    }
+    s.top.force = {top_force.x, top_force.y};
+  }
+  {
+    StageProfile::Scope timer(profile_, Stage::plate);
+    std::array<double, 2> applied{0, 0};
+    if (settings_.applied_stress) applied = settings_.applied_stress(time_);
+    const double area = s.box[0] * s.box[1];
+    s.top.force[0] += applied[0] * area;
+    s.top.force[1] += applied[1] * area;
+    if (observe) observation_.applied_stress = applied;
+  }
+}
+
+template <class Law>
+void Simulation::step_with(const Law& law, bool observe, std::vector<ContactRecord>* records) {
+  System& s = system_;
+  const double dt = settings_.dt, h = 0.5 * dt;
+  const double inv_m = 1.0 / s.grain_mass, inv_i = 1.0 / s.grain_inertia();
+  const bool plate_moves = settings_.top_plate_free && s.n_top > 0;
+  auto kick = [&] {
+    StageProfile::Scope timer(profile_, Stage::kick);
+    for (std::size_t i = 0; i < s.n_grains; ++i) s.velocity[i] += (h * inv_m) * s.force[i];
+    if constexpr (Law::frictional)
+      for (std::size_t i = 0; i < s.n_grains; ++i) s.angular_velocity[i] += (h * inv_i) * s.torque[i];
+    if (plate_moves)
+      for (int a = 0; a < 2; ++a) s.top.motion.velocity[a] += h * s.top.force[a] / s.top.mass;
+  };
+
+  kick();
+  {
+    StageProfile::Scope timer(profile_, Stage::drift);
+    for (std::size_t i = 0; i < s.n_grains; ++i) s.position[i] += dt * s.velocity[i];
+    if (plate_moves) s.move_top_plate(dt);
+  }
+  {
+    StageProfile::Scope timer(profile_, Stage::neighbours);
+    if (builder_.needs_rebuild(s)) builder_.build(s, lists_);
+  }
+  {
+    StageProfile::Scope timer(profile_, Stage::predict);
+    bool need_angular = false;
+    if constexpr (Law::frictional) need_angular = law.tangential.gamma_t != 0;
+    predict_velocities(need_angular);
+  }
+  compute_forces(law, dt, observe, records);
+  kick();
+  ++step_;
+  time_ = static_cast<double>(step_) * dt;
+}
+
+double Simulation::kinetic_energy() const {
+  double ke = 0;
+  const double inertia = system_.grain_inertia();
+  for (std::size_t i = 0; i < system_.n_grains; ++i)
+    ke += 0.5 * system_.grain_mass * norm2(system_.velocity[i]) +
+          0.5 * inertia * norm2(system_.angular_velocity[i]);
+  return ke;
+}
+
+SeriesRow Simulation::series_row() const {
+  const System& s = system_;
+  const StepObservation& o = observation_;
+  SeriesRow row;
+  row.step = step_;
+  row.time = time_;
+  const double area = s.box[0] * s.box[1];
+  for (int a = 0; a < 2; ++a) {
+    row.plate_position[a] = s.top.motion.unwrapped(a, s.box);
+    row.plate_velocity[a] = s.top.motion.velocity[a];
+    row.applied_stress[a] = o.applied_stress[a];
+  }
+  row.top_wall_stress = {o.top_force.x / area, o.top_force.y / area};
+  row.bottom_wall_stress = {o.bottom_force.x / area, o.bottom_force.y / area};
+  row.kinetic_energy = kinetic_energy();
+  row.elastic_energy = o.elastic_energy;
+  row.mean_contact_number =
+      s.n_grains ? static_cast<double>(2 * o.contacts_grain_grain + o.contacts_bottom + o.contacts_top) /
+                       static_cast<double>(s.n_grains)
+                 : 0.0;
+  const double volume = area * s.box[2];
+  for (int a = 0; a < 9; ++a) row.stress[a] = o.virial[a];
+  for (std::size_t i = 0; i < s.n_grains; ++i) {
+    const Vec3& v = s.velocity[i];
+    const double va[3] = {v.x, v.y, v.z};
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) row.stress[3 * a + b] += s.grain_mass * va[a] * va[b];
+  }
+  for (double& x : row.stress) x /= volume;
+  return row;
+}
+
+}  // namespace jammap

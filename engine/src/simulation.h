@@ -1,0 +1,91 @@
+// The time step: velocity Verlet as a short list of named, timed stages.
+//
+//   kick (v += dt/2 a, w += dt/2 alpha, plate V += dt/2 F/M)
+//   drift (x += v dt; the top plate moves rigidly by V dt)
+//   neighbours (rebuild the Verlet lists only when the skin may be exceeded)
+//   predict (end-of-step velocities for the dashpots)
+//   pair_forces (grain-grain, grain-bottom, grain-top; drag during preparation)
+//   plate (applied stress + grain forces on the top plate)
+//   kick (second half)
+// The plate therefore moves with the grains in the drift, before forces are
+// evaluated, and is integrated by the same scheme (tested in test_plate).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "contact_law.h"
+#include "neighbour_list.h"
+#include "pair_forces.h"
+#include "run_file.h"
+#include "stage_profile.h"
+#include "system.h"
+
+namespace jammap {
+
+struct SimulationSettings {
+  AnyContactLaw law = FrictionlessLaw{};
+  double dt = 1e-4;
+  double skin = 0.2;
+  double drag = 0;              // viscous drag on the grains, 1/tau (preparation only)
+  bool top_plate_free = true;   // integrate the top plate; false holds it fixed (infinite mass)
+  // Applied shear stress (sigma_zx, sigma_zy) on the top plate at time t; empty = none.
+  std::function<std::array<double, 2>(double)> applied_stress;
+};
+
+// What one observed step measured (forces at the end of the step).
+struct StepObservation {
+  std::size_t contacts_grain_grain = 0, contacts_bottom = 0, contacts_top = 0;
+  double elastic_energy = 0;
+  std::array<double, 9> virial{};
+  Vec3 bottom_force, top_force;  // force of the grains on each plate
+  std::array<double, 2> applied_stress{0, 0};
+};
+
+class Simulation {
+ public:
+  Simulation(System system, SimulationSettings settings);
+
+  // One step. `observe`: measure contacts, energies and virial on this step.
+  // `records`: also list every contact with its forces (implies observe).
+  void step(bool observe = false, std::vector<ContactRecord>* records = nullptr);
+
+  // Observables of the current state; valid after a step with observe = true.
+  SeriesRow series_row() const;
+  const StepObservation& last_observation() const { return observation_; }
+
+  const System& system() const { return system_; }
+  // For preparation: change the grain diameter between steps (inflation).
+  void set_grain_diameter(double d) { system_.grain_diameter = d; }
+  // For preparation: release (or hold) the top plate between steps.
+  void set_top_plate_free(bool free) { settings_.top_plate_free = free; }
+  const SimulationSettings& settings() const { return settings_; }
+  std::int64_t step_count() const { return step_; }
+  double time() const { return time_; }
+  double kinetic_energy() const;
+  const NeighbourLists& neighbour_lists() const { return lists_; }
+  std::uint64_t neighbour_builds() const { return builder_.builds(); }
+  StageProfile& profile() { return profile_; }
+
+ private:
+  template <class Law>
+  void step_with(const Law& law, bool observe, std::vector<ContactRecord>* records);
+  template <class Law>
+  void compute_forces(const Law& law, double slip_dt, bool observe, std::vector<ContactRecord>* records);
+  void predict_velocities(bool need_angular);
+
+  System system_;
+  SimulationSettings settings_;
+  NeighbourBuilder builder_;
+  NeighbourLists lists_;
+  std::vector<Vec3> v_pred_, w_pred_;
+  Vec3 plate_v_pred_;
+  StepObservation observation_;
+  StageProfile profile_;
+  std::int64_t step_ = 0;
+  double time_ = 0;
+};
+
+}  // namespace jammap

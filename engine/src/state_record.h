@@ -1,0 +1,56 @@
+// A complete, I/O-neutral picture of the system at one instant: what a packing
+// file, a run file's final snapshot and (later) a checkpoint hold, and what the
+// engine can start from. Plain arrays so that the HDF5 layer needs no engine types.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace jammap {
+
+using Triple = std::array<double, 3>;
+
+// The top plate moves rigidly in x and y. Its displacement from the reference
+// position is kept as whole periods plus a fraction in [0, l) so that positions
+// stay near the origin however far the plate travels (physics.md §4).
+struct PlateMotion {
+  std::array<std::int64_t, 2> image{0, 0};  // whole box periods travelled in x, y
+  std::array<double, 2> frac{0, 0};         // remaining displacement, in [0, l_x), [0, l_y)
+  std::array<double, 2> velocity{0, 0};     // D/tau
+
+  // Unwrapped displacement (loses precision only in the returned double).
+  double unwrapped(int axis, const Triple& box) const {
+    return static_cast<double>(image[axis]) * box[axis] + frac[axis];
+  }
+};
+
+struct StateRecord {
+  Triple box{16, 16, 8};
+  double grain_diameter = 1;  // D; < 1 only during preparation
+  std::int64_t step = 0;
+  double time = 0;
+
+  // Mobile grains, positions wrapped into [0, l_x) x [0, l_y); image counts the wraps.
+  std::vector<Triple> position;
+  std::vector<std::array<std::int32_t, 3>> image;
+  std::vector<Triple> velocity;
+  std::vector<Triple> angular_velocity;
+
+  // Plates (empty when the scene has none). Bottom: fixed positions. Top: positions
+  // at zero displacement; the actual position is reference + motion.
+  std::vector<Triple> bottom_plate;
+  std::vector<Triple> top_plate_reference;
+  double top_mass = 0;
+  PlateMotion top;
+};
+
+// One contact at a snapshot. Ids: grains 0..N-1, then bottom-plate particles,
+// then top-plate particles. Forces act on particle `i`.
+struct ContactRecord {
+  std::array<std::int64_t, 2> pair{0, 0};
+  Triple normal_force{0, 0, 0};
+  Triple tangential_force{0, 0, 0};
+};
+
+}  // namespace jammap

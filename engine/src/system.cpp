@@ -1,0 +1,107 @@
+#include "system.h"
+
+#include <cmath>
+
+namespace jammap {
+
+namespace {
+
+Vec3 to_vec(const Triple& t) { return {t[0], t[1], t[2]}; }
+Triple to_triple(const Vec3& v) { return {v.x, v.y, v.z}; }
+
+// Wrap one coordinate into [0, l). Subtracting or adding l is exact for the
+// small excursions between neighbour builds (Sterbenz), so no drift is introduced.
+double wrap(double x, double l, std::int32_t& image) {
+  while (x >= l) { x -= l; ++image; }
+  while (x < 0) { x += l; --image; }
+  return x;
+}
+
+}  // namespace
+
+void System::place_top_plate() {
+  std::int32_t unused = 0;
+  for (std::size_t k = 0; k < n_top; ++k) {
+    Vec3 p = top_reference[k];
+    p.x = wrap(p.x + top.motion.frac[0], box[0], unused);
+    p.y = wrap(p.y + top.motion.frac[1], box[1], unused);
+    position[top_begin() + k] = p;
+  }
+  top.drift_since_build = {};
+}
+
+void System::wrap_into_box() {
+  for (std::size_t i = 0; i < n_grains; ++i) {
+    position[i].x = wrap(position[i].x, box[0], image[i][0]);
+    position[i].y = wrap(position[i].y, box[1], image[i][1]);
+  }
+  place_top_plate();
+}
+
+void System::move_top_plate(double dt) {
+  for (int a = 0; a < 2; ++a) {
+    const double step = top.motion.velocity[a] * dt;
+    double& f = top.motion.frac[a];
+    f += step;
+    if (f >= box[a]) { f -= box[a]; ++top.motion.image[a]; }
+    if (f < 0) { f += box[a]; --top.motion.image[a]; }
+  }
+  const Vec3 step{top.motion.velocity[0] * dt, top.motion.velocity[1] * dt, 0};
+  top.drift_since_build += step;
+  for (std::size_t k = top_begin(); k < top_begin() + n_top; ++k) position[k] += step;
+}
+
+System System::from_record(const StateRecord& r) {
+  System s;
+  s.box = r.box;
+  s.grain_diameter = r.grain_diameter;
+  s.n_grains = r.position.size();
+  s.n_bottom = r.bottom_plate.size();
+  s.n_top = r.top_plate_reference.size();
+  s.position.resize(s.n_particles());
+  s.image = r.image;
+  s.image.resize(s.n_grains, {0, 0, 0});
+  s.velocity.resize(s.n_grains);
+  s.angular_velocity.resize(s.n_grains);
+  s.force.assign(s.n_grains, Vec3{});
+  s.torque.assign(s.n_grains, Vec3{});
+  for (std::size_t i = 0; i < s.n_grains; ++i) {
+    s.position[i] = to_vec(r.position[i]);
+    if (i < r.velocity.size()) s.velocity[i] = to_vec(r.velocity[i]);
+    if (i < r.angular_velocity.size()) s.angular_velocity[i] = to_vec(r.angular_velocity[i]);
+  }
+  for (std::size_t k = 0; k < s.n_bottom; ++k) s.position[s.bottom_begin() + k] = to_vec(r.bottom_plate[k]);
+  for (const auto& t : r.top_plate_reference) s.top_reference.push_back(to_vec(t));
+  s.top.mass = r.top_mass;
+  s.top.motion = r.top;
+  s.wrap_into_box();
+  return s;
+}
+
+StateRecord System::to_record(std::int64_t step, double time) const {
+  StateRecord r;
+  r.box = box;
+  r.grain_diameter = grain_diameter;
+  r.step = step;
+  r.time = time;
+  r.position.reserve(n_grains);
+  r.image = image;
+  for (std::size_t i = 0; i < n_grains; ++i) {
+    // Positions in the record are wrapped, whatever the state of the neighbour build.
+    std::array<std::int32_t, 3> img = image[i];
+    Vec3 p = position[i];
+    p.x = wrap(p.x, box[0], img[0]);
+    p.y = wrap(p.y, box[1], img[1]);
+    r.position.push_back(to_triple(p));
+    r.image[i] = img;
+    r.velocity.push_back(to_triple(velocity[i]));
+    r.angular_velocity.push_back(to_triple(angular_velocity[i]));
+  }
+  for (std::size_t k = 0; k < n_bottom; ++k) r.bottom_plate.push_back(to_triple(position[bottom_begin() + k]));
+  for (const auto& t : top_reference) r.top_plate_reference.push_back(to_triple(t));
+  r.top_mass = top.mass;
+  r.top = top.motion;
+  return r;
+}
+
+}  // namespace jammap

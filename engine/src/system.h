@@ -1,0 +1,57 @@
+// The dynamic state of a slab: grains, the two rough plates, the box.
+//
+// Particle ids are global: grains [0, n_grains), bottom-plate spheres next, then
+// top-plate spheres. All positions live in one array so a pair kernel reads its
+// partner's position the same way whatever the partner is; velocities, forces and
+// torques exist for grains only (plate spheres move with their plate).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "state_record.h"
+#include "vec3.h"
+
+namespace jammap {
+
+struct TopPlate {
+  double mass = 0;
+  PlateMotion motion;            // unwrapped displacement (image + fraction) and velocity
+  Vec3 drift_since_build;        // displacement since the last neighbour build
+  std::array<double, 2> force{0, 0};  // total force on the plate (grains + applied), x, y
+};
+
+struct System {
+  Triple box{16, 16, 8};
+  double grain_diameter = 1;
+  double grain_mass = 1;
+  double plate_diameter = 1;
+
+  std::size_t n_grains = 0, n_bottom = 0, n_top = 0;
+
+  std::vector<Vec3> position;  // all particles (grains, bottom, top)
+  std::vector<std::array<std::int32_t, 3>> image;  // grains: box periods wrapped away
+  std::vector<Vec3> velocity, angular_velocity, force, torque;  // grains
+
+  std::vector<Vec3> top_reference;  // top-plate sphere positions at zero displacement
+  TopPlate top;
+
+  double grain_inertia() const { return 0.1 * grain_mass * grain_diameter * grain_diameter; }
+  std::size_t n_particles() const { return n_grains + n_bottom + n_top; }
+  std::size_t bottom_begin() const { return n_grains; }
+  std::size_t top_begin() const { return n_grains + n_bottom; }
+  bool has_plates() const { return n_bottom + n_top > 0; }
+
+  // Top-plate sphere positions from the reference and the wrapped displacement.
+  void place_top_plate();
+  // Wrap grains into [0, l_x) x [0, l_y), counting images, and re-place the top plate.
+  void wrap_into_box();
+  // Advance the top plate's displacement by v dt, keeping the fraction in [0, l).
+  void move_top_plate(double dt);
+
+  static System from_record(const StateRecord& r);
+  StateRecord to_record(std::int64_t step, double time) const;
+};
+
+}  // namespace jammap

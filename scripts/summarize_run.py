@@ -1,0 +1,39 @@
+#!/usr/bin/env python3
+"""Print a short summary of a jamsim run file (H5MD 1.1), using h5py only."""
+import json
+import sys
+
+import h5py
+import numpy as np
+
+
+def main(path):
+    with h5py.File(path, "r") as f:
+        h5md = f["h5md"]
+        creator = h5md["creator"].attrs
+        print(f"{path}: H5MD {tuple(h5md.attrs['version'])}, "
+              f"created by {creator['name']} {creator['version']}")
+        summary = json.loads(f["jammap"].attrs["summary"])
+        timing = json.loads(f["jammap/timing"].attrs["profile"])
+        obs = f["observables"]
+        t = obs["plate_velocity/time"][:]
+        x = obs["plate_position/value"][:, 0]
+        v = obs["plate_velocity/value"][:, 0]
+        z = obs["mean_contact_number/value"][:]
+        n = summary["grains"]
+        prep = summary.get("preparation", {})
+        if "phi" in prep:
+            print(f"  {n} grains, phi = {prep['phi']:.4f} (bulk {prep['phi_bulk']:.4f})")
+        print(f"  t = {t[-1]:.4g} tau in {summary['steps']} steps of {summary['dt']:.3g} tau;"
+              f" stop: {summary['stop_reason']}")
+        print(f"  top plate: x = {x[-1]:.6g} D, v = {v[-1]:.4g} D/tau "
+              f"(max v {np.max(np.abs(v)):.4g}); Z = {z[-1]:.3f}")
+        print(f"  cost: {timing['wall_seconds']:.3g} s, "
+              f"{timing['particle_steps_per_second']:.3g} particle-steps/s "
+              f"({timing['particles_counted']})")
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 2:
+        sys.exit("usage: summarize_run.py RUN.h5")
+    main(sys.argv[1])

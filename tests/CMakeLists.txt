@@ -1,0 +1,10 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+file(GLOB JAMMAP_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+add_executable(unit_tests ${JAMMAP_UNIT_TESTS})
+target_link_libraries(unit_tests PRIVATE jammap_engine GTest::gtest GTest::gtest_main)
+target_compile_definitions(unit_tests PRIVATE JAMMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  JAMSIM_EXE="$<TARGET_FILE:jamsim>")
+add_dependencies(unit_tests jamsim)
+gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,42 @@
+// Small systems built by hand for the engine's unit tests.
+#pragma once
+
+#include <vector>
+
+#include "contact_law.h"
+#include "scene.h"
+#include "simulation.h"
+#include "system.h"
+
+namespace jammap::testing {
+
+// Grains (no plates) in a periodic box; positions/velocities as given.
+inline System free_grains(const Triple& box, const std::vector<Vec3>& pos, const std::vector<Vec3>& vel,
+                          const std::vector<Vec3>& omega = {}) {
+  StateRecord r;
+  r.box = box;
+  for (std::size_t i = 0; i < pos.size(); ++i) {
+    r.position.push_back({pos[i].x, pos[i].y, pos[i].z});
+    r.image.push_back({0, 0, 0});
+    r.velocity.push_back({vel[i].x, vel[i].y, vel[i].z});
+    const Vec3 w = i < omega.size() ? omega[i] : Vec3{};
+    r.angular_velocity.push_back({w.x, w.y, w.z});
+  }
+  return System::from_record(r);
+}
+
+inline ContactSpec paper_contact(double mu) {
+  ContactSpec c;
+  c.mu = mu;
+  return c;
+}
+
+inline SimulationSettings settings_for(const ContactSpec& c, double dt, double skin = 0.2) {
+  SimulationSettings s;
+  s.law = make_contact_law(c);
+  s.dt = dt;
+  s.skin = skin;
+  return s;
+}
+
+}  // namespace jammap::testing
