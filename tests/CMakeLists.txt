@@ -8,3 +8,7 @@ target_compile_definitions(unit_tests PRIVATE JAMMAP_SOURCE_DIR="${CMAKE_SOURCE_
   JAMSIM_EXE="$<TARGET_FILE:jamsim>")
 add_dependencies(unit_tests jamsim)
 gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/analysis/CMakeLists.txt)
+  add_subdirectory(analysis)
+endif()

@@ -1,0 +1,16 @@
+// One entry point per jamana subcommand. Each returns the process exit code and
+// throws InputError or UsageError for bad input (main turns those into exit 2).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace jammap::analysis {
+
+int repro_command(const std::vector<std::string>& args);
+int classify_command(const std::vector<std::string>& args);
+int contacts_command(const std::vector<std::string>& args);
+int fit_command(const std::vector<std::string>& args);
+int phase_command(const std::vector<std::string>& args);
+
+}  // namespace jammap::analysis

@@ -1,0 +1,23 @@
+#include "hdf5_handle.h"
+
+#include <filesystem>
+#include <fstream>
+
+namespace jammap::analysis {
+
+H5Handle open_hdf5_file(const std::string& path) {
+  silence_hdf5_errors();
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error)) {
+    throw InputError(path + ": no such file (expected an HDF5 run file)");
+  }
+  if (!std::ifstream(path).good()) throw InputError(path + ": cannot open for reading");
+  const htri_t is_hdf5 = H5Fis_hdf5(path.c_str());
+  if (is_hdf5 <= 0) throw InputError(path + ": not an HDF5 file (expected an HDF5 run file)");
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  // H5Fis_hdf5 only checks the signature: a file cut short still has one.
+  if (file < 0) throw InputError(path + ": cannot open: truncated or corrupt HDF5 file");
+  return H5Handle(file, H5Fclose);
+}
+
+}  // namespace jammap::analysis
