@@ -107,7 +107,6 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
   settings.law = make_contact_law(scene.contact);
   settings.dt = scene_time_step(scene);
   settings.skin = scene.integration.skin;
-  settings.dashpot_velocity = scene.integration.dashpot_velocity;
   settings.applied_stress = make_stress_protocol(scene.protocol);
   settings.top_plate_free = true;
   Simulation sim(System::from_record(initial), settings);

@@ -131,7 +131,6 @@ PreparedState prepare_packing(const Scene& scene) {
   settings.law = make_contact_law(frictionless);
   settings.dt = dt;
   settings.skin = scene.integration.skin;
-  settings.dashpot_velocity = scene.integration.dashpot_velocity;
   settings.drag = prep.drag;
   settings.top_plate_free = false;  // both plates hold still while the grains grow
   Simulation sim(System::from_record(start), settings);

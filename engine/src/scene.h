@@ -86,18 +86,11 @@ struct ProtocolSpec {
   double turns = 1;          // rotate: number of turns
 };
 
-// Which velocity the dashpots see in a step.
-enum class DashpotVelocity {
-  predicted,  // v(t+dt) ~ v(t+dt/2) + dt/2 a(t): no first-order error in e (default)
-  half_step,  // v(t+dt/2), as LAMMPS does: first-order error; for peer comparisons
-};
-
 struct IntegrationSpec {
   // Time step, tau. If dt_over_tc > 0 it wins: dt = dt_over_tc * t_c.
   double dt = 1e-4;
   double dt_over_tc = 0;
   double skin = 0.2;  // Verlet skin, D
-  DashpotVelocity dashpot_velocity = DashpotVelocity::predicted;
 };
 
 struct StopSpec {

@@ -240,10 +240,6 @@ constexpr std::array<EnumName<SpringRotation>, 2> kRotationNames{{
     {"project", SpringRotation::project},
     {"project_rescale", SpringRotation::project_rescale},
 }};
-constexpr std::array<EnumName<DashpotVelocity>, 2> kDashpotVelocityNames{{
-    {"predicted", DashpotVelocity::predicted},
-    {"half_step", DashpotVelocity::half_step},
-}};
 constexpr std::array<EnumName<ProtocolKind>, 5> kProtocolNames{{
     {"none", ProtocolKind::none},
     {"constant", ProtocolKind::constant},
@@ -532,9 +528,6 @@ void read_protocol(const json& j, Scene& s, Provenance& provenance) {
 void read_integration(const json& j, Scene& s, Provenance& provenance) {
   ObjectReader reader(j, "integration", &provenance);
   read_numbers<IntegrationSpec>(reader, s.integration, kIntegrationNumbers);
-  if (const json* v = reader.find("dashpot_velocity")) {
-    s.integration.dashpot_velocity = read_choice(*v, reader.path_of("dashpot_velocity"), kDashpotVelocityNames);
-  }
   reader.finish();
 }
 
@@ -768,7 +761,6 @@ json scene_to_json(const Scene& s) {
   out["prepare"] = numbers_json<PrepareSpec>(s.prepare, kPrepareNumbers);
   out["protocol"] = protocol_json(s.protocol);
   out["integration"] = numbers_json<IntegrationSpec>(s.integration, kIntegrationNumbers);
-  out["integration"]["dashpot_velocity"] = name_of(s.integration.dashpot_velocity, kDashpotVelocityNames);
   out["stop"] = stop_json(s.stop);
   out["output"] = numbers_json<OutputSpec>(s.output, kOutputNumbers);
   return out;

@@ -62,17 +62,11 @@ void Simulation::compute_forces(const Law& law, double slip_dt, bool observe,
 
     Kinematics k;
     k.v_half = s.velocity.data();
+    k.v_pred = v_pred_.data();
     k.w_half = s.angular_velocity.data();
+    k.w_pred = w_pred_.data();
     k.plate_v_half = {s.top.motion.velocity[0], s.top.motion.velocity[1], 0};
-    if (settings_.dashpot_velocity == DashpotVelocity::predicted) {
-      k.v_pred = v_pred_.data();
-      k.w_pred = w_pred_.data();
-      k.plate_v_pred = plate_v_pred_;
-    } else {
-      k.v_pred = k.v_half;
-      k.w_pred = k.w_half;
-      k.plate_v_pred = k.plate_v_half;
-    }
+    k.plate_v_pred = plate_v_pred_;
 
     const double rg = 0.5 * s.grain_diameter, rp = 0.5 * s.plate_diameter;
     const double m = s.grain_mass;
@@ -99,7 +93,7 @@ void Simulation::compute_forces(const Law& law, double slip_dt, bool observe,
 
     if (settings_.drag > 0) {
       const double c = settings_.drag * s.grain_mass;
-      for (std::size_t i = 0; i < s.n_grains; ++i) s.force[i] -= c * k.v_pred[i];
+      for (std::size_t i = 0; i < s.n_grains; ++i) s.force[i] -= c * v_pred_[i];
     }
     if (observe) {
       observation_.contacts_grain_grain = obs_gg.contacts;
@@ -148,7 +142,7 @@ void Simulation::step_with(const Law& law, bool observe, std::vector<ContactReco
     StageProfile::Scope timer(profile_, Stage::neighbours);
     if (builder_.needs_rebuild(s)) builder_.build(s, lists_);
   }
-  if (settings_.dashpot_velocity == DashpotVelocity::predicted) {
+  {
     StageProfile::Scope timer(profile_, Stage::predict);
     bool need_angular = false;
     if constexpr (Law::frictional) need_angular = law.tangential.gamma_t != 0;

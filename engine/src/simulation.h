@@ -29,7 +29,6 @@ struct SimulationSettings {
   AnyContactLaw law = FrictionlessLaw{};
   double dt = 1e-4;
   double skin = 0.2;
-  DashpotVelocity dashpot_velocity = DashpotVelocity::predicted;
   double drag = 0;              // viscous drag on the grains, 1/tau (preparation only)
   bool top_plate_free = true;   // integrate the top plate; false holds it fixed (infinite mass)
   // Applied shear stress (sigma_zx, sigma_zy) on the top plate at time t; empty = none.

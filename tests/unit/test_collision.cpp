@@ -21,13 +21,10 @@ struct CollisionResult {
 // Two grains approach head-on along x at relative speed 1. First touch is placed
 // `phase` dt past a step boundary so neither end of the contact falls on a step.
 // The contact's start and end are located by linear interpolation of the gap.
-CollisionResult head_on(double dt, double mu, double phase = 0.37,
-                        DashpotVelocity dashpot = DashpotVelocity::predicted) {
+CollisionResult head_on(double dt, double mu, double phase = 0.37) {
   const double gap0 = 0.01 + phase * dt;
   System sys = free_grains({10, 10, 10}, {{4.0, 5, 5}, {5.0 + gap0, 5, 5}}, {{0.5, 0, 0}, {-0.5, 0, 0}});
-  SimulationSettings settings = settings_for(paper_contact(mu), dt);
-  settings.dashpot_velocity = dashpot;
-  Simulation sim(std::move(sys), settings);
+  Simulation sim(std::move(sys), settings_for(paper_contact(mu), dt));
   auto gap = [&] { return (sim.system().position[1].x - sim.system().position[0].x) - 1.0; };
   double previous = gap(), t_start = -1, t_end = -1;
   while (sim.time() < 0.2) {
@@ -73,16 +70,6 @@ TEST(HeadOnCollision, PredictedDashpotHasNoFirstOrderBias) {
   const double coarse = phase_averaged_error(2e-4), fine = phase_averaged_error(1e-4);
   EXPECT_LT(fine, 3.2e-4);
   EXPECT_GT(coarse / fine, 3.0);  // faster than first order (measured: 4.8)
-}
-
-TEST(HeadOnCollision, HalfStepDashpotReproducesLammpsBias) {
-  // The LAMMPS-compatible option: phase-averaged e is biased by about +3.2e-3 at
-  // dt = 1e-4 (peers.md: LAMMPS gives 0.886266 against the analytic 0.883133).
-  const double e_exact = std::exp(-25 * collision_time(2e5, 50));
-  double sum = 0;
-  const int n = 20;
-  for (int k = 0; k < n; ++k) sum += head_on(1e-4, 0.0, (k + 0.5) / n, DashpotVelocity::half_step).restitution;
-  EXPECT_NEAR(sum / n - e_exact, 3.2e-3, 0.6e-3);
 }
 
 TEST(HeadOnCollision, FrictionChangesNothingHeadOn) {

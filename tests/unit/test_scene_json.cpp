@@ -32,7 +32,7 @@ auto fields(const PrepareSpec& p) {
 auto fields(const ProtocolSpec& p) {
   return std::tie(p.kind, p.sigma, p.sigma_max, p.rate, p.delta_sigma, p.t_hold, p.period, p.turns);
 }
-auto fields(const IntegrationSpec& i) { return std::tie(i.dt, i.dt_over_tc, i.skin, i.dashpot_velocity); }
+auto fields(const IntegrationSpec& i) { return std::tie(i.dt, i.dt_over_tc, i.skin); }
 auto fields(const StopSpec& s) {
   return std::tie(s.t_max, s.early, s.jam_velocity, s.jam_duration);
 }
@@ -121,7 +121,7 @@ Scene unusual_scene() {
   s.plates = {false, 0.95, 0.35, 200};
   s.prepare = {0.15, 12, 2.5, 1e-10, 75};
   s.protocol = {ProtocolKind::rotate, 0.01, 0.02, 0.03, 1e-4, 2.5, 100, 1.5};
-  s.integration = {5e-5, 0.015, 0.3, DashpotVelocity::half_step};
+  s.integration = {5e-5, 0.015, 0.3};
   s.stop = {40, true, 2e-5, 7};
   s.output = {0.05, 1.5, 20};
   return s;
@@ -285,9 +285,7 @@ TEST(SceneJsonErrors, NonFiniteNumber) {
 TEST(SceneJson, EnumsFromStrings) {
   const Scene s =
       scene_from_json({{"contact", {{"cap", "elastic"}, {"rotation", "project_rescale"}}},
-                       {"protocol", {{"type", "none"}}},
-                       {"integration", {{"dashpot_velocity", "half_step"}}}});
-  EXPECT_EQ(s.integration.dashpot_velocity, DashpotVelocity::half_step);
+                       {"protocol", {{"type", "none"}}}});
   EXPECT_EQ(s.contact.cap, CoulombCap::elastic);
   EXPECT_EQ(s.contact.rotation, SpringRotation::project_rescale);
   EXPECT_EQ(s.protocol.kind, ProtocolKind::none);
