@@ -18,16 +18,16 @@ namespace jammap {
 
 enum class Partner { grain, fixed_plate, moving_plate };
 
-// Velocities the kernels read. Springs advance with the half-step velocities (the
-// exact displacement of velocity Verlet over the step); dashpots use the predicted
-// end-of-step velocities v(t+dt) ~ v(t+dt/2) + dt/2 a(t), which removes the
-// first-order error a half-step dashpot velocity makes (physics.md §2).
+// Velocities the kernels read: those of the half step, v(t + dt/2), which is where
+// velocity Verlet has them when forces at t + dt are computed. They are the exact
+// displacement rate over the step, so springs advance by v dt without error; the
+// dashpots see them too, as in LAMMPS. (An extrapolated end-of-step velocity was
+// tried and measured: it did not reduce the restitution error, whose ~3e-3 scatter at
+// dt = 1e-4 comes from where first touch falls between steps; docs/architecture.md.)
 struct Kinematics {
-  const Vec3* v_half = nullptr;
-  const Vec3* v_pred = nullptr;
-  const Vec3* w_half = nullptr;
-  const Vec3* w_pred = nullptr;  // only read when gamma_t != 0
-  Vec3 plate_v_half, plate_v_pred;
+  const Vec3* velocity = nullptr;
+  const Vec3* angular_velocity = nullptr;
+  Vec3 plate_velocity;
 };
 
 struct PairGeometry {
@@ -66,35 +66,22 @@ void add_pair_forces(const Law& law, PairList& list, const Vec3* position, const
     const Vec3 nrm = (1.0 / dist) * r;
     const double delta = g.contact_distance - dist;
 
-    Vec3 v_pred = k.v_pred[i];
-    if constexpr (P == Partner::grain) v_pred -= k.v_pred[j];
-    if constexpr (P == Partner::moving_plate) v_pred -= k.plate_v_pred;
-    const double fn = law.normal.magnitude(delta, dot(v_pred, nrm), g.m_eff);
+    Vec3 v_rel = k.velocity[i];
+    if constexpr (P == Partner::grain) v_rel -= k.velocity[j];
+    if constexpr (P == Partner::moving_plate) v_rel -= k.plate_velocity;
+    const double fn = law.normal.magnitude(delta, dot(v_rel, nrm), g.m_eff);
     Vec3 f = fn * nrm;
 
     [[maybe_unused]] Vec3 ft;
     if constexpr (frictional) {
       const auto& tan = law.tangential;
-      // Contact-point velocity at the half step: (v_i - v_j) - (R_i w_i + R_j w_j) x n.
-      Vec3 v_half = k.v_half[i];
-      Vec3 w_sum = g.radius_i * k.w_half[i];
-      if constexpr (P == Partner::grain) {
-        v_half -= k.v_half[j];
-        w_sum += g.radius_j * k.w_half[j];
-      }
-      if constexpr (P == Partner::moving_plate) v_half -= k.plate_v_half;
-      Vec3 vc = v_half - cross(w_sum, nrm);
-      const Vec3 vt_half = vc - dot(vc, nrm) * nrm;
-      Vec3 u = tan.advance_spring(list.spring[p], nrm, slip_dt * vt_half);
-
-      Vec3 vt_pred{};
-      if (tan.gamma_t != 0) {
-        Vec3 w_pred = g.radius_i * k.w_pred[i];
-        if constexpr (P == Partner::grain) w_pred += g.radius_j * k.w_pred[j];
-        const Vec3 vcp = v_pred - cross(w_pred, nrm);
-        vt_pred = vcp - dot(vcp, nrm) * nrm;
-      }
-      ft = tan.force(u, vt_pred, g.m_eff, fn, law.normal.k_n * delta);
+      // Contact-point velocity: (v_i - v_j) - (R_i w_i + R_j w_j) x n.
+      Vec3 w_sum = g.radius_i * k.angular_velocity[i];
+      if constexpr (P == Partner::grain) w_sum += g.radius_j * k.angular_velocity[j];
+      const Vec3 vc = v_rel - cross(w_sum, nrm);
+      const Vec3 vt = vc - dot(vc, nrm) * nrm;
+      Vec3 u = tan.advance_spring(list.spring[p], nrm, slip_dt * vt);
+      ft = tan.force(u, vt, g.m_eff, fn, law.normal.k_n * delta);
       list.spring[p] = u;
       f += ft;
       const Vec3 n_x_ft = cross(nrm, ft);

@@ -21,34 +21,13 @@ Simulation::Simulation(System system, SimulationSettings settings)
     throw std::invalid_argument("plates.top_mass: expected a top plate of positive mass");
   system_.force.assign(system_.n_grains, Vec3{});
   system_.torque.assign(system_.n_grains, Vec3{});
-  v_pred_.resize(system_.n_grains);
-  w_pred_.resize(system_.n_grains);
   builder_.build(system_, lists_);
   // Forces of the initial state, with no slip: springs advance only during steps.
-  plate_v_pred_ = {system_.top.motion.velocity[0], system_.top.motion.velocity[1], 0};
-  v_pred_ = system_.velocity;
-  w_pred_ = system_.angular_velocity;
   std::visit([&](const auto& law) { compute_forces(law, 0.0, true, nullptr); }, settings_.law);
 }
 
 void Simulation::step(bool observe, std::vector<ContactRecord>* records) {
   std::visit([&](const auto& law) { step_with(law, observe || records, records); }, settings_.law);
-}
-
-void Simulation::predict_velocities(bool need_angular) {
-  const double h = 0.5 * settings_.dt, inv_m = 1.0 / system_.grain_mass;
-  for (std::size_t i = 0; i < system_.n_grains; ++i)
-    v_pred_[i] = system_.velocity[i] + (h * inv_m) * system_.force[i];
-  if (need_angular) {
-    const double inv_i = 1.0 / system_.grain_inertia();
-    for (std::size_t i = 0; i < system_.n_grains; ++i)
-      w_pred_[i] = system_.angular_velocity[i] + (h * inv_i) * system_.torque[i];
-  }
-  if (settings_.top_plate_free && system_.n_top > 0) {
-    const auto& m = system_.top.motion;
-    plate_v_pred_ = {m.velocity[0] + h * system_.top.force[0] / system_.top.mass,
-                     m.velocity[1] + h * system_.top.force[1] / system_.top.mass, 0};
-  }
 }
 
 template <class Law>
@@ -61,12 +40,9 @@ void Simulation::compute_forces(const Law& law, double slip_dt, bool observe,
     if constexpr (Law::frictional) std::fill(s.torque.begin(), s.torque.end(), Vec3{});
 
     Kinematics k;
-    k.v_half = s.velocity.data();
-    k.v_pred = v_pred_.data();
-    k.w_half = s.angular_velocity.data();
-    k.w_pred = w_pred_.data();
-    k.plate_v_half = {s.top.motion.velocity[0], s.top.motion.velocity[1], 0};
-    k.plate_v_pred = plate_v_pred_;
+    k.velocity = s.velocity.data();
+    k.angular_velocity = s.angular_velocity.data();
+    k.plate_velocity = {s.top.motion.velocity[0], s.top.motion.velocity[1], 0};
 
     const double rg = 0.5 * s.grain_diameter, rp = 0.5 * s.plate_diameter;
     const double m = s.grain_mass;
@@ -93,7 +69,7 @@ void Simulation::compute_forces(const Law& law, double slip_dt, bool observe,
 
     if (settings_.drag > 0) {
       const double c = settings_.drag * s.grain_mass;
-      for (std::size_t i = 0; i < s.n_grains; ++i) s.force[i] -= c * v_pred_[i];
+      for (std::size_t i = 0; i < s.n_grains; ++i) s.force[i] -= c * s.velocity[i];
     }
     if (observe) {
       observation_.contacts_grain_grain = obs_gg.contacts;
@@ -141,12 +117,6 @@ void Simulation::step_with(const Law& law, bool observe, std::vector<ContactReco
   {
     StageProfile::Scope timer(profile_, Stage::neighbours);
     if (builder_.needs_rebuild(s)) builder_.build(s, lists_);
-  }
-  {
-    StageProfile::Scope timer(profile_, Stage::predict);
-    bool need_angular = false;
-    if constexpr (Law::frictional) need_angular = law.tangential.gamma_t != 0;
-    predict_velocities(need_angular);
   }
   compute_forces(law, dt, observe, records);
   kick();

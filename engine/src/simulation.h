@@ -3,7 +3,6 @@
 //   kick (v += dt/2 a, w += dt/2 alpha, plate V += dt/2 F/M)
 //   drift (x += v dt; the top plate moves rigidly by V dt)
 //   neighbours (rebuild the Verlet lists only when the skin may be exceeded)
-//   predict (end-of-step velocities for the dashpots)
 //   pair_forces (grain-grain, grain-bottom, grain-top; drag during preparation)
 //   plate (applied stress + grain forces on the top plate)
 //   kick (second half)
@@ -74,14 +73,11 @@ class Simulation {
   void step_with(const Law& law, bool observe, std::vector<ContactRecord>* records);
   template <class Law>
   void compute_forces(const Law& law, double slip_dt, bool observe, std::vector<ContactRecord>* records);
-  void predict_velocities(bool need_angular);
 
   System system_;
   SimulationSettings settings_;
   NeighbourBuilder builder_;
   NeighbourLists lists_;
-  std::vector<Vec3> v_pred_, w_pred_;
-  Vec3 plate_v_pred_;
   StepObservation observation_;
   StageProfile profile_;
   std::int64_t step_ = 0;

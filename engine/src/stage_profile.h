@@ -10,10 +10,10 @@
 
 namespace jammap {
 
-enum class Stage { kick, drift, neighbours, predict, pair_forces, plate, observe, write, count };
+enum class Stage { kick, drift, neighbours, pair_forces, plate, observe, write, count };
 
 inline constexpr std::array<const char*, static_cast<std::size_t>(Stage::count)> stage_names{
-    "kick", "drift", "neighbours", "predict", "pair_forces", "plate", "observe", "write"};
+    "kick", "drift", "neighbours", "pair_forces", "plate", "observe", "write"};
 
 class StageProfile {
  public:

@@ -55,11 +55,11 @@ TEST(HeadOnCollision, ConvergesAtSmallStep) {
   EXPECT_NEAR(r.contact_time, t_c, 1e-3 * t_c);
 }
 
-TEST(HeadOnCollision, PredictedDashpotHasNoFirstOrderBias) {
-  // A single collision's e scatters by ~2e-3 at dt = 1e-4 with the phase of first touch
-  // relative to the step grid (contact switches on and off between steps, in any
-  // fixed-step code). Averaged over that phase, a half-step dashpot keeps a bias of
-  // +3.2e-3 (LAMMPS: 0.886266); the predicted end-of-step velocity removes it.
+TEST(HeadOnCollision, NoBiasBeyondTheStepPhaseScatter) {
+  // A single collision's e scatters by ~+-3e-3 at dt = 1e-4 with the phase of first
+  // touch relative to the step grid: the contact, and its dashpot, switch on and off
+  // between steps (any fixed-step code; LAMMPS' 0.886266 is one such phase, ours at
+  // phase 0 is 0.8864). Averaged over the phase the error is far smaller.
   const double e_exact = std::exp(-25 * collision_time(2e5, 50));
   auto phase_averaged_error = [&](double dt) {
     double sum = 0;
@@ -67,9 +67,8 @@ TEST(HeadOnCollision, PredictedDashpotHasNoFirstOrderBias) {
     for (int k = 0; k < n; ++k) sum += head_on(dt, 0.0, (k + 0.5) / n).restitution;
     return std::abs(sum / n - e_exact);
   };
-  const double coarse = phase_averaged_error(2e-4), fine = phase_averaged_error(1e-4);
-  EXPECT_LT(fine, 3.2e-4);
-  EXPECT_GT(coarse / fine, 3.0);  // faster than first order (measured: 4.8)
+  EXPECT_LT(phase_averaged_error(1e-4), 3e-4);  // measured 1.6e-4
+  EXPECT_LT(phase_averaged_error(5e-5), 1e-4);  // measured 4.7e-5
 }
 
 TEST(HeadOnCollision, FrictionChangesNothingHeadOn) {
