@@ -1,0 +1,437 @@
+// HDF5 C API helpers shared by the run-file and checkpoint layers: owned handles,
+// one-line failures, untimed (reproducible) object creation, atomic temporary files,
+// and readers that name what is missing. Internal to the engine's I/O files.
+#pragma once
+
+#include <fcntl.h>
+#include <hdf5.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace jammap::h5 {
+
+using Dims = std::vector<hsize_t>;
+
+constexpr std::size_t kCompactBytes = 8192;  // H5MD advises compact layout for small data
+
+// A failure described without the file name; the public entry points prefix the
+// path and rethrow it as a RunFileError.
+struct Failure : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// HDF5 would otherwise print its whole error stack to stderr on every failed call,
+// including the expected ones (probing a file that is not HDF5).
+inline void quiet_hdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+
+// The innermost message on the HDF5 error stack: the most specific cause.
+inline std::string hdf5_cause() {
+  std::string cause;
+  auto innermost = [](unsigned depth, const H5E_error2_t* error, void* out) -> herr_t {
+    if (depth == 0 && error->desc != nullptr) *static_cast<std::string*>(out) = error->desc;
+    return 0;
+  };
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, innermost, &cause);
+  return cause;
+}
+
+[[noreturn]] inline void fail(std::string_view what, std::string_view object) {
+  std::string message(what);
+  if (!object.empty()) message.append(" ").append(object);
+  const std::string cause = hdf5_cause();
+  if (!cause.empty()) message.append(" (").append(cause).append(")");
+  throw Failure(message);
+}
+
+// Messages are built only on failure: appends run 1e6 times in a long run.
+inline void check(herr_t status, std::string_view what, std::string_view object = {}) {
+  if (status < 0) fail(what, object);
+}
+
+// Owns one HDF5 identifier and closes it with the matching H5?close.
+class Handle {
+ public:
+  using Closer = herr_t (*)(hid_t);
+  Handle() = default;
+  Handle(hid_t id, Closer closer) : id_(id), closer_(closer) {}
+  Handle(Handle&& other) noexcept : id_(std::exchange(other.id_, H5I_INVALID_HID)), closer_(other.closer_) {}
+  Handle& operator=(Handle&& other) noexcept {
+    if (this != &other) {
+      close();
+      id_ = std::exchange(other.id_, H5I_INVALID_HID);
+      closer_ = other.closer_;
+    }
+    return *this;
+  }
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  ~Handle() { close(); }
+
+  hid_t get() const { return id_; }
+  // False if HDF5 reported an error while closing (commit must know).
+  bool close() {
+    if (id_ < 0) return true;
+    const herr_t status = closer_(id_);
+    id_ = H5I_INVALID_HID;
+    return status >= 0;
+  }
+
+ private:
+  hid_t id_ = H5I_INVALID_HID;
+  Closer closer_ = nullptr;
+};
+
+inline Handle checked(hid_t id, Handle::Closer closer, std::string_view what, std::string_view object = {}) {
+  if (id < 0) fail(what, object);
+  return Handle(id, closer);
+}
+
+// ---- types -------------------------------------------------------------------
+
+// Files are little-endian whatever the host; memory types are native.
+template <typename T>
+struct Hdf5Type;
+template <>
+struct Hdf5Type<double> {
+  static hid_t file() { return H5T_IEEE_F64LE; }
+  static hid_t memory() { return H5T_NATIVE_DOUBLE; }
+};
+template <>
+struct Hdf5Type<std::int64_t> {
+  static hid_t file() { return H5T_STD_I64LE; }
+  static hid_t memory() { return H5T_NATIVE_INT64; }
+};
+template <>
+struct Hdf5Type<std::int32_t> {
+  static hid_t file() { return H5T_STD_I32LE; }
+  static hid_t memory() { return H5T_NATIVE_INT32; }
+};
+template <>
+struct Hdf5Type<std::uint64_t> {
+  static hid_t file() { return H5T_STD_U64LE; }
+  static hid_t memory() { return H5T_NATIVE_UINT64; }
+};
+
+inline Handle string_type(std::size_t bytes_with_terminator) {
+  Handle type = checked(H5Tcopy(H5T_C_S1), H5Tclose, "cannot create a string type");
+  check(H5Tset_size(type.get(), bytes_with_terminator), "cannot size a string type");
+  check(H5Tset_strpad(type.get(), H5T_STR_NULLTERM), "cannot set string padding");
+  check(H5Tset_cset(type.get(), H5T_CSET_UTF8), "cannot set string encoding");
+  return type;
+}
+
+// ---- spaces, property lists, groups --------------------------------------------
+
+inline hsize_t element_count(const Dims& shape) {
+  hsize_t count = 1;
+  for (const hsize_t d : shape) count *= d;
+  return count;
+}
+
+inline Handle dataspace(const Dims& shape) {
+  if (shape.empty()) return checked(H5Screate(H5S_SCALAR), H5Sclose, "cannot create a dataspace");
+  return checked(H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr), H5Sclose,
+                 "cannot create a dataspace");
+}
+
+inline Handle dataspace(const Dims& shape, const Dims& max_shape) {
+  return checked(H5Screate_simple(static_cast<int>(shape.size()), shape.data(), max_shape.data()), H5Sclose,
+                 "cannot create a dataspace");
+}
+
+// Creation property list with object timestamps off: they would make two runs of
+// the same scene differ byte for byte.
+inline Handle untimed_creation(hid_t property_class) {
+  Handle list = checked(H5Pcreate(property_class), H5Pclose, "cannot create a property list");
+  check(H5Pset_obj_track_times(list.get(), 0), "cannot turn off object timestamps");
+  return list;
+}
+
+inline bool link_exists(hid_t file, const std::string& path) {
+  // Walk from the root: H5Lexists fails, rather than answering no, when an
+  // intermediate group is missing.
+  for (std::size_t slash = path.find('/', 1);; slash = path.find('/', slash + 1)) {
+    const std::string prefix = path.substr(0, slash);
+    const htri_t exists = H5Lexists(file, prefix.c_str(), H5P_DEFAULT);
+    if (exists < 0) fail("cannot look up", prefix);
+    if (exists == 0) return false;
+    if (slash == std::string::npos) return true;
+  }
+}
+
+// Creates the group and any missing ancestors (all untimed, which HDF5's own
+// intermediate-group creation would not be), then opens it.
+inline Handle make_group(hid_t file, const std::string& path) {
+  const Handle gcpl = untimed_creation(H5P_GROUP_CREATE);
+  for (std::size_t slash = path.find('/', 1);; slash = path.find('/', slash + 1)) {
+    const std::string prefix = path.substr(0, slash);
+    if (!link_exists(file, prefix)) {
+      checked(H5Gcreate2(file, prefix.c_str(), H5P_DEFAULT, gcpl.get(), H5P_DEFAULT), H5Gclose, "cannot create group",
+              prefix);
+    }
+    if (slash == std::string::npos) break;
+  }
+  return checked(H5Gopen2(file, path.c_str(), H5P_DEFAULT), H5Gclose, "cannot open group", path);
+}
+
+// Returns the path, for use in constructor initialiser lists.
+inline std::string created_group(hid_t file, const std::string& path) {
+  make_group(file, path);
+  return path;
+}
+
+inline void hard_link(hid_t file, const std::string& target, const std::string& link) {
+  check(H5Lcreate_hard(file, target.c_str(), file, link.c_str(), H5P_DEFAULT, H5P_DEFAULT), "cannot create link", link);
+}
+
+// ---- attributes and fixed datasets ---------------------------------------------
+
+template <typename T>
+inline void write_attribute(hid_t object, const char* name, const Dims& shape, const T* values) {
+  const Handle space = dataspace(shape);
+  const Handle attribute = checked(H5Acreate2(object, name, Hdf5Type<T>::file(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
+                                   H5Aclose, "cannot create attribute", name);
+  check(H5Awrite(attribute.get(), Hdf5Type<T>::memory(), values), "cannot write attribute", name);
+}
+
+// Fixed-length strings, all as wide as the longest plus its terminator.
+inline std::string pack_strings(const std::vector<std::string>& texts, std::size_t& width) {
+  width = 1;
+  for (const auto& text : texts) width = std::max(width, text.size() + 1);
+  std::string packed(width * texts.size(), '\0');
+  for (std::size_t i = 0; i < texts.size(); ++i) texts[i].copy(&packed[i * width], texts[i].size());
+  return packed;
+}
+
+inline void write_strings_attribute(hid_t object, const char* name, const std::vector<std::string>& texts,
+                                    bool scalar) {
+  std::size_t width = 0;
+  const std::string packed = pack_strings(texts, width);
+  const Handle type = string_type(width);
+  const Handle space = scalar ? dataspace({}) : dataspace({texts.size()});
+  const Handle attribute = checked(H5Acreate2(object, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
+                                   H5Aclose, "cannot create attribute", name);
+  check(H5Awrite(attribute.get(), type.get(), packed.data()), "cannot write attribute", name);
+}
+
+inline void write_string_attribute(hid_t object, const char* name, const std::string& text) {
+  write_strings_attribute(object, name, {text}, true);
+}
+
+inline Handle fixed_layout(std::size_t bytes) {
+  Handle dcpl = untimed_creation(H5P_DATASET_CREATE);
+  if (bytes > 0 && bytes <= kCompactBytes) {
+    check(H5Pset_layout(dcpl.get(), H5D_COMPACT), "cannot set compact layout");
+  }
+  return dcpl;
+}
+
+// A time-independent dataset, written whole.
+template <typename T>
+inline void write_fixed(hid_t file, const std::string& name, const Dims& shape, const T* values) {
+  const hsize_t count = element_count(shape);
+  const Handle dcpl = fixed_layout(count * sizeof(T));
+  const Handle space = dataspace(shape);
+  const Handle dataset =
+      checked(H5Dcreate2(file, name.c_str(), Hdf5Type<T>::file(), space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+              H5Dclose, "cannot create dataset", name);
+  if (count == 0) return;
+  check(H5Dwrite(dataset.get(), Hdf5Type<T>::memory(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values), "cannot write dataset",
+        name);
+}
+
+inline void write_string_dataset(hid_t file, const std::string& name, const std::string& text) {
+  std::size_t width = 0;
+  const std::string packed = pack_strings({text}, width);
+  const Handle type = string_type(width);
+  const Handle dcpl = fixed_layout(width);
+  const Handle space = dataspace({});
+  const Handle dataset =
+      checked(H5Dcreate2(file, name.c_str(), type.get(), space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT), H5Dclose,
+              "cannot create dataset", name);
+  check(H5Dwrite(dataset.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, packed.data()), "cannot write dataset",
+        name);
+}
+
+// `<path>.tmp.<pid>`, removed on destruction unless kept (committed).
+class TemporaryFile {
+ public:
+  explicit TemporaryFile(const std::string& final_path) : path_(final_path + ".tmp." + std::to_string(::getpid())) {}
+  TemporaryFile(const TemporaryFile&) = delete;
+  TemporaryFile& operator=(const TemporaryFile&) = delete;
+  ~TemporaryFile() {
+    if (!kept_) ::unlink(path_.c_str());
+  }
+  const std::string& path() const { return path_; }
+  void keep() { kept_ = true; }
+
+ private:
+  std::string path_;
+  bool kept_ = false;
+};
+
+inline Handle create_file(const std::string& path) {
+  // One format version for every object (that of HDF5 1.8, as H5MD advises), so
+  // the layout does not depend on which library features happen to be used.
+  const Handle fapl = checked(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "cannot create a property list");
+  check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_V18), "cannot set the file format version");
+  // Closing the file fails while objects are open: a leaked handle shows up at commit.
+  check(H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_SEMI), "cannot set the close degree");
+  const Handle fcpl = untimed_creation(H5P_FILE_CREATE);  // the root group's timestamps
+  return checked(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()), H5Fclose,
+                 "cannot create temporary file", path);
+}
+
+// Data reach the disk before the rename publishes them.
+inline void sync_to_disk(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  if (fd < 0 || ::fsync(fd) != 0) {
+    const std::string reason = std::strerror(errno);
+    if (fd >= 0) ::close(fd);
+    throw Failure("cannot sync " + path + ": " + reason);
+  }
+  ::close(fd);
+}
+
+inline std::string shape_text(const Dims& shape) {
+  std::string text = "[";
+  for (std::size_t i = 0; i < shape.size(); ++i) {
+    if (i > 0) text += ", ";
+    text += std::to_string(shape[i]);
+  }
+  return text + "]";
+}
+
+// An open input file; every lookup failure names the missing object.
+class InputFile {
+ public:
+  explicit InputFile(const std::string& path) {
+    std::error_code error;
+    if (!std::filesystem::exists(path, error)) throw Failure("no such file");
+    const htri_t is_hdf5 = H5Fis_hdf5(path.c_str());
+    if (is_hdf5 == 0) throw Failure("not an HDF5 file");
+    if (is_hdf5 < 0) fail("cannot read the file", "");
+    file_ = checked(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose,
+                    "cannot open: truncated or corrupt HDF5 file");
+  }
+
+  bool has(const std::string& name) const { return link_exists(file_.get(), name); }
+
+  Handle group(const std::string& name) const {
+    if (!has(name)) throw Failure("missing group " + name);
+    return checked(H5Gopen2(file_.get(), name.c_str(), H5P_DEFAULT), H5Gclose, "cannot open group", name);
+  }
+
+  Handle dataset(const std::string& name) const {
+    if (!has(name)) throw Failure("missing dataset " + name);
+    return checked(H5Dopen2(file_.get(), name.c_str(), H5P_DEFAULT), H5Dclose, "cannot open dataset", name);
+  }
+
+ private:
+  Handle file_;
+};
+
+inline Dims shape_of(hid_t dataset, const std::string& name) {
+  const Handle space = checked(H5Dget_space(dataset), H5Sclose, "no dataspace for", name);
+  const int rank = H5Sget_simple_extent_ndims(space.get());
+  if (rank < 0) fail("cannot read the shape of", name);
+  Dims shape(static_cast<std::size_t>(rank));
+  if (H5Sget_simple_extent_dims(space.get(), shape.data(), nullptr) < 0) {
+    fail("cannot read the shape of", name);
+  }
+  return shape;
+}
+
+inline void expect_shape(const std::string& name, const Dims& actual, const Dims& expected) {
+  if (actual != expected) {
+    throw Failure(name + " has shape " + shape_text(actual) + ", expected " + shape_text(expected));
+  }
+}
+
+// A named dataset of known shape, read whole or one row (leading index) at a time.
+struct InputDataset {
+  InputDataset(const InputFile& in, std::string dataset_name, const Dims& expected)
+      : name(std::move(dataset_name)), handle(in.dataset(name)), shape(shape_of(handle.get(), name)) {
+    if (!expected.empty()) expect_shape(name, shape, expected);
+  }
+
+  template <typename T>
+  std::vector<T> all() const {
+    std::vector<T> values(element_count(shape));
+    if (values.empty()) return values;
+    check(H5Dread(handle.get(), Hdf5Type<T>::memory(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()), "cannot read",
+          name);
+    return values;
+  }
+
+  template <typename T>
+  std::vector<T> row(hsize_t index) const {
+    Dims start(shape.size(), 0), count = shape;
+    start[0] = index;
+    count[0] = 1;
+    std::vector<T> values(element_count(count));
+    if (values.empty()) return values;
+    const Handle file_space = checked(H5Dget_space(handle.get()), H5Sclose, "no dataspace for", name);
+    check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr),
+          "cannot select a row of", name);
+    const Handle memory_space = dataspace(count);
+    check(
+        H5Dread(handle.get(), Hdf5Type<T>::memory(), memory_space.get(), file_space.get(), H5P_DEFAULT, values.data()),
+        "cannot read", name);
+    return values;
+  }
+
+  std::string name;
+  Handle handle;
+  Dims shape;
+};
+
+template <typename T>
+T read_scalar_attribute(hid_t object, const std::string& object_name, const char* name) {
+  const std::string where = object_name + " attribute " + name;
+  const htri_t exists = H5Aexists(object, name);
+  if (exists < 0) fail("cannot look up", where);
+  if (exists == 0) throw Failure("missing " + where);
+  const Handle attribute = checked(H5Aopen(object, name, H5P_DEFAULT), H5Aclose, "cannot open", where);
+  const Handle space = checked(H5Aget_space(attribute.get()), H5Sclose, "no dataspace for", where);
+  if (H5Sget_simple_extent_npoints(space.get()) != 1) throw Failure(where + " is not a scalar");
+  T value{};
+  check(H5Aread(attribute.get(), Hdf5Type<T>::memory(), &value), "cannot read", where);
+  return value;
+}
+
+// Fixed-length (as written here) or variable-length (as h5py writes) strings.
+inline std::string read_string_attribute(hid_t object, const std::string& object_name, const char* name) {
+  const std::string where = object_name + " attribute " + name;
+  const htri_t exists = H5Aexists(object, name);
+  if (exists < 0) fail("cannot look up", where);
+  if (exists == 0) throw Failure("missing " + where);
+  const Handle attribute = checked(H5Aopen(object, name, H5P_DEFAULT), H5Aclose, "cannot open", where);
+  const Handle type = checked(H5Aget_type(attribute.get()), H5Tclose, "no type for", where);
+  if (H5Tget_class(type.get()) != H5T_STRING) throw Failure(where + " is not a string");
+  const htri_t variable = H5Tis_variable_str(type.get());
+  if (variable < 0) fail("cannot inspect", where);
+  if (variable > 0) {
+    char* text = nullptr;
+    check(H5Aread(attribute.get(), type.get(), &text), "cannot read", where);
+    std::string result = text != nullptr ? text : "";
+    H5free_memory(text);
+    return result;
+  }
+  std::string buffer(H5Tget_size(type.get()), '\0');
+  check(H5Aread(attribute.get(), type.get(), buffer.data()), "cannot read", where);
+  buffer.resize(std::strlen(buffer.c_str()));
+  return buffer;
+}
+
+}  // namespace jammap::h5
