@@ -11,6 +11,7 @@ add_library(jammap_engine STATIC
   src/prepare.cpp
   src/protocol.cpp
   src/commands.cpp
+  src/checkpoint.cpp
 )
 target_include_directories(jammap_engine PUBLIC src ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_include_directories(jammap_engine SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})

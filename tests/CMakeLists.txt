@@ -12,3 +12,7 @@ gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/analysis/CMakeLists.txt)
   add_subdirectory(analysis)
 endif()
+
+# Stability and trust tests that drive the jamsim executable.
+add_test(NAME stability.kill_and_resume
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stability/kill_and_resume.sh $<TARGET_FILE:jamsim>)

@@ -1,9 +1,16 @@
 #include "commands.h"
 
 #include <chrono>
+#include <csignal>
+#include <cerrno>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <optional>
 #include <cmath>
 #include <string>
 
+#include "checkpoint.h"
 #include "contact_law.h"
 #include "contact_numbers.h"
 #include "prepare.h"
@@ -97,11 +104,70 @@ void prepare_command(const Scene& scene, const std::string& output) {
   writer.commit();
 }
 
-void run_command(const Scene& scene, const std::string& from, const std::string& output) {
+namespace {
+
+// `<path>.tmp.<pid>` files left by a process that no longer exists (killed runs).
+void remove_stale_temporaries(const std::string& path) {
+  namespace fs = std::filesystem;
+  const fs::path p(path);
+  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  const std::string prefix = p.filename().string() + ".tmp.";
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(prefix, 0) != 0) continue;
+    const std::string pid_text = name.substr(prefix.size());
+    if (pid_text.empty() || pid_text.find_first_not_of("0123456789") != std::string::npos) continue;
+    const pid_t pid = static_cast<pid_t>(std::stol(pid_text));
+    if (pid != ::getpid() && ::kill(pid, 0) != 0 && errno == ESRCH) fs::remove(entry.path(), ec);
+  }
+}
+
+// Re-creates the output written before the checkpoint, call for call in the order the
+// run made them (series row before snapshot at the same step), so that the resumed
+// file is the one an uninterrupted run writes.
+void replay(const std::vector<std::uint8_t>& image, const std::string& output, const Scene& scene,
+            RunFileWriter& writer) {
+  const std::string scratch = output + ".replay.tmp." + std::to_string(::getpid());
+  {
+    std::ofstream out(scratch, std::ios::binary);
+    out.write(reinterpret_cast<const char*>(image.data()), static_cast<std::streamsize>(image.size()));
+    if (!out) throw RunFileError(scratch + ": cannot write the checkpointed run file");
+  }
+  RunHistory history;
+  try {
+    history = read_history(scratch);
+  } catch (...) {
+    std::filesystem::remove(scratch);
+    throw;
+  }
+  std::filesystem::remove(scratch);
+  writer.write_parameters(scene_to_json(scene), scene.system.seed);
+  writer.write_plates(history.plates);
+  std::size_t row = 0, snap = 0;
+  while (row < history.series.size() || snap < history.snapshots.size()) {
+    const bool series_next = snap == history.snapshots.size() ||
+                             (row < history.series.size() && history.series[row].step <= history.snapshots[snap].step);
+    if (series_next) writer.append_series(history.series[row++]);
+    else {
+      writer.append_snapshot(history.snapshots[snap], history.contacts[snap]);
+      ++snap;
+    }
+  }
+}
+
+}  // namespace
+
+void run_command(const Scene& scene, const std::string& from, const std::string& output, bool resume) {
   const auto start = WallClock::now();
-  RunFileWriter writer(output, "run");
-  nlohmann::json origin;
-  const StateRecord initial = starting_state(scene, from, origin);
+  const std::string checkpoint_path = checkpoint_path_for(output);
+  remove_stale_temporaries(output);
+  remove_stale_temporaries(checkpoint_path);
+  const bool have_checkpoint = resume && std::filesystem::exists(checkpoint_path);
+  if (resume && !have_checkpoint && std::filesystem::exists(output)) {
+    std::fprintf(stderr, "jamsim: %s is complete; nothing to resume\n", output.c_str());
+    return;
+  }
 
   SimulationSettings settings;
   settings.law = make_contact_law(scene.contact);
@@ -109,63 +175,91 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
   settings.skin = scene.integration.skin;
   settings.applied_stress = make_stress_protocol(scene.protocol);
   settings.top_plate_free = true;
-  Simulation sim(System::from_record(initial), settings);
 
-  writer.write_parameters(scene_to_json(scene), scene.system.seed);
-  writer.write_plates(initial);
-  writer.append_series(sim.series_row());
+  RunFileWriter writer(output, "run");
+  const nlohmann::json effective_scene = scene_to_json(scene);
+  nlohmann::json origin;
+  RunProgress progress;
+  std::optional<Simulation> simulation;
+  if (have_checkpoint) {
+    Checkpoint checkpoint = read_checkpoint(checkpoint_path);
+    if (checkpoint.scene != effective_scene)
+      throw std::invalid_argument(checkpoint_path + ": checkpoint of a different scene; remove it to start afresh");
+    replay(checkpoint.run_file_image, output, scene, writer);
+    origin = std::move(checkpoint.origin);
+    origin["resumed_at_step"] = checkpoint.simulation.step;
+    progress = checkpoint.progress;
+    simulation.emplace(std::move(checkpoint.simulation), settings);
+  } else {
+    const StateRecord initial = starting_state(scene, from, origin);
+    simulation.emplace(System::from_record(initial), settings);
+    writer.write_parameters(effective_scene, scene.system.seed);
+    writer.write_plates(initial);
+    writer.append_series(simulation->series_row());
+  }
+  Simulation& sim = *simulation;
 
   const double dt = settings.dt;
   const std::int64_t n_steps = std::llround(scene.stop.t_max / dt);
   const std::int64_t series_every = steps_for(scene.output.series_interval, dt);
   const std::int64_t snapshot_every =
       scene.output.snapshot_interval > 0 ? steps_for(scene.output.snapshot_interval, dt) : 0;
+  const std::int64_t checkpoint_every =
+      scene.output.checkpoint_interval > 0 ? steps_for(scene.output.checkpoint_interval, dt) : 0;
 
   const auto run_start = WallClock::now();
-  ProgressLine progress("run", scene.stop.t_max);
+  const std::int64_t first_step = sim.step_count() + 1;
+  ProgressLine progress_line("run", scene.stop.t_max);
   std::vector<ContactRecord> contacts;
   std::string stop_reason = "t_max";
-  double last_moving_time = 0;
-  for (std::int64_t k = 1; k <= n_steps; ++k) {
+  for (std::int64_t k = first_step; k <= n_steps; ++k) {
     const bool last = k == n_steps;
     const bool series = k % series_every == 0 || last;
     const bool snapshot = (snapshot_every > 0 && k % snapshot_every == 0) || last;
     contacts.clear();
     sim.step(series, snapshot ? &contacts : nullptr);
-    progress.update(sim.time(), k);
-    if (!series && !snapshot) continue;
-    {
-      StageProfile::Scope timer(sim.profile(), Stage::observe);
-      check_finite(sim.system(), k);
+    progress_line.update(sim.time(), k - first_step + 1);
+    if (series || snapshot) {
+      {
+        StageProfile::Scope timer(sim.profile(), Stage::observe);
+        check_finite(sim.system(), k);
+      }
+      StageProfile::Scope timer(sim.profile(), Stage::write);
+      const SeriesRow row = sim.series_row();
+      writer.append_series(row);
+      const auto& v = row.plate_velocity;
+      if (std::hypot(v[0], v[1]) > scene.stop.jam_velocity) progress.last_moving_time = sim.time();
+      const bool jammed = scene.stop.early && sim.time() - progress.last_moving_time >= scene.stop.jam_duration &&
+                          sim.time() >= protocol_duration(scene.protocol);
+      if (jammed && !snapshot) {
+        contacts.clear();
+        sim.step(true, &contacts);
+      }
+      if (snapshot || jammed) writer.append_snapshot(sim.system().to_record(sim.step_count(), sim.time()), contacts);
+      if (jammed) {
+        stop_reason = "early: plate below stop.jam_velocity for stop.jam_duration";
+        break;
+      }
     }
-    StageProfile::Scope timer(sim.profile(), Stage::write);
-    const SeriesRow row = sim.series_row();
-    writer.append_series(row);
-    const auto& v = row.plate_velocity;
-    if (std::hypot(v[0], v[1]) > scene.stop.jam_velocity) last_moving_time = sim.time();
-    const bool jammed = scene.stop.early && sim.time() - last_moving_time >= scene.stop.jam_duration &&
-                        sim.time() >= protocol_duration(scene.protocol);
-    if (jammed && !snapshot) {
-      contacts.clear();
-      sim.step(true, &contacts);
-    }
-    if (snapshot || jammed) writer.append_snapshot(sim.system().to_record(sim.step_count(), sim.time()), contacts);
-    if (jammed) {
-      stop_reason = "early: plate below stop.jam_velocity for stop.jam_duration";
-      break;
+    if (checkpoint_every > 0 && k % checkpoint_every == 0 && !last) {
+      StageProfile::Scope timer(sim.profile(), Stage::write);
+      write_checkpoint(checkpoint_path, {sim.state(), progress, effective_scene, origin, writer.flushed_image()});
     }
   }
   nlohmann::json summary = origin;
+  summary.erase("resumed_at_step");  // the physics summary is the same whether or not the run was resumed
   summary["grains"] = sim.system().n_grains;
   summary["steps"] = sim.step_count();
   summary["time"] = sim.time();
   summary["dt"] = dt;
   summary["stop_reason"] = stop_reason;
   writer.write_summary(summary);
-  nlohmann::json timing = timing_json(sim, seconds_since(run_start), sim.step_count());
+  nlohmann::json timing = timing_json(sim, seconds_since(run_start), sim.step_count() - first_step + 1);
   timing["total_wall_seconds"] = seconds_since(start);
+  if (origin.contains("resumed_at_step")) timing["resumed_at_step"] = origin["resumed_at_step"];
   writer.write_timing(timing);
   writer.commit();
+  std::filesystem::remove(checkpoint_path);  // the complete output supersedes it
 }
 
 }  // namespace jammap

@@ -18,7 +18,9 @@ void prepare_command(const Scene& scene, const std::string& output);
 
 // `jamsim run`: start from `from` (a packing or run file; empty = prepare first or use
 // the scene's explicit particles), switch friction on with zero springs, apply the
-// protocol until stop.t_max or the early stop, write the run file.
-void run_command(const Scene& scene, const std::string& from, const std::string& output);
+// protocol until stop.t_max or the early stop, write the run file. With
+// output.checkpoint_interval > 0 a checkpoint (checkpoint_path_for(output)) is kept
+// while the run goes; `resume` continues from it, bit for bit, if it exists.
+void run_command(const Scene& scene, const std::string& from, const std::string& output, bool resume = false);
 
 }  // namespace jammap

@@ -117,6 +117,16 @@ struct Hdf5Type<std::int32_t> {
   static hid_t memory() { return H5T_NATIVE_INT32; }
 };
 template <>
+struct Hdf5Type<std::uint32_t> {
+  static hid_t file() { return H5T_STD_U32LE; }
+  static hid_t memory() { return H5T_NATIVE_UINT32; }
+};
+template <>
+struct Hdf5Type<std::uint8_t> {
+  static hid_t file() { return H5T_STD_U8LE; }
+  static hid_t memory() { return H5T_NATIVE_UINT8; }
+};
+template <>
 struct Hdf5Type<std::uint64_t> {
   static hid_t file() { return H5T_STD_U64LE; }
   static hid_t memory() { return H5T_NATIVE_UINT64; }

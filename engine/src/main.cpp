@@ -1,7 +1,8 @@
 // jamsim: the jammap engine's command line.
 //   jamsim check SCENE                     validate only
 //   jamsim prepare SCENE -o packing.h5     frictionless preparation
-//   jamsim run SCENE [--from FILE] -o run.h5
+//   jamsim run SCENE [--from FILE] [--resume] -o run.h5   (--resume: continue from
+//                                                          run.state.h5 if present)
 // Exit codes: 0 ok, 2 bad input (one line on stderr), 3 numerical failure.
 #include <cstdio>
 #include <exception>
@@ -17,7 +18,7 @@ namespace {
 constexpr const char* usage =
     "usage: jamsim check SCENE\n"
     "       jamsim prepare SCENE -o PACKING.h5\n"
-    "       jamsim run SCENE [--from PACKING.h5|RUN.h5] -o RUN.h5\n"
+    "       jamsim run SCENE [--from PACKING.h5|RUN.h5] [--resume] -o RUN.h5\n"
     "       jamsim --version\n";
 
 struct UsageError : std::runtime_error {
@@ -26,6 +27,7 @@ struct UsageError : std::runtime_error {
 
 struct Arguments {
   std::string command, scene, output, from;
+  bool resume = false;
 };
 
 Arguments parse_arguments(const std::vector<std::string>& args) {
@@ -42,6 +44,7 @@ Arguments parse_arguments(const std::vector<std::string>& args) {
     };
     if (arg == "-o" || arg == "--output") a.output = value("-o");
     else if (arg == "--from" && a.command == "run") a.from = value("--from");
+    else if (arg == "--resume" && a.command == "run") a.resume = true;
     else if (!arg.empty() && arg[0] == '-') throw UsageError("unknown option '" + arg + "' for " + a.command);
     else if (a.scene.empty()) a.scene = arg;
     else throw UsageError("unexpected argument '" + arg + "'");
@@ -71,7 +74,7 @@ int main(int argc, char** argv) {
     } else if (a.command == "prepare") {
       jammap::prepare_command(scene, a.output);
     } else {
-      jammap::run_command(scene, a.from, a.output);
+      jammap::run_command(scene, a.from, a.output, a.resume);
     }
     return 0;
   } catch (const UsageError& e) {

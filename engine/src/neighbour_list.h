@@ -31,6 +31,14 @@ struct NeighbourLists {
   PairList grain_grain, grain_bottom, grain_top;
 };
 
+// What a builder must remember between builds for the next rebuild decision to be
+// the same after a checkpoint and resume.
+struct BuilderState {
+  std::vector<Vec3> position_at_build;
+  double diameter_at_build = 0;
+  std::uint64_t builds = 0;
+};
+
 class NeighbourBuilder {
  public:
   // `skin`: extra range beyond contact, D. `with_springs`: keep tangential history.
@@ -44,6 +52,12 @@ class NeighbourBuilder {
   bool needs_rebuild(const System& system) const;
 
   std::uint64_t builds() const { return builds_; }
+  BuilderState state() const { return {position_at_build_, diameter_at_build_, builds_}; }
+  void restore(const BuilderState& s) {
+    position_at_build_ = s.position_at_build;
+    diameter_at_build_ = s.diameter_at_build;
+    builds_ = s.builds;
+  }
   double skin() const { return skin_; }
 
  private:

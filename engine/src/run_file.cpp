@@ -37,6 +37,8 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <optional>
 #include <string_view>
@@ -560,6 +562,17 @@ void RunFileWriter::write_timing(const nlohmann::json& timing) {
   impl_->guard([&] { impl_->write_timing(timing); });
 }
 
+std::vector<std::uint8_t> RunFileWriter::flushed_image() {
+  std::vector<std::uint8_t> bytes;
+  impl_->guard([&] {
+    check(H5Fflush(impl_->file.get(), H5F_SCOPE_GLOBAL), "cannot flush", impl_->temporary.path());
+    std::ifstream in(impl_->temporary.path(), std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    if (!in.good() && !in.eof()) throw Failure("cannot read back " + impl_->temporary.path());
+  });
+  return bytes;
+}
+
 void RunFileWriter::commit() {
   impl_->guard([&] { impl_->commit(); });
 }
@@ -585,27 +598,33 @@ std::vector<std::array<std::int32_t, 3>> to_int_triples(
   return triples;
 }
 
-// Reads the grains' last snapshot; returns the number of snapshots.
-hsize_t read_grains(const InputFile& in, StateRecord& s) {
+// Number of snapshots in the file (checks the grains' position table's shape).
+hsize_t snapshot_count(const InputFile& in) {
   const InputDataset position(in, grains("position/value"), {});
   const Dims& shape = position.shape;
   if (shape.size() != 3 || shape[2] != 3) {
     throw Failure(position.name + " has shape " + shape_text(shape) + ", expected [T, N, 3]");
   }
   if (shape[0] == 0) throw Failure("no snapshot");
-  const hsize_t frames = shape[0], last = frames - 1, n = shape[1];
-  s.position = to_triples(position.row<double>(last));
-  s.image = to_int_triples(InputDataset(in, grains("image/value"), shape).row<std::int32_t>(last));
-  s.velocity = to_triples(InputDataset(in, grains("velocity/value"), shape).row<double>(last));
+  return shape[0];
+}
+
+// Reads the grains of snapshot `frame` (of `frames`).
+void read_grains(const InputFile& in, hsize_t frame, hsize_t frames, StateRecord& s) {
+  const InputDataset position(in, grains("position/value"), {});
+  const Dims& shape = position.shape;
+  const hsize_t n = shape[1];
+  s.position = to_triples(position.row<double>(frame));
+  s.image = to_int_triples(InputDataset(in, grains("image/value"), shape).row<std::int32_t>(frame));
+  s.velocity = to_triples(InputDataset(in, grains("velocity/value"), shape).row<double>(frame));
   s.angular_velocity =
-      to_triples(InputDataset(in, grains("angular_velocity/value"), shape).row<double>(last));
-  s.step = InputDataset(in, grains("position/step"), {frames}).row<std::int64_t>(last).at(0);
-  s.time = InputDataset(in, grains("position/time"), {frames}).row<double>(last).at(0);
+      to_triples(InputDataset(in, grains("angular_velocity/value"), shape).row<double>(frame));
+  s.step = InputDataset(in, grains("position/step"), {frames}).row<std::int64_t>(frame).at(0);
+  s.time = InputDataset(in, grains("position/time"), {frames}).row<double>(frame).at(0);
   const auto edges = InputDataset(in, grains("box/edges"), {3}).all<double>();
   s.box = {edges[0], edges[1], edges[2]};
   const auto diameters = InputDataset(in, grains("diameter"), {n}).all<double>();
   if (!diameters.empty()) s.grain_diameter = diameters[0];
-  return frames;
 }
 
 std::vector<Triple> read_positions(const InputFile& in, const std::string& group) {
@@ -617,8 +636,8 @@ std::vector<Triple> read_positions(const InputFile& in, const std::string& group
   return to_triples(positions.all<double>());
 }
 
-PlateMotion read_motion(const InputFile& in, hsize_t frames) {
-  const hsize_t last = frames - 1;
+PlateMotion read_motion(const InputFile& in, hsize_t frame, hsize_t frames) {
+  const hsize_t last = frame;
   const auto image =
       InputDataset(in, top("motion_image/value"), {frames, 2}).row<std::int64_t>(last);
   const auto fraction =
@@ -632,13 +651,13 @@ PlateMotion read_motion(const InputFile& in, hsize_t frames) {
   return motion;
 }
 
-void read_plates(const InputFile& in, hsize_t frames, StateRecord& s) {
+void read_plates(const InputFile& in, hsize_t frame, hsize_t frames, StateRecord& s) {
   if (in.has(kBottomPlate)) s.bottom_plate = read_positions(in, kBottomPlate);
   if (!in.has(kTopPlate)) return;
   s.top_plate_reference = read_positions(in, kTopPlate);
   const Handle group = in.group(kTopPlate);
   s.top_mass = read_scalar_attribute<double>(group.get(), kTopPlate, "top_mass");
-  s.top = read_motion(in, frames);
+  s.top = read_motion(in, frame, frames);
 }
 
 // Runs one reader: failures name the file, on one line.
@@ -658,9 +677,57 @@ StateRecord read_final_state(const std::string& path) {
   return guarded_read(path, [&] {
     const InputFile in(path);
     StateRecord state;
-    const hsize_t frames = read_grains(in, state);
-    read_plates(in, frames, state);
+    const hsize_t frames = snapshot_count(in);
+    read_grains(in, frames - 1, frames, state);
+    read_plates(in, frames - 1, frames, state);
     return state;
+  });
+}
+
+RunHistory read_history(const std::string& path) {
+  return guarded_read(path, [&] {
+    const InputFile in(path);
+    RunHistory h;
+    const hsize_t frames = snapshot_count(in);
+    read_grains(in, 0, frames, h.plates);  // the grain count numbers the plate spheres
+    read_plates(in, 0, frames, h.plates);
+    const InputDataset pairs(in, "/connectivity/contacts/value", {});
+    const InputDataset normal(in, "/observables/contacts/normal_force/value", {});
+    const InputDataset tangential(in, "/observables/contacts/tangential_force/value", {});
+    const auto counts = InputDataset(in, "/observables/contacts/count/value", {frames}).all<std::int64_t>();
+    for (hsize_t f = 0; f < frames; ++f) {
+      StateRecord s;
+      read_grains(in, f, frames, s);
+      if (in.has(kTopPlate)) s.top = read_motion(in, f, frames);
+      h.snapshots.push_back(std::move(s));
+      const auto p = pairs.row<std::int64_t>(f);
+      const auto fn = normal.row<double>(f), ft = tangential.row<double>(f);
+      std::vector<ContactRecord> contacts(static_cast<std::size_t>(counts[f]));
+      for (std::size_t c = 0; c < contacts.size(); ++c) {
+        contacts[c].pair = {p[2 * c], p[2 * c + 1]};
+        contacts[c].normal_force = {fn[3 * c], fn[3 * c + 1], fn[3 * c + 2]};
+        contacts[c].tangential_force = {ft[3 * c], ft[3 * c + 1], ft[3 * c + 2]};
+      }
+      h.contacts.push_back(std::move(contacts));
+    }
+    const auto steps = InputDataset(in, "/observables/kinetic_energy/step", {}).all<std::int64_t>();
+    const auto times = InputDataset(in, "/observables/kinetic_energy/time", {}).all<double>();
+    h.series.resize(steps.size());
+    for (std::size_t r = 0; r < steps.size(); ++r) {
+      h.series[r].step = steps[r];
+      h.series[r].time = times[r];
+    }
+    for (const SeriesField& field : series_fields()) {
+      const auto values = InputDataset(in, std::string("/observables/") + field.name + "/value", {}).all<double>();
+      const std::size_t width = element_count(field.shape);
+      if (values.size() != width * steps.size()) throw Failure(std::string("series ") + field.name + " has the wrong length");
+      for (std::size_t r = 0; r < steps.size(); ++r) {
+        // The field's accessor points into the row; the row itself is ours to fill.
+        double* target = const_cast<double*>(field.values(h.series[r]));
+        std::copy_n(values.begin() + static_cast<std::ptrdiff_t>(r * width), width, target);
+      }
+    }
+    return h;
   });
 }
 

@@ -58,6 +58,8 @@ class RunFileWriter {
   void write_summary(const nlohmann::json& summary);
   // /jammap/timing: wall-clock profile and counters; excluded from reproducibility checks.
   void write_timing(const nlohmann::json& timing);
+  // The bytes of the file written so far (flushed: a valid HDF5 file), for checkpoints.
+  std::vector<std::uint8_t> flushed_image();
   // Flush, close and rename onto the final path. Throws RunFileError on failure.
   void commit();
 
@@ -68,6 +70,17 @@ class RunFileWriter {
 
 // The last snapshot of a packing or run file, with plates. Throws RunFileError.
 StateRecord read_final_state(const std::string& path);
+// Everything a run file holds over time, for replaying it into a new writer
+// (resuming from a checkpoint). `plates`: the first snapshot with the plates, as
+// write_plates wants it.
+struct RunHistory {
+  StateRecord plates;
+  std::vector<SeriesRow> series;
+  std::vector<StateRecord> snapshots;
+  std::vector<std::vector<ContactRecord>> contacts;  // per snapshot
+};
+RunHistory read_history(const std::string& path);
+
 // The effective scene stored in a file's /parameters.
 nlohmann::json read_effective_scene(const std::string& path);
 

@@ -26,6 +26,16 @@ Simulation::Simulation(System system, SimulationSettings settings)
   std::visit([&](const auto& law) { compute_forces(law, 0.0, true, nullptr); }, settings_.law);
 }
 
+Simulation::Simulation(SimulationState state, SimulationSettings settings)
+    : system_(std::move(state.system)),
+      settings_(std::move(settings)),
+      builder_(settings_.skin, law_is_frictional(settings_.law)),
+      lists_(std::move(state.lists)),
+      step_(state.step),
+      time_(static_cast<double>(state.step) * settings_.dt) {
+  builder_.restore(state.builder);
+}
+
 void Simulation::step(bool observe, std::vector<ContactRecord>* records) {
   std::visit([&](const auto& law) { step_with(law, observe || records, records); }, settings_.law);
 }

@@ -43,9 +43,21 @@ struct StepObservation {
   std::array<double, 2> applied_stress{0, 0};
 };
 
+// Everything the next step depends on, bit for bit: what a checkpoint holds.
+struct SimulationState {
+  System system;  // including forces and torques of the last step
+  NeighbourLists lists;  // pairs with their periodic shifts and springs
+  BuilderState builder;
+  std::int64_t step = 0;
+};
+
 class Simulation {
  public:
+  // Starts from `system`: builds the lists and computes the initial forces.
   Simulation(System system, SimulationSettings settings);
+  // Continues exactly where `state` was taken (no rebuild, no force evaluation).
+  Simulation(SimulationState state, SimulationSettings settings);
+  SimulationState state() const { return {system_, lists_, builder_.state(), step_}; }
 
   // One step. `observe`: measure contacts, energies and virial on this step.
   // `records`: also list every contact with its forces (implies observe).

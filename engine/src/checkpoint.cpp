@@ -1,0 +1,228 @@
+#include "checkpoint.h"
+
+#include <cstdio>
+
+#include "hdf5_io.h"
+#include "run_file.h"
+
+namespace jammap {
+
+namespace {
+
+using namespace h5;
+
+std::vector<double> flatten(const std::vector<Vec3>& v) {
+  std::vector<double> out;
+  out.reserve(3 * v.size());
+  for (const Vec3& x : v) out.insert(out.end(), {x.x, x.y, x.z});
+  return out;
+}
+
+std::vector<Vec3> unflatten(const std::vector<double>& flat) {
+  std::vector<Vec3> out(flat.size() / 3);
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = {flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]};
+  return out;
+}
+
+class StateWriter {
+ public:
+  explicit StateWriter(hid_t file) : file_(file) {}
+
+  void vectors(const std::string& name, const std::vector<Vec3>& v) {
+    const auto flat = flatten(v);
+    write_fixed<double>(file_, name, {v.size(), 3}, flat.data());
+  }
+  template <typename T>
+  void values(const std::string& name, const std::vector<T>& v) {
+    write_fixed<T>(file_, name, {v.size()}, v.data());
+  }
+  template <typename T>
+  void scalar(const std::string& name, T value) {
+    write_fixed<T>(file_, name, {}, &value);
+  }
+  void text(const std::string& name, const std::string& t) { write_string_dataset(file_, name, t); }
+
+ private:
+  hid_t file_;
+};
+
+class StateReader {
+ public:
+  explicit StateReader(const InputFile& in) : in_(in) {}
+
+  std::vector<Vec3> vectors(const std::string& name) { return unflatten(InputDataset(in_, name, {}).all<double>()); }
+  template <typename T>
+  std::vector<T> values(const std::string& name) {
+    return InputDataset(in_, name, {}).all<T>();
+  }
+  template <typename T>
+  T scalar(const std::string& name) {
+    const auto v = InputDataset(in_, name, {}).all<T>();
+    if (v.size() != 1) throw Failure(name + " is not a scalar");
+    return v[0];
+  }
+  std::string text(const std::string& name) {
+    const InputDataset d(in_, name, {});
+    const Handle type = checked(H5Dget_type(d.handle.get()), H5Tclose, "no type for", name);
+    std::string buffer(H5Tget_size(type.get()), '\0');
+    check(H5Dread(d.handle.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data()), "cannot read", name);
+    buffer.resize(std::strlen(buffer.c_str()));
+    return buffer;
+  }
+
+ private:
+  const InputFile& in_;
+};
+
+void write_pairs(StateWriter& w, const std::string& group, const PairList& list) {
+  std::vector<std::uint32_t> i, j;
+  std::vector<double> shift;
+  for (const Pair& p : list.pairs) {
+    i.push_back(p.i);
+    j.push_back(p.j);
+    shift.insert(shift.end(), {p.shift_x, p.shift_y});
+  }
+  w.values(group + "/i", i);
+  w.values(group + "/j", j);
+  w.values(group + "/shift", shift);
+  w.vectors(group + "/spring", list.spring);
+}
+
+PairList read_pairs(StateReader& r, const std::string& group) {
+  const auto i = r.values<std::uint32_t>(group + "/i");
+  const auto j = r.values<std::uint32_t>(group + "/j");
+  const auto shift = r.values<double>(group + "/shift");
+  if (j.size() != i.size() || shift.size() != 2 * i.size()) throw Failure(group + ": inconsistent pair arrays");
+  PairList list;
+  for (std::size_t k = 0; k < i.size(); ++k) list.pairs.push_back({i[k], j[k], shift[2 * k], shift[2 * k + 1]});
+  list.spring = r.vectors(group + "/spring");
+  if (!list.spring.empty() && list.spring.size() != i.size()) throw Failure(group + ": springs do not match pairs");
+  return list;
+}
+
+constexpr const char* kLists[3] = {"/lists/grain_grain", "/lists/grain_bottom", "/lists/grain_top"};
+
+}  // namespace
+
+std::string checkpoint_path_for(const std::string& output) {
+  const std::string ext = ".h5";
+  const bool has_ext = output.size() > ext.size() && output.compare(output.size() - ext.size(), ext.size(), ext) == 0;
+  return (has_ext ? output.substr(0, output.size() - ext.size()) : output) + ".state.h5";
+}
+
+void write_checkpoint(const std::string& path, const Checkpoint& c) {
+  quiet_hdf5();
+  try {
+    TemporaryFile temporary(path);
+    {
+      Handle file = create_file(temporary.path());
+      make_group(file.get(), "/system");
+      for (const char* list : kLists) make_group(file.get(), list);
+      make_group(file.get(), "/builder");
+      make_group(file.get(), "/run");
+      StateWriter w(file.get());
+      const System& s = c.simulation.system;
+      w.values<double>("/system/box", {s.box[0], s.box[1], s.box[2]});
+      w.values<double>("/system/diameters", {s.grain_diameter, s.plate_diameter});
+      w.scalar<double>("/system/grain_mass", s.grain_mass);
+      w.values<std::uint64_t>("/system/counts", {s.n_grains, s.n_bottom, s.n_top});
+      w.vectors("/system/position", s.position);
+      std::vector<std::int32_t> image;
+      for (const auto& im : s.image) image.insert(image.end(), im.begin(), im.end());
+      w.values("/system/image", image);
+      w.vectors("/system/velocity", s.velocity);
+      w.vectors("/system/angular_velocity", s.angular_velocity);
+      w.vectors("/system/force", s.force);
+      w.vectors("/system/torque", s.torque);
+      w.vectors("/system/top_reference", s.top_reference);
+      w.scalar<double>("/system/top_mass", s.top.mass);
+      w.values<std::int64_t>("/system/top_image", {s.top.motion.image[0], s.top.motion.image[1]});
+      w.values<double>("/system/top_motion", {s.top.motion.frac[0], s.top.motion.frac[1], s.top.motion.velocity[0],
+                                              s.top.motion.velocity[1], s.top.force[0], s.top.force[1]});
+      w.vectors("/system/top_drift", {s.top.drift_since_build});
+      const NeighbourLists& l = c.simulation.lists;
+      write_pairs(w, kLists[0], l.grain_grain);
+      write_pairs(w, kLists[1], l.grain_bottom);
+      write_pairs(w, kLists[2], l.grain_top);
+      w.vectors("/builder/position_at_build", c.simulation.builder.position_at_build);
+      w.scalar<double>("/builder/diameter_at_build", c.simulation.builder.diameter_at_build);
+      w.scalar<std::uint64_t>("/builder/builds", c.simulation.builder.builds);
+      w.scalar<std::int64_t>("/run/step", c.simulation.step);
+      w.scalar<double>("/run/last_moving_time", c.progress.last_moving_time);
+      w.text("/run/scene", c.scene.dump());
+      w.text("/run/origin", c.origin.dump());
+      w.values("/run/run_file_image", c.run_file_image);
+      // Written last: a reader that finds it knows everything before it is there.
+      w.scalar<std::int32_t>("/complete", 1);
+      if (!file.close()) throw Failure("cannot close " + temporary.path());
+    }
+    sync_to_disk(temporary.path());
+    if (std::rename(temporary.path().c_str(), path.c_str()) != 0)
+      throw Failure("cannot rename " + temporary.path() + " onto it: " + std::strerror(errno));
+    temporary.keep();
+  } catch (const Failure& e) {
+    throw RunFileError(path + ": " + e.what());
+  }
+}
+
+Checkpoint read_checkpoint(const std::string& path) {
+  quiet_hdf5();
+  try {
+    const InputFile in(path);
+    if (!in.has("/complete")) throw Failure("incomplete checkpoint");
+    StateReader r(in);
+    Checkpoint c;
+    System& s = c.simulation.system;
+    const auto box = r.values<double>("/system/box");
+    const auto diameters = r.values<double>("/system/diameters");
+    const auto counts = r.values<std::uint64_t>("/system/counts");
+    if (box.size() != 3 || diameters.size() != 2 || counts.size() != 3) throw Failure("malformed /system");
+    s.box = {box[0], box[1], box[2]};
+    s.grain_diameter = diameters[0];
+    s.plate_diameter = diameters[1];
+    s.grain_mass = r.scalar<double>("/system/grain_mass");
+    s.n_grains = counts[0];
+    s.n_bottom = counts[1];
+    s.n_top = counts[2];
+    s.position = r.vectors("/system/position");
+    const auto image = r.values<std::int32_t>("/system/image");
+    for (std::size_t k = 0; k + 2 < image.size(); k += 3) s.image.push_back({image[k], image[k + 1], image[k + 2]});
+    s.velocity = r.vectors("/system/velocity");
+    s.angular_velocity = r.vectors("/system/angular_velocity");
+    s.force = r.vectors("/system/force");
+    s.torque = r.vectors("/system/torque");
+    s.top_reference = r.vectors("/system/top_reference");
+    const std::size_t n = s.n_grains;
+    if (s.position.size() != s.n_particles() || s.image.size() != n || s.velocity.size() != n ||
+        s.angular_velocity.size() != n || s.force.size() != n || s.torque.size() != n || s.top_reference.size() != s.n_top)
+      throw Failure("particle arrays do not match /system/counts");
+    s.top.mass = r.scalar<double>("/system/top_mass");
+    const auto top_image = r.values<std::int64_t>("/system/top_image");
+    const auto motion = r.values<double>("/system/top_motion");
+    const auto drift = r.vectors("/system/top_drift");
+    if (top_image.size() != 2 || motion.size() != 6 || drift.size() != 1) throw Failure("malformed top plate state");
+    s.top.motion.image = {top_image[0], top_image[1]};
+    s.top.motion.frac = {motion[0], motion[1]};
+    s.top.motion.velocity = {motion[2], motion[3]};
+    s.top.force = {motion[4], motion[5]};
+    s.top.drift_since_build = drift[0];
+    c.simulation.lists.grain_grain = read_pairs(r, kLists[0]);
+    c.simulation.lists.grain_bottom = read_pairs(r, kLists[1]);
+    c.simulation.lists.grain_top = read_pairs(r, kLists[2]);
+    c.simulation.builder.position_at_build = r.vectors("/builder/position_at_build");
+    c.simulation.builder.diameter_at_build = r.scalar<double>("/builder/diameter_at_build");
+    c.simulation.builder.builds = r.scalar<std::uint64_t>("/builder/builds");
+    c.simulation.step = r.scalar<std::int64_t>("/run/step");
+    c.progress.last_moving_time = r.scalar<double>("/run/last_moving_time");
+    c.scene = nlohmann::json::parse(r.text("/run/scene"));
+    c.origin = nlohmann::json::parse(r.text("/run/origin"));
+    c.run_file_image = r.values<std::uint8_t>("/run/run_file_image");
+    return c;
+  } catch (const Failure& e) {
+    throw RunFileError(path + ": " + e.what());
+  } catch (const nlohmann::json::exception& e) {
+    throw RunFileError(path + ": stored JSON is invalid: " + e.what());
+  }
+}
+
+}  // namespace jammap

@@ -1,0 +1,90 @@
+// run(N + M) == run(N) + checkpoint + resume + run(M), bit for bit.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "checkpoint.h"
+#include "prepare.h"
+#include "protocol.h"
+#include "run_file.h"
+#include "test_support.h"
+
+namespace jammap {
+namespace {
+
+SimulationSettings sheared_settings(double mu) {
+  SimulationSettings s = testing::settings_for(testing::paper_contact(mu), 1e-4);
+  ProtocolSpec p;
+  p.kind = ProtocolKind::constant;
+  p.sigma = 0.5;
+  s.applied_stress = make_stress_protocol(p);
+  return s;
+}
+
+StateRecord small_packing() {
+  Scene scene;
+  scene.system.box = {6, 6, 5};
+  scene.system.phi = 0.62;
+  scene.prepare.t_grow = 1;
+  scene.prepare.t_relax_max = 1;
+  return prepare_packing(scene).state;
+}
+
+void expect_bitwise_equal(const System& a, const System& b) {
+  ASSERT_EQ(a.n_grains, b.n_grains);
+  for (std::size_t i = 0; i < a.n_grains; ++i) {
+    ASSERT_EQ(a.position[i], b.position[i]) << i;
+    ASSERT_EQ(a.velocity[i], b.velocity[i]) << i;
+    ASSERT_EQ(a.angular_velocity[i], b.angular_velocity[i]) << i;
+    ASSERT_EQ(a.force[i], b.force[i]) << i;
+  }
+  EXPECT_EQ(a.top.motion.frac, b.top.motion.frac);
+  EXPECT_EQ(a.top.motion.velocity, b.top.motion.velocity);
+}
+
+TEST(Checkpoint, ResumedRunIsBitwiseTheUninterruptedOne) {
+  const StateRecord start = small_packing();
+  const SimulationSettings settings = sheared_settings(0.8);
+  Simulation straight(System::from_record(start), settings);
+  for (int k = 0; k < 3000; ++k) straight.step();
+
+  Simulation first(System::from_record(start), settings);
+  for (int k = 0; k < 1700; ++k) first.step();
+  const std::string path = (std::filesystem::temp_directory_path() / "jammap_checkpoint_test.state.h5").string();
+  Checkpoint c{first.state(), {0.25}, {{"scene", 1}}, {{"source", "test"}}, {1, 2, 3}};
+  write_checkpoint(path, c);
+  Checkpoint back = read_checkpoint(path);
+  std::filesystem::remove(path);
+  EXPECT_EQ(back.progress.last_moving_time, 0.25);
+  EXPECT_EQ(back.scene, c.scene);
+  EXPECT_EQ(back.run_file_image, c.run_file_image);
+  Simulation resumed(std::move(back.simulation), settings);
+  EXPECT_EQ(resumed.step_count(), 1700);
+  for (int k = 0; k < 1300; ++k) resumed.step();
+  expect_bitwise_equal(straight.system(), resumed.system());
+  EXPECT_EQ(straight.neighbour_builds(), resumed.neighbour_builds());
+}
+
+TEST(Checkpoint, MissingOrIncompleteFileIsRejected) {
+  EXPECT_THROW(read_checkpoint("/nonexistent/run.state.h5"), RunFileError);
+  const std::string junk = (std::filesystem::temp_directory_path() / "jammap_junk.state.h5").string();
+  std::FILE* f = std::fopen(junk.c_str(), "w");
+  std::fputs("junk", f);
+  std::fclose(f);
+  try {
+    read_checkpoint(junk);
+    ADD_FAILURE() << "accepted junk";
+  } catch (const RunFileError& e) {
+    EXPECT_NE(std::string(e.what()).find(junk), std::string::npos);
+  }
+  std::filesystem::remove(junk);
+}
+
+TEST(Checkpoint, PathNextToOutput) {
+  EXPECT_EQ(checkpoint_path_for("runs/a.h5"), "runs/a.state.h5");
+  EXPECT_EQ(checkpoint_path_for("a"), "a.state.h5");
+}
+
+}  // namespace
+}  // namespace jammap
