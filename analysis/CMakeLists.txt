@@ -6,7 +6,16 @@ add_library(jammap_analysis STATIC
   src/command_line.cpp
   src/repro.cpp
   src/repro_command.cpp
-  src/stub_commands.cpp
+  src/run_data.cpp
+  src/classify.cpp
+  src/classify_command.cpp
+  src/contacts.cpp
+  src/contacts_command.cpp
+  src/fit.cpp
+  src/fit_command.cpp
+  src/statistics.cpp
+  src/phase.cpp
+  src/phase_command.cpp
 )
 target_include_directories(jammap_analysis PUBLIC src)
 target_link_libraries(jammap_analysis PUBLIC jammap_engine GSL::gsl)

@@ -16,3 +16,11 @@ endif()
 # Stability and trust tests that drive the jamsim executable.
 add_test(NAME stability.kill_and_resume
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stability/kill_and_resume.sh $<TARGET_FILE:jamsim>)
+
+file(GLOB JAMMAP_STABILITY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/stability/*.cpp)
+add_executable(stability_tests ${JAMMAP_STABILITY_TESTS})
+target_include_directories(stability_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit)
+target_link_libraries(stability_tests PRIVATE jammap_engine GTest::gtest GTest::gtest_main)
+target_compile_definitions(stability_tests PRIVATE JAMSIM_EXE="$<TARGET_FILE:jamsim>")
+add_dependencies(stability_tests jamsim)
+gtest_discover_tests(stability_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS stability)

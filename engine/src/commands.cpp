@@ -1,6 +1,7 @@
 #include "commands.h"
 
 #include <chrono>
+#include <cstdlib>
 #include <csignal>
 #include <cerrno>
 #include <cstdio>
@@ -83,6 +84,11 @@ StateRecord starting_state(const Scene& scene, const std::string& from, nlohmann
         throw RunFileError(from + ": box differs from the scene's system.box[" + std::to_string(a) + "] (" +
                            std::to_string(state.box[a]) + " vs " + std::to_string(scene.system.box[a]) + ")");
     if (state.grain_diameter != 1.0) throw RunFileError(from + ": grains are not at full diameter D = 1");
+    for (std::size_t i = 0; i < state.position.size(); ++i)
+      for (int a = 0; a < 3; ++a)
+        if (!std::isfinite(state.position[i][a]) || !std::isfinite(state.velocity[i][a]) ||
+            !std::isfinite(state.angular_velocity[i][a]))
+          throw RunFileError(from + ": grain " + std::to_string(i) + " has a non-finite position or velocity");
   }
   if (scene.plates.top_mass > 0) state.top_mass = scene.plates.top_mass;
   state.step = 0;
@@ -126,8 +132,8 @@ void remove_stale_temporaries(const std::string& path) {
 // Re-creates the output written before the checkpoint, call for call in the order the
 // run made them (series row before snapshot at the same step), so that the resumed
 // file is the one an uninterrupted run writes.
-void replay(const std::vector<std::uint8_t>& image, const std::string& output, const Scene& scene,
-            RunFileWriter& writer) {
+void replay(const std::vector<std::uint8_t>& image, const StateRecord& plates, const std::string& output,
+            const Scene& scene, RunFileWriter& writer) {
   const std::string scratch = output + ".replay.tmp." + std::to_string(::getpid());
   {
     std::ofstream out(scratch, std::ios::binary);
@@ -143,7 +149,7 @@ void replay(const std::vector<std::uint8_t>& image, const std::string& output, c
   }
   std::filesystem::remove(scratch);
   writer.write_parameters(scene_to_json(scene), scene.system.seed);
-  writer.write_plates(history.plates);
+  writer.write_plates(plates);
   std::size_t row = 0, snap = 0;
   while (row < history.series.size() || snap < history.snapshots.size()) {
     const bool series_next = snap == history.snapshots.size() ||
@@ -185,7 +191,9 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
     Checkpoint checkpoint = read_checkpoint(checkpoint_path);
     if (checkpoint.scene != effective_scene)
       throw std::invalid_argument(checkpoint_path + ": checkpoint of a different scene; remove it to start afresh");
-    replay(checkpoint.run_file_image, output, scene, writer);
+    // The plates are static: the checkpointed system has them as the run began.
+    const StateRecord plates = checkpoint.simulation.system.to_record(0, 0.0);
+    replay(checkpoint.run_file_image, plates, output, scene, writer);
     origin = std::move(checkpoint.origin);
     origin["resumed_at_step"] = checkpoint.simulation.step;
     progress = checkpoint.progress;
@@ -207,6 +215,11 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
   const std::int64_t checkpoint_every =
       scene.output.checkpoint_interval > 0 ? steps_for(scene.output.checkpoint_interval, dt) : 0;
 
+  // Testing hook: JAMMAP_FAULT_NAN_AT_STEP=k poisons grain 0's velocity at step k, so
+  // that the failure path (exit 3, checkpoint kept) can be tested end to end.
+  const char* fault = std::getenv("JAMMAP_FAULT_NAN_AT_STEP");
+  const std::int64_t fault_step = fault ? std::atoll(fault) : -1;
+
   const auto run_start = WallClock::now();
   const std::int64_t first_step = sim.step_count() + 1;
   ProgressLine progress_line("run", scene.stop.t_max);
@@ -217,6 +230,7 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
     const bool series = k % series_every == 0 || last;
     const bool snapshot = (snapshot_every > 0 && k % snapshot_every == 0) || last;
     contacts.clear();
+    if (k == fault_step && sim.system().n_grains > 0) sim.mutable_system().velocity[0].x = NAN;
     sim.step(series, snapshot ? &contacts : nullptr);
     progress_line.update(sim.time(), k - first_step + 1);
     if (series || snapshot) {

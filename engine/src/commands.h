@@ -4,14 +4,10 @@
 #include <stdexcept>
 #include <string>
 
+#include "numerical_error.h"
 #include "scene.h"
 
 namespace jammap {
-
-// A NaN or Inf in the state: exit code 3. The message names step, particle and quantity.
-struct NumericalError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 // `jamsim prepare`: frictionless inflation and relaxation -> packing file.
 void prepare_command(const Scene& scene, const std::string& output);

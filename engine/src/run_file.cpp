@@ -688,14 +688,13 @@ RunHistory read_history(const std::string& path) {
   return guarded_read(path, [&] {
     const InputFile in(path);
     RunHistory h;
-    const hsize_t frames = snapshot_count(in);
-    read_grains(in, 0, frames, h.plates);  // the grain count numbers the plate spheres
-    read_plates(in, 0, frames, h.plates);
-    const InputDataset pairs(in, "/connectivity/contacts/value", {});
-    const InputDataset normal(in, "/observables/contacts/normal_force/value", {});
-    const InputDataset tangential(in, "/observables/contacts/tangential_force/value", {});
-    const auto counts = InputDataset(in, "/observables/contacts/count/value", {frames}).all<std::int64_t>();
+    // A run checkpointed before its first snapshot has series rows only.
+    const hsize_t frames = in.has(grains("position/value")) ? snapshot_count(in) : 0;
     for (hsize_t f = 0; f < frames; ++f) {
+      const InputDataset pairs(in, "/connectivity/contacts/value", {});
+      const InputDataset normal(in, "/observables/contacts/normal_force/value", {});
+      const InputDataset tangential(in, "/observables/contacts/tangential_force/value", {});
+      const auto counts = InputDataset(in, "/observables/contacts/count/value", {frames}).all<std::int64_t>();
       StateRecord s;
       read_grains(in, f, frames, s);
       if (in.has(kTopPlate)) s.top = read_motion(in, f, frames);

@@ -71,10 +71,8 @@ class RunFileWriter {
 // The last snapshot of a packing or run file, with plates. Throws RunFileError.
 StateRecord read_final_state(const std::string& path);
 // Everything a run file holds over time, for replaying it into a new writer
-// (resuming from a checkpoint). `plates`: the first snapshot with the plates, as
-// write_plates wants it.
+// (resuming from a checkpoint). A file without snapshots has series rows only.
 struct RunHistory {
-  StateRecord plates;
   std::vector<SeriesRow> series;
   std::vector<StateRecord> snapshots;
   std::vector<std::vector<ContactRecord>> contacts;  // per snapshot

@@ -1,6 +1,9 @@
 #include "simulation.h"
 
+#include "numerical_error.h"
+
 #include <stdexcept>
+#include <string>
 #include <variant>
 
 namespace jammap {
@@ -37,7 +40,11 @@ Simulation::Simulation(SimulationState state, SimulationSettings settings)
 }
 
 void Simulation::step(bool observe, std::vector<ContactRecord>* records) {
-  std::visit([&](const auto& law) { step_with(law, observe || records, records); }, settings_.law);
+  try {
+    std::visit([&](const auto& law) { step_with(law, observe || records, records); }, settings_.law);
+  } catch (const NumericalError& e) {
+    throw NumericalError("step " + std::to_string(step_ + 1) + ": " + e.what());
+  }
 }
 
 template <class Law>

@@ -68,6 +68,8 @@ class Simulation {
   const StepObservation& last_observation() const { return observation_; }
 
   const System& system() const { return system_; }
+  // Direct access for tests and the fault-injection hook of the run loop.
+  System& mutable_system() { return system_; }
   // For preparation: change the grain diameter between steps (inflation).
   void set_grain_diameter(double d) { system_.grain_diameter = d; }
   // For preparation: release (or hold) the top plate between steps.

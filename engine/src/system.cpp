@@ -1,6 +1,9 @@
 #include "system.h"
 
 #include <cmath>
+#include <string>
+
+#include "numerical_error.h"
 
 namespace jammap {
 
@@ -9,12 +12,22 @@ namespace {
 Vec3 to_vec(const Triple& t) { return {t[0], t[1], t[2]}; }
 Triple to_triple(const Vec3& v) { return {v.x, v.y, v.z}; }
 
-// Wrap one coordinate into [0, l). Subtracting or adding l is exact for the
-// small excursions between neighbour builds (Sterbenz), so no drift is introduced.
+// Wrap one coordinate into [0, l). For the small excursions between neighbour
+// builds this subtracts or adds l once, which is exact (Sterbenz): no drift.
+// Callers guarantee |x| is within a few box lengths (see check_in_reach).
 double wrap(double x, double l, std::int32_t& image) {
   while (x >= l) { x -= l; ++image; }
   while (x < 0) { x += l; --image; }
   return x;
+}
+
+// A position that is not finite, or further than a few boxes away, means the
+// integration has broken down (or the input is corrupt): stop before wrapping it.
+void check_in_reach(const Vec3& p, const Triple& box, std::size_t i) {
+  const bool ok = std::isfinite(p.z) && std::abs(p.x) < 4 * box[0] && std::abs(p.y) < 4 * box[1];
+  if (!ok)
+    throw NumericalError("particle " + std::to_string(i) + ": position is not finite or ran away (" +
+                         std::to_string(p.x) + ", " + std::to_string(p.y) + ", " + std::to_string(p.z) + ")");
 }
 
 }  // namespace
@@ -31,6 +44,7 @@ void System::place_top_plate() {
 }
 
 void System::wrap_into_box() {
+  for (std::size_t i = 0; i < n_grains; ++i) check_in_reach(position[i], box, i);
   for (std::size_t i = 0; i < n_grains; ++i) {
     position[i].x = wrap(position[i].x, box[0], image[i][0]);
     position[i].y = wrap(position[i].y, box[1], image[i][1]);

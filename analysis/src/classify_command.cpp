@@ -1,0 +1,88 @@
+// jamana classify RUN.h5 [--block-time τ] [--arrest-displacement D] ... [-o FILE] [--human]
+#include <cmath>
+#include <sstream>
+
+#include "classify.h"
+#include "classify_run.h"
+#include "command_line.h"
+#include "commands.h"
+#include "run_data.h"
+
+namespace jammap::analysis {
+namespace {
+
+// The plate displacement along the mean applied stress: the direction in which
+// flow is driven. Without any applied stress, x.
+std::vector<double> driven_displacement(const PlateSeries& s) {
+  double sx = 0, sy = 0;
+  for (const auto& stress : s.applied_stress) {
+    sx += stress[0];
+    sy += stress[1];
+  }
+  const double norm = std::hypot(sx, sy);
+  const double ex = norm > 0 ? sx / norm : 1.0, ey = norm > 0 ? sy / norm : 0.0;
+  std::vector<double> along(s.displacement.size());
+  for (std::size_t i = 0; i < along.size(); ++i) along[i] = ex * s.displacement[i][0] + ey * s.displacement[i][1];
+  return along;
+}
+
+}  // namespace
+
+nlohmann::json parameters_json(const RunParameters& p) {
+  return {{"sigma", p.sigma}, {"mu", p.mu}, {"phi", p.phi},
+          {"phi_achieved", p.phi_achieved ? nlohmann::json(*p.phi_achieved) : nlohmann::json(nullptr)},
+          {"seed", p.seed},   {"gap", p.box[2]}, {"protocol", p.protocol}};
+}
+
+std::map<std::string, double> classify_option_defaults() {
+  const ClassifyThresholds d;
+  return {{"block-time", d.block_time},         {"arrest-displacement", d.arrest_displacement},
+          {"arrest-hold", d.arrest_hold},       {"flow-velocity", d.flow_velocity},
+          {"steady-ratio", d.steady_ratio},     {"steady-duration", d.steady_duration},
+          {"slip-strain", d.slip_strain}};
+}
+
+ClassifyThresholds classify_thresholds(const CommandLine& cli) {
+  ClassifyThresholds th;
+  th.block_time = cli.number("block-time");
+  th.arrest_displacement = cli.number("arrest-displacement");
+  th.arrest_hold = cli.number("arrest-hold");
+  th.flow_velocity = cli.number("flow-velocity");
+  th.steady_ratio = cli.number("steady-ratio");
+  th.steady_duration = cli.number("steady-duration");
+  th.slip_strain = cli.number("slip-strain");
+  if (th.block_time <= 0 || th.arrest_displacement <= 0 || th.arrest_hold <= 0 || th.flow_velocity <= 0 ||
+      th.steady_ratio < 1 || th.steady_duration < 0 || th.slip_strain < 0) {
+    throw UsageError("classify thresholds must be > 0 (steady-ratio >= 1)");
+  }
+  return th;
+}
+
+Classification classify_run_file(const std::string& path, const ClassifyThresholds& th, RunParameters& parameters) {
+  parameters = read_run_parameters(path);
+  const PlateSeries s = read_plate_series(path);
+  return classify_regime(s.time, driven_displacement(s), parameters.box[2], th);
+}
+
+int classify_command(const std::vector<std::string>& args) {
+  const CommandLine cli(args, classify_option_defaults());
+  if (cli.positional().size() != 1) {
+    throw UsageError("classify: expected one run file, got " + std::to_string(cli.positional().size()));
+  }
+  const ClassifyThresholds th = classify_thresholds(cli);
+  const std::string& path = cli.positional()[0];
+  RunParameters p;
+  const Classification c = classify_run_file(path, th, p);
+
+  nlohmann::json out = c.to_json();
+  out["file"] = path;
+  out["parameters"] = parameters_json(p);
+  out["thresholds"] = th.to_json();
+  std::ostringstream human;
+  human << path << ": " << regime_name(c.regime) << (c.censored ? " (censored)" : "") << "  [sigma=" << p.sigma
+        << " mu=" << p.mu << " phi=" << p.phi << " seed=" << p.seed << "]\n  " << c.reason << "\n";
+  emit(cli, out, human.str());
+  return 0;
+}
+
+}  // namespace jammap::analysis

@@ -1,0 +1,185 @@
+// jamana fit TABLE.csv --law residual_strain|jam_time [--bootstrap N] [--seed S]
+// TABLE: a header naming columns phi, value and error, optionally seed. With a
+// seed column, rows are single runs: points are per-φ means with standard errors,
+// and the bootstrap resamples seeds within each φ. Without it, the bootstrap is
+// parametric (value + error × normal deviate).
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <random>
+#include <sstream>
+
+#include "command_line.h"
+#include "commands.h"
+#include "fit.h"
+#include "hdf5_handle.h"
+
+namespace jammap::analysis {
+namespace {
+
+struct Row {
+  double phi = 0, value = 0, error = 0;
+  bool has_error = false;
+};
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> cells;
+  std::stringstream in(line);
+  for (std::string cell; std::getline(in, cell, ',');) {
+    cell.erase(0, cell.find_first_not_of(" \t\r"));
+    cell.erase(cell.find_last_not_of(" \t\r") + 1);
+    cells.push_back(cell);
+  }
+  return cells;
+}
+
+// Rows grouped by φ (one group per row without seeds).
+std::vector<std::vector<Row>> read_table(const std::string& path, bool& per_seed) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open (expected a CSV table with columns phi,value,error)");
+  std::string line;
+  std::vector<std::string> header;
+  while (header.empty() && std::getline(in, line)) {
+    if (!line.empty() && line[0] != '#') header = split(line);
+  }
+  auto column = [&](const std::string& name) -> long {
+    const auto it = std::find(header.begin(), header.end(), name);
+    return it == header.end() ? -1 : it - header.begin();
+  };
+  const long phi = column("phi"), value = column("value"), error = column("error"), seed = column("seed");
+  if (phi < 0 || value < 0 || (error < 0 && seed < 0)) {
+    throw InputError(path + ": expected a header with columns phi, value and error (or seed)");
+  }
+  per_seed = seed >= 0;
+  std::map<double, std::vector<Row>> by_phi;
+  std::vector<std::vector<Row>> single;
+  for (int number = 2; std::getline(in, line); ++number) {
+    if (line.empty() || line[0] == '#') continue;
+    const auto cells = split(line);
+    auto number_at = [&](long k) {
+      try {
+        std::size_t used = 0;
+        const double x = std::stod(cells.at(static_cast<std::size_t>(k)), &used);
+        if (used == cells[static_cast<std::size_t>(k)].size() && std::isfinite(x)) return x;
+      } catch (const std::exception&) {
+      }
+      throw InputError(path + ": line " + std::to_string(number) + ": expected a number in column " +
+                       header[static_cast<std::size_t>(k)]);
+    };
+    Row r;
+    r.phi = number_at(phi);
+    r.value = number_at(value);
+    if (error >= 0) r.error = number_at(error), r.has_error = true;
+    if (per_seed) by_phi[r.phi].push_back(r);
+    else single.push_back({r});
+  }
+  if (per_seed) for (auto& [key, rows] : by_phi) single.push_back(rows);
+  if (single.empty()) throw InputError(path + ": no data rows (expected at least 4 points)");
+  return single;
+}
+
+// One point per group: the mean and its standard error over seeds, or the row itself.
+std::vector<FitPoint> points_of(const std::vector<std::vector<Row>>& groups, bool per_seed) {
+  std::vector<FitPoint> points;
+  for (const auto& rows : groups) {
+    if (!per_seed) {
+      points.push_back({rows[0].phi, rows[0].value, rows[0].error});
+      continue;
+    }
+    double mean = 0;
+    for (const Row& r : rows) mean += r.value;
+    mean /= static_cast<double>(rows.size());
+    double var = 0;
+    for (const Row& r : rows) var += (r.value - mean) * (r.value - mean);
+    const double n = static_cast<double>(rows.size());
+    double error = rows.size() > 1 ? std::sqrt(var / (n - 1) / n) : 0;
+    // One seed (or identical seeds): fall back on the rows' own errors.
+    if (!(error > 0) && rows[0].has_error) error = rows[0].error / std::sqrt(n);
+    points.push_back({rows[0].phi, mean, error});
+  }
+  return points;
+}
+
+}  // namespace
+
+int fit_command(const std::vector<std::string>& args) {
+  const CommandLine cli(args, {{"bootstrap", 200}, {"seed", 1}}, {{"law", ""}});
+  if (cli.positional().size() != 1) throw UsageError("fit: expected one CSV table");
+  const auto law = fit_law_from_name(cli.text("law"));
+  if (!law) throw UsageError("--law: expected residual_strain or jam_time, got \"" + cli.text("law") + "\"");
+  const auto replicas = static_cast<int>(cli.number("bootstrap"));
+  if (replicas < 0) throw UsageError("--bootstrap: expected >= 0");
+  const std::string& path = cli.positional()[0];
+  bool per_seed = false;
+  const auto groups = read_table(path, per_seed);
+  const std::vector<FitPoint> points = points_of(groups, per_seed);
+  const FitResult best = fit_law(*law, points);
+
+  nlohmann::json out = best.to_json();
+  out["file"] = path;
+  out["law"] = fit_law_name(*law);
+  out["model"] = *law == FitLaw::ResidualStrain ? "eps_r = a (phi_j3 - phi)^b for phi < phi_j3, 0 above"
+                                                : "t_jam = A (phi - phi_j1)^(-nu) for phi > phi_j1";
+  out["points"] = points.size();
+  out["errors_are"] = "standard errors from the inverse of J^T W J with W = 1/error^2 (not rescaled by chi2/dof)";
+  // Bootstrap: the spread of refitted parameters, a check on the linearised errors.
+  if (best.ok && replicas > 0) {
+    std::mt19937_64 rng(static_cast<std::uint64_t>(cli.number("seed")));
+    std::normal_distribution<double> gauss(0, 1);
+    std::vector<std::vector<double>> samples(best.values.size());
+    int failed = 0;
+    for (int r = 0; r < replicas; ++r) {
+      std::vector<FitPoint> resampled;
+      if (per_seed) {
+        std::vector<std::vector<Row>> drawn;
+        for (const auto& rows : groups) {
+          std::uniform_int_distribution<std::size_t> pick(0, rows.size() - 1);
+          std::vector<Row> copy;
+          for (std::size_t k = 0; k < rows.size(); ++k) copy.push_back(rows[pick(rng)]);
+          drawn.push_back(copy);
+        }
+        resampled = points_of(drawn, true);
+      } else {
+        resampled = points;
+        for (FitPoint& pt : resampled) pt.value += pt.error * gauss(rng);
+      }
+      const FitResult refit = fit_law(*law, resampled);
+      if (!refit.ok) {
+        ++failed;
+        continue;
+      }
+      for (std::size_t i = 0; i < refit.values.size(); ++i) samples[i].push_back(refit.values[i]);
+    }
+    nlohmann::json boot{{"replicas", replicas}, {"failed", failed},
+                        {"kind", per_seed ? "resampling seeds within each phi" : "parametric (value + error * N(0,1))"}};
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      auto& s = samples[i];
+      if (s.size() < 2) continue;
+      std::sort(s.begin(), s.end());
+      double mean = 0;
+      for (const double v : s) mean += v;
+      mean /= static_cast<double>(s.size());
+      double var = 0;
+      for (const double v : s) var += (v - mean) * (v - mean);
+      auto quantile = [&](double q) { return s[static_cast<std::size_t>(q * static_cast<double>(s.size() - 1))]; };
+      boot[best.names[i]] = {{"std", std::sqrt(var / static_cast<double>(s.size() - 1))},
+                             {"p16", quantile(0.16)}, {"p84", quantile(0.84)}};
+    }
+    out["bootstrap"] = boot;
+  }
+  std::ostringstream human;
+  human << path << ": " << fit_law_name(*law) << " fit ";
+  if (best.ok) {
+    for (std::size_t i = 0; i < best.names.size(); ++i) {
+      human << best.names[i] << " = " << best.values[i] << " +- " << best.errors[i] << "  ";
+    }
+    human << "chi2/dof = " << (best.dof > 0 ? best.chi2 / best.dof : 0.0) << "\n";
+  } else {
+    human << "FAILED: " << best.failure << "\n";
+  }
+  emit(cli, out, human.str());
+  return best.ok ? 0 : 1;
+}
+
+}  // namespace jammap::analysis

@@ -1,0 +1,159 @@
+// The jamana executable: exit codes, one-line errors for bad input, atomic -o,
+// and classify on short real jamsim runs at a dense and a dilute φ.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "synthetic_run.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+Result run(const std::string& arguments) {
+  const fs::path err_file = fs::temp_directory_path() / ("jamana_cli_err_" + std::to_string(::getpid()));
+  const std::string command = std::string(JAMANA_EXE) + " " + arguments + " 2>" + err_file.string();
+  Result r;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  std::array<char, 4096> buffer{};
+  for (std::size_t n; (n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0;) r.out.append(buffer.data(), n);
+  const int status = ::pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream in(err_file);
+  r.err.assign(std::istreambuf_iterator<char>(in), {});
+  fs::remove(err_file);
+  return r;
+}
+
+// Exactly one line, naming the file.
+void expect_one_line_naming(const Result& r, const std::string& name) {
+  EXPECT_EQ(r.code, 2) << r.err;
+  ASSERT_FALSE(r.err.empty());
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find(name), std::string::npos) << r.err;
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("jamana_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::create_directories(dir_);
+    jammap::testing::SyntheticRun spec;
+    spec.t_max = 20;
+    spec.displacement = [](double t) { return 0.3 * (1 - std::exp(-t)); };
+    jammap::testing::write_synthetic_run(path("run.h5"), spec);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  fs::path dir_;
+};
+
+TEST_F(Cli, NotAnHdf5File) {
+  std::ofstream(path("text.h5")) << "hello\n";
+  const Result r = run("classify " + path("text.h5"));
+  expect_one_line_naming(r, "text.h5");
+  EXPECT_NE(r.err.find("not an HDF5 file"), std::string::npos);
+}
+
+TEST_F(Cli, TruncatedFile) {
+  const auto size = fs::file_size(path("run.h5"));
+  fs::copy_file(path("run.h5"), path("cut.h5"));
+  fs::resize_file(path("cut.h5"), size / 2);
+  expect_one_line_naming(run("classify " + path("cut.h5")), "cut.h5");
+  expect_one_line_naming(run("repro " + path("run.h5") + " " + path("cut.h5")), "cut.h5");
+}
+
+TEST_F(Cli, MissingDataset) {
+  // A packing-like file: no /observables series.
+  {
+    jammap::RunFileWriter writer(path("bare.h5"), "run");
+    writer.write_parameters(jammap::testing::synthetic_scene({}), 1);
+    writer.append_snapshot(jammap::testing::tiny_state(0), {});
+    writer.commit();
+  }
+  const Result r = run("classify " + path("bare.h5"));
+  expect_one_line_naming(r, "bare.h5");
+  EXPECT_NE(r.err.find("missing dataset /observables/plate_position/value"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, EmptyList) {
+  std::ofstream(path("runs.txt")) << "# no runs yet\n";
+  const Result r = run("phase --list " + path("runs.txt"));
+  expect_one_line_naming(r, "runs.txt");
+  EXPECT_EQ(run("phase").code, 2);
+}
+
+TEST_F(Cli, UnknownOptionAndMissingArguments) {
+  EXPECT_EQ(run("classify " + path("run.h5") + " --no-such-flag 1").code, 2);
+  EXPECT_EQ(run("repro " + path("run.h5")).code, 2);
+  EXPECT_EQ(run("no-such-command").code, 2);
+}
+
+TEST_F(Cli, ReproExitCodes) {
+  fs::copy_file(path("run.h5"), path("copy.h5"));
+  const Result same = run("repro " + path("run.h5") + " " + path("copy.h5"));
+  EXPECT_EQ(same.code, 0) << same.err;
+  EXPECT_TRUE(nlohmann::json::parse(same.out)["identical"].get<bool>());
+  jammap::testing::SyntheticRun other;
+  other.t_max = 20;
+  other.displacement = [](double t) { return 0.3 * (1 - std::exp(-t)) + (t > 10 ? 1e-12 : 0); };
+  jammap::testing::write_synthetic_run(path("other.h5"), other);
+  const Result differ = run("repro " + path("run.h5") + " " + path("other.h5"));
+  EXPECT_EQ(differ.code, 1);
+  const auto j = nlohmann::json::parse(differ.out);
+  EXPECT_EQ(j["first_difference"]["path"], "/observables/plate_position/value");
+  EXPECT_EQ(j["first_difference"]["index"], nlohmann::json({1001, 0}));
+}
+
+TEST_F(Cli, OutputFileIsWrittenWholeAndHoldsTheThresholds) {
+  const Result r = run("classify " + path("run.h5") + " --slip-strain 0.01 -o " + path("out.json"));
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(r.out.empty());
+  std::ifstream in(path("out.json"));
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["regime"], "Slip & Jam");
+  EXPECT_DOUBLE_EQ(j["thresholds"]["slip_strain"].get<double>(), 0.01);
+  for (const auto& entry : fs::directory_iterator(dir_)) {
+    EXPECT_EQ(entry.path().string().find(".tmp."), std::string::npos) << entry.path();
+  }
+}
+
+// Real engine runs (draft fidelity, 8 x 8 x 8, 20 τ; ~4 s together on one core):
+// a dense packing responds elastically, a dilute one flows.
+TEST(CliRealRuns, DenseJamsAndDiluteFlows) {
+  const fs::path dir = fs::temp_directory_path() / "jamana_real_runs";
+  fs::create_directories(dir);
+  auto simulate = [&](double phi) {
+    const fs::path scene = dir / ("phi" + std::to_string(phi) + ".json");
+    const fs::path out = dir / ("phi" + std::to_string(phi) + ".h5");
+    std::ofstream(scene) << nlohmann::json{{"fidelity", "draft"},
+                                           {"system", {{"phi", phi}, {"seed", 1}}},
+                                           {"contact", {{"mu", 0.8}}},
+                                           {"protocol", {{"type", "constant"}, {"sigma", 0.5}}},
+                                           {"stop", {{"t_max", 20}}}}
+                                .dump();
+    const std::string command = std::string(JAMSIM_EXE) + " run " + scene.string() + " -o " + out.string() + " 2>/dev/null";
+    EXPECT_EQ(std::system(command.c_str()), 0);
+    const Result r = run("classify " + out.string());
+    EXPECT_EQ(r.code, 0) << r.err;
+    return nlohmann::json::parse(r.out);
+  };
+  const auto dense = simulate(0.655);
+  EXPECT_EQ(dense["regime"], "Jam") << dense["reason"];
+  const auto dilute = simulate(0.56);
+  EXPECT_EQ(dilute["regime"], "Flow") << dilute["reason"];
+  EXPECT_TRUE(dilute["censored"].get<bool>());
+  fs::remove_all(dir);
+}
+
+}  // namespace

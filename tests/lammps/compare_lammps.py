@@ -1,0 +1,561 @@
+#!/usr/bin/python3
+"""Validation of jamsim against LAMMPS (pair_style gran/hooke/history).
+
+Builds the same scenes in jamsim and in LAMMPS, runs both, compares, prints a table
+and exits non-zero on failure (docs/validation.md explains the figures):
+
+  (a) head-on frictional collision of two grains: forces step by step, restitution;
+  (b) oblique frictional collision with spin (sliding and sticking phases);
+  (c) a jamsim-prepared frictional packing between rough plates, exported to a
+      LAMMPS data file with %.17g, sheared at sigma = 0.5: per-grain forces and
+      torques at the first steps, then the step at which trajectories part at
+      round-off thresholds.
+
+Usage: compare_lammps.py --jamsim PATH [--lmp lmp] [--workdir DIR] [--steps N]
+Exits 0 with 'SKIPPED: lmp not found' only when LAMMPS is not installed.
+"""
+import argparse
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+import h5py
+import numpy as np
+
+# ---- parameters shared by every scene (physics.md §1, the paper's values) ------------
+K_N = 2.0e5
+KT_OVER_KN = 2.0 / 7.0
+GAMMA_N = 50.0
+GAMMA_T = 0.0
+DT = 1.0e-4
+SKIN = 0.2
+
+# ---- tolerances (docs/validation.md) ----------------------------------------------------
+FORCE_TOL = 1e-9          # relative force / torque agreement at the first steps
+FIRST_STEPS = 10          # steps of (c) compared force by force
+COLLISION_TOL = 1e-9      # (a), (b): relative agreement of force, torque, velocities
+RESTITUTION_TOL = 1e-9    # |e_jamsim - e_lammps|
+E_ANALYTIC = 0.883133     # physics.md §2 (contact ends at delta = 0)
+E_DISCRETISATION = 5e-3   # first-order error of the half-step dashpot at dt = 1e-4
+THRESHOLDS = (1e-10, 1e-6, 1e-3)
+EARLIEST_1E10 = 100       # (c): trajectories must agree to 1e-10 for at least this many steps
+
+
+def fmt(x):
+    return "%.17g" % x
+
+
+class Failure(Exception):
+    pass
+
+
+# ---- running the codes ----------------------------------------------------------------
+
+def run(cmd, cwd, log):
+    with open(os.path.join(cwd, log), "w") as out:
+        p = subprocess.run(cmd, cwd=cwd, stdout=out, stderr=subprocess.STDOUT)
+    if p.returncode != 0:
+        with open(os.path.join(cwd, log)) as f:
+            tail = f.read()[-3000:]
+        raise Failure("command failed (%d): %s\n%s" % (p.returncode, " ".join(cmd), tail))
+
+
+def contact_json(mu):
+    return {"k_n": K_N, "kt_over_kn": KT_OVER_KN, "gamma_n": GAMMA_N, "gamma_t": GAMMA_T, "mu": mu,
+            "cap": "total", "rotation": "project"}
+
+
+def jamsim_run(args, wd, name, scene, packing=None):
+    path = os.path.join(wd, name + ".json")
+    with open(path, "w") as f:
+        json.dump(scene, f, indent=1)
+    cmd = [args.jamsim, "run", path, "-o", name + ".h5"]
+    if packing:
+        cmd[3:3] = ["--from", packing]
+    run(cmd, wd, name + ".log")
+    return os.path.join(wd, name + ".h5")
+
+
+def lammps_run(args, wd, name, script):
+    path = os.path.join(wd, name + ".in")
+    with open(path, "w") as f:
+        f.write(script)
+    run([args.lmp, "-in", name + ".in", "-log", name + ".lmplog", "-screen", "none", "-nocite"], wd,
+        name + ".out")
+
+
+def read_dump(path, columns):
+    """LAMMPS text dump (sorted by id) -> {step: array [n_atoms, len(columns)]}."""
+    frames = {}
+    with open(path) as f:
+        lines = f.read().split("\n")
+    k = 0
+    while k < len(lines):
+        if lines[k].startswith("ITEM: TIMESTEP"):
+            step = int(lines[k + 1])
+            n = int(lines[k + 3])
+            head = lines[k + 8].split()[2:]
+            idx = [head.index(c) for c in columns]
+            rows = np.array([[float(x) for x in lines[k + 9 + a].split()] for a in range(n)])
+            frames[step] = rows[:, idx]
+            k += 9 + n
+        else:
+            k += 1
+    return frames
+
+
+class JamsimRun:
+    """Snapshots of a jamsim run file, as numpy arrays indexed by snapshot."""
+
+    def __init__(self, path):
+        with h5py.File(path, "r") as f:
+            g = f["/particles/grains"]
+            self.box = np.array(g["box/edges"][()], dtype=float)
+            self.steps = np.array(g["position/step"][()]).reshape(-1)
+            self.pos = np.array(g["position/value"][()])
+            self.img = np.array(g["image/value"][()])
+            self.vel = np.array(g["velocity/value"][()])
+            self.omega = np.array(g["angular_velocity/value"][()])
+            self.pairs = np.array(f["/connectivity/contacts/value"][()])
+            self.fn = np.array(f["/observables/contacts/normal_force/value"][()])
+            self.ft = np.array(f["/observables/contacts/tangential_force/value"][()])
+            self.bottom = np.array(f["/particles/bottom_plate/position"][()]) if "/particles/bottom_plate/position" in f else np.zeros((0, 3))
+            self.top_ref = np.array(f["/particles/top_plate/position"][()]) if "/particles/top_plate/position" in f else np.zeros((0, 3))
+            if len(self.top_ref):
+                self.motion_frac = np.array(f["/particles/top_plate/motion_fraction/value"][()])
+                self.motion_img = np.array(f["/particles/top_plate/motion_image/value"][()])
+            obs = f["/observables"]
+            self.series_step = np.array(obs["kinetic_energy/step"][()]).reshape(-1) if "kinetic_energy" in obs else None
+            self.plate_position = np.array(obs["plate_position/value"][()]) if "plate_position" in obs else None
+            self.plate_velocity = np.array(obs["plate_velocity/value"][()]) if "plate_velocity" in obs else None
+            self.bottom_stress = np.array(obs["bottom_wall_stress/value"][()]) if "bottom_wall_stress" in obs else None
+        self.n = self.pos.shape[1]
+
+    def snapshot(self, step):
+        hit = np.nonzero(self.steps == step)[0]
+        if len(hit) != 1:
+            raise Failure("jamsim run has no snapshot at step %d" % step)
+        return int(hit[0])
+
+    def all_positions(self, t):
+        """Grain, bottom-plate and top-plate positions at snapshot t, as the engine has them."""
+        parts = [self.pos[t], self.bottom]
+        if len(self.top_ref):
+            top = self.top_ref.copy()
+            for a in range(2):
+                for k in range(len(top)):
+                    top[k, a] = wrap(top[k, a] + self.motion_frac[t, a], self.box[a])
+            parts.append(top)
+        return np.concatenate(parts)
+
+    def grain_loads(self, t):
+        """Per-grain total contact force and torque at snapshot t, summed from the contact
+        records, and the scales they are compared against: the sum of contact force
+        magnitudes and of lever arm x tangential force magnitudes on each grain."""
+        n = self.n
+        x = self.all_positions(t)
+        force = np.zeros((n, 3)); torque = np.zeros((n, 3))
+        fscale = np.zeros(n); tscale = np.zeros(n); ncontacts = np.zeros(n, dtype=int)
+        for c in range(self.pairs.shape[1]):
+            i, j = (int(v) for v in self.pairs[t, c])
+            if i < 0:
+                continue
+            fn, ft = self.fn[t, c], self.ft[t, c]
+            r = x[i] - x[j]
+            for a in range(2):
+                r[a] -= self.box[a] * round(r[a] / self.box[a])
+            nrm = r / math.sqrt(r @ r)
+            f = fn + ft
+            tq = -0.5 * np.cross(nrm, ft)  # lever arm D/2 for grains and plate spheres alike
+            mag = math.sqrt(f @ f); tmag = 0.5 * math.sqrt(ft @ ft)
+            force[i] += f; torque[i] += tq; fscale[i] += mag; tscale[i] += tmag; ncontacts[i] += 1
+            if j < n:
+                force[j] -= f; torque[j] += tq; fscale[j] += mag; tscale[j] += tmag; ncontacts[j] += 1
+        return force, torque, fscale, tscale, ncontacts
+
+
+def wrap(x, length):
+    # as System::wrap in the engine (exact subtraction for small excursions)
+    while x >= length:
+        x -= length
+    while x < 0:
+        x += length
+    return x
+
+
+def rel(a, b, scale):
+    return float(np.max(np.abs(a - b)) / scale) if scale > 0 else float(np.max(np.abs(a - b)))
+
+
+# ---- (a), (b): two-grain collisions ------------------------------------------------------
+
+def two_grain_lammps(particles, box, mu, steps):
+    lines = ["LAMMPS data file: two grains (jammap validation)", "", "2 atoms", "1 atom types", "",
+             "0 %s xlo xhi" % fmt(box[0]), "0 %s ylo yhi" % fmt(box[1]), "0 %s zlo zhi" % fmt(box[2]), "",
+             "Atoms # sphere", ""]
+    for k, p in enumerate(particles):
+        x = p["position"]
+        lines.append("%d 1 1 %s %s %s %s 0 0 0" % (k + 1, fmt(6 / math.pi), fmt(x[0]), fmt(x[1]), fmt(x[2])))
+    lines += ["", "Velocities", ""]
+    for k, p in enumerate(particles):
+        v, w = p.get("velocity", [0, 0, 0]), p.get("angular_velocity", [0, 0, 0])
+        lines.append("%d %s" % (k + 1, " ".join(fmt(c) for c in list(v) + list(w))))
+    data = "\n".join(lines) + "\n"
+    script = f"""units lj
+atom_style sphere
+dimension 3
+boundary p p f
+newton off
+comm_modify vel yes
+atom_modify map array
+read_data two.data
+set group all mass 1.0
+pair_style gran/hooke/history {fmt(K_N)} {fmt(KT_OVER_KN * K_N)} {fmt(GAMMA_N)} {fmt(GAMMA_T)} {fmt(mu)} 1
+pair_coeff * *
+neighbor {fmt(SKIN)} bin
+neigh_modify delay 0 every 1 check yes
+timestep {fmt(DT)}
+fix integrate all nve/sphere
+dump d all custom 1 two.dump id x y z vx vy vz omegax omegay omegaz fx fy fz tqx tqy tqz
+dump_modify d sort id format float %.17g
+thermo 0
+run {steps}
+"""
+    return data, script
+
+
+COLUMNS = ["x", "y", "z", "vx", "vy", "vz", "omegax", "omegay", "omegaz", "fx", "fy", "fz", "tqx", "tqy", "tqz"]
+
+
+def collision(args, wd, name, particles, mu, steps):
+    box = [10.0, 10.0, 10.0]
+    scene = {"system": {"box": box, "particles": particles}, "contact": contact_json(mu),
+             "plates": {"enabled": False}, "protocol": {"type": "none"},
+             "integration": {"dt": DT, "skin": SKIN}, "stop": {"t_max": steps * DT},
+             "output": {"series_interval": DT, "snapshot_interval": DT}}
+    sub = os.path.join(wd, name); os.makedirs(sub, exist_ok=True)
+    t0 = time.time()
+    jr = JamsimRun(jamsim_run(args, sub, "jamsim", scene))
+    t1 = time.time()
+    data, script = two_grain_lammps(particles, box, mu, steps)
+    with open(os.path.join(sub, "two.data"), "w") as f:
+        f.write(data)
+    lammps_run(args, sub, "lammps", script)
+    t2 = time.time()
+    lf = read_dump(os.path.join(sub, "two.dump"), COLUMNS)
+
+    worst_f = worst_t = worst_v = 0.0
+    contact_steps = sliding = sticking = 0
+    for t, step in enumerate(jr.steps):
+        step = int(step)
+        L = lf[step]
+        force, torque, fscale, tscale, nc = jr.grain_loads(t)
+        # state after the step: positions, velocities, angular velocities
+        worst_v = max(worst_v, rel(jr.pos[t], L[:, 0:3], 1.0),
+                      rel(jr.vel[t], L[:, 3:6], np.max(np.abs(L[:, 3:6]))),
+                      rel(jr.omega[t], L[:, 6:9], max(np.max(np.abs(L[:, 6:9])), 1.0)))
+        if nc[0] == 0:
+            if np.max(np.abs(L[:, 9:15])) != 0:
+                raise Failure("%s step %d: LAMMPS has a force, jamsim has no contact" % (name, step))
+            continue
+        contact_steps += 1
+        worst_f = max(worst_f, rel(force, L[:, 9:12], np.max(fscale)))
+        if np.max(tscale) > 0:
+            worst_t = max(worst_t, rel(torque, L[:, 12:15], np.max(tscale)))
+        fn = np.linalg.norm(jr.fn[t, 0]); ft = np.linalg.norm(jr.ft[t, 0])
+        if ft >= mu * fn * (1 - 1e-12):
+            sliding += 1
+        else:
+            sticking += 1
+    # restitution: normal relative velocity after / before, along the final contact normal
+    r = jr.pos[-1, 0] - jr.pos[-1, 1]
+    n = r / np.linalg.norm(r)
+    v0 = np.array(particles[0]["velocity"]) - np.array(particles[1]["velocity"])
+    last = lf[int(jr.steps[-1])]
+    e_j = -((jr.vel[-1, 0] - jr.vel[-1, 1]) @ n) / (v0 @ n)
+    e_l = -((last[0, 3:6] - last[1, 3:6]) @ n) / (v0 @ n)
+    return {"force": worst_f, "torque": worst_t, "state": worst_v, "contact_steps": contact_steps,
+            "sliding": sliding, "sticking": sticking, "e_jamsim": e_j, "e_lammps": e_l,
+            "seconds": (t1 - t0, t2 - t1)}
+
+
+# ---- (c): the sheared packing --------------------------------------------------------------
+
+def packing_scene(args):
+    return {"system": {"box": [8, 8, 6], "phi": 0.62, "seed": args.seed},
+            "contact": contact_json(0.8),
+            "plates": {"enabled": True, "spacing": 0.85, "roughness": 0.2, "top_mass": 0},
+            "prepare": {"t_grow": 5, "t_relax_max": 20},
+            "protocol": {"type": "constant", "sigma": args.sigma},
+            "integration": {"dt": DT, "skin": SKIN}}
+
+
+def packing_lammps(init, sigma, steps, dump_every):
+    """LAMMPS data file and input script for the state `init` (a JamsimRun snapshot 0 view)."""
+    box, x, img, v, w, nb, nt, ng = init["box"], init["x"], init["img"], init["v"], init["w"], init["nb"], init["nt"], init["ng"]
+    zlo, zhi = -2.0, box[2] + 2.0
+    n = ng + nb + nt
+    lines = ["LAMMPS data file: jamsim packing (jammap validation)", "", "%d atoms" % n, "3 atom types", "",
+             "0 %s xlo xhi" % fmt(box[0]), "0 %s ylo yhi" % fmt(box[1]), "%s %s zlo zhi" % (fmt(zlo), fmt(zhi)), "",
+             "Atoms # sphere", ""]
+    for k in range(n):
+        typ = 1 if k < ng else (2 if k < ng + nb else 3)
+        ix, iy = (int(img[k][0]), int(img[k][1])) if k < ng else (0, 0)
+        lines.append("%d %d 1 %s %s %s %s %d %d 0" % (k + 1, typ, fmt(6 / math.pi), fmt(x[k][0]), fmt(x[k][1]), fmt(x[k][2]), ix, iy))
+    lines += ["", "Velocities", ""]
+    for k in range(n):
+        vv = list(v[k]) + list(w[k]) if k < ng else ([init["plate_v"][0], init["plate_v"][1], 0.0, 0, 0, 0] if k >= ng + nb else [0.0] * 6)
+        lines.append("%d %s" % (k + 1, " ".join(fmt(c) for c in vv)))
+    data = "\n".join(lines) + "\n"
+    fx = sigma * box[0] * box[1] / nt
+    script = f"""units lj
+atom_style sphere
+dimension 3
+boundary p p f
+newton off
+comm_modify vel yes
+atom_modify map array
+read_data packing.data
+set group all mass 1.0
+group grains type 1
+group bottom type 2
+group top type 3
+pair_style gran/hooke/history {fmt(K_N)} {fmt(KT_OVER_KN * K_N)} {fmt(GAMMA_N)} {fmt(GAMMA_T)} 0.8 1
+pair_coeff * *
+neighbor {fmt(SKIN)} bin
+neigh_modify delay 0 every 1 check yes exclude type 2 2 exclude type 3 3 exclude type 2 3
+timestep {fmt(DT)}
+fix freeze bottom freeze
+fix push top addforce {fmt(fx)} 0.0 0.0
+fix plate top rigid single force * on on off torque * off off off
+fix integrate grains nve/sphere
+fix out all print 1 "$(step) $(f_plate[1][1]:%.17g) $(f_plate[1][2]:%.17g) $(f_plate[1][4]:%.17g) $(f_plate[1][5]:%.17g) $(f_plate[1][13]) $(f_plate[1][14]) $(f_freeze[1]:%.17g) $(f_freeze[2]:%.17g)" file plate.txt screen no
+variable fnext equal "(step<{FIRST_STEPS})*(step+1)+(step>={FIRST_STEPS})*1000000000"
+dump f grains custom 1 forces.dump id x y z vx vy vz omegax omegay omegaz fx fy fz tqx tqy tqz
+dump_modify f sort id format float %.17g every v_fnext
+dump t grains custom {dump_every} traj.dump id x y z ix iy iz vx vy vz
+dump_modify t sort id format float %.17g
+thermo 1000
+thermo_style custom step atoms ke
+thermo_modify lost error
+run {steps}
+"""
+    return data, script
+
+
+def first_exceed(steps, values, thresholds):
+    out = {}
+    for th in thresholds:
+        hit = np.nonzero(values > th)[0]
+        out[th] = int(steps[hit[0]]) if len(hit) else None
+    return out
+
+
+def sheared_packing(args, wd):
+    sub = os.path.join(wd, "packing"); os.makedirs(sub, exist_ok=True)
+    scene = packing_scene(args)
+    t0 = time.time()
+    with open(os.path.join(sub, "prepare.json"), "w") as f:
+        json.dump(scene, f, indent=1)
+    run([args.jamsim, "prepare", "prepare.json", "-o", "packing.h5"], sub, "prepare.log")
+    with h5py.File(os.path.join(sub, "packing.h5"), "r") as f:
+        summary = json.loads(f["/jammap"].attrs["summary"])
+    # Load the packing: jamsim shears it for pre_shear steps, so that the comparison starts
+    # from a moving, loaded contact network (the relaxed frictionless packing has overlaps
+    # of 1e-15..1e-9 D, i.e. forces at the round-off floor k_n ulp(x); docs/validation.md).
+    s0 = dict(scene, stop={"t_max": args.pre_shear * DT},
+              output={"series_interval": 100 * DT, "snapshot_interval": 0})
+    jamsim_run(args, sub, "jamsim_preshear", s0, "packing.h5")
+    t_prep = time.time() - t0
+    # The common initial state, exactly as the engine starts its run from that file.
+    pk = JamsimRun(os.path.join(sub, "jamsim_preshear.h5"))
+    with h5py.File(os.path.join(sub, "jamsim_preshear.h5"), "r") as f:
+        plate_v = np.array(f["/particles/top_plate/motion_velocity/value"][()])[-1]
+    t_last = len(pk.steps) - 1
+    xall = pk.all_positions(t_last)
+    ng, nb, nt = pk.n, len(pk.bottom), len(pk.top_ref)
+    init = {"box": pk.box, "x": xall, "img": pk.img[t_last], "v": pk.vel[t_last], "w": pk.omega[t_last],
+            "ng": ng, "nb": nb, "nt": nt, "plate_v": plate_v}
+
+    # jamsim: the first steps with a snapshot (and every contact) per step, then the long run.
+    s1 = dict(scene, stop={"t_max": FIRST_STEPS * DT},
+              output={"series_interval": DT, "snapshot_interval": DT})
+    s2 = dict(scene, stop={"t_max": args.steps * DT},
+              output={"series_interval": DT, "snapshot_interval": args.dump_every * DT})
+    t0 = time.time()
+    j1 = JamsimRun(jamsim_run(args, sub, "jamsim_first", s1, "jamsim_preshear.h5"))
+    j2 = JamsimRun(jamsim_run(args, sub, "jamsim_long", s2, "jamsim_preshear.h5"))
+    t_jam = time.time() - t0
+    data, script = packing_lammps(init, args.sigma, args.steps, args.dump_every)
+    with open(os.path.join(sub, "packing.data"), "w") as f:
+        f.write(data)
+    t0 = time.time()
+    lammps_run(args, sub, "lammps", script)
+    t_lmp = time.time() - t0
+
+    # 1. forces and torques at the first steps, grain by grain
+    lf = read_dump(os.path.join(sub, "forces.dump"), COLUMNS)
+    force_rows = []
+    for step in range(1, FIRST_STEPS + 1):
+        t = j1.snapshot(step)
+        L = lf[step]
+        force, torque, fscale, tscale, nc = j1.grain_loads(t)
+        loaded = nc > 0
+        df = np.linalg.norm(force - L[:, 9:12], axis=1)
+        dtq = np.linalg.norm(torque - L[:, 12:15], axis=1)
+        free = ~loaded
+        if np.any(np.abs(L[free, 9:15]) > 0):
+            raise Failure("step %d: LAMMPS loads a grain that has no contact in jamsim" % step)
+        fr = df[loaded] / fscale[loaded]
+        tr = dtq[tscale > 0] / tscale[tscale > 0]
+        pos = float(np.max(np.abs(j1.pos[t] - L[:, 0:3])))
+        n_contacts = int(np.sum(j1.pairs[t, :, 0] >= 0))
+        force_rows.append((step, n_contacts, float(np.max(fr)), float(np.max(tr)) if len(tr) else 0.0,
+                           float(np.median(fr)), pos))
+
+    # 2. trajectories: grains every dump_every steps, the plate every step
+    traj = read_dump(os.path.join(sub, "traj.dump"), ["x", "y", "z", "ix", "iy", "iz", "vx", "vy", "vz"])
+    steps, dpos, dvel = [], [], []
+    for t, step in enumerate(j2.steps):
+        step = int(step)
+        if step not in traj:
+            continue
+        L = traj[step]
+        xj = j2.pos[t] + j2.img[t] * j2.box
+        xl = L[:, 0:3] + L[:, 3:6] * j2.box
+        steps.append(step)
+        dpos.append(float(np.max(np.abs(xj - xl))))
+        vs = max(float(np.max(np.abs(L[:, 6:9]))), 1e-300)
+        dvel.append(float(np.max(np.abs(j2.vel[t] - L[:, 6:9]))) / vs)
+    steps, dpos, dvel = np.array(steps), np.array(dpos), np.array(dvel)
+
+    plate = np.loadtxt(os.path.join(sub, "plate.txt"), comments="#")
+    plate = plate[plate[:, 0] >= 0]
+    pl = {int(r[0]): r for r in plate}
+    x0 = pl[0][1] + pl[0][5] * pk.box[0]
+    p_steps, p_rel, p_abs = [], [], []
+    disp_j0 = j2.plate_position[0, 0]
+    for r, step in enumerate(j2.series_step):
+        step = int(step)
+        if step == 0 or step not in pl:
+            continue
+        dj = j2.plate_position[r, 0] - disp_j0
+        dl = (pl[step][1] + pl[step][5] * pk.box[0]) - x0
+        p_steps.append(step); p_abs.append(abs(dj - dl)); p_rel.append(abs(dj - dl) / abs(dj))
+    p_steps, p_rel, p_abs = np.array(p_steps), np.array(p_rel), np.array(p_abs)
+    final_disp = j2.plate_position[-1, 0] - disp_j0
+    return {"force_rows": force_rows, "grains": ng, "bottom": nb, "top": nt, "summary": summary,
+            "pos_exceed": first_exceed(steps, dpos, THRESHOLDS),
+            "vel_exceed": first_exceed(steps, dvel, THRESHOLDS),
+            "plate_exceed": first_exceed(p_steps, p_rel, THRESHOLDS),
+            "final": (int(steps[-1]), float(dpos[-1]), float(dvel[-1]), float(p_rel[-1]), float(final_disp)),
+            "curve": (steps, dpos, p_steps, p_rel),
+            "seconds": (t_prep, t_jam, t_lmp)}
+
+
+# ---- main --------------------------------------------------------------------------------
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--jamsim", required=True)
+    ap.add_argument("--lmp", default="lmp")
+    ap.add_argument("--workdir", help="keep the files here (default: a temporary directory, removed)")
+    ap.add_argument("--steps", type=int, default=5000, help="steps of the sheared packing")
+    ap.add_argument("--dump-every", type=int, default=10, help="grain trajectory sampling of (c), steps")
+    ap.add_argument("--sigma", type=float, default=0.5)
+    ap.add_argument("--pre-shear", type=int, default=5000, help="steps jamsim shears the packing before the comparison")
+    ap.add_argument("--seed", type=int, default=3)
+    args = ap.parse_args()
+
+    lmp = shutil.which(args.lmp)
+    if lmp is None:
+        print("SKIPPED: lmp not found (install Debian's lammps to run the LAMMPS validation)")
+        return 0
+    args.lmp = lmp
+    args.jamsim = os.path.abspath(args.jamsim)
+    wd = os.path.abspath(args.workdir) if args.workdir else tempfile.mkdtemp(prefix="jammap_lammps_")
+    os.makedirs(wd, exist_ok=True)
+    failures = []
+
+    def check(ok, what):
+        if not ok:
+            failures.append(what)
+        return "ok" if ok else "FAIL"
+
+    try:
+        # (a) head-on: relative speed 1, first touch between steps (physics.md §2)
+        a = collision(args, wd, "headon", [
+            {"position": [4.49963, 5, 5], "velocity": [0.5, 0, 0]},
+            {"position": [5.51, 5, 5], "velocity": [-0.5, 0, 0]}], 0.8, 200)
+        # (b) oblique, with spin: slides first, then sticks
+        b = collision(args, wd, "oblique", [
+            {"position": [4.5, 5, 5], "velocity": [0.5, 0.1, 0], "angular_velocity": [0, 0, 12]},
+            {"position": [5.4, 5.43, 5.05], "velocity": [-0.5, 0, 0], "angular_velocity": [3, 0, -4]}], 0.3, 200)
+        c = sheared_packing(args, wd)
+    except Failure as e:
+        print("FAIL:", e)
+        return 1
+
+    print("jamsim vs LAMMPS (%s), gran/hooke/history k_n=%g k_t/k_n=%.6g gamma_n=%g gamma_t=%g dt=%g"
+          % (subprocess.run([args.lmp, "-h"], capture_output=True, text=True).stdout.split("\n")[2].strip()
+             if False else "lmp", K_N, KT_OVER_KN, GAMMA_N, GAMMA_T, DT))
+    print()
+    print("%-34s %-12s %-10s %s" % ("quantity", "measured", "tolerance", ""))
+    for tag, r in (("(a) head-on", a), ("(b) oblique+spin", b)):
+        print("%-34s %-12.3g %-10.0e %s" % (tag + " force, max rel", r["force"], COLLISION_TOL, check(r["force"] <= COLLISION_TOL, tag + " force")))
+        print("%-34s %-12.3g %-10.0e %s" % (tag + " torque, max rel", r["torque"], COLLISION_TOL, check(r["torque"] <= COLLISION_TOL, tag + " torque")))
+        print("%-34s %-12.3g %-10.0e %s" % (tag + " x, v, w, max rel", r["state"], COLLISION_TOL, check(r["state"] <= COLLISION_TOL, tag + " state")))
+        print("%-34s %d steps (sliding %d, sticking %d)" % (tag + " contact", r["contact_steps"], r["sliding"], r["sticking"]))
+    print("%-34s jamsim %.9f, LAMMPS %.9f, analytic %.6f" % ("(a) restitution e", a["e_jamsim"], a["e_lammps"], E_ANALYTIC))
+    de = abs(a["e_jamsim"] - a["e_lammps"])
+    print("%-34s %-12.3g %-10.0e %s" % ("(a) |e_jamsim - e_lammps|", de, RESTITUTION_TOL, check(de <= RESTITUTION_TOL, "restitution")))
+    check(abs(a["e_jamsim"] - E_ANALYTIC) < E_DISCRETISATION, "restitution vs analytic")
+    print("%-34s %-12.3g %-10.0e %s" % ("(a) e - analytic", a["e_jamsim"] - E_ANALYTIC, E_DISCRETISATION,
+                                        "ok" if abs(a["e_jamsim"] - E_ANALYTIC) < E_DISCRETISATION else "FAIL"))
+    check(b["sliding"] > 0 and b["sticking"] > 0, "(b) has both sliding and sticking steps")
+    check(a["sliding"] == 0, "(a) never slides")
+
+    s = c["summary"]
+    print()
+    print("(c) packing: %d grains + %d bottom + %d top plate spheres, phi = %.4f, box 8x8x6, sigma = %g, mu = 0.8"
+          % (c["grains"], c["bottom"], c["top"], s["phi"], args.sigma))
+    print("    per-grain force and torque vs LAMMPS, relative to the sum of |contact force| (|R x F_t|) on the grain")
+    print("    %-5s %-9s %-13s %-13s %-13s %-12s" % ("step", "contacts", "force max", "torque max", "force median", "|dx| max"))
+    for step, nc, fmax, tmax, fmed, dx in c["force_rows"]:
+        print("    %-5d %-9d %-13.3g %-13.3g %-13.3g %-12.3g" % (step, nc, fmax, tmax, fmed, dx))
+    fworst = max(r[2] for r in c["force_rows"]); tworst = max(r[3] for r in c["force_rows"])
+    print("%-34s %-12.3g %-10.0e %s" % ("(c) force, steps 1-%d, max rel" % FIRST_STEPS, fworst, FORCE_TOL, check(fworst <= FORCE_TOL, "(c) forces")))
+    print("%-34s %-12.3g %-10.0e %s" % ("(c) torque, steps 1-%d, max rel" % FIRST_STEPS, tworst, FORCE_TOL, check(tworst <= FORCE_TOL, "(c) torques")))
+    print("    first step at which the difference exceeds       " + "  ".join("%-8.0e" % th for th in THRESHOLDS))
+    def row(label, d):
+        return "    %-48s " % label + "  ".join("%-8s" % (d[th] if d[th] is not None else ">%d" % args.steps) for th in THRESHOLDS)
+    print(row("grain positions, max |dx| / D (every %d steps)" % args.dump_every, c["pos_exceed"]))
+    print(row("grain velocities, max |dv| / max |v|", c["vel_exceed"]))
+    print(row("plate displacement, relative (every step)", c["plate_exceed"]))
+    st, dx, dv, pr, disp = c["final"]
+    print("    at step %d: max |dx| = %.3g D, plate displacement %.6g D, relative difference %.3g" % (st, dx, disp, pr))
+    first = c["pos_exceed"][THRESHOLDS[0]]
+    pfirst = c["plate_exceed"][THRESHOLDS[0]]
+    ok = (first is None or first >= EARLIEST_1E10) and (pfirst is None or pfirst >= EARLIEST_1E10)
+    print("%-34s %-12s %-10s %s" % ("(c) agree to 1e-10 up to step", "%s/%s" % (first, pfirst), ">= %d" % EARLIEST_1E10,
+                                    check(ok, "(c) trajectories part too early")))
+    tp, tj, tl = c["seconds"]
+    print()
+    print("wall: prepare %.1f s, jamsim %.1f s, LAMMPS %.1f s; collisions %.1f s" % (tp, tj, tl, sum(a["seconds"]) + sum(b["seconds"])))
+    print("files: %s" % wd)
+    if not args.workdir:
+        shutil.rmtree(wd, ignore_errors=True)
+    if failures:
+        print("FAIL: " + "; ".join(failures))
+        return 1
+    print("PASS")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
