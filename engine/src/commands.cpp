@@ -91,6 +91,17 @@ StateRecord starting_state(const Scene& scene, const std::string& from, nlohmann
           throw RunFileError(from + ": grain " + std::to_string(i) + " has a non-finite position or velocity");
   }
   if (scene.plates.top_mass > 0) state.top_mass = scene.plates.top_mass;
+  // The run measures the plate from where it starts: its displacement so far (from
+  // the preparation's free relaxation or an earlier run) moves into the reference.
+  origin["top_plate_start"] = {state.top.unwrapped(0, state.box), state.top.unwrapped(1, state.box)};
+  for (Triple& p : state.top_plate_reference) {
+    p[0] += state.top.frac[0];
+    p[1] += state.top.frac[1];
+  }
+  state.top.image = {0, 0};
+  state.top.frac = {0, 0};
+  origin["phi"] = volume_fraction(state);
+  origin["phi_bulk"] = bulk_volume_fraction(state);
   state.step = 0;
   state.time = 0;
   return state;
@@ -204,6 +215,9 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
     writer.write_parameters(effective_scene, scene.system.seed);
     writer.write_plates(initial);
     writer.append_series(simulation->series_row());
+    std::vector<ContactRecord> initial_contacts;
+    simulation->measure(&initial_contacts);
+    writer.append_snapshot(simulation->system().to_record(0, 0.0), initial_contacts);
   }
   Simulation& sim = *simulation;
 

@@ -60,16 +60,6 @@ std::vector<Vec3> place_small_grains(std::size_t n, double d, const Triple& box,
   return points;
 }
 
-// Volume fraction of grain centres in the slab at least 2 D away from both plates:
-// a measure of phi that does not depend on where the gap is measured from.
-double bulk_volume_fraction(const StateRecord& s) {
-  const double z_lo = 2, z_hi = s.box[2] - 2;
-  if (z_hi <= z_lo) return NAN;
-  std::size_t inside = 0;
-  for (const Triple& p : s.position) inside += (p[2] >= z_lo && p[2] < z_hi);
-  return static_cast<double>(inside) * (M_PI / 6) / (s.box[0] * s.box[1] * (z_hi - z_lo));
-}
-
 StateRecord plates_and_box(const Scene& scene) {
   StateRecord r;
   r.box = scene.system.box;
@@ -85,6 +75,20 @@ StateRecord plates_and_box(const Scene& scene) {
 }
 
 }  // namespace
+
+// Volume fraction of grain centres in the slab at least 2 D away from both plates:
+// a measure of phi that does not depend on where the gap is measured from.
+double bulk_volume_fraction(const StateRecord& s) {
+  const double z_lo = 2, z_hi = s.box[2] - 2;
+  if (z_hi <= z_lo) return NAN;
+  std::size_t inside = 0;
+  for (const Triple& p : s.position) inside += (p[2] >= z_lo && p[2] < z_hi);
+  return static_cast<double>(inside) * (M_PI / 6) / (s.box[0] * s.box[1] * (z_hi - z_lo));
+}
+
+double volume_fraction(const StateRecord& s) {
+  return static_cast<double>(s.position.size()) * (M_PI / 6) / (s.box[0] * s.box[1] * s.box[2]);
+}
 
 std::size_t grain_count(const SystemSpec& system) {
   const auto& b = system.box;
@@ -173,7 +177,7 @@ PreparedState prepare_packing(const Scene& scene) {
   out.summary = {
       {"prepared", true},
       {"grains", n},
-      {"phi", static_cast<double>(n) * (M_PI / 6) / (start.box[0] * start.box[1] * start.box[2])},
+      {"phi", volume_fraction(out.state)},
       {"phi_bulk", bulk_volume_fraction(out.state)},
       {"gap_definition", "l_z between the plates' surfaces: planes through the inner faces of plate spheres "
                          "centred at z = -D/2 and z = l_z + D/2 (+- roughness/2)"},

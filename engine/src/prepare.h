@@ -14,6 +14,12 @@ struct PreparedState {
   nlohmann::json summary;  // how the preparation went: N, phi, bulk phi, relaxation outcome
 };
 
+// phi = N (pi/6) / (l_x l_y l_z), the scene's definition (docs/scene.md).
+double volume_fraction(const StateRecord& s);
+// Volume fraction of grain centres in the slab at least 2 D away from both plates:
+// a measure of phi that does not depend on where the gap is measured from.
+double bulk_volume_fraction(const StateRecord& s);
+
 // Number of grains for the target phi: N = round(phi l_x l_y l_z / (pi/6)).
 std::size_t grain_count(const SystemSpec& system);
 

@@ -39,6 +39,10 @@ Simulation::Simulation(SimulationState state, SimulationSettings settings)
   builder_.restore(state.builder);
 }
 
+void Simulation::measure(std::vector<ContactRecord>* records) {
+  std::visit([&](const auto& law) { compute_forces(law, 0.0, true, records); }, settings_.law);
+}
+
 void Simulation::step(bool observe, std::vector<ContactRecord>* records) {
   try {
     std::visit([&](const auto& law) { step_with(law, observe || records, records); }, settings_.law);

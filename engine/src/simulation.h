@@ -63,6 +63,10 @@ class Simulation {
   // `records`: also list every contact with its forces (implies observe).
   void step(bool observe = false, std::vector<ContactRecord>* records = nullptr);
 
+  // Re-evaluates the forces of the current state without advancing anything (no
+  // slip added to the springs), observing, and listing the contacts if asked.
+  void measure(std::vector<ContactRecord>* records = nullptr);
+
   // Observables of the current state; valid after a step with observe = true.
   SeriesRow series_row() const;
   const StepObservation& last_observation() const { return observation_; }
