@@ -24,3 +24,7 @@ target_link_libraries(stability_tests PRIVATE jammap_engine GTest::gtest GTest::
 target_compile_definitions(stability_tests PRIVATE JAMSIM_EXE="$<TARGET_FILE:jamsim>")
 add_dependencies(stability_tests jamsim)
 gtest_discover_tests(stability_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS stability)
+
+# Validation against LAMMPS gran/hooke/history (tests/lammps, docs/validation.md).
+add_test(NAME validation.lammps COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/lammps/compare_lammps.py --jamsim $<TARGET_FILE:jamsim>)
+set_tests_properties(validation.lammps PROPERTIES TIMEOUT 170)

@@ -43,7 +43,8 @@ RESTITUTION_TOL = 1e-9    # |e_jamsim - e_lammps|
 E_ANALYTIC = 0.883133     # physics.md §2 (contact ends at delta = 0)
 E_DISCRETISATION = 5e-3   # first-order error of the half-step dashpot at dt = 1e-4
 THRESHOLDS = (1e-10, 1e-6, 1e-3)
-EARLIEST_1E10 = 100       # (c): trajectories must agree to 1e-10 for at least this many steps
+FLOOR_ULPS = 4            # (c): absolute allowance per contact, in k_n x ULP of a coordinate
+EARLIEST_1E10 = 500       # (c): trajectories must agree to 1e-10 for at least this many steps
 
 
 def fmt(x):
@@ -251,6 +252,7 @@ def collision(args, wd, name, particles, mu, steps):
 
     worst_f = worst_t = worst_v = 0.0
     contact_steps = sliding = sticking = 0
+    phases = ""
     for t, step in enumerate(jr.steps):
         step = int(step)
         L = lf[step]
@@ -269,9 +271,9 @@ def collision(args, wd, name, particles, mu, steps):
             worst_t = max(worst_t, rel(torque, L[:, 12:15], np.max(tscale)))
         fn = np.linalg.norm(jr.fn[t, 0]); ft = np.linalg.norm(jr.ft[t, 0])
         if ft >= mu * fn * (1 - 1e-12):
-            sliding += 1
+            sliding += 1; phases += "S"
         else:
-            sticking += 1
+            sticking += 1; phases += "s"
     # restitution: normal relative velocity after / before, along the final contact normal
     r = jr.pos[-1, 0] - jr.pos[-1, 1]
     n = r / np.linalg.norm(r)
@@ -280,7 +282,7 @@ def collision(args, wd, name, particles, mu, steps):
     e_j = -((jr.vel[-1, 0] - jr.vel[-1, 1]) @ n) / (v0 @ n)
     e_l = -((last[0, 3:6] - last[1, 3:6]) @ n) / (v0 @ n)
     return {"force": worst_f, "torque": worst_t, "state": worst_v, "contact_steps": contact_steps,
-            "sliding": sliding, "sticking": sticking, "e_jamsim": e_j, "e_lammps": e_l,
+            "sliding": sliding, "sticking": sticking, "phases": phases, "e_jamsim": e_j, "e_lammps": e_l,
             "seconds": (t1 - t0, t2 - t1)}
 
 
@@ -337,7 +339,7 @@ fix integrate grains nve/sphere
 fix out all print 1 "$(step) $(f_plate[1][1]:%.17g) $(f_plate[1][2]:%.17g) $(f_plate[1][4]:%.17g) $(f_plate[1][5]:%.17g) $(f_plate[1][13]) $(f_plate[1][14]) $(f_freeze[1]:%.17g) $(f_freeze[2]:%.17g)" file plate.txt screen no
 variable fnext equal "(step<{FIRST_STEPS})*(step+1)+(step>={FIRST_STEPS})*1000000000"
 dump f grains custom 1 forces.dump id x y z vx vy vz omegax omegay omegaz fx fy fz tqx tqy tqz
-dump_modify f sort id format float %.17g every v_fnext
+dump_modify f sort id format float %.17g every v_fnext first yes
 dump t grains custom {dump_every} traj.dump id x y z ix iy iz vx vy vz
 dump_modify t sort id format float %.17g
 thermo 1000
@@ -400,23 +402,48 @@ def sheared_packing(args, wd):
 
     # 1. forces and torques at the first steps, grain by grain
     lf = read_dump(os.path.join(sub, "forces.dump"), COLUMNS)
+    # The round-off floor: LAMMPS computes the separation of a pair across a periodic
+    # boundary from a ghost copy x_j + l (rounded), and the top plate's spheres as
+    # xcm + R.d (rounded); jamsim uses (x_i - x_j) + shift and reference + displacement.
+    # The two separations then differ by up to one unit in the last place of a coordinate,
+    # ULP, and the contact forces by k_n ULP, whatever the size of the overlap.
+    ulp = float(np.spacing(0.5 * float(np.max(pk.box))))
     force_rows = []
-    for step in range(1, FIRST_STEPS + 1):
+    # step 0 (the forces of the initial state, springs not advanced) when jamsim writes it
+    for step in [k for k in range(0, FIRST_STEPS + 1) if k in set(int(v) for v in j1.steps)]:
         t = j1.snapshot(step)
         L = lf[step]
         force, torque, fscale, tscale, nc = j1.grain_loads(t)
         loaded = nc > 0
+        if np.any(np.abs(L[~loaded, 9:15]) > 0):
+            raise Failure("step %d: LAMMPS loads a grain that has no contact in jamsim" % step)
+        # grains with a contact across a periodic boundary or with the top plate
+        x = j1.all_positions(t)
+        special = np.zeros(ng, dtype=bool)
+        for i, j in j1.pairs[t]:
+            if i < 0:
+                continue
+            if j >= ng + nb or np.any(np.abs(x[i, :2] - x[j, :2]) > 0.5 * pk.box[:2]):
+                special[i] = True
+                if j < ng:
+                    special[j] = True
         df = np.linalg.norm(force - L[:, 9:12], axis=1)
         dtq = np.linalg.norm(torque - L[:, 12:15], axis=1)
-        free = ~loaded
-        if np.any(np.abs(L[free, 9:15]) > 0):
-            raise Failure("step %d: LAMMPS loads a grain that has no contact in jamsim" % step)
-        fr = df[loaded] / fscale[loaded]
-        tr = dtq[tscale > 0] / tscale[tscale > 0]
-        pos = float(np.max(np.abs(j1.pos[t] - L[:, 0:3])))
-        n_contacts = int(np.sum(j1.pairs[t, :, 0] >= 0))
-        force_rows.append((step, n_contacts, float(np.max(fr)), float(np.max(tr)) if len(tr) else 0.0,
-                           float(np.median(fr)), pos))
+        fr = np.where(loaded, df / np.where(loaded, fscale, 1), 0)
+        tr = np.where(tscale > 0, dtq / np.where(tscale > 0, tscale, 1), 0)
+        floor_units = df / np.maximum(nc, 1) / (K_N * ulp)
+        tfloor_units = dtq / np.maximum(nc, 1) / (0.5 * K_N * ulp)
+        inner = loaded & ~special
+        ok_f = bool(np.all(df <= FORCE_TOL * fscale + FLOOR_ULPS * nc * K_N * ulp))
+        ok_t = bool(np.all(dtq <= FORCE_TOL * tscale + FLOOR_ULPS * nc * 0.5 * K_N * ulp))
+        force_rows.append({
+            "step": step, "contacts": int(np.sum(j1.pairs[t, :, 0] >= 0)),
+            "f_all": float(np.max(fr)), "t_all": float(np.max(tr)),
+            "f_inner": float(np.max(fr[inner])) if np.any(inner) else 0.0,
+            "t_inner": float(np.max(tr[inner])) if np.any(inner) else 0.0,
+            "n_inner": int(np.sum(inner)), "n_special": int(np.sum(loaded & special)),
+            "f_ulps": float(np.max(floor_units)), "t_ulps": float(np.max(tfloor_units)),
+            "ok": ok_f and ok_t, "dx": float(np.max(np.abs(j1.pos[t] - L[:, 0:3])))})
 
     # 2. trajectories: grains every dump_every steps, the plate every step
     traj = read_dump(os.path.join(sub, "traj.dump"), ["x", "y", "z", "ix", "iy", "iz", "vx", "vy", "vz"])
@@ -449,12 +476,15 @@ def sheared_packing(args, wd):
         p_steps.append(step); p_abs.append(abs(dj - dl)); p_rel.append(abs(dj - dl) / abs(dj))
     p_steps, p_rel, p_abs = np.array(p_steps), np.array(p_rel), np.array(p_abs)
     final_disp = j2.plate_position[-1, 0] - disp_j0
+    # e-folding time of the separation while it grows from 1e-12 to 1e-4 D
+    grow = (dpos > 1e-12) & (dpos < 1e-4)
+    efold = float(1.0 / np.polyfit(steps[grow] * DT, np.log(dpos[grow]), 1)[0]) if np.sum(grow) > 3 else float("nan")
     return {"force_rows": force_rows, "grains": ng, "bottom": nb, "top": nt, "summary": summary,
             "pos_exceed": first_exceed(steps, dpos, THRESHOLDS),
             "vel_exceed": first_exceed(steps, dvel, THRESHOLDS),
             "plate_exceed": first_exceed(p_steps, p_rel, THRESHOLDS),
             "final": (int(steps[-1]), float(dpos[-1]), float(dvel[-1]), float(p_rel[-1]), float(final_disp)),
-            "curve": (steps, dpos, p_steps, p_rel),
+            "curve": (steps, dpos, p_steps, p_rel), "efold": efold, "ulp": ulp,
             "seconds": (t_prep, t_jam, t_lmp)}
 
 
@@ -465,7 +495,7 @@ def main():
     ap.add_argument("--jamsim", required=True)
     ap.add_argument("--lmp", default="lmp")
     ap.add_argument("--workdir", help="keep the files here (default: a temporary directory, removed)")
-    ap.add_argument("--steps", type=int, default=5000, help="steps of the sheared packing")
+    ap.add_argument("--steps", type=int, default=6000, help="steps of the sheared packing")
     ap.add_argument("--dump-every", type=int, default=10, help="grain trajectory sampling of (c), steps")
     ap.add_argument("--sigma", type=float, default=0.5)
     ap.add_argument("--pre-shear", type=int, default=5000, help="steps jamsim shears the packing before the comparison")
@@ -494,16 +524,18 @@ def main():
             {"position": [5.51, 5, 5], "velocity": [-0.5, 0, 0]}], 0.8, 200)
         # (b) oblique, with spin: slides first, then sticks
         b = collision(args, wd, "oblique", [
-            {"position": [4.5, 5, 5], "velocity": [0.5, 0.1, 0], "angular_velocity": [0, 0, 12]},
-            {"position": [5.4, 5.43, 5.05], "velocity": [-0.5, 0, 0], "angular_velocity": [3, 0, -4]}], 0.3, 200)
+            {"position": [4.5, 5, 5], "velocity": [0.5, 0.6, 0], "angular_velocity": [0, 0, 6]},
+            {"position": [5.42, 5.43, 5.05], "velocity": [-0.5, 0, 0], "angular_velocity": [3, 0, -4]}], 0.3, 200)
         c = sheared_packing(args, wd)
     except Failure as e:
         print("FAIL:", e)
+        print("files kept: %s" % wd)
         return 1
 
-    print("jamsim vs LAMMPS (%s), gran/hooke/history k_n=%g k_t/k_n=%.6g gamma_n=%g gamma_t=%g dt=%g"
-          % (subprocess.run([args.lmp, "-h"], capture_output=True, text=True).stdout.split("\n")[2].strip()
-             if False else "lmp", K_N, KT_OVER_KN, GAMMA_N, GAMMA_T, DT))
+    with open(os.path.join(wd, "headon", "lammps.lmplog")) as f:
+        version = f.readline().strip()
+    print("jamsim vs %s: gran/hooke/history, k_n = %g, k_t/k_n = 2/7, gamma_n = %g, gamma_t = %g, dt = %g"
+          % (version, K_N, GAMMA_N, GAMMA_T, DT))
     print()
     print("%-34s %-12s %-10s %s" % ("quantity", "measured", "tolerance", ""))
     for tag, r in (("(a) head-on", a), ("(b) oblique+spin", b)):
@@ -517,20 +549,33 @@ def main():
     check(abs(a["e_jamsim"] - E_ANALYTIC) < E_DISCRETISATION, "restitution vs analytic")
     print("%-34s %-12.3g %-10.0e %s" % ("(a) e - analytic", a["e_jamsim"] - E_ANALYTIC, E_DISCRETISATION,
                                         "ok" if abs(a["e_jamsim"] - E_ANALYTIC) < E_DISCRETISATION else "FAIL"))
-    check(b["sliding"] > 0 and b["sticking"] > 0, "(b) has both sliding and sticking steps")
+    print("%-34s %s (s = stuck, S = sliding at the Coulomb cap)" % ("(b) phases, jamsim", b["phases"]))
+    check("sS" in b["phases"] and "Ss" in b["phases"], "(b) has stick-to-slide and slide-to-stick transitions")
     check(a["sliding"] == 0, "(a) never slides")
 
     s = c["summary"]
     print()
     print("(c) packing: %d grains + %d bottom + %d top plate spheres, phi = %.4f, box 8x8x6, sigma = %g, mu = 0.8"
           % (c["grains"], c["bottom"], c["top"], s["phi"], args.sigma))
-    print("    per-grain force and torque vs LAMMPS, relative to the sum of |contact force| (|R x F_t|) on the grain")
-    print("    %-5s %-9s %-13s %-13s %-13s %-12s" % ("step", "contacts", "force max", "torque max", "force median", "|dx| max"))
-    for step, nc, fmax, tmax, fmed, dx in c["force_rows"]:
-        print("    %-5d %-9d %-13.3g %-13.3g %-13.3g %-12.3g" % (step, nc, fmax, tmax, fmed, dx))
-    fworst = max(r[2] for r in c["force_rows"]); tworst = max(r[3] for r in c["force_rows"])
-    print("%-34s %-12.3g %-10.0e %s" % ("(c) force, steps 1-%d, max rel" % FIRST_STEPS, fworst, FORCE_TOL, check(fworst <= FORCE_TOL, "(c) forces")))
-    print("%-34s %-12.3g %-10.0e %s" % ("(c) torque, steps 1-%d, max rel" % FIRST_STEPS, tworst, FORCE_TOL, check(tworst <= FORCE_TOL, "(c) torques")))
+    print("    per-grain total force F and torque T, jamsim vs LAMMPS, |dF|/sum|f_c| and |dT|/sum(R|f_t,c|) over")
+    print("    the grain's contacts; 'inner' grains have every contact computed from identical coordinates in both")
+    print("    codes, 'all' includes contacts across a periodic boundary or with the top plate; 'ulps' = |dF| per")
+    print("    contact in units of k_n ULP (ULP = %.3g D, a unit in the last place of a coordinate)" % c["ulp"])
+    print("    %-4s %-8s %-11s %-11s %-11s %-11s %-7s %-7s %-9s" % ("step", "contacts", "F inner", "T inner", "F all", "T all",
+                                                              "F ulps", "T ulps", "max |dx|"))
+    for r in c["force_rows"]:
+        print("    %-4d %-8d %-11.3g %-11.3g %-11.3g %-11.3g %-7.2f %-7.2f %-9.3g" % (
+            r["step"], r["contacts"], r["f_inner"], r["t_inner"], r["f_all"], r["t_all"], r["f_ulps"], r["t_ulps"], r["dx"]))
+    fi = max(r["f_inner"] for r in c["force_rows"]); ti = max(r["t_inner"] for r in c["force_rows"])
+    fa = max(r["f_all"] for r in c["force_rows"]); ta = max(r["t_all"] for r in c["force_rows"])
+    fu = max(r["f_ulps"] for r in c["force_rows"]); tu = max(r["t_ulps"] for r in c["force_rows"])
+    print("%-40s %-12.3g %-10.0e %s" % ("(c) inner grains: force, max rel", fi, FORCE_TOL, check(fi <= FORCE_TOL, "(c) inner forces")))
+    print("%-40s %-12.3g %-10.0e %s" % ("(c) inner grains: torque, max rel", ti, FORCE_TOL, check(ti <= FORCE_TOL, "(c) inner torques")))
+    print("%-40s %-12.3g %-10s %s" % ("(c) all grains: force, max rel", fa, "(info)", "<= 1e-9" if fa <= FORCE_TOL else "> 1e-9: floor"))
+    print("%-40s %-12.3g %-10s %s" % ("(c) all grains: torque, max rel", ta, "(info)", "<= 1e-9" if ta <= FORCE_TOL else "> 1e-9: floor"))
+    ok = all(r["ok"] for r in c["force_rows"])
+    print("%-44s %-12s %-10s %s" % ("(c) all grains: 1e-9 rel + %d k_n ULP/contact" % FLOOR_ULPS, "%.2f/%.2f ulps" % (fu, tu),
+                                    "%d ulps" % FLOOR_ULPS, check(ok, "(c) forces beyond the round-off floor")))
     print("    first step at which the difference exceeds       " + "  ".join("%-8.0e" % th for th in THRESHOLDS))
     def row(label, d):
         return "    %-48s " % label + "  ".join("%-8s" % (d[th] if d[th] is not None else ">%d" % args.steps) for th in THRESHOLDS)
@@ -539,6 +584,7 @@ def main():
     print(row("plate displacement, relative (every step)", c["plate_exceed"]))
     st, dx, dv, pr, disp = c["final"]
     print("    at step %d: max |dx| = %.3g D, plate displacement %.6g D, relative difference %.3g" % (st, dx, disp, pr))
+    print("    the separation grows as exp(t / %.4g tau) (fit from 1e-12 to 1e-4 D): chaotic amplification of round-off" % c["efold"])
     first = c["pos_exceed"][THRESHOLDS[0]]
     pfirst = c["plate_exceed"][THRESHOLDS[0]]
     ok = (first is None or first >= EARLIEST_1E10) and (pfirst is None or pfirst >= EARLIEST_1E10)
@@ -547,12 +593,12 @@ def main():
     tp, tj, tl = c["seconds"]
     print()
     print("wall: prepare %.1f s, jamsim %.1f s, LAMMPS %.1f s; collisions %.1f s" % (tp, tj, tl, sum(a["seconds"]) + sum(b["seconds"])))
-    print("files: %s" % wd)
-    if not args.workdir:
-        shutil.rmtree(wd, ignore_errors=True)
+    print("files: %s%s" % (wd, "" if args.workdir or failures else " (removed)"))
     if failures:
         print("FAIL: " + "; ".join(failures))
         return 1
+    if not args.workdir:
+        shutil.rmtree(wd, ignore_errors=True)
     print("PASS")
     return 0
 
