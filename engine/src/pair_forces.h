@@ -50,16 +50,29 @@ void add_pair_forces(const Law& law, PairList& list, const Vec3* position, const
   constexpr bool frictional = Law::frictional;
   const double sigma2 = g.contact_distance * g.contact_distance;
   const std::size_t n = list.pairs.size();
+  // Pairs come sorted by i: the force and torque on i are summed in registers and
+  // stored once per i, instead of a store-to-load chain through memory per pair.
+  std::uint32_t current = n ? list.pairs[0].i : 0;
+  Vec3 force_i, torque_i;
   for (std::size_t p = 0; p < n; ++p) {
     const Pair& pair = list.pairs[p];
     const std::uint32_t i = pair.i, j = pair.j;
+    if (i != current) {
+      force[current] += force_i;
+      if constexpr (frictional) torque[current] += torque_i;
+      force_i = torque_i = Vec3{};
+      current = i;
+    }
     Vec3 r = position[i] - position[j];
     r.x += pair.shift_x;
     r.y += pair.shift_y;
     const double r2 = norm2(r);
     if (r2 >= sigma2) {
       // The history of a contact dies with the overlap.
-      if constexpr (frictional) list.spring[p] = Vec3{};
+      if constexpr (frictional) {
+        Vec3& u = list.spring[p];
+        if (u.x != 0 || u.y != 0 || u.z != 0) u = Vec3{};
+      }
       continue;
     }
     const double dist = std::sqrt(r2);
@@ -85,11 +98,11 @@ void add_pair_forces(const Law& law, PairList& list, const Vec3* position, const
       list.spring[p] = u;
       f += ft;
       const Vec3 n_x_ft = cross(nrm, ft);
-      torque[i] -= g.radius_i * n_x_ft;
+      torque_i -= g.radius_i * n_x_ft;
       if constexpr (P == Partner::grain) torque[j] -= g.radius_j * n_x_ft;
     }
 
-    force[i] += f;
+    force_i += f;
     if constexpr (P == Partner::grain) force[j] -= f;
     else partner_force -= f;
 
@@ -109,6 +122,10 @@ void add_pair_forces(const Law& law, PairList& list, const Vec3* position, const
         obs->records->push_back(rec);
       }
     }
+  }
+  if (n) {
+    force[current] += force_i;
+    if constexpr (frictional) torque[current] += torque_i;
   }
 }
 
