@@ -12,6 +12,7 @@ PACKAGES=(build-essential cmake pkg-config libeigen3-dev libhdf5-dev hdf5-tools 
           libgsl-dev libgtest-dev libgmock-dev libbenchmark-dev python3 python3-h5py python3-numpy
           lammps)
 BUILD_DIR=${JAMMAP_BUILD_DIR:-build}
+ASAN_DIR=${JAMMAP_ASAN_DIR:-build-asan}
 JOBS=${JAMMAP_JOBS:-$(nproc)}
 
 install_packages() {
@@ -47,6 +48,11 @@ case "${1:-}" in
     install_packages
     build
     ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS"
+    # The unit and stability tests again under AddressSanitizer + UBSan.
+    cmake -S . -B "$ASAN_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DJAMMAP_SANITIZE=ON >/dev/null
+    cmake --build "$ASAN_DIR" -j "$JOBS" --target unit_tests stability_tests jamsim
+    ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+      ctest --test-dir "$ASAN_DIR" --output-on-failure -j "$JOBS" -L 'unit|stability'
     ;;
   *) echo "usage: $0 run|test|setup" >&2; exit 2 ;;
 esac

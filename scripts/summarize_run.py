@@ -11,8 +11,9 @@ def main(path):
     with h5py.File(path, "r") as f:
         h5md = f["h5md"]
         creator = h5md["creator"].attrs
-        print(f"{path}: H5MD {tuple(h5md.attrs['version'])}, "
-              f"created by {creator['name']} {creator['version']}")
+        text = lambda v: v.decode() if isinstance(v, bytes) else str(v)  # fixed-length strings
+        print(f"{path}: H5MD {tuple(int(x) for x in h5md.attrs['version'])}, "
+              f"created by {text(creator['name'])} {text(creator['version'])}")
         summary = json.loads(f["jammap"].attrs["summary"])
         timing = json.loads(f["jammap/timing"].attrs["profile"])
         obs = f["observables"]
@@ -21,9 +22,8 @@ def main(path):
         v = obs["plate_velocity/value"][:, 0]
         z = obs["mean_contact_number/value"][:]
         n = summary["grains"]
-        prep = summary.get("preparation", {})
-        if "phi" in prep:
-            print(f"  {n} grains, phi = {prep['phi']:.4f} (bulk {prep['phi_bulk']:.4f})")
+        if "phi" in summary:
+            print(f"  {n} grains, phi = {summary['phi']:.4f} (bulk {summary['phi_bulk']:.4f})")
         print(f"  t = {t[-1]:.4g} tau in {summary['steps']} steps of {summary['dt']:.3g} tau;"
               f" stop: {summary['stop_reason']}")
         print(f"  top plate: x = {x[-1]:.6g} D, v = {v[-1]:.4g} D/tau "

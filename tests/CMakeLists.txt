@@ -7,7 +7,7 @@ target_link_libraries(unit_tests PRIVATE jammap_engine GTest::gtest GTest::gtest
 target_compile_definitions(unit_tests PRIVATE JAMMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   JAMSIM_EXE="$<TARGET_FILE:jamsim>")
 add_dependencies(unit_tests jamsim)
-gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/analysis/CMakeLists.txt)
   add_subdirectory(analysis)
@@ -16,6 +16,7 @@ endif()
 # Stability and trust tests that drive the jamsim executable.
 add_test(NAME stability.kill_and_resume
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stability/kill_and_resume.sh $<TARGET_FILE:jamsim>)
+set_tests_properties(stability.kill_and_resume PROPERTIES LABELS stability)
 
 file(GLOB JAMMAP_STABILITY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/stability/*.cpp)
 add_executable(stability_tests ${JAMMAP_STABILITY_TESTS})
@@ -28,3 +29,4 @@ gtest_discover_tests(stability_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS stab
 # Validation against LAMMPS gran/hooke/history (tests/lammps, docs/validation.md).
 add_test(NAME validation.lammps COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/lammps/compare_lammps.py --jamsim $<TARGET_FILE:jamsim>)
 set_tests_properties(validation.lammps PROPERTIES TIMEOUT 170)
+

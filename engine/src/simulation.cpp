@@ -102,6 +102,10 @@ void Simulation::compute_forces(const Law& law, double slip_dt, bool observe,
       observation_.top_force = top_force;
     }
     s.top.force = {top_force.x, top_force.y};
+    // A free plate is dragged too during preparation, or it would ring (damped only
+    // through the grains' contacts) long after the grains have come to rest.
+    if (settings_.drag > 0 && settings_.top_plate_free && s.n_top > 0)
+      for (int a = 0; a < 2; ++a) s.top.force[a] -= settings_.drag * s.top.mass * s.top.motion.velocity[a];
   }
   {
     StageProfile::Scope timer(profile_, Stage::plate);
