@@ -24,6 +24,7 @@ endif()
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 # The git revision is baked into every run file (design.md: creator = jammap + sha).
 execute_process(COMMAND git rev-parse --short=12 HEAD

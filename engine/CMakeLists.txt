@@ -15,7 +15,8 @@ add_library(jammap_engine STATIC
 )
 target_include_directories(jammap_engine PUBLIC src ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_include_directories(jammap_engine SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
-target_link_libraries(jammap_engine PUBLIC ${HDF5_C_LIBRARIES} nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(jammap_engine PUBLIC ${HDF5_C_LIBRARIES} nlohmann_json::nlohmann_json Threads::Threads
+  OpenMP::OpenMP_CXX)
 target_compile_definitions(jammap_engine PUBLIC ${HDF5_DEFINITIONS})
 
 add_executable(jamsim src/main.cpp)

@@ -70,10 +70,10 @@ nlohmann::json timing_json(Simulation& sim, double wall, std::int64_t steps) {
 }
 
 // The state the run starts from, with the scene's view of the plate mass applied.
-StateRecord starting_state(const Scene& scene, const std::string& from, nlohmann::json& origin) {
+StateRecord starting_state(const Scene& scene, const std::string& from, nlohmann::json& origin, int threads) {
   StateRecord state;
   if (from.empty()) {
-    PreparedState prepared = initial_state(scene);
+    PreparedState prepared = initial_state(scene, threads);
     origin = {{"source", "prepared in this run"}, {"preparation", prepared.summary}};
     state = std::move(prepared.state);
   } else {
@@ -109,10 +109,10 @@ StateRecord starting_state(const Scene& scene, const std::string& from, nlohmann
 
 }  // namespace
 
-void prepare_command(const Scene& scene, const std::string& output) {
+void prepare_command(const Scene& scene, const std::string& output, int threads) {
   const auto start = WallClock::now();
   RunFileWriter writer(output, "packing");
-  PreparedState prepared = prepare_packing(scene);
+  PreparedState prepared = prepare_packing(scene, threads);
   writer.write_parameters(scene_to_json(scene), scene.system.seed);
   writer.write_plates(prepared.state);
   writer.append_snapshot(prepared.state, {});
@@ -175,7 +175,8 @@ void replay(const std::vector<std::uint8_t>& image, const StateRecord& plates, c
 
 }  // namespace
 
-void run_command(const Scene& scene, const std::string& from, const std::string& output, bool resume) {
+void run_command(const Scene& scene, const std::string& from, const std::string& output, bool resume,
+                 int threads) {
   const auto start = WallClock::now();
   const std::string checkpoint_path = checkpoint_path_for(output);
   remove_stale_temporaries(output);
@@ -192,6 +193,7 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
   settings.skin = scene.integration.skin;
   settings.applied_stress = make_stress_protocol(scene.protocol);
   settings.top_plate_free = true;
+  settings.threads = threads;
 
   RunFileWriter writer(output, "run");
   const nlohmann::json effective_scene = scene_to_json(scene);
@@ -202,6 +204,10 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
     Checkpoint checkpoint = read_checkpoint(checkpoint_path);
     if (checkpoint.scene != effective_scene)
       throw std::invalid_argument(checkpoint_path + ": checkpoint of a different scene; remove it to start afresh");
+    if (checkpoint.origin.value("threads", 1) != threads)
+      throw std::invalid_argument(checkpoint_path + ": checkpoint made with --threads " +
+                                  std::to_string(checkpoint.origin.value("threads", 1)) +
+                                  "; resume with the same count (results depend on it at round-off)");
     // The plates are static: the checkpointed system has them as the run began.
     const StateRecord plates = checkpoint.simulation.system.to_record(0, 0.0);
     replay(checkpoint.run_file_image, plates, output, scene, writer);
@@ -210,7 +216,8 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
     progress = checkpoint.progress;
     simulation.emplace(std::move(checkpoint.simulation), settings);
   } else {
-    const StateRecord initial = starting_state(scene, from, origin);
+    const StateRecord initial = starting_state(scene, from, origin, threads);
+    origin["threads"] = threads;
     simulation.emplace(System::from_record(initial), settings);
     writer.write_parameters(effective_scene, scene.system.seed);
     writer.write_plates(initial);

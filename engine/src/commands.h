@@ -10,13 +10,16 @@
 namespace jammap {
 
 // `jamsim prepare`: frictionless inflation and relaxation -> packing file.
-void prepare_command(const Scene& scene, const std::string& output);
+void prepare_command(const Scene& scene, const std::string& output, int threads = 1);
 
 // `jamsim run`: start from `from` (a packing or run file; empty = prepare first or use
 // the scene's explicit particles), switch friction on with zero springs, apply the
 // protocol until stop.t_max or the early stop, write the run file. With
 // output.checkpoint_interval > 0 a checkpoint (checkpoint_path_for(output)) is kept
 // while the run goes; `resume` continues from it, bit for bit, if it exists.
-void run_command(const Scene& scene, const std::string& from, const std::string& output, bool resume = false);
+// `threads`: threads of the pair loop; results agree across thread counts to
+// round-off (they are bitwise reproducible for a given count).
+void run_command(const Scene& scene, const std::string& from, const std::string& output, bool resume = false,
+                 int threads = 1);
 
 }  // namespace jammap

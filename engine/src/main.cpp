@@ -17,8 +17,8 @@ namespace {
 
 constexpr const char* usage =
     "usage: jamsim check SCENE\n"
-    "       jamsim prepare SCENE -o PACKING.h5\n"
-    "       jamsim run SCENE [--from PACKING.h5|RUN.h5] [--resume] -o RUN.h5\n"
+    "       jamsim prepare SCENE [--threads N] -o PACKING.h5\n"
+    "       jamsim run SCENE [--from PACKING.h5|RUN.h5] [--resume] [--threads N] -o RUN.h5\n"
     "       jamsim --version\n";
 
 struct UsageError : std::runtime_error {
@@ -28,7 +28,21 @@ struct UsageError : std::runtime_error {
 struct Arguments {
   std::string command, scene, output, from;
   bool resume = false;
+  int threads = 1;
 };
+
+int parse_threads(const std::string& text) {
+  std::size_t used = 0;
+  int n = 0;
+  try {
+    n = std::stoi(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || n < 1 || n > 256)
+    throw UsageError("--threads: expected an integer in [1, 256], got '" + text + "'");
+  return n;
+}
 
 Arguments parse_arguments(const std::vector<std::string>& args) {
   if (args.empty()) throw UsageError("expected a command (check, prepare, run)");
@@ -45,6 +59,7 @@ Arguments parse_arguments(const std::vector<std::string>& args) {
     if (arg == "-o" || arg == "--output") a.output = value("-o");
     else if (arg == "--from" && a.command == "run") a.from = value("--from");
     else if (arg == "--resume" && a.command == "run") a.resume = true;
+    else if (arg == "--threads" && a.command != "check") a.threads = parse_threads(value("--threads"));
     else if (!arg.empty() && arg[0] == '-') throw UsageError("unknown option '" + arg + "' for " + a.command);
     else if (a.scene.empty()) a.scene = arg;
     else throw UsageError("unexpected argument '" + arg + "'");
@@ -72,9 +87,9 @@ int main(int argc, char** argv) {
     if (a.command == "check") {
       std::printf("%s: ok\n", a.scene.c_str());
     } else if (a.command == "prepare") {
-      jammap::prepare_command(scene, a.output);
+      jammap::prepare_command(scene, a.output, a.threads);
     } else {
-      jammap::run_command(scene, a.from, a.output, a.resume);
+      jammap::run_command(scene, a.from, a.output, a.resume, a.threads);
     }
     return 0;
   } catch (const UsageError& e) {

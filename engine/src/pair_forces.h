@@ -43,18 +43,19 @@ struct Observation {
   std::vector<ContactRecord>* records = nullptr;  // filled when non-null
 };
 
+// Adds the forces of pairs [begin, end) of `list`. Threads call it on disjoint ranges,
+// each with its own force, torque and partner-force accumulators.
 template <Partner P, bool Observe, class Law>
-void add_pair_forces(const Law& law, PairList& list, const Vec3* position, const Kinematics& k,
-                     const PairGeometry& g, double slip_dt, Vec3* force, Vec3* torque, Vec3& partner_force,
-                     Observation* obs) {
+void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::size_t end, const Vec3* position,
+                     const Kinematics& k, const PairGeometry& g, double slip_dt, Vec3* force, Vec3* torque,
+                     Vec3& partner_force, Observation* obs) {
   constexpr bool frictional = Law::frictional;
   const double sigma2 = g.contact_distance * g.contact_distance;
-  const std::size_t n = list.pairs.size();
   // Pairs come sorted by i: the force and torque on i are summed in registers and
   // stored once per i, instead of a store-to-load chain through memory per pair.
-  std::uint32_t current = n ? list.pairs[0].i : 0;
+  std::uint32_t current = begin < end ? list.pairs[begin].i : 0;
   Vec3 force_i, torque_i;
-  for (std::size_t p = 0; p < n; ++p) {
+  for (std::size_t p = begin; p < end; ++p) {
     const Pair& pair = list.pairs[p];
     const std::uint32_t i = pair.i, j = pair.j;
     if (i != current) {
@@ -123,7 +124,7 @@ void add_pair_forces(const Law& law, PairList& list, const Vec3* position, const
       }
     }
   }
-  if (n) {
+  if (begin < end) {
     force[current] += force_i;
     if constexpr (frictional) torque[current] += torque_i;
   }

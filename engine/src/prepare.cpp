@@ -95,8 +95,8 @@ std::size_t grain_count(const SystemSpec& system) {
   return static_cast<std::size_t>(std::llround(system.phi * b[0] * b[1] * b[2] / (M_PI / 6)));
 }
 
-PreparedState initial_state(const Scene& scene) {
-  if (scene.system.particles.empty()) return prepare_packing(scene);
+PreparedState initial_state(const Scene& scene, int threads) {
+  if (scene.system.particles.empty()) return prepare_packing(scene, threads);
   PreparedState out;
   out.state = plates_and_box(scene);
   for (const ParticleSpec& p : scene.system.particles) {
@@ -109,7 +109,7 @@ PreparedState initial_state(const Scene& scene) {
   return out;
 }
 
-PreparedState prepare_packing(const Scene& scene) {
+PreparedState prepare_packing(const Scene& scene, int threads) {
   const double dt = effective_time_step(scene.integration.dt, scene.integration.dt_over_tc, scene.contact.k_n,
                                         scene.contact.gamma_n);
   const PrepareSpec& prep = scene.prepare;
@@ -137,6 +137,7 @@ PreparedState prepare_packing(const Scene& scene) {
   settings.skin = scene.integration.skin;
   settings.drag = prep.drag;
   settings.top_plate_free = false;  // both plates hold still while the grains grow
+  settings.threads = threads;
   Simulation sim(System::from_record(start), settings);
 
   const auto grow_steps = static_cast<std::int64_t>(std::ceil(prep.t_grow / dt));
@@ -194,6 +195,7 @@ PreparedState prepare_packing(const Scene& scene) {
       {"top_plate_spheres", out.state.top_plate_reference.size()},
       {"top_mass", out.state.top_mass},
       {"neighbour_builds", sim.neighbour_builds()},
+      {"threads", threads},
   };
   return out;
 }

@@ -25,7 +25,7 @@ std::size_t grain_count(const SystemSpec& system);
 
 // The state a run starts from when no file is given: the scene's explicit particles
 // (no preparation), or a freshly prepared packing.
-PreparedState initial_state(const Scene& scene);
-PreparedState prepare_packing(const Scene& scene);
+PreparedState initial_state(const Scene& scene, int threads = 1);
+PreparedState prepare_packing(const Scene& scene, int threads = 1);
 
 }  // namespace jammap

@@ -6,6 +6,8 @@
 #include <string>
 #include <variant>
 
+#include <omp.h>
+
 namespace jammap {
 
 namespace {
@@ -72,21 +74,89 @@ void Simulation::compute_forces(const Law& law, double slip_dt, bool observe,
     const double m_top = settings_.top_plate_free ? m * s.top.mass / (m + s.top.mass) : m;
     const PairGeometry gt{rg + rp, m_top, rg, rp};
 
-    Observation obs_gg, obs_gb, obs_gt;
-    obs_gg.records = obs_gb.records = obs_gt.records = records;
-    Vec3 unused, bottom_force, top_force;
+    // Each thread takes a contiguous slice of every list and sums into its own
+    // buffers (thread 0 into the system's arrays); the buffers are then added in
+    // thread order. For one thread this is exactly the serial loop; for several the
+    // summation order, and so the round-off, depends on the thread count (only).
+    const int threads = settings_.threads;
+    if (static_cast<int>(scratch_.size()) != threads) scratch_.resize(static_cast<std::size_t>(threads));
     const Vec3* pos = s.position.data();
-    auto run = [&](auto observe_tag) {
-      constexpr bool obs = decltype(observe_tag)::value;
-      add_pair_forces<Partner::grain, obs>(law, lists_.grain_grain, pos, k, gg, slip_dt, s.force.data(),
-                                           s.torque.data(), unused, &obs_gg);
-      add_pair_forces<Partner::fixed_plate, obs>(law, lists_.grain_bottom, pos, k, gb, slip_dt,
-                                                 s.force.data(), s.torque.data(), bottom_force, &obs_gb);
-      add_pair_forces<Partner::moving_plate, obs>(law, lists_.grain_top, pos, k, gt, slip_dt, s.force.data(),
-                                                  s.torque.data(), top_force, &obs_gt);
+    PairList* lists[3] = {&lists_.grain_grain, &lists_.grain_bottom, &lists_.grain_top};
+    auto slice = [&](const PairList& list, int t) {
+      const std::size_t n = list.pairs.size();
+      return std::pair<std::size_t, std::size_t>{n * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads),
+                                                 n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(threads)};
     };
-    if (observe) run(std::true_type{});
-    else run(std::false_type{});
+    auto work = [&](int t, auto observe_tag) {
+      constexpr bool obs = decltype(observe_tag)::value;
+      ThreadScratch& w = scratch_[static_cast<std::size_t>(t)];
+      Vec3* force = s.force.data();
+      Vec3* torque = s.torque.data();
+      if (t > 0) {
+        w.force.assign(s.n_grains, Vec3{});
+        if constexpr (Law::frictional) w.torque.assign(s.n_grains, Vec3{});
+        force = w.force.data();
+        torque = w.torque.data();
+      }
+      for (int l = 0; l < 3; ++l) {
+        w.observation[l] = Observation{};
+        w.records[l].clear();
+        w.observation[l].records = records ? &w.records[l] : nullptr;
+        w.partner_force[l] = Vec3{};
+      }
+      auto [b0, e0] = slice(*lists[0], t);
+      add_pair_forces<Partner::grain, obs>(law, *lists[0], b0, e0, pos, k, gg, slip_dt, force, torque,
+                                           w.partner_force[0], &w.observation[0]);
+      auto [b1, e1] = slice(*lists[1], t);
+      add_pair_forces<Partner::fixed_plate, obs>(law, *lists[1], b1, e1, pos, k, gb, slip_dt, force, torque,
+                                                 w.partner_force[1], &w.observation[1]);
+      auto [b2, e2] = slice(*lists[2], t);
+      add_pair_forces<Partner::moving_plate, obs>(law, *lists[2], b2, e2, pos, k, gt, slip_dt, force, torque,
+                                                  w.partner_force[2], &w.observation[2]);
+    };
+    auto reduce_slice = [&](int t) {
+      const std::size_t n = s.n_grains, lo = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads),
+                        hi = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(threads);
+      for (int u = 1; u < threads; ++u) {
+        const ThreadScratch& w = scratch_[static_cast<std::size_t>(u)];
+        for (std::size_t i = lo; i < hi; ++i) s.force[i] += w.force[i];
+        if constexpr (Law::frictional)
+          for (std::size_t i = lo; i < hi; ++i) s.torque[i] += w.torque[i];
+      }
+    };
+    if (threads == 1) {
+      if (observe) work(0, std::true_type{});
+      else work(0, std::false_type{});
+    } else {
+#pragma omp parallel num_threads(threads)
+      {
+        const int t = omp_get_thread_num();
+        if (observe) work(t, std::true_type{});
+        else work(t, std::false_type{});
+#pragma omp barrier
+        reduce_slice(t);
+      }
+    }
+    // Per-list results, combined in thread order.
+    Observation obs_gg, obs_gb, obs_gt;
+    Observation* combined[3] = {&obs_gg, &obs_gb, &obs_gt};
+    Vec3 bottom_force, top_force;
+    for (int t = 0; t < threads; ++t) {
+      const ThreadScratch& w = scratch_[static_cast<std::size_t>(t)];
+      bottom_force += w.partner_force[1];
+      top_force += w.partner_force[2];
+      for (int l = 0; l < 3; ++l) {
+        combined[l]->contacts += w.observation[l].contacts;
+        combined[l]->elastic_energy += w.observation[l].elastic_energy;
+        for (int a = 0; a < 9; ++a) combined[l]->virial[a] += w.observation[l].virial[a];
+      }
+    }
+    if (records)
+      for (int l = 0; l < 3; ++l)
+        for (int t = 0; t < threads; ++t) {
+          const auto& r = scratch_[static_cast<std::size_t>(t)].records[l];
+          records->insert(records->end(), r.begin(), r.end());
+        }
 
     if (settings_.drag > 0) {
       const double c = settings_.drag * s.grain_mass;

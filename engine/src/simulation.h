@@ -29,6 +29,7 @@ struct SimulationSettings {
   double dt = 1e-4;
   double skin = 0.2;
   double drag = 0;              // viscous drag on the grains, 1/tau (preparation only)
+  int threads = 1;              // threads of the pair loop; results depend on it at round-off level
   bool top_plate_free = true;   // integrate the top plate; false holds it fixed (infinite mass)
   // Applied shear stress (sigma_zx, sigma_zy) on the top plate at time t; empty = none.
   std::function<std::array<double, 2>(double)> applied_stress;
@@ -92,8 +93,17 @@ class Simulation {
   template <class Law>
   void compute_forces(const Law& law, double slip_dt, bool observe, std::vector<ContactRecord>* records);
 
+  // Per-thread accumulators of the pair loop (thread 0 writes the system's arrays).
+  struct ThreadScratch {
+    std::vector<Vec3> force, torque;
+    Observation observation[3];
+    std::vector<ContactRecord> records[3];
+    Vec3 partner_force[3];
+  };
+
   System system_;
   SimulationSettings settings_;
+  std::vector<ThreadScratch> scratch_;
   NeighbourBuilder builder_;
   NeighbourLists lists_;
   StepObservation observation_;
