@@ -18,25 +18,10 @@ using testing::free_grains;
 using testing::paper_contact;
 using testing::settings_for;
 
-Scene small_slab(double phi, std::uint64_t seed, Triple box = {6, 6, 5}) {
-  Scene s;
-  s.system.box = box;
-  s.system.phi = phi;
-  s.system.seed = seed;
-  s.prepare.t_grow = 2;
-  s.prepare.t_relax_max = 5;
-  s.prepare.ke_tol = 1e-12;
-  return s;
-}
+using testing::small_slab;
 
 SimulationSettings sheared(const ContactSpec& c, double sigma, double dt = 1e-4, double drag = 0) {
-  SimulationSettings s = settings_for(c, dt);
-  ProtocolSpec p;
-  p.kind = ProtocolKind::constant;
-  p.sigma = sigma;
-  s.applied_stress = make_stress_protocol(p);
-  s.drag = drag;
-  return s;
+  return testing::shear_settings(c, sigma, dt, drag);
 }
 
 bool all_finite(const System& s) {

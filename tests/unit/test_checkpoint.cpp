@@ -13,14 +13,7 @@
 namespace jammap {
 namespace {
 
-SimulationSettings sheared_settings(double mu) {
-  SimulationSettings s = testing::settings_for(testing::paper_contact(mu), 1e-4);
-  ProtocolSpec p;
-  p.kind = ProtocolKind::constant;
-  p.sigma = 0.5;
-  s.applied_stress = make_stress_protocol(p);
-  return s;
-}
+SimulationSettings sheared_settings(double mu) { return testing::shear_settings(testing::paper_contact(mu), 0.5); }
 
 StateRecord small_packing() {
   Scene scene;

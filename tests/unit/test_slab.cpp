@@ -11,25 +11,10 @@
 namespace jammap {
 namespace {
 
-Scene small_slab(double phi, std::uint64_t seed) {
-  Scene s;
-  s.system.box = {6, 6, 5};
-  s.system.phi = phi;
-  s.system.seed = seed;
-  s.prepare.t_grow = 2;
-  s.prepare.t_relax_max = 5;
-  s.prepare.ke_tol = 1e-10;
-  return s;
-}
+Scene small_slab(double phi, std::uint64_t seed) { return testing::small_slab(phi, seed, {6, 6, 5}, 1e-10); }
 
 Simulation sheared(const Scene& scene, const StateRecord& start, double sigma, double drag = 0) {
-  ProtocolSpec p;
-  p.kind = ProtocolKind::constant;
-  p.sigma = sigma;
-  SimulationSettings settings = testing::settings_for(scene.contact, 1e-4);
-  settings.applied_stress = make_stress_protocol(p);
-  settings.drag = drag;
-  return Simulation(System::from_record(start), settings);
+  return Simulation(System::from_record(start), testing::shear_settings(scene.contact, sigma, 1e-4, drag));
 }
 
 TEST(ShearedSlab, TangentialForceStaysInsideCoulombCone) {

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "contact_law.h"
+#include "protocol.h"
 #include "scene.h"
 #include "simulation.h"
 #include "system.h"
@@ -36,6 +37,29 @@ inline SimulationSettings settings_for(const ContactSpec& c, double dt, double s
   s.law = make_contact_law(c);
   s.dt = dt;
   s.skin = skin;
+  return s;
+}
+
+// A small slab between rough plates whose preparation takes about a second.
+inline Scene small_slab(double phi, std::uint64_t seed, Triple box = {6, 6, 5}, double ke_tol = 1e-12) {
+  Scene s;
+  s.system.box = box;
+  s.system.phi = phi;
+  s.system.seed = seed;
+  s.prepare.t_grow = 2;
+  s.prepare.t_relax_max = 5;
+  s.prepare.ke_tol = ke_tol;
+  return s;
+}
+
+// Settings for a constant shear stress sigma on the top plate.
+inline SimulationSettings shear_settings(const ContactSpec& c, double sigma, double dt = 1e-4, double drag = 0) {
+  SimulationSettings s = settings_for(c, dt);
+  ProtocolSpec p;
+  p.kind = ProtocolKind::constant;
+  p.sigma = sigma;
+  s.applied_stress = make_stress_protocol(p);
+  s.drag = drag;
   return s;
 }
 

@@ -20,11 +20,7 @@ StateRecord dense_packing() {
 }
 
 Simulation sheared(const StateRecord& start, int threads) {
-  SimulationSettings s = testing::settings_for(testing::paper_contact(0.8), 1e-4);
-  ProtocolSpec p;
-  p.kind = ProtocolKind::constant;
-  p.sigma = 0.5;
-  s.applied_stress = make_stress_protocol(p);
+  SimulationSettings s = testing::shear_settings(testing::paper_contact(0.8), 0.5);
   s.threads = threads;
   return Simulation(System::from_record(start), s);
 }
