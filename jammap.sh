@@ -10,7 +10,7 @@ cd "$(dirname "$0")"
 # downloaded: no PyPI, no fetch at build time.
 PACKAGES=(build-essential cmake pkg-config libeigen3-dev libhdf5-dev hdf5-tools nlohmann-json3-dev
           libgsl-dev libgtest-dev libgmock-dev libbenchmark-dev python3 python3-h5py python3-numpy
-          lammps)
+          lammps snakemake python3-pandas python3-matplotlib)
 BUILD_DIR=${JAMMAP_BUILD_DIR:-build}
 ASAN_DIR=${JAMMAP_ASAN_DIR:-build-asan}
 JOBS=${JAMMAP_JOBS:-$(nproc)}
@@ -34,11 +34,11 @@ build() {
 }
 
 run_main_job() {
-  # Until the workflow lands, the main job is one prepared-and-sheared slab
-  # (examples/shear.json) and a printed summary of its run file.
-  mkdir -p results/runs
-  "$BUILD_DIR/engine/jamsim" run examples/shear.json -o results/runs/shear.h5
-  /usr/bin/python3 scripts/summarize_run.py results/runs/shear.h5
+  # The default sweep (config/default.yaml): phi x sigma x seeds at mu = 0.8 to the
+  # phase-diagram tables and figures in results/. Incremental: a finished sweep
+  # has nothing left to do.
+  /usr/bin/snakemake -s workflow/Snakefile --profile workflow/profiles/local --cores "$JOBS"
+  echo "jammap: tables in results/tables/, figures in results/figures/" >&2
 }
 
 case "${1:-}" in

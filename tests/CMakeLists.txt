@@ -30,3 +30,13 @@ gtest_discover_tests(stability_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS stab
 add_test(NAME validation.lammps COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/lammps/compare_lammps.py --jamsim $<TARGET_FILE:jamsim>)
 set_tests_properties(validation.lammps PROPERTIES TIMEOUT 170)
 
+# Workflow tests (tests/workflow, docs/workflow.md): the Snakemake sweep on config/test.yaml
+# end to end, the paper grid's job count, and bad configs failing with the key's name.
+add_test(NAME workflow.end_to_end
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_end_to_end.sh ${CMAKE_BINARY_DIR})
+add_test(NAME workflow.paper_dryrun
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_paper_dryrun.sh ${CMAKE_BINARY_DIR})
+add_test(NAME workflow.bad_config
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_bad_config.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(workflow.end_to_end workflow.paper_dryrun workflow.bad_config
+  PROPERTIES LABELS workflow TIMEOUT 240)

@@ -1,0 +1,30 @@
+# Stage 3: per-run analysis with jamana (regime, t_jam, slip; contact network).
+
+rule classify:
+    input:
+        f"{WORK}/runs/{{fid}}/{RUN_PATTERN}.h5",
+    output:
+        f"{WORK}/classify/{{fid}}/{RUN_PATTERN}.json",
+    params:
+        flags=flags("classify"),
+    log:
+        f"{WORK}/logs/classify/{{fid}}/{RUN_PATTERN}.log",
+    group:
+        "simulate"
+    shell:
+        "{JAMANA:q} classify {input} {params.flags} -o {output} > {log} 2>&1"
+
+
+rule contacts:
+    input:
+        f"{WORK}/runs/{{fid}}/{RUN_PATTERN}.h5",
+    output:
+        f"{WORK}/contacts/{{fid}}/{RUN_PATTERN}.json",
+    params:
+        flags=flags("contacts"),
+    log:
+        f"{WORK}/logs/contacts/{{fid}}/{RUN_PATTERN}.log",
+    group:
+        "simulate"
+    shell:
+        "{JAMANA:q} contacts {input} {params.flags} -o {output} > {log} 2>&1"

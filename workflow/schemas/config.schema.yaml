@@ -1,0 +1,127 @@
+$schema: "http://json-schema.org/draft-07/schema#"
+description: >
+  Configuration of the jammap phase-diagram sweep (docs/workflow.md). Every key is
+  checked when the Snakefile loads the config; an unknown key or a bad value stops the
+  workflow before any job runs, naming the key.
+type: object
+additionalProperties: false
+required: [name, grid]
+properties:
+  name:
+    type: string
+    pattern: "^[A-Za-z0-9_.-]+$"
+    description: label of the sweep, written into every table
+  results:
+    type: string
+    minLength: 1
+    default: results
+    description: output directory, relative to the working directory
+  build_dir:
+    type: string
+    minLength: 1
+    default: build
+    description: CMake build directory holding engine/jamsim and analysis/jamana (relative paths are taken from the repository root)
+  fidelity:
+    enum: [draft, standard, paper]
+    default: standard
+    description: jamsim fidelity preset (docs/scene.md); explicit values under `scene` win
+  grid:
+    type: object
+    additionalProperties: false
+    required: [phi, sigma, mu, seeds]
+    properties:
+      phi:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.74}
+      sigma:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: number, minimum: 0}
+      mu:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: number, minimum: 0}
+      seeds:
+        description: a list of seeds, or {first, count}
+        oneOf:
+          - type: array
+            minItems: 1
+            uniqueItems: true
+            items: {type: integer, minimum: 0}
+          - type: object
+            additionalProperties: false
+            required: [count]
+            properties:
+              first: {type: integer, minimum: 0, default: 1}
+              count: {type: integer, minimum: 1}
+  t_max:
+    type: number
+    exclusiveMinimum: 0
+    default: 100
+    description: simulated time of every run (tau)
+  scene:
+    type: object
+    default: {}
+    description: >
+      explicit scene values (docs/scene.md) merged into every generated scene; they win over
+      the fidelity preset. The grid keys (system.phi, system.seed, contact.mu,
+      protocol.sigma), stop.t_max and system.particles come from the grid and may not be set here;
+      jamsim checks the rest when the config is loaded.
+    not:
+      anyOf:
+        - {required: [fidelity]}
+        - properties: {system: {anyOf: [{required: [phi]}, {required: [seed]}, {required: [particles]}]}}
+          required: [system]
+        - properties: {contact: {required: [mu]}}
+          required: [contact]
+        - properties: {protocol: {required: [sigma]}}
+          required: [protocol]
+        - properties: {stop: {required: [t_max]}}
+          required: [stop]
+  classify:
+    type: object
+    default: {}
+    description: jamana classify thresholds (docs/analysis.md); absent keys keep jamana's defaults
+    additionalProperties: false
+    properties:
+      block-time: {type: number, exclusiveMinimum: 0}
+      arrest-displacement: {type: number, exclusiveMinimum: 0}
+      arrest-hold: {type: number, exclusiveMinimum: 0}
+      flow-velocity: {type: number, exclusiveMinimum: 0}
+      steady-ratio: {type: number, exclusiveMinimum: 1}
+      steady-duration: {type: number, exclusiveMinimum: 0}
+      slip-strain: {type: number, exclusiveMinimum: 0}
+  contacts:
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      rattler-min-contacts: {type: integer, minimum: 0}
+      strong-fraction: {type: number, exclusiveMinimum: 0, maximum: 1}
+  fit:
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      bootstrap: {type: integer, minimum: 0, default: 200}
+      seed: {type: integer, minimum: 0, default: 1}
+  repro:
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      sample: {type: integer, minimum: 1, default: 2, description: number of finished runs re-run by the repro target}
+      seed: {type: integer, minimum: 0, default: 0, description: seed of the random choice of runs}
+  resources:
+    type: object
+    default: {}
+    additionalProperties: false
+    description: per-job resources of the simulation rules (SLURM uses them)
+    properties:
+      mem_mb: {type: integer, minimum: 1, default: 500}
+      prepare_runtime: {type: integer, minimum: 1, default: 10, description: minutes}
+      runtime: {type: integer, minimum: 1, description: minutes per run; default from the fidelity and t_max}

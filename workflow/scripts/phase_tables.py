@@ -1,0 +1,156 @@
+"""tables/phase_lines.{csv,md} (phi_j1, phi_j2, phi_j3 per sigma, mu, with errors) and
+tables/phase_points.{csv,md} (regime probabilities and Kaplan-Meier t_jam per point).
+
+The lines are jamana phase's (P(group | phi) = 1/2, logistic MLE or bracket). When its
+logistic fit does not converge, the line is estimated here by the same logistic model
+(Newton's method on the log-likelihood), and the estimator column says so. The fitted
+lines of jamana fit are added: phi_j1 where <t_jam> diverges (the paper's definition) and
+phi_j3 where the residual strain vanishes."""
+import json
+import math
+import os
+import sys
+
+import numpy as np
+import pandas as pd
+
+sys.path.insert(0, os.path.dirname(__file__))
+from jammap_tables import REGIMES, atomic_write, csv_with_header, load_json, provenance_lines  # noqa: E402
+
+sm = snakemake  # noqa: F821
+sys.stderr = open(sm.log[0], "w")
+phase = load_json(sm.input.phase)
+prov = load_json(sm.input.provenance)
+runs = pd.read_csv(sm.input.runs, comment="#")
+fits = {}
+for p in sm.input.fits:
+    parts = dict(s.split("~") for s in p.split("/") if "~" in s)
+    fits[(float(parts["sigma"]), float(parts["mu"]), os.path.basename(p)[:-5])] = load_json(p)
+
+GROUPS = {"j1": {"Flow & Jam", "Slip & Jam", "Jam"}, "j2": {"Slip & Jam", "Jam"}, "j3": {"Jam"}}
+
+
+def logistic_fallback(sigma, mu, key):
+    """MLE of P = 1/(1 + exp(-(phi - c)/w)) over the decided runs, error by the delta method."""
+    d = runs[(runs.sigma == sigma) & (runs.mu == mu) & (runs.regime != "Undecided")]
+    x, y = d.phi.to_numpy(float), d.regime.isin(GROUPS[key]).to_numpy(float)
+    if y.min() == y.max():
+        return None
+    xm, xs = x.mean(), x.std() or 1.0
+    t = (x - xm) / xs
+    beta = np.zeros(2)
+    for _ in range(100):
+        p = 1 / (1 + np.exp(-(beta[0] + beta[1] * t)))
+        X = np.stack([np.ones_like(t), t], 1)
+        H = X.T @ (X * (p * (1 - p))[:, None])
+        step = np.linalg.solve(H + 1e-12 * np.eye(2), X.T @ (y - p))
+        beta += step
+        if np.abs(step).max() < 1e-10:
+            break
+    else:
+        return None
+    if beta[1] <= 0:
+        return None
+    cov = np.linalg.inv(H)
+    c = -beta[0] / beta[1]
+    grad = np.array([-1 / beta[1], beta[0] / beta[1] ** 2])
+    err = math.sqrt(grad @ cov @ grad) * xs
+    return xm + c * xs, err
+
+
+def bracket_fallback(sigma, mu, key):
+    """Quasi-separation (the logistic MLE has w -> 0): the midpoint between the last phi
+    where every decided run is below the line and the first where every one is above,
+    with the half gap as the error."""
+    d = runs[(runs.sigma == sigma) & (runs.mu == mu) & (runs.regime != "Undecided")]
+    frac = d.assign(pos=d.regime.isin(GROUPS[key])).groupby("phi").pos.mean().sort_index()
+    neg = frac[frac == 0].index
+    pos = frac[frac == 1].index
+    if not len(neg) or not len(pos) or neg.max() >= pos.min():
+        return None
+    lo, hi = neg[neg < pos.min()].max(), pos.min()
+    if not (frac[(frac.index > lo) & (frac.index < hi)].between(0, 1)).all():
+        return None
+    return 0.5 * (lo + hi), 0.5 * (hi - lo)
+
+
+rows = []
+for line in phase["lines"]:
+    s, m = line["sigma"], line["mu"]
+    row = {"sigma": s, "mu": m, "runs": int(((runs.sigma == s) & (runs.mu == m)).sum())}
+    for key in ("j1", "j2", "j3"):
+        L = line[f"phi_{key}"]
+        value, err, est = L.get("phi"), L.get("error"), L.get("estimator")
+        if not L.get("found"):
+            fb = logistic_fallback(s, m, key)
+            bk = bracket_fallback(s, m, key)
+            if fb:
+                value, err = fb
+                est = f"logistic MLE (workflow fallback; jamana: {L.get('note')})"
+            elif bk:
+                value, err = bk
+                est = (f"bracket (workflow fallback: quasi-separated data, mixed outcomes only between "
+                       f"phi = {value - err:g} and {value + err:g}; jamana: {L.get('note')})")
+            else:
+                est = f"not found ({L.get('note')})"
+        row[f"phi_{key}"], row[f"err_{key}"], row[f"estimator_{key}"] = value, err, est
+    for law, key, name in (("jam_time", "phi_j1", "phi_j1_tjam"), ("residual_strain", "phi_j3", "phi_j3_strain")):
+        f = fits.get((s, m, law), {"ok": False, "failure": "not run"})
+        ok = f.get("ok")
+        p = f.get("parameters", {}).get(key, {}) if ok else {}
+        row[name] = p.get("value") if ok else None
+        row[f"err_{name[4:]}"] = p.get("error") if ok else None
+        row[f"note_{name[4:]}"] = (f"jamana fit --law {law}, chi2/dof {f.get('chi2_per_dof', float('nan')):.3g}"
+                                   if ok else f"fit failed: {f.get('failure')}")
+    rows.append(row)
+lines = pd.DataFrame(rows).sort_values(["mu", "sigma"])
+
+prow = []
+for p in phase["points"]:
+    r = {"sigma": p["sigma"], "mu": p["mu"], "phi": p["phi"], "runs": p["runs"], "undecided": p["undecided"]}
+    for reg in REGIMES:
+        q = p["regimes"][reg]
+        r[f"P({reg})"], r[f"lo({reg})"], r[f"hi({reg})"] = q["probability"], *q["interval"]
+    km = p["t_jam_kaplan_meier"]
+    r.update({"t_jam_median": km["median"], "t_jam_restricted_mean": km["restricted_mean"],
+              "t_jam_mean_is_lower_bound": km["mean_is_lower_bound"], "censored": km["censored"]})
+    prow.append(r)
+points = pd.DataFrame(prow).sort_values(["mu", "sigma", "phi"])
+
+
+def fmt(v, e=None):
+    if v is None or (isinstance(v, float) and math.isnan(v)):
+        return "–"
+    return f"{v:.4f} ± {e:.4f}" if e is not None and not (isinstance(e, float) and math.isnan(e)) else f"{v:.4f}"
+
+
+def md_header(title):
+    return f"# {title}\n\n" + "\n".join(f"- {line}" for line in provenance_lines(prov)) + "\n\n"
+
+
+md = md_header("Phase lines: P(regime group | phi) = 1/2")
+md += "| σ | μ | runs | φ_j1 | φ_j2 | φ_j3 | φ_j1 from ⟨t_jam⟩ divergence | φ_j3 from residual strain |\n"
+md += "|---|---|---|---|---|---|---|---|\n"
+for _, r in lines.iterrows():
+    md += (f"| {r.sigma:g} | {r.mu:g} | {r.runs} | {fmt(r.phi_j1, r.err_j1)} | {fmt(r.phi_j2, r.err_j2)} | "
+           f"{fmt(r.phi_j3, r.err_j3)} | {fmt(r.phi_j1_tjam, r.err_j1_tjam)} | {fmt(r.phi_j3_strain, r.err_j3_strain)} |\n")
+md += "\nφ_j1: {Flow & Jam, Slip & Jam, Jam} vs Flow (depends on the run length: Flow runs are censored); "
+md += "φ_j2: {Slip & Jam, Jam} vs the rest; φ_j3: Jam vs the rest. Errors are one standard error "
+md += "(logistic) or the half gap (bracket). Estimators:\n\n"
+for _, r in lines.iterrows():
+    md += (f"- σ = {r.sigma:g}, μ = {r.mu:g}: j1 {r.estimator_j1}; j2 {r.estimator_j2}; j3 {r.estimator_j3}; "
+           f"t_jam fit: {r.note_j1_tjam}; strain fit: {r.note_j3_strain}\n")
+
+pmd = md_header("Regime probabilities per point (Wilson intervals) and Kaplan-Meier t_jam")
+pmd += "| σ | μ | φ | runs | undecided | " + " | ".join(f"P({g})" for g in REGIMES) + " | median t_jam | restricted mean t_jam |\n"
+pmd += "|" + "---|" * (7 + len(REGIMES)) + "\n"
+for _, r in points.iterrows():
+    lb = " (lower bound)" if r.t_jam_mean_is_lower_bound else ""
+    pmd += (f"| {r.sigma:g} | {r.mu:g} | {r.phi:g} | {r.runs} | {r.undecided} | "
+            + " | ".join(f"{r[f'P({g})']:.2f}" for g in REGIMES)
+            + f" | {fmt(r.t_jam_median)} | {r.t_jam_restricted_mean:.3g}{lb} |\n")
+
+atomic_write(sm.output.lines_csv, csv_with_header(lines, prov, "phase lines per (sigma, mu); err_* = one standard error or half gap"))
+atomic_write(sm.output.lines_md, md)
+atomic_write(sm.output.points_csv, csv_with_header(points, prov, "regime probabilities per (sigma, mu, phi)"))
+atomic_write(sm.output.points_md, pmd)
