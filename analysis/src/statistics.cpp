@@ -119,8 +119,24 @@ Boundary estimate_boundary(const std::vector<BinaryCounts>& input) {
   for (const BinaryCounts& v : c) x.push_back((v.phi - centre) / scale);
   const LogisticFit f = logistic(x, c);
   b.estimator = "logistic maximum likelihood";
-  if (!f.converged || !(f.b1 > 0)) {
-    b.note = f.converged ? "the outcome does not become more likely with phi" : "logistic fit did not converge";
+  if (!f.converged) {
+    // Quasi-separation (mixed outcomes at only one phi, say): the likelihood keeps
+    // growing as the slope grows, so there is no maximum. The data then say only that
+    // the line lies between the last phi with no positive run and the first phi with
+    // only positive runs.
+    const auto last_negative = std::find_if(c.rbegin(), c.rend(), [](const BinaryCounts& v) { return v.k < v.n; });
+    const double lo = first_positive == c.begin() ? first_positive->phi : (first_positive - 1)->phi;
+    const double hi = last_negative == c.rbegin() ? last_negative->phi : (last_negative - 1)->phi;
+    b.found = true;
+    b.phi = (lo + hi) / 2;
+    b.error = (hi - lo) / 2;
+    b.estimator = "bracket (quasi-separated: logistic fit does not converge)";
+    b.note = "mixed outcomes only between phi = " + std::to_string(lo) + " and " + std::to_string(hi) +
+             "; the error is the half gap";
+    return b;
+  }
+  if (!(f.b1 > 0)) {
+    b.note = "the outcome does not become more likely with phi";
     return b;
   }
   const double cx = -f.b0 / f.b1;

@@ -42,7 +42,7 @@ struct Boundary {
   bool found = false;
   double phi = 0, error = 0;  // estimate and one standard error
   double width = 0;           // logistic width (φ over which P goes from 27 % to 73 %)
-  std::string estimator;      // "logistic maximum likelihood" or "bracket (perfect separation)"
+  std::string estimator;      // "logistic maximum likelihood" or "bracket (...)"
   std::string note;           // why not found, or a caveat
 };
 
@@ -50,7 +50,9 @@ struct Boundary {
 // standard error of φ_c from the inverse Fisher information. When the data are
 // perfectly separated (the MLE does not exist) the boundary is the midpoint of the
 // gap between the last all-negative and the first all-positive φ, with the half
-// gap as its error (a uniform prior over the gap would give half-gap/√3).
+// gap as its error (a uniform prior over the gap would give half-gap/√3). Quasi-
+// separated data (no MLE: the fit does not converge) are bracketed the same way by the
+// last φ without a positive run and the first φ with only positive runs.
 Boundary estimate_boundary(const std::vector<BinaryCounts>& counts);
 
 }  // namespace jammap::analysis

@@ -70,6 +70,16 @@ TEST(Statistics, PerfectlySeparatedDataGiveABracket) {
   EXPECT_FALSE(estimate_boundary({{0.60, 0, 5}, {0.61, 0, 5}}).found);
 }
 
+TEST(Statistics, QuasiSeparatedDataGiveABracketAroundTheMixedPoints) {
+  // Mixed outcomes at one phi only: the likelihood has no maximum (it grows without
+  // bound with the slope), so the line is bracketed by the pure neighbours.
+  const Boundary b = estimate_boundary({{0.59, 0, 4}, {0.60, 0, 4}, {0.61, 2, 4}, {0.62, 4, 4}, {0.63, 4, 4}});
+  ASSERT_TRUE(b.found);
+  EXPECT_EQ(b.estimator, "bracket (quasi-separated: logistic fit does not converge)");
+  EXPECT_NEAR(b.phi, 0.61, 1e-12);
+  EXPECT_NEAR(b.error, 0.01, 1e-12);
+}
+
 TEST(Phase, RecoversThreeKnownLinesFromSyntheticClassifications) {
   // Each run's regime follows from a latent threshold per line: a run at φ is past
   // line i with probability logistic(φ; φ_i, w). Lines at 0.590, 0.615, 0.645.

@@ -1,17 +1,14 @@
 """tables/phase_lines.{csv,md} (phi_j1, phi_j2, phi_j3 per sigma, mu, with errors) and
 tables/phase_points.{csv,md} (regime probabilities and Kaplan-Meier t_jam per point).
 
-The lines are jamana phase's (P(group | phi) = 1/2, logistic MLE or bracket). When its
-logistic fit does not converge, the line is estimated here by the same logistic model
-(Newton's method on the log-likelihood), and the estimator column says so. The fitted
-lines of jamana fit are added: phi_j1 where <t_jam> diverges (the paper's definition) and
-phi_j3 where the residual strain vanishes."""
-import json
+The lines are jamana phase's (P(group | phi) = 1/2: logistic MLE, or a bracket where the
+data are separated), with the estimator jamana names. The fitted lines of jamana fit are
+added: phi_j1 where <t_jam> diverges (the paper's definition) and phi_j3 where the
+residual strain vanishes."""
 import math
 import os
 import sys
 
-import numpy as np
 import pandas as pd
 
 sys.path.insert(0, os.path.dirname(__file__))
@@ -27,53 +24,6 @@ for p in sm.input.fits:
     parts = dict(s.split("~") for s in p.split("/") if "~" in s)
     fits[(float(parts["sigma"]), float(parts["mu"]), os.path.basename(p)[:-5])] = load_json(p)
 
-GROUPS = {"j1": {"Flow & Jam", "Slip & Jam", "Jam"}, "j2": {"Slip & Jam", "Jam"}, "j3": {"Jam"}}
-
-
-def logistic_fallback(sigma, mu, key):
-    """MLE of P = 1/(1 + exp(-(phi - c)/w)) over the decided runs, error by the delta method."""
-    d = runs[(runs.sigma == sigma) & (runs.mu == mu) & (runs.regime != "Undecided")]
-    x, y = d.phi.to_numpy(float), d.regime.isin(GROUPS[key]).to_numpy(float)
-    if y.min() == y.max():
-        return None
-    xm, xs = x.mean(), x.std() or 1.0
-    t = (x - xm) / xs
-    beta = np.zeros(2)
-    for _ in range(100):
-        p = 1 / (1 + np.exp(-(beta[0] + beta[1] * t)))
-        X = np.stack([np.ones_like(t), t], 1)
-        H = X.T @ (X * (p * (1 - p))[:, None])
-        step = np.linalg.solve(H + 1e-12 * np.eye(2), X.T @ (y - p))
-        beta += step
-        if np.abs(step).max() < 1e-10:
-            break
-    else:
-        return None
-    if beta[1] <= 0:
-        return None
-    cov = np.linalg.inv(H)
-    c = -beta[0] / beta[1]
-    grad = np.array([-1 / beta[1], beta[0] / beta[1] ** 2])
-    err = math.sqrt(grad @ cov @ grad) * xs
-    return xm + c * xs, err
-
-
-def bracket_fallback(sigma, mu, key):
-    """Quasi-separation (the logistic MLE has w -> 0): the midpoint between the last phi
-    where every decided run is below the line and the first where every one is above,
-    with the half gap as the error."""
-    d = runs[(runs.sigma == sigma) & (runs.mu == mu) & (runs.regime != "Undecided")]
-    frac = d.assign(pos=d.regime.isin(GROUPS[key])).groupby("phi").pos.mean().sort_index()
-    neg = frac[frac == 0].index
-    pos = frac[frac == 1].index
-    if not len(neg) or not len(pos) or neg.max() >= pos.min():
-        return None
-    lo, hi = neg[neg < pos.min()].max(), pos.min()
-    if not (frac[(frac.index > lo) & (frac.index < hi)].between(0, 1)).all():
-        return None
-    return 0.5 * (lo + hi), 0.5 * (hi - lo)
-
-
 rows = []
 for line in phase["lines"]:
     s, m = line["sigma"], line["mu"]
@@ -82,17 +32,7 @@ for line in phase["lines"]:
         L = line[f"phi_{key}"]
         value, err, est = L.get("phi"), L.get("error"), L.get("estimator")
         if not L.get("found"):
-            fb = logistic_fallback(s, m, key)
-            bk = bracket_fallback(s, m, key)
-            if fb:
-                value, err = fb
-                est = f"logistic MLE (workflow fallback; jamana: {L.get('note')})"
-            elif bk:
-                value, err = bk
-                est = (f"bracket (workflow fallback: quasi-separated data, mixed outcomes only between "
-                       f"phi = {value - err:g} and {value + err:g}; jamana: {L.get('note')})")
-            else:
-                est = f"not found ({L.get('note')})"
+            est = f"not found ({L.get('note')})"
         row[f"phi_{key}"], row[f"err_{key}"], row[f"estimator_{key}"] = value, err, est
     for law, key, name in (("jam_time", "phi_j1", "phi_j1_tjam"), ("residual_strain", "phi_j3", "phi_j3_strain")):
         f = fits.get((s, m, law), {"ok": False, "failure": "not run"})
