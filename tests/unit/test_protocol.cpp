@@ -1,0 +1,69 @@
+// The applied stress of each protocol against its definition (docs/scene.md).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "protocol.h"
+
+namespace jammap {
+namespace {
+
+TEST(Protocol, ConstantAndNone) {
+  ProtocolSpec p;
+  p.kind = ProtocolKind::constant;
+  p.sigma = 0.5;
+  EXPECT_EQ(applied_stress(p, 0), (std::array<double, 2>{0.5, 0}));
+  EXPECT_EQ(applied_stress(p, 1e4), (std::array<double, 2>{0.5, 0}));
+  p.kind = ProtocolKind::none;
+  EXPECT_FALSE(make_stress_protocol(p));  // no stage at all
+}
+
+TEST(Protocol, RampRisesLinearlyThenHolds) {
+  ProtocolSpec p;
+  p.kind = ProtocolKind::ramp;
+  p.sigma = 0.5;
+  p.rate = 0.1;
+  EXPECT_DOUBLE_EQ(applied_stress(p, 2)[0], 0.2);
+  EXPECT_DOUBLE_EQ(applied_stress(p, 5)[0], 0.5);
+  EXPECT_DOUBLE_EQ(applied_stress(p, 50)[0], 0.5);
+  EXPECT_DOUBLE_EQ(protocol_duration(p), 5);
+}
+
+TEST(Protocol, CycleGoesUpToThePeakAndBackToZero) {
+  ProtocolSpec p;
+  p.kind = ProtocolKind::cycle;
+  p.sigma_max = 5e-3;
+  p.rate = 1e-4;
+  EXPECT_DOUBLE_EQ(applied_stress(p, 25)[0], 2.5e-3);
+  EXPECT_DOUBLE_EQ(applied_stress(p, 50)[0], 5e-3);
+  EXPECT_NEAR(applied_stress(p, 75)[0], 2.5e-3, 1e-18);
+  EXPECT_DOUBLE_EQ(applied_stress(p, 100)[0], 0);
+  EXPECT_DOUBLE_EQ(applied_stress(p, 1000)[0], 0);
+  EXPECT_DOUBLE_EQ(protocol_duration(p), 100);
+}
+
+TEST(Protocol, RotateTurnsThePerturbationAtConstantMagnitude) {
+  ProtocolSpec p;
+  p.kind = ProtocolKind::rotate;
+  p.sigma = 1e-2;
+  p.delta_sigma = 1e-4;
+  p.t_hold = 10;
+  p.period = 100;
+  p.turns = 1;
+  EXPECT_DOUBLE_EQ(applied_stress(p, 5)[0], 1e-2 + 1e-4);  // held at theta = 0
+  EXPECT_DOUBLE_EQ(applied_stress(p, 5)[1], 0);
+  const auto quarter = applied_stress(p, 35);  // theta = pi/2
+  EXPECT_NEAR(quarter[0], 1e-2, 1e-18);
+  EXPECT_NEAR(quarter[1], 1e-4, 1e-18);
+  for (double t = 10; t <= 110; t += 7.3) {
+    const auto s = applied_stress(p, t);
+    EXPECT_NEAR(std::hypot(s[0] - 1e-2, s[1]), 1e-4, 1e-16) << t;
+  }
+  const auto after = applied_stress(p, 500);  // stays at theta = 2 pi
+  EXPECT_NEAR(after[0], 1e-2 + 1e-4, 1e-18);
+  EXPECT_NEAR(after[1], 0, 1e-18);
+  EXPECT_DOUBLE_EQ(protocol_duration(p), 110);
+}
+
+}  // namespace
+}  // namespace jammap
