@@ -78,10 +78,11 @@ int main(int argc, char** argv) {
 
   std::vector<std::vector<double>> times(cases.size());
   for (int r = 0; r < reps; ++r)
-    for (std::size_t k = 0; k < cases.size(); ++k) times[k].push_back(seconds_for(prepared.state, cases[k].contact, steps));
+    for (std::size_t k = 0; k < cases.size(); ++k)
+      times[k].push_back(seconds_for(prepared.state, cases[k].contact, steps));
 
-  std::printf("# contact-law cost, 16x16x8 slab, phi = %.3f, %zu grains + %zu plate spheres, sigma = 0.5,\n",
-              phi, prepared.state.position.size(),
+  std::printf("# contact-law cost, 16x16x8 slab, phi = %.3f, %zu grains + %zu plate spheres, sigma = 0.5,\n", phi,
+              prepared.state.position.size(),
               prepared.state.bottom_plate.size() + prepared.state.top_plate_reference.size());
   std::printf("# %d steps x %d repetitions (median), dt = 1e-4, one thread, Z_prep = %.2f\n", steps, reps,
               prepared.summary["mean_contact_number"].get<double>());

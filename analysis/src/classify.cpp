@@ -89,11 +89,16 @@ std::size_t arrest_index(const std::vector<double>& x, double band) {
 
 std::string regime_name(Regime regime) {
   switch (regime) {
-    case Regime::Flow: return "Flow";
-    case Regime::FlowAndJam: return "Flow & Jam";
-    case Regime::SlipAndJam: return "Slip & Jam";
-    case Regime::Jam: return "Jam";
-    case Regime::Undecided: return "Undecided";
+    case Regime::Flow:
+      return "Flow";
+    case Regime::FlowAndJam:
+      return "Flow & Jam";
+    case Regime::SlipAndJam:
+      return "Slip & Jam";
+    case Regime::Jam:
+      return "Jam";
+    case Regime::Undecided:
+      return "Undecided";
   }
   return "Undecided";
 }
@@ -106,9 +111,9 @@ std::optional<Regime> regime_from_name(const std::string& name) {
 }
 
 nlohmann::json ClassifyThresholds::to_json() const {
-  return {{"block_time", block_time},           {"arrest_displacement", arrest_displacement},
-          {"arrest_hold", arrest_hold},         {"flow_velocity", flow_velocity},
-          {"steady_ratio", steady_ratio},       {"steady_duration", steady_duration},
+  return {{"block_time", block_time},     {"arrest_displacement", arrest_displacement},
+          {"arrest_hold", arrest_hold},   {"flow_velocity", flow_velocity},
+          {"steady_ratio", steady_ratio}, {"steady_duration", steady_duration},
           {"slip_strain", slip_strain}};
 }
 
@@ -171,8 +176,7 @@ Classification classify_regime(const std::vector<double>& t, const std::vector<d
     if (flowed) {
       adopt(e);
       c.regime = Regime::FlowAndJam;
-      why << "steady flow at " << c.steady_velocity << " D/tau for " << c.steady_end - c.steady_start
-          << " tau before";
+      why << "steady flow at " << c.steady_velocity << " D/tau for " << c.steady_end - c.steady_start << " tau before";
     } else if (std::abs(*c.slip_strain) >= th.slip_strain) {
       c.regime = Regime::SlipAndJam;
       why << "no steady flow; slip strain " << *c.slip_strain << " >= " << th.slip_strain;

@@ -29,16 +29,20 @@ std::vector<double> driven_displacement(const PlateSeries& s) {
 }  // namespace
 
 nlohmann::json parameters_json(const RunParameters& p) {
-  return {{"sigma", p.sigma}, {"mu", p.mu}, {"phi", p.phi},
+  return {{"sigma", p.sigma},
+          {"mu", p.mu},
+          {"phi", p.phi},
           {"phi_achieved", p.phi_achieved ? nlohmann::json(*p.phi_achieved) : nlohmann::json(nullptr)},
-          {"seed", p.seed},   {"gap", p.box[2]}, {"protocol", p.protocol}};
+          {"seed", p.seed},
+          {"gap", p.box[2]},
+          {"protocol", p.protocol}};
 }
 
 std::map<std::string, double> classify_option_defaults() {
   const ClassifyThresholds d;
-  return {{"block-time", d.block_time},         {"arrest-displacement", d.arrest_displacement},
-          {"arrest-hold", d.arrest_hold},       {"flow-velocity", d.flow_velocity},
-          {"steady-ratio", d.steady_ratio},     {"steady-duration", d.steady_duration},
+  return {{"block-time", d.block_time},     {"arrest-displacement", d.arrest_displacement},
+          {"arrest-hold", d.arrest_hold},   {"flow-velocity", d.flow_velocity},
+          {"steady-ratio", d.steady_ratio}, {"steady-duration", d.steady_duration},
           {"slip-strain", d.slip_strain}};
 }
 

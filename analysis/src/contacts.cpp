@@ -36,7 +36,8 @@ Triple branch_direction(const Particles& p, const ContactRecord& c) {
     if (a < 2) d[a] -= p.s.box[a] * std::round(d[a] / p.s.box[a]);
   }
   const double norm = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-  if (norm > 0) for (double& x : d) x /= norm;
+  if (norm > 0)
+    for (double& x : d) x /= norm;
   return d;
 }
 
@@ -68,7 +69,8 @@ Fabric fabric_of(const std::vector<Triple>& directions) {
   // A sign convention so the direction is reproducible: largest component positive.
   const auto largest = std::max_element(f.principal.begin(), f.principal.end(),
                                         [](double a, double b) { return std::abs(a) < std::abs(b); });
-  if (*largest < 0) for (double& x : f.principal) x = -x;
+  if (*largest < 0)
+    for (double& x : f.principal) x = -x;
   f.anisotropy = f.eigenvalues[0] - f.eigenvalues[2];
   gsl_eigen_symmv_free(work);
   gsl_vector_free(values);
@@ -88,8 +90,11 @@ struct DisjointSets {
 };
 
 nlohmann::json fabric_json(const Fabric& f) {
-  return {{"tensor", f.tensor}, {"eigenvalues", f.eigenvalues}, {"principal_direction", f.principal},
-          {"anisotropy", f.anisotropy}, {"contacts", f.contacts}};
+  return {{"tensor", f.tensor},
+          {"eigenvalues", f.eigenvalues},
+          {"principal_direction", f.principal},
+          {"anisotropy", f.anisotropy},
+          {"contacts", f.contacts}};
 }
 
 }  // namespace
@@ -102,8 +107,12 @@ nlohmann::json ContactAnalysis::to_json() const {
           {"rattlers", rattlers},
           {"rattler_min_contacts", rattler_min_contacts},
           {"rattler_removal_rounds", removal_rounds},
-          {"normal_force", {{"mean", mean_force}, {"std", force_std}, {"max", max_force},
-                            {"histogram_of_f_over_mean", histogram}, {"bin_width", histogram_bin_width}}},
+          {"normal_force",
+           {{"mean", mean_force},
+            {"std", force_std},
+            {"max", max_force},
+            {"histogram_of_f_over_mean", histogram},
+            {"bin_width", histogram_bin_width}}},
           {"fabric_all", fabric_json(fabric_all)},
           {"fabric_strong", fabric_json(fabric_strong)},
           {"strong_threshold", strong_threshold},
@@ -151,7 +160,8 @@ ContactAnalysis analyse_contacts(const StateRecord& state, const std::vector<Con
   out.rattlers = static_cast<std::size_t>(std::count(rattler.begin(), rattler.end(), 1));
   const std::vector<int> final_degree = coordination(rattler);
   const std::size_t kept = n - out.rattlers;
-  out.z_without_rattlers = kept ? std::accumulate(final_degree.begin(), final_degree.end(), 0.0) / static_cast<double>(kept) : 0;
+  out.z_without_rattlers =
+      kept ? std::accumulate(final_degree.begin(), final_degree.end(), 0.0) / static_cast<double>(kept) : 0;
 
   // Normal-force distribution.
   std::vector<double> force(contacts.size());
@@ -181,11 +191,13 @@ ContactAnalysis analyse_contacts(const StateRecord& state, const std::vector<Con
   std::iota(order.begin(), order.end(), 0);
   // Ties broken by index so that the strong set is reproducible.
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return force[a] > force[b]; });
-  const auto strong_count = static_cast<std::size_t>(
-      std::ceil(settings.strong_fraction * static_cast<double>(contacts.size()) - 1e-9));
+  const auto strong_count =
+      static_cast<std::size_t>(std::ceil(settings.strong_fraction * static_cast<double>(contacts.size()) - 1e-9));
   std::vector<Triple> strong_directions;
   DisjointSets clusters(n + 2);  // grains, then the bottom and top plates as one node each
-  auto node = [&](std::int64_t id) { return p.is_grain(id) ? static_cast<std::size_t>(id) : p.is_bottom(id) ? n : n + 1; };
+  auto node = [&](std::int64_t id) {
+    return p.is_grain(id) ? static_cast<std::size_t>(id) : p.is_bottom(id) ? n : n + 1;
+  };
   for (std::size_t k = 0; k < strong_count && k < order.size(); ++k) {
     const ContactRecord& c = contacts[order[k]];
     strong_directions.push_back(directions[order[k]]);
@@ -196,7 +208,9 @@ ContactAnalysis analyse_contacts(const StateRecord& state, const std::vector<Con
   out.strong_percolates = clusters.find(n) == clusters.find(n + 1);
   std::vector<std::size_t> size(n + 2, 0);
   for (std::size_t i = 0; i < n; ++i) ++size[clusters.find(i)];
-  if (n) out.largest_strong_cluster = static_cast<double>(*std::max_element(size.begin(), size.end())) / static_cast<double>(n);
+  if (n)
+    out.largest_strong_cluster =
+        static_cast<double>(*std::max_element(size.begin(), size.end())) / static_cast<double>(n);
   return out;
 }
 

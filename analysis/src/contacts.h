@@ -4,9 +4,8 @@
 #pragma once
 
 #include <array>
-#include <vector>
-
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "state_record.h"
 
@@ -23,31 +22,31 @@ struct ContactSettings {
 };
 
 struct Fabric {
-  std::array<double, 9> tensor{};      // <n n>, row-major; trace 1
-  std::array<double, 3> eigenvalues{}; // descending
-  std::array<double, 3> principal{};   // eigenvector of the largest eigenvalue
-  double anisotropy = 0;               // largest minus smallest eigenvalue: 0 isotropic, 1 all aligned
+  std::array<double, 9> tensor{};       // <n n>, row-major; trace 1
+  std::array<double, 3> eigenvalues{};  // descending
+  std::array<double, 3> principal{};    // eigenvector of the largest eigenvalue
+  double anisotropy = 0;                // largest minus smallest eigenvalue: 0 isotropic, 1 all aligned
   std::size_t contacts = 0;
 };
 
 struct ContactAnalysis {
   std::size_t grains = 0, contacts = 0;
   int rattler_min_contacts = 0;
-  double z_all = 0;            // contacts per grain, grain-grain counted twice, plates once
+  double z_all = 0;  // contacts per grain, grain-grain counted twice, plates once
   double z_without_rattlers = 0;
   std::size_t rattlers = 0, removal_rounds = 0;
   double mean_force = 0, force_std = 0, max_force = 0;  // |F_n|, m D/τ²
-  std::vector<double> histogram;  // probability density of f/<f>
+  std::vector<double> histogram;                        // probability density of f/<f>
   double histogram_bin_width = 0;
   Fabric fabric_all, fabric_strong;
-  double strong_threshold = 0;   // |F_n| at or above which a contact is strong
+  double strong_threshold = 0;  // |F_n| at or above which a contact is strong
   bool strong_percolates = false;
   double largest_strong_cluster = 0;  // fraction of grains in the largest strong cluster
   nlohmann::json to_json() const;
 };
 
 // `mu` chooses the rattler criterion when settings.rattler_min_contacts is 0.
-ContactAnalysis analyse_contacts(const StateRecord& state, const std::vector<ContactRecord>& contacts,
-                                 double mu, const ContactSettings& settings);
+ContactAnalysis analyse_contacts(const StateRecord& state, const std::vector<ContactRecord>& contacts, double mu,
+                                 const ContactSettings& settings);
 
 }  // namespace jammap::analysis

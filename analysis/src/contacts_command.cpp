@@ -39,14 +39,16 @@ int contacts_command(const std::vector<std::string>& args) {
   out["snapshots"] = net.snapshots;
   out["time"] = net.state.time;
   out["parameters"] = parameters_json(p);
-  out["settings"] = {{"rattler_min_contacts", a.rattler_min_contacts}, {"strong_fraction", settings.strong_fraction},
-                     {"histogram_bins", settings.histogram_bins}, {"histogram_max", settings.histogram_max}};
+  out["settings"] = {{"rattler_min_contacts", a.rattler_min_contacts},
+                     {"strong_fraction", settings.strong_fraction},
+                     {"histogram_bins", settings.histogram_bins},
+                     {"histogram_max", settings.histogram_max}};
   std::ostringstream human;
-  human << path << " snapshot " << net.snapshot << " (t = " << net.state.time << "): Z = " << a.z_all
-        << ", without " << a.rattlers << " rattlers Z = " << a.z_without_rattlers << "; <|F_n|> = " << a.mean_force
+  human << path << " snapshot " << net.snapshot << " (t = " << net.state.time << "): Z = " << a.z_all << ", without "
+        << a.rattlers << " rattlers Z = " << a.z_without_rattlers << "; <|F_n|> = " << a.mean_force
         << "; fabric anisotropy all " << a.fabric_all.anisotropy << ", strongest " << settings.strong_fraction * 100
-        << " % " << a.fabric_strong.anisotropy << "; strong network " << (a.strong_percolates ? "spans" : "does not span")
-        << " the plates\n";
+        << " % " << a.fabric_strong.anisotropy << "; strong network "
+        << (a.strong_percolates ? "spans" : "does not span") << " the plates\n";
   emit(cli, out, human.str());
   return 0;
 }

@@ -165,8 +165,7 @@ FitResult fit_law(FitLaw law, const std::vector<FitPoint>& points) {
   fdf.p = kParameters;
   fdf.params = &data;
   gsl_multifit_nlinear_parameters settings = gsl_multifit_nlinear_default_parameters();
-  gsl_multifit_nlinear_workspace* w =
-      gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &settings, n, kParameters);
+  gsl_multifit_nlinear_workspace* w = gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &settings, n, kParameters);
   gsl_vector_const_view x0 = gsl_vector_const_view_array(start.data(), kParameters);
   gsl_set_error_handler_off();  // failures are reported, not aborted on
   int info = 0;
@@ -193,14 +192,14 @@ FitResult fit_law(FitLaw law, const std::vector<FitPoint>& points) {
   if (status != GSL_SUCCESS) {
     result.failure = std::string("the solver did not converge: ") + gsl_strerror(status);
   } else if (!(result.rcond >= kMinRcond)) {
-    result.failure = "the data do not determine all three parameters (Jacobian rcond " +
-                     std::to_string(result.rcond) + ")";
+    result.failure =
+        "the data do not determine all three parameters (Jacobian rcond " + std::to_string(result.rcond) + ")";
   } else if (std::any_of(result.errors.begin(), result.errors.end(), [](double e) { return !std::isfinite(e); }) ||
              std::any_of(result.values.begin(), result.values.end(), [](double v) { return !std::isfinite(v); })) {
     result.failure = "non-finite parameters or standard errors";
   } else if (null_chi2(points) - result.chi2 < kMinSignalChi2) {
-    result.failure = "no significant signal: the law improves chi2 over zero by less than " +
-                     std::to_string(kMinSignalChi2);
+    result.failure =
+        "no significant signal: the law improves chi2 over zero by less than " + std::to_string(kMinSignalChi2);
   } else if (result.values[0] <= 0 || result.values[2] <= 0) {
     result.failure = "the best fit has a non-positive amplitude or exponent: no power law in these data";
   } else {

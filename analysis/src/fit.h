@@ -5,11 +5,10 @@
 // as a failure with its reason, never as numbers.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace jammap::analysis {
 
@@ -24,13 +23,13 @@ struct FitPoint {
 
 struct FitResult {
   bool ok = false;
-  std::string failure;                  // why not, when !ok
-  std::vector<std::string> names;       // parameter names, e.g. a, phi_j3, b
-  std::vector<double> values, errors;   // best fit and standard errors from (JᵀWJ)⁻¹
+  std::string failure;                 // why not, when !ok
+  std::vector<std::string> names;      // parameter names, e.g. a, phi_j3, b
+  std::vector<double> values, errors;  // best fit and standard errors from (JᵀWJ)⁻¹
   double chi2 = 0;
   int dof = 0;
   int iterations = 0;
-  double rcond = 0;                     // reciprocal condition number of the Jacobian
+  double rcond = 0;  // reciprocal condition number of the Jacobian
   nlohmann::json to_json() const;
 };
 

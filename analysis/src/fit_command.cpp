@@ -71,10 +71,13 @@ std::vector<std::vector<Row>> read_table(const std::string& path, bool& per_seed
     r.phi = number_at(phi);
     r.value = number_at(value);
     if (error >= 0) r.error = number_at(error), r.has_error = true;
-    if (per_seed) by_phi[r.phi].push_back(r);
-    else single.push_back({r});
+    if (per_seed)
+      by_phi[r.phi].push_back(r);
+    else
+      single.push_back({r});
   }
-  if (per_seed) for (auto& [key, rows] : by_phi) single.push_back(rows);
+  if (per_seed)
+    for (auto& [key, rows] : by_phi) single.push_back(rows);
   if (single.empty()) throw InputError(path + ": no data rows (expected at least 4 points)");
   return single;
 }
@@ -151,8 +154,10 @@ int fit_command(const std::vector<std::string>& args) {
       }
       for (std::size_t i = 0; i < refit.values.size(); ++i) samples[i].push_back(refit.values[i]);
     }
-    nlohmann::json boot{{"replicas", replicas}, {"failed", failed},
-                        {"kind", per_seed ? "resampling seeds within each phi" : "parametric (value + error * N(0,1))"}};
+    nlohmann::json boot{
+        {"replicas", replicas},
+        {"failed", failed},
+        {"kind", per_seed ? "resampling seeds within each phi" : "parametric (value + error * N(0,1))"}};
     for (std::size_t i = 0; i < samples.size(); ++i) {
       auto& s = samples[i];
       if (s.size() < 2) continue;
@@ -164,7 +169,8 @@ int fit_command(const std::vector<std::string>& args) {
       for (const double v : s) var += (v - mean) * (v - mean);
       auto quantile = [&](double q) { return s[static_cast<std::size_t>(q * static_cast<double>(s.size() - 1))]; };
       boot[best.names[i]] = {{"std", std::sqrt(var / static_cast<double>(s.size() - 1))},
-                             {"p16", quantile(0.16)}, {"p84", quantile(0.84)}};
+                             {"p16", quantile(0.16)},
+                             {"p84", quantile(0.84)}};
     }
     out["bootstrap"] = boot;
   }

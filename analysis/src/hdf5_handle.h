@@ -22,8 +22,7 @@ class H5Handle {
   using Closer = herr_t (*)(hid_t);
   H5Handle() = default;
   H5Handle(hid_t id, Closer closer) : id_(id), closer_(closer) {}
-  H5Handle(H5Handle&& other) noexcept
-      : id_(std::exchange(other.id_, H5I_INVALID_HID)), closer_(other.closer_) {}
+  H5Handle(H5Handle&& other) noexcept : id_(std::exchange(other.id_, H5I_INVALID_HID)), closer_(other.closer_) {}
   H5Handle& operator=(H5Handle&& other) noexcept {
     if (this != &other) {
       reset();

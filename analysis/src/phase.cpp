@@ -13,9 +13,12 @@ using Key = std::array<double, 3>;  // σ, μ, φ as stored in the scenes
 // within the run, φ_j2 flow-before-jamming from none, φ_j3 everything from Jam.
 bool above(int line, Regime r) {
   switch (line) {
-    case 1: return r != Regime::Flow;
-    case 2: return r == Regime::SlipAndJam || r == Regime::Jam;
-    default: return r == Regime::Jam;
+    case 1:
+      return r != Regime::Flow;
+    case 2:
+      return r == Regime::SlipAndJam || r == Regime::Jam;
+    default:
+      return r == Regime::Jam;
   }
 }
 
@@ -33,9 +36,7 @@ nlohmann::json boundary_json(const Boundary& b) {
   return out;
 }
 
-std::string boundary_cell(const Boundary& b) {
-  return b.found ? number(b.phi, 5) + " ± " + number(b.error, 2) : "–";
-}
+std::string boundary_cell(const Boundary& b) { return b.found ? number(b.phi, 5) + " ± " + number(b.error, 2) : "–"; }
 
 }  // namespace
 
@@ -55,7 +56,8 @@ PhaseDiagram build_phase_diagram(const std::vector<RunOutcome>& runs, double z) 
       if (r->regime == Regime::Undecided) ++p.undecided;
       for (std::size_t i = 0; i < kDecidedRegimes.size(); ++i) p.counts[i] += r->regime == kDecidedRegimes[i];
       // A run that has not jammed by its end jams later, if at all: censored.
-      observations.push_back(r->jammed && r->t_jam ? Observation{*r->t_jam, true} : Observation{r->observed_until, false});
+      observations.push_back(r->jammed && r->t_jam ? Observation{*r->t_jam, true}
+                                                   : Observation{r->observed_until, false});
     }
     const std::size_t decided = p.runs - p.undecided;
     for (std::size_t i = 0; i < 4; ++i) {
@@ -73,14 +75,17 @@ PhaseDiagram build_phase_diagram(const std::vector<RunOutcome>& runs, double z) 
       std::vector<BinaryCounts> counts;
       for (const PhasePoint* p : points) {
         BinaryCounts c{p->phi, 0, p->runs - p->undecided};
-        for (std::size_t i = 0; i < 4; ++i) if (above(which, kDecidedRegimes[i])) c.k += p->counts[i];
+        for (std::size_t i = 0; i < 4; ++i)
+          if (above(which, kDecidedRegimes[i])) c.k += p->counts[i];
         counts.push_back(c);
       }
       (which == 1 ? line.j1 : which == 2 ? line.j2 : line.j3) = estimate_boundary(counts);
     }
-    if (line.j1.found) line.j1.note += (line.j1.note.empty() ? "" : "; ") +
-                                       std::string("P(jammed within the run) = 1/2: depends on run length; "
-                                                   "the divergence of <t_jam> (jamana fit --law jam_time) is the paper's definition");
+    if (line.j1.found)
+      line.j1.note += (line.j1.note.empty() ? "" : "; ") +
+                      std::string(
+                          "P(jammed within the run) = 1/2: depends on run length; "
+                          "the divergence of <t_jam> (jamana fit --law jam_time) is the paper's definition");
     d.lines.push_back(line);
   }
   return d;
@@ -91,21 +96,33 @@ nlohmann::json PhaseDiagram::to_json() const {
   for (const PhasePoint& p : points) {
     nlohmann::json regimes = nlohmann::json::object();
     for (std::size_t i = 0; i < 4; ++i) {
-      regimes[regime_name(kDecidedRegimes[i])] = {{"count", p.counts[i]}, {"probability", p.probability[i]},
+      regimes[regime_name(kDecidedRegimes[i])] = {{"count", p.counts[i]},
+                                                  {"probability", p.probability[i]},
                                                   {"interval", {p.interval[i].lo, p.interval[i].hi}}};
     }
-    nlohmann::json km{{"events", p.t_jam.events}, {"censored", p.t_jam.censored},
+    nlohmann::json km{{"events", p.t_jam.events},
+                      {"censored", p.t_jam.censored},
                       {"median", p.t_jam.median ? nlohmann::json(*p.t_jam.median) : nlohmann::json(nullptr)},
-                      {"restricted_mean", p.t_jam.restricted_mean}, {"horizon", p.t_jam.horizon},
+                      {"restricted_mean", p.t_jam.restricted_mean},
+                      {"horizon", p.t_jam.horizon},
                       {"mean_is_lower_bound", p.t_jam.mean_is_lower_bound},
-                      {"time", p.t_jam.time}, {"survival", p.t_jam.survival}};
-    points_json.push_back({{"sigma", p.sigma}, {"mu", p.mu}, {"phi", p.phi}, {"runs", p.runs},
-                           {"undecided", p.undecided}, {"regimes", regimes}, {"t_jam_kaplan_meier", km}});
+                      {"time", p.t_jam.time},
+                      {"survival", p.t_jam.survival}};
+    points_json.push_back({{"sigma", p.sigma},
+                           {"mu", p.mu},
+                           {"phi", p.phi},
+                           {"runs", p.runs},
+                           {"undecided", p.undecided},
+                           {"regimes", regimes},
+                           {"t_jam_kaplan_meier", km}});
   }
   nlohmann::json lines_json = nlohmann::json::array();
   for (const PhaseLine& l : lines) {
-    lines_json.push_back({{"sigma", l.sigma}, {"mu", l.mu}, {"phi_j1", boundary_json(l.j1)},
-                          {"phi_j2", boundary_json(l.j2)}, {"phi_j3", boundary_json(l.j3)}});
+    lines_json.push_back({{"sigma", l.sigma},
+                          {"mu", l.mu},
+                          {"phi_j1", boundary_json(l.j1)},
+                          {"phi_j2", boundary_json(l.j2)},
+                          {"phi_j3", boundary_json(l.j3)}});
   }
   return {{"points", points_json}, {"lines", lines_json}, {"interval", "Wilson score, z = " + number(z)}};
 }
@@ -115,13 +132,16 @@ std::string PhaseDiagram::points_csv() const {
   out << "sigma,mu,phi,runs,undecided";
   for (const Regime r : kDecidedRegimes) {
     std::string name = regime_name(r);
-    for (char& ch : name) if (ch == ' ' || ch == '&') ch = '_';
+    for (char& ch : name)
+      if (ch == ' ' || ch == '&') ch = '_';
     out << ",p_" << name << ",lo_" << name << ",hi_" << name;
   }
   out << ",t_jam_median,t_jam_restricted_mean,t_jam_mean_is_lower_bound,t_jam_censored\n";
   for (const PhasePoint& p : points) {
-    out << number(p.sigma, 17) << ',' << number(p.mu, 17) << ',' << number(p.phi, 17) << ',' << p.runs << ',' << p.undecided;
-    for (std::size_t i = 0; i < 4; ++i) out << ',' << number(p.probability[i]) << ',' << number(p.interval[i].lo) << ',' << number(p.interval[i].hi);
+    out << number(p.sigma, 17) << ',' << number(p.mu, 17) << ',' << number(p.phi, 17) << ',' << p.runs << ','
+        << p.undecided;
+    for (std::size_t i = 0; i < 4; ++i)
+      out << ',' << number(p.probability[i]) << ',' << number(p.interval[i].lo) << ',' << number(p.interval[i].hi);
     out << ',' << (p.t_jam.median ? number(*p.t_jam.median) : "") << ',' << number(p.t_jam.restricted_mean) << ','
         << (p.t_jam.mean_is_lower_bound ? "true" : "false") << ',' << p.t_jam.censored << '\n';
   }
@@ -133,7 +153,8 @@ std::string PhaseDiagram::lines_csv() const {
   out << "sigma,mu,phi_j1,err_j1,phi_j2,err_j2,phi_j3,err_j3,estimator_j1,estimator_j2,estimator_j3\n";
   for (const PhaseLine& l : lines) {
     out << number(l.sigma, 17) << ',' << number(l.mu, 17);
-    for (const Boundary* b : {&l.j1, &l.j2, &l.j3}) out << ',' << (b->found ? number(b->phi) : "") << ',' << (b->found ? number(b->error) : "");
+    for (const Boundary* b : {&l.j1, &l.j2, &l.j3})
+      out << ',' << (b->found ? number(b->phi) : "") << ',' << (b->found ? number(b->error) : "");
     for (const Boundary* b : {&l.j1, &l.j2, &l.j3}) out << ',' << b->estimator;
     out << '\n';
   }
@@ -147,9 +168,11 @@ std::string PhaseDiagram::points_markdown() const {
   for (const PhasePoint& p : points) {
     out << "| " << number(p.sigma) << " | " << number(p.mu) << " | " << number(p.phi) << " | " << p.runs;
     for (std::size_t i = 0; i < 4; ++i) {
-      out << " | " << number(p.probability[i], 2) << " [" << number(p.interval[i].lo, 2) << ", " << number(p.interval[i].hi, 2) << "]";
+      out << " | " << number(p.probability[i], 2) << " [" << number(p.interval[i].lo, 2) << ", "
+          << number(p.interval[i].hi, 2) << "]";
     }
-    out << " | " << p.undecided << " | " << (p.t_jam.median ? number(*p.t_jam.median, 4) : "> " + number(p.t_jam.horizon, 4)) << " |\n";
+    out << " | " << p.undecided << " | "
+        << (p.t_jam.median ? number(*p.t_jam.median, 4) : "> " + number(p.t_jam.horizon, 4)) << " |\n";
   }
   return out.str();
 }

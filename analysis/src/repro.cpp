@@ -38,8 +38,8 @@ struct Side {
 
 bool excluded_path(const std::string& path, const std::vector<std::string>& excluded) {
   return std::any_of(excluded.begin(), excluded.end(), [&](const std::string& prefix) {
-    return path == prefix || (path.size() > prefix.size() && path.compare(0, prefix.size(), prefix) == 0 &&
-                              path[prefix.size()] == '/');
+    return path == prefix ||
+           (path.size() > prefix.size() && path.compare(0, prefix.size(), prefix) == 0 && path[prefix.size()] == '/');
   });
 }
 
@@ -53,21 +53,28 @@ std::string describe_type(hid_t type) {
   const std::size_t size = H5Tget_size(type);
   switch (H5Tget_class(type)) {
     case H5T_INTEGER:
-      return std::string(H5Tget_sign(type) == H5T_SGN_NONE ? "uint" : "int") +
-             std::to_string(8 * size) + (H5Tget_order(type) == H5T_ORDER_BE ? "be" : "le");
+      return std::string(H5Tget_sign(type) == H5T_SGN_NONE ? "uint" : "int") + std::to_string(8 * size) +
+             (H5Tget_order(type) == H5T_ORDER_BE ? "be" : "le");
     case H5T_FLOAT:
       return "float" + std::to_string(8 * size) + (H5Tget_order(type) == H5T_ORDER_BE ? "be" : "le");
     case H5T_STRING:
-      return H5Tis_variable_str(type) > 0 ? "string(variable)"
-                                          : "string(" + std::to_string(size) + ")";
-    case H5T_COMPOUND: return "compound(" + std::to_string(size) + ")";
-    case H5T_ARRAY: return "array(" + std::to_string(size) + ")";
-    case H5T_ENUM: return "enum(" + std::to_string(size) + ")";
-    case H5T_VLEN: return "vlen";
-    case H5T_REFERENCE: return "reference";
-    case H5T_OPAQUE: return "opaque(" + std::to_string(size) + ")";
-    case H5T_BITFIELD: return "bitfield(" + std::to_string(size) + ")";
-    default: return "unknown(" + std::to_string(size) + ")";
+      return H5Tis_variable_str(type) > 0 ? "string(variable)" : "string(" + std::to_string(size) + ")";
+    case H5T_COMPOUND:
+      return "compound(" + std::to_string(size) + ")";
+    case H5T_ARRAY:
+      return "array(" + std::to_string(size) + ")";
+    case H5T_ENUM:
+      return "enum(" + std::to_string(size) + ")";
+    case H5T_VLEN:
+      return "vlen";
+    case H5T_REFERENCE:
+      return "reference";
+    case H5T_OPAQUE:
+      return "opaque(" + std::to_string(size) + ")";
+    case H5T_BITFIELD:
+      return "bitfield(" + std::to_string(size) + ")";
+    default:
+      return "unknown(" + std::to_string(size) + ")";
   }
 }
 
@@ -168,11 +175,9 @@ ArrayView dataset_view(hid_t dataset, const Side& side, const std::string& path)
       start[0] = first;
       block[0] = count;
       const H5Handle file_space(H5Dget_space(dataset), H5Sclose);
-      const H5Handle memory_space(H5Screate_simple(static_cast<int>(block.size()), block.data(), nullptr),
-                                  H5Sclose);
+      const H5Handle memory_space(H5Screate_simple(static_cast<int>(block.size()), block.data(), nullptr), H5Sclose);
       status = file_space.valid() && memory_space.valid()
-                   ? H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr,
-                                         block.data(), nullptr)
+                   ? H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, block.data(), nullptr)
                    : -1;
       if (status >= 0) {
         status = H5Dread(dataset, type, memory_space.get(), file_space.get(), H5P_DEFAULT, out);
@@ -228,8 +233,7 @@ void compare_variable_strings(ArrayView& a, ArrayView& b, const ContentDifferenc
   if (found) report(*found);
 }
 
-void compare_arrays(ArrayView& a, ArrayView& b, const Side& side_a, const Side& side_b,
-                    ContentDifference where) {
+void compare_arrays(ArrayView& a, ArrayView& b, const Side& side_a, const Side& side_b, ContentDifference where) {
   if (H5Tequal(a.type.get(), b.type.get()) <= 0) {
     where.kind = "dtype";
     where.a = describe_type(a.type.get());
@@ -327,10 +331,14 @@ bool contains(const std::vector<std::string>& sorted, const std::string& name) {
 
 const char* object_type_name(H5O_type_t type) {
   switch (type) {
-    case H5O_TYPE_GROUP: return "group";
-    case H5O_TYPE_DATASET: return "dataset";
-    case H5O_TYPE_NAMED_DATATYPE: return "datatype";
-    default: return "unknown";
+    case H5O_TYPE_GROUP:
+      return "group";
+    case H5O_TYPE_DATASET:
+      return "dataset";
+    case H5O_TYPE_NAMED_DATATYPE:
+      return "datatype";
+    default:
+      return "unknown";
   }
 }
 
@@ -367,7 +375,11 @@ class Walk {
     for (const std::string& name : merged(names_a, names_b)) {
       const bool in_a = contains(names_a, name), in_b = contains(names_b, name);
       if (!in_a || !in_b) {
-        report({path, name, "missing", {}, in_a ? nlohmann::json("attribute") : nlohmann::json(nullptr),
+        report({path,
+                name,
+                "missing",
+                {},
+                in_a ? nlohmann::json("attribute") : nlohmann::json(nullptr),
                 in_b ? nlohmann::json("attribute") : nlohmann::json(nullptr)});
       }
       const H5Handle aa(H5Aopen(oa, name.c_str(), H5P_DEFAULT), H5Aclose);
@@ -393,7 +405,11 @@ class Walk {
       if (excluded_path(child, excluded_)) continue;
       const bool in_a = contains(names_a, name), in_b = contains(names_b, name);
       if (!in_a || !in_b) {
-        report({child, "", "missing", {}, in_a ? nlohmann::json("present") : nlohmann::json(nullptr),
+        report({child,
+                "",
+                "missing",
+                {},
+                in_a ? nlohmann::json("present") : nlohmann::json(nullptr),
                 in_b ? nlohmann::json("present") : nlohmann::json(nullptr)});
       }
       H5L_info_t la{}, lb{};

@@ -4,20 +4,19 @@
 #pragma once
 
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 namespace jammap::analysis {
 
 struct ContentDifference {
-  std::string path;                 // object path, e.g. /particles/grains/position/value
-  std::string attribute;            // attribute name, empty for the object itself
-  std::string kind;                 // "value", "shape", "dtype", "missing", "object_type", "link"
-  std::vector<std::uint64_t> index; // element index for "value" differences, else empty
-  nlohmann::json a, b;              // what each file holds there
+  std::string path;                  // object path, e.g. /particles/grains/position/value
+  std::string attribute;             // attribute name, empty for the object itself
+  std::string kind;                  // "value", "shape", "dtype", "missing", "object_type", "link"
+  std::vector<std::uint64_t> index;  // element index for "value" differences, else empty
+  nlohmann::json a, b;               // what each file holds there
 };
 
 struct ReproResult {

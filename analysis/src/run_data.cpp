@@ -228,8 +228,8 @@ ContactNetwork read_contact_network(const std::string& path, long index) {
       tangential.size() != 3 * width) {
     in.fail("contact count and contact arrays disagree at snapshot " + std::to_string(k));
   }
-  const auto particles = static_cast<std::int64_t>(s.position.size() + s.bottom_plate.size() +
-                                                   s.top_plate_reference.size());
+  const auto particles =
+      static_cast<std::int64_t>(s.position.size() + s.bottom_plate.size() + s.top_plate_reference.size());
   for (std::size_t c = 0; c < static_cast<std::size_t>(listed); ++c) {
     ContactRecord r;
     r.pair = {ids[2 * c], ids[2 * c + 1]};

@@ -5,11 +5,10 @@
 
 #include <array>
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "state_record.h"
 
@@ -17,20 +16,20 @@ namespace jammap::analysis {
 
 // The control parameters of one run, as stored in its effective scene.
 struct RunParameters {
-  double sigma = 0;         // applied shear stress, m/(D τ²)
-  double mu = 0;            // Coulomb friction coefficient
-  double phi = 0;           // target volume fraction (system.phi): the grid coordinate
+  double sigma = 0;                    // applied shear stress, m/(D τ²)
+  double mu = 0;                       // Coulomb friction coefficient
+  double phi = 0;                      // target volume fraction (system.phi): the grid coordinate
   std::optional<double> phi_achieved;  // from the preparation summary, if present
   std::uint64_t seed = 0;
   std::array<double, 3> box{16, 16, 8};  // l_x, l_y, l_z (gap between plates), D
-  std::string protocol;     // protocol.type
+  std::string protocol;                  // protocol.type
 };
 
 // /observables time series needed to classify the plate's motion.
 struct PlateSeries {
-  std::vector<double> time;                          // τ
-  std::vector<std::array<double, 2>> displacement;   // unwrapped top-plate displacement, D
-  std::vector<std::array<double, 2>> applied_stress; // σ_zx, σ_zy
+  std::vector<double> time;                           // τ
+  std::vector<std::array<double, 2>> displacement;    // unwrapped top-plate displacement, D
+  std::vector<std::array<double, 2>> applied_stress;  // σ_zx, σ_zy
 };
 
 struct ContactNetwork {

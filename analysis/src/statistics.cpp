@@ -80,7 +80,8 @@ LogisticFit logistic(const std::vector<double>& x, const std::vector<BinaryCount
 Boundary estimate_boundary(const std::vector<BinaryCounts>& input) {
   Boundary b;
   std::vector<BinaryCounts> c;
-  for (const BinaryCounts& x : input) if (x.n > 0) c.push_back(x);
+  for (const BinaryCounts& x : input)
+    if (x.n > 0) c.push_back(x);
   std::sort(c.begin(), c.end(), [](const BinaryCounts& a, const BinaryCounts& b2) { return a.phi < b2.phi; });
   if (c.size() < 2) {
     b.note = "fewer than two volume fractions with runs";

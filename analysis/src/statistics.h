@@ -24,10 +24,10 @@ struct Observation {
 struct Survival {
   std::vector<double> time, survival;  // S(t) just after each distinct event time
   std::size_t events = 0, censored = 0;
-  std::optional<double> median;        // none if S never falls to 1/2
-  double restricted_mean = 0;          // ∫ S dt up to the last observation
-  double horizon = 0;                  // the last observation time
-  bool mean_is_lower_bound = false;    // S > 0 at the horizon: true mean is larger
+  std::optional<double> median;      // none if S never falls to 1/2
+  double restricted_mean = 0;        // ∫ S dt up to the last observation
+  double horizon = 0;                // the last observation time
+  bool mean_is_lower_bound = false;  // S > 0 at the horizon: true mean is larger
 };
 
 Survival kaplan_meier(std::vector<Observation> observations);

@@ -194,7 +194,8 @@ Checkpoint read_checkpoint(const std::string& path) {
     s.top_reference = r.vectors("/system/top_reference");
     const std::size_t n = s.n_grains;
     if (s.position.size() != s.n_particles() || s.image.size() != n || s.velocity.size() != n ||
-        s.angular_velocity.size() != n || s.force.size() != n || s.torque.size() != n || s.top_reference.size() != s.n_top)
+        s.angular_velocity.size() != n || s.force.size() != n || s.torque.size() != n ||
+        s.top_reference.size() != s.n_top)
       throw Failure("particle arrays do not match /system/counts");
     s.top.mass = r.scalar<double>("/system/top_mass");
     const auto top_image = r.values<std::int64_t>("/system/top_image");

@@ -1,14 +1,14 @@
 #include "commands.h"
 
-#include <chrono>
-#include <cstdlib>
-#include <csignal>
 #include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <optional>
-#include <cmath>
 #include <string>
 
 #include "checkpoint.h"
@@ -31,9 +31,7 @@ double seconds_since(WallClock::time_point start) {
   return std::chrono::duration<double>(WallClock::now() - start).count();
 }
 
-std::int64_t steps_for(double interval, double dt) {
-  return std::max<std::int64_t>(1, std::llround(interval / dt));
-}
+std::int64_t steps_for(double interval, double dt) { return std::max<std::int64_t>(1, std::llround(interval / dt)); }
 
 bool finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
@@ -165,7 +163,8 @@ void replay(const std::vector<std::uint8_t>& image, const StateRecord& plates, c
   while (row < history.series.size() || snap < history.snapshots.size()) {
     const bool series_next = snap == history.snapshots.size() ||
                              (row < history.series.size() && history.series[row].step <= history.snapshots[snap].step);
-    if (series_next) writer.append_series(history.series[row++]);
+    if (series_next)
+      writer.append_series(history.series[row++]);
     else {
       writer.append_snapshot(history.snapshots[snap], history.contacts[snap]);
       ++snap;
@@ -175,8 +174,7 @@ void replay(const std::vector<std::uint8_t>& image, const StateRecord& plates, c
 
 }  // namespace
 
-void run_command(const Scene& scene, const std::string& from, const std::string& output, bool resume,
-                 int threads) {
+void run_command(const Scene& scene, const std::string& from, const std::string& output, bool resume, int threads) {
   const auto start = WallClock::now();
   const std::string checkpoint_path = checkpoint_path_for(output);
   remove_stale_temporaries(output);

@@ -71,12 +71,11 @@ struct ContactLaw {
 };
 
 using FrictionlessLaw = ContactLaw<NoTangential>;
-using AnyContactLaw = std::variant<
-    FrictionlessLaw,
-    ContactLaw<CoulombSpring<CoulombCap::total, SpringRotation::project>>,
-    ContactLaw<CoulombSpring<CoulombCap::total, SpringRotation::project_rescale>>,
-    ContactLaw<CoulombSpring<CoulombCap::elastic, SpringRotation::project>>,
-    ContactLaw<CoulombSpring<CoulombCap::elastic, SpringRotation::project_rescale>>>;
+using AnyContactLaw =
+    std::variant<FrictionlessLaw, ContactLaw<CoulombSpring<CoulombCap::total, SpringRotation::project>>,
+                 ContactLaw<CoulombSpring<CoulombCap::total, SpringRotation::project_rescale>>,
+                 ContactLaw<CoulombSpring<CoulombCap::elastic, SpringRotation::project>>,
+                 ContactLaw<CoulombSpring<CoulombCap::elastic, SpringRotation::project_rescale>>>;
 
 // mu = 0 selects the frictionless law: with a zero cap the tangential force vanishes
 // identically, so dropping the springs changes nothing but the cost.

@@ -56,13 +56,20 @@ Arguments parse_arguments(const std::vector<std::string>& args) {
       if (k + 1 >= args.size()) throw UsageError(std::string(flag) + ": expected a value");
       return args[++k];
     };
-    if (arg == "-o" || arg == "--output") a.output = value("-o");
-    else if (arg == "--from" && a.command == "run") a.from = value("--from");
-    else if (arg == "--resume" && a.command == "run") a.resume = true;
-    else if (arg == "--threads" && a.command != "check") a.threads = parse_threads(value("--threads"));
-    else if (!arg.empty() && arg[0] == '-') throw UsageError("unknown option '" + arg + "' for " + a.command);
-    else if (a.scene.empty()) a.scene = arg;
-    else throw UsageError("unexpected argument '" + arg + "'");
+    if (arg == "-o" || arg == "--output")
+      a.output = value("-o");
+    else if (arg == "--from" && a.command == "run")
+      a.from = value("--from");
+    else if (arg == "--resume" && a.command == "run")
+      a.resume = true;
+    else if (arg == "--threads" && a.command != "check")
+      a.threads = parse_threads(value("--threads"));
+    else if (!arg.empty() && arg[0] == '-')
+      throw UsageError("unknown option '" + arg + "' for " + a.command);
+    else if (a.scene.empty())
+      a.scene = arg;
+    else
+      throw UsageError("unexpected argument '" + arg + "'");
   }
   if (a.scene.empty()) throw UsageError(a.command + ": expected a scene file");
   if (a.command != "check" && a.output.empty()) throw UsageError(a.command + ": expected -o OUTPUT");

@@ -9,9 +9,7 @@ namespace jammap {
 
 namespace {
 
-int cells_along(double length, double cutoff) {
-  return std::max(1, static_cast<int>(std::floor(length / cutoff)));
-}
+int cells_along(double length, double cutoff) { return std::max(1, static_cast<int>(std::floor(length / cutoff))); }
 
 }  // namespace
 
@@ -27,8 +25,7 @@ void carry_springs_over(const PairList& previous, PairList& next) {
 
 bool NeighbourBuilder::needs_rebuild(const System& s) const {
   double max2 = norm2(s.top.drift_since_build);
-  for (std::size_t i = 0; i < s.n_grains; ++i)
-    max2 = std::max(max2, norm2(s.position[i] - position_at_build_[i]));
+  for (std::size_t i = 0; i < s.n_grains; ++i) max2 = std::max(max2, norm2(s.position[i] - position_at_build_[i]));
   const double growth = s.grain_diameter - diameter_at_build_;
   return 2.0 * std::sqrt(max2) + growth > skin_;
 }
@@ -36,7 +33,10 @@ bool NeighbourBuilder::needs_rebuild(const System& s) const {
 void NeighbourBuilder::bin_particles(const System& s, double cutoff) {
   const std::size_t n = s.n_particles();
   double zlo = INFINITY, zhi = -INFINITY;
-  for (const Vec3& p : s.position) { zlo = std::min(zlo, p.z); zhi = std::max(zhi, p.z); }
+  for (const Vec3& p : s.position) {
+    zlo = std::min(zlo, p.z);
+    zhi = std::max(zhi, p.z);
+  }
   nx_ = cells_along(s.box[0], cutoff);
   ny_ = cells_along(s.box[1], cutoff);
   nz_ = std::min(cells_along(zhi - zlo + 1e-9, cutoff), 1 << 16);
@@ -100,9 +100,12 @@ void NeighbourBuilder::build_list_for(const System& s, double cutoff, NeighbourL
       }
     std::sort(candidates_.begin(), candidates_.end(), [](const Pair& a, const Pair& b) { return a.j < b.j; });
     for (const Pair& p : candidates_) {
-      if (p.j < s.n_grains) lists.grain_grain.pairs.push_back(p);
-      else if (p.j < s.top_begin()) lists.grain_bottom.pairs.push_back(p);
-      else lists.grain_top.pairs.push_back(p);
+      if (p.j < s.n_grains)
+        lists.grain_grain.pairs.push_back(p);
+      else if (p.j < s.top_begin())
+        lists.grain_bottom.pairs.push_back(p);
+      else
+        lists.grain_top.pairs.push_back(p);
     }
   }
 }

@@ -39,7 +39,7 @@ struct PairGeometry {
 struct Observation {
   std::size_t contacts = 0;
   double elastic_energy = 0;
-  std::array<double, 9> virial{};  // sum over contacts of r_ij (x) F_ij, row-major
+  std::array<double, 9> virial{};                 // sum over contacts of r_ij (x) F_ij, row-major
   std::vector<ContactRecord>* records = nullptr;  // filled when non-null
 };
 
@@ -104,8 +104,10 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
     }
 
     force_i += f;
-    if constexpr (P == Partner::grain) force[j] -= f;
-    else partner_force -= f;
+    if constexpr (P == Partner::grain)
+      force[j] -= f;
+    else
+      partner_force -= f;
 
     if constexpr (Observe) {
       ++obs->contacts;

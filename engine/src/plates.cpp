@@ -11,7 +11,8 @@ namespace {
 class PlaneGrid {
  public:
   PlaneGrid(double lx, double ly, double spacing)
-      : lx_(lx), ly_(ly),
+      : lx_(lx),
+        ly_(ly),
         nx_(std::max(1, static_cast<int>(lx / spacing))),
         ny_(std::max(1, static_cast<int>(ly / spacing))),
         cells_(static_cast<std::size_t>(nx_ * ny_)) {}
@@ -45,8 +46,7 @@ class PlaneGrid {
 
 }  // namespace
 
-std::vector<Vec3> make_rough_plate(const PlateSpec& spec, double lx, double ly, double z_centre,
-                                   Random& random) {
+std::vector<Vec3> make_rough_plate(const PlateSpec& spec, double lx, double ly, double z_centre, Random& random) {
   std::vector<Vec3> points;
   PlaneGrid grid(lx, ly, spec.spacing);
   // Saturation: stop after many consecutive rejections (RSA's jamming coverage is
@@ -54,7 +54,10 @@ std::vector<Vec3> make_rough_plate(const PlateSpec& spec, double lx, double ly, 
   constexpr int max_misses = 20000;
   for (int misses = 0; misses < max_misses;) {
     const double x = random.uniform(0, lx), y = random.uniform(0, ly);
-    if (!grid.is_free(x, y, spec.spacing, points)) { ++misses; continue; }
+    if (!grid.is_free(x, y, spec.spacing, points)) {
+      ++misses;
+      continue;
+    }
     misses = 0;
     const double z = z_centre + spec.roughness * (random.uniform() - 0.5);
     grid.insert(x, y, points.size());

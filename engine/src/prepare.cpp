@@ -49,7 +49,10 @@ std::vector<Vec3> place_small_grains(std::size_t n, double d, const Triple& box,
             Vec3 r = p - points[k];
             r.x -= box[0] * std::round(r.x / box[0]);
             r.y -= box[1] * std::round(r.y / box[1]);
-            if (norm2(r) < d * d) { free = false; break; }
+            if (norm2(r) < d * d) {
+              free = false;
+              break;
+            }
           }
         }
     }
@@ -110,8 +113,8 @@ PreparedState initial_state(const Scene& scene, int threads) {
 }
 
 PreparedState prepare_packing(const Scene& scene, int threads) {
-  const double dt = effective_time_step(scene.integration.dt, scene.integration.dt_over_tc, scene.contact.k_n,
-                                        scene.contact.gamma_n);
+  const double dt =
+      effective_time_step(scene.integration.dt, scene.integration.dt_over_tc, scene.contact.k_n, scene.contact.gamma_n);
   const PrepareSpec& prep = scene.prepare;
   StateRecord start = plates_and_box(scene);
   const std::size_t n = grain_count(scene.system);
@@ -180,8 +183,9 @@ PreparedState prepare_packing(const Scene& scene, int threads) {
       {"grains", n},
       {"phi", volume_fraction(out.state)},
       {"phi_bulk", bulk_volume_fraction(out.state)},
-      {"gap_definition", "l_z between the plates' surfaces: planes through the inner faces of plate spheres "
-                         "centred at z = -D/2 and z = l_z + D/2 (+- roughness/2)"},
+      {"gap_definition",
+       "l_z between the plates' surfaces: planes through the inner faces of plate spheres "
+       "centred at z = -D/2 and z = l_z + D/2 (+- roughness/2)"},
       {"initial_diameter", d0},
       {"grow_time", static_cast<double>(grow_steps) * dt},
       {"relax_time", static_cast<double>(k) * dt},

@@ -2,20 +2,23 @@
 // terminal, at most once per second.
 #pragma once
 
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <string>
-
-#include <unistd.h>
 
 namespace jammap {
 
 class ProgressLine {
  public:
   ProgressLine(std::string label, double t_end)
-      : label_(std::move(label)), t_end_(t_end), enabled_(isatty(STDERR_FILENO) != 0),
-        start_(Clock::now()), last_(start_) {}
+      : label_(std::move(label)),
+        t_end_(t_end),
+        enabled_(isatty(STDERR_FILENO) != 0),
+        start_(Clock::now()),
+        last_(start_) {}
   ~ProgressLine() {
     if (enabled_ && printed_) std::fputc('\n', stderr);
   }
@@ -30,8 +33,8 @@ class ProgressLine {
     const double elapsed = std::chrono::duration<double>(now - start_).count();
     const double rate = static_cast<double>(steps) / elapsed;
     const double eta = t > 0 ? elapsed * (t_end_ - t) / t : 0;
-    std::fprintf(stderr, "\r%s: t = %.4g / %.4g tau, %.3g steps/s, ETA %.0f s   ", label_.c_str(), t, t_end_,
-                 rate, eta);
+    std::fprintf(stderr, "\r%s: t = %.4g / %.4g tau, %.3g steps/s, ETA %.0f s   ", label_.c_str(), t, t_end_, rate,
+                 eta);
     printed_ = true;
   }
 

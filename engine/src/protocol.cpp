@@ -7,9 +7,12 @@ namespace jammap {
 
 std::array<double, 2> applied_stress(const ProtocolSpec& p, double t) {
   switch (p.kind) {
-    case ProtocolKind::none: return {0, 0};
-    case ProtocolKind::constant: return {p.sigma, 0};
-    case ProtocolKind::ramp: return {std::min(p.sigma, p.rate * t), 0};
+    case ProtocolKind::none:
+      return {0, 0};
+    case ProtocolKind::constant:
+      return {p.sigma, 0};
+    case ProtocolKind::ramp:
+      return {std::min(p.sigma, p.rate * t), 0};
     case ProtocolKind::cycle: {
       const double t_peak = p.sigma_max / p.rate;
       if (t <= t_peak) return {p.rate * t, 0};
@@ -26,10 +29,14 @@ std::array<double, 2> applied_stress(const ProtocolSpec& p, double t) {
 
 double protocol_duration(const ProtocolSpec& p) {
   switch (p.kind) {
-    case ProtocolKind::ramp: return p.sigma / p.rate;
-    case ProtocolKind::cycle: return 2 * p.sigma_max / p.rate;
-    case ProtocolKind::rotate: return p.t_hold + p.turns * p.period;
-    default: return 0;
+    case ProtocolKind::ramp:
+      return p.sigma / p.rate;
+    case ProtocolKind::cycle:
+      return 2 * p.sigma_max / p.rate;
+    case ProtocolKind::rotate:
+      return p.t_hold + p.turns * p.period;
+    default:
+      return 0;
   }
 }
 

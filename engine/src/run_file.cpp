@@ -52,8 +52,6 @@ namespace {
 
 using namespace h5;
 
-
-
 constexpr hsize_t kSeriesChunkRows = 1024;    // ~100 chunks per column for 1e5 rows
 constexpr hsize_t kFrameChunkRows = 1;        // per-particle snapshot data: one frame a chunk
 constexpr hsize_t kSmallFrameChunkRows = 64;  // clocks, counts, plate motion: tiny rows
@@ -72,8 +70,7 @@ constexpr const char* kTopPlate = "/particles/top_plate";
 template <typename T>
 class Table {
  public:
-  Table(hid_t file, std::string name, const Dims& row_shape, hsize_t chunk_rows, T fill,
-        bool ragged = false)
+  Table(hid_t file, std::string name, const Dims& row_shape, hsize_t chunk_rows, T fill, bool ragged = false)
       : name_(std::move(name)), ragged_(ragged) {
     Dims max_shape{H5S_UNLIMITED};
     Dims chunk{chunk_rows};
@@ -86,16 +83,14 @@ class Table {
       chunk.push_back(widens ? kContactChunkWidth : std::max<hsize_t>(row_shape[i], 1));
     }
     const Handle dcpl = untimed_creation(H5P_DATASET_CREATE);
-    check(H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data()),
-          "cannot set chunking for", name_);
-    check(H5Pset_fill_value(dcpl.get(), Hdf5Type<T>::memory(), &fill), "cannot set fill value for",
-          name_);
+    check(H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data()), "cannot set chunking for", name_);
+    check(H5Pset_fill_value(dcpl.get(), Hdf5Type<T>::memory(), &fill), "cannot set fill value for", name_);
     // Fill whole chunks when they are allocated, so no byte of a chunk is left to chance.
     check(H5Pset_fill_time(dcpl.get(), H5D_FILL_TIME_ALLOC), "cannot set fill time for", name_);
     const Handle space = dataspace(extent_, max_shape);
-    dataset_ = checked(H5Dcreate2(file, name_.c_str(), Hdf5Type<T>::file(), space.get(),
-                                  H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
-                       H5Dclose, "cannot create dataset", name_);
+    dataset_ =
+        checked(H5Dcreate2(file, name_.c_str(), Hdf5Type<T>::file(), space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+                H5Dclose, "cannot create dataset", name_);
   }
 
   void append(const T* row) { append(row, ragged_ ? extent_[1] : 0); }
@@ -115,14 +110,11 @@ class Table {
     check(H5Dset_extent(dataset_.get(), grown.data()), "cannot extend", name_);
     extent_ = grown;
     if (element_count(count) == 0) return;
-    const Handle file_space =
-        checked(H5Dget_space(dataset_.get()), H5Sclose, "no dataspace for", name_);
-    check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(),
-                              nullptr),
+    const Handle file_space = checked(H5Dget_space(dataset_.get()), H5Sclose, "no dataspace for", name_);
+    check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr),
           "cannot select a row of", name_);
     const Handle memory_space = dataspace(count);
-    check(H5Dwrite(dataset_.get(), Hdf5Type<T>::memory(), memory_space.get(), file_space.get(),
-                   H5P_DEFAULT, row),
+    check(H5Dwrite(dataset_.get(), Hdf5Type<T>::memory(), memory_space.get(), file_space.get(), H5P_DEFAULT, row),
           "cannot write", name_);
   }
 
@@ -162,8 +154,8 @@ class Clock {
 
 // An H5MD time-dependent element on an existing clock: group {step, time, value}.
 template <typename T>
-Table<T> element(hid_t file, const std::string& group, const Clock& clock, const Dims& row_shape,
-                 hsize_t chunk_rows, T fill, bool ragged = false) {
+Table<T> element(hid_t file, const std::string& group, const Clock& clock, const Dims& row_shape, hsize_t chunk_rows,
+                 T fill, bool ragged = false) {
   make_group(file, group);
   clock.share_with(group);
   return Table<T>(file, group + "/value", row_shape, chunk_rows, fill, ragged);
@@ -194,8 +186,7 @@ const std::vector<SeriesField>& series_fields() {
 
 class SeriesTables {
  public:
-  explicit SeriesTables(hid_t file)
-      : clock_(file, "/observables/kinetic_energy", kSeriesChunkRows) {
+  explicit SeriesTables(hid_t file) : clock_(file, "/observables/kinetic_energy", kSeriesChunkRows) {
     for (const SeriesField& field : series_fields()) {
       const std::string group = std::string("/observables/") + field.name;
       if (group != "/observables/kinetic_energy") {
@@ -231,12 +222,9 @@ std::string grains(const char* name) { return std::string(kGrains) + "/" + name;
 class MotionTables {
  public:
   MotionTables(hid_t file, const Clock& clock)
-      : image_(
-            element<std::int64_t>(file, top("motion_image"), clock, {2}, kSmallFrameChunkRows, 0)),
-        fraction_(
-            element<double>(file, top("motion_fraction"), clock, {2}, kSmallFrameChunkRows, 0.0)),
-        velocity_(
-            element<double>(file, top("motion_velocity"), clock, {2}, kSmallFrameChunkRows, 0.0)) {}
+      : image_(element<std::int64_t>(file, top("motion_image"), clock, {2}, kSmallFrameChunkRows, 0)),
+        fraction_(element<double>(file, top("motion_fraction"), clock, {2}, kSmallFrameChunkRows, 0.0)),
+        velocity_(element<double>(file, top("motion_velocity"), clock, {2}, kSmallFrameChunkRows, 0.0)) {}
 
   void append(const PlateMotion& motion) {
     image_.append(motion.image.data());
@@ -257,18 +245,13 @@ class SnapshotTables {
         position_(file, grains("position/value"), {n, 3}, kFrameChunkRows, 0.0),
         image_(element<std::int32_t>(file, grains("image"), clock_, {n, 3}, kFrameChunkRows, 0)),
         velocity_(element<double>(file, grains("velocity"), clock_, {n, 3}, kFrameChunkRows, 0.0)),
-        angular_velocity_(element<double>(file, grains("angular_velocity"), clock_, {n, 3},
-                                          kFrameChunkRows, 0.0)),
-        pairs_(element<std::int64_t>(file, "/connectivity/contacts", clock_, {0, 2},
-                                     kFrameChunkRows, -1, true)),
-        normal_force_(element<double>(file, "/observables/contacts/normal_force", clock_, {0, 3},
-                                      kFrameChunkRows, std::numeric_limits<double>::quiet_NaN(),
-                                      true)),
-        tangential_force_(element<double>(file, "/observables/contacts/tangential_force", clock_,
-                                          {0, 3}, kFrameChunkRows,
-                                          std::numeric_limits<double>::quiet_NaN(), true)),
-        count_(element<std::int64_t>(file, "/observables/contacts/count", clock_, {},
-                                     kSmallFrameChunkRows, 0)) {
+        angular_velocity_(element<double>(file, grains("angular_velocity"), clock_, {n, 3}, kFrameChunkRows, 0.0)),
+        pairs_(element<std::int64_t>(file, "/connectivity/contacts", clock_, {0, 2}, kFrameChunkRows, -1, true)),
+        normal_force_(element<double>(file, "/observables/contacts/normal_force", clock_, {0, 3}, kFrameChunkRows,
+                                      std::numeric_limits<double>::quiet_NaN(), true)),
+        tangential_force_(element<double>(file, "/observables/contacts/tangential_force", clock_, {0, 3},
+                                          kFrameChunkRows, std::numeric_limits<double>::quiet_NaN(), true)),
+        count_(element<std::int64_t>(file, "/observables/contacts/count", clock_, {}, kSmallFrameChunkRows, 0)) {
     if (top_plate) motion_.emplace(file, clock_);
   }
 
@@ -408,8 +391,8 @@ struct RunFileWriter::Impl {
 
   void use_grain_count(std::size_t n) {
     if (grain_count && *grain_count != n) {
-      throw Failure("grain count changed from " + std::to_string(*grain_count) + " to " +
-                    std::to_string(n) + "; a file holds a fixed number of grains");
+      throw Failure("grain count changed from " + std::to_string(*grain_count) + " to " + std::to_string(n) +
+                    "; a file holds a fixed number of grains");
     }
     grain_count = n;
   }
@@ -432,16 +415,14 @@ struct RunFileWriter::Impl {
     plates_written = true;
   }
 
-  void write_plate(const std::string& group, const std::vector<Triple>& positions,
-                   std::int64_t first_id) {
+  void write_plate(const std::string& group, const std::vector<Triple>& positions, std::int64_t first_id) {
     make_group(file.get(), group);
     hard_link(file.get(), grains("box"), group + "/box");  // H5MD: a box in every particles group
     write_fixed<double>(file.get(), group + "/position", {positions.size(), 3}, flat(positions));
     write_particle_constants(group, positions.size(), first_id, 1.0);
   }
 
-  void write_particle_constants(const std::string& group, std::size_t count, std::int64_t first_id,
-                                double mass) {
+  void write_particle_constants(const std::string& group, std::size_t count, std::int64_t first_id, double mass) {
     std::vector<std::int64_t> ids(count);
     for (std::size_t i = 0; i < count; ++i) ids[i] = first_id + static_cast<std::int64_t>(i);
     const std::vector<double> masses(count, mass);
@@ -452,9 +433,8 @@ struct RunFileWriter::Impl {
   static void require_grain_arrays(const StateRecord& s) {
     const std::size_t n = s.position.size();
     if (s.image.size() != n || s.velocity.size() != n || s.angular_velocity.size() != n) {
-      throw Failure("state has " + std::to_string(n) + " positions but " +
-                    std::to_string(s.image.size()) + " images, " +
-                    std::to_string(s.velocity.size()) + " velocities and " +
+      throw Failure("state has " + std::to_string(n) + " positions but " + std::to_string(s.image.size()) +
+                    " images, " + std::to_string(s.velocity.size()) + " velocities and " +
                     std::to_string(s.angular_velocity.size()) + " angular velocities");
     }
   }
@@ -549,8 +529,7 @@ void RunFileWriter::append_series(const SeriesRow& row) {
   impl_->guard([&] { impl_->append_series(row); });
 }
 
-void RunFileWriter::append_snapshot(const StateRecord& state,
-                                    const std::vector<ContactRecord>& contacts) {
+void RunFileWriter::append_snapshot(const StateRecord& state, const std::vector<ContactRecord>& contacts) {
   impl_->guard([&] { impl_->append_snapshot(state, contacts); });
 }
 
@@ -589,8 +568,7 @@ std::vector<Triple> to_triples(const std::vector<double>& flat_values) {
   return triples;
 }
 
-std::vector<std::array<std::int32_t, 3>> to_int_triples(
-    const std::vector<std::int32_t>& flat_values) {
+std::vector<std::array<std::int32_t, 3>> to_int_triples(const std::vector<std::int32_t>& flat_values) {
   std::vector<std::array<std::int32_t, 3>> triples(flat_values.size() / 3);
   for (std::size_t i = 0; i < triples.size(); ++i) {
     triples[i] = {flat_values[3 * i], flat_values[3 * i + 1], flat_values[3 * i + 2]};
@@ -617,8 +595,7 @@ void read_grains(const InputFile& in, hsize_t frame, hsize_t frames, StateRecord
   s.position = to_triples(position.row<double>(frame));
   s.image = to_int_triples(InputDataset(in, grains("image/value"), shape).row<std::int32_t>(frame));
   s.velocity = to_triples(InputDataset(in, grains("velocity/value"), shape).row<double>(frame));
-  s.angular_velocity =
-      to_triples(InputDataset(in, grains("angular_velocity/value"), shape).row<double>(frame));
+  s.angular_velocity = to_triples(InputDataset(in, grains("angular_velocity/value"), shape).row<double>(frame));
   s.step = InputDataset(in, grains("position/step"), {frames}).row<std::int64_t>(frame).at(0);
   s.time = InputDataset(in, grains("position/time"), {frames}).row<double>(frame).at(0);
   const auto edges = InputDataset(in, grains("box/edges"), {3}).all<double>();
@@ -630,20 +607,16 @@ void read_grains(const InputFile& in, hsize_t frame, hsize_t frames, StateRecord
 std::vector<Triple> read_positions(const InputFile& in, const std::string& group) {
   const InputDataset positions(in, group + "/position", {});
   if (positions.shape.size() != 2 || positions.shape[1] != 3) {
-    throw Failure(positions.name + " has shape " + shape_text(positions.shape) +
-                  ", expected [n, 3]");
+    throw Failure(positions.name + " has shape " + shape_text(positions.shape) + ", expected [n, 3]");
   }
   return to_triples(positions.all<double>());
 }
 
 PlateMotion read_motion(const InputFile& in, hsize_t frame, hsize_t frames) {
   const hsize_t last = frame;
-  const auto image =
-      InputDataset(in, top("motion_image/value"), {frames, 2}).row<std::int64_t>(last);
-  const auto fraction =
-      InputDataset(in, top("motion_fraction/value"), {frames, 2}).row<double>(last);
-  const auto velocity =
-      InputDataset(in, top("motion_velocity/value"), {frames, 2}).row<double>(last);
+  const auto image = InputDataset(in, top("motion_image/value"), {frames, 2}).row<std::int64_t>(last);
+  const auto fraction = InputDataset(in, top("motion_fraction/value"), {frames, 2}).row<double>(last);
+  const auto velocity = InputDataset(in, top("motion_velocity/value"), {frames, 2}).row<double>(last);
   PlateMotion motion;
   motion.image = {image[0], image[1]};
   motion.frac = {fraction[0], fraction[1]};
@@ -719,7 +692,8 @@ RunHistory read_history(const std::string& path) {
     for (const SeriesField& field : series_fields()) {
       const auto values = InputDataset(in, std::string("/observables/") + field.name + "/value", {}).all<double>();
       const std::size_t width = element_count(field.shape);
-      if (values.size() != width * steps.size()) throw Failure(std::string("series ") + field.name + " has the wrong length");
+      if (values.size() != width * steps.size())
+        throw Failure(std::string("series ") + field.name + " has the wrong length");
       for (std::size_t r = 0; r < steps.size(); ++r) {
         // The field's accessor points into the row; the row itself is ours to fill.
         double* target = const_cast<double*>(field.values(h.series[r]));

@@ -6,11 +6,10 @@
 #pragma once
 
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "state_record.h"
 
@@ -26,15 +25,15 @@ struct RunFileError : std::runtime_error {
 struct SeriesRow {
   std::int64_t step = 0;
   double time = 0;
-  std::array<double, 2> plate_position{0, 0};  // unwrapped top-plate displacement, D
-  std::array<double, 2> plate_velocity{0, 0};  // D/tau
-  std::array<double, 2> applied_stress{0, 0};  // sigma_zx, sigma_zy applied on the top plate
-  std::array<double, 2> top_wall_stress{0, 0}; // grain force on the top plate / (l_x l_y)
+  std::array<double, 2> plate_position{0, 0};      // unwrapped top-plate displacement, D
+  std::array<double, 2> plate_velocity{0, 0};      // D/tau
+  std::array<double, 2> applied_stress{0, 0};      // sigma_zx, sigma_zy applied on the top plate
+  std::array<double, 2> top_wall_stress{0, 0};     // grain force on the top plate / (l_x l_y)
   std::array<double, 2> bottom_wall_stress{0, 0};  // grain force on the bottom plate / (l_x l_y)
-  double kinetic_energy = 0;      // translational + rotational, grains only
-  double elastic_energy = 0;      // normal + tangential springs
-  double mean_contact_number = 0; // contacts per grain (grain-grain counted twice, plates once)
-  std::array<double, 9> stress{}; // grain stress tensor (virial + kinetic), row-major
+  double kinetic_energy = 0;                       // translational + rotational, grains only
+  double elastic_energy = 0;                       // normal + tangential springs
+  double mean_contact_number = 0;                  // contacts per grain (grain-grain counted twice, plates once)
+  std::array<double, 9> stress{};                  // grain stress tensor (virial + kinetic), row-major
 };
 
 class RunFileWriter {

@@ -45,11 +45,11 @@ struct SystemSpec {
 };
 
 struct ContactSpec {
-  double k_n = 2e5;          // normal stiffness, m/tau^2
+  double k_n = 2e5;  // normal stiffness, m/tau^2
   double kt_over_kn = 2.0 / 7.0;
-  double gamma_n = 50;       // normal damping per unit reduced mass, 1/tau
-  double gamma_t = 0;        // tangential damping per unit reduced mass, 1/tau
-  double mu = 0.8;           // Coulomb friction coefficient; 0 = frictionless law
+  double gamma_n = 50;  // normal damping per unit reduced mass, 1/tau
+  double gamma_t = 0;   // tangential damping per unit reduced mass, 1/tau
+  double mu = 0.8;      // Coulomb friction coefficient; 0 = frictionless law
   CoulombCap cap = CoulombCap::total;
   SpringRotation rotation = SpringRotation::project;
 };
@@ -77,13 +77,13 @@ enum class ProtocolKind { none, constant, ramp, cycle, rotate };
 
 struct ProtocolSpec {
   ProtocolKind kind = ProtocolKind::constant;
-  double sigma = 0.5;        // shear stress sigma_zx, m/(D tau^2)
-  double sigma_max = 0;      // cycle: peak stress
-  double rate = 0;           // ramp/cycle: d sigma / dt, m/(D tau^3)
-  double delta_sigma = 0;    // rotate: perturbation amplitude
-  double t_hold = 0;         // rotate: time at theta = 0 before turning, tau
-  double period = 0;         // rotate: time for one turn of theta, tau
-  double turns = 1;          // rotate: number of turns
+  double sigma = 0.5;      // shear stress sigma_zx, m/(D tau^2)
+  double sigma_max = 0;    // cycle: peak stress
+  double rate = 0;         // ramp/cycle: d sigma / dt, m/(D tau^3)
+  double delta_sigma = 0;  // rotate: perturbation amplitude
+  double t_hold = 0;       // rotate: time at theta = 0 before turning, tau
+  double period = 0;       // rotate: time for one turn of theta, tau
+  double turns = 1;        // rotate: number of turns
 };
 
 struct IntegrationSpec {
@@ -102,9 +102,9 @@ struct StopSpec {
 };
 
 struct OutputSpec {
-  double series_interval = 0.01;    // tau between time-series rows
-  double snapshot_interval = 0;     // tau between snapshots; 0 = only the final state
-  double checkpoint_interval = 0;   // tau between checkpoints; 0 = none
+  double series_interval = 0.01;   // tau between time-series rows
+  double snapshot_interval = 0;    // tau between snapshots; 0 = only the final state
+  double checkpoint_interval = 0;  // tau between checkpoints; 0 = none
 };
 
 struct Scene {

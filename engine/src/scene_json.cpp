@@ -62,12 +62,9 @@ std::string format_json(const json& v) {
   return text;
 }
 
-std::string index_path(const std::string& path, std::size_t i) {
-  return path + "[" + std::to_string(i) + "]";
-}
+std::string index_path(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
 
-[[noreturn]] void fail(const std::string& path, const std::string& expected,
-                       const std::string& got) {
+[[noreturn]] void fail(const std::string& path, const std::string& expected, const std::string& got) {
   throw SceneError(path + ": expected " + expected + ", got " + got);
 }
 
@@ -91,8 +88,8 @@ struct Range {
     const bool has_lo = lo > -kInf;
     const bool has_hi = hi < kInf;
     if (has_lo && has_hi) {
-      return std::string("a number in ") + (lo_open ? "(" : "[") + format_number(lo) + ", " +
-             format_number(hi) + (hi_open ? ")" : "]");
+      return std::string("a number in ") + (lo_open ? "(" : "[") + format_number(lo) + ", " + format_number(hi) +
+             (hi_open ? ")" : "]");
     }
     if (has_lo) return std::string("a number ") + (lo_open ? "> " : ">= ") + format_number(lo);
     if (has_hi) return std::string("a number ") + (hi_open ? "< " : "<= ") + format_number(hi);
@@ -170,8 +167,7 @@ class ObjectReader {
   void finish() const {
     for (const auto& item : object_.items()) {
       if (!is_known(item.key())) {
-        throw SceneError(path_of(item.key()) + ": unknown key (expected one of " + known_list() +
-                         ")");
+        throw SceneError(path_of(item.key()) + ": unknown key (expected one of " + known_list() + ")");
       }
     }
   }
@@ -306,12 +302,9 @@ constexpr NumberField<PrepareSpec> kPrepareNumbers[] = {
 };
 // Protocol numbers are constrained only by the protocol that uses them (below).
 constexpr NumberField<ProtocolSpec> kProtocolNumbers[] = {
-    {"sigma", &ProtocolSpec::sigma, kAnyNumber},
-    {"sigma_max", &ProtocolSpec::sigma_max, kAnyNumber},
-    {"rate", &ProtocolSpec::rate, kAnyNumber},
-    {"delta_sigma", &ProtocolSpec::delta_sigma, kAnyNumber},
-    {"t_hold", &ProtocolSpec::t_hold, kAnyNumber},
-    {"period", &ProtocolSpec::period, kAnyNumber},
+    {"sigma", &ProtocolSpec::sigma, kAnyNumber},   {"sigma_max", &ProtocolSpec::sigma_max, kAnyNumber},
+    {"rate", &ProtocolSpec::rate, kAnyNumber},     {"delta_sigma", &ProtocolSpec::delta_sigma, kAnyNumber},
+    {"t_hold", &ProtocolSpec::t_hold, kAnyNumber}, {"period", &ProtocolSpec::period, kAnyNumber},
     {"turns", &ProtocolSpec::turns, kAnyNumber},
 };
 constexpr NumberField<IntegrationSpec> kIntegrationNumbers[] = {
@@ -343,10 +336,8 @@ constexpr NumberField<ProtocolSpec> kCycleNeeds[] = {
     {"rate", &ProtocolSpec::rate, kPositive},
 };
 constexpr NumberField<ProtocolSpec> kRotateNeeds[] = {
-    {"sigma", &ProtocolSpec::sigma, kNonNegative},
-    {"delta_sigma", &ProtocolSpec::delta_sigma, kPositive},
-    {"period", &ProtocolSpec::period, kPositive},
-    {"t_hold", &ProtocolSpec::t_hold, kNonNegative},
+    {"sigma", &ProtocolSpec::sigma, kNonNegative}, {"delta_sigma", &ProtocolSpec::delta_sigma, kPositive},
+    {"period", &ProtocolSpec::period, kPositive},  {"t_hold", &ProtocolSpec::t_hold, kNonNegative},
     {"turns", &ProtocolSpec::turns, kPositive},
 };
 
@@ -387,8 +378,8 @@ void check_range(double x, const std::string& path, const Range& range, const st
 }
 
 template <class Spec>
-void check_numbers(const Spec& spec, const std::string& section, NumberTable<Spec> fields,
-                   const Provenance& provenance, const std::string& why = "") {
+void check_numbers(const Spec& spec, const std::string& section, NumberTable<Spec> fields, const Provenance& provenance,
+                   const std::string& why = "") {
   for (const auto& f : fields) {
     const std::string path = section + "." + std::string(f.key);
     check_range(spec.*f.member, path, f.range, provenance.note(path), why);
@@ -429,8 +420,7 @@ void apply_preset(const FidelityPreset& preset, Scene& s, Provenance& provenance
   s.contact.k_n = preset.k_n;
   s.contact.gamma_n = preset.gamma_n;
   s.integration.dt_over_tc = preset.dt_over_tc;
-  provenance.set_preset(preset.name,
-                        {"system.box", "contact.k_n", "contact.gamma_n", "integration.dt_over_tc"});
+  provenance.set_preset(preset.name, {"system.box", "contact.k_n", "contact.gamma_n", "integration.dt_over_tc"});
 }
 
 // A preset's dt_over_tc would silently override an explicit dt (dt_over_tc > 0 wins),
@@ -550,9 +540,8 @@ struct SectionReader {
 };
 
 constexpr SectionReader kSections[] = {
-    {"system", read_system},   {"contact", read_contact},   {"plates", read_plates},
-    {"prepare", read_prepare}, {"protocol", read_protocol}, {"integration", read_integration},
-    {"stop", read_stop},       {"output", read_output},
+    {"system", read_system},     {"contact", read_contact},         {"plates", read_plates}, {"prepare", read_prepare},
+    {"protocol", read_protocol}, {"integration", read_integration}, {"stop", read_stop},     {"output", read_output},
 };
 
 // ---- Checks on the effective scene ----------------------------------------------
@@ -579,8 +568,7 @@ void check_particles(const SystemSpec& sys) {
   for (std::size_t i = 0; i < sys.particles.size(); ++i) {
     const std::string path = index_path("system.particles", i) + ".position";
     for (std::size_t a = 0; a < 3; ++a) {
-      check_range(sys.particles[i].position[a], index_path(path, a), axes[a], "",
-                  " (inside system.box)");
+      check_range(sys.particles[i].position[a], index_path(path, a), axes[a], "", " (inside system.box)");
     }
   }
 }
@@ -599,8 +587,8 @@ void check_system(const Scene& s, const Provenance& provenance) {
 void check_minimum_image(const Scene& s, const Provenance& provenance) {
   const Range wide_enough{.lo = 2 * (1 + s.integration.skin)};
   for (std::size_t i = 0; i < 2; ++i) {
-    check_range(s.system.box[i], index_path("system.box", i), wide_enough,
-                provenance.note("system.box"), " (2 (D + integration.skin), minimum image)");
+    check_range(s.system.box[i], index_path("system.box", i), wide_enough, provenance.note("system.box"),
+                " (2 (D + integration.skin), minimum image)");
   }
 }
 
@@ -617,8 +605,7 @@ void check_prepare(const Scene& s, const Provenance& provenance) {
 
 void check_protocol(const Scene& s, const Provenance& provenance) {
   const std::string why = " for protocol.type \"" + name_of(s.protocol.kind, kProtocolNames) + "\"";
-  check_numbers<ProtocolSpec>(s.protocol, "protocol", protocol_needs(s.protocol.kind), provenance,
-                              why);
+  check_numbers<ProtocolSpec>(s.protocol, "protocol", protocol_needs(s.protocol.kind), provenance, why);
 }
 
 // The effective step must respect the velocity-Verlet stability bound of the stiffest
@@ -627,8 +614,7 @@ void check_time_step(const Scene& s, const Provenance& provenance) {
   const double k_n = s.contact.k_n;
   const double bound = stable_time_step(k_n);
   const std::string stability =
-      "velocity-Verlet stability bound 2/(sqrt(12) omega_0) for contact.k_n = " +
-      format_parameter(k_n);
+      "velocity-Verlet stability bound 2/(sqrt(12) omega_0) for contact.k_n = " + format_parameter(k_n);
   const double ratio = s.integration.dt_over_tc;
   if (ratio <= 0) {
     const std::string path = "integration.dt";
@@ -649,8 +635,7 @@ void check_time_step(const Scene& s, const Provenance& provenance) {
   if (!(ratio * t_c <= bound)) {
     fail(path,
          "<= " + format_bound(bound / t_c) + " (t_c = " + format_bound(t_c) +
-             ", so that dt = dt_over_tc t_c stays <= " + format_bound(bound) + ", the " +
-             stability + ")",
+             ", so that dt = dt_over_tc t_c stays <= " + format_bound(bound) + ", the " + stability + ")",
          format_number(ratio) + provenance.note(path));
   }
 }
@@ -679,8 +664,7 @@ json system_json(const SystemSpec& sys) {
                          {"velocity", vec3_json(p.velocity)},
                          {"angular_velocity", vec3_json(p.angular_velocity)}});
   }
-  return {
-      {"box", vec3_json(sys.box)}, {"phi", sys.phi}, {"seed", sys.seed}, {"particles", particles}};
+  return {{"box", vec3_json(sys.box)}, {"phi", sys.phi}, {"seed", sys.seed}, {"particles", particles}};
 }
 
 json contact_json(const ContactSpec& c) {
@@ -743,8 +727,7 @@ Scene load_scene(const std::string& path) {
     // Keep the parser's own words but drop its "[json.exception.parse_error.101] " tag.
     std::string message = e.what();
     message = message.substr(0, message.find('\n'));
-    if (const auto tag_end = message.find("] ");
-        message.starts_with("[") && tag_end != std::string::npos) {
+    if (const auto tag_end = message.find("] "); message.starts_with("[") && tag_end != std::string::npos) {
       message = message.substr(tag_end + 2);
     }
     throw SceneError(path + ": invalid JSON: " + message);

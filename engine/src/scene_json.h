@@ -5,10 +5,9 @@
 // Unknown keys, wrong types and out-of-range values are all errors.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "scene.h"
 

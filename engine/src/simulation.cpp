@@ -1,12 +1,12 @@
 #include "simulation.h"
 
-#include "numerical_error.h"
+#include <omp.h>
 
 #include <stdexcept>
 #include <string>
 #include <variant>
 
-#include <omp.h>
+#include "numerical_error.h"
 
 namespace jammap {
 
@@ -54,8 +54,7 @@ void Simulation::step(bool observe, std::vector<ContactRecord>* records) {
 }
 
 template <class Law>
-void Simulation::compute_forces(const Law& law, double slip_dt, bool observe,
-                                std::vector<ContactRecord>* records) {
+void Simulation::compute_forces(const Law& law, double slip_dt, bool observe, std::vector<ContactRecord>* records) {
   System& s = system_;
   {
     StageProfile::Scope timer(profile_, Stage::pair_forces);
@@ -84,8 +83,9 @@ void Simulation::compute_forces(const Law& law, double slip_dt, bool observe,
     PairList* lists[3] = {&lists_.grain_grain, &lists_.grain_bottom, &lists_.grain_top};
     auto slice = [&](const PairList& list, int t) {
       const std::size_t n = list.pairs.size();
-      return std::pair<std::size_t, std::size_t>{n * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads),
-                                                 n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(threads)};
+      return std::pair<std::size_t, std::size_t>{
+          n * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads),
+          n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(threads)};
     };
     auto work = [&](int t, auto observe_tag) {
       constexpr bool obs = decltype(observe_tag)::value;
@@ -125,14 +125,18 @@ void Simulation::compute_forces(const Law& law, double slip_dt, bool observe,
       }
     };
     if (threads == 1) {
-      if (observe) work(0, std::true_type{});
-      else work(0, std::false_type{});
+      if (observe)
+        work(0, std::true_type{});
+      else
+        work(0, std::false_type{});
     } else {
 #pragma omp parallel num_threads(threads)
       {
         const int t = omp_get_thread_num();
-        if (observe) work(t, std::true_type{});
-        else work(t, std::false_type{});
+        if (observe)
+          work(t, std::true_type{});
+        else
+          work(t, std::false_type{});
 #pragma omp barrier
         reduce_slice(t);
       }
@@ -223,8 +227,7 @@ double Simulation::kinetic_energy() const {
   double ke = 0;
   const double inertia = system_.grain_inertia();
   for (std::size_t i = 0; i < system_.n_grains; ++i)
-    ke += 0.5 * system_.grain_mass * norm2(system_.velocity[i]) +
-          0.5 * inertia * norm2(system_.angular_velocity[i]);
+    ke += 0.5 * system_.grain_mass * norm2(system_.velocity[i]) + 0.5 * inertia * norm2(system_.angular_velocity[i]);
   return ke;
 }
 
@@ -244,10 +247,10 @@ SeriesRow Simulation::series_row() const {
   row.bottom_wall_stress = {o.bottom_force.x / area, o.bottom_force.y / area};
   row.kinetic_energy = kinetic_energy();
   row.elastic_energy = o.elastic_energy;
-  row.mean_contact_number =
-      s.n_grains ? static_cast<double>(2 * o.contacts_grain_grain + o.contacts_bottom + o.contacts_top) /
-                       static_cast<double>(s.n_grains)
-                 : 0.0;
+  row.mean_contact_number = s.n_grains
+                                ? static_cast<double>(2 * o.contacts_grain_grain + o.contacts_bottom + o.contacts_top) /
+                                      static_cast<double>(s.n_grains)
+                                : 0.0;
   const double volume = area * s.box[2];
   for (int a = 0; a < 9; ++a) row.stress[a] = o.virial[a];
   for (std::size_t i = 0; i < s.n_grains; ++i) {

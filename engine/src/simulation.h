@@ -28,9 +28,9 @@ struct SimulationSettings {
   AnyContactLaw law = FrictionlessLaw{};
   double dt = 1e-4;
   double skin = 0.2;
-  double drag = 0;              // viscous drag on the grains, 1/tau (preparation only)
-  int threads = 1;              // threads of the pair loop; results depend on it at round-off level
-  bool top_plate_free = true;   // integrate the top plate; false holds it fixed (infinite mass)
+  double drag = 0;             // viscous drag on the grains, 1/tau (preparation only)
+  int threads = 1;             // threads of the pair loop; results depend on it at round-off level
+  bool top_plate_free = true;  // integrate the top plate; false holds it fixed (infinite mass)
   // Applied shear stress (sigma_zx, sigma_zy) on the top plate at time t; empty = none.
   std::function<std::array<double, 2>(double)> applied_stress;
 };
@@ -46,7 +46,7 @@ struct StepObservation {
 
 // Everything the next step depends on, bit for bit: what a checkpoint holds.
 struct SimulationState {
-  System system;  // including forces and torques of the last step
+  System system;         // including forces and torques of the last step
   NeighbourLists lists;  // pairs with their periodic shifts and springs
   BuilderState builder;
   std::int64_t step = 0;

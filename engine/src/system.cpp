@@ -16,8 +16,14 @@ Triple to_triple(const Vec3& v) { return {v.x, v.y, v.z}; }
 // builds this subtracts or adds l once, which is exact (Sterbenz): no drift.
 // Callers guarantee |x| is within a few box lengths (see check_in_reach).
 double wrap(double x, double l, std::int32_t& image) {
-  while (x >= l) { x -= l; ++image; }
-  while (x < 0) { x += l; --image; }
+  while (x >= l) {
+    x -= l;
+    ++image;
+  }
+  while (x < 0) {
+    x += l;
+    --image;
+  }
   return x;
 }
 
@@ -57,8 +63,14 @@ void System::move_top_plate(double dt) {
     const double step = top.motion.velocity[a] * dt;
     double& f = top.motion.frac[a];
     f += step;
-    if (f >= box[a]) { f -= box[a]; ++top.motion.image[a]; }
-    if (f < 0) { f += box[a]; --top.motion.image[a]; }
+    if (f >= box[a]) {
+      f -= box[a];
+      ++top.motion.image[a];
+    }
+    if (f < 0) {
+      f += box[a];
+      --top.motion.image[a];
+    }
   }
   const Vec3 step{top.motion.velocity[0] * dt, top.motion.velocity[1] * dt, 0};
   top.drift_since_build += step;

@@ -17,8 +17,8 @@ namespace jammap {
 
 struct TopPlate {
   double mass = 0;
-  PlateMotion motion;            // unwrapped displacement (image + fraction) and velocity
-  Vec3 drift_since_build;        // displacement since the last neighbour build
+  PlateMotion motion;                 // unwrapped displacement (image + fraction) and velocity
+  Vec3 drift_since_build;             // displacement since the last neighbour build
   std::array<double, 2> force{0, 0};  // total force on the plate (grains + applied), x, y
 };
 
@@ -30,8 +30,8 @@ struct System {
 
   std::size_t n_grains = 0, n_bottom = 0, n_top = 0;
 
-  std::vector<Vec3> position;  // all particles (grains, bottom, top)
-  std::vector<std::array<std::int32_t, 3>> image;  // grains: box periods wrapped away
+  std::vector<Vec3> position;                                   // all particles (grains, bottom, top)
+  std::vector<std::array<std::int32_t, 3>> image;               // grains: box periods wrapped away
   std::vector<Vec3> velocity, angular_velocity, force, torque;  // grains
 
   std::vector<Vec3> top_reference;  // top-plate sphere positions at zero displacement

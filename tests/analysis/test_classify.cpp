@@ -14,8 +14,8 @@ using namespace jammap::analysis;
 
 namespace {
 
-constexpr double kGap = 8.0;     // l_z, D
-constexpr double kSample = 0.01; // τ, the engine's default series interval
+constexpr double kGap = 8.0;      // l_z, D
+constexpr double kSample = 0.01;  // τ, the engine's default series interval
 
 struct Trajectory {
   std::vector<double> t, x;
@@ -44,7 +44,8 @@ double ringing(double t, double amplitude = 1e-3, double period = 1.0, double de
 Classification run(const Trajectory& tr) { return classify_regime(tr.t, tr.x, kGap, ClassifyThresholds{}); }
 
 TEST(Classify, SteadyFlowIsFlowAndCensored) {
-  const auto tr = sample(60, [](double t) { return 0.3 * t + 0.02 * std::sin(3 * t); }, 1e-3);
+  const auto tr = sample(
+      60, [](double t) { return 0.3 * t + 0.02 * std::sin(3 * t); }, 1e-3);
   const Classification c = run(tr);
   EXPECT_EQ(c.regime, Regime::Flow) << c.reason;
   EXPECT_TRUE(c.censored);
@@ -105,7 +106,8 @@ TEST(Classify, RingingAtTheBriefsUpperVelocityAmplitudeIsStillJam) {
 TEST(Classify, NoisyFlowThatSlowsButNeverStopsIsNotJammed) {
   // v(t) = 0.2/(1 + t/2): displacement keeps growing logarithmically, 0.04 D over the
   // last 10 τ (> the 1e-2 D arrest band), while v falls below the flow threshold.
-  const auto tr = sample(100, [](double t) { return 0.4 * std::log1p(t / 2); }, 2e-3, 7);
+  const auto tr = sample(
+      100, [](double t) { return 0.4 * std::log1p(t / 2); }, 2e-3, 7);
   const Classification c = run(tr);
   EXPECT_FALSE(c.jammed) << c.reason;
   EXPECT_TRUE(c.censored);

@@ -46,7 +46,8 @@ void expect_one_line_naming(const Result& r, const std::string& name) {
 class Cli : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("jamana_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    dir_ = fs::temp_directory_path() /
+           ("jamana_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::create_directories(dir_);
     jammap::testing::SyntheticRun spec;
     spec.t_max = 20;
@@ -136,13 +137,15 @@ TEST(CliRealRuns, DenseJamsAndDiluteFlows) {
   auto simulate = [&](double phi) {
     const fs::path scene = dir / ("phi" + std::to_string(phi) + ".json");
     const fs::path out = dir / ("phi" + std::to_string(phi) + ".h5");
-    std::ofstream(scene) << nlohmann::json{{"fidelity", "draft"},
-                                           {"system", {{"phi", phi}, {"seed", 1}}},
-                                           {"contact", {{"mu", 0.8}}},
-                                           {"protocol", {{"type", "constant"}, {"sigma", 0.5}}},
-                                           {"stop", {{"t_max", 20}}}}
-                                .dump();
-    const std::string command = std::string(JAMSIM_EXE) + " run " + scene.string() + " -o " + out.string() + " 2>/dev/null";
+    std::ofstream(scene) << nlohmann::json{
+        {"fidelity", "draft"},
+        {"system", {{"phi", phi}, {"seed", 1}}},
+        {"contact", {{"mu", 0.8}}},
+        {"protocol", {{"type", "constant"}, {"sigma", 0.5}}},
+        {"stop",
+         {{"t_max", 20}}}}.dump();
+    const std::string command =
+        std::string(JAMSIM_EXE) + " run " + scene.string() + " -o " + out.string() + " 2>/dev/null";
     EXPECT_EQ(std::system(command.c_str()), 0);
     const Result r = run("classify " + out.string());
     EXPECT_EQ(r.code, 0) << r.err;

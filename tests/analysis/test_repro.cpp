@@ -110,8 +110,8 @@ TEST_F(Repro, DifferentLengthIsAShapeDifference) {
   run_.t_max = 1.5;
   write_synthetic_run(path("b.h5"), run_);
   // Leave out everything but the series, whose length is what differs.
-  const ReproResult result = compare_physics_content(
-      path("a.h5"), path("b.h5"), {"/jammap", "/connectivity", "/parameters", "/particles"});
+  const ReproResult result =
+      compare_physics_content(path("a.h5"), path("b.h5"), {"/jammap", "/connectivity", "/parameters", "/particles"});
   ASSERT_FALSE(result.identical());
   EXPECT_EQ(result.first_difference->path, "/observables/applied_stress/step");
   EXPECT_EQ(result.first_difference->kind, "shape");

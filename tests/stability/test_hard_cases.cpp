@@ -81,7 +81,8 @@ double energy_growth_near_stability_limit(double mu, std::int64_t steps) {
   const PreparedState prepared = prepare_packing(scene);
   StateRecord start = prepared.state;
   Random rng(9, RandomStream::grains);
-  for (auto& v : start.velocity) v = {1e-3 * (rng.uniform() - 0.5), 1e-3 * (rng.uniform() - 0.5), 1e-3 * (rng.uniform() - 0.5)};
+  for (auto& v : start.velocity)
+    v = {1e-3 * (rng.uniform() - 0.5), 1e-3 * (rng.uniform() - 0.5), 1e-3 * (rng.uniform() - 0.5)};
   ContactSpec c = paper_contact(mu);
   c.gamma_n = 0;
   const double dt = 0.9 * stable_time_step(c.k_n);
@@ -197,8 +198,10 @@ TEST(HardCases, GrazingFrictionalImpactsOnThePlateNeverGainEnergy) {
     EXPECT_LE(damped, 1e-12) << "impact at " << theta << " degrees";
     EXPECT_LT(undamped, 5e-4) << "undamped impact at " << theta << " degrees";
     EXPECT_LT(undamped_fine, 2e-5) << "undamped impact at " << theta << " degrees, dt = 2.5e-5";
-    std::printf("impact at %4.0f degrees: largest relative energy rise %.1e (damped), %.1e (undamped), %.1e "
-                "(undamped, dt/4)\n", theta, damped, undamped, undamped_fine);
+    std::printf(
+        "impact at %4.0f degrees: largest relative energy rise %.1e (damped), %.1e (undamped), %.1e "
+        "(undamped, dt/4)\n",
+        theta, damped, undamped, undamped_fine);
   }
 }
 
@@ -238,7 +241,8 @@ TEST(HardCases, PlateFarThroughPeriodicImagesMovesAsNearTheOrigin) {
   }
   EXPECT_EQ(a.top.motion.frac, b.top.motion.frac);
   EXPECT_EQ(b.top.motion.image[0] - a.top.motion.image[0], 625);
-  const double moved_near = a.top.motion.unwrapped(0, scene.system.box) - prepared.state.top.unwrapped(0, scene.system.box);
+  const double moved_near =
+      a.top.motion.unwrapped(0, scene.system.box) - prepared.state.top.unwrapped(0, scene.system.box);
   EXPECT_GT(std::abs(moved_near), 1e-4);  // the plate did move
 }
 

@@ -19,8 +19,8 @@ TEST(NumericalFailure, NanExitsThreeAndKeepsTheCheckpoint) {
     "protocol": {"type": "constant", "sigma": 0.5},
     "stop": {"t_max": 0.5},
     "output": {"series_interval": 0.01, "checkpoint_interval": 0.1}})";
-  const std::string run = std::string(JAMSIM_EXE) + " run " + (dir / "scene.json").string() + " -o " +
-                          (dir / "run.h5").string();
+  const std::string run =
+      std::string(JAMSIM_EXE) + " run " + (dir / "scene.json").string() + " -o " + (dir / "run.h5").string();
   // Poisoned at step 2345: after the checkpoint of step 2000, caught at the next
   // series row (step 2400).
   const std::string cmd = "JAMMAP_FAULT_NAN_AT_STEP=2345 " + run + " 2> " + (dir / "err.txt").string();

@@ -88,8 +88,8 @@ TEST(Cli, BadArgumentsExitTwo) {
 TEST(Cli, RunFromANonHdf5FileFailsCleanly) {
   const fs::path junk = write_scene("junk.h5", "not hdf5");
   const fs::path out = scratch("from_junk.h5");
-  const Result r = jamsim(std::string("run ") + JAMMAP_SOURCE_DIR + "/examples/collision.json --from " +
-                          junk.string() + " -o " + out.string());
+  const Result r = jamsim(std::string("run ") + JAMMAP_SOURCE_DIR + "/examples/collision.json --from " + junk.string() +
+                          " -o " + out.string());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find(junk.string()), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
@@ -101,10 +101,12 @@ TEST(Cli, CollisionExampleWritesAnH5mdFile) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   ASSERT_TRUE(fs::exists(out));
   // h5py, as a user would open it: H5MD version and creator in place.
-  const std::string check = "/usr/bin/python3 -c \"import h5py,sys; f=h5py.File(sys.argv[1]); "
-                            "assert list(f['h5md'].attrs['version'])==[1,1]; "
-                            "assert f['h5md/creator'].attrs['name']==b'jammap'; "
-                            "assert f['particles/grains/position/value'].shape[1:]==(2,3)\" " + out.string();
+  const std::string check =
+      "/usr/bin/python3 -c \"import h5py,sys; f=h5py.File(sys.argv[1]); "
+      "assert list(f['h5md'].attrs['version'])==[1,1]; "
+      "assert f['h5md/creator'].attrs['name']==b'jammap'; "
+      "assert f['particles/grains/position/value'].shape[1:]==(2,3)\" " +
+      out.string();
   EXPECT_EQ(std::system(check.c_str()), 0);
 }
 

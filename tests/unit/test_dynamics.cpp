@@ -24,7 +24,8 @@ System random_gas(std::uint64_t seed, double speed) {
         if (pos.size() == 60) break;
         pos.push_back({0.75 + 1.5 * a + 0.1 * rng.uniform(), 0.75 + 1.5 * b + 0.1 * rng.uniform(),
                        0.75 + 1.2 * c + 0.1 * rng.uniform()});
-        vel.push_back({speed * (rng.uniform() - 0.5), speed * (rng.uniform() - 0.5), 0.2 * speed * (rng.uniform() - 0.5)});
+        vel.push_back(
+            {speed * (rng.uniform() - 0.5), speed * (rng.uniform() - 0.5), 0.2 * speed * (rng.uniform() - 0.5)});
         omega.push_back({rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5});
       }
   return free_grains({6, 6, 6}, pos, vel, omega);

@@ -58,8 +58,7 @@ StateRecord make_state(int grains, int salt) {
 std::vector<ContactRecord> make_contacts(int count, int salt) {
   std::vector<ContactRecord> contacts;
   for (int i = 0; i < count; ++i) {
-    contacts.push_back(
-        {{i, i + 1 + salt}, irregular_triple(i, salt + 10), irregular_triple(i, salt + 20)});
+    contacts.push_back({{i, i + 1 + salt}, irregular_triple(i, salt + 10), irregular_triple(i, salt + 20)});
   }
   return contacts;
 }
@@ -104,8 +103,7 @@ bool same_bits(const T& a, const T& b) {
 }
 
 template <typename T>
-void expect_same_bits(const std::vector<T>& actual, const std::vector<T>& expected,
-                      const char* what) {
+void expect_same_bits(const std::vector<T>& actual, const std::vector<T>& expected, const char* what) {
   ASSERT_EQ(actual.size(), expected.size()) << what;
   for (std::size_t i = 0; i < actual.size(); ++i)
     EXPECT_TRUE(same_bits(actual[i], expected[i])) << what << "[" << i << "]";
@@ -118,8 +116,7 @@ std::string file_bytes(const std::string& path) {
 
 std::vector<std::string> directory_listing(const fs::path& dir) {
   std::vector<std::string> names;
-  for (const auto& entry : fs::directory_iterator(dir))
-    names.push_back(entry.path().filename().string());
+  for (const auto& entry : fs::directory_iterator(dir)) names.push_back(entry.path().filename().string());
   std::sort(names.begin(), names.end());
   return names;
 }
@@ -131,8 +128,7 @@ std::vector<T> read_dataset(const std::string& path, const std::string& name, hi
   const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   const hid_t dataset = H5Dopen2(file, name.c_str(), H5P_DEFAULT);
   const hid_t space = H5Dget_space(dataset);
-  std::vector<hsize_t> dims(
-      static_cast<std::size_t>(std::max(H5Sget_simple_extent_ndims(space), 0)));
+  std::vector<hsize_t> dims(static_cast<std::size_t>(std::max(H5Sget_simple_extent_ndims(space), 0)));
   H5Sget_simple_extent_dims(space, dims.data(), nullptr);
   hsize_t count = 1;
   for (const hsize_t d : dims) count *= d;
@@ -145,8 +141,7 @@ std::vector<T> read_dataset(const std::string& path, const std::string& name, hi
   return values;
 }
 
-std::string read_string_attribute(const std::string& path, const std::string& object,
-                                  const char* name) {
+std::string read_string_attribute(const std::string& path, const std::string& object, const char* name) {
   const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   const hid_t attribute = H5Aopen_by_name(file, object.c_str(), name, H5P_DEFAULT, H5P_DEFAULT);
   const hid_t type = H5Aget_type(attribute);
@@ -162,8 +157,7 @@ class RunFileTest : public testing::Test {
  protected:
   void SetUp() override {
     const auto* info = testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("jammap_run_file_" + std::to_string(::getpid()) + "_" + info->name());
+    dir_ = fs::temp_directory_path() / ("jammap_run_file_" + std::to_string(::getpid()) + "_" + info->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -294,8 +288,7 @@ TEST_F(RunFileTest, ContactsArePaddedToTheWidestSnapshot) {
   const std::string file = path("packing.h5");
   write_packing(file);
   std::vector<hsize_t> shape;
-  const auto pairs =
-      read_dataset<std::int64_t>(file, "/connectivity/contacts/value", H5T_NATIVE_INT64, &shape);
+  const auto pairs = read_dataset<std::int64_t>(file, "/connectivity/contacts/value", H5T_NATIVE_INT64, &shape);
   ASSERT_EQ(shape, (std::vector<hsize_t>{2, 7, 2}));
   const auto first = make_contacts(3, 1), second = make_contacts(7, 2);
   for (int i = 0; i < 7; ++i) {
@@ -306,13 +299,11 @@ TEST_F(RunFileTest, ContactsArePaddedToTheWidestSnapshot) {
     EXPECT_EQ(row1[0], second[i].pair[0]) << i;
     EXPECT_EQ(row1[1], second[i].pair[1]) << i;
   }
-  const auto normal = read_dataset<double>(file, "/observables/contacts/normal_force/value",
-                                           H5T_NATIVE_DOUBLE, &shape);
+  const auto normal = read_dataset<double>(file, "/observables/contacts/normal_force/value", H5T_NATIVE_DOUBLE, &shape);
   ASSERT_EQ(shape, (std::vector<hsize_t>{2, 7, 3}));
   EXPECT_TRUE(same_bits(normal[3 * 2 + 1], first[2].normal_force[1]));
   EXPECT_TRUE(std::isnan(normal[3 * 3]));  // padding of the first snapshot
-  const auto tangential =
-      read_dataset<double>(file, "/observables/contacts/tangential_force/value", H5T_NATIVE_DOUBLE);
+  const auto tangential = read_dataset<double>(file, "/observables/contacts/tangential_force/value", H5T_NATIVE_DOUBLE);
   EXPECT_TRUE(same_bits(tangential[3 * (7 + 6) + 2], second[6].tangential_force[2]));
   EXPECT_EQ(read_dataset<std::int64_t>(file, "/observables/contacts/count/value", H5T_NATIVE_INT64),
             (std::vector<std::int64_t>{3, 7}));
@@ -329,8 +320,7 @@ TEST_F(RunFileTest, PlateIdsFollowTheGrains) {
             (std::vector<std::int64_t>{5, 6, 7, 8}));
   EXPECT_EQ(read_dataset<std::int64_t>(file, "/particles/top_plate/id", H5T_NATIVE_INT64),
             (std::vector<std::int64_t>{9, 10, 11}));
-  EXPECT_EQ(read_dataset<double>(file, "/particles/grains/mass", H5T_NATIVE_DOUBLE),
-            std::vector<double>(kGrains, 1.0));
+  EXPECT_EQ(read_dataset<double>(file, "/particles/grains/mass", H5T_NATIVE_DOUBLE), std::vector<double>(kGrains, 1.0));
   EXPECT_EQ(read_dataset<double>(file, "/particles/top_plate/box/edges", H5T_NATIVE_DOUBLE),
             (std::vector<double>{6.5, 5.25, 4.0}));
 }
@@ -344,14 +334,11 @@ TEST_F(RunFileTest, SeriesSpansSeveralChunks) {
     writer.commit();
   }
   std::vector<hsize_t> shape;
-  const auto stress =
-      read_dataset<double>(file, "/observables/stress/value", H5T_NATIVE_DOUBLE, &shape);
+  const auto stress = read_dataset<double>(file, "/observables/stress/value", H5T_NATIVE_DOUBLE, &shape);
   ASSERT_EQ(shape, (std::vector<hsize_t>{kRows, 3, 3}));
-  const auto applied =
-      read_dataset<double>(file, "/observables/applied_stress/value", H5T_NATIVE_DOUBLE, &shape);
+  const auto applied = read_dataset<double>(file, "/observables/applied_stress/value", H5T_NATIVE_DOUBLE, &shape);
   ASSERT_EQ(shape, (std::vector<hsize_t>{kRows, 2}));
-  const auto energy = read_dataset<double>(file, "/observables/mean_contact_number/value",
-                                           H5T_NATIVE_DOUBLE, &shape);
+  const auto energy = read_dataset<double>(file, "/observables/mean_contact_number/value", H5T_NATIVE_DOUBLE, &shape);
   ASSERT_EQ(shape, (std::vector<hsize_t>{kRows}));
   for (const int k : {0, 1023, 1024, 2049, kRows - 1}) {
     const SeriesRow row = make_row(k);
@@ -360,12 +347,10 @@ TEST_F(RunFileTest, SeriesSpansSeveralChunks) {
     EXPECT_TRUE(same_bits(energy[k], row.mean_contact_number)) << k;
   }
   // The elements share one clock (hard links), so every element sees the same steps.
-  const auto steps =
-      read_dataset<std::int64_t>(file, "/observables/plate_velocity/step", H5T_NATIVE_INT64);
+  const auto steps = read_dataset<std::int64_t>(file, "/observables/plate_velocity/step", H5T_NATIVE_INT64);
   ASSERT_EQ(steps.size(), static_cast<std::size_t>(kRows));
   EXPECT_EQ(steps[kRows - 1], make_row(kRows - 1).step);
-  EXPECT_EQ(steps,
-            read_dataset<std::int64_t>(file, "/observables/kinetic_energy/step", H5T_NATIVE_INT64));
+  EXPECT_EQ(steps, read_dataset<std::int64_t>(file, "/observables/kinetic_energy/step", H5T_NATIVE_INT64));
 }
 
 TEST_F(RunFileTest, FileWithoutPlatesReadsWithoutPlates) {
@@ -441,8 +426,7 @@ TEST_F(RunFileTest, FileLackingADatasetIsRejected) {
   const hid_t h5 = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
   ASSERT_GE(H5Ldelete(h5, "/particles/grains/velocity/value", H5P_DEFAULT), 0);
   H5Fclose(h5);
-  expect_one_line_error([&] { read_final_state(file); }, file,
-                        "missing dataset /particles/grains/velocity/value");
+  expect_one_line_error([&] { read_final_state(file); }, file, "missing dataset /particles/grains/velocity/value");
 
   const std::string series_only = path("series_only.h5");
   {
@@ -452,8 +436,7 @@ TEST_F(RunFileTest, FileLackingADatasetIsRejected) {
   }
   expect_one_line_error([&] { read_final_state(series_only); }, series_only,
                         "missing dataset /particles/grains/position/value");
-  expect_one_line_error([&] { read_effective_scene(series_only); }, series_only,
-                        "missing group /parameters");
+  expect_one_line_error([&] { read_effective_scene(series_only); }, series_only, "missing group /parameters");
 }
 
 TEST_F(RunFileTest, FileWithoutSnapshotIsRejected) {
@@ -466,8 +449,8 @@ TEST_F(RunFileTest, FileWithoutSnapshotIsRejected) {
   const hid_t space = H5Screate_simple(3, dims, max_dims);
   const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
   H5Pset_chunk(dcpl, 3, chunk);
-  const hid_t dataset = H5Dcreate2(h5, "/particles/grains/position/value", H5T_IEEE_F64LE, space,
-                                   lcpl, dcpl, H5P_DEFAULT);
+  const hid_t dataset =
+      H5Dcreate2(h5, "/particles/grains/position/value", H5T_IEEE_F64LE, space, lcpl, dcpl, H5P_DEFAULT);
   ASSERT_GE(dataset, 0);
   H5Dclose(dataset);
   H5Pclose(dcpl);
@@ -482,8 +465,7 @@ TEST_F(RunFileTest, TruncatedFileIsRejected) {
   write_packing(whole);
   const std::string bytes = file_bytes(whole);
   const std::string file = path("truncated.h5");
-  std::ofstream(file, std::ios::binary)
-      .write(bytes.data(), static_cast<std::streamsize>(bytes.size() / 2));
+  std::ofstream(file, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size() / 2));
   expect_one_line_error([&] { read_final_state(file); }, file, "truncated");
   expect_one_line_error([&] { read_effective_scene(file); }, file, "truncated");
 }

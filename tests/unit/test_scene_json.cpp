@@ -26,19 +26,13 @@ auto fields(const ContactSpec& c) {
   return std::tie(c.k_n, c.kt_over_kn, c.gamma_n, c.gamma_t, c.mu, c.cap, c.rotation);
 }
 auto fields(const PlateSpec& p) { return std::tie(p.enabled, p.spacing, p.roughness, p.top_mass); }
-auto fields(const PrepareSpec& p) {
-  return std::tie(p.phi_initial, p.t_grow, p.drag, p.ke_tol, p.t_relax_max);
-}
+auto fields(const PrepareSpec& p) { return std::tie(p.phi_initial, p.t_grow, p.drag, p.ke_tol, p.t_relax_max); }
 auto fields(const ProtocolSpec& p) {
   return std::tie(p.kind, p.sigma, p.sigma_max, p.rate, p.delta_sigma, p.t_hold, p.period, p.turns);
 }
 auto fields(const IntegrationSpec& i) { return std::tie(i.dt, i.dt_over_tc, i.skin); }
-auto fields(const StopSpec& s) {
-  return std::tie(s.t_max, s.early, s.jam_velocity, s.jam_duration);
-}
-auto fields(const OutputSpec& o) {
-  return std::tie(o.series_interval, o.snapshot_interval, o.checkpoint_interval);
-}
+auto fields(const StopSpec& s) { return std::tie(s.t_max, s.early, s.jam_velocity, s.jam_duration); }
+auto fields(const OutputSpec& o) { return std::tie(o.series_interval, o.snapshot_interval, o.checkpoint_interval); }
 
 // Bitwise-equal doubles: a round trip must not lose a single ulp.
 void expect_same(const Scene& a, const Scene& b) {
@@ -83,8 +77,7 @@ std::string load_error_of(const std::string& path) {
 // Every message is one line that starts with the expected path and expectation.
 testing::AssertionResult message_starts_with(const std::string& message, std::string_view prefix) {
   if (!message.starts_with(prefix)) {
-    return testing::AssertionFailure()
-           << "message \"" << message << "\" does not start with \"" << prefix << "\"";
+    return testing::AssertionFailure() << "message \"" << message << "\" does not start with \"" << prefix << "\"";
   }
   if (message.find('\n') != std::string::npos) {
     return testing::AssertionFailure() << "message \"" << message << "\" spans several lines";
@@ -96,9 +89,7 @@ testing::AssertionResult fails_with(const json& scene, std::string_view prefix) 
   return message_starts_with(error_of(scene), prefix);
 }
 
-bool contains(const std::string& text, std::string_view part) {
-  return text.find(part) != std::string::npos;
-}
+bool contains(const std::string& text, std::string_view part) { return text.find(part) != std::string::npos; }
 
 std::string write_temp_file(const std::string& name, const std::string& text) {
   const std::string path = testing::TempDir() + name;
@@ -129,9 +120,7 @@ Scene unusual_scene() {
 
 // ---- Round trips ------------------------------------------------------------------
 
-TEST(SceneJson, EmptyObjectGivesStructDefaults) {
-  expect_same(scene_from_json(json::object()), Scene{});
-}
+TEST(SceneJson, EmptyObjectGivesStructDefaults) { expect_same(scene_from_json(json::object()), Scene{}); }
 
 TEST(SceneJson, DefaultsRoundTrip) { expect_same(round_trip(Scene{}), Scene{}); }
 
@@ -142,8 +131,8 @@ TEST(SceneJson, FullSceneRoundTrip) {
 
 TEST(SceneJson, WrittenSceneHasEverySectionAndEnumsAsStrings) {
   const json j = scene_to_json(unusual_scene());
-  for (const char* key : {"fidelity", "system", "contact", "plates", "prepare", "protocol",
-                          "integration", "stop", "output"}) {
+  for (const char* key :
+       {"fidelity", "system", "contact", "plates", "prepare", "protocol", "integration", "stop", "output"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_EQ(j["contact"]["cap"], "elastic");
@@ -153,9 +142,7 @@ TEST(SceneJson, WrittenSceneHasEverySectionAndEnumsAsStrings) {
   EXPECT_TRUE(j["system"]["seed"].is_number_unsigned());
 }
 
-TEST(SceneJson, NoFidelityKeyWhenNoPresetWasUsed) {
-  EXPECT_FALSE(scene_to_json(Scene{}).contains("fidelity"));
-}
+TEST(SceneJson, NoFidelityKeyWhenNoPresetWasUsed) { EXPECT_FALSE(scene_to_json(Scene{}).contains("fidelity")); }
 
 // ---- Fidelity presets -------------------------------------------------------------
 
@@ -178,8 +165,8 @@ TEST(SceneJson, PaperPresetFillsItsFields) {
 }
 
 TEST(SceneJson, ExplicitValuesBeatThePreset) {
-  const Scene s = scene_from_json(
-      {{"fidelity", "standard"}, {"system", {{"box", {12, 12, 6}}}}, {"contact", {{"k_n", 1e5}}}});
+  const Scene s =
+      scene_from_json({{"fidelity", "standard"}, {"system", {{"box", {12, 12, 6}}}}, {"contact", {{"k_n", 1e5}}}});
   EXPECT_EQ(s.system.box, (std::array<double, 3>{12, 12, 6}));
   EXPECT_EQ(s.contact.k_n, 1e5);
   EXPECT_DOUBLE_EQ(s.contact.gamma_n, 50 * std::sqrt(0.1));  // still the preset's
@@ -192,8 +179,7 @@ TEST(SceneJson, ExplicitDtSwitchesOffThePresetDtOverTc) {
 }
 
 TEST(SceneJson, ExplicitDtOverTcBeatsExplicitDt) {
-  const Scene s = scene_from_json(
-      {{"fidelity", "paper"}, {"integration", {{"dt", 5e-5}, {"dt_over_tc", 0.01}}}});
+  const Scene s = scene_from_json({{"fidelity", "paper"}, {"integration", {{"dt", 5e-5}, {"dt_over_tc", 0.01}}}});
   EXPECT_EQ(s.integration.dt, 5e-5);
   EXPECT_EQ(s.integration.dt_over_tc, 0.01);
 }
@@ -209,8 +195,7 @@ TEST(SceneJson, PresetScenesRoundTrip) {
 
 TEST(SceneJson, BadFidelityName) {
   EXPECT_TRUE(
-      fails_with({{"fidelity", "fast"}},
-                 "fidelity: expected one of \"draft\", \"standard\", \"paper\", got \"fast\""));
+      fails_with({{"fidelity", "fast"}}, "fidelity: expected one of \"draft\", \"standard\", \"paper\", got \"fast\""));
 }
 
 // ---- Unknown keys -----------------------------------------------------------------
@@ -225,8 +210,8 @@ TEST(SceneJsonErrors, UnknownNestedKey) {
   EXPECT_TRUE(fails_with({{"contact", {{"k_nn", 1}}}},
                          "contact.k_nn: unknown key (expected one of k_n, kt_over_kn, gamma_n, "
                          "gamma_t, mu, cap, rotation)"));
-  EXPECT_TRUE(fails_with({{"protocol", {{"kind", "cycle"}}}},
-                         "protocol.kind: unknown key (expected one of type, sigma,"));
+  EXPECT_TRUE(
+      fails_with({{"protocol", {{"kind", "cycle"}}}}, "protocol.kind: unknown key (expected one of type, sigma,"));
 }
 
 TEST(SceneJsonErrors, UnknownParticleKey) {
@@ -239,18 +224,14 @@ TEST(SceneJsonErrors, UnknownParticleKey) {
 // ---- Wrong JSON types -------------------------------------------------------------
 
 TEST(SceneJsonErrors, StringWhereANumberIsExpected) {
-  EXPECT_TRUE(fails_with({{"system", {{"box", {16, 16, "a"}}}}},
-                         "system.box[2]: expected a number > 0, got \"a\""));
+  EXPECT_TRUE(fails_with({{"system", {{"box", {16, 16, "a"}}}}}, "system.box[2]: expected a number > 0, got \"a\""));
 }
 
 TEST(SceneJsonErrors, BoolIsNotANumber) {
-  EXPECT_TRUE(
-      fails_with({{"contact", {{"mu", true}}}}, "contact.mu: expected a number >= 0, got true"));
+  EXPECT_TRUE(fails_with({{"contact", {{"mu", true}}}}, "contact.mu: expected a number >= 0, got true"));
 }
 
-TEST(SceneJsonErrors, IntegersAreNumbers) {
-  EXPECT_EQ(scene_from_json({{"stop", {{"t_max", 3}}}}).stop.t_max, 3.0);
-}
+TEST(SceneJsonErrors, IntegersAreNumbers) { EXPECT_EQ(scene_from_json({{"stop", {{"t_max", 3}}}}).stop.t_max, 3.0); }
 
 TEST(SceneJsonErrors, SectionMustBeAnObject) {
   EXPECT_TRUE(fails_with({{"contact", 3}}, "contact: expected an object, got 3"));
@@ -258,20 +239,16 @@ TEST(SceneJsonErrors, SectionMustBeAnObject) {
 }
 
 TEST(SceneJsonErrors, BoxMustHaveThreeEntries) {
-  EXPECT_TRUE(fails_with({{"system", {{"box", {16, 16}}}}},
-                         "system.box: expected an array of 3 numbers, got [16,16]"));
+  EXPECT_TRUE(fails_with({{"system", {{"box", {16, 16}}}}}, "system.box: expected an array of 3 numbers, got [16,16]"));
 }
 
 TEST(SceneJsonErrors, SeedMustBeANonNegativeInteger) {
-  EXPECT_TRUE(fails_with({{"system", {{"seed", -1}}}},
-                         "system.seed: expected a non-negative integer, got -1"));
-  EXPECT_TRUE(fails_with({{"system", {{"seed", 1.5}}}},
-                         "system.seed: expected a non-negative integer, got 1.5"));
+  EXPECT_TRUE(fails_with({{"system", {{"seed", -1}}}}, "system.seed: expected a non-negative integer, got -1"));
+  EXPECT_TRUE(fails_with({{"system", {{"seed", 1.5}}}}, "system.seed: expected a non-negative integer, got 1.5"));
 }
 
 TEST(SceneJsonErrors, FlagMustBeABool) {
-  EXPECT_TRUE(fails_with({{"stop", {{"early", "yes"}}}},
-                         "stop.early: expected true or false, got \"yes\""));
+  EXPECT_TRUE(fails_with({{"stop", {{"early", "yes"}}}}, "stop.early: expected true or false, got \"yes\""));
 }
 
 TEST(SceneJsonErrors, NonFiniteNumber) {
@@ -283,9 +260,8 @@ TEST(SceneJsonErrors, NonFiniteNumber) {
 // ---- Enumerations -----------------------------------------------------------------
 
 TEST(SceneJson, EnumsFromStrings) {
-  const Scene s =
-      scene_from_json({{"contact", {{"cap", "elastic"}, {"rotation", "project_rescale"}}},
-                       {"protocol", {{"type", "none"}}}});
+  const Scene s = scene_from_json(
+      {{"contact", {{"cap", "elastic"}, {"rotation", "project_rescale"}}}, {"protocol", {{"type", "none"}}}});
   EXPECT_EQ(s.contact.cap, CoulombCap::elastic);
   EXPECT_EQ(s.contact.rotation, SpringRotation::project_rescale);
   EXPECT_EQ(s.protocol.kind, ProtocolKind::none);
@@ -303,34 +279,28 @@ TEST(SceneJsonErrors, BadEnumString) {
 // ---- Ranges -----------------------------------------------------------------------
 
 TEST(SceneJsonErrors, PhiOutOfRange) {
-  EXPECT_TRUE(fails_with({{"system", {{"phi", 0.74}}}},
-                         "system.phi: expected a number in (0, 0.74), got 0.74"));
-  EXPECT_TRUE(
-      fails_with({{"system", {{"phi", 0}}}}, "system.phi: expected a number in (0, 0.74), got 0"));
+  EXPECT_TRUE(fails_with({{"system", {{"phi", 0.74}}}}, "system.phi: expected a number in (0, 0.74), got 0.74"));
+  EXPECT_TRUE(fails_with({{"system", {{"phi", 0}}}}, "system.phi: expected a number in (0, 0.74), got 0"));
 }
 
 TEST(SceneJsonErrors, NegativeStiffness) {
-  EXPECT_TRUE(
-      fails_with({{"contact", {{"k_n", -1}}}}, "contact.k_n: expected a number > 0, got -1"));
+  EXPECT_TRUE(fails_with({{"contact", {{"k_n", -1}}}}, "contact.k_n: expected a number > 0, got -1"));
 }
 
 TEST(SceneJsonErrors, OtherRanges) {
-  EXPECT_TRUE(fails_with({{"plates", {{"spacing", 2.5}}}},
-                         "plates.spacing: expected a number in (0, 2], got 2.5"));
-  EXPECT_TRUE(fails_with({{"plates", {{"roughness", -0.1}}}},
-                         "plates.roughness: expected a number in [0, 1], got -0.1"));
-  EXPECT_TRUE(fails_with({{"integration", {{"skin", 0}}}},
-                         "integration.skin: expected a number in (0, 1], got 0"));
-  EXPECT_TRUE(fails_with({{"output", {{"series_interval", 0}}}},
-                         "output.series_interval: expected a number > 0, got 0"));
+  EXPECT_TRUE(fails_with({{"plates", {{"spacing", 2.5}}}}, "plates.spacing: expected a number in (0, 2], got 2.5"));
+  EXPECT_TRUE(
+      fails_with({{"plates", {{"roughness", -0.1}}}}, "plates.roughness: expected a number in [0, 1], got -0.1"));
+  EXPECT_TRUE(fails_with({{"integration", {{"skin", 0}}}}, "integration.skin: expected a number in (0, 1], got 0"));
+  EXPECT_TRUE(
+      fails_with({{"output", {{"series_interval", 0}}}}, "output.series_interval: expected a number > 0, got 0"));
   EXPECT_TRUE(fails_with({{"prepare", {{"phi_initial", 0.35}}}},
                          "prepare.phi_initial: expected a number in (0, 0.3], got 0.35"));
 }
 
 TEST(SceneJsonErrors, InitialPhiMustBeBelowTarget) {
-  EXPECT_TRUE(
-      fails_with({{"system", {{"phi", 0.05}}}},
-                 "prepare.phi_initial: expected a number < system.phi = 0.05, got 0.1 (default)"));
+  EXPECT_TRUE(fails_with({{"system", {{"phi", 0.05}}}},
+                         "prepare.phi_initial: expected a number < system.phi = 0.05, got 0.1 (default)"));
 }
 
 TEST(SceneJsonErrors, PlatesNeedRoom) {
@@ -343,8 +313,7 @@ TEST(SceneJsonErrors, PlatesNeedRoom) {
 TEST(SceneJsonErrors, PeriodicEdgesSpanTwoInteractionRanges) {
   // Default skin 0.2: l_x, l_y >= 2 (1 + 0.2) = 2.4, with or without plates.
   const json narrow = {{"system", {{"box", {16, 2.2, 8}}}}, {"plates", false}};
-  EXPECT_TRUE(
-      fails_with(narrow, "system.box[1]: expected a number >= 2.4 (2 (D + integration.skin)"));
+  EXPECT_TRUE(fails_with(narrow, "system.box[1]: expected a number >= 2.4 (2 (D + integration.skin)"));
   const json wider_skin = {{"system", {{"box", {3, 3, 8}}}}, {"integration", {{"skin", 0.6}}}};
   EXPECT_TRUE(fails_with(wider_skin, "system.box[0]: expected a number >= 3.2"));
 }
@@ -352,8 +321,7 @@ TEST(SceneJsonErrors, PeriodicEdgesSpanTwoInteractionRanges) {
 TEST(SceneJson, NullOrFalsePlatesMeanNoPlates) {
   EXPECT_FALSE(scene_from_json({{"plates", nullptr}}).plates.enabled);
   EXPECT_FALSE(scene_from_json({{"plates", false}}).plates.enabled);
-  EXPECT_TRUE(
-      fails_with({{"plates", true}}, "plates: expected an object, null or false, got true"));
+  EXPECT_TRUE(fails_with({{"plates", true}}, "plates: expected an object, null or false, got true"));
 }
 
 // ---- Protocols --------------------------------------------------------------------
@@ -367,25 +335,22 @@ TEST(SceneJsonErrors, CycleNeedsPeakAndRate) {
 }
 
 TEST(SceneJsonErrors, RotateNeedsAmplitudeAndPeriod) {
-  EXPECT_TRUE(
-      fails_with({{"protocol", {{"type", "rotate"}, {"sigma", 0.01}}}},
-                 "protocol.delta_sigma: expected a number > 0 for protocol.type \"rotate\", "
-                 "got 0 (default)"));
+  EXPECT_TRUE(fails_with({{"protocol", {{"type", "rotate"}, {"sigma", 0.01}}}},
+                         "protocol.delta_sigma: expected a number > 0 for protocol.type \"rotate\", "
+                         "got 0 (default)"));
   EXPECT_TRUE(fails_with({{"protocol", {{"type", "rotate"}, {"delta_sigma", 1e-4}}}},
                          "protocol.period: expected a number > 0 for protocol.type \"rotate\""));
 }
 
 TEST(SceneJsonErrors, RampNeedsPositiveStress) {
-  EXPECT_TRUE(
-      fails_with({{"protocol", {{"type", "ramp"}, {"sigma", -1}, {"rate", 1}}}},
-                 "protocol.sigma: expected a number > 0 for protocol.type \"ramp\", got -1"));
+  EXPECT_TRUE(fails_with({{"protocol", {{"type", "ramp"}, {"sigma", -1}, {"rate", 1}}}},
+                         "protocol.sigma: expected a number > 0 for protocol.type \"ramp\", got -1"));
 }
 
 TEST(SceneJson, ProtocolIgnoresNumbersItDoesNotUse) {
   const json j = {{"protocol", {{"type", "constant"}, {"sigma", 0.1}, {"rate", -5}}}};
   EXPECT_EQ(scene_from_json(j).protocol.rate, -5);
-  const json complete = {
-      {"protocol", {{"type", "rotate"}, {"sigma", 0.01}, {"delta_sigma", 1e-4}, {"period", 50}}}};
+  const json complete = {{"protocol", {{"type", "rotate"}, {"sigma", 0.01}, {"delta_sigma", 1e-4}, {"period", 50}}}};
   EXPECT_EQ(scene_from_json(complete).protocol.period, 50);
 }
 
@@ -403,8 +368,7 @@ TEST(SceneJsonErrors, DtAboveStabilityBound) {
 
 TEST(SceneJsonErrors, DtBoundFollowsStiffness) {
   // Ten times softer springs: bound sqrt(10) times larger, 2.887e-03.
-  const std::string message =
-      error_of({{"contact", {{"k_n", 2e4}}}, {"integration", {{"dt", 0.003}}}});
+  const std::string message = error_of({{"contact", {{"k_n", 2e4}}}, {"integration", {{"dt", 0.003}}}});
   EXPECT_TRUE(message_starts_with(message, "integration.dt: expected <= 2.887e-03"));
 }
 
@@ -430,8 +394,7 @@ TEST(SceneJsonErrors, DtOverTcNeedsACollisionTime) {
 json two_grains(double x0, double z1) {
   return {{"system",
            {{"box", {10, 10, 10}},
-            {"particles",
-             {{{"position", {x0, 5, 5}}, {"velocity", {0.5, 0, 0}}}, {{"position", {6, 5, z1}}}}}}},
+            {"particles", {{{"position", {x0, 5, 5}}, {"velocity", {0.5, 0, 0}}}, {{"position", {6, 5, z1}}}}}}},
           {"plates", {{"enabled", false}}}};
 }
 
@@ -462,11 +425,10 @@ TEST(SceneJsonErrors, ParticlesOutsideBox) {
 }
 
 TEST(SceneJsonErrors, ParticleNeedsPosition) {
+  EXPECT_TRUE(fails_with({{"system", {{"particles", {{{"velocity", {1, 0, 0}}}}}}}},
+                         "system.particles[0].position: expected an array of 3 numbers, got nothing"));
   EXPECT_TRUE(
-      fails_with({{"system", {{"particles", {{{"velocity", {1, 0, 0}}}}}}}},
-                 "system.particles[0].position: expected an array of 3 numbers, got nothing"));
-  EXPECT_TRUE(fails_with({{"system", {{"particles", 3}}}},
-                         "system.particles: expected an array of particle objects, got 3"));
+      fails_with({{"system", {{"particles", 3}}}}, "system.particles: expected an array of particle objects, got 3"));
 }
 
 // ---- Files ------------------------------------------------------------------------
@@ -478,8 +440,7 @@ TEST(SceneFile, LoadsAValidFile) {
 }
 
 TEST(SceneFile, InvalidJson) {
-  const std::string path =
-      write_temp_file("scene_bad.json", "{\n  \"system\": {\"phi\": 0.6,}\n}\n");
+  const std::string path = write_temp_file("scene_bad.json", "{\n  \"system\": {\"phi\": 0.6,}\n}\n");
   const std::string message = load_error_of(path);
   EXPECT_TRUE(message_starts_with(message, path + ": invalid JSON: parse error at line 2"));
   std::remove(path.c_str());
@@ -499,8 +460,7 @@ TEST(SceneFile, MissingFile) {
 
 TEST(SceneFile, ValidationErrorsPassThrough) {
   const std::string path = write_temp_file("scene_range.json", R"({"contact": {"k_n": 0}})");
-  EXPECT_TRUE(
-      message_starts_with(load_error_of(path), "contact.k_n: expected a number > 0, got 0"));
+  EXPECT_TRUE(message_starts_with(load_error_of(path), "contact.k_n: expected a number > 0, got 0"));
   std::remove(path.c_str());
 }
 
