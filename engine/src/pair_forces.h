@@ -46,73 +46,88 @@ struct Observation {
 // Adds the forces of pairs [begin, end) of `list`. Threads call it on disjoint ranges,
 // each with its own force, torque and partner-force accumulators.
 template <Partner P, bool Observe, class Law>
-void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::size_t end, const Vec3* position,
-                     const Kinematics& k, const PairGeometry& g, double slip_dt, Vec3* force, Vec3* torque,
-                     Vec3& partner_force, Observation* obs) {
+void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::size_t end,
+                     const Vec3* __restrict position, const Kinematics& k, const PairGeometry& g, double slip_dt,
+                     Vec3* __restrict force, Vec3* __restrict torque, Vec3& partner_force, Observation* obs) {
   constexpr bool frictional = Law::frictional;
-  const double sigma2 = g.contact_distance * g.contact_distance;
-  // Pairs come sorted by i: the force and torque on i are summed in registers and
-  // stored once per i, instead of a store-to-load chain through memory per pair.
-  std::uint32_t current = begin < end ? list.pairs[begin].i : 0;
-  Vec3 force_i, torque_i;
+  // Everything loop-invariant in locals: the stores to force[j] could otherwise alias
+  // the law and the geometry, and the compiler would reload them every pair.
+  const NormalSpringDashpot normal = law.normal;
+  const double sigma = g.contact_distance, sigma2 = sigma * sigma;
+  const double m_eff = g.m_eff, radius_i = g.radius_i, radius_j = g.radius_j;
+  const Vec3* __restrict velocity = k.velocity;
+  const Vec3* __restrict angular_velocity = k.angular_velocity;
+  const Vec3 plate_velocity = k.plate_velocity;
+  const Pair* __restrict pairs = list.pairs.data();
+  Vec3* __restrict springs = frictional ? list.spring.data() : nullptr;
+  // Pairs come sorted by i: what belongs to i is loaded once and its force and torque
+  // are summed in registers, stored once per i.
+  std::uint32_t current = begin < end ? pairs[begin].i : 0;
+  Vec3 force_i, torque_i, on_partner;
+  Vec3 x_i = begin < end ? position[current] : Vec3{};
+  Vec3 v_i = begin < end ? velocity[current] : Vec3{};
+  Vec3 w_i = (frictional && begin < end) ? angular_velocity[current] : Vec3{};
   for (std::size_t p = begin; p < end; ++p) {
-    const Pair& pair = list.pairs[p];
+    const Pair pair = pairs[p];
     const std::uint32_t i = pair.i, j = pair.j;
     if (i != current) {
       force[current] += force_i;
       if constexpr (frictional) torque[current] += torque_i;
       force_i = torque_i = Vec3{};
       current = i;
+      x_i = position[i];
+      v_i = velocity[i];
+      if constexpr (frictional) w_i = angular_velocity[i];
     }
-    Vec3 r = position[i] - position[j];
+    Vec3 r = x_i - position[j];
     r.x += pair.shift_x;
     r.y += pair.shift_y;
     const double r2 = norm2(r);
     if (r2 >= sigma2) {
       // The history of a contact dies with the overlap.
       if constexpr (frictional) {
-        Vec3& u = list.spring[p];
+        Vec3& u = springs[p];
         if (u.x != 0 || u.y != 0 || u.z != 0) u = Vec3{};
       }
       continue;
     }
     const double dist = std::sqrt(r2);
     const Vec3 nrm = (1.0 / dist) * r;
-    const double delta = g.contact_distance - dist;
+    const double delta = sigma - dist;
 
-    Vec3 v_rel = k.velocity[i];
-    if constexpr (P == Partner::grain) v_rel -= k.velocity[j];
-    if constexpr (P == Partner::moving_plate) v_rel -= k.plate_velocity;
-    const double fn = law.normal.magnitude(delta, dot(v_rel, nrm), g.m_eff);
+    Vec3 v_rel = v_i;
+    if constexpr (P == Partner::grain) v_rel -= velocity[j];
+    if constexpr (P == Partner::moving_plate) v_rel -= plate_velocity;
+    const double fn = normal.magnitude(delta, dot(v_rel, nrm), m_eff);
     Vec3 f = fn * nrm;
 
     [[maybe_unused]] Vec3 ft;
     if constexpr (frictional) {
       const auto& tan = law.tangential;
       // Contact-point velocity: (v_i - v_j) - (R_i w_i + R_j w_j) x n.
-      Vec3 w_sum = g.radius_i * k.angular_velocity[i];
-      if constexpr (P == Partner::grain) w_sum += g.radius_j * k.angular_velocity[j];
+      Vec3 w_sum = radius_i * w_i;
+      if constexpr (P == Partner::grain) w_sum += radius_j * angular_velocity[j];
       const Vec3 vc = v_rel - cross(w_sum, nrm);
       const Vec3 vt = vc - dot(vc, nrm) * nrm;
-      Vec3 u = tan.advance_spring(list.spring[p], nrm, slip_dt * vt);
-      ft = tan.force(u, vt, g.m_eff, fn, law.normal.k_n * delta);
-      list.spring[p] = u;
+      Vec3 u = tan.advance_spring(springs[p], nrm, slip_dt * vt);
+      ft = tan.force(u, vt, m_eff, fn, normal.k_n * delta);
+      springs[p] = u;
       f += ft;
       const Vec3 n_x_ft = cross(nrm, ft);
-      torque_i -= g.radius_i * n_x_ft;
-      if constexpr (P == Partner::grain) torque[j] -= g.radius_j * n_x_ft;
+      torque_i -= radius_i * n_x_ft;
+      if constexpr (P == Partner::grain) torque[j] -= radius_j * n_x_ft;
     }
 
     force_i += f;
     if constexpr (P == Partner::grain)
       force[j] -= f;
     else
-      partner_force -= f;
+      on_partner -= f;
 
     if constexpr (Observe) {
       ++obs->contacts;
-      obs->elastic_energy += 0.5 * law.normal.k_n * delta * delta;
-      if constexpr (frictional) obs->elastic_energy += 0.5 * law.tangential.k_t * norm2(list.spring[p]);
+      obs->elastic_energy += 0.5 * normal.k_n * delta * delta;
+      if constexpr (frictional) obs->elastic_energy += 0.5 * law.tangential.k_t * norm2(springs[p]);
       const double ra[3] = {r.x, r.y, r.z}, fa[3] = {f.x, f.y, f.z};
       for (int a = 0; a < 3; ++a)
         for (int b = 0; b < 3; ++b) obs->virial[3 * a + b] += ra[a] * fa[b];
@@ -130,6 +145,7 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
     force[current] += force_i;
     if constexpr (frictional) torque[current] += torque_i;
   }
+  partner_force += on_partner;
 }
 
 }  // namespace jammap
