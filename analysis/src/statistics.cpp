@@ -103,16 +103,19 @@ Boundary estimate_boundary(const std::vector<BinaryCounts>& input) {
   const auto first_positive = std::find_if(c.begin(), c.end(), [](const BinaryCounts& x) { return x.k > 0; });
   const bool separated = std::all_of(c.begin(), first_positive, [](const BinaryCounts& x) { return x.k == 0; }) &&
                          std::all_of(first_positive, c.end(), [](const BinaryCounts& x) { return x.k == x.n; });
-  if (separated) {
-    const double lo = (first_positive - 1)->phi, hi = first_positive->phi;
+  // The line somewhere in [lo, hi]: the midpoint, with the half gap as the error.
+  auto bracket = [&b](double lo, double hi, const char* estimator, const std::string& why) {
     b.found = true;
     b.phi = (lo + hi) / 2;
     b.error = (hi - lo) / 2;
-    b.estimator = "bracket (perfect separation)";
-    b.note = "no run between phi = " + std::to_string(lo) + " and " + std::to_string(hi) +
-             " shows the other outcome; the error is the half gap";
+    b.estimator = estimator;
+    b.note = why + " between phi = " + std::to_string(lo) + " and " + std::to_string(hi) +
+             "; the error is the half gap";
     return b;
-  }
+  };
+  if (separated)
+    return bracket((first_positive - 1)->phi, first_positive->phi, "bracket (perfect separation)",
+                   "no run shows the other outcome");
   // Centred, scaled coordinates keep the Newton steps well conditioned.
   const double centre = (c.front().phi + c.back().phi) / 2;
   const double scale = std::max((c.back().phi - c.front().phi) / 2, 1e-12);
@@ -128,13 +131,7 @@ Boundary estimate_boundary(const std::vector<BinaryCounts>& input) {
     const auto last_negative = std::find_if(c.rbegin(), c.rend(), [](const BinaryCounts& v) { return v.k < v.n; });
     const double lo = first_positive == c.begin() ? first_positive->phi : (first_positive - 1)->phi;
     const double hi = last_negative == c.rbegin() ? last_negative->phi : (last_negative - 1)->phi;
-    b.found = true;
-    b.phi = (lo + hi) / 2;
-    b.error = (hi - lo) / 2;
-    b.estimator = "bracket (quasi-separated: logistic fit does not converge)";
-    b.note = "mixed outcomes only between phi = " + std::to_string(lo) + " and " + std::to_string(hi) +
-             "; the error is the half gap";
-    return b;
+    return bracket(lo, hi, "bracket (quasi-separated: logistic fit does not converge)", "mixed outcomes only");
   }
   if (!(f.b1 > 0)) {
     b.note = "the outcome does not become more likely with phi";
