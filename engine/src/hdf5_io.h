@@ -78,6 +78,7 @@ class Handle {
   ~Handle() { close(); }
 
   hid_t get() const { return id_; }
+  bool valid() const { return id_ >= 0; }
   // False if HDF5 reported an error while closing (commit must know).
   bool close() {
     if (id_ < 0) return true;
