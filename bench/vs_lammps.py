@@ -32,7 +32,6 @@ import argparse
 import datetime
 import hashlib
 import json
-import math
 import os
 import re
 import shutil
@@ -185,19 +184,9 @@ def lammps_script(data_path, ntop, box, steps, mu, skin, mode):
     neigh = "neigh_modify exclude type 2 2 exclude type 3 3 exclude type 2 3"
     if mode == "every1":
         neigh = "neigh_modify every 1 delay 0 check yes exclude type 2 2 exclude type 3 3 exclude type 2 3"
-    return f"""units lj
-atom_style sphere
-dimension 3
-boundary p p f
-newton off
-comm_modify vel yes
-atom_modify map array
-read_data {data_path}
-set group all mass 1.0
-group grains type 1
+    return cl.lammps_preamble(data_path, mu) + f"""group grains type 1
 group bottom type 2
 group top type 3
-pair_style gran/hooke/history {fmt(K_N)} {fmt(KT_OVER_KN * K_N)} {fmt(GAMMA_N)} {fmt(GAMMA_T)} {fmt(mu)} 1
 pair_coeff * *
 neighbor {fmt(skin)} bin
 {neigh}

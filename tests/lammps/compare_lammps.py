@@ -195,6 +195,23 @@ def rel(a, b, scale):
 
 # ---- (a), (b): two-grain collisions ------------------------------------------------------
 
+def lammps_preamble(data_file, mu):
+    """The LAMMPS set-up every comparison shares: lj units, spheres, x and y periodic,
+    the data file with unit masses (a density of 6/pi does not give exactly 1), and the
+    gran/hooke/history law with jamsim's parameters."""
+    return f"""units lj
+atom_style sphere
+dimension 3
+boundary p p f
+newton off
+comm_modify vel yes
+atom_modify map array
+read_data {data_file}
+set group all mass 1.0
+pair_style gran/hooke/history {fmt(K_N)} {fmt(KT_OVER_KN * K_N)} {fmt(GAMMA_N)} {fmt(GAMMA_T)} {fmt(mu)} 1
+"""
+
+
 def two_grain_lammps(particles, box, mu, steps):
     lines = ["LAMMPS data file: two grains (jammap validation)", "", "2 atoms", "1 atom types", "",
              "0 %s xlo xhi" % fmt(box[0]), "0 %s ylo yhi" % fmt(box[1]), "0 %s zlo zhi" % fmt(box[2]), "",
@@ -207,17 +224,7 @@ def two_grain_lammps(particles, box, mu, steps):
         v, w = p.get("velocity", [0, 0, 0]), p.get("angular_velocity", [0, 0, 0])
         lines.append("%d %s" % (k + 1, " ".join(fmt(c) for c in list(v) + list(w))))
     data = "\n".join(lines) + "\n"
-    script = f"""units lj
-atom_style sphere
-dimension 3
-boundary p p f
-newton off
-comm_modify vel yes
-atom_modify map array
-read_data two.data
-set group all mass 1.0
-pair_style gran/hooke/history {fmt(K_N)} {fmt(KT_OVER_KN * K_N)} {fmt(GAMMA_N)} {fmt(GAMMA_T)} {fmt(mu)} 1
-pair_coeff * *
+    script = lammps_preamble("two.data", mu) + f"""pair_coeff * *
 neighbor {fmt(SKIN)} bin
 neigh_modify delay 0 every 1 check yes
 timestep {fmt(DT)}
@@ -315,19 +322,9 @@ def packing_lammps(init, sigma, steps, dump_every):
         lines.append("%d %s" % (k + 1, " ".join(fmt(c) for c in vv)))
     data = "\n".join(lines) + "\n"
     fx = sigma * box[0] * box[1] / nt
-    script = f"""units lj
-atom_style sphere
-dimension 3
-boundary p p f
-newton off
-comm_modify vel yes
-atom_modify map array
-read_data packing.data
-set group all mass 1.0
-group grains type 1
+    script = lammps_preamble("packing.data", 0.8) + f"""group grains type 1
 group bottom type 2
 group top type 3
-pair_style gran/hooke/history {fmt(K_N)} {fmt(KT_OVER_KN * K_N)} {fmt(GAMMA_N)} {fmt(GAMMA_T)} 0.8 1
 pair_coeff * *
 neighbor {fmt(SKIN)} bin
 neigh_modify delay 0 every 1 check yes exclude type 2 2 exclude type 3 3 exclude type 2 3
