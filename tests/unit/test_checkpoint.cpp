@@ -15,14 +15,7 @@ namespace {
 
 SimulationSettings sheared_settings(double mu) { return testing::shear_settings(testing::paper_contact(mu), 0.5); }
 
-StateRecord small_packing() {
-  Scene scene;
-  scene.system.box = {6, 6, 5};
-  scene.system.phi = 0.62;
-  scene.prepare.t_grow = 1;
-  scene.prepare.t_relax_max = 1;
-  return prepare_packing(scene).state;
-}
+StateRecord small_packing() { return testing::quick_packing({6, 6, 5}, 0.62); }
 
 void expect_bitwise_equal(const System& a, const System& b) {
   ASSERT_EQ(a.n_grains, b.n_grains);

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "contact_law.h"
+#include "prepare.h"
 #include "protocol.h"
 #include "scene.h"
 #include "simulation.h"
@@ -50,6 +51,16 @@ inline Scene small_slab(double phi, std::uint64_t seed, Triple box = {6, 6, 5}, 
   s.prepare.t_relax_max = 5;
   s.prepare.ke_tol = ke_tol;
   return s;
+}
+
+// A packing prepared in a hurry (1 tau of growth, at most 1 tau of relaxation).
+inline StateRecord quick_packing(Triple box, double phi) {
+  Scene scene;
+  scene.system.box = box;
+  scene.system.phi = phi;
+  scene.prepare.t_grow = 1;
+  scene.prepare.t_relax_max = 1;
+  return prepare_packing(scene).state;
 }
 
 // Settings for a constant shear stress sigma on the top plate.

@@ -10,14 +10,7 @@
 namespace jammap {
 namespace {
 
-StateRecord dense_packing() {
-  Scene scene;
-  scene.system.box = {8, 8, 5};
-  scene.system.phi = 0.64;
-  scene.prepare.t_grow = 1;
-  scene.prepare.t_relax_max = 1;
-  return prepare_packing(scene).state;
-}
+StateRecord dense_packing() { return testing::quick_packing({8, 8, 5}, 0.64); }
 
 Simulation sheared(const StateRecord& start, int threads) {
   SimulationSettings s = testing::shear_settings(testing::paper_contact(0.8), 0.5);
