@@ -9,7 +9,7 @@ cd "$(dirname "$0")"
 # Debian 12 packages the build, the tests and the workflow need. Nothing else is
 # downloaded: no PyPI, no fetch at build time.
 PACKAGES=(build-essential cmake pkg-config libeigen3-dev libhdf5-dev hdf5-tools nlohmann-json3-dev
-          libgsl-dev libgtest-dev libgmock-dev libbenchmark-dev python3 python3-h5py python3-numpy
+          libgsl-dev libspectra-dev libgtest-dev libgmock-dev libbenchmark-dev python3 python3-h5py python3-numpy
           lammps snakemake python3-pandas python3-matplotlib)
 BUILD_DIR=${JAMMAP_BUILD_DIR:-build}
 ASAN_DIR=${JAMMAP_ASAN_DIR:-build-asan}
