@@ -12,6 +12,7 @@ add_library(jammap_engine STATIC
   src/protocol.cpp
   src/commands.cpp
   src/checkpoint.cpp
+  src/batch.cpp
 )
 target_include_directories(jammap_engine PUBLIC src ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_include_directories(jammap_engine SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})

@@ -3,12 +3,14 @@
 //   jamsim prepare SCENE -o packing.h5     frictionless preparation
 //   jamsim run SCENE [--from FILE] [--resume] -o run.h5   (--resume: continue from
 //                                                          run.state.h5 if present)
+//   jamsim batch LIST [--resume] [--threads N]  one `run` per line of LIST: SCENE FROM OUT
 // Exit codes: 0 ok, 2 bad input (one line on stderr), 3 numerical failure.
 #include <cstdio>
 #include <exception>
 #include <string>
 #include <vector>
 
+#include "batch.h"
 #include "commands.h"
 #include "run_file.h"
 #include "scene_json.h"
@@ -19,6 +21,7 @@ constexpr const char* usage =
     "usage: jamsim check SCENE\n"
     "       jamsim prepare SCENE [--threads N] -o PACKING.h5\n"
     "       jamsim run SCENE [--from PACKING.h5|RUN.h5] [--resume] [--threads N] -o RUN.h5\n"
+    "       jamsim batch LIST [--resume] [--threads N]   (LIST: one 'SCENE FROM|- RUN.h5' per line)\n"
     "       jamsim --version\n";
 
 struct UsageError : std::runtime_error {
@@ -45,22 +48,23 @@ int parse_threads(const std::string& text) {
 }
 
 Arguments parse_arguments(const std::vector<std::string>& args) {
-  if (args.empty()) throw UsageError("expected a command (check, prepare, run)");
+  if (args.empty()) throw UsageError("expected a command (check, prepare, run, batch)");
   Arguments a;
   a.command = args[0];
-  if (a.command != "check" && a.command != "prepare" && a.command != "run")
-    throw UsageError("unknown command '" + a.command + "' (expected check, prepare or run)");
+  if (a.command != "check" && a.command != "prepare" && a.command != "run" && a.command != "batch")
+    throw UsageError("unknown command '" + a.command + "' (expected check, prepare, run or batch)");
+  const bool runs = a.command == "run" || a.command == "batch";
   for (std::size_t k = 1; k < args.size(); ++k) {
     const std::string& arg = args[k];
     auto value = [&](const char* flag) -> std::string {
       if (k + 1 >= args.size()) throw UsageError(std::string(flag) + ": expected a value");
       return args[++k];
     };
-    if (arg == "-o" || arg == "--output")
+    if ((arg == "-o" || arg == "--output") && a.command != "batch")
       a.output = value("-o");
     else if (arg == "--from" && a.command == "run")
       a.from = value("--from");
-    else if (arg == "--resume" && a.command == "run")
+    else if (arg == "--resume" && runs)
       a.resume = true;
     else if (arg == "--threads" && a.command != "check")
       a.threads = parse_threads(value("--threads"));
@@ -71,8 +75,8 @@ Arguments parse_arguments(const std::vector<std::string>& args) {
     else
       throw UsageError("unexpected argument '" + arg + "'");
   }
-  if (a.scene.empty()) throw UsageError(a.command + ": expected a scene file");
-  if (a.command != "check" && a.output.empty()) throw UsageError(a.command + ": expected -o OUTPUT");
+  if (a.scene.empty()) throw UsageError(a.command + (a.command == "batch" ? ": expected a batch list" : ": expected a scene file"));
+  if (a.command != "check" && a.command != "batch" && a.output.empty()) throw UsageError(a.command + ": expected -o OUTPUT");
   return a;
 }
 
@@ -90,6 +94,7 @@ int main(int argc, char** argv) {
   }
   try {
     const Arguments a = parse_arguments(args);
+    if (a.command == "batch") return jammap::batch_command(jammap::read_batch_list(a.scene), a.resume, a.threads);
     const jammap::Scene scene = jammap::load_scene(a.scene);
     if (a.command == "check") {
       std::printf("%s: ok\n", a.scene.c_str());

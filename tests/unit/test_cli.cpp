@@ -110,4 +110,67 @@ TEST(Cli, CollisionExampleWritesAnH5mdFile) {
   EXPECT_EQ(std::system(check.c_str()), 0);
 }
 
+// `jamsim batch`: each line is exactly a `jamsim run`, each output committed on its own.
+// h5diff's exit code: 0 when the files hold the same physics (timing excluded).
+int physics_diff(const fs::path& a, const fs::path& b) {
+  const std::string cmd = "h5diff -q --exclude-path /jammap/timing " + a.string() + " " + b.string();
+  return WEXITSTATUS(std::system(cmd.c_str()));
+}
+
+TEST(Cli, BatchRunsEqualSeparateRuns) {
+  const std::string scene = std::string(JAMMAP_SOURCE_DIR) + "/examples/collision.json";
+  const fs::path single = scratch("single.h5"), first = scratch("batch_a.h5"), second = scratch("batch_b.h5");
+  for (const auto& p : {single, first, second}) fs::remove(p);
+  ASSERT_EQ(jamsim("run " + scene + " -o " + single.string()).exit_code, 0);
+  const fs::path list = write_scene("list.txt", "# scene from output\n" + scene + " - " + first.string() +
+                                                   "\n\n" + scene + " - " + second.string() + "  # again\n");
+  const Result r = jamsim("batch " + list.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(physics_diff(single, first), 0);
+  EXPECT_EQ(physics_diff(single, second), 0);
+  // --resume keeps complete outputs: nothing is rewritten.
+  const auto stamp = fs::last_write_time(first);
+  ASSERT_EQ(jamsim("batch " + list.string() + " --resume").exit_code, 0);
+  EXPECT_EQ(fs::last_write_time(first), stamp);
+}
+
+TEST(Cli, BatchFailureOfOneRunLeavesTheOthers) {
+  const std::string scene = std::string(JAMMAP_SOURCE_DIR) + "/examples/collision.json";
+  const fs::path junk = write_scene("junk_packing.h5", "not hdf5");
+  const fs::path bad = scratch("batch_bad.h5"), good = scratch("batch_good.h5");
+  fs::remove(bad);
+  fs::remove(good);
+  const fs::path list = write_scene("list_fail.txt", scene + " " + junk.string() + " " + bad.string() + "\n" +
+                                                         scene + " - " + good.string() + "\n");
+  const Result r = jamsim("batch " + list.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(bad.string()), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("1 of 2 runs failed"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(bad));
+  EXPECT_TRUE(fs::exists(good));
+}
+
+TEST(Cli, BatchListIsCheckedBeforeAnyRun) {
+  const std::string scene = std::string(JAMMAP_SOURCE_DIR) + "/examples/collision.json";
+  const fs::path out = scratch("never.h5");
+  fs::remove(out);
+  const fs::path bad_bad = write_scene("bad_scene.json", R"({"contact": {"k_n": -1}})");
+  const std::pair<std::string, std::string> cases[] = {
+      {scene + " - " + out.string() + "\n" + scene + " " + out.string() + "\n", "list.txt:2: expected SCENE FROM OUTPUT"},
+      {scene + " - " + out.string() + "\n" + scene + " - " + out.string() + "\n", "appears twice"},
+      {scene + " - " + out.string() + "\n" + bad_bad.string() + " - x.h5\n", "list.txt:2: " + bad_bad.string() + ": contact.k_n"},
+      {"# nothing\n", "expected at least one run"},
+  };
+  for (const auto& [text, message] : cases) {
+    const fs::path list = write_scene("list.txt", text);
+    const Result r = jamsim("batch " + list.string());
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(out));
+  }
+  EXPECT_EQ(jamsim("batch").exit_code, 2);
+  EXPECT_EQ(jamsim("batch " + scratch("list.txt").string() + " -o x.h5").exit_code, 2);
+}
+
 }  // namespace

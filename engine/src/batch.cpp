@@ -1,0 +1,68 @@
+#include "batch.h"
+
+#include <cstdio>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "commands.h"
+#include "scene_json.h"
+
+namespace jammap {
+
+std::vector<BatchEntry> read_batch_list(const std::string& list_path) {
+  std::ifstream in(list_path);
+  if (!in) throw std::invalid_argument(list_path + ": cannot open the batch list");
+  std::vector<BatchEntry> entries;
+  std::set<std::string> outputs;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    const std::string where = list_path + ":" + std::to_string(number);
+    if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
+    std::istringstream fields(line);
+    std::vector<std::string> words;
+    for (std::string w; fields >> w;) words.push_back(w);
+    if (words.empty()) continue;
+    if (words.size() != 3)
+      throw std::invalid_argument(where + ": expected SCENE FROM OUTPUT (FROM may be -), got " +
+                                  std::to_string(words.size()) + " fields");
+    if (!outputs.insert(words[2]).second)
+      throw std::invalid_argument(where + ": output " + words[2] + " appears twice in the list");
+    BatchEntry e;
+    e.scene_path = words[0];
+    e.from = words[1] == "-" ? "" : words[1];
+    e.output = words[2];
+    try {
+      e.scene = load_scene(e.scene_path);
+    } catch (const std::exception& error) {
+      const std::string what = error.what();
+      const bool names_file = what.rfind(e.scene_path, 0) == 0;
+      throw std::invalid_argument(where + ": " + (names_file ? what : e.scene_path + ": " + what));
+    }
+    entries.push_back(std::move(e));
+  }
+  if (entries.empty()) throw std::invalid_argument(list_path + ": expected at least one run, got none");
+  return entries;
+}
+
+int batch_command(const std::vector<BatchEntry>& entries, bool resume, int threads) {
+  int failed_numerically = 0, failed_otherwise = 0;
+  for (const BatchEntry& e : entries) {
+    try {
+      run_command(e.scene, e.from, e.output, resume, threads);
+    } catch (const NumericalError& error) {
+      ++failed_numerically;
+      std::fprintf(stderr, "jamsim batch: %s: numerical failure: %s\n", e.output.c_str(), error.what());
+    } catch (const std::exception& error) {
+      ++failed_otherwise;
+      std::fprintf(stderr, "jamsim batch: %s: %s\n", e.output.c_str(), error.what());
+    }
+  }
+  const int failed = failed_numerically + failed_otherwise;
+  if (failed > 0)
+    std::fprintf(stderr, "jamsim batch: %d of %zu runs failed\n", failed, entries.size());
+  return failed_numerically > 0 ? 3 : failed_otherwise > 0 ? 2 : 0;
+}
+
+}  // namespace jammap
