@@ -16,12 +16,12 @@ cd "$WORK"
 "${SM[@]}" -n > dry.log 2>&1
 grep -q "Nothing to be done" dry.log || { echo "FAIL: second dry run has work to do"; cat dry.log; exit 1; }
 
-# Incremental: a third seed adds 3 runs (one per phi) and their 3 packings, nothing else
-# is simulated again.
+# Incremental: a third seed adds 3 runs (one per phi, in a new batch "seeds~3") and their
+# 3 packings, nothing else is simulated again.
 printf 'grid: {phi: [0.56, 0.6, 0.64], sigma: [0.5], mu: [0.8], seeds: [1, 2, 3]}\n' > more.yaml
 /usr/bin/snakemake -s "$REPO/workflow/Snakefile" --configfile "$REPO/config/test.yaml" more.yaml \
   --config build_dir="$BUILD" -n > more.log 2>&1 || { cat more.log; exit 1; }
-for rule in simulate prepare classify contacts; do
+for rule in simulate_batch unbatch prepare classify contacts; do
   n=$(awk -v r=$rule '$1 == r {print $2; exit}' more.log)
   [ "$n" = 3 ] || { echo "FAIL: adding a seed schedules ${n:-0} $rule jobs, expected 3"; cat more.log; exit 1; }
 done

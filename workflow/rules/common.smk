@@ -103,13 +103,20 @@ GRID = pd.DataFrame(
      for phi in config["grid"]["phi"] for seed in SEEDS],
     columns=["phi", "sigma", "mu", "seed"], dtype=str)
 RUNS = Paramspace(GRID, param_sep="~")
+
+# batch.seeds = K > 1: K seeds of one (phi, sigma, mu) run in one jamsim process
+# (`jamsim batch`), in chunks of the seed list in config order. The chunk's seeds name
+# it (seeds~1_2_3_4), so adding seeds in whole chunks leaves existing batches alone.
+BATCH = config["batch"]["seeds"]
+SEED_CHUNKS = ["_".join(canon(s) for s in SEEDS[k:k + BATCH]) for k in range(0, len(SEEDS), BATCH)]
+CHUNK_OF_SEED = {seed: chunk for chunk in SEED_CHUNKS for seed in chunk.split("_")}
 # One packing per (phi, seed), shared by every sigma and mu of the same fidelity.
 PACKINGS = GRID[["phi", "seed"]].drop_duplicates()
 LINES = GRID[["sigma", "mu"]].drop_duplicates()
 
 NUM = r"[0-9]+(\.[0-9]+)?(e-?[0-9]+)?"
 wildcard_constraints:
-    phi=NUM, sigma=NUM, mu=NUM, seed=r"[0-9]+", fid=r"draft|standard|paper",
+    phi=NUM, sigma=NUM, mu=NUM, seed=r"[0-9]+", seeds=r"[0-9]+(_[0-9]+)*", fid=r"draft|standard|paper",
     law=r"jam_time|residual_strain"
 
 RUN_PATTERN = "phi~{phi}/sigma~{sigma}/mu~{mu}/seed~{seed}"
@@ -184,10 +191,10 @@ _check_scenes_with_jamsim()
 SECONDS_PER_TAU = {"draft": 0.17, "standard": 1.5, "paper": 5.0}
 
 
-def run_minutes():
+def run_minutes(runs=1):
     if "runtime" in config["resources"]:
-        return config["resources"]["runtime"]
-    return int(3 * SECONDS_PER_TAU[FID] * config["t_max"] / 60) + 5
+        return runs * config["resources"]["runtime"]
+    return int(3 * SECONDS_PER_TAU[FID] * config["t_max"] * runs / 60) + 5
 
 
 def flags(section):

@@ -1,4 +1,7 @@
 # Stage 2: one constant-stress run per grid point, started from the shared packing.
+# With batch.seeds = 1 each run is its own job; with K > 1, K seeds of one (phi, sigma,
+# mu) share a jamsim process and a job, and a local rule links each run file into the
+# same place, so the stages after this one do not know whether runs were batched.
 
 rule run_scene:
     output:
@@ -12,23 +15,81 @@ rule run_scene:
         "printf '%s\\n' {params.scene:q} > {output} 2> {log}"
 
 
-rule simulate:
-    input:
-        scene=rules.run_scene.output[0],
-        packing=f"{WORK}/packings/{{fid}}/phi~{{phi}}/seed~{{seed}}.h5",
-    output:
-        f"{WORK}/runs/{{fid}}/{RUN_PATTERN}.h5",
-    log:
-        f"{WORK}/logs/simulate/{{fid}}/{RUN_PATTERN}.log",
-    benchmark:
-        f"{WORK}/benchmarks/simulate/{{fid}}/{RUN_PATTERN}.tsv"
-    threads: 1
-    resources:
-        mem_mb=config["resources"]["mem_mb"],
-        runtime=run_minutes(),
-    group:
-        "simulate"
-    # jamsim writes the run file under a temporary name and renames it when it is
-    # complete, so a killed job never leaves a file that looks finished.
-    shell:
-        "{JAMSIM:q} run {input.scene} --from {input.packing} -o {output} > {log} 2>&1"
+if BATCH == 1:
+
+    rule simulate:
+        input:
+            scene=rules.run_scene.output[0],
+            packing=f"{WORK}/packings/{{fid}}/phi~{{phi}}/seed~{{seed}}.h5",
+        output:
+            f"{WORK}/runs/{{fid}}/{RUN_PATTERN}.h5",
+        log:
+            f"{WORK}/logs/simulate/{{fid}}/{RUN_PATTERN}.log",
+        benchmark:
+            f"{WORK}/benchmarks/simulate/{{fid}}/{RUN_PATTERN}.tsv"
+        threads: 1
+        resources:
+            mem_mb=config["resources"]["mem_mb"],
+            runtime=run_minutes(),
+        group:
+            "simulate"
+        # jamsim writes the run file under a temporary name and renames it when it is
+        # complete, so a killed job never leaves a file that looks finished.
+        shell:
+            "{JAMSIM:q} run {input.scene} --from {input.packing} -o {output} > {log} 2>&1"
+
+else:
+    BATCH_PATTERN = "phi~{phi}/sigma~{sigma}/mu~{mu}/seeds~{seeds}"
+
+    def _batch_inputs(kind):
+        def inputs(w):
+            seeds = w.seeds.split("_")
+            if w.seeds not in SEED_CHUNKS:
+                raise WorkflowError(f"seeds~{w.seeds}: not a chunk of this config's seeds ({', '.join(SEED_CHUNKS)})")
+            if kind == "scenes":
+                return [f"{WORK}/scenes/{w.fid}/phi~{w.phi}/sigma~{w.sigma}/mu~{w.mu}/seed~{s}/run.json" for s in seeds]
+            return [f"{WORK}/packings/{w.fid}/phi~{w.phi}/seed~{s}.h5" for s in seeds]
+        return inputs
+
+    def _batch_list(w, input, output):
+        """The `jamsim batch` list: one SCENE FROM OUTPUT line per seed of the chunk."""
+        return "".join(f"{scene} {packing} {output[0]}/seed~{seed}.h5\n"
+                       for scene, packing, seed in zip(input.scenes, input.packings, w.seeds.split("_")))
+
+    rule simulate_batch:
+        input:
+            scenes=_batch_inputs("scenes"),
+            packings=_batch_inputs("packings"),
+        output:
+            directory(f"{WORK}/batches/{{fid}}/{BATCH_PATTERN}"),
+        log:
+            f"{WORK}/logs/simulate_batch/{{fid}}/{BATCH_PATTERN}.log",
+        benchmark:
+            f"{WORK}/benchmarks/simulate_batch/{{fid}}/{BATCH_PATTERN}.tsv"
+        threads: 1
+        resources:
+            mem_mb=config["resources"]["mem_mb"],
+            runtime=run_minutes(BATCH),
+        group:
+            "simulate"
+        # Each run file inside is committed atomically by jamsim; the directory counts
+        # as complete only when the whole job succeeded.
+        run:
+            os.makedirs(output[0], exist_ok=True)
+            listing = os.path.join(output[0], "batch.txt")
+            with open(listing, "w") as f:
+                f.write(_batch_list(wildcards, input, output))
+            shell("{JAMSIM:q} batch {listing:q} > {log:q} 2>&1")
+
+    rule unbatch:
+        # A hard link: the run file is not copied, and the batch directory stays intact.
+        input:
+            lambda w: f"{WORK}/batches/{w.fid}/phi~{w.phi}/sigma~{w.sigma}/mu~{w.mu}/seeds~{CHUNK_OF_SEED[w.seed]}",
+        output:
+            f"{WORK}/runs/{{fid}}/{RUN_PATTERN}.h5",
+        log:
+            f"{WORK}/logs/unbatch/{{fid}}/{RUN_PATTERN}.log",
+        group:
+            "simulate"
+        shell:
+            "ln -f {input:q}/seed~{wildcards.seed}.h5 {output:q} 2> {log:q} || cp {input:q}/seed~{wildcards.seed}.h5 {output:q} 2>> {log:q}"

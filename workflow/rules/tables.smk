@@ -13,9 +13,10 @@ rule runs_table:
         config=f"{OUT}/tables/config.yaml",
     params:
         jamsim=JAMSIM,
+        jamana=JAMANA,
         repo=REPO,
         # the config that shapes the results (not where they go or the repro sample)
-        config={k: v for k, v in config.items() if k not in ("results", "build_dir", "repro", "resources")},
+        config={k: v for k, v in config.items() if k not in ("results", "build_dir", "repro", "resources", "batch")},
         fidelity=FID,
     log:
         f"{WORK}/logs/runs_table.log",

@@ -116,6 +116,19 @@ properties:
     properties:
       sample: {type: integer, minimum: 1, default: 2, description: number of finished runs re-run by the repro target}
       seed: {type: integer, minimum: 0, default: 0, description: seed of the random choice of runs}
+  batch:
+    type: object
+    default: {}
+    additionalProperties: false
+    description: batching of short runs into one job
+    properties:
+      seeds:
+        type: integer
+        minimum: 1
+        default: 1
+        description: >
+          K seeds of one (phi, sigma, mu) per jamsim process (`jamsim batch`); 1 = one job
+          per run. Add seeds in whole chunks of K, or the last, partial chunk is re-run.
   resources:
     type: object
     default: {}

@@ -35,7 +35,7 @@ def provenance_lines(prov):
     return [
         f"config: {prov['config_name']} (fidelity {prov['fidelity']}, sha256 {prov['config_sha256'][:12]}; "
         f"full config in tables/config.yaml)",
-        f"versions: jamsim {v['jamsim']}; jamana same build; snakemake {v['snakemake']}; "
+        f"versions: jamsim {v['jamsim']}; jamana {v.get('jamana', 'same build')}; snakemake {v['snakemake']}; "
         f"python {v['python']}; numpy {v['numpy']}; pandas {v['pandas']}; h5py {v['h5py']}; "
         f"matplotlib {v['matplotlib']}; repository {v['repository']}",
         f"cpu time: {prov['cpu_seconds_total']:.1f} s in jamsim ({prov['runs']} runs "

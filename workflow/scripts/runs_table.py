@@ -64,14 +64,19 @@ for cls_path, con_path, run_path in zip(sm.input.classify, sm.input.contacts, sm
 df = pd.DataFrame(rows).sort_values(["mu", "sigma", "phi", "seed"]).reset_index(drop=True)
 
 config_text = yaml.safe_dump(sm.params.config, sort_keys=True)
-jamsim_version = subprocess.run([sm.params.jamsim, "--version"], text=True, capture_output=True,
-                                check=True).stdout.strip().removeprefix("jamsim ")
+def tool_version(path, name):
+    out = subprocess.run([path, "--version"], text=True, capture_output=True, check=True).stdout
+    return out.strip().removeprefix(name + " ")
+
+
+jamsim_version = tool_version(sm.params.jamsim, "jamsim")
 prov = {
     "config_name": sm.params.config["name"],
     "config_sha256": hashlib.sha256(config_text.encode()).hexdigest(),
     "fidelity": sm.params.fidelity,
     "versions": {
         "jamsim": jamsim_version,
+        "jamana": tool_version(sm.params.jamana, "jamana"),
         "snakemake": snakemake_module.__version__,
         "python": platform.python_version(),
         "numpy": numpy.__version__, "pandas": pd.__version__, "h5py": h5py.__version__,
