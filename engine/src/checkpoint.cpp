@@ -148,7 +148,8 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
       w.scalar<double>("/builder/diameter_at_build", c.simulation.builder.diameter_at_build);
       w.scalar<std::uint64_t>("/builder/builds", c.simulation.builder.builds);
       w.scalar<std::int64_t>("/run/step", c.simulation.step);
-      w.scalar<double>("/run/last_moving_time", c.progress.last_moving_time);
+      const ArrestWatch& a = c.progress.arrest;
+      w.values<double>("/run/arrest_window", {a.started ? 1.0 : 0.0, a.quiet_since, a.low[0], a.low[1], a.high[0], a.high[1]});
       w.text("/run/scene", c.scene.dump());
       w.text("/run/origin", c.origin.dump());
       w.values("/run/run_file_image", c.run_file_image);
@@ -214,7 +215,12 @@ Checkpoint read_checkpoint(const std::string& path) {
     c.simulation.builder.diameter_at_build = r.scalar<double>("/builder/diameter_at_build");
     c.simulation.builder.builds = r.scalar<std::uint64_t>("/builder/builds");
     c.simulation.step = r.scalar<std::int64_t>("/run/step");
-    c.progress.last_moving_time = r.scalar<double>("/run/last_moving_time");
+    const std::vector<double> window = r.values<double>("/run/arrest_window");
+    if (window.size() != 6) throw Failure("/run/arrest_window: expected 6 values");
+    c.progress.arrest.started = window[0] != 0;
+    c.progress.arrest.quiet_since = window[1];
+    c.progress.arrest.low = {window[2], window[3]};
+    c.progress.arrest.high = {window[4], window[5]};
     c.scene = nlohmann::json::parse(r.text("/run/scene"));
     c.origin = nlohmann::json::parse(r.text("/run/origin"));
     c.run_file_image = r.values<std::uint8_t>("/run/run_file_image");

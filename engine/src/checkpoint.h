@@ -16,12 +16,13 @@
 #include <string>
 #include <vector>
 
+#include "early_stop.h"
 #include "simulation.h"
 
 namespace jammap {
 
 struct RunProgress {
-  double last_moving_time = 0;  // early stop: last time the plate exceeded jam_velocity
+  ArrestWatch arrest;  // the early stop's window
 };
 
 struct Checkpoint {

@@ -260,17 +260,20 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
       StageProfile::Scope timer(sim.profile(), Stage::write);
       const SeriesRow row = sim.series_row();
       writer.append_series(row);
-      const auto& v = row.plate_velocity;
-      if (std::hypot(v[0], v[1]) > scene.stop.jam_velocity) progress.last_moving_time = sim.time();
-      const bool jammed = scene.stop.early && sim.time() - progress.last_moving_time >= scene.stop.jam_duration &&
-                          sim.time() >= protocol_duration(scene.protocol);
+      // The window only opens once the protocol has finished: arrest under a stress
+      // that is still changing does not count.
+      const bool protocol_done = sim.time() >= protocol_duration(scene.protocol);
+      const bool jammed = scene.stop.early && protocol_done &&
+                          progress.arrest.update(scene.stop, sim.time(), row.plate_position, row.plate_velocity);
       if (jammed && !snapshot) {
         contacts.clear();
         sim.step(true, &contacts);
       }
       if (snapshot || jammed) writer.append_snapshot(sim.system().to_record(sim.step_count(), sim.time()), contacts);
       if (jammed) {
-        stop_reason = "early: plate below stop.jam_velocity for stop.jam_duration";
+        stop_reason = scene.stop.rule == StopRule::velocity
+                          ? "early: plate below stop.jam_velocity for stop.jam_duration"
+                          : "early: plate within stop.jam_displacement for stop.jam_duration";
         break;
       }
     }

@@ -93,12 +93,19 @@ struct IntegrationSpec {
   double skin = 0.2;  // Verlet skin, D
 };
 
+// How the early stop decides that the plate is arrested (early_stop.h).
+enum class StopRule { displacement, velocity };
+
 struct StopSpec {
   double t_max = 1;  // simulated time, tau
-  // Stop early once the plate has stayed below `jam_velocity` for `jam_duration`.
+  // Stop early once the plate is arrested (after the protocol has finished):
+  // `displacement`: x and y stay within jam_displacement for jam_duration;
+  // `velocity`: the in-plane speed stays below jam_velocity for jam_duration.
   bool early = false;
-  double jam_velocity = 1e-5;  // D/tau
-  double jam_duration = 5;     // tau
+  StopRule rule = StopRule::displacement;
+  double jam_displacement = 1e-2;  // D: jamana classify's arrest-displacement
+  double jam_velocity = 1e-5;      // D/tau
+  double jam_duration = 10;        // tau: jamana classify's arrest-hold
 };
 
 struct OutputSpec {

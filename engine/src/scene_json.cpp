@@ -243,6 +243,10 @@ constexpr std::array<EnumName<ProtocolKind>, 5> kProtocolNames{{
     {"cycle", ProtocolKind::cycle},
     {"rotate", ProtocolKind::rotate},
 }};
+constexpr std::array<EnumName<StopRule>, 2> kStopRuleNames{{
+    {"displacement", StopRule::displacement},
+    {"velocity", StopRule::velocity},
+}};
 
 template <class E, std::size_t N>
 std::string quoted_names(const std::array<EnumName<E>, N>& names) {
@@ -314,6 +318,7 @@ constexpr NumberField<IntegrationSpec> kIntegrationNumbers[] = {
 };
 constexpr NumberField<StopSpec> kStopNumbers[] = {
     {"t_max", &StopSpec::t_max, kPositive},
+    {"jam_displacement", &StopSpec::jam_displacement, kPositive},
     {"jam_velocity", &StopSpec::jam_velocity, kPositive},
     {"jam_duration", &StopSpec::jam_duration, kPositive},
 };
@@ -525,6 +530,7 @@ void read_stop(const json& j, Scene& s, Provenance& provenance) {
   ObjectReader reader(j, "stop", &provenance);
   read_numbers<StopSpec>(reader, s.stop, kStopNumbers);
   if (const json* v = reader.find("early")) s.stop.early = read_bool(*v, reader.path_of("early"));
+  if (const json* v = reader.find("rule")) s.stop.rule = read_choice(*v, reader.path_of("rule"), kStopRuleNames);
   reader.finish();
 }
 
@@ -688,7 +694,7 @@ json protocol_json(const ProtocolSpec& p) {
 }
 
 json stop_json(const StopSpec& st) {
-  json out = {{"early", st.early}};
+  json out = {{"early", st.early}, {"rule", name_of(st.rule, kStopRuleNames)}};
   write_numbers<StopSpec>(out, st, kStopNumbers);
   return out;
 }

@@ -38,11 +38,15 @@ TEST(Checkpoint, ResumedRunIsBitwiseTheUninterruptedOne) {
   Simulation first(System::from_record(start), settings);
   for (int k = 0; k < 1700; ++k) first.step();
   const std::string path = (std::filesystem::temp_directory_path() / "jammap_checkpoint_test.state.h5").string();
-  Checkpoint c{first.state(), {0.25}, {{"scene", 1}}, {{"source", "test"}}, {1, 2, 3}};
+  const RunProgress progress{ArrestWatch{0.25, {1, 2}, {3, 4}, true}};
+  Checkpoint c{first.state(), progress, {{"scene", 1}}, {{"source", "test"}}, {1, 2, 3}};
   write_checkpoint(path, c);
   Checkpoint back = read_checkpoint(path);
   std::filesystem::remove(path);
-  EXPECT_EQ(back.progress.last_moving_time, 0.25);
+  EXPECT_EQ(back.progress.arrest.quiet_since, 0.25);
+  EXPECT_EQ(back.progress.arrest.low, progress.arrest.low);
+  EXPECT_EQ(back.progress.arrest.high, progress.arrest.high);
+  EXPECT_TRUE(back.progress.arrest.started);
   EXPECT_EQ(back.scene, c.scene);
   EXPECT_EQ(back.run_file_image, c.run_file_image);
   Simulation resumed(std::move(back.simulation), settings);

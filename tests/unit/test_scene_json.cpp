@@ -31,7 +31,7 @@ auto fields(const ProtocolSpec& p) {
   return std::tie(p.kind, p.sigma, p.sigma_max, p.rate, p.delta_sigma, p.t_hold, p.period, p.turns);
 }
 auto fields(const IntegrationSpec& i) { return std::tie(i.dt, i.dt_over_tc, i.skin); }
-auto fields(const StopSpec& s) { return std::tie(s.t_max, s.early, s.jam_velocity, s.jam_duration); }
+auto fields(const StopSpec& s) { return std::tie(s.t_max, s.early, s.rule, s.jam_displacement, s.jam_velocity, s.jam_duration); }
 auto fields(const OutputSpec& o) { return std::tie(o.series_interval, o.snapshot_interval, o.checkpoint_interval); }
 
 // Bitwise-equal doubles: a round trip must not lose a single ulp.
@@ -113,7 +113,7 @@ Scene unusual_scene() {
   s.prepare = {0.15, 12, 2.5, 1e-10, 75};
   s.protocol = {ProtocolKind::rotate, 0.01, 0.02, 0.03, 1e-4, 2.5, 100, 1.5};
   s.integration = {5e-5, 0.015, 0.3};
-  s.stop = {40, true, 2e-5, 7};
+  s.stop = {40, true, StopRule::velocity, 0.02, 2e-5, 7};
   s.output = {0.05, 1.5, 20};
   return s;
 }
@@ -249,6 +249,7 @@ TEST(SceneJsonErrors, SeedMustBeANonNegativeInteger) {
 
 TEST(SceneJsonErrors, FlagMustBeABool) {
   EXPECT_TRUE(fails_with({{"stop", {{"early", "yes"}}}}, "stop.early: expected true or false, got \"yes\""));
+  EXPECT_TRUE(fails_with({{"stop", {{"rule", "speed"}}}}, "stop.rule: expected one of \"displacement\", \"velocity\", got \"speed\""));
 }
 
 TEST(SceneJsonErrors, NonFiniteNumber) {

@@ -1,0 +1,80 @@
+// The early stop (early_stop.h): a ringing but arrested plate stops the run by the
+// displacement rule, a drifting one does not, and an early-stopped run is exactly the
+// beginning of the full run, so the rule can be judged offline on full runs.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "commands.h"
+#include "early_stop.h"
+#include "run_file.h"
+#include "test_support.h"
+
+namespace jammap {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Plate ringing at amplitude `a` (D) and angular frequency 10 /τ around x0 + drift t.
+int rows_until_arrest(StopSpec stop, double amplitude, double drift, double t_end) {
+  ArrestWatch watch;
+  const double dt = 0.01, omega = 10;
+  for (int k = 0; k * dt <= t_end; ++k) {
+    const double t = k * dt;
+    const std::array<double, 2> x{3 + drift * t + amplitude * std::sin(omega * t), 0.5};
+    const std::array<double, 2> v{drift + amplitude * omega * std::cos(omega * t), 0};
+    if (watch.update(stop, t, x, v)) return k;
+  }
+  return -1;
+}
+
+TEST(EarlyStop, RingingPlateIsArrestedByDisplacementButNotByVelocity) {
+  StopSpec stop;  // displacement rule, band 1e-2 D, 10 τ
+  EXPECT_EQ(rows_until_arrest(stop, 1e-3, 0, 50), 1000);  // the window opens at the first row
+  stop.rule = StopRule::velocity;
+  EXPECT_EQ(rows_until_arrest(stop, 1e-3, 0, 50), -1);  // speed 1e-2 D/τ never drops below 1e-5
+}
+
+TEST(EarlyStop, SlowCreepRestartsTheWindow) {
+  StopSpec stop;
+  // 2e-3 D/τ leaves a 1e-2 D band every 5 τ: never 10 τ inside it.
+  EXPECT_EQ(rows_until_arrest(stop, 0, 2e-3, 100), -1);
+  // 5e-4 D/τ stays inside for 20 τ: stops after 10 τ.
+  EXPECT_EQ(rows_until_arrest(stop, 0, 5e-4, 100), 1000);
+}
+
+TEST(EarlyStop, StoppedRunIsThePrefixOfTheFullRun) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("jammap_early_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  Scene scene = testing::small_slab(0.66, 3);
+  scene.contact.k_n = 2e4;
+  scene.contact.gamma_n = 50 * std::sqrt(0.1);
+  scene.contact.mu = 0.8;
+  scene.protocol.kind = ProtocolKind::constant;
+  scene.protocol.sigma = 0.5;
+  scene.stop.t_max = 25;
+  const std::string packing = (dir / "packing.h5").string();
+  prepare_command(scene, packing);
+
+  run_command(scene, packing, (dir / "full.h5").string());
+  scene.stop.early = true;
+  run_command(scene, packing, (dir / "early.h5").string());
+  const RunHistory full = read_history((dir / "full.h5").string());
+  const RunHistory early = read_history((dir / "early.h5").string());
+  fs::remove_all(dir);
+
+  ASSERT_LT(early.series.size(), full.series.size());
+  const double t_stop = early.series.back().time;
+  EXPECT_GE(t_stop, scene.stop.jam_duration);
+  EXPECT_LT(t_stop, 0.8 * scene.stop.t_max) << "a phi = 0.66 slab under sigma = 0.5 jams at once";
+  for (std::size_t k = 0; k + 1 < early.series.size(); ++k) {  // the last row is the stop's extra step
+    ASSERT_EQ(early.series[k].time, full.series[k].time) << k;
+    ASSERT_EQ(early.series[k].plate_position, full.series[k].plate_position) << k;
+    ASSERT_EQ(early.series[k].kinetic_energy, full.series[k].kinetic_energy) << k;
+  }
+}
+
+}  // namespace
+}  // namespace jammap
