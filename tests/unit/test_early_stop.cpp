@@ -69,7 +69,7 @@ TEST(EarlyStop, StoppedRunIsThePrefixOfTheFullRun) {
   const double t_stop = early.series.back().time;
   EXPECT_GE(t_stop, scene.stop.jam_duration);
   EXPECT_LT(t_stop, 0.8 * scene.stop.t_max) << "a phi = 0.66 slab under sigma = 0.5 jams at once";
-XX
+  for (std::size_t k = 0; k < early.series.size(); ++k) {
     ASSERT_EQ(early.series[k].time, full.series[k].time) << k;
     ASSERT_EQ(early.series[k].plate_position, full.series[k].plate_position) << k;
     ASSERT_EQ(early.series[k].kinetic_energy, full.series[k].kinetic_energy) << k;
