@@ -16,6 +16,10 @@ add_library(jammap_analysis STATIC
   src/statistics.cpp
   src/phase.cpp
   src/phase_command.cpp
+  src/response.cpp
+  src/response_command.cpp
+  src/cycle.cpp
+  src/cycle_command.cpp
 )
 target_include_directories(jammap_analysis PUBLIC src)
 target_link_libraries(jammap_analysis PUBLIC jammap_engine GSL::gsl)

@@ -18,6 +18,8 @@ constexpr const char* kUsage =
     "  contacts RUN.h5 [--snapshot K]  Z, rattlers, forces, fabric, percolation\n"
     "  fit TABLE.csv --law residual_strain|jam_time   nonlinear least squares (GSL)\n"
     "  phase RUNS... | --list FILE   regime probabilities and transition lines\n"
+    "  response RUN.h5 [RUN2.h5...]  rotating perturbation: path, xi, closed/open, G\n"
+    "  cycle RUN.h5             stress cycle: strain curve, residual strain\n"
     "  --version                version and git revision\n"
     "see docs/analysis.md\n";
 
@@ -38,6 +40,8 @@ int main(int argc, char** argv) {
     if (command == "contacts") return contacts_command(args);
     if (command == "fit") return fit_command(args);
     if (command == "phase") return phase_command(args);
+    if (command == "response") return response_command(args);
+    if (command == "cycle") return cycle_command(args);
     if (command == "--version") {
       std::cout << "jamana " << jammap::jammap_version() << " (" << jammap::jammap_git_revision() << ")\n";
       return 0;
