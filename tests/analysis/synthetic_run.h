@@ -22,12 +22,17 @@ struct SyntheticRun {
   std::function<double(double)> displacement = [](double) { return 0.0; };
   std::function<double(double)> velocity = [](double) { return 0.0; };
   std::string timing_note = "wall clock";
+  // Optional: the scene's protocol section (default: constant at sigma), the plate
+  // path in x and y (overrides `displacement`) and the applied stress (default (σ, 0)).
+  nlohmann::json protocol = nullptr;
+  std::function<std::array<double, 2>(double)> position;
+  std::function<std::array<double, 2>(double)> stress;
 };
 
 inline nlohmann::json synthetic_scene(const SyntheticRun& run) {
   return {{"system", {{"box", {16.0, 16.0, 8.0}}, {"phi", run.phi}, {"seed", run.seed}}},
           {"contact", {{"mu", run.mu}}},
-          {"protocol", {{"type", "constant"}, {"sigma", run.sigma}}},
+          {"protocol", run.protocol.is_null() ? nlohmann::json{{"type", "constant"}, {"sigma", run.sigma}} : run.protocol},
           {"stop", {{"t_max", run.t_max}}},
           {"output", {{"series_interval", run.series_interval}}}};
 }
@@ -60,9 +65,9 @@ inline void write_synthetic_run(const std::string& path, const SyntheticRun& run
     SeriesRow row;
     row.step = k * 100;
     row.time = static_cast<double>(k) * run.series_interval;
-    row.plate_position = {run.displacement(row.time), 0};
+    row.plate_position = run.position ? run.position(row.time) : std::array<double, 2>{run.displacement(row.time), 0};
     row.plate_velocity = {run.velocity(row.time), 0};
-    row.applied_stress = {run.sigma, 0};
+    row.applied_stress = run.stress ? run.stress(row.time) : std::array<double, 2>{run.sigma, 0};
     if (edit) edit(row);
     writer.append_series(row);
   }
