@@ -175,6 +175,27 @@ TEST(Response, RestoredFlowAlongSigmaIsOpenWithItsDrift) {
   EXPECT_NEAR(r.max_gap * r.mean_radius, v * p.period, 1e-12);
 }
 
+TEST(Response, SmoothingRemovesRingingButKeepsTheCircle) {
+  // Ringing of half the radius at period 1.7 τ (undamped) on a circle turned over 40 τ:
+  // the raw path is neither round nor closed; smoothed over 8 τ (4.7 ringing periods)
+  // the ringing is attenuated to ≤ sinc² ≈ 0.5 %, and the circle is untouched.
+  const RotateProtocol p = protocol(1e-3, 5, 40, 1);
+  const double radius = 1e-4;
+  Sampled s = sample(p, 50, ellipse(radius, radius, 0), kCenter);
+  for (std::size_t i = 1; i < s.t.size(); ++i) s.r[i][0] += 0.5 * radius * std::sin(2 * M_PI * s.t[i] / 1.7);
+  const ResponseResult raw = analyse_response(s.t, s.r, p, kGap, {});
+  EXPECT_GT(raw.max_abs_xi, 0.3);
+  EXPECT_GT(raw.residual_rms, 0.3);
+  ResponseOptions o;
+  o.smooth = 8;
+  const ResponseResult smooth = analyse_response(s.t, s.r, p, kGap, o);
+  EXPECT_LT(smooth.max_abs_xi, 0.01);
+  EXPECT_LT(smooth.max_gap, 0.02);
+  EXPECT_TRUE(smooth.closed);
+  EXPECT_NEAR(smooth.modulus / (1e-3 * kGap / radius), 1, 0.005);
+  EXPECT_NEAR(smooth.residual_rms * smooth.mean_radius, raw.residual_rms * raw.mean_radius, 1e-15);  // raw path
+}
+
 TEST(Response, StartReferenceSeesARunThatDidNotStartUnderSigma) {
   // The plate at t = 0 is 5 radii away from the path's centre: the default reference
   // still gives the circle; `start` does not, and start_offset says why.
@@ -266,6 +287,56 @@ TEST_F(ResponseFiles, BadInputsAreOneLineErrors) {
   EXPECT_EQ(jamana("response " + ok + " --reference middle").code, 2);
   EXPECT_EQ(jamana("response " + ok + " --gap-tolerance 0").code, 2);
   EXPECT_EQ(jamana("response").code, 2);
+}
+
+}  // namespace
+
+namespace {
+
+// The real engine (draft fidelity, 8 x 8 x 8, φ = 0.66: jammed at preparation). A
+// rotating δσ = 1e-3 on σ = 1e-2 traces a closed near-circle, and G agrees with the
+// secant modulus of a small stress cycle (σ_m = 1e-3) on the same packing. ~14 s on
+// one core. The plate rings after σ + δσ is switched on at t = 0 (period ~0.6 τ,
+// amplitude ~1e-5 D, 8x the radius of the response, barely damped over the run), so
+// the path is smoothed over 10 τ. The plate also creeps after that step: with a hold
+// of 10 τ (period 40 τ) the gap is ~0.17 and the path reads open; 20 τ suffice here.
+TEST(ResponseRealRun, DensePackingIsElasticAndAgreesWithTheCycle) {
+  const fs::path dir = fs::temp_directory_path() / "jamana_response_real";
+  fs::create_directories(dir);
+  auto simulate = [&](const std::string& name, const nlohmann::json& protocol, double t_max) {
+    const fs::path scene = dir / (name + ".json"), out = dir / (name + ".h5");
+    std::ofstream(scene) << nlohmann::json{{"fidelity", "draft"},
+                                           {"system", {{"phi", 0.66}, {"seed", 1}}},
+                                           {"contact", {{"mu", 0.8}}},
+                                           {"protocol", protocol},
+                                           {"stop", {{"t_max", t_max}}}}
+                                .dump();
+    const std::string command =
+        std::string(JAMSIM_EXE) + " run " + scene.string() + " -o " + out.string() + " 2>/dev/null";
+    EXPECT_EQ(std::system(command.c_str()), 0);
+    return out.string();
+  };
+  const std::string rotate = simulate(
+      "rotate", {{"type", "rotate"}, {"sigma", 0.01}, {"delta_sigma", 1e-3}, {"t_hold", 20}, {"period", 50}}, 75);
+  const Result r = jamana("response " + rotate + " --smooth 10");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["closed"].get<bool>()) << j["gaps"];
+  EXPECT_LT(j["max_abs_xi"].get<double>(), 0.15);
+  // Sane: well above 0 (jammed) and below k_n/D = 2e4 (no packing of springs k_n is stiffer).
+  const double G = j["modulus"].get<double>();
+  EXPECT_GT(G, 1e3);
+  EXPECT_LT(G, 2e4);
+
+  const std::string cycle = simulate("cycle", {{"type", "cycle"}, {"sigma_max", 1e-3}, {"rate", 1e-4}}, 35);
+  const Result c = jamana("cycle " + cycle);
+  ASSERT_EQ(c.code, 0) << c.err;
+  const auto k = nlohmann::json::parse(c.out);
+  const double secant = k["secant_modulus"].get<double>();
+  EXPECT_GT(secant / G, 0.5) << secant << " vs " << G;
+  EXPECT_LT(secant / G, 2.0) << secant << " vs " << G;
+  EXPECT_LT(std::abs(k["residual_strain"].get<double>()), 0.2 * k["peak_strain"].get<double>());
+  fs::remove_all(dir);
 }
 
 }  // namespace
