@@ -19,9 +19,18 @@ std::array<double, 2> applied_stress(const ProtocolSpec& p, double t) {
       return {std::max(0.0, p.sigma_max - p.rate * (t - t_peak)), 0};
     }
     case ProtocolKind::rotate: {
+      // sigma alone until t_settle; delta_sigma rises as (1 - cos)/2 over t_ramp (no
+      // kick to set the plate ringing); theta turns from t_hold.
+      double on = 1;
+      if (t < p.t_settle) {
+        on = 0;
+      } else if (t < p.t_settle + p.t_ramp) {
+        on = 0.5 * (1 - std::cos(M_PI * (t - p.t_settle) / p.t_ramp));
+      }
       const double turning = std::clamp(t - p.t_hold, 0.0, p.turns * p.period);
       const double theta = 2 * M_PI * turning / p.period;
-      return {p.sigma + p.delta_sigma * std::cos(theta), p.delta_sigma * std::sin(theta)};
+      const double d = on * p.delta_sigma;
+      return {p.sigma + d * std::cos(theta), d * std::sin(theta)};
     }
   }
   return {0, 0};

@@ -81,7 +81,9 @@ struct ProtocolSpec {
   double sigma_max = 0;    // cycle: peak stress
   double rate = 0;         // ramp/cycle: d sigma / dt, m/(D tau^3)
   double delta_sigma = 0;  // rotate: perturbation amplitude
-  double t_hold = 0;       // rotate: time at theta = 0 before turning, tau
+  double t_settle = 0;     // rotate: time under sigma alone before delta_sigma, tau
+  double t_ramp = 0;       // rotate: delta_sigma rises smoothly over this time (0 = a step), tau
+  double t_hold = 0;       // rotate: time (from t = 0) at which theta starts turning, tau
   double period = 0;       // rotate: time for one turn of theta, tau
   double turns = 1;        // rotate: number of turns
 };

@@ -308,6 +308,7 @@ constexpr NumberField<PrepareSpec> kPrepareNumbers[] = {
 constexpr NumberField<ProtocolSpec> kProtocolNumbers[] = {
     {"sigma", &ProtocolSpec::sigma, kAnyNumber},   {"sigma_max", &ProtocolSpec::sigma_max, kAnyNumber},
     {"rate", &ProtocolSpec::rate, kAnyNumber},     {"delta_sigma", &ProtocolSpec::delta_sigma, kAnyNumber},
+    {"t_settle", &ProtocolSpec::t_settle, kAnyNumber}, {"t_ramp", &ProtocolSpec::t_ramp, kAnyNumber},
     {"t_hold", &ProtocolSpec::t_hold, kAnyNumber}, {"period", &ProtocolSpec::period, kAnyNumber},
     {"turns", &ProtocolSpec::turns, kAnyNumber},
 };
@@ -343,7 +344,8 @@ constexpr NumberField<ProtocolSpec> kCycleNeeds[] = {
 constexpr NumberField<ProtocolSpec> kRotateNeeds[] = {
     {"sigma", &ProtocolSpec::sigma, kNonNegative}, {"delta_sigma", &ProtocolSpec::delta_sigma, kPositive},
     {"period", &ProtocolSpec::period, kPositive},  {"t_hold", &ProtocolSpec::t_hold, kNonNegative},
-    {"turns", &ProtocolSpec::turns, kPositive},
+    {"turns", &ProtocolSpec::turns, kPositive},    {"t_settle", &ProtocolSpec::t_settle, kNonNegative},
+    {"t_ramp", &ProtocolSpec::t_ramp, kNonNegative},
 };
 
 NumberTable<ProtocolSpec> protocol_needs(ProtocolKind kind) {
@@ -612,6 +614,12 @@ void check_prepare(const Scene& s, const Provenance& provenance) {
 void check_protocol(const Scene& s, const Provenance& provenance) {
   const std::string why = " for protocol.type \"" + name_of(s.protocol.kind, kProtocolNames) + "\"";
   check_numbers<ProtocolSpec>(s.protocol, "protocol", protocol_needs(s.protocol.kind), provenance, why);
+  if (s.protocol.kind == ProtocolKind::rotate && !(s.protocol.t_hold >= s.protocol.t_settle + s.protocol.t_ramp)) {
+    const std::string path = "protocol.t_hold";
+    fail(path, "a number >= protocol.t_settle + protocol.t_ramp = " +
+                   format_number(s.protocol.t_settle + s.protocol.t_ramp) + " (theta turns once delta_sigma is on)",
+         format_number(s.protocol.t_hold) + provenance.note(path));
+  }
 }
 
 // The effective step must respect the velocity-Verlet stability bound of the stiffest

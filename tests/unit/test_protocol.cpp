@@ -65,5 +65,26 @@ TEST(Protocol, RotateTurnsThePerturbationAtConstantMagnitude) {
   EXPECT_DOUBLE_EQ(protocol_duration(p), 110);
 }
 
+TEST(Protocol, RotateSettlesUnderSigmaThenRampsThePerturbationInSmoothly) {
+  ProtocolSpec p;
+  p.kind = ProtocolKind::rotate;
+  p.sigma = 1e-2;
+  p.delta_sigma = 1e-4;
+  p.t_settle = 20;
+  p.t_ramp = 10;
+  p.t_hold = 40;
+  p.period = 100;
+  EXPECT_DOUBLE_EQ(applied_stress(p, 19.9)[0], 1e-2);  // sigma alone
+  EXPECT_NEAR(applied_stress(p, 25)[0], 1e-2 + 0.5e-4, 1e-18);  // half way up the ramp
+  // Zero slope at the start: quadratic, 2.5e-6 of delta_sigma after 1e-3 of the ramp (a linear
+  // ramp would be at 1e-3).
+  EXPECT_LT(applied_stress(p, 20.01)[0] - 1e-2, 1e-5 * 1e-4);
+  EXPECT_DOUBLE_EQ(applied_stress(p, 35)[0], 1e-2 + 1e-4);  // on, theta = 0
+  EXPECT_DOUBLE_EQ(applied_stress(p, 35)[1], 0);
+  const auto quarter = applied_stress(p, 65);  // theta = pi/2
+  EXPECT_NEAR(quarter[1], 1e-4, 1e-18);
+  EXPECT_DOUBLE_EQ(protocol_duration(p), 140);
+}
+
 }  // namespace
 }  // namespace jammap

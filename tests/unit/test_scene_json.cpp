@@ -28,7 +28,7 @@ auto fields(const ContactSpec& c) {
 auto fields(const PlateSpec& p) { return std::tie(p.enabled, p.spacing, p.roughness, p.top_mass); }
 auto fields(const PrepareSpec& p) { return std::tie(p.phi_initial, p.t_grow, p.drag, p.ke_tol, p.t_relax_max); }
 auto fields(const ProtocolSpec& p) {
-  return std::tie(p.kind, p.sigma, p.sigma_max, p.rate, p.delta_sigma, p.t_hold, p.period, p.turns);
+  return std::tie(p.kind, p.sigma, p.sigma_max, p.rate, p.delta_sigma, p.t_settle, p.t_ramp, p.t_hold, p.period, p.turns);
 }
 auto fields(const IntegrationSpec& i) { return std::tie(i.dt, i.dt_over_tc, i.skin); }
 auto fields(const StopSpec& s) { return std::tie(s.t_max, s.early, s.rule, s.jam_displacement, s.jam_velocity, s.jam_duration); }
@@ -111,7 +111,7 @@ Scene unusual_scene() {
   s.contact = {1.5e5, 0.3, 12.5, 3.25, 0.45, CoulombCap::elastic, SpringRotation::project_rescale};
   s.plates = {false, 0.95, 0.35, 200};
   s.prepare = {0.15, 12, 2.5, 1e-10, 75};
-  s.protocol = {ProtocolKind::rotate, 0.01, 0.02, 0.03, 1e-4, 2.5, 100, 1.5};
+  s.protocol = {ProtocolKind::rotate, 0.01, 0.02, 0.03, 1e-4, 0.5, 1.25, 2.5, 100, 1.5};
   s.integration = {5e-5, 0.015, 0.3};
   s.stop = {40, true, StopRule::velocity, 0.02, 2e-5, 7};
   s.output = {0.05, 1.5, 20};
@@ -341,6 +341,9 @@ TEST(SceneJsonErrors, RotateNeedsAmplitudeAndPeriod) {
                          "got 0 (default)"));
   EXPECT_TRUE(fails_with({{"protocol", {{"type", "rotate"}, {"delta_sigma", 1e-4}}}},
                          "protocol.period: expected a number > 0 for protocol.type \"rotate\""));
+  EXPECT_TRUE(fails_with({{"protocol", {{"type", "rotate"}, {"delta_sigma", 1e-4}, {"period", 10}, {"t_settle", 5},
+                                        {"t_ramp", 2}, {"t_hold", 6}}}},
+                         "protocol.t_hold: expected a number >= protocol.t_settle + protocol.t_ramp = 7"));
 }
 
 TEST(SceneJsonErrors, RampNeedsPositiveStress) {
