@@ -20,6 +20,7 @@ add_library(jammap_analysis STATIC
   src/response_command.cpp
   src/cycle.cpp
   src/cycle_command.cpp
+  src/early_stop_command.cpp
 )
 target_include_directories(jammap_analysis PUBLIC src)
 target_link_libraries(jammap_analysis PUBLIC jammap_engine GSL::gsl)

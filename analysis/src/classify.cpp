@@ -114,7 +114,7 @@ nlohmann::json ClassifyThresholds::to_json() const {
   return {{"block_time", block_time},     {"arrest_displacement", arrest_displacement},
           {"arrest_hold", arrest_hold},   {"flow_velocity", flow_velocity},
           {"steady_ratio", steady_ratio}, {"steady_duration", steady_duration},
-          {"slip_strain", slip_strain}};
+          {"slip_strain", slip_strain},   {"until", until}};
 }
 
 nlohmann::json Classification::to_json() const {

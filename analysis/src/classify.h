@@ -25,6 +25,9 @@ struct ClassifyThresholds {
   double steady_ratio = 3.0;          // max/min of block velocities within a steady episode
   double steady_duration = 5.0;       // τ: shortest steady episode that counts as steady flow
   double slip_strain = 5e-3;          // plate strain (displacement / l_z) that separates slip from elastic
+  // τ: classify only the series up to this time, as if the run had ended there (the
+  // run-length knob of docs/accuracy.md; an early-stopped run is such a prefix). 0: all.
+  double until = 0;
 
   nlohmann::json to_json() const;
 };

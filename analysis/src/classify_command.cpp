@@ -6,6 +6,7 @@
 #include "classify_run.h"
 #include "command_line.h"
 #include "commands.h"
+#include "hdf5_handle.h"
 #include "run_data.h"
 
 namespace jammap::analysis {
@@ -43,7 +44,7 @@ std::map<std::string, double> classify_option_defaults() {
   return {{"block-time", d.block_time},     {"arrest-displacement", d.arrest_displacement},
           {"arrest-hold", d.arrest_hold},   {"flow-velocity", d.flow_velocity},
           {"steady-ratio", d.steady_ratio}, {"steady-duration", d.steady_duration},
-          {"slip-strain", d.slip_strain}};
+          {"slip-strain", d.slip_strain},   {"until", d.until}};
 }
 
 ClassifyThresholds classify_thresholds(const CommandLine& cli) {
@@ -55,16 +56,26 @@ ClassifyThresholds classify_thresholds(const CommandLine& cli) {
   th.steady_ratio = cli.number("steady-ratio");
   th.steady_duration = cli.number("steady-duration");
   th.slip_strain = cli.number("slip-strain");
+  th.until = cli.number("until");
   if (th.block_time <= 0 || th.arrest_displacement <= 0 || th.arrest_hold <= 0 || th.flow_velocity <= 0 ||
       th.steady_ratio < 1 || th.steady_duration < 0 || th.slip_strain < 0) {
     throw UsageError("classify thresholds must be > 0 (steady-ratio >= 1)");
   }
+  if (th.until < 0) throw UsageError("--until: expected a time >= 0 (0 = the whole run)");
   return th;
 }
 
 Classification classify_run_file(const std::string& path, const ClassifyThresholds& th, RunParameters& parameters) {
   parameters = read_run_parameters(path);
-  const PlateSeries s = read_plate_series(path);
+  PlateSeries s = read_plate_series(path);
+  if (th.until > 0) {
+    std::size_t n = 0;
+    while (n < s.time.size() && s.time[n] <= th.until) ++n;
+    if (n < 2) throw InputError(path + ": --until " + std::to_string(th.until) + " leaves fewer than two series rows");
+    s.time.resize(n);
+    s.displacement.resize(n);
+    s.applied_stress.resize(n);
+  }
   return classify_regime(s.time, driven_displacement(s), parameters.box[2], th);
 }
 

@@ -14,5 +14,6 @@ int fit_command(const std::vector<std::string>& args);
 int phase_command(const std::vector<std::string>& args);
 int response_command(const std::vector<std::string>& args);
 int cycle_command(const std::vector<std::string>& args);
+int early_stop_command(const std::vector<std::string>& args);
 
 }  // namespace jammap::analysis
