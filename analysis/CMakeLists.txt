@@ -21,6 +21,9 @@ add_library(jammap_analysis STATIC
   src/cycle.cpp
   src/cycle_command.cpp
   src/early_stop_command.cpp
+  src/collision.cpp
+  src/collision_command.cpp
+  src/force_balance.cpp
 )
 target_include_directories(jammap_analysis PUBLIC src)
 target_link_libraries(jammap_analysis PUBLIC jammap_engine GSL::gsl)

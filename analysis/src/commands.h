@@ -15,5 +15,6 @@ int phase_command(const std::vector<std::string>& args);
 int response_command(const std::vector<std::string>& args);
 int cycle_command(const std::vector<std::string>& args);
 int early_stop_command(const std::vector<std::string>& args);
+int collision_command(const std::vector<std::string>& args);
 
 }  // namespace jammap::analysis

@@ -5,6 +5,7 @@
 #include "command_line.h"
 #include "commands.h"
 #include "contacts.h"
+#include "force_balance.h"
 #include "run_data.h"
 
 namespace jammap::analysis {
@@ -39,6 +40,7 @@ int contacts_command(const std::vector<std::string>& args) {
   out["snapshots"] = net.snapshots;
   out["time"] = net.state.time;
   out["parameters"] = parameters_json(p);
+  out["force_balance"] = force_balance(net.state.position.size(), net.contacts).to_json();
   out["settings"] = {{"rattler_min_contacts", a.rattler_min_contacts},
                      {"strong_fraction", settings.strong_fraction},
                      {"histogram_bins", settings.histogram_bins},

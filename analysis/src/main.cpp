@@ -21,6 +21,7 @@ constexpr const char* kUsage =
     "  response RUN.h5 [RUN2.h5...]  rotating perturbation: path, xi, closed/open, G\n"
     "  cycle RUN.h5             stress cycle: strain curve, residual strain\n"
     "  early-stop RUN.h5        where an early-stop rule would end a full run, and what it changes\n"
+    "  collision RUN.h5         restitution and energy of binary collisions (accuracy study)\n"
     "  --version                version and git revision\n"
     "see docs/analysis.md\n";
 
@@ -44,6 +45,7 @@ int main(int argc, char** argv) {
     if (command == "response") return response_command(args);
     if (command == "cycle") return cycle_command(args);
     if (command == "early-stop") return early_stop_command(args);
+    if (command == "collision") return collision_command(args);
     if (command == "--version") {
       std::cout << "jamana " << jammap::jammap_version() << " (" << jammap::jammap_git_revision() << ")\n";
       return 0;

@@ -12,6 +12,12 @@ inline double collision_time(double k_n, double gamma_n, double mass = 1.0) {
   return w2 > 0 ? M_PI / std::sqrt(w2) : INFINITY;
 }
 
+// Normal restitution coefficient of that collision: the dashpot (gamma_n m_eff v_n)
+// damps the relative motion at rate gamma_n / 2 for a time t_c.
+inline double restitution_coefficient(double k_n, double gamma_n, double mass = 1.0) {
+  return std::exp(-0.5 * gamma_n * collision_time(k_n, gamma_n, mass));
+}
+
 // Velocity-Verlet stability bound for a grain with Z_max = 12 springs of k_n:
 // dt < 2 / (sqrt(Z_max) * omega_0), omega_0 = sqrt(k_n / m_eff), m_eff = m/2.
 inline double stable_time_step(double k_n, double mass = 1.0) {
