@@ -38,5 +38,7 @@ add_test(NAME workflow.paper_dryrun
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_paper_dryrun.sh ${CMAKE_BINARY_DIR})
 add_test(NAME workflow.bad_config
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_bad_config.sh ${CMAKE_BINARY_DIR})
-set_tests_properties(workflow.end_to_end workflow.paper_dryrun workflow.bad_config
+add_test(NAME workflow.accuracy_dryrun
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_accuracy_dryrun.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(workflow.end_to_end workflow.paper_dryrun workflow.bad_config workflow.accuracy_dryrun
   PROPERTIES LABELS workflow TIMEOUT 240)

@@ -18,7 +18,7 @@
 namespace {
 
 constexpr const char* usage =
-    "usage: jamsim check SCENE\n"
+    "usage: jamsim check SCENE [--print]   (--print: the effective scene as JSON)\n"
     "       jamsim prepare SCENE [--threads N] -o PACKING.h5\n"
     "       jamsim run SCENE [--from PACKING.h5|RUN.h5] [--resume] [--threads N] -o RUN.h5\n"
     "       jamsim batch LIST [--resume] [--threads N]   (LIST: one 'SCENE FROM|- RUN.h5' per line)\n"
@@ -31,6 +31,7 @@ struct UsageError : std::runtime_error {
 struct Arguments {
   std::string command, scene, output, from;
   bool resume = false;
+  bool print = false;
   int threads = 1;
 };
 
@@ -64,6 +65,8 @@ Arguments parse_arguments(const std::vector<std::string>& args) {
       a.output = value("-o");
     else if (arg == "--from" && a.command == "run")
       a.from = value("--from");
+    else if (arg == "--print" && a.command == "check")
+      a.print = true;
     else if (arg == "--resume" && runs)
       a.resume = true;
     else if (arg == "--threads" && a.command != "check")
@@ -97,7 +100,10 @@ int main(int argc, char** argv) {
     if (a.command == "batch") return jammap::batch_command(jammap::read_batch_list(a.scene), a.resume, a.threads);
     const jammap::Scene scene = jammap::load_scene(a.scene);
     if (a.command == "check") {
-      std::printf("%s: ok\n", a.scene.c_str());
+      if (a.print)
+        std::printf("%s\n", jammap::scene_to_json(scene).dump(2).c_str());
+      else
+        std::printf("%s: ok\n", a.scene.c_str());
     } else if (a.command == "prepare") {
       jammap::prepare_command(scene, a.output, a.threads);
     } else {

@@ -7,6 +7,8 @@
 #include <fstream>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -73,6 +75,22 @@ TEST(Cli, CheckAcceptsTheExamples) {
     const Result r = jamsim(std::string("check ") + JAMMAP_SOURCE_DIR + "/examples/" + name);
     EXPECT_EQ(r.exit_code, 0) << name << ": " << r.err;
   }
+}
+
+TEST(Cli, CheckPrintsTheEffectiveScene) {
+  const fs::path scene = write_scene("preset.json", R"({"fidelity": "draft", "contact": {"k_n": 3e4}})");
+  const std::string cmd = std::string(JAMSIM_EXE) + " check " + scene.string() + " --print";
+  std::string text;
+  if (FILE* p = ::popen(cmd.c_str(), "r")) {
+    char buf[4096];
+    while (std::fgets(buf, sizeof buf, p)) text += buf;
+    EXPECT_EQ(::pclose(p), 0);
+  }
+  const auto j = nlohmann::json::parse(text);
+  EXPECT_EQ(j["contact"]["k_n"], 3e4);                                // explicit wins
+  EXPECT_EQ(j["system"]["box"], nlohmann::json::array({8, 8, 8}));    // from the draft preset
+  EXPECT_EQ(j["integration"]["dt_over_tc"], 1.0 / 25);
+  EXPECT_EQ(jamsim("run " + scene.string() + " --print -o x.h5").exit_code, 2);  // check only
 }
 
 TEST(Cli, BadArgumentsExitTwo) {

@@ -6,6 +6,8 @@ description: >
 type: object
 additionalProperties: false
 required: [name, grid]
+definitions:
+  positive_list: {type: array, minItems: 1, uniqueItems: true, items: {type: number, exclusiveMinimum: 0}}
 properties:
   name:
     type: string
@@ -116,6 +118,67 @@ properties:
     properties:
       sample: {type: integer, minimum: 1, default: 2, description: number of finished runs re-run by the repro target}
       seed: {type: integer, minimum: 0, default: 0, description: seed of the random choice of runs}
+  accuracy:
+    type: object
+    additionalProperties: false
+    description: >
+      the accuracy study (docs/accuracy.md, target `accuracy`); the grid above is its
+      phase level's reference sweep and the fidelity its reference
+    required: [tables, levels, contact, static]
+    properties:
+      tables: {type: string, minLength: 1, description: "where accuracy.csv, .md, .png and early_stop.csv go"}
+      levels:
+        type: object
+        additionalProperties: false
+        description: >
+          per level, the knobs it varies and their values (each list must hold the reference
+          value); t_max and seeds (numbers of seeds) are judged on the reference runs
+        properties:
+          contact:
+            type: object
+            additionalProperties: false
+            properties:
+              dt_over_tc: {$ref: "#/definitions/positive_list"}
+              k_n: {$ref: "#/definitions/positive_list"}
+          static:
+            type: object
+            additionalProperties: false
+            properties:
+              dt_over_tc: {$ref: "#/definitions/positive_list"}
+              k_n: {$ref: "#/definitions/positive_list"}
+              skin: {$ref: "#/definitions/positive_list"}
+              box: {$ref: "#/definitions/positive_list"}
+          phase:
+            type: object
+            additionalProperties: false
+            properties:
+              dt_over_tc: {$ref: "#/definitions/positive_list"}
+              k_n: {$ref: "#/definitions/positive_list"}
+              skin: {$ref: "#/definitions/positive_list"}
+              box: {$ref: "#/definitions/positive_list"}
+              t_max: {$ref: "#/definitions/positive_list"}
+              seeds: {type: array, minItems: 1, uniqueItems: true, items: {type: integer, minimum: 1}}
+      contact:
+        type: object
+        additionalProperties: false
+        required: [pairs]
+        properties:
+          pairs: {type: integer, minimum: 1, description: collision pairs, touching at that many phases of a step}
+      static:
+        type: object
+        additionalProperties: false
+        required: [phi, seed, box, sigma, delta_sigma, t_settle, t_ramp, t_hold, period, smooth]
+        properties:
+          phi: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.74}
+          seed: {type: integer, minimum: 0}
+          box: {type: array, minItems: 3, maxItems: 3, items: {type: number, exclusiveMinimum: 0}}
+          sigma: {type: number, minimum: 0}
+          delta_sigma: {type: number, exclusiveMinimum: 0}
+          t_settle: {type: number, minimum: 0}
+          t_ramp: {type: number, minimum: 0}
+          t_hold: {type: number, minimum: 0}
+          period: {type: number, exclusiveMinimum: 0}
+          smooth: {type: number, minimum: 0, description: jamana response --smooth (tau)}
   batch:
     type: object
     default: {}

@@ -52,3 +52,13 @@ def csv_with_header(df, prov, what):
 def load_json(path):
     with open(path) as f:
         return json.load(f)
+
+
+def atomic_savefig(fig, path, dpi=120):
+    """Save a matplotlib figure under a temporary name in the same directory, then rename."""
+    d = os.path.dirname(os.path.abspath(path))
+    os.makedirs(d, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=d, prefix=os.path.basename(path) + ".tmp.", suffix=".png")
+    os.close(fd)
+    fig.savefig(tmp, dpi=dpi)
+    os.replace(tmp, path)

@@ -1,0 +1,68 @@
+"""results/accuracy/accuracy.png: error against cost, one curve per knob, at the static
+level (|G error|) and the phase level (share of runs whose regime changed), with the
+Pareto front (no other setting is both cheaper and more accurate) marked."""
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import pandas as pd  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(__file__))
+from jammap_tables import atomic_savefig  # noqa: E402
+
+sm = snakemake  # noqa: F821
+sys.stderr = open(sm.log[0], "w")
+
+df = pd.read_csv(sm.input.csv, comment="#")
+MARKERS = {"reference": "*", "dt_over_tc": "o", "k_n": "s", "skin": "^", "box": "D", "t_max": "v", "seeds": "P",
+           "early": "X"}
+
+
+def pareto(points):
+    """Indices of the points no other point beats in both cost and error."""
+    keep = []
+    for i, (c, e) in enumerate(points):
+        if not any((c2 <= c and e2 <= e) and (c2 < c or e2 < e) for c2, e2 in points):
+            keep.append(i)
+    return keep
+
+
+fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
+panels = [
+    ("static_cpu_s", lambda d: d["static_G_rel_error"].abs(), "static level: |G / G_ref − 1|", axes[0]),
+    ("phase_cpu_s", lambda d: d["phase_regime_changes"] / d["phase_runs"], "phase level: runs whose regime changed",
+     axes[1]),
+]
+for cost_col, error_of, title, ax in panels:
+    if cost_col not in df:
+        ax.set_visible(False)
+        continue
+    d = df[df[cost_col].notna()].copy()
+    d["error"] = error_of(d)
+    d = d[d["error"].notna()]
+    floor = 1e-4 if "static" in cost_col else 0.5 / max(1.0, d["phase_runs"].max())
+    d["shown"] = d["error"].clip(lower=floor)  # a zero error would not show on a log axis
+    for knob, g in d.groupby("knob", sort=False):
+        g = g.sort_values(cost_col)
+        ax.plot(g[cost_col], g["shown"], marker=MARKERS.get(knob, "o"), ms=9 if knob == "reference" else 6,
+                ls="-" if len(g) > 1 else "none", label=knob)
+        for _, r in g.iterrows():
+            if knob != "reference" and not math.isnan(r["value"]):
+                ax.annotate(f"{r['value']:g}", (r[cost_col], r["shown"]), fontsize=7, xytext=(3, 3),
+                            textcoords="offset points")
+    front = d.iloc[pareto(list(zip(d[cost_col], d["error"])))].sort_values(cost_col)
+    ax.plot(front[cost_col], front["shown"], color="k", lw=2, alpha=0.3, label="Pareto front")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("jamsim CPU seconds for the level")
+    ax.set_title(title, fontsize=10)
+    ax.axhline(floor, color="grey", lw=0.5, ls=":")
+    ax.text(ax.get_xlim()[0], floor, " zero error drawn here", fontsize=7, va="bottom", color="grey")
+axes[0].legend(fontsize=8)
+fig.suptitle(f"error against cost, one knob at a time from the reference ({len(df)} settings)", fontsize=11)
+fig.tight_layout()
+atomic_savefig(fig, sm.output[0])
