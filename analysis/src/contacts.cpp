@@ -97,7 +97,45 @@ nlohmann::json fabric_json(const Fabric& f) {
           {"contacts", f.contacts}};
 }
 
+// Contacts per grain among the grains that are not rattlers: a grain-grain contact
+// counts for both grains, a plate contact for its grain. Ids >= grains are plates.
+std::vector<int> coordination(std::size_t grains, const std::vector<ContactRecord>& contacts,
+                              const std::vector<char>& rattler) {
+  auto is_grain = [&](std::int64_t id) { return static_cast<std::size_t>(id) < grains; };
+  std::vector<int> degree(grains, 0);
+  for (const ContactRecord& c : contacts) {
+    for (const std::int64_t id : c.pair) {
+      const std::int64_t other = id == c.pair[0] ? c.pair[1] : c.pair[0];
+      if (!is_grain(id) || rattler[static_cast<std::size_t>(id)]) continue;
+      if (is_grain(other) && rattler[static_cast<std::size_t>(other)]) continue;
+      ++degree[static_cast<std::size_t>(id)];
+    }
+  }
+  return degree;
+}
+
 }  // namespace
+
+int rattler_min_contacts(int setting, double mu) { return setting > 0 ? setting : (mu > 0 ? 2 : 4); }
+
+Rattlers find_rattlers(std::size_t grains, const std::vector<ContactRecord>& contacts, int min_contacts) {
+  Rattlers r;
+  r.is_rattler.assign(grains, 0);
+  // Removing a rattler can leave a neighbour under-coordinated: repeat until stable.
+  for (bool changed = true; changed;) {
+    changed = false;
+    const std::vector<int> degree = coordination(grains, contacts, r.is_rattler);
+    for (std::size_t i = 0; i < grains; ++i) {
+      if (!r.is_rattler[i] && degree[i] < min_contacts) {
+        r.is_rattler[i] = 1;
+        changed = true;
+      }
+    }
+    if (changed) ++r.removal_rounds;
+  }
+  r.count = static_cast<std::size_t>(std::count(r.is_rattler.begin(), r.is_rattler.end(), 1));
+  return r;
+}
 
 nlohmann::json ContactAnalysis::to_json() const {
   return {{"grains", grains},
@@ -127,38 +165,15 @@ ContactAnalysis analyse_contacts(const StateRecord& state, const std::vector<Con
   const std::size_t n = p.n;
   out.grains = n;
   out.contacts = contacts.size();
-  out.rattler_min_contacts = settings.rattler_min_contacts > 0 ? settings.rattler_min_contacts : (mu > 0 ? 2 : 4);
+  out.rattler_min_contacts = rattler_min_contacts(settings.rattler_min_contacts, mu);
 
-  // Coordination: a grain-grain contact counts for both grains, a plate contact for its grain.
-  auto coordination = [&](const std::vector<char>& rattler) {
-    std::vector<int> degree(n, 0);
-    for (const ContactRecord& c : contacts) {
-      for (const std::int64_t id : c.pair) {
-        const std::int64_t other = id == c.pair[0] ? c.pair[1] : c.pair[0];
-        if (!p.is_grain(id) || rattler[static_cast<std::size_t>(id)]) continue;
-        if (p.is_grain(other) && rattler[static_cast<std::size_t>(other)]) continue;
-        ++degree[static_cast<std::size_t>(id)];
-      }
-    }
-    return degree;
-  };
-  std::vector<char> rattler(n, 0);
-  const std::vector<int> initial = coordination(rattler);
+  std::vector<char> none(n, 0);
+  const std::vector<int> initial = coordination(n, contacts, none);
   out.z_all = n ? std::accumulate(initial.begin(), initial.end(), 0.0) / static_cast<double>(n) : 0;
-  // Removing a rattler can leave a neighbour under-coordinated: repeat until stable.
-  for (bool changed = true; changed;) {
-    changed = false;
-    const std::vector<int> degree = coordination(rattler);
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!rattler[i] && degree[i] < out.rattler_min_contacts) {
-        rattler[i] = 1;
-        changed = true;
-      }
-    }
-    if (changed) ++out.removal_rounds;
-  }
-  out.rattlers = static_cast<std::size_t>(std::count(rattler.begin(), rattler.end(), 1));
-  const std::vector<int> final_degree = coordination(rattler);
+  const Rattlers r = find_rattlers(n, contacts, out.rattler_min_contacts);
+  out.rattlers = r.count;
+  out.removal_rounds = r.removal_rounds;
+  const std::vector<int> final_degree = coordination(n, contacts, r.is_rattler);
   const std::size_t kept = n - out.rattlers;
   out.z_without_rattlers =
       kept ? std::accumulate(final_degree.begin(), final_degree.end(), 0.0) / static_cast<double>(kept) : 0;

@@ -45,6 +45,17 @@ struct ContactAnalysis {
   nlohmann::json to_json() const;
 };
 
+// The rattler criterion in use: `setting` if > 0, else 2 with friction and 4 without.
+int rattler_min_contacts(int setting, double mu);
+
+// Grains with fewer than `min_contacts` contacts, removed iteratively (removing one
+// can leave a neighbour under-coordinated). Plates always remain.
+struct Rattlers {
+  std::vector<char> is_rattler;  // per grain
+  std::size_t count = 0, removal_rounds = 0;
+};
+Rattlers find_rattlers(std::size_t grains, const std::vector<ContactRecord>& contacts, int min_contacts);
+
 // `mu` chooses the rattler criterion when settings.rattler_min_contacts is 0.
 ContactAnalysis analyse_contacts(const StateRecord& state, const std::vector<ContactRecord>& contacts, double mu,
                                  const ContactSettings& settings);
