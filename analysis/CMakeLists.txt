@@ -1,4 +1,10 @@
 find_package(GSL REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# Spectra (Lanczos on Eigen) is header-only: the system package, no download.
+find_path(SPECTRA_INCLUDE_DIR Spectra/SymEigsShiftSolver.h REQUIRED)
+add_library(spectra INTERFACE)
+target_include_directories(spectra SYSTEM INTERFACE ${SPECTRA_INCLUDE_DIR})
+target_link_libraries(spectra INTERFACE Eigen3::Eigen)
 
 # Everything but main(), so that tests exercise the same code as the executable.
 add_library(jammap_analysis STATIC
@@ -16,9 +22,11 @@ add_library(jammap_analysis STATIC
   src/statistics.cpp
   src/phase.cpp
   src/phase_command.cpp
+  src/hessian.cpp
+  src/hessian_command.cpp
 )
 target_include_directories(jammap_analysis PUBLIC src)
-target_link_libraries(jammap_analysis PUBLIC jammap_engine GSL::gsl)
+target_link_libraries(jammap_analysis PUBLIC jammap_engine GSL::gsl spectra)
 
 add_executable(jamana src/main.cpp)
 target_link_libraries(jamana PRIVATE jammap_analysis)

@@ -12,5 +12,6 @@ int classify_command(const std::vector<std::string>& args);
 int contacts_command(const std::vector<std::string>& args);
 int fit_command(const std::vector<std::string>& args);
 int phase_command(const std::vector<std::string>& args);
+int hessian_command(const std::vector<std::string>& args);
 
 }  // namespace jammap::analysis

@@ -18,6 +18,7 @@ constexpr const char* kUsage =
     "  contacts RUN.h5 [--snapshot K]  Z, rattlers, forces, fabric, percolation\n"
     "  fit TABLE.csv --law residual_strain|jam_time   nonlinear least squares (GSL)\n"
     "  phase RUNS... | --list FILE   regime probabilities and transition lines\n"
+    "  hessian RUN.h5 [--snapshot K] [--modes N] [--coulomb keep|drop|both]  stiffness spectrum\n"
     "  --version                version and git revision\n"
     "see docs/analysis.md\n";
 
@@ -38,6 +39,7 @@ int main(int argc, char** argv) {
     if (command == "contacts") return contacts_command(args);
     if (command == "fit") return fit_command(args);
     if (command == "phase") return phase_command(args);
+    if (command == "hessian") return hessian_command(args);
     if (command == "--version") {
       std::cout << "jamana " << jammap::jammap_version() << " (" << jammap::jammap_git_revision() << ")\n";
       return 0;

@@ -174,6 +174,11 @@ RunParameters read_run_parameters(const std::string& path) {
   return p;
 }
 
+nlohmann::json read_scene(const std::string& path) {
+  const RunFileReader in(path);
+  return in.json_attribute("/parameters", "scene");
+}
+
 PlateSeries read_plate_series(const std::string& path) {
   const RunFileReader in(path);
   PlateSeries s;

@@ -39,6 +39,8 @@ struct ContactNetwork {
 };
 
 RunParameters read_run_parameters(const std::string& path);
+// The effective scene stored in /parameters (JSON), for analyses that need more of it.
+nlohmann::json read_scene(const std::string& path);
 PlateSeries read_plate_series(const std::string& path);
 // Snapshot `index` (counted from 0; negative counts from the end, -1 = last).
 // The run parameters as stored in every analysis output.
