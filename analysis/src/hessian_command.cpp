@@ -2,6 +2,7 @@
 //                       [--zero-tolerance T] [--coulomb-tolerance T] [--rattler-min-contacts N]
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "command_line.h"
@@ -74,11 +75,18 @@ int hessian_command(const std::vector<std::string>& args) {
   human << path << " snapshot " << net.snapshot << " (t = " << net.state.time << "): " << sn.dof << " dof, "
         << sn.contacts.size() << " contacts (" << sn.at_coulomb_limit << " at the Coulomb limit), " << sn.rattlers
         << " rattlers removed\n";
+  std::optional<nlohmann::json> previous;  // without contacts at the limit, keep = drop
   for (const CoulombTreatment t : {CoulombTreatment::keep, CoulombTreatment::drop}) {
     const char* name = t == CoulombTreatment::keep ? "keep" : "drop";
     if (coulomb != "both" && coulomb != name) continue;
     const Eigen::SparseMatrix<double> k = stiffness_matrix(sn, law, t);
     Spectrum s;
+    if (previous && sn.at_coulomb_limit == 0) {
+      treatments.push_back(*previous);
+      treatments.back()["coulomb"] = name;
+      human << "  coulomb " << name << ": the same matrix (no contact at the limit)\n";
+      continue;
+    }
     try {
       s = lowest_modes(k, spectrum);
     } catch (const std::runtime_error& e) {
@@ -87,6 +95,7 @@ int hessian_command(const std::vector<std::string>& args) {
     nlohmann::json j = s.to_json();
     j["coulomb"] = name;
     j["nonzeros"] = k.nonZeros();
+    previous = j;
     treatments.push_back(j);
     human << "  coulomb " << name << ": " << s.negative << " negative, " << s.zero << " zero, " << s.positive
           << " positive (|lambda| <= " << s.tolerance << " is zero); lowest " << (s.lowest.empty() ? 0 : s.lowest[0])
