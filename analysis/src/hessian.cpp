@@ -33,9 +33,9 @@ Matrix3 cross_matrix(const Vector3& a) {
 std::array<std::int64_t, 12> local_dofs(const StiffnessNetwork& net, const StiffnessContact& c) {
   std::array<std::int64_t, 12> idx;
   idx.fill(-1);
-  for (int a = 0; a < 6; ++a) idx[a] = net.first_dof[static_cast<std::size_t>(c.i)] + a;
+  for (int a = 0; a < net.dof_per_grain; ++a) idx[a] = net.first_dof[static_cast<std::size_t>(c.i)] + a;
   if (c.j >= 0) {
-    for (int a = 0; a < 6; ++a) idx[6 + a] = net.first_dof[static_cast<std::size_t>(c.j)] + a;
+    for (int a = 0; a < net.dof_per_grain; ++a) idx[6 + a] = net.first_dof[static_cast<std::size_t>(c.j)] + a;
   } else if (c.j == StiffnessContact::kTop && net.plate_dof >= 0) {
     idx[6] = net.plate_dof;  // the plate moves in x and y; z fixed, no rotation
     idx[7] = net.plate_dof + 1;
@@ -88,11 +88,13 @@ StiffnessNetwork stiffness_network(const StateRecord& state, const std::vector<C
   const Rattlers rattlers = find_rattlers(n, contacts, net.rattler_min_contacts);
   net.rattlers = rattlers.count;
   net.removal_rounds = rattlers.removal_rounds;
+  // Without springs nothing couples to rotations: they are left out, not 3N zero modes.
+  net.dof_per_grain = law.k_t > 0 ? 6 : 3;
   net.first_dof.assign(n, -1);
   for (std::size_t i = 0; i < n; ++i) {
     if (rattlers.is_rattler[i]) continue;
     net.first_dof[i] = static_cast<std::int64_t>(net.dof);
-    net.dof += 6;
+    net.dof += static_cast<std::size_t>(net.dof_per_grain);
   }
   if (!state.top_plate_reference.empty()) {
     net.plate_dof = static_cast<std::int64_t>(net.dof);
@@ -133,7 +135,8 @@ StiffnessNetwork stiffness_network(const StateRecord& state, const std::vector<C
     c.fn = law.k_n * (c.radius_i + c.radius_j - c.distance);
     for (int x = 0; x < 3; ++x) c.ft[x] = sign * r.tangential_force[x];
     const double fn_cap = law.cap_on_total ? vec(r.normal_force).norm() : c.fn;
-    c.at_coulomb_limit = law.mu > 0 && vec(c.ft).norm() >= (1 - settings.coulomb_tolerance) * law.mu * fn_cap;
+    c.coulomb_ratio = law.mu > 0 && fn_cap > 0 ? vec(c.ft).norm() / (law.mu * fn_cap) : 0.0;
+    c.at_coulomb_limit = law.mu > 0 && c.coulomb_ratio >= 1 - settings.coulomb_tolerance;
     if (c.at_coulomb_limit) ++net.at_coulomb_limit;
     net.contacts.push_back(c);
   }
@@ -188,7 +191,9 @@ nlohmann::json Spectrum::to_json() const {
           {"positive", positive},
           {"solver", solver},
           {"counts_from", counts_from},
-          {"lowest_consistent_with_counts", lowest_consistent_with_counts}};
+          {"lowest_consistent_with_counts", lowest_consistent_with_counts},
+          {"shift", shift},
+          {"shift_moves", shift_moves}};
 }
 
 Spectrum lowest_modes(const Eigen::SparseMatrix<double>& k, const SpectrumSettings& settings) {
@@ -229,9 +234,29 @@ Spectrum lowest_modes(const Eigen::SparseMatrix<double>& k, const SpectrumSettin
   }
   out.tolerance = settings.zero_tolerance * out.largest;
 
-  // The lowest modes: shift-invert about a small negative shift, so that K − σI is
-  // not singular when K has zero modes, and the modes nearest zero converge first.
-  const double shift = settings.shift * out.largest;
+  // Counts over the whole spectrum by Sylvester's law of inertia: the negative
+  // pivots of LDLᵀ(K − tI) are the eigenvalues below t.
+  const std::size_t below_minus = count_negative_pivots(k, -out.tolerance);
+  const std::size_t below_plus = count_negative_pivots(k, out.tolerance);
+  out.negative = below_minus;
+  out.zero = below_plus - below_minus;
+  out.positive = static_cast<std::size_t>(n) - below_plus;
+  out.counts_from = "inertia of LDLT(K -+ tolerance I)";
+
+  // The lowest modes: shift-invert Lanczos about a shift below the whole spectrum, so
+  // that the eigenvalues nearest the shift are the lowest ones. Without negative
+  // modes a small negative shift does (K − σI is then regular even with zero modes);
+  // with some, the shift moves down by factors of 10 until the inertia says that no
+  // eigenvalue lies below it.
+  double shift = settings.shift * out.largest;
+  out.shift_moves = 0;
+  if (out.negative > 0) {
+    while (count_negative_pivots(k, shift) > 0 && shift > -10 * out.largest) {
+      shift *= 10;
+      ++out.shift_moves;
+    }
+  }
+  out.shift = shift;
   Spectra::SparseSymShiftSolve<double> op(k);
   const Eigen::Index ncv = std::min<Eigen::Index>(n, std::max<Eigen::Index>(2 * modes + 1, 40));
   Spectra::SymEigsShiftSolver<Spectra::SparseSymShiftSolve<double>> eigs(op, modes, ncv, shift);
@@ -241,17 +266,7 @@ Spectrum lowest_modes(const Eigen::SparseMatrix<double>& k, const SpectrumSettin
   const Eigen::VectorXd values = eigs.eigenvalues();
   out.lowest.assign(values.data(), values.data() + values.size());
   std::sort(out.lowest.begin(), out.lowest.end());
-  out.solver = "Spectra SymEigsShiftSolver (shift-invert Lanczos, shift " + std::to_string(settings.shift) +
-               " lambda_max)";
-
-  // Counts over the whole spectrum by Sylvester's law of inertia: the negative
-  // pivots of LDLᵀ(K − tI) are the eigenvalues below t.
-  const std::size_t below_minus = count_negative_pivots(k, -out.tolerance);
-  const std::size_t below_plus = count_negative_pivots(k, out.tolerance);
-  out.negative = below_minus;
-  out.zero = below_plus - below_minus;
-  out.positive = static_cast<std::size_t>(n) - below_plus;
-  out.counts_from = "inertia of LDLT(K -+ tolerance I)";
+  out.solver = "Spectra SymEigsShiftSolver (shift-invert Lanczos)";
   std::size_t found_negative = 0, found_zero = 0;
   bool found_positive = false;
   for (const double v : out.lowest) {

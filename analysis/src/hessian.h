@@ -1,8 +1,8 @@
 // The stiffness matrix (Hessian) of a jammed state with rotations and tangential
 // springs, after Somfai et al. (PRE 75, 020301, 2007); physics.md §6.3.
 //
-// Degrees of freedom: 3 translations and 3 rotations per grain that is not a rattler,
-// then the top plate's x and y (it moves rigidly at fixed height). The bottom plate is
+// Degrees of freedom: 3 translations and 3 rotations per grain that is not a rattler
+// (translations only without tangential springs), then the top plate's x and y (it moves rigidly at fixed height). The bottom plate is
 // fixed. Per contact, with Δu = Δx_i − Δx_j, n from j to i, d the centre distance,
 // P = 1 − n nᵀ and lever arms R_i, R_j (the engine's: radii at contact distance),
 //
@@ -50,12 +50,14 @@ struct StiffnessContact {
   double fn = 0;               // elastic normal force k_n δ
   std::array<double, 3> ft{};  // tangential force on i, as recorded
   double radius_i = 0.5, radius_j = 0.5;
+  double coulomb_ratio = 0;  // |F_t| / (μ F_n), F_n as the engine caps it; 0 without friction
   bool at_coulomb_limit = false;
 };
 
 // The contact network reduced to the degrees of freedom of the matrix.
 struct StiffnessNetwork {
-  std::vector<std::int64_t> first_dof;  // per grain: its first dof (x, y, z, θx, θy, θz), −1 for a rattler
+  int dof_per_grain = 6;                 // 3 translations + 3 rotations; 3 when k_t = 0 (no rotations)
+  std::vector<std::int64_t> first_dof;  // per grain: its first dof (x, y, z[, θx, θy, θz]), −1 for a rattler
   std::int64_t plate_dof = -1;          // the top plate's x (y follows), −1 without a top plate
   std::size_t dof = 0;
   std::vector<StiffnessContact> contacts;  // those between non-rattlers (and plates)
@@ -91,8 +93,12 @@ struct Spectrum {
   double tolerance = 0;        // absolute: zero_tolerance · λ_max
   std::size_t negative = 0, zero = 0, positive = 0;
   std::string solver, counts_from;
-  // Lanczos only: the negative/zero counts among `lowest` agree with the inertia.
+  // Lanczos only: the negative/zero counts among `lowest` agree with the inertia. A
+  // degenerate cluster (many exact zero modes) can be resolved only partly by Lanczos;
+  // then this is false and `lowest` skips members of the cluster.
   bool lowest_consistent_with_counts = true;
+  double shift = 0;     // absolute shift of the shift-invert (Lanczos only)
+  int shift_moves = 0;  // times the shift was moved down past negative eigenvalues
   nlohmann::json to_json() const;
 };
 

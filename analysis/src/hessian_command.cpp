@@ -1,5 +1,7 @@
 // jamana hessian RUN.h5 [--snapshot K] [--modes N] [--coulomb keep|drop|both] [--solver lanczos|dense]
 //                       [--zero-tolerance T] [--coulomb-tolerance T] [--rattler-min-contacts N]
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <optional>
@@ -121,6 +123,15 @@ int hessian_command(const std::vector<std::string>& args) {
   out["contacts_listed"] = net.contacts.size();
   out["contacts_used"] = sn.contacts.size();
   out["contacts_at_coulomb_limit"] = sn.at_coulomb_limit;
+  // How close the others are: a relaxed state keeps contacts that slid just inside the cone.
+  double max_ratio = 0;
+  std::array<std::size_t, 3> near{};
+  const std::array<double, 3> levels{0.9, 0.99, 0.999};
+  for (const StiffnessContact& c : sn.contacts) {
+    max_ratio = std::max(max_ratio, c.coulomb_ratio);
+    for (std::size_t l = 0; l < levels.size(); ++l) near[l] += c.coulomb_ratio >= levels[l];
+  }
+  out["coulomb_ratio"] = {{"max", max_ratio}, {"at_least", levels}, {"contacts", near}};
   out["frame_rotation_norm_ratio"] = kept_norm > 0 ? omitted / kept_norm : 0.0;
   out["treatments"] = treatments;
   out["settings"] = {{"modes", spectrum.modes},
