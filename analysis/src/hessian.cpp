@@ -1,11 +1,12 @@
 #include "hessian.h"
 
-#include <Eigen/Dense>
-#include <Eigen/SparseCholesky>
 #include <Spectra/MatOp/SparseSymMatProd.h>
 #include <Spectra/MatOp/SparseSymShiftSolve.h>
 #include <Spectra/SymEigsShiftSolver.h>
 #include <Spectra/SymEigsSolver.h>
+
+#include <Eigen/Dense>
+#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -229,7 +230,8 @@ Spectrum lowest_modes(const Eigen::SparseMatrix<double>& k, const SpectrumSettin
     Spectra::SymEigsSolver<Spectra::SparseSymMatProd<double>> eigs(op, 1, std::min<Eigen::Index>(n, 20));
     eigs.init();
     eigs.compute(Spectra::SortRule::LargestMagn, 1000, 1e-8);
-    if (eigs.info() != Spectra::CompInfo::Successful) throw std::runtime_error("Lanczos for the largest eigenvalue did not converge");
+    if (eigs.info() != Spectra::CompInfo::Successful)
+      throw std::runtime_error("Lanczos for the largest eigenvalue did not converge");
     out.largest = std::abs(eigs.eigenvalues()[0]);
   }
   out.tolerance = settings.zero_tolerance * out.largest;
@@ -277,9 +279,8 @@ Spectrum lowest_modes(const Eigen::SparseMatrix<double>& k, const SpectrumSettin
     else
       found_positive = true;
   }
-  out.lowest_consistent_with_counts =
-      found_negative <= out.negative && found_zero <= out.zero &&
-      (!found_positive || (found_negative == out.negative && found_zero == out.zero));
+  out.lowest_consistent_with_counts = found_negative <= out.negative && found_zero <= out.zero &&
+                                      (!found_positive || (found_negative == out.negative && found_zero == out.zero));
   return out;
 }
 

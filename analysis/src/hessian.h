@@ -2,9 +2,9 @@
 // springs, after Somfai et al. (PRE 75, 020301, 2007); physics.md §6.3.
 //
 // Degrees of freedom: 3 translations and 3 rotations per grain that is not a rattler
-// (translations only without tangential springs), then the top plate's x and y (it moves rigidly at fixed height). The bottom plate is
-// fixed. Per contact, with Δu = Δx_i − Δx_j, n from j to i, d the centre distance,
-// P = 1 − n nᵀ and lever arms R_i, R_j (the engine's: radii at contact distance),
+// (translations only without tangential springs), then the top plate's x and y (it moves rigidly at fixed height). The
+// bottom plate is fixed. Per contact, with Δu = Δx_i − Δx_j, n from j to i, d the centre distance, P = 1 − n nᵀ and
+// lever arms R_i, R_j (the engine's: radii at contact distance),
 //
 //   E_c = ½ k_n (n·Δu)² − ½ (f_n/d) |PΔu|² + ½ k_t |s|²,   s = PΔu − (R_i θ_i + R_j θ_j) × n,
 //
@@ -56,7 +56,7 @@ struct StiffnessContact {
 
 // The contact network reduced to the degrees of freedom of the matrix.
 struct StiffnessNetwork {
-  int dof_per_grain = 6;                 // 3 translations + 3 rotations; 3 when k_t = 0 (no rotations)
+  int dof_per_grain = 6;                // 3 translations + 3 rotations; 3 when k_t = 0 (no rotations)
   std::vector<std::int64_t> first_dof;  // per grain: its first dof (x, y, z[, θx, θy, θz]), −1 for a rattler
   std::int64_t plate_dof = -1;          // the top plate's x (y follows), −1 without a top plate
   std::size_t dof = 0;
@@ -81,10 +81,10 @@ Eigen::SparseMatrix<double> stiffness_matrix(const StiffnessNetwork& net, const 
 Eigen::SparseMatrix<double> tangential_frame_rotation(const StiffnessNetwork& net);
 
 struct SpectrumSettings {
-  int modes = 20;                      // lowest eigenvalues to report
-  double zero_tolerance = 1e-10;       // |λ| ≤ tol·λ_max is a zero mode
-  double shift = -1e-6;                // shift-invert shift, relative to λ_max
-  bool dense = false;                  // all eigenvalues by a dense solver instead of Lanczos
+  int modes = 20;                 // lowest eigenvalues to report
+  double zero_tolerance = 1e-10;  // |λ| ≤ tol·λ_max is a zero mode
+  double shift = -1e-6;           // shift-invert shift, relative to λ_max
+  bool dense = false;             // all eigenvalues by a dense solver instead of Lanczos
 };
 
 struct Spectrum {

@@ -71,7 +71,8 @@ int hessian_command(const std::vector<std::string>& args) {
 
   const auto start = std::chrono::steady_clock::now();
   const StiffnessNetwork sn = stiffness_network(net.state, net.contacts, law, settings);
-  if (sn.dof == 0) throw InputError(path + ": snapshot " + std::to_string(net.snapshot) + ": no grain is held (all rattlers)");
+  if (sn.dof == 0)
+    throw InputError(path + ": snapshot " + std::to_string(net.snapshot) + ": no grain is held (all rattlers)");
   nlohmann::json treatments = nlohmann::json::array();
   std::ostringstream human;
   human << path << " snapshot " << net.snapshot << " (t = " << net.state.time << "): " << sn.dof << " dof, "

@@ -78,8 +78,8 @@ TEST(Hessian, TwoSpheresHaveTheAnalyticEigenvalues) {
   const StiffnessNetwork net = stiffness_network(pair.state, pair.contacts, law, settings);
   ASSERT_EQ(net.dof, 12u);
   EXPECT_EQ(net.at_coulomb_limit, 0u);
-  std::vector<double> expected = {trace - root, trace - root, 0, 0, 0, 0, 0, 0, 0,
-                                  2 * law.k_n, trace + root, trace + root};
+  std::vector<double> expected = {trace - root, trace - root, 0,           0, 0, 0, 0, 0, 0,
+                                  2 * law.k_n,  trace + root, trace + root};
   std::sort(expected.begin(), expected.end());
   for (const CoulombTreatment t : {CoulombTreatment::keep, CoulombTreatment::drop}) {
     const std::vector<double> got = dense_eigenvalues(stiffness_matrix(net, law, t));
@@ -136,8 +136,8 @@ TEST(Hessian, GrainBetweenPlateSpheresCouplesToThePlate) {
   EXPECT_NEAR(rolling.dot(k * rolling), -2 * f_over_d, 1e-9 * law.k_n);
   const std::vector<double> ev = dense_eigenvalues(stiffness_matrix(net, law, CoulombTreatment::keep));
   EXPECT_LT(ev[0], 0);
-  EXPECT_LT(ev[1], 0);                   // x and y
-  EXPECT_GE(ev[0], -3 * f_over_d);  // the geometric terms alone give at least −2.62 f/d
+  EXPECT_LT(ev[1], 0);                    // x and y
+  EXPECT_GE(ev[0], -3 * f_over_d);        // the geometric terms alone give at least −2.62 f/d
   EXPECT_NEAR(ev[2], 0, 1e-9 * law.k_n);  // the twist
   EXPECT_GT(ev[3], 1e-3 * law.k_n);
 }
@@ -207,11 +207,10 @@ Eigen::VectorXd engine_forces(const Law& law, const FrictionalPacking& p, const 
   add_pair_forces<Partner::grain, false>(law, lists.grain_grain, 0, lists.grain_grain.pairs.size(), position.data(), k,
                                          gg, 1.0, force.data(), torque.data(), on_partner[0], nullptr);
   add_pair_forces<Partner::fixed_plate, false>(law, lists.grain_bottom, 0, lists.grain_bottom.pairs.size(),
-                                               position.data(), k, gp, 1.0, force.data(), torque.data(),
-                                               on_partner[1], nullptr);
-  add_pair_forces<Partner::moving_plate, false>(law, lists.grain_top, 0, lists.grain_top.pairs.size(),
-                                                position.data(), k, gp, 1.0, force.data(), torque.data(),
-                                                on_partner[2], nullptr);
+                                               position.data(), k, gp, 1.0, force.data(), torque.data(), on_partner[1],
+                                               nullptr);
+  add_pair_forces<Partner::moving_plate, false>(law, lists.grain_top, 0, lists.grain_top.pairs.size(), position.data(),
+                                                k, gp, 1.0, force.data(), torque.data(), on_partner[2], nullptr);
   Eigen::VectorXd out = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(net.dof));
   for (std::size_t g = 0; g < s.n_grains; ++g) {
     const std::int64_t f = net.first_dof[g];
@@ -277,17 +276,18 @@ TEST(Hessian, MatchesFiniteDifferencesOfTheEngineForces) {
   const Eigen::MatrixXd engine = energy + Eigen::MatrixXd(tangential_frame_rotation(net));
   const double scale = max_abs(engine);
   for (const bool rescale : {false, true}) {
-    const Eigen::MatrixXd fd = rescale
-                                   ? finite_difference_stiffness(static_law<SpringRotation::project_rescale>(p.spec), p, net, h)
-                                   : finite_difference_stiffness(static_law<SpringRotation::project>(p.spec), p, net, h);
+    const Eigen::MatrixXd fd =
+        rescale ? finite_difference_stiffness(static_law<SpringRotation::project_rescale>(p.spec), p, net, h)
+                : finite_difference_stiffness(static_law<SpringRotation::project>(p.spec), p, net, h);
     // The engine's linear response is the energy's Hessian plus the frame-rotation terms.
     EXPECT_LT(max_abs(fd - engine) / scale, 1e-6) << "rescale " << rescale;
     // ... and the comparison resolves those terms: without them it is far off.
     EXPECT_GT(max_abs(fd - energy), 100 * max_abs(fd - engine)) << "rescale " << rescale;
-    std::printf("FD: %zu dof, %zu contacts, min overlap %.3g, max |F_t|/max f_n %.3g, rel. error %.3g, "
-                "without frame rotation %.3g\n",
-                net.dof, net.contacts.size(), min_overlap, max_ft / max_fn, max_abs(fd - engine) / scale,
-                max_abs(fd - energy) / scale);
+    std::printf(
+        "FD: %zu dof, %zu contacts, min overlap %.3g, max |F_t|/max f_n %.3g, rel. error %.3g, "
+        "without frame rotation %.3g\n",
+        net.dof, net.contacts.size(), min_overlap, max_ft / max_fn, max_abs(fd - engine) / scale,
+        max_abs(fd - energy) / scale);
   }
   // The symmetric part: K itself is symmetric, the engine's response is not.
   EXPECT_LT(max_abs(energy - energy.transpose()), 1e-12 * scale);
@@ -331,11 +331,11 @@ TEST(Hessian, JammedPackingSpectraAgreesWithDenseAndKeepHasNoUnstableMode) {
       // Both solvers resolve eigenvalues to ~1e-13 λ_max; 1e-10 λ_max is the zero tolerance.
       EXPECT_NEAR(a.lowest[m], b.lowest[m], 1e-11 * b.largest) << m;
     }
-    std::printf("%s: %zu dof, %zu contacts (%zu at the limit), %zu rattlers; %zu negative, %zu zero, %zu positive; "
-                "lowest %.4g %.4g %.4g, tol %.3g, KE %.3g\n",
-                t == CoulombTreatment::keep ? "keep" : "drop", net.dof, net.contacts.size(), net.at_coulomb_limit,
-                net.rattlers, b.negative, b.zero, b.positive, b.lowest[0], b.lowest[1], b.lowest[2], b.tolerance,
-                p.kinetic_energy);
+    std::printf(
+        "%s: %zu dof, %zu contacts (%zu at the limit), %zu rattlers; %zu negative, %zu zero, %zu positive; "
+        "lowest %.4g %.4g %.4g, tol %.3g, KE %.3g\n",
+        t == CoulombTreatment::keep ? "keep" : "drop", net.dof, net.contacts.size(), net.at_coulomb_limit, net.rattlers,
+        b.negative, b.zero, b.positive, b.lowest[0], b.lowest[1], b.lowest[2], b.tolerance, p.kinetic_energy);
     if (t == CoulombTreatment::keep) {
       EXPECT_EQ(b.negative, 0u);
     }
