@@ -16,5 +16,6 @@ int response_command(const std::vector<std::string>& args);
 int cycle_command(const std::vector<std::string>& args);
 int early_stop_command(const std::vector<std::string>& args);
 int collision_command(const std::vector<std::string>& args);
+int hessian_command(const std::vector<std::string>& args);
 
 }  // namespace jammap::analysis

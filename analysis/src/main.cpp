@@ -22,6 +22,7 @@ constexpr const char* kUsage =
     "  cycle RUN.h5             stress cycle: strain curve, residual strain\n"
     "  early-stop RUN.h5        where an early-stop rule would end a full run, and what it changes\n"
     "  collision RUN.h5         restitution and energy of binary collisions (accuracy study)\n"
+    "  hessian RUN.h5 [--snapshot K] [--modes N] [--coulomb keep|drop|both]  stiffness spectrum\n"
     "  --version                version and git revision\n"
     "see docs/analysis.md\n";
 
@@ -46,6 +47,7 @@ int main(int argc, char** argv) {
     if (command == "cycle") return cycle_command(args);
     if (command == "early-stop") return early_stop_command(args);
     if (command == "collision") return collision_command(args);
+    if (command == "hessian") return hessian_command(args);
     if (command == "--version") {
       std::cout << "jamana " << jammap::jammap_version() << " (" << jammap::jammap_git_revision() << ")\n";
       return 0;
