@@ -285,19 +285,6 @@ rule acc_phase_until:
         "{JAMANA:q} classify {input} {params.flags} --until {wildcards.value} -o {output} > {log} 2>&1"
 
 
-rule acc_early_stop:
-    input:
-        f"{WORK}/runs/{{fid}}/{RUN_PATTERN}.h5",
-    output:
-        f"{ACC}/early_stop/{{fid}}/{RUN_PATTERN}.json",
-    params:
-        flags=flags("classify"),
-    log:
-        f"{ACC}/logs/early_stop/{{fid}}/{RUN_PATTERN}.log",
-    shell:
-        "{JAMANA:q} early-stop {input} {params.flags} -o {output} > {log} 2>&1"
-
-
 def _phase_classified(knob, value):
     if knob == "t_max":
         return [f"{ACC}/phase/t_max~{value}/{FID}/{p}.classify.json" for p in RUNS.instance_patterns]
@@ -346,7 +333,7 @@ ACC_INPUTS = {
                                | set(_phase_classified("reference", "0"))),
     "phase_runs": sorted({phase_run_file(k, v, p) for k, v in knob_settings("phase")
                           for p in RUNS.instance_patterns}),
-    "early_stop": [f"{ACC}/early_stop/{FID}/{p}.json" for p in RUNS.instance_patterns],
+    "early_stop": run_files("early_stop", "json"),
 }
 
 

@@ -1,0 +1,41 @@
+"""tables/early_stop.{csv,md}: the early-stop rule judged on every run of the sweep
+(jamana early-stop): stop time, simulated time saved, regime and t_jam with and without."""
+import os
+import sys
+
+import pandas as pd
+
+sys.path.insert(0, os.path.dirname(__file__))
+from jammap_tables import atomic_write, load_json, params_of, provenance_lines  # noqa: E402
+
+sm = snakemake  # noqa: F821
+sys.stderr = open(sm.log[0], "w")
+
+rows = []
+for path in sm.input.runs:
+    e = load_json(path)
+    rows.append({**params_of(path), "regime_full": e["full"]["regime"], "regime_stopped": e["stopped"]["regime"],
+                 "same_regime": e["same_regime"], "stop_time": e["stop_time"], "run_until": e["run_until"],
+                 "saved_time": e["saved_time"], "t_jam_full": e["full"]["t_jam"],
+                 "delta_t_jam": e["delta_t_jam"], "delta_slip_strain": e["delta_slip_strain"]})
+df = pd.DataFrame(rows).sort_values(["mu", "sigma", "phi", "seed"]).reset_index(drop=True)
+for c in ("delta_t_jam", "delta_slip_strain", "stop_time", "t_jam_full"):
+    df[c] = pd.to_numeric(df[c])
+prov = load_json(sm.input.provenance)
+saved, total = df["saved_time"].sum(), df["run_until"].sum()
+changed = int((~df["same_regime"]).sum())
+stopped = int(df["stop_time"].notna().sum())
+summary = (f"rule displacement (band 1e-2 D, 10 tau, classify's arrest test): {stopped} of {len(df)} runs would "
+           f"stop early; {saved:.0f} of {total:.0f} tau simulated time saved ({100 * saved / total:.0f} %); "
+           f"{changed} classifications changed; max |delta t_jam| {df['delta_t_jam'].abs().max():.3g} tau; "
+           f"max |delta slip strain| {df['delta_slip_strain'].abs().max():.3g}")
+if sm.params.early:
+    summary += " -- NOTE: this sweep ran with stop.early, so its runs are already stopped and nothing is left to save"
+header = provenance_lines(prov) + [summary]
+atomic_write(sm.output.csv, "".join(f"# {h}\n" for h in header) + df.to_csv(index=False))
+by_regime = df.groupby("regime_full").agg(runs=("saved_time", "size"), stopped=("stop_time", "count"),
+                                          saved_tau=("saved_time", "sum"), changed=("same_regime", lambda s: int((~s).sum())))
+md = ["# Early stop judged on the sweep", ""] + [f"- {h}" for h in header] + ["", "| regime (full run) | runs | "
+      "would stop early | τ saved | classifications changed |", "|---|---|---|---|---|"]
+md += [f"| {k} | {r.runs} | {r.stopped} | {r.saved_tau:.0f} | {r.changed} |" for k, r in by_regime.iterrows()]
+atomic_write(sm.output.md, "\n".join(md) + "\n")
