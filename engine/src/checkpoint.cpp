@@ -135,6 +135,7 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
       w.vectors("/system/force", s.force);
       w.vectors("/system/torque", s.torque);
       w.vectors("/system/top_reference", s.top_reference);
+      w.values("/system/grain_id", s.grain_id);
       w.scalar<double>("/system/top_mass", s.top.mass);
       w.values<std::int64_t>("/system/top_image", {s.top.motion.image[0], s.top.motion.image[1]});
       w.values<double>("/system/top_motion", {s.top.motion.frac[0], s.top.motion.frac[1], s.top.motion.velocity[0],
@@ -193,9 +194,20 @@ Checkpoint read_checkpoint(const std::string& path) {
     s.torque = r.vectors("/system/torque");
     s.top_reference = r.vectors("/system/top_reference");
     const std::size_t n = s.n_grains;
+    // Memory order of the grains (absent in checkpoints from before reordering: identity).
+    if (in.has("/system/grain_id")) {
+      s.grain_id = r.values<std::uint32_t>("/system/grain_id");
+      std::vector<bool> seen(n, false);
+      for (std::uint32_t id : s.grain_id) {
+        if (id >= n || seen[id]) throw Failure("/system/grain_id is not a permutation of the grains");
+        seen[id] = true;
+      }
+    } else {
+      for (std::size_t k = 0; k < n; ++k) s.grain_id.push_back(static_cast<std::uint32_t>(k));
+    }
     if (s.position.size() != s.n_particles() || s.image.size() != n || s.velocity.size() != n ||
         s.angular_velocity.size() != n || s.force.size() != n || s.torque.size() != n ||
-        s.top_reference.size() != s.n_top)
+        s.top_reference.size() != s.n_top || s.grain_id.size() != n)
       throw Failure("particle arrays do not match /system/counts");
     s.top.mass = r.scalar<double>("/system/top_mass");
     const auto top_image = r.values<std::int64_t>("/system/top_image");

@@ -1,8 +1,8 @@
 // Checkpoints: everything a run needs to continue bit for bit, in one HDF5 file
 // (`<output stem>.state.h5`) written under a temporary name and renamed.
 //
-// A checkpoint holds the simulation state (positions as the neighbour lists see
-// them, velocities, angular velocities, forces and torques of the last step, the top
+// A checkpoint holds the simulation state in memory order (positions as the
+// neighbour lists see them, the original id of each stored grain, velocities, angular velocities, forces and torques of the last step, the top
 // plate's motion and force, every pair of the Verlet lists with its periodic shift
 // and tangential spring, the builder's reference positions), the run loop's own
 // state, the effective scene and the run's origin, and a byte image of the run file

@@ -35,6 +35,14 @@ std::int64_t steps_for(double interval, double dt) { return std::max<std::int64_
 
 bool finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
+bool all_finite(const System& s) {
+  bool ok = true;
+  for (std::size_t i = 0; i < s.n_grains; ++i)
+    ok &= finite(s.position[i]) & finite(s.velocity[i]) & finite(s.angular_velocity[i]) & finite(s.force[i]);
+  for (double v : s.top.motion.velocity) ok &= std::isfinite(v);
+  return ok;
+}
+
 // Finds the first non-finite quantity, so the error says where the run broke.
 void check_finite(const System& s, std::int64_t step) {
   auto fail = [&](std::size_t i, const char* what) {
@@ -57,7 +65,7 @@ double scene_time_step(const Scene& scene) {
 }
 
 nlohmann::json timing_json(Simulation& sim, double wall, std::int64_t steps) {
-  const double particles = static_cast<double>(sim.system().n_particles());
+  const double particles = static_cast<double>(sim.stored_system().n_particles());
   return {{"wall_seconds", wall},
           {"steps", steps},
           {"steps_per_second", static_cast<double>(steps) / wall},
@@ -222,7 +230,7 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
     writer.append_series(simulation->series_row());
     std::vector<ContactRecord> initial_contacts;
     simulation->measure(&initial_contacts);
-    writer.append_snapshot(simulation->system().to_record(0, 0.0), initial_contacts);
+    writer.append_snapshot(simulation->stored_system().to_record(0, 0.0), initial_contacts);
   }
   Simulation& sim = *simulation;
 
@@ -249,13 +257,14 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
     const bool series = k % series_every == 0 || last;
     const bool snapshot = (snapshot_every > 0 && k % snapshot_every == 0) || last;
     contacts.clear();
-    if (k == fault_step && sim.system().n_grains > 0) sim.mutable_system().velocity[0].x = NAN;
+    if (k == fault_step && sim.stored_system().n_grains > 0) sim.mutable_system().velocity[sim.memory_index(0)].x = NAN;
     sim.step(series, snapshot ? &contacts : nullptr);
     progress_line.update(sim.time(), k - first_step + 1);
     if (series || snapshot) {
       {
         StageProfile::Scope timer(sim.profile(), Stage::observe);
-        check_finite(sim.system(), k);
+        // Scan in memory order; name the first culprit in original ids.
+        if (!all_finite(sim.stored_system())) check_finite(sim.system(), k);
       }
       StageProfile::Scope timer(sim.profile(), Stage::write);
       const SeriesRow row = sim.series_row();
@@ -268,7 +277,7 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
         contacts.clear();
         sim.step(true, &contacts);
       }
-      if (snapshot || jammed) writer.append_snapshot(sim.system().to_record(sim.step_count(), sim.time()), contacts);
+      if (snapshot || jammed) writer.append_snapshot(sim.stored_system().to_record(sim.step_count(), sim.time()), contacts);
       if (jammed) {
         stop_reason = "early: plate below stop.jam_velocity for stop.jam_duration";
         break;
@@ -281,7 +290,7 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
   }
   nlohmann::json summary = origin;
   summary.erase("resumed_at_step");  // the physics summary is the same whether or not the run was resumed
-  summary["grains"] = sim.system().n_grains;
+  summary["grains"] = sim.stored_system().n_grains;
   summary["steps"] = sim.step_count();
   summary["time"] = sim.time();
   summary["dt"] = dt;

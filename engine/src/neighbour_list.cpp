@@ -23,11 +23,73 @@ void carry_springs_over(const PairList& previous, PairList& next) {
   }
 }
 
-bool NeighbourBuilder::needs_rebuild(const System& s) const {
+void rename_grains(PairList& list, const std::vector<std::uint32_t>& new_index, std::size_t n_grains) {
+  const bool springs = !list.spring.empty();
+  for (std::size_t p = 0; p < list.pairs.size(); ++p) {
+    Pair& pair = list.pairs[p];
+    pair.i = new_index[pair.i];
+    if (pair.j < n_grains) pair.j = new_index[pair.j];
+    if (pair.i > pair.j) {
+      // r_ji = -r_ij: the shift and the spring (displacement of i relative to j) flip.
+      std::swap(pair.i, pair.j);
+      pair.shift_x = -pair.shift_x;
+      pair.shift_y = -pair.shift_y;
+      if (springs) list.spring[p] = -list.spring[p];
+    }
+  }
+  // Counting sort by i (stable), then by j within each i: O(pairs).
+  std::vector<std::uint32_t> start(n_grains + 1, 0);
+  for (const Pair& pair : list.pairs) ++start[pair.i + 1];
+  for (std::size_t k = 0; k < n_grains; ++k) start[k + 1] += start[k];
+  std::vector<std::uint32_t> order(list.pairs.size());
+  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+  for (std::size_t p = 0; p < list.pairs.size(); ++p) order[fill[list.pairs[p].i]++] = static_cast<std::uint32_t>(p);
+  for (std::size_t k = 0; k < n_grains; ++k)
+    std::sort(order.begin() + start[k], order.begin() + start[k + 1],
+              [&](std::uint32_t a, std::uint32_t b) { return list.pairs[a].j < list.pairs[b].j; });
+  std::vector<Pair> pairs(list.pairs.size());
+  std::vector<Vec3> spring(list.spring.size());
+  for (std::size_t p = 0; p < order.size(); ++p) {
+    pairs[p] = list.pairs[order[p]];
+    if (springs) spring[p] = list.spring[order[p]];
+  }
+  list.pairs.swap(pairs);
+  list.spring.swap(spring);
+}
+
+double NeighbourBuilder::max_displacement2(const System& s, std::size_t begin, std::size_t end) const {
   double max2 = norm2(s.top.drift_since_build);
-  for (std::size_t i = 0; i < s.n_grains; ++i) max2 = std::max(max2, norm2(s.position[i] - position_at_build_[i]));
-  const double growth = s.grain_diameter - diameter_at_build_;
-  return 2.0 * std::sqrt(max2) + growth > skin_;
+  for (std::size_t i = begin; i < end; ++i) max2 = std::max(max2, norm2(s.position[i] - position_at_build_[i]));
+  return max2;
+}
+
+bool NeighbourBuilder::needs_rebuild(const System& s) const {
+  return needs_rebuild_for(s, max_displacement2(s, 0, s.n_grains));
+}
+
+void NeighbourBuilder::reorder(System& s) {
+  // Order of the cells: columns (x, y) in row-major order, z fastest inside a column.
+  // The slab is thin in z, so a grain's partners lie within about one row of columns.
+  const std::size_t n = s.n_grains, n_cells = static_cast<std::size_t>(nx_) * ny_ * nz_;
+  auto rank = [&](std::uint32_t c) {
+    const std::uint32_t cx = c % static_cast<std::uint32_t>(nx_), cy = (c / nx_) % ny_, cz = c / (nx_ * ny_);
+    return (cy * static_cast<std::uint32_t>(nx_) + cx) * static_cast<std::uint32_t>(nz_) + cz;
+  };
+  std::vector<std::uint32_t> start(n_cells + 1, 0);
+  for (std::size_t k = 0; k < n; ++k) ++start[rank(particle_cell_[k]) + 1];
+  for (std::size_t c = 0; c < n_cells; ++c) start[c + 1] += start[c];
+  std::vector<std::uint32_t> order(n), new_index(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint32_t to = start[rank(particle_cell_[k])]++;
+    order[to] = static_cast<std::uint32_t>(k);
+    new_index[k] = to;
+  }
+  s.permute_grains(order);
+  if (with_springs_) {
+    rename_grains(previous_.grain_grain, new_index, n);
+    rename_grains(previous_.grain_bottom, new_index, n);
+    rename_grains(previous_.grain_top, new_index, n);
+  }
 }
 
 void NeighbourBuilder::bin_particles(const System& s, double cutoff) {
@@ -120,6 +182,10 @@ void NeighbourBuilder::build(System& s, NeighbourLists& lists) {
   s.wrap_into_box();
   if (with_springs_) std::swap(previous_, lists);
   bin_particles(s, cutoff);
+  if (reorder_every_ > 0 && builds_ % static_cast<std::uint64_t>(reorder_every_) == 0) {
+    reorder(s);
+    bin_particles(s, cutoff);
+  }
   build_list_for(s, cutoff, lists);
   if (with_springs_) {
     carry_springs_over(previous_.grain_grain, lists.grain_grain);

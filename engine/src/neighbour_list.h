@@ -6,8 +6,16 @@
 // springs of the old list are carried over to the new one by a linear merge of the
 // two sorted key sequences: O(pairs), deterministic, no search, no allocation once
 // the capacities have settled.
+//
+// Spatial reordering: every `reorder_every` builds (counting from the first) the
+// builder moves the grains into cell order before listing them, so that the partners
+// of a grain sit near it in memory. The pairs of the previous lists are renamed to the
+// new indices (a pair whose ends swap order has its shift and spring negated, which is
+// exact) and re-sorted by key, so springs carry over as without reordering. Whether a
+// build reorders depends only on the build count, which checkpoints keep.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -42,10 +50,19 @@ struct BuilderState {
 class NeighbourBuilder {
  public:
   // `skin`: extra range beyond contact, D. `with_springs`: keep tangential history.
-  NeighbourBuilder(double skin, bool with_springs) : skin_(skin), with_springs_(with_springs) {}
+  // `reorder_every`: builds between spatial reorderings of the grains (0: never).
+  NeighbourBuilder(double skin, bool with_springs, int reorder_every = 0)
+      : skin_(skin), with_springs_(with_springs), reorder_every_(reorder_every) {}
 
-  // Wraps the system into the box and rebuilds all three lists, carrying springs over.
+  // Wraps the system into the box, reorders the grains if this build is due to, and
+  // rebuilds all three lists, carrying springs over.
   void build(System& system, NeighbourLists& lists);
+  // Largest squared displacement since the build of the grains [begin, end), with
+  // the top plate's drift (for threads that check their own grains).
+  double max_displacement2(const System& system, std::size_t begin, std::size_t end) const;
+  bool needs_rebuild_for(const System& system, double max_displacement2) const {
+    return 2.0 * std::sqrt(max_displacement2) + (system.grain_diameter - diameter_at_build_) > skin_;
+  }
   // True once some pair might have come within contact range without being listed:
   // twice the largest displacement since the build, plus any growth of the grains,
   // exceeds the skin.
@@ -62,10 +79,14 @@ class NeighbourBuilder {
 
  private:
   void bin_particles(const System& system, double cutoff);
+  // Moves the grains into cell order (columns in x-y, z fastest) and renames the
+  // previous lists' pairs to match.
+  void reorder(System& system);
   void build_list_for(const System& system, double cutoff, NeighbourLists& lists);
 
   double skin_;
   bool with_springs_;
+  int reorder_every_;
   std::uint64_t builds_ = 0;
   std::vector<Vec3> position_at_build_;
   double diameter_at_build_ = 0;
@@ -81,5 +102,10 @@ class NeighbourBuilder {
 
 // Copy springs of pairs present in both lists (both sorted by key); others start at zero.
 void carry_springs_over(const PairList& previous, PairList& next);
+
+// Renames the grains of `list` (grain k becomes new_index[k]; plate spheres, ids >=
+// n_grains, keep theirs), keeps i < j by swapping ends (negating shift and spring),
+// and re-sorts by key.
+void rename_grains(PairList& list, const std::vector<std::uint32_t>& new_index, std::size_t n_grains);
 
 }  // namespace jammap

@@ -154,7 +154,7 @@ PreparedState prepare_packing(const Scene& scene, int threads) {
   sim.set_grain_diameter(1.0);
   // The top plate is released in x and y for the relaxation, so that a jammed packing
   // starts from zero shear stress: the applied sigma is then the only shear stress.
-  if (scene.plates.enabled && sim.system().n_top > 0) sim.set_top_plate_free(true);
+  if (scene.plates.enabled && sim.stored_system().n_top > 0) sim.set_top_plate_free(true);
   // Relax until the kinetic energy per grain is below ke_tol (checked every 100 steps).
   const double n_grains = static_cast<double>(std::max<std::size_t>(n, 1));
   bool relaxed = sim.kinetic_energy() / n_grains < prep.ke_tol;
@@ -173,7 +173,7 @@ PreparedState prepare_packing(const Scene& scene, int threads) {
   }
 
   PreparedState out;
-  out.state = sim.system().to_record(0, 0.0);
+  out.state = sim.stored_system().to_record(0, 0.0);
   // The run starts from rest; the residual kinetic energy is recorded below.
   for (auto& v : out.state.velocity) v = {0, 0, 0};
   out.state.top.velocity = {0, 0};

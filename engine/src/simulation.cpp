@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 #include <variant>
@@ -16,12 +17,39 @@ bool law_is_frictional(const AnyContactLaw& law) {
   return std::visit([](const auto& l) { return std::decay_t<decltype(l)>::frictional; }, law);
 }
 
+void ensure_grain_ids(System& s) {
+  if (s.grain_id.size() == s.n_grains) return;
+  s.grain_id.resize(s.n_grains);
+  for (std::size_t k = 0; k < s.n_grains; ++k) s.grain_id[k] = static_cast<std::uint32_t>(k);
+}
+
+// Contact records of one list [begin, end) in original ids, i < j, sorted by pair: the
+// order an unreordered run lists them in. Forces act on i, so a swap negates them.
+void records_in_original_ids(std::vector<ContactRecord>& records, std::size_t begin, std::size_t end,
+                             const System& s) {
+  for (std::size_t c = begin; c < end; ++c) {
+    ContactRecord& r = records[c];
+    r.pair[0] = s.grain_id[static_cast<std::size_t>(r.pair[0])];
+    if (static_cast<std::size_t>(r.pair[1]) < s.n_grains) r.pair[1] = s.grain_id[static_cast<std::size_t>(r.pair[1])];
+    if (r.pair[0] > r.pair[1]) {
+      std::swap(r.pair[0], r.pair[1]);
+      for (int a = 0; a < 3; ++a) {
+        r.normal_force[a] = -r.normal_force[a];
+        r.tangential_force[a] = -r.tangential_force[a];
+      }
+    }
+  }
+  std::sort(records.begin() + static_cast<std::ptrdiff_t>(begin), records.begin() + static_cast<std::ptrdiff_t>(end),
+            [](const ContactRecord& a, const ContactRecord& b) { return a.pair < b.pair; });
+}
+
 }  // namespace
 
 Simulation::Simulation(System system, SimulationSettings settings)
     : system_(std::move(system)),
       settings_(std::move(settings)),
-      builder_(settings_.skin, law_is_frictional(settings_.law)) {
+      builder_(settings_.skin, law_is_frictional(settings_.law), settings_.reorder_every) {
+  ensure_grain_ids(system_);
   if (settings_.top_plate_free && system_.n_top > 0 && !(system_.top.mass > 0))
     throw std::invalid_argument("plates.top_mass: expected a top plate of positive mass");
   system_.force.assign(system_.n_grains, Vec3{});
@@ -34,18 +62,44 @@ Simulation::Simulation(System system, SimulationSettings settings)
 Simulation::Simulation(SimulationState state, SimulationSettings settings)
     : system_(std::move(state.system)),
       settings_(std::move(settings)),
-      builder_(settings_.skin, law_is_frictional(settings_.law)),
+      builder_(settings_.skin, law_is_frictional(settings_.law), settings_.reorder_every),
       lists_(std::move(state.lists)),
       step_(state.step),
       time_(static_cast<double>(state.step) * settings_.dt) {
+  ensure_grain_ids(system_);
   builder_.restore(state.builder);
 }
 
+const System& Simulation::system() const {
+  if (!original_system_) original_system_ = system_.in_original_order();
+  return *original_system_;
+}
+
+std::size_t Simulation::memory_index(std::size_t id) const {
+  for (std::size_t k = 0; k < system_.n_grains; ++k)
+    if (system_.grain_id[k] == id) return k;
+  return id;
+}
+
+const NeighbourLists& Simulation::neighbour_lists() const {
+  if (!original_lists_) {
+    NeighbourLists l = lists_;
+    const std::vector<std::uint32_t>& id = system_.grain_id;
+    rename_grains(l.grain_grain, id, system_.n_grains);
+    rename_grains(l.grain_bottom, id, system_.n_grains);
+    rename_grains(l.grain_top, id, system_.n_grains);
+    original_lists_ = std::move(l);
+  }
+  return *original_lists_;
+}
+
 void Simulation::measure(std::vector<ContactRecord>* records) {
+  invalidate_views();
   std::visit([&](const auto& law) { compute_forces(law, 0.0, true, records); }, settings_.law);
 }
 
 void Simulation::step(bool observe, std::vector<ContactRecord>* records) {
+  invalidate_views();
   try {
     std::visit([&](const auto& law) { step_with(law, observe || records, records); }, settings_.law);
   } catch (const NumericalError& e) {
@@ -156,11 +210,14 @@ void Simulation::compute_forces(const Law& law, double slip_dt, bool observe, st
       }
     }
     if (records)
-      for (int l = 0; l < 3; ++l)
+      for (int l = 0; l < 3; ++l) {
+        const std::size_t first = records->size();
         for (int t = 0; t < threads; ++t) {
           const auto& r = scratch_[static_cast<std::size_t>(t)].records[l];
           records->insert(records->end(), r.begin(), r.end());
         }
+        records_in_original_ids(*records, first, records->size(), s);
+      }
 
     if (settings_.drag > 0) {
       const double c = settings_.drag * s.grain_mass;

@@ -13,6 +13,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "contact_law.h"
@@ -29,7 +30,10 @@ struct SimulationSettings {
   double dt = 1e-4;
   double skin = 0.2;
   double drag = 0;             // viscous drag on the grains, 1/tau (preparation only)
-  int threads = 1;             // threads of the pair loop; results depend on it at round-off level
+  int threads = 1;             // threads of the step; results depend on it at round-off level
+  // Neighbour builds between spatial reorderings of the grains (0: never). The
+  // summation order, and so the round-off, depends on it (only).
+  int reorder_every = 4;
   bool top_plate_free = true;  // integrate the top plate; false holds it fixed (infinite mass)
   // Applied shear stress (sigma_zx, sigma_zy) on the top plate at time t; empty = none.
   std::function<std::array<double, 2>(double)> applied_stress;
@@ -44,10 +48,11 @@ struct StepObservation {
   std::array<double, 2> applied_stress{0, 0};
 };
 
-// Everything the next step depends on, bit for bit: what a checkpoint holds.
+// Everything the next step depends on, bit for bit: what a checkpoint holds. In
+// memory order: grains as stored, with their original ids (system.grain_id).
 struct SimulationState {
   System system;         // including forces and torques of the last step
-  NeighbourLists lists;  // pairs with their periodic shifts and springs
+  NeighbourLists lists;  // pairs (memory indices) with their periodic shifts and springs
   BuilderState builder;
   std::int64_t step = 0;
 };
@@ -72,22 +77,39 @@ class Simulation {
   SeriesRow series_row() const;
   const StepObservation& last_observation() const { return observation_; }
 
-  const System& system() const { return system_; }
-  // Direct access for tests and the fault-injection hook of the run loop.
-  System& mutable_system() { return system_; }
+  // The system with grains in original-id order (a copy made when first asked for
+  // after a change; do not hold the reference across steps).
+  const System& system() const;
+  // The system as stored: grains in memory order, system.grain_id their original ids.
+  const System& stored_system() const { return system_; }
+  // Direct access (memory order) for tests and the fault-injection hook of the run loop.
+  System& mutable_system() {
+    invalidate_views();
+    return system_;
+  }
+  // Memory index of the grain with original id `id`.
+  std::size_t memory_index(std::size_t id) const;
   // For preparation: change the grain diameter between steps (inflation).
-  void set_grain_diameter(double d) { system_.grain_diameter = d; }
+  void set_grain_diameter(double d) {
+    invalidate_views();
+    system_.grain_diameter = d;
+  }
   // For preparation: release (or hold) the top plate between steps.
   void set_top_plate_free(bool free) { settings_.top_plate_free = free; }
   const SimulationSettings& settings() const { return settings_; }
   std::int64_t step_count() const { return step_; }
   double time() const { return time_; }
   double kinetic_energy() const;
-  const NeighbourLists& neighbour_lists() const { return lists_; }
+  // The Verlet lists in original ids (a copy, like system()).
+  const NeighbourLists& neighbour_lists() const;
   std::uint64_t neighbour_builds() const { return builder_.builds(); }
   StageProfile& profile() { return profile_; }
 
  private:
+  void invalidate_views() {
+    original_system_.reset();
+    original_lists_.reset();
+  }
   template <class Law>
   void step_with(const Law& law, bool observe, std::vector<ContactRecord>* records);
   template <class Law>
@@ -110,6 +132,8 @@ class Simulation {
   StageProfile profile_;
   std::int64_t step_ = 0;
   double time_ = 0;
+  mutable std::optional<System> original_system_;
+  mutable std::optional<NeighbourLists> original_lists_;
 };
 
 }  // namespace jammap

@@ -50,7 +50,7 @@ void System::place_top_plate() {
 }
 
 void System::wrap_into_box() {
-  for (std::size_t i = 0; i < n_grains; ++i) check_in_reach(position[i], box, i);
+  for (std::size_t i = 0; i < n_grains; ++i) check_in_reach(position[i], box, grain_id.empty() ? i : grain_id[i]);
   for (std::size_t i = 0; i < n_grains; ++i) {
     position[i].x = wrap(position[i].x, box[0], image[i][0]);
     position[i].y = wrap(position[i].y, box[1], image[i][1]);
@@ -77,6 +77,38 @@ void System::move_top_plate(double dt) {
   for (std::size_t k = top_begin(); k < top_begin() + n_top; ++k) position[k] += step;
 }
 
+namespace {
+
+template <class T>
+void gather(std::vector<T>& v, const std::vector<std::uint32_t>& order) {
+  if (v.size() < order.size()) return;
+  std::vector<T> moved(v.size());
+  for (std::size_t k = 0; k < order.size(); ++k) moved[k] = v[order[k]];
+  for (std::size_t k = order.size(); k < v.size(); ++k) moved[k] = v[k];
+  v.swap(moved);
+}
+
+}  // namespace
+
+void System::permute_grains(const std::vector<std::uint32_t>& order) {
+  gather(position, order);  // grains first; plate spheres are copied unchanged
+  gather(image, order);
+  gather(velocity, order);
+  gather(angular_velocity, order);
+  gather(force, order);
+  gather(torque, order);
+  gather(grain_id, order);
+}
+
+System System::in_original_order() const {
+  System s = *this;
+  if (grain_id.size() != n_grains) return s;
+  std::vector<std::uint32_t> order(n_grains);
+  for (std::size_t k = 0; k < n_grains; ++k) order[grain_id[k]] = static_cast<std::uint32_t>(k);
+  s.permute_grains(order);
+  return s;
+}
+
 System System::from_record(const StateRecord& r) {
   System s;
   s.box = r.box;
@@ -91,6 +123,8 @@ System System::from_record(const StateRecord& r) {
   s.angular_velocity.resize(s.n_grains);
   s.force.assign(s.n_grains, Vec3{});
   s.torque.assign(s.n_grains, Vec3{});
+  s.grain_id.resize(s.n_grains);
+  for (std::size_t i = 0; i < s.n_grains; ++i) s.grain_id[i] = static_cast<std::uint32_t>(i);
   for (std::size_t i = 0; i < s.n_grains; ++i) {
     s.position[i] = to_vec(r.position[i]);
     if (i < r.velocity.size()) s.velocity[i] = to_vec(r.velocity[i]);
@@ -110,18 +144,22 @@ StateRecord System::to_record(std::int64_t step, double time) const {
   r.grain_diameter = grain_diameter;
   r.step = step;
   r.time = time;
-  r.position.reserve(n_grains);
-  r.image = image;
-  for (std::size_t i = 0; i < n_grains; ++i) {
+  r.position.resize(n_grains);
+  r.image.resize(n_grains);
+  r.velocity.resize(n_grains);
+  r.angular_velocity.resize(n_grains);
+  for (std::size_t k = 0; k < n_grains; ++k) {
+    // Written in original ids, whatever the memory order.
+    const std::size_t i = grain_id.size() == n_grains ? grain_id[k] : k;
     // Positions in the record are wrapped, whatever the state of the neighbour build.
-    std::array<std::int32_t, 3> img = image[i];
-    Vec3 p = position[i];
+    std::array<std::int32_t, 3> img = image[k];
+    Vec3 p = position[k];
     p.x = wrap(p.x, box[0], img[0]);
     p.y = wrap(p.y, box[1], img[1]);
-    r.position.push_back(to_triple(p));
+    r.position[i] = to_triple(p);
     r.image[i] = img;
-    r.velocity.push_back(to_triple(velocity[i]));
-    r.angular_velocity.push_back(to_triple(angular_velocity[i]));
+    r.velocity[i] = to_triple(velocity[k]);
+    r.angular_velocity[i] = to_triple(angular_velocity[k]);
   }
   for (std::size_t k = 0; k < n_bottom; ++k) r.bottom_plate.push_back(to_triple(position[bottom_begin() + k]));
   for (const auto& t : top_reference) r.top_plate_reference.push_back(to_triple(t));

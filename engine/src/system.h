@@ -4,6 +4,10 @@
 // top-plate spheres. All positions live in one array so a pair kernel reads its
 // partner's position the same way whatever the partner is; velocities, forces and
 // torques exist for grains only (plate spheres move with their plate).
+//
+// Grains are stored in memory order, which the neighbour builder may change
+// (spatial reordering, docs/architecture.md): `grain_id[k]` is the original id of
+// the grain stored at k. Records (`to_record`) are written in original ids.
 #pragma once
 
 #include <array>
@@ -34,6 +38,8 @@ struct System {
   std::vector<std::array<std::int32_t, 3>> image;               // grains: box periods wrapped away
   std::vector<Vec3> velocity, angular_velocity, force, torque;  // grains
 
+  std::vector<std::uint32_t> grain_id;                          // grains: original id of the grain stored here
+
   std::vector<Vec3> top_reference;  // top-plate sphere positions at zero displacement
   TopPlate top;
 
@@ -49,6 +55,12 @@ struct System {
   void wrap_into_box();
   // Advance the top plate's displacement by v dt, keeping the fraction in [0, l).
   void move_top_plate(double dt);
+
+  // Moves the grains into a new memory order: the grain at k becomes the one that
+  // was at order[k]. Plate spheres keep their places.
+  void permute_grains(const std::vector<std::uint32_t>& order);
+  // The same system with the grains in original-id order (grain_id the identity).
+  System in_original_order() const;
 
   static System from_record(const StateRecord& r);
   StateRecord to_record(std::int64_t step, double time) const;
