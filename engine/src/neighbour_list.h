@@ -76,6 +76,7 @@ class NeighbourBuilder {
     builds_ = s.builds;
   }
   double skin() const { return skin_; }
+  const std::vector<Vec3>& position_at_build() const { return position_at_build_; }
 
  private:
   void bin_particles(const System& system, double cutoff);

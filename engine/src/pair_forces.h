@@ -43,12 +43,20 @@ struct Observation {
   std::vector<ContactRecord>* records = nullptr;  // filled when non-null
 };
 
-// Adds the forces of pairs [begin, end) of `list`. Threads call it on disjoint ranges,
-// each with its own force, torque and partner-force accumulators.
+// What a thread owes grains it does not own: the reaction on partner j of one contact.
+struct HaloForce {
+  std::uint32_t j;
+  Vec3 force, torque;
+};
+
+// Adds the forces of pairs [begin, end) of `list`. Threads call it on disjoint ranges
+// of pairs whose i they own (grains below `halo_begin`); a partner grain j >= halo_begin
+// belongs to another thread, and its reaction goes to `halo` instead, in pair order.
 template <Partner P, bool Observe, class Law>
 void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::size_t end,
                      const Vec3* __restrict position, const Kinematics& k, const PairGeometry& g, double slip_dt,
-                     Vec3* __restrict force, Vec3* __restrict torque, Vec3& partner_force, Observation* obs) {
+                     Vec3* __restrict force, Vec3* __restrict torque, Vec3& partner_force, Observation* obs,
+                     std::uint32_t halo_begin, std::vector<HaloForce>* halo) {
   constexpr bool frictional = Law::frictional;
   // Everything loop-invariant in locals: the stores to force[j] could otherwise alias
   // the law and the geometry, and the compiler would reload them every pair.
@@ -115,14 +123,22 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
       f += ft;
       const Vec3 n_x_ft = cross(nrm, ft);
       torque_i -= radius_i * n_x_ft;
-      if constexpr (P == Partner::grain) torque[j] -= radius_j * n_x_ft;
+      if constexpr (P == Partner::grain) {
+        if (j < halo_begin)
+          torque[j] -= radius_j * n_x_ft;
+        else
+          halo->push_back({j, -f, -(radius_j * n_x_ft)});
+      }
+    } else if constexpr (P == Partner::grain) {
+      if (j >= halo_begin) halo->push_back({j, -f, Vec3{}});
     }
 
     force_i += f;
-    if constexpr (P == Partner::grain)
-      force[j] -= f;
-    else
+    if constexpr (P == Partner::grain) {
+      if (j < halo_begin) force[j] -= f;
+    } else {
       on_partner -= f;
+    }
 
     if constexpr (Observe) {
       ++obs->contacts;

@@ -55,6 +55,7 @@ Simulation::Simulation(System system, SimulationSettings settings)
   system_.force.assign(system_.n_grains, Vec3{});
   system_.torque.assign(system_.n_grains, Vec3{});
   builder_.build(system_, lists_);
+  split_among_threads();
   // Forces of the initial state, with no slip: springs advance only during steps.
   std::visit([&](const auto& law) { compute_forces(law, 0.0, true, nullptr); }, settings_.law);
 }
@@ -68,6 +69,7 @@ Simulation::Simulation(SimulationState state, SimulationSettings settings)
       time_(static_cast<double>(state.step) * settings_.dt) {
   ensure_grain_ids(system_);
   builder_.restore(state.builder);
+  split_among_threads();
 }
 
 const System& Simulation::system() const {
@@ -107,14 +109,48 @@ void Simulation::step(bool observe, std::vector<ContactRecord>* records) {
   }
 }
 
+void Simulation::split_among_threads() {
+  // Threads own contiguous ranges of grains (in memory order: slabs of x-y columns),
+  // balanced by their grain-grain pairs; each thread takes the pairs of every list
+  // whose i it owns, and integrates its own grains.
+  const std::size_t threads = static_cast<std::size_t>(std::max(1, settings_.threads));
+  const std::size_t n = system_.n_grains;
+  const auto& gg = lists_.grain_grain.pairs;
+  grain_bound_.assign(threads + 1, n);
+  grain_bound_[0] = 0;
+  for (std::size_t t = 1; t < threads; ++t)
+    grain_bound_[t] = gg.empty() ? n * t / threads : std::max<std::size_t>(grain_bound_[t - 1], gg[gg.size() * t / threads].i);
+  const PairList* lists[3] = {&lists_.grain_grain, &lists_.grain_bottom, &lists_.grain_top};
+  for (int l = 0; l < 3; ++l) {
+    const auto& pairs = lists[l]->pairs;
+    pair_bound_[l].assign(threads + 1, pairs.size());
+    for (std::size_t t = 0; t < threads; ++t)
+      pair_bound_[l][t] = static_cast<std::size_t>(
+          std::lower_bound(pairs.begin(), pairs.end(), grain_bound_[t],
+                           [](const Pair& p, std::size_t i) { return p.i < i; }) -
+          pairs.begin());
+  }
+}
+
+template <class F>
+void Simulation::for_each_thread(F&& f) {
+  const int threads = settings_.threads;
+  if (threads == 1) {
+    f(0, std::size_t{0}, system_.n_grains);
+    return;
+  }
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num();
+    f(t, grain_bound_[static_cast<std::size_t>(t)], grain_bound_[static_cast<std::size_t>(t) + 1]);
+  }
+}
+
 template <class Law>
 void Simulation::compute_forces(const Law& law, double slip_dt, bool observe, std::vector<ContactRecord>* records) {
   System& s = system_;
   {
     StageProfile::Scope timer(profile_, Stage::pair_forces);
-    std::fill(s.force.begin(), s.force.end(), Vec3{});
-    if constexpr (Law::frictional) std::fill(s.torque.begin(), s.torque.end(), Vec3{});
-
     Kinematics k;
     k.velocity = s.velocity.data();
     k.angular_velocity = s.angular_velocity.data();
@@ -127,72 +163,74 @@ void Simulation::compute_forces(const Law& law, double slip_dt, bool observe, st
     const double m_top = settings_.top_plate_free ? m * s.top.mass / (m + s.top.mass) : m;
     const PairGeometry gt{rg + rp, m_top, rg, rp};
 
-    // Each thread takes a contiguous slice of every list and sums into its own
-    // buffers (thread 0 into the system's arrays); the buffers are then added in
-    // thread order. For one thread this is exactly the serial loop; for several the
-    // summation order, and so the round-off, depends on the thread count (only).
+    // Each thread zeroes and sums the forces of its own grains; a reaction on a grain
+    // of a later thread goes to the thread's halo list and is added by the owner after
+    // the loop, in thread order. For one thread this is exactly the serial loop; for
+    // several the summation order, and so the round-off, depends on the thread count
+    // (only).
     const int threads = settings_.threads;
     if (static_cast<int>(scratch_.size()) != threads) scratch_.resize(static_cast<std::size_t>(threads));
     const Vec3* pos = s.position.data();
     PairList* lists[3] = {&lists_.grain_grain, &lists_.grain_bottom, &lists_.grain_top};
-    auto slice = [&](const PairList& list, int t) {
-      const std::size_t n = list.pairs.size();
-      return std::pair<std::size_t, std::size_t>{
-          n * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads),
-          n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(threads)};
-    };
-    auto work = [&](int t, auto observe_tag) {
+    auto work = [&](int t, std::size_t lo, std::size_t hi, auto observe_tag) {
       constexpr bool obs = decltype(observe_tag)::value;
       ThreadScratch& w = scratch_[static_cast<std::size_t>(t)];
       Vec3* force = s.force.data();
       Vec3* torque = s.torque.data();
-      if (t > 0) {
-        w.force.assign(s.n_grains, Vec3{});
-        if constexpr (Law::frictional) w.torque.assign(s.n_grains, Vec3{});
-        force = w.force.data();
-        torque = w.torque.data();
-      }
+      std::fill(force + lo, force + hi, Vec3{});
+      if constexpr (Law::frictional) std::fill(torque + lo, torque + hi, Vec3{});
+      w.halo.clear();
       for (int l = 0; l < 3; ++l) {
         w.observation[l] = Observation{};
         w.records[l].clear();
         w.observation[l].records = records ? &w.records[l] : nullptr;
         w.partner_force[l] = Vec3{};
       }
-      auto [b0, e0] = slice(*lists[0], t);
-      add_pair_forces<Partner::grain, obs>(law, *lists[0], b0, e0, pos, k, gg, slip_dt, force, torque,
-                                           w.partner_force[0], &w.observation[0]);
-      auto [b1, e1] = slice(*lists[1], t);
-      add_pair_forces<Partner::fixed_plate, obs>(law, *lists[1], b1, e1, pos, k, gb, slip_dt, force, torque,
-                                                 w.partner_force[1], &w.observation[1]);
-      auto [b2, e2] = slice(*lists[2], t);
-      add_pair_forces<Partner::moving_plate, obs>(law, *lists[2], b2, e2, pos, k, gt, slip_dt, force, torque,
-                                                  w.partner_force[2], &w.observation[2]);
+      const auto ut = static_cast<std::size_t>(t);
+      const auto halo_begin = static_cast<std::uint32_t>(hi);
+      add_pair_forces<Partner::grain, obs>(law, *lists[0], pair_bound_[0][ut], pair_bound_[0][ut + 1], pos, k, gg,
+                                           slip_dt, force, torque, w.partner_force[0], &w.observation[0], halo_begin,
+                                           &w.halo);
+      add_pair_forces<Partner::fixed_plate, obs>(law, *lists[1], pair_bound_[1][ut], pair_bound_[1][ut + 1], pos, k,
+                                                 gb, slip_dt, force, torque, w.partner_force[1], &w.observation[1],
+                                                 halo_begin, nullptr);
+      add_pair_forces<Partner::moving_plate, obs>(law, *lists[2], pair_bound_[2][ut], pair_bound_[2][ut + 1], pos, k,
+                                                  gt, slip_dt, force, torque, w.partner_force[2], &w.observation[2],
+                                                  halo_begin, nullptr);
     };
-    auto reduce_slice = [&](int t) {
-      const std::size_t n = s.n_grains, lo = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads),
-                        hi = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(threads);
-      for (int u = 1; u < threads; ++u) {
-        const ThreadScratch& w = scratch_[static_cast<std::size_t>(u)];
-        for (std::size_t i = lo; i < hi; ++i) s.force[i] += w.force[i];
-        if constexpr (Law::frictional)
-          for (std::size_t i = lo; i < hi; ++i) s.torque[i] += w.torque[i];
+    auto collect_halo = [&](std::size_t lo, std::size_t hi) {
+      for (const ThreadScratch& w : scratch_)
+        for (const HaloForce& h : w.halo)
+          if (h.j >= lo && h.j < hi) {
+            s.force[h.j] += h.force;
+            if constexpr (Law::frictional) s.torque[h.j] += h.torque;
+          }
+    };
+    auto drag = [&](std::size_t lo, std::size_t hi) {
+      if (settings_.drag > 0) {
+        const double c = settings_.drag * s.grain_mass;
+        for (std::size_t i = lo; i < hi; ++i) s.force[i] -= c * s.velocity[i];
       }
     };
     if (threads == 1) {
       if (observe)
-        work(0, std::true_type{});
+        work(0, 0, s.n_grains, std::true_type{});
       else
-        work(0, std::false_type{});
+        work(0, 0, s.n_grains, std::false_type{});
+      drag(0, s.n_grains);
     } else {
 #pragma omp parallel num_threads(threads)
       {
         const int t = omp_get_thread_num();
+        const std::size_t lo = grain_bound_[static_cast<std::size_t>(t)],
+                          hi = grain_bound_[static_cast<std::size_t>(t) + 1];
         if (observe)
-          work(t, std::true_type{});
+          work(t, lo, hi, std::true_type{});
         else
-          work(t, std::false_type{});
+          work(t, lo, hi, std::false_type{});
 #pragma omp barrier
-        reduce_slice(t);
+        collect_halo(lo, hi);
+        drag(lo, hi);
       }
     }
     // Per-list results, combined in thread order.
@@ -219,10 +257,6 @@ void Simulation::compute_forces(const Law& law, double slip_dt, bool observe, st
         records_in_original_ids(*records, first, records->size(), s);
       }
 
-    if (settings_.drag > 0) {
-      const double c = settings_.drag * s.grain_mass;
-      for (std::size_t i = 0; i < s.n_grains; ++i) s.force[i] -= c * s.velocity[i];
-    }
     if (observe) {
       observation_.contacts_grain_grain = obs_gg.contacts;
       observation_.contacts_bottom = obs_gb.contacts;
@@ -255,24 +289,45 @@ void Simulation::step_with(const Law& law, bool observe, std::vector<ContactReco
   const double dt = settings_.dt, h = 0.5 * dt;
   const double inv_m = 1.0 / s.grain_mass, inv_i = 1.0 / s.grain_inertia();
   const bool plate_moves = settings_.top_plate_free && s.n_top > 0;
+  // Each thread kicks and drifts the grains it owns, so that they stay in its cache.
   auto kick = [&] {
     StageProfile::Scope timer(profile_, Stage::kick);
-    for (std::size_t i = 0; i < s.n_grains; ++i) s.velocity[i] += (h * inv_m) * s.force[i];
-    if constexpr (Law::frictional)
-      for (std::size_t i = 0; i < s.n_grains; ++i) s.angular_velocity[i] += (h * inv_i) * s.torque[i];
+    for_each_thread([&](int, std::size_t lo, std::size_t hi) {
+      for (std::size_t i = lo; i < hi; ++i) s.velocity[i] += (h * inv_m) * s.force[i];
+      if constexpr (Law::frictional)
+        for (std::size_t i = lo; i < hi; ++i) s.angular_velocity[i] += (h * inv_i) * s.torque[i];
+    });
     if (plate_moves)
       for (int a = 0; a < 2; ++a) s.top.motion.velocity[a] += h * s.top.force[a] / s.top.mass;
   };
 
   kick();
+  double max_displacement2 = 0;
   {
+    // The drift also measures how far the grains moved since the last build: the
+    // largest of exact per-thread maxima, independent of the thread count.
     StageProfile::Scope timer(profile_, Stage::drift);
-    for (std::size_t i = 0; i < s.n_grains; ++i) s.position[i] += dt * s.velocity[i];
+    const Vec3* at_build = builder_.position_at_build().data();
+    if (static_cast<int>(displacement_.size()) != settings_.threads)
+      displacement_.assign(static_cast<std::size_t>(settings_.threads), 0.0);
+    for_each_thread([&](int t, std::size_t lo, std::size_t hi) {
+      double max2 = 0;
+      for (std::size_t i = lo; i < hi; ++i) {
+        s.position[i] += dt * s.velocity[i];
+        max2 = std::max(max2, norm2(s.position[i] - at_build[i]));
+      }
+      displacement_[static_cast<std::size_t>(t)] = max2;
+    });
+    for (double d : displacement_) max_displacement2 = std::max(max_displacement2, d);
     if (plate_moves) s.move_top_plate(dt);
   }
   {
     StageProfile::Scope timer(profile_, Stage::neighbours);
-    if (builder_.needs_rebuild(s)) builder_.build(s, lists_);
+    max_displacement2 = std::max(max_displacement2, norm2(s.top.drift_since_build));
+    if (builder_.needs_rebuild_for(s, max_displacement2)) {
+      builder_.build(s, lists_);
+      split_among_threads();
+    }
   }
   compute_forces(law, dt, observe, records);
   kick();

@@ -115,9 +115,15 @@ class Simulation {
   template <class Law>
   void compute_forces(const Law& law, double slip_dt, bool observe, std::vector<ContactRecord>* records);
 
-  // Per-thread accumulators of the pair loop (thread 0 writes the system's arrays).
+  // Grain ranges of the threads (and the pair ranges of each list) from the lists.
+  void split_among_threads();
+  // Runs f(thread, first grain, end grain) on every thread's own range.
+  template <class F>
+  void for_each_thread(F&& f);
+
+  // Per-thread results of the pair loop (forces go straight to the system's arrays).
   struct ThreadScratch {
-    std::vector<Vec3> force, torque;
+    std::vector<HaloForce> halo;  // reactions on grains of later threads
     Observation observation[3];
     std::vector<ContactRecord> records[3];
     Vec3 partner_force[3];
@@ -126,6 +132,9 @@ class Simulation {
   System system_;
   SimulationSettings settings_;
   std::vector<ThreadScratch> scratch_;
+  std::vector<std::size_t> grain_bound_;    // thread t owns grains [bound[t], bound[t + 1])
+  std::vector<std::size_t> pair_bound_[3];  // and pairs [bound[t], bound[t + 1]) of each list
+  std::vector<double> displacement_;        // per-thread largest squared drift since the build
   NeighbourBuilder builder_;
   NeighbourLists lists_;
   StepObservation observation_;
