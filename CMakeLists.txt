@@ -11,10 +11,16 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(JAMMAP_WERROR "Treat warnings as errors" ON)
 option(JAMMAP_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+# Opt-in: code for this machine's CPU only (AVX2/AVX-512, FMA). Binaries do not run on
+# older CPUs, and fused multiply-adds change results at round-off.
+option(JAMMAP_NATIVE "Compile for the building machine's CPU (-march=native)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(JAMMAP_WERROR)
   add_compile_options(-Werror)
+endif()
+if(JAMMAP_NATIVE)
+  add_compile_options(-march=native)
 endif()
 if(JAMMAP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)

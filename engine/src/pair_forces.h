@@ -56,7 +56,7 @@ template <Partner P, bool Observe, class Law>
 void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::size_t end,
                      const Vec3* __restrict position, const Kinematics& k, const PairGeometry& g, double slip_dt,
                      Vec3* __restrict force, Vec3* __restrict torque, Vec3& partner_force, Observation* obs,
-                     std::uint32_t halo_begin, std::vector<HaloForce>* halo) {
+                     std::uint32_t halo_begin, std::vector<HaloForce>* halo, std::vector<std::uint32_t>& touching) {
   constexpr bool frictional = Law::frictional;
   // Everything loop-invariant in locals: the stores to force[j] could otherwise alias
   // the law and the geometry, and the compiler would reload them every pair.
@@ -68,14 +68,41 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
   const Vec3 plate_velocity = k.plate_velocity;
   const Pair* __restrict pairs = list.pairs.data();
   Vec3* __restrict springs = frictional ? list.spring.data() : nullptr;
-  // Pairs come sorted by i: what belongs to i is loaded once and its force and torque
-  // are summed in registers, stored once per i.
-  std::uint32_t current = begin < end ? pairs[begin].i : 0;
-  Vec3 force_i, torque_i, on_partner;
-  Vec3 x_i = begin < end ? position[current] : Vec3{};
-  Vec3 v_i = begin < end ? velocity[current] : Vec3{};
-  Vec3 w_i = (frictional && begin < end) ? angular_velocity[current] : Vec3{};
+  // Pass 1, without branches: which pairs overlap (most listed pairs are within the
+  // skin but not touching, in no predictable pattern), and which springs die with their
+  // overlap. A NaN distance counts as touching, so that it propagates.
+  const std::size_t n = end - begin;
+  if (touching.size() < n) touching.resize(n);
+  std::uint32_t* __restrict touch = touching.data();
+  std::size_t n_touch = 0, n_dead = 0;
   for (std::size_t p = begin; p < end; ++p) {
+    const Pair pair = pairs[p];
+    Vec3 r = position[pair.i] - position[pair.j];
+    r.x += pair.shift_x;
+    r.y += pair.shift_y;
+    const bool touches = !(norm2(r) >= sigma2);
+    touch[n_touch] = static_cast<std::uint32_t>(p);
+    n_touch += touches;
+    if constexpr (frictional) {
+      const Vec3& u = springs[p];
+      const bool dead = (!touches) & ((u.x != 0) | (u.y != 0) | (u.z != 0));
+      touch[n - 1 - n_dead] = static_cast<std::uint32_t>(p);  // from the top: touching and dead exclude
+      n_dead += dead;
+    }
+  }
+  // The history of a contact dies with the overlap.
+  if constexpr (frictional)
+    for (std::size_t d = 0; d < n_dead; ++d) springs[touch[n - 1 - d]] = Vec3{};
+
+  // Pass 2, the touching pairs. They come sorted by i: what belongs to i is loaded once
+  // and its force and torque are summed in registers, stored once per i.
+  std::uint32_t current = n_touch > 0 ? pairs[touch[0]].i : 0;
+  Vec3 force_i, torque_i, on_partner;
+  Vec3 x_i = n_touch > 0 ? position[current] : Vec3{};
+  Vec3 v_i = n_touch > 0 ? velocity[current] : Vec3{};
+  Vec3 w_i = (frictional && n_touch > 0) ? angular_velocity[current] : Vec3{};
+  for (std::size_t c = 0; c < n_touch; ++c) {
+    const std::size_t p = touch[c];
     const Pair pair = pairs[p];
     const std::uint32_t i = pair.i, j = pair.j;
     if (i != current) {
@@ -91,14 +118,6 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
     r.x += pair.shift_x;
     r.y += pair.shift_y;
     const double r2 = norm2(r);
-    if (r2 >= sigma2) {
-      // The history of a contact dies with the overlap.
-      if constexpr (frictional) {
-        Vec3& u = springs[p];
-        if (u.x != 0 || u.y != 0 || u.z != 0) u = Vec3{};
-      }
-      continue;
-    }
     const double dist = std::sqrt(r2);
     const Vec3 nrm = (1.0 / dist) * r;
     const double delta = sigma - dist;
@@ -157,7 +176,7 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
       }
     }
   }
-  if (begin < end) {
+  if (n_touch > 0) {
     force[current] += force_i;
     if constexpr (frictional) torque[current] += torque_i;
   }

@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <chrono>
 #include <stdexcept>
 #include <string>
 #include <variant>
@@ -148,6 +149,12 @@ void Simulation::for_each_thread(F&& f) {
 
 template <class Law>
 void Simulation::compute_forces(const Law& law, double slip_dt, bool observe, std::vector<ContactRecord>* records) {
+  compute_forces_then(law, slip_dt, observe, records, [](std::size_t, std::size_t) {});
+}
+
+template <class Law, class Finish>
+void Simulation::compute_forces_then(const Law& law, double slip_dt, bool observe,
+                                     std::vector<ContactRecord>* records, Finish&& finish) {
   System& s = system_;
   {
     StageProfile::Scope timer(profile_, Stage::pair_forces);
@@ -190,13 +197,13 @@ void Simulation::compute_forces(const Law& law, double slip_dt, bool observe, st
       const auto halo_begin = static_cast<std::uint32_t>(hi);
       add_pair_forces<Partner::grain, obs>(law, *lists[0], pair_bound_[0][ut], pair_bound_[0][ut + 1], pos, k, gg,
                                            slip_dt, force, torque, w.partner_force[0], &w.observation[0], halo_begin,
-                                           &w.halo);
+                                           &w.halo, w.touching);
       add_pair_forces<Partner::fixed_plate, obs>(law, *lists[1], pair_bound_[1][ut], pair_bound_[1][ut + 1], pos, k,
                                                  gb, slip_dt, force, torque, w.partner_force[1], &w.observation[1],
-                                                 halo_begin, nullptr);
+                                                 halo_begin, nullptr, w.touching);
       add_pair_forces<Partner::moving_plate, obs>(law, *lists[2], pair_bound_[2][ut], pair_bound_[2][ut + 1], pos, k,
                                                   gt, slip_dt, force, torque, w.partner_force[2], &w.observation[2],
-                                                  halo_begin, nullptr);
+                                                  halo_begin, nullptr, w.touching);
     };
     auto collect_halo = [&](std::size_t lo, std::size_t hi) {
       for (const ThreadScratch& w : scratch_)
@@ -218,6 +225,7 @@ void Simulation::compute_forces(const Law& law, double slip_dt, bool observe, st
       else
         work(0, 0, s.n_grains, std::false_type{});
       drag(0, s.n_grains);
+      finish(std::size_t{0}, s.n_grains);
     } else {
 #pragma omp parallel num_threads(threads)
       {
@@ -231,6 +239,7 @@ void Simulation::compute_forces(const Law& law, double slip_dt, bool observe, st
 #pragma omp barrier
         collect_halo(lo, hi);
         drag(lo, hi);
+        finish(lo, hi);
       }
     }
     // Per-list results, combined in thread order.
@@ -289,38 +298,45 @@ void Simulation::step_with(const Law& law, bool observe, std::vector<ContactReco
   const double dt = settings_.dt, h = 0.5 * dt;
   const double inv_m = 1.0 / s.grain_mass, inv_i = 1.0 / s.grain_inertia();
   const bool plate_moves = settings_.top_plate_free && s.n_top > 0;
-  // Each thread kicks and drifts the grains it owns, so that they stay in its cache.
-  auto kick = [&] {
-    StageProfile::Scope timer(profile_, Stage::kick);
-    for_each_thread([&](int, std::size_t lo, std::size_t hi) {
-      for (std::size_t i = lo; i < hi; ++i) s.velocity[i] += (h * inv_m) * s.force[i];
-      if constexpr (Law::frictional)
-        for (std::size_t i = lo; i < hi; ++i) s.angular_velocity[i] += (h * inv_i) * s.torque[i];
-    });
+  using Clock = StageProfile::Clock;
+  auto seconds = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
+  // Each thread kicks and drifts the grains it owns, so that they stay in its cache;
+  // the two stages share one parallel region, and so do the pair loop and the second
+  // half-kick (stage times are thread 0's).
+  auto kick_grains = [&](std::size_t lo, std::size_t hi) {
+    for (std::size_t i = lo; i < hi; ++i) s.velocity[i] += (h * inv_m) * s.force[i];
+    if constexpr (Law::frictional)
+      for (std::size_t i = lo; i < hi; ++i) s.angular_velocity[i] += (h * inv_i) * s.torque[i];
+  };
+  auto kick_plate = [&] {
     if (plate_moves)
       for (int a = 0; a < 2; ++a) s.top.motion.velocity[a] += h * s.top.force[a] / s.top.mass;
   };
 
-  kick();
+  // The drift also measures how far the grains moved since the last build: the
+  // largest of exact per-thread maxima, independent of the thread count.
+  const Vec3* at_build = builder_.position_at_build().data();
+  if (static_cast<int>(displacement_.size()) != settings_.threads)
+    displacement_.assign(static_cast<std::size_t>(settings_.threads), 0.0);
+  const Clock::time_point start = Clock::now();
+  Clock::time_point kicked = start;
+  kick_plate();
+  for_each_thread([&](int t, std::size_t lo, std::size_t hi) {
+    kick_grains(lo, hi);
+    if (t == 0) kicked = Clock::now();
+    double max2 = 0;
+    for (std::size_t i = lo; i < hi; ++i) {
+      s.position[i] += dt * s.velocity[i];
+      max2 = std::max(max2, norm2(s.position[i] - at_build[i]));
+    }
+    displacement_[static_cast<std::size_t>(t)] = max2;
+  });
   double max_displacement2 = 0;
-  {
-    // The drift also measures how far the grains moved since the last build: the
-    // largest of exact per-thread maxima, independent of the thread count.
-    StageProfile::Scope timer(profile_, Stage::drift);
-    const Vec3* at_build = builder_.position_at_build().data();
-    if (static_cast<int>(displacement_.size()) != settings_.threads)
-      displacement_.assign(static_cast<std::size_t>(settings_.threads), 0.0);
-    for_each_thread([&](int t, std::size_t lo, std::size_t hi) {
-      double max2 = 0;
-      for (std::size_t i = lo; i < hi; ++i) {
-        s.position[i] += dt * s.velocity[i];
-        max2 = std::max(max2, norm2(s.position[i] - at_build[i]));
-      }
-      displacement_[static_cast<std::size_t>(t)] = max2;
-    });
-    for (double d : displacement_) max_displacement2 = std::max(max_displacement2, d);
-    if (plate_moves) s.move_top_plate(dt);
-  }
+  for (double d : displacement_) max_displacement2 = std::max(max_displacement2, d);
+  if (plate_moves) s.move_top_plate(dt);
+  const Clock::time_point drifted = Clock::now();
+  profile_.add(Stage::kick, seconds(start, kicked));
+  profile_.add(Stage::drift, seconds(kicked, drifted));
   {
     StageProfile::Scope timer(profile_, Stage::neighbours);
     max_displacement2 = std::max(max_displacement2, norm2(s.top.drift_since_build));
@@ -329,8 +345,18 @@ void Simulation::step_with(const Law& law, bool observe, std::vector<ContactReco
       split_among_threads();
     }
   }
-  compute_forces(law, dt, observe, records);
-  kick();
+  double second_kick = 0;
+  compute_forces_then(law, dt, observe, records, [&](std::size_t lo, std::size_t hi) {
+    const Clock::time_point k0 = Clock::now();
+    kick_grains(lo, hi);
+    if (lo == 0) second_kick = seconds(k0, Clock::now());
+  });
+  profile_.add(Stage::pair_forces, -second_kick);
+  {
+    StageProfile::Scope timer(profile_, Stage::kick);
+    kick_plate();
+  }
+  profile_.add(Stage::kick, second_kick);
   ++step_;
   time_ = static_cast<double>(step_) * dt;
 }

@@ -114,6 +114,11 @@ class Simulation {
   void step_with(const Law& law, bool observe, std::vector<ContactRecord>* records);
   template <class Law>
   void compute_forces(const Law& law, double slip_dt, bool observe, std::vector<ContactRecord>* records);
+  // The same, and then `finish(first, end)` on each thread's own grains once their
+  // forces are complete (the step's second half-kick), inside the same parallel region.
+  template <class Law, class Finish>
+  void compute_forces_then(const Law& law, double slip_dt, bool observe, std::vector<ContactRecord>* records,
+                           Finish&& finish);
 
   // Grain ranges of the threads (and the pair ranges of each list) from the lists.
   void split_among_threads();
@@ -123,7 +128,8 @@ class Simulation {
 
   // Per-thread results of the pair loop (forces go straight to the system's arrays).
   struct ThreadScratch {
-    std::vector<HaloForce> halo;  // reactions on grains of later threads
+    std::vector<HaloForce> halo;         // reactions on grains of later threads
+    std::vector<std::uint32_t> touching;  // pair loop scratch: overlapping pairs
     Observation observation[3];
     std::vector<ContactRecord> records[3];
     Vec3 partner_force[3];
