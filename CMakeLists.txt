@@ -11,16 +11,17 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(JAMMAP_WERROR "Treat warnings as errors" ON)
 option(JAMMAP_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
-# Opt-in: code for this machine's CPU only (AVX2/AVX-512, FMA). Binaries do not run on
-# older CPUs, and fused multiply-adds change results at round-off.
-option(JAMMAP_NATIVE "Compile for the building machine's CPU (-march=native)" OFF)
+# Opt-in: code for this machine's CPU only (AVX2/AVX-512). Binaries do not run on older
+# CPUs. Multiply-adds are not fused, so results are bitwise those of the default build;
+# adding -ffp-contract=fast (FMA) gains more, but changes results at round-off.
+option(JAMMAP_NATIVE "Compile for the building machine's CPU (-march=native -ffp-contract=off)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(JAMMAP_WERROR)
   add_compile_options(-Werror)
 endif()
 if(JAMMAP_NATIVE)
-  add_compile_options(-march=native)
+  add_compile_options(-march=native -ffp-contract=off)
 endif()
 if(JAMMAP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
