@@ -11,6 +11,11 @@ grid:
   sigma: [0.05, 0.1, 0.2, 0.5, 1.0]
   mu: [0, 0.8]
   seeds: {first: 1, count: 10}
+scene:
+  # Jammed runs end 10 tau after arrest instead of at t_max (docs/accuracy.md: judged on
+  # the default sweep's 88 full runs, the rule changed no classification and saved half
+  # of the simulated time; results/tables/early_stop.md).
+  stop: {early: true}
 repro:
   sample: 10
   seed: 0
