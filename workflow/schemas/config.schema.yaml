@@ -138,3 +138,119 @@ properties:
       mem_mb: {type: integer, minimum: 1, default: 500}
       prepare_runtime: {type: integer, minimum: 1, default: 10, description: minutes}
       runtime: {type: integer, minimum: 1, description: minutes per run; default from the fidelity and t_max}
+  experiments:
+    type: object
+    additionalProperties: false
+    description: >
+      The paper's experiments (docs/workflow.md, "The paper's experiments";
+      workflow/rules/experiments.smk). Optional: only the `experiments`, `fragility`,
+      `cycles` and `force_network` targets read it. The grid above is then the set of
+      constant-stress states of the force network (paper Fig. 3).
+    required: [response, cycle]
+    properties:
+      mu: {type: number, minimum: 0, default: 0.8, description: friction of every rotate and cycle run}
+      comparison:
+        type: string
+        minLength: 1
+        description: where the paper-comparison page goes (default RESULTS/paper-comparison.md)
+      note: {type: string, description: one line on the fidelity and sizing, copied into every table}
+      discussion:
+        type: string
+        minLength: 1
+        description: a hand-written Markdown file appended to the comparison page (why we disagree); it holds no numbers of its own
+      response:
+        type: object
+        additionalProperties: false
+        description: the rotating perturbation (paper Figs. 4-6), protocol rotate
+        required: [sigma, seeds, paths, threshold, open, rate_check]
+        properties:
+          sigma: {type: number, exclusiveMinimum: 0}
+          seeds: {$ref: "#/definitions/seeds"}
+          t_settle: {type: number, minimum: 0, default: 20, description: tau under sigma alone (the state jams)}
+          t_ramp: {type: number, minimum: 0, default: 5, description: tau over which delta_sigma rises}
+          t_hold: {type: number, minimum: 0, default: 30, description: tau at which theta starts turning}
+          period: {type: number, exclusiveMinimum: 0, default: 50}
+          turns: {type: number, exclusiveMinimum: 0, default: 1}
+          t_after: {type: number, minimum: 0, default: 1, description: tau simulated after the last turn}
+          smooth: {type: number, minimum: 0, default: 10, description: jamana response --smooth (tau)}
+          paths:
+            type: object
+            additionalProperties: false
+            required: [phi, delta_sigma]
+            properties:
+              phi: {$ref: "#/definitions/phis"}
+              delta_sigma: {type: number, exclusiveMinimum: 0}
+          threshold:
+            type: object
+            additionalProperties: false
+            required: [phi, delta_sigma]
+            properties:
+              phi: {$ref: "#/definitions/phis"}
+              delta_sigma: {$ref: "#/definitions/positives"}
+          open:
+            type: object
+            additionalProperties: false
+            required: [phi, delta_sigma]
+            properties:
+              phi: {$ref: "#/definitions/phis"}
+              delta_sigma: {type: number, exclusiveMinimum: 0}
+          rate_check:
+            type: object
+            additionalProperties: false
+            required: [phi, delta_sigma]
+            properties:
+              phi: {$ref: "#/definitions/phis"}
+              delta_sigma: {type: number, exclusiveMinimum: 0}
+              period_factor: {type: number, exclusiveMinimum: 1, default: 2}
+      cycle:
+        type: object
+        additionalProperties: false
+        description: the stress cycle 0 -> sigma_m -> 0 (paper Figs. 7-9), protocol cycle
+        required: [seeds, sweeps, rate_check]
+        properties:
+          seeds: {$ref: "#/definitions/seeds"}
+          t_ramp: {type: number, exclusiveMinimum: 0, default: 20, description: tau from 0 to sigma_m (rate = sigma_m / t_ramp)}
+          t_after: {type: number, exclusiveMinimum: 0, default: 15, description: tau after the cycle (jamana cycle settles over the last 10)}
+          strain_error: {type: number, exclusiveMinimum: 0, default: 1.0e-5, description: floor of the error of one run's residual strain in the fit table}
+          sweeps:
+            type: array
+            minItems: 1
+            items:
+              type: object
+              additionalProperties: false
+              required: [sigma_max, phi]
+              properties:
+                sigma_max: {type: number, exclusiveMinimum: 0}
+                phi: {$ref: "#/definitions/phis"}
+          rate_check:
+            type: object
+            additionalProperties: false
+            required: [sigma_max, phi]
+            properties:
+              sigma_max: {type: number, exclusiveMinimum: 0}
+              phi: {$ref: "#/definitions/phis"}
+              factor: {type: number, exclusiveMinimum: 1, default: 2, description: the ramp time is multiplied by this (the rate divided)}
+definitions:
+  phis:
+    type: array
+    minItems: 1
+    uniqueItems: true
+    items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.74}
+  positives:
+    type: array
+    minItems: 1
+    uniqueItems: true
+    items: {type: number, exclusiveMinimum: 0}
+  seeds:
+    description: a list of seeds, or {first, count}
+    oneOf:
+      - type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: integer, minimum: 0}
+      - type: object
+        additionalProperties: false
+        required: [count]
+        properties:
+          first: {type: integer, minimum: 0, default: 1}
+          count: {type: integer, minimum: 1}

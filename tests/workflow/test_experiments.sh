@@ -1,0 +1,103 @@
+#!/usr/bin/env bash
+# The paper's experiments (workflow/rules/experiments.smk):
+#  1. dry runs of the `experiments`, `fragility`, `cycles` and `force_network` targets for
+#     config/experiments.yaml and config/experiments-paper.yaml list exactly the jobs
+#     experiment_jobs.py expects (per rule and in total);
+#  2. a bad `experiments:` key fails on load naming the key;
+#  3. a tiny config (6x6x6 D slab, 9 short runs) runs end to end: every table has its
+#     provenance header, every figure is a PNG, the comparison page has the Hessian row,
+#     and a second dry run has nothing to do.  ~1-2 min on 2 cores.
+# usage: test_experiments.sh BUILD_DIR
+set -euo pipefail
+REPO=$(cd "$(dirname "$0")/../.." && pwd)
+BUILD=${1:-$REPO/build}
+WORK=$(mktemp -d /tmp/jammap-exp.XXXXXX)
+[ -n "${KEEP:-}" ] || trap 'rm -rf "$WORK"' EXIT
+cd "$WORK"
+SM=(/usr/bin/snakemake -s "$REPO/workflow/Snakefile" --config build_dir="$BUILD")
+
+# 1. job counts of the dry runs
+for cfg in experiments experiments-paper; do
+  for target in experiments fragility cycles force_network; do
+    "${SM[@]}" --configfile "$REPO/config/$cfg.yaml" -n "$target" --quiet > "dry-$cfg-$target.log" 2>&1 \
+      || { cat "dry-$cfg-$target.log"; exit 1; }
+    /usr/bin/python3 "$REPO/tests/workflow/experiment_jobs.py" "$REPO/config/$cfg.yaml" "$target" > "want-$cfg-$target.txt"
+    awk 'NF == 4 && $2 ~ /^[0-9]+$/ {print $1, $2}' "dry-$cfg-$target.log" | sort > "got-$cfg-$target.txt"
+    sort "want-$cfg-$target.txt" > want.sorted
+    if ! diff want.sorted "got-$cfg-$target.txt" > diff.txt; then
+      echo "FAIL: $cfg $target: job counts differ (< expected, > dry run)"; cat diff.txt; exit 1
+    fi
+    echo "ok dry run $cfg $target: $(awk '$1 == "total" {print $2}' "got-$cfg-$target.txt") jobs"
+  done
+done
+
+# 2. a bad key under experiments: names it, runs nothing
+sed 's/    period: 50 /    perod: 50 /' "$REPO/config/experiments.yaml" > bad.yaml
+grep -q "perod" bad.yaml
+if "${SM[@]}" --configfile bad.yaml -n experiments > bad.log 2>&1; then echo "FAIL: bad key accepted"; exit 1; fi
+grep -qF "experiments.response.perod: unknown key" bad.log || { echo "FAIL: message does not name the key"; cat bad.log; exit 1; }
+echo "ok bad key: $(grep -o 'invalid config: .*' bad.log | head -1)"
+
+# 3. a tiny real run
+cat > tiny.yaml <<'YAML'
+name: tiny
+results: results/tiny
+fidelity: draft
+t_max: 5
+grid: {phi: [0.64], sigma: [0.5], mu: [0.8], seeds: [1]}
+scene:
+  system: {box: [6, 6, 6]}
+fit: {bootstrap: 20}
+resources: {runtime: 5}
+experiments:
+  note: "tiny CI config: 6x6x6 D slab, seconds-long runs; tests the plumbing, not the physics"
+  response:
+    sigma: 0.01
+    seeds: [1]
+    t_settle: 4
+    t_ramp: 1
+    t_hold: 5
+    period: 8
+    t_after: 0.5
+    smooth: 1
+    paths: {phi: [0.64], delta_sigma: 1.0e-4}
+    threshold: {phi: 0.64, delta_sigma: [1.0e-3]}
+    open: {phi: [0.6], delta_sigma: 1.0e-4}
+    rate_check: {phi: [0.64], delta_sigma: 1.0e-4}
+  cycle:
+    seeds: [1]
+    t_ramp: 3
+    t_after: 11
+    sweeps:
+      - {sigma_max: 5.0e-3, phi: [0.6, 0.62, 0.64, 0.66]}
+    rate_check: {sigma_max: 5.0e-3, phi: [0.64]}
+YAML
+"${SM[@]}" --configfile tiny.yaml --profile "$REPO/workflow/profiles/local" --cores 2 experiments > tiny.log 2>&1 \
+  || { tail -60 tiny.log; exit 1; }
+for t in force_network response_runs response_summary cycle_runs cycle_summary; do
+  for ext in csv md; do
+    f=results/tiny/tables/$t.$ext
+    for word in "config: tiny" "versions:" "jamsim" "cpu time:" "sizing:"; do
+      grep -qF -- "$word" "$f" || { echo "FAIL: $f does not state '$word'"; head -8 "$f"; exit 1; }
+    done
+  done
+done
+for fig in force_network response_paths response_anisotropy response_open response_modulus cycle_curves residual_strain; do
+  f=results/tiny/figures/$fig.png
+  [ "$(head -c 8 "$f" | od -An -tx1 | tr -d ' ')" = 89504e470d0a1a0a ] && [ "$(stat -c %s "$f")" -gt 5000 ] \
+    || { echo "FAIL: $f missing or not a PNG"; exit 1; }
+done
+grep -q "jamana hessian" results/tiny/paper-comparison.md || { echo "FAIL: comparison lacks the Hessian row"; exit 1; }
+/usr/bin/python3 - <<'PY'
+import pandas as pd
+r = pd.read_csv("results/tiny/tables/response_runs.csv", comment="#")
+assert len(r) == 4 and set(r.period) == {8.0, 16.0}, r
+assert (r.G > 0).all() and r.max_abs_xi.between(0, 10).all(), r
+c = pd.read_csv("results/tiny/tables/cycle_runs.csv", comment="#")
+assert len(c) == 5 and set(c.ramp_time) == {3.0, 6.0}, c
+s = pd.read_csv("results/tiny/tables/cycle_summary.csv", comment="#")
+assert set(s.case) == {"point", "fit", "rate_check"}, s.case
+PY
+"${SM[@]}" --configfile tiny.yaml -n experiments > again.log 2>&1
+grep -q "Nothing to be done" again.log || { echo "FAIL: second dry run has work to do"; cat again.log; exit 1; }
+echo "test_experiments: ok"

@@ -1,0 +1,23 @@
+"""Input table of `jamana fit --law residual_strain` for one stress-cycle sweep (sigma_m,
+ramp): one row per run, phi, value = the residual strain epsilon_r of `jamana cycle`,
+error = its ringing spread over the settle window (residual_strain_spread), at least the
+config's cycle.strain_error floor, and seed (jamana then uses the scatter over seeds)."""
+import os
+import sys
+
+import pandas as pd
+
+sys.path.insert(0, os.path.dirname(__file__))
+from experiments_common import atomic_write, load_json, path_params  # noqa: E402
+
+sm = snakemake  # noqa: F821
+sys.stderr = open(sm.log[0], "w")
+rows = []
+for p in sm.input:
+    c = load_json(p)
+    w = path_params(p)
+    rows.append({"phi": float(w["phi"]), "value": c["residual_strain"],
+                 "error": max(c["residual_strain_spread"] or 0.0, sm.params.error_floor), "seed": int(w["seed"])})
+table = pd.DataFrame(rows, columns=["phi", "value", "error", "seed"]).sort_values(["phi", "seed"])
+atomic_write(sm.output[0], table.to_csv(index=False, float_format="%.10g"))
+print(f"{len(table)} rows at phi {sorted(set(table.phi))}", file=sys.stderr)

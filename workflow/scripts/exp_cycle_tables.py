@@ -1,0 +1,124 @@
+"""Tables of the stress cycle 0 -> sigma_m -> 0 (paper Figs. 7-9; physics.md §6.4) from
+`jamana cycle` of every cycle run and `jamana fit --law residual_strain` per sweep:
+
+tables/cycle_runs.{csv,md}: one row per run (epsilon_r, its ringing spread, settled, peak
+  strain, secant modulus, loop area, cost).
+tables/cycle_summary.{csv,md}: epsilon_r per (sigma_m, ramp, phi) over seeds; the fit
+  epsilon_r = a (phi_j3 - phi)^b per sweep (or why it failed); the rate check (ramp time
+  x factor, i.e. the rate divided by it).
+
+Uncertainty of a mean over seeds: u = sqrt(SEM^2 + mean(spread)^2 / n), spread being
+jamana's residual_strain_spread (std of the strain over the settle window). Two values
+agree when |a - b| <= 2 sqrt(u_a^2 + u_b^2)."""
+import math
+import os
+import sys
+
+import numpy as np
+import pandas as pd
+
+sys.path.insert(0, os.path.dirname(__file__))
+from experiments_common import atomic_write, load_json, md_header, md_table, path_params, provenance, write_csv  # noqa: E402
+
+sm = snakemake  # noqa: F821
+sys.stderr = open(sm.log[0], "w")
+C = sm.params.cycle
+prov, cost = provenance(sm, list(sm.input.runs), list(sm.input.packings))
+ramp0 = float(C["t_ramp"])
+ramp2 = ramp0 * C["rate_check"].get("factor", 2)
+
+rows = []
+for res_path, run_path in zip(sm.input.cycle, sm.input.runs):
+    w = path_params(run_path)
+    c = load_json(res_path)
+    sig_m, ramp, phi = float(w["sigma_m"]), float(w["ramp"]), float(w["phi"])
+    roles = [f"sweep σ_m={sig_m:g}" for sw in C["sweeps"] if sw["sigma_max"] == sig_m and phi in sw["phi"] and ramp == ramp0]
+    if sig_m == C["rate_check"]["sigma_max"] and phi in C["rate_check"]["phi"]:
+        roles.append("rate_check")
+    rows.append({
+        "phi": phi, "sigma_m": sig_m, "ramp_time": ramp, "rate": c["protocol"]["rate"], "seed": int(w["seed"]),
+        "roles": ",".join(roles), "phi_achieved": c["parameters"]["phi_achieved"],
+        "residual_strain": c["residual_strain"], "residual_strain_spread": c["residual_strain_spread"],
+        "settled": bool(c["settled"]), "peak_strain": c["peak_strain"], "max_strain": c["max_strain"],
+        "secant_modulus": c["secant_modulus"] if c["secant_modulus"] is not None else float("nan"),
+        "loop_area": c["loop_area"], "cost_run_s": cost[run_path],
+        "cycle_file": os.path.relpath(res_path, os.path.dirname(sm.output.runs_csv)),
+    })
+runs = pd.DataFrame(rows).sort_values(["sigma_m", "ramp_time", "phi", "seed"]).reset_index(drop=True)
+
+
+def combine(values, errors):
+    v, e = np.asarray(values, float), np.asarray(errors, float)
+    n = len(v)
+    sem = v.std(ddof=1) / math.sqrt(n) if n > 1 else 0.0
+    return float(v.mean()), float(math.sqrt(sem ** 2 + np.nanmean(e) ** 2 / n))
+
+
+summary = []
+for (s, r, phi), g in runs.groupby(["sigma_m", "ramp_time", "phi"]):
+    m, u = combine(g.residual_strain, g.residual_strain_spread)
+    summary.append({"case": "point", "sigma_m": s, "ramp_time": r, "phi": phi, "seeds": len(g),
+                    "settled": int(g.settled.sum()), "residual_strain": m, "residual_strain_err": u,
+                    "peak_strain": g.peak_strain.mean(), "secant_modulus": g.secant_modulus.mean()})
+for p in sm.input.fits:
+    w = path_params(p)
+    f = load_json(p)
+    row = {"case": "fit", "sigma_m": float(w["sigma_m"]), "ramp_time": float(w["ramp"]), "fit_ok": bool(f.get("ok"))}
+    if f.get("ok"):
+        for k in ("a", "phi_j3", "b"):
+            row[k], row[f"{k}_err"] = f["parameters"][k]["value"], f["parameters"][k]["error"]
+        row["chi2_per_dof"] = f.get("chi2_per_dof", float("nan"))
+        row["note"] = "jamana fit --law residual_strain"
+    else:
+        row["note"] = f"fit failed: {f.get('failure')}"
+    summary.append(row)
+rc = C["rate_check"]
+for phi in rc["phi"]:
+    a = runs[(runs.sigma_m == rc["sigma_max"]) & (runs.phi == phi) & (runs.ramp_time == ramp0)]
+    b = runs[(runs.sigma_m == rc["sigma_max"]) & (runs.phi == phi) & (runs.ramp_time == ramp2)]
+    if not len(a) or not len(b):
+        continue
+    ma, ua = combine(a.residual_strain, a.residual_strain_spread)
+    mb, ub = combine(b.residual_strain, b.residual_strain_spread)
+    ok = abs(ma - mb) <= 2 * math.hypot(ua, ub)
+    summary.append({"case": "rate_check", "sigma_m": rc["sigma_max"], "ramp_time": ramp0, "ramp_time2": ramp2,
+                    "phi": phi, "seeds": len(a), "residual_strain": ma, "residual_strain_err": ua,
+                    "residual_strain2": mb, "residual_strain2_err": ub, "agrees": ok,
+                    "note": f"ramp {ramp0:g} vs {ramp2:g} tau: epsilon_r {'agrees' if ok else 'DIFFERS'} (2 sigma)"})
+summ = pd.DataFrame(summary)
+
+write_csv(sm.output.runs_csv, runs, prov, "stress cycles, one row per run (jamana cycle); residual_strain = "
+          "mean strain over the last 10 tau, after the cycle")
+write_csv(sm.output.summary_csv, summ, prov, "stress cycles summary: epsilon_r per point (mean over seeds), "
+          "the residual-strain fit per sweep, the rate check")
+
+md = md_header("Stress cycles: one row per run (paper Figs. 7–9)", prov)
+md += (f"σ: 0 → σ_m in {ramp0:g} τ, back to 0 in {ramp0:g} τ, then {C['t_after']:g} τ at σ = 0 (the rate check "
+       f"doubles the ramp time: half the rate). ε_r = mean strain over the last 10 τ.\n\n")
+md += md_table(runs, ["phi", "sigma_m", "ramp_time", "seed", "residual_strain", "residual_strain_spread", "settled",
+                      "peak_strain", "secant_modulus", "cost_run_s"])
+atomic_write(sm.output.runs_md, md)
+
+pm = lambda v, e: "–" if v is None or (isinstance(v, float) and math.isnan(v)) else f"{v:.3g} ± {e:.2g}"  # noqa: E731
+md = md_header("Stress cycles: summary", prov)
+md += "## Residual strain per point (mean over seeds)\n\n| σ_m | ramp (τ) | φ | seeds | settled | ε_r | peak strain |\n"
+md += "|---|---|---|---|---|---|---|\n"
+for _, r in summ[summ.case == "point"].iterrows():
+    md += (f"| {r.sigma_m:g} | {r.ramp_time:g} | {r.phi:g} | {int(r.seeds)} | {int(r.settled)}/{int(r.seeds)} | "
+           f"{pm(r.residual_strain, r.residual_strain_err)} | {r.peak_strain:.3g} |\n")
+md += "\n## Fit ε_r = a (φ_j3 − φ)^b (jamana fit --law residual_strain)\n\n| σ_m | ramp (τ) | a | φ_j3 | b | χ²/dof | note |\n"
+md += "|---|---|---|---|---|---|---|\n"
+for _, r in summ[summ.case == "fit"].iterrows():
+    if r.fit_ok:
+        md += (f"| {r.sigma_m:g} | {r.ramp_time:g} | {pm(r.a, r.a_err)} | {r.phi_j3:.4f} ± {r.phi_j3_err:.4f} | "
+               f"{r.b:.3g} ± {r.b_err:.2g} | {r.chi2_per_dof:.3g} | {r.note} |\n")
+    else:
+        md += f"| {r.sigma_m:g} | {r.ramp_time:g} | – | – | – | – | {r.note} |\n"
+md += "\n## Rate check: the ramp rate halved\n\n| σ_m | φ | ramp (τ) | ε_r | ramp ×2 (τ) | ε_r | agrees (2σ) |\n"
+md += "|---|---|---|---|---|---|---|\n"
+for _, r in summ[summ.case == "rate_check"].iterrows():
+    md += (f"| {r.sigma_m:g} | {r.phi:g} | {r.ramp_time:g} | {pm(r.residual_strain, r.residual_strain_err)} | "
+           f"{r.ramp_time2:g} | {pm(r.residual_strain2, r.residual_strain2_err)} | {r.agrees} |\n")
+md += ("\nUncertainty of a mean over seeds: sqrt(SEM² + mean(spread)²/n), spread = std of the strain over the settle "
+       "window. Agreement: |a − b| ≤ 2·sqrt(u_a² + u_b²).\n")
+atomic_write(sm.output.summary_md, md)

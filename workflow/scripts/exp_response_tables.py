@@ -1,0 +1,175 @@
+"""Tables of the rotating perturbation (paper Figs. 4-6; physics.md §6.2), from `jamana
+response --smooth T` of every rotate run and its multi-run threshold block:
+
+tables/response_runs.{csv,md}: one row per run (closed/open, gaps, max|xi|, G, ellipse,
+  phase lag) and whether the plate had stopped under sigma alone before delta_sigma came in
+  (creep over the last 5 tau of t_settle, from the run file's plate position).
+tables/response_summary.{csv,md}: G(phi) and max|xi| over seeds for the paths case;
+  the delta_sigma_c bracket per seed; the open-path case; the rate check (period x2).
+
+Uncertainties. One run's G: modulus_spread (jamana: the std over theta of
+delta_sigma l_z/|dr(theta)|), an upper bound on the error of the theta average. One run's
+max|xi|: rms_xi (a maximum over theta of a curve fluctuates at about its rms). A value over
+seeds: the mean, with u = sqrt(SEM_seeds^2 + (mean within-run error)^2 / n). Two values
+agree when |a - b| <= 2 sqrt(u_a^2 + u_b^2)."""
+import math
+import os
+import sys
+
+import h5py
+import numpy as np
+import pandas as pd
+
+sys.path.insert(0, os.path.dirname(__file__))
+from experiments_common import (atomic_write, load_json, md_header, md_table, path_params,  # noqa: E402
+                                provenance, write_csv)
+
+sm = snakemake  # noqa: F821
+sys.stderr = open(sm.log[0], "w")
+R = sm.params.response
+prov, cost = provenance(sm, list(sm.input.runs), list(sm.input.packings))
+period0 = float(R["period"])
+period2 = period0 * R["rate_check"].get("period_factor", 2)
+
+
+def settle_creep(path, t_settle):
+    """Plate displacement over [t_settle - 5, t_settle] (D) and slip over [0, t_settle]."""
+    with h5py.File(path, "r") as f:
+        t = f["/observables/plate_position/time"][()]
+        x = f["/observables/plate_position/value"][()]
+    x = x.reshape(len(t), -1)
+    at = lambda s: x[min(np.searchsorted(t, s), len(t) - 1)]  # noqa: E731
+    creep = float(np.linalg.norm(at(t_settle) - at(max(0.0, t_settle - 5))))
+    slip = float(np.linalg.norm(at(t_settle) - at(0.0)))
+    return creep, slip
+
+
+def roles(phi, ds, period):
+    out = []
+    if period == period0 and ds == R["paths"]["delta_sigma"] and phi in R["paths"]["phi"]:
+        out.append("paths")
+    if period == period0 and phi in R["threshold"]["phi"] and ds in R["threshold"]["delta_sigma"]:
+        out.append("threshold")
+    if period == period0 and ds == R["open"]["delta_sigma"] and phi in R["open"]["phi"]:
+        out.append("open")
+    if ds == R["rate_check"]["delta_sigma"] and phi in R["rate_check"]["phi"] and period in (period0, period2):
+        out.append("rate_check")
+    return ",".join(out)
+
+
+rows = []
+for res_path, run_path in zip(sm.input.response, sm.input.runs):
+    w = path_params(run_path)
+    r = load_json(res_path)
+    phi, ds, period = float(w["phi"]), float(w["dsigma"]), float(w["period"])
+    creep, slip = settle_creep(run_path, float(R["t_settle"]))
+    ell = r["ellipse"]
+    rows.append({
+        "phi": phi, "sigma": float(w["sigma"]), "delta_sigma": ds, "period": period, "seed": int(w["seed"]),
+        "roles": roles(phi, ds, period),
+        "phi_achieved": r["parameters"].get("phi_achieved", float("nan")),
+        "closed": bool(r["closed"]), "max_gap": r["max_gap"], "max_abs_xi": r["max_abs_xi"], "rms_xi": r["rms_xi"],
+        "mean_displacement": r["mean_displacement"], "G": r["modulus"],
+        "G_spread": r["modulus_spread"] if r["modulus_spread"] is not None else float("nan"),
+        "axis_ratio": ell["axis_ratio"], "phase_lag": r["phase_lag"], "residual_rms": r["residual_rms"],
+        "drift_per_turn": float(np.linalg.norm(r["drift_per_turn"])) if r.get("drift_per_turn") is not None else float("nan"),
+        "settle_slip": slip, "settle_creep_5tau": creep,
+        "creep_over_dr": creep / r["mean_displacement"] if r["mean_displacement"] > 0 else float("nan"),
+        "cost_run_s": cost[run_path], "response_file": os.path.relpath(res_path, os.path.dirname(sm.output.runs_csv)),
+    })
+runs = pd.DataFrame(rows).sort_values(["period", "delta_sigma", "phi", "seed"]).reset_index(drop=True)
+
+
+def combine(values, errors):
+    """Mean over seeds and its uncertainty sqrt(SEM^2 + mean(err)^2/n)."""
+    v, e = np.asarray(values, float), np.asarray(errors, float)
+    n = len(v)
+    sem = v.std(ddof=1) / math.sqrt(n) if n > 1 else 0.0
+    return float(v.mean()), float(math.sqrt(sem ** 2 + (np.nanmean(e) ** 2) / n))
+
+
+summary = []
+paths = runs[runs.roles.str.contains("paths")]
+for phi, g in paths.groupby("phi"):
+    G, uG = combine(g.G, g.G_spread)
+    X, uX = combine(g.max_abs_xi, g.rms_xi)
+    summary.append({"case": "paths", "phi": phi, "delta_sigma": g.delta_sigma.iloc[0], "period": period0,
+                    "seeds": len(g), "closed": int(g.closed.sum()), "G": G, "G_err": uG, "max_abs_xi": X,
+                    "max_abs_xi_err": uX, "max_abs_xi_worst": g.max_abs_xi.max(), "max_gap_worst": g.max_gap.max(),
+                    "creep_over_dr_worst": g.creep_over_dr.max(), "note": ""})
+for tpath in sm.input.threshold:
+    t = load_json(tpath)
+    th = t["threshold"]
+    lo, hi = th["largest_closed_delta_sigma"], th["smallest_open_delta_sigma"]
+    sigma = t["parameters"]["sigma"]
+    summary.append({"case": "threshold", "phi": float(path_params(tpath)["phi"]), "delta_sigma": float("nan"), "period": period0,
+                    "seeds": 1, "closed": sum(bool(x["closed"]) for x in t["runs"]),
+                    "dsc_lower": lo if lo is not None else float("nan"), "dsc_upper": hi if hi is not None else float("nan"),
+                    "dsc_lower_over_sigma": lo / sigma if lo is not None else float("nan"),
+                    "dsc_upper_over_sigma": hi / sigma if hi is not None else float("nan"),
+                    "monotonic": th["monotonic"], "seed": int(path_params(tpath)["seed"]),
+                    "note": f"delta_sigma_c in ({lo}, {hi}] over {len(t['runs'])} delta_sigma"})
+opened = runs[runs.roles.str.contains("open")]
+for phi, g in opened.groupby("phi"):
+    summary.append({"case": "open", "phi": phi, "delta_sigma": g.delta_sigma.iloc[0], "period": period0,
+                    "seeds": len(g), "closed": int(g.closed.sum()), "max_gap_worst": g.max_gap.max(),
+                    "max_abs_xi": g.max_abs_xi.mean(), "creep_over_dr_worst": g.creep_over_dr.max(),
+                    "note": "open" if not g.closed.any() else ("closed" if g.closed.all() else "mixed")})
+rate = runs[runs.roles.str.contains("rate_check")]
+for phi, g in rate.groupby("phi"):
+    a, b = g[g.period == period0], g[g.period == period2]
+    if not len(a) or not len(b):
+        continue
+    Ga, uGa = combine(a.G, a.G_spread)
+    Gb, uGb = combine(b.G, b.G_spread)
+    Xa, uXa = combine(a.max_abs_xi, a.rms_xi)
+    Xb, uXb = combine(b.max_abs_xi, b.rms_xi)
+    okG = abs(Ga - Gb) <= 2 * math.hypot(uGa, uGb)
+    okX = abs(Xa - Xb) <= 2 * math.hypot(uXa, uXb)
+    summary.append({"case": "rate_check", "phi": phi, "delta_sigma": g.delta_sigma.iloc[0], "period": period0,
+                    "period2": period2, "seeds": len(a), "closed": int(a.closed.sum()), "closed2": int(b.closed.sum()),
+                    "G": Ga, "G_err": uGa, "G2": Gb, "G2_err": uGb, "max_abs_xi": Xa, "max_abs_xi_err": uXa,
+                    "max_abs_xi2": Xb, "max_abs_xi2_err": uXb, "G_agrees": okG, "xi_agrees": okX,
+                    "note": f"period {period0:g} vs {period2:g}: G {'agrees' if okG else 'DIFFERS'}, "
+                            f"max|xi| {'agrees' if okX else 'DIFFERS'} (2 sigma)"})
+summ = pd.DataFrame(summary)
+
+write_csv(sm.output.runs_csv, runs, prov, "rotating perturbation, one row per run (jamana response --smooth "
+          f"{R['smooth']}); G = delta_sigma l_z/<|dr|>; closed iff every per-turn gap < 0.1 <|dr|>")
+write_csv(sm.output.summary_csv, summ, prov, "rotating perturbation summary: paths (G(phi), max|xi|), threshold "
+          "(delta_sigma_c bracket per seed), open, rate_check; errors: see docs/workflow.md")
+
+f3 = lambda v: "–" if isinstance(v, float) and math.isnan(v) else f"{v:.3g}"  # noqa: E731
+md = md_header("Rotating perturbation: one row per run (paper Figs. 4–6)", prov)
+md += (f"σ = {R['sigma']:g}; t_settle {R['t_settle']:g} τ under σ alone, δσ ramped in over {R['t_ramp']:g} τ, θ turns "
+       f"from t_hold = {R['t_hold']:g} τ; `jamana response --smooth {R['smooth']:g}`. creep/δr: plate motion over the "
+       "last 5 τ of t_settle over ⟨|δr|⟩ (≪ 1: the state had stopped under σ before δσ came in).\n\n")
+md += md_table(runs, ["phi", "delta_sigma", "period", "seed", "roles", "closed", "max_gap", "max_abs_xi", "G", "G_spread",
+                      "axis_ratio", "phase_lag", "creep_over_dr", "cost_run_s"])
+atomic_write(sm.output.runs_md, md)
+
+md = md_header("Rotating perturbation: summary", prov)
+fmt_pm = lambda v, e: "–" if v is None or (isinstance(v, float) and math.isnan(v)) else f"{v:.4g} ± {e:.2g}"  # noqa: E731
+md += f"## G(φ) and anisotropy, σ = {R['sigma']:g}, δσ = {R['paths']['delta_sigma']:g}, period {period0:g} τ\n\n"
+md += "| φ | seeds | closed | G | max\\|ξ\\| (mean) | max\\|ξ\\| (worst seed) | worst gap |\n|---|---|---|---|---|---|---|\n"
+for _, r in summ[summ.case == "paths"].iterrows():
+    md += (f"| {r.phi:g} | {int(r.seeds)} | {int(r.closed)}/{int(r.seeds)} | {fmt_pm(r.G, r.G_err)} | {fmt_pm(r.max_abs_xi, r.max_abs_xi_err)} | "
+           f"{r.max_abs_xi_worst:.3f} | {r.max_gap_worst:.3f} |\n")
+md += (f"\n## δσ_c (δσ ∈ {R['threshold']['delta_sigma']}, and the paths' {R['paths']['delta_sigma']:g} where φ is "
+       "shared; creep: worst creep/δr of the state's runs)\n\n")
+md += "| φ | seed | closed runs | largest closed δσ | smallest open δσ | δσ_c/σ in | monotonic |\n|---|---|---|---|---|---|---|\n"
+for _, r in summ[summ.case == "threshold"].iterrows():
+    md += (f"| {r.phi:g} | {int(r.seed)} | {int(r.closed)} | {f3(r.dsc_lower)} | {f3(r.dsc_upper)} | ({f3(r.dsc_lower_over_sigma)}, "
+           f"{f3(r.dsc_upper_over_sigma)}] | {r.monotonic} |\n")
+md += f"\n## Open paths (paper Fig. 6: φ = 0.606 open), δσ = {R['open']['delta_sigma']:g}\n\n"
+md += "| φ | seeds | closed | worst gap | verdict |\n|---|---|---|---|---|\n"
+for _, r in summ[summ.case == "open"].iterrows():
+    md += f"| {r.phi:g} | {int(r.seeds)} | {int(r.closed)}/{int(r.seeds)} | {r.max_gap_worst:.3g} | {r.note} |\n"
+md += "\n## Rate check: the same runs with the period doubled\n\n"
+md += "| φ | δσ | period | G | max\\|ξ\\| | period ×2 | G | max\\|ξ\\| | G agrees | max\\|ξ\\| agrees |\n|---|---|---|---|---|---|---|---|---|---|\n"
+for _, r in summ[summ.case == "rate_check"].iterrows():
+    md += (f"| {r.phi:g} | {r.delta_sigma:g} | {r.period:g} | {fmt_pm(r.G, r.G_err)} | {fmt_pm(r.max_abs_xi, r.max_abs_xi_err)} | "
+           f"{r.period2:g} | {fmt_pm(r.G2, r.G2_err)} | {fmt_pm(r.max_abs_xi2, r.max_abs_xi2_err)} | {r.G_agrees} | {r.xi_agrees} |\n")
+md += ("\nUncertainties: one run's G ± modulus_spread (std over θ), max|ξ| ± rms_xi; over seeds the mean with "
+       "sqrt(SEM² + mean error²/n). Agreement: |a − b| ≤ 2·sqrt(u_a² + u_b²).\n")
+atomic_write(sm.output.summary_md, md)
