@@ -27,6 +27,7 @@ grid:
 experiments:
   mu: 0.8
   comparison: results/paper-comparison.md
+  discussion: results/experiments/discussion.md   # hand-written, appended to the comparison
   note: "machine config: draft fidelity (8x8x8 D), 2 seeds, 100 tau under sigma then 1 turn of 50 tau, cycle ramps of 20 tau; not paper-grade"
   response:
     sigma: 0.01
@@ -52,7 +53,12 @@ experiments:
     t_ramp: 20          # 0 -> sigma_m in 20 tau, back in 20 tau
     t_after: 15         # jamana cycle averages the last 10 tau
     sweeps:
-      - {sigma_max: 5.0e-4, phi: [0.62, 0.63, 0.635, 0.64, 0.645, 0.65, 0.655]}
-      - {sigma_max: 5.0e-3, phi: [0.60, 0.61, 0.62, 0.63, 0.635, 0.64, 0.645, 0.65, 0.655, 0.66]}
+      # 0.622-0.628: the residual strain vanishes between 0.62 and 0.63 at this fidelity
+      # (one grain changes phi by 1e-3 in the 8x8x8 box)
+      - {sigma_max: 5.0e-4, phi: [0.60, 0.61, 0.62, 0.625, 0.63, 0.635, 0.64, 0.645, 0.65, 0.655]}
+      - {sigma_max: 5.0e-3, phi: [0.60, 0.61, 0.62, 0.622, 0.625, 0.628, 0.63, 0.635, 0.64, 0.645, 0.65, 0.655, 0.66]}
       - {sigma_max: 5.0e-2, phi: [0.62, 0.63, 0.64, 0.65, 0.66]}
+      # larger sigma_m for the visco-elastic to plastic crossover (Fig. 9): at this fidelity
+      # phi >= 0.63 is Jam even at sigma = 0.5 (results/tables/phase_lines.md)
+      - {sigma_max: 0.5, phi: [0.63, 0.64, 0.65, 0.66]}
     rate_check: {sigma_max: 5.0e-3, phi: [0.62, 0.64], factor: 2}

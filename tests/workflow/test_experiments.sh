@@ -61,7 +61,7 @@ experiments:
     t_after: 0.5
     smooth: 1
     paths: {phi: [0.64], delta_sigma: 1.0e-4}
-    threshold: {phi: 0.64, delta_sigma: [1.0e-3]}
+    threshold: {phi: [0.64], delta_sigma: [1.0e-3]}
     open: {phi: [0.6], delta_sigma: 1.0e-4}
     rate_check: {phi: [0.64], delta_sigma: 1.0e-4}
   cycle:

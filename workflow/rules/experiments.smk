@@ -34,6 +34,11 @@ else:
     RESP = EXP["response"]
     CYC = EXP["cycle"]
     COMPARISON = EXP.get("comparison", f"{OUT}/paper-comparison.md")
+    # the hand-written discussion is a committed file: a relative path is taken from the
+    # repository root (like build_dir), so a run in another directory finds it
+    DISCUSSION = EXP.get("discussion")
+    if DISCUSSION and not os.path.isabs(DISCUSSION):
+        DISCUSSION = os.path.join(REPO, DISCUSSION)
     ROT_PATTERN = "phi~{phi}/sigma~{sigma}/dsigma~{dsigma}/period~{period}/mu~{mu}/seed~{seed}"
     CYC_PATTERN = "phi~{phi}/sigma_m~{sigma_m}/ramp~{ramp}/mu~{mu}/seed~{seed}"
 
@@ -167,13 +172,19 @@ else:
         shell:
             "{JAMSIM:q} run {input.scene} --from {input.packing} -o {output} > {log} 2>&1"
 
+    def smooth_for(period):
+        """`--smooth` scales with the period: the filter then keeps each harmonic of theta by
+        the same factor sinc^2(k pi T/period) at every period, so a rate check compares the
+        same theta resolution (at a fixed T, doubling the period alone would raise max|xi|)."""
+        return float(RESP["smooth"]) * float(period) / float(RESP["period"])
+
     rule response:
         input:
             rules.rotate.output[0],
         output:
             f"{WORK}/response/{{fid}}/{ROT_PATTERN}.json",
         params:
-            smooth=RESP["smooth"],
+            smooth=lambda w: canon(smooth_for(w.period)),
         log:
             f"{WORK}/logs/response/{{fid}}/{ROT_PATTERN}.log",
         shell:
@@ -375,7 +386,7 @@ else:
             response=rules.response_tables.output.summary_csv,
             cycle_runs=rules.cycle_tables.output.runs_csv,
             cycle=rules.cycle_tables.output.summary_csv,
-            **({"discussion": EXP["discussion"]} if EXP.get("discussion") else {}),
+            **({"discussion": DISCUSSION} if DISCUSSION else {}),
         output:
             COMPARISON,
         params:

@@ -157,7 +157,7 @@ properties:
       discussion:
         type: string
         minLength: 1
-        description: a hand-written Markdown file appended to the comparison page (why we disagree); it holds no numbers of its own
+        description: a hand-written Markdown file appended to the comparison page (why we disagree); it holds no numbers of its own. Relative paths are taken from the repository root
       response:
         type: object
         additionalProperties: false

@@ -72,6 +72,22 @@ for p in sm.input.fits:
     else:
         row["note"] = f"fit failed: {f.get('failure')}"
     summary.append(row)
+# phi_j3 as a bracket, like jamana phase's estimator for separated data: a run "slips" when
+# epsilon_r > SLIP (10x the error floor, >10x the largest strain seen in the runs that
+# stayed elastic); phi_j3 lies in (the largest phi with a slipping run, the next phi].
+SLIP = 10 * C.get("strain_error", 1e-5)
+for (s, r), g in runs.groupby(["sigma_m", "ramp_time"]):
+    phis = sorted(g.phi.unique())
+    slipping = sorted(g[g.residual_strain > SLIP].phi.unique())
+    row = {"case": "bracket", "sigma_m": s, "ramp_time": r, "slip_threshold": SLIP}
+    if slipping and slipping[-1] < phis[-1]:
+        lo = slipping[-1]
+        hi = phis[phis.index(lo) + 1]
+        row.update(phi_j3=(lo + hi) / 2, phi_j3_err=(hi - lo) / 2, bracket_lo=lo, bracket_hi=hi,
+                   note=f"phi_j3 in ({lo:g}, {hi:g}]: largest phi with a run of epsilon_r > {SLIP:g}, and the next phi")
+    else:
+        row["note"] = "no bracket: " + ("no run slips" if not slipping else "runs slip at the largest phi")
+    summary.append(row)
 rc = C["rate_check"]
 for phi in rc["phi"]:
     a = runs[(runs.sigma_m == rc["sigma_max"]) & (runs.phi == phi) & (runs.ramp_time == ramp0)]
@@ -114,6 +130,10 @@ for _, r in summ[summ.case == "fit"].iterrows():
                f"{r.b:.3g} ± {r.b_err:.2g} | {r.chi2_per_dof:.3g} | {r.note} |\n")
     else:
         md += f"| {r.sigma_m:g} | {r.ramp_time:g} | – | – | – | – | {r.note} |\n"
+md += ("\n## φ_j3 as a bracket (where the fit cannot be made)\n\n| σ_m | ramp (τ) | φ_j3 | note |\n"
+       "|---|---|---|---|\n")
+for _, r in summ[summ.case == "bracket"].iterrows():
+    md += f"| {r.sigma_m:g} | {r.ramp_time:g} | {pm(r.phi_j3, r.phi_j3_err)} | {r.note} |\n"
 md += "\n## Rate check: the ramp rate halved\n\n| σ_m | φ | ramp (τ) | ε_r | ramp ×2 (τ) | ε_r | agrees (2σ) |\n"
 md += "|---|---|---|---|---|---|---|\n"
 for _, r in summ[summ.case == "rate_check"].iterrows():

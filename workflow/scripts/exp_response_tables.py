@@ -32,16 +32,33 @@ period0 = float(R["period"])
 period2 = period0 * R["rate_check"].get("period_factor", 2)
 
 
-def settle_creep(path, t_settle):
-    """Plate displacement over [t_settle - 5, t_settle] (D) and slip over [0, t_settle]."""
+def settle_creep(path, t_settle, smooth):
+    """Under sigma alone, before delta_sigma: plate displacement over [t_settle - 5, t_settle]
+    (creep), slip over [0, t_settle], and the peak-to-peak of the plate position low-passed
+    like jamana's --smooth (two moving averages `smooth` long) over the last 40 tau of
+    t_settle (the ringing and creep that the filtered path still carries)."""
     with h5py.File(path, "r") as f:
         t = f["/observables/plate_position/time"][()]
         x = f["/observables/plate_position/value"][()]
     x = x.reshape(len(t), -1)
     at = lambda s: x[min(np.searchsorted(t, s), len(t) - 1)]  # noqa: E731
-    creep = float(np.linalg.norm(at(t_settle) - at(max(0.0, t_settle - 5))))
     slip = float(np.linalg.norm(at(t_settle) - at(0.0)))
-    return creep, slip
+    m = (t >= max(0.0, t_settle - 40)) & (t <= t_settle)
+    dt = float(np.median(np.diff(t))) if len(t) > 1 else 1.0
+    n = max(1, int(round(smooth / dt)))
+    creep = noise = float("nan")
+    if m.sum() > 2 * n + 2:
+        k = np.ones(n) / n
+        lp = np.array([np.convolve(np.convolve(x[m, i], k, "valid"), k, "valid") for i in range(2)])
+        # creep: the net drift of the low-passed position over the last 5 tau of the window
+        # (ringing of period < smooth/2 removed); noise: its peak-to-peak over the window
+        # about the straight line from start to end (what the filter leaves that is not drift)
+        tl = np.linspace(0.0, 1.0, lp.shape[1])
+        last = max(1, int(round(5.0 / dt)))
+        creep = float(np.linalg.norm(lp[:, -1] - lp[:, -1 - min(last, lp.shape[1] - 1)]))
+        resid = lp - (lp[:, :1] + np.outer(lp[:, -1] - lp[:, 0], tl))
+        noise = float(np.hypot(*[np.ptp(c) for c in resid]))
+    return creep, slip, noise
 
 
 def roles(phi, ds, period):
@@ -62,7 +79,7 @@ for res_path, run_path in zip(sm.input.response, sm.input.runs):
     w = path_params(run_path)
     r = load_json(res_path)
     phi, ds, period = float(w["phi"]), float(w["dsigma"]), float(w["period"])
-    creep, slip = settle_creep(run_path, float(R["t_settle"]))
+    creep, slip, noise = settle_creep(run_path, float(R["t_settle"]), float(R["smooth"]) * period / period0)
     ell = r["ellipse"]
     rows.append({
         "phi": phi, "sigma": float(w["sigma"]), "delta_sigma": ds, "period": period, "seed": int(w["seed"]),
@@ -75,6 +92,8 @@ for res_path, run_path in zip(sm.input.response, sm.input.runs):
         "drift_per_turn": float(np.linalg.norm(r["drift_per_turn"])) if r.get("drift_per_turn") is not None else float("nan"),
         "settle_slip": slip, "settle_creep_5tau": creep,
         "creep_over_dr": creep / r["mean_displacement"] if r["mean_displacement"] > 0 else float("nan"),
+        "noise_over_dr": noise / r["mean_displacement"] if r["mean_displacement"] > 0 else float("nan"),
+        "smooth": float(R["smooth"]) * period / period0,
         "cost_run_s": cost[run_path], "response_file": os.path.relpath(res_path, os.path.dirname(sm.output.runs_csv)),
     })
 runs = pd.DataFrame(rows).sort_values(["period", "delta_sigma", "phi", "seed"]).reset_index(drop=True)
@@ -96,7 +115,8 @@ for phi, g in paths.groupby("phi"):
     summary.append({"case": "paths", "phi": phi, "delta_sigma": g.delta_sigma.iloc[0], "period": period0,
                     "seeds": len(g), "closed": int(g.closed.sum()), "G": G, "G_err": uG, "max_abs_xi": X,
                     "max_abs_xi_err": uX, "max_abs_xi_worst": g.max_abs_xi.max(), "max_gap_worst": g.max_gap.max(),
-                    "creep_over_dr_worst": g.creep_over_dr.max(), "note": ""})
+                    "creep_over_dr_worst": g.creep_over_dr.max(), "noise_over_dr_worst": g.noise_over_dr.max(),
+                    "note": ""})
 for tpath in sm.input.threshold:
     t = load_json(tpath)
     th = t["threshold"]
@@ -142,19 +162,23 @@ write_csv(sm.output.summary_csv, summ, prov, "rotating perturbation summary: pat
 f3 = lambda v: "–" if isinstance(v, float) and math.isnan(v) else f"{v:.3g}"  # noqa: E731
 md = md_header("Rotating perturbation: one row per run (paper Figs. 4–6)", prov)
 md += (f"σ = {R['sigma']:g}; t_settle {R['t_settle']:g} τ under σ alone, δσ ramped in over {R['t_ramp']:g} τ, θ turns "
-       f"from t_hold = {R['t_hold']:g} τ; `jamana response --smooth {R['smooth']:g}`. creep/δr: plate motion over the "
-       "last 5 τ of t_settle over ⟨|δr|⟩ (≪ 1: the state had stopped under σ before δσ came in).\n\n")
+       f"from t_hold = {R['t_hold']:g} τ; `jamana response --smooth {R['smooth']:g}`. Under σ alone, over the last 40 τ "
+       "of t_settle, the plate position low-passed like `--smooth`: creep/δr = its drift over the last 5 τ over "
+       "⟨|δr|⟩ (≪ 1: the state had stopped before δσ came in); noise/δr = its peak-to-peak about the straight line "
+       "through the window, over ⟨|δr|⟩: what the filtered path carries that is not the response (≳ 0.1: the gap test and ξ are not "
+       "resolved at this δσ). `--smooth` scales with the period (same θ filter at every period).\n\n")
 md += md_table(runs, ["phi", "delta_sigma", "period", "seed", "roles", "closed", "max_gap", "max_abs_xi", "G", "G_spread",
-                      "axis_ratio", "phase_lag", "creep_over_dr", "cost_run_s"])
+                      "axis_ratio", "phase_lag", "creep_over_dr", "noise_over_dr", "cost_run_s"])
 atomic_write(sm.output.runs_md, md)
 
 md = md_header("Rotating perturbation: summary", prov)
 fmt_pm = lambda v, e: "–" if v is None or (isinstance(v, float) and math.isnan(v)) else f"{v:.4g} ± {e:.2g}"  # noqa: E731
 md += f"## G(φ) and anisotropy, σ = {R['sigma']:g}, δσ = {R['paths']['delta_sigma']:g}, period {period0:g} τ\n\n"
-md += "| φ | seeds | closed | G | max\\|ξ\\| (mean) | max\\|ξ\\| (worst seed) | worst gap |\n|---|---|---|---|---|---|---|\n"
+md += ("| φ | seeds | closed | G | max\\|ξ\\| (mean) | max\\|ξ\\| (worst seed) | worst gap | worst creep/δr | "
+       "worst noise/δr |\n|---|---|---|---|---|---|---|---|---|\n")
 for _, r in summ[summ.case == "paths"].iterrows():
     md += (f"| {r.phi:g} | {int(r.seeds)} | {int(r.closed)}/{int(r.seeds)} | {fmt_pm(r.G, r.G_err)} | {fmt_pm(r.max_abs_xi, r.max_abs_xi_err)} | "
-           f"{r.max_abs_xi_worst:.3f} | {r.max_gap_worst:.3f} |\n")
+           f"{r.max_abs_xi_worst:.3f} | {r.max_gap_worst:.3f} | {r.creep_over_dr_worst:.3g} | {r.noise_over_dr_worst:.3g} |\n")
 md += (f"\n## δσ_c (δσ ∈ {R['threshold']['delta_sigma']}, and the paths' {R['paths']['delta_sigma']:g} where φ is "
        "shared; creep: worst creep/δr of the state's runs)\n\n")
 md += "| φ | seed | closed runs | largest closed δσ | smallest open δσ | δσ_c/σ in | monotonic |\n|---|---|---|---|---|---|---|\n"

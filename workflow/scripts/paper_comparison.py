@@ -37,6 +37,11 @@ def nan(v):
 rows = []
 
 
+def sinc2(x):
+    return (math.sin(x) / x) ** 2 if x else 1.0
+
+
+
 def row(claim, paper, ours, cost, source, verdict, why=""):
     rows.append((claim, paper, ours, cost, source, verdict, why))
 
@@ -55,34 +60,79 @@ for _, r in force.iterrows():
 
 # 2. |xi| < 4 %
 paths = rruns[rruns.roles.str.contains("paths")]
-closed_paths = paths[paths.closed]
+closed_paths = paths[paths.closed & (paths.noise_over_dr <= 0.1)]
 if len(closed_paths):
     worst = closed_paths.max_abs_xi.max()
     w = closed_paths.loc[closed_paths.max_abs_xi.idxmax()]
     row("Fig. 5: |ξ(θ)| < 4 % for small δσ", "< 0.04",
-        f"max|ξ| over the {len(closed_paths)} closed runs at δσ = {R['paths']['delta_sigma']:g}: {worst:.3f} "
+        f"max|ξ| over the {len(closed_paths)} closed, resolved (noise/δr ≤ 0.1) runs at δσ = {R['paths']['delta_sigma']:g}: {worst:.3f} "
         f"(φ = {w.phi:g}, seed {w.seed}); median {closed_paths.max_abs_xi.median():.3f}",
         cpu(paths), rel(sm.input.response_runs), "agrees" if worst < 0.04 else "disagrees",
-        "" if worst < 0.04 else "see the notes below")
+        f"--smooth {R['smooth']:g} τ at period {R['period']:g} τ keeps an elliptic (2θ) anisotropy to "
+        f"sinc²(2π·{R['smooth']:g}/{R['period']:g}) = {sinc2(2 * math.pi * R['smooth'] / R['period']):.2f} of its amplitude")
 else:
     row("Fig. 5: |ξ(θ)| < 4 % for small δσ", "< 0.04", "no closed path to measure ξ on", cpu(paths),
         rel(sm.input.response_runs), "not measured")
 
-# 3. closed paths at the listed phi
-s = rsum[rsum.case == "paths"].sort_values("phi", ascending=False)
-txt = "; ".join(f"φ = {r.phi:g}: {int(r.closed)}/{int(r.seeds)}" for _, r in s.iterrows())
-allclosed = bool((s.closed == s.seeds).all())
-row(f"Fig. 4a: closed paths at σ = 10⁻², δσ = 10⁻⁴, φ ∈ {{0.655, 0.630, 0.617, 0.613, 0.610}}", "all closed",
-    f"closed runs per φ: {txt}", cpu(paths), rel(sm.input.response), "agrees" if allclosed else "disagrees")
+# 2b. the same from the fitted ellipse (robust to ringing: the fit is over the whole turn),
+# for the states that had stopped under sigma: an ellipse of axis ratio q has
+# max|xi| = (1 - q)/(1 + q) about its mean radius, to first order.
+still = paths[paths.creep_over_dr <= 0.01]
+if len(still):
+    xi_e = (1 - still.axis_ratio) / (1 + still.axis_ratio)
+    w = still.loc[xi_e.idxmax()]
+    row("Fig. 5: |ξ(θ)| < 4 %, from the fitted ellipse (jammed states only)", "< 0.04",
+        f"(1 − q)/(1 + q) of the fitted ellipse over the {len(still)} runs that had stopped under σ: "
+        + "; ".join(f"φ = {r.phi:g} seed {r.seed}: {(1 - r.axis_ratio) / (1 + r.axis_ratio):.3f}" for _, r in still.iterrows()),
+        cpu(still), rel(sm.input.response_runs), "agrees" if xi_e.max() < 0.04 else "disagrees",
+        "q = axis_ratio of jamana's least-squares ellipse (not filtered); first-order max|ξ| of an ellipse")
+
+# 3. closed paths at the listed phi. An open run is classed by what the settle window shows:
+# "creeping" (the state had not stopped under sigma: creep/dr > 0.1), "ringing" (the filtered
+# plate motion under sigma alone is > 0.1 <|dr|>: the gap test is not resolved), or "open".
+def why_open(r):
+    if r.closed:
+        return "closed"
+    if r.creep_over_dr > 0.01:
+        return "creeping"
+    if r.noise_over_dr > 0.1:
+        return "ringing"
+    return "open"
+
+
+parts, bad = [], []
+for phi, g in paths.groupby("phi", sort=False):
+    kinds = [why_open(r) for _, r in g.iterrows()]
+    parts.append(f"φ = {phi:g}: " + ", ".join(kinds))
+    if any(k != "closed" for k in kinds):
+        bad.append(phi)
+paths_sorted = paths.sort_values("phi", ascending=False)
+parts = []
+for phi in sorted(paths.phi.unique(), reverse=True):
+    g = paths[paths.phi == phi]
+    parts.append(f"φ = {phi:g}: " + ", ".join(why_open(r) for _, r in g.iterrows()))
+allclosed = not bad
+row("Fig. 4a: closed paths at σ = 10⁻², δσ = 10⁻⁴, φ ∈ {0.655, 0.630, 0.617, 0.613, 0.610}", "all closed",
+    "per seed: " + "; ".join(parts), cpu(paths), rel(sm.input.response_runs),
+    "agrees" if allclosed else ("partly" if len(bad) < paths.phi.nunique() else "disagrees"),
+    "open runs classed: creeping = the state had not stopped under σ before δσ (low-passed drift over 5 τ > 0.01 ⟨|δr|⟩, i.e. > 0.1 ⟨|δr|⟩ per turn); ringing = the "
+    "filtered plate motion under σ alone exceeds 0.1 ⟨|δr|⟩ (not resolved); open = neither (see the discussion)")
 
 # 4. open path at 0.606
 o = rsum[rsum.case == "open"].sort_values("phi", ascending=False)
 for _, r in o.iterrows():
     expect_open = abs(r.phi - 0.606) < 1e-9
-    verdict = ("agrees" if r.closed == 0 else "disagrees") if expect_open else "(our extra point)"
+    g = rruns[rruns.roles.str.contains("open") & (rruns.phi == r.phi)]
+    kinds = [why_open(x) for _, x in g.iterrows()]
+    if expect_open:
+        verdict = "disagrees" if r.closed else (
+            "agrees only trivially: the state had not stopped under σ" if all(k == "creeping" for k in kinds) else "agrees")
+    else:
+        verdict = "(our extra point)"
     row(f"Fig. 6: open path (restored flow) at φ = {r.phi:g}, δσ = 10⁻⁴" if expect_open else
         f"extra: where does the path open at this fidelity? φ = {r.phi:g}",
-        "open" if expect_open else "–", f"{int(r.closed)}/{int(r.seeds)} closed, worst gap {r.max_gap_worst:.3g} ⟨|δr|⟩",
+        "open" if expect_open else "–", f"{int(r.closed)}/{int(r.seeds)} closed, worst gap {r.max_gap_worst:.3g} ⟨|δr|⟩; "
+        f"per seed: {', '.join(kinds)}",
         cpu(rruns[rruns.roles.str.contains("open") & (rruns.phi == r.phi)]), rel(sm.input.response), verdict)
 
 # 5. delta_sigma_c / sigma >= 1e-3, per threshold state
@@ -99,7 +149,7 @@ for tphi in sorted(rsum[rsum.case == "threshold"].phi.unique()):
     if len(t) and all(not nan(v) for v in t.dsc_lower_over_sigma):
         verdict = "agrees" if min(lows) >= 1e-3 else "disagrees"
     elif len(t) and all(nan(v) for v in t.dsc_lower_over_sigma):
-        verdict = ("not measured: the state was still creeping under σ" if creep > 0.1 else
+        verdict = ("not measured: the state was still creeping under σ" if creep > 0.01 else
                    "disagrees (open at every δσ)")
     else:
         verdict = "partly"
@@ -123,43 +173,59 @@ row("§3: a well defined shear modulus G = δσ/ε", "no number given",
     "; ".join(f"φ = {r.phi:g}: {r.G:.4g} ± {r.G_err:.2g}" for _, r in s.iterrows()),
     cpu(paths), rel(sm.input.response), "(no paper value)", "units m/(D τ²); draft stiffness k_n = 2·10⁴ (paper 2·10⁵)")
 
-# 8. fits
+# 8. fits; phi_j3 from the bracket where the fit fails
 fits = csum[csum.case == "fit"]
+brackets = csum[csum.case == "bracket"]
+
+
+def phi_j3_of(sig_m):
+    """(value, error, how) at sigma_m and the base ramp: the fit if it worked, else the bracket."""
+    f = fits[(abs(fits.sigma_m - sig_m) < 1e-12) & (fits.ramp_time == ramp0)]
+    if len(f) and bool(f.fit_ok.iloc[0]):
+        return f.phi_j3.iloc[0], f.phi_j3_err.iloc[0], "fit"
+    b = brackets[(abs(brackets.sigma_m - sig_m) < 1e-12) & (brackets.ramp_time == ramp0)]
+    if len(b) and not nan(b.phi_j3.iloc[0]):
+        return b.phi_j3.iloc[0], b.phi_j3_err.iloc[0], "bracket"
+    return float("nan"), float("nan"), "none"
+
+
 for _, f in fits[fits.ramp_time == ramp0].iterrows():
     c = cruns[(cruns.sigma_m == f.sigma_m) & (cruns.ramp_time == ramp0)]
+    pj, pe, how = phi_j3_of(f.sigma_m)
     if bool(f.fit_ok):
         ours = (f"b = {f.b:.3g} ± {f.b_err:.2g}, φ_j3 = {f.phi_j3:.4f} ± {f.phi_j3_err:.4f}, a = {f.a:.3g}, "
                 f"χ²/dof {f.chi2_per_dof:.3g}")
     else:
-        ours = f.note
+        ours = f.note + (f"; φ_j3 bracket ({pj - pe:g}, {pj + pe:g}]" if how == "bracket" else "")
     if abs(f.sigma_m - 5e-3) < 1e-12:
-        if bool(f.fit_ok):
-            vb = "agrees" if abs(f.b - 1.2) <= max(2 * f.b_err, 0.2) else "disagrees"
-            vp = "agrees" if abs(f.phi_j3 - 0.6495) <= max(2 * f.phi_j3_err, 0.002) else "disagrees"
-        else:
-            vb = vp = "not measured (fit failed)"
+        vb = ("agrees" if abs(f.b - 1.2) <= max(2 * f.b_err, 0.2) else "disagrees") if bool(f.fit_ok) \
+            else "not measured (fit failed)"
+        vp = "not measured" if how == "none" else \
+            ("agrees" if abs(pj - 0.6495) <= max(2 * pe, 0.002) else "disagrees")
         row("Fig. 8: ε_r = a(φ_j3 − φ)^b with b ≈ 1.2 (σ_m = 5·10⁻³)", "b ≈ 1.2", ours, cpu(c), rel(sm.input.cycle), vb,
             "agreement: within 2 errors or 0.2")
-        row("Fig. 8: φ_j3 ≈ 0.6495 at σ_m = 5·10⁻³", "0.6495", ours, cpu(c), rel(sm.input.cycle), vp,
-            "agreement: within 2 errors or 0.002")
+        row("Fig. 8: φ_j3 ≈ 0.6495 at σ_m = 5·10⁻³", "0.6495",
+            f"φ_j3 = {pj:.4f} ± {pe:.4f} ({'jamana fit' if how == 'fit' else 'bracket: midpoint ± half gap'})",
+            cpu(c), rel(sm.input.cycle), vp, "agreement: within 2 errors or 0.002")
     else:
         row(f"residual-strain fit at σ_m = {f.sigma_m:g}", "–", ours, cpu(c), rel(sm.input.cycle), "(no paper value)")
 
-# 9. larger sigma_m: eps_r > 0 above phi_j3
-big = max(sw["sigma_max"] for sw in C["sweeps"])
-f5 = fits[(abs(fits.sigma_m - 5e-3) < 1e-12) & (fits.ramp_time == ramp0)]
-if len(f5) and bool(f5.fit_ok.iloc[0]):
-    pj3 = f5.phi_j3.iloc[0]
-    pts = csum[(csum.case == "point") & (csum.sigma_m == big) & (csum.ramp_time == ramp0) & (csum.phi > pj3)]
+# 9. larger sigma_m: eps_r > 0 above phi_j3 (of sigma_m = 5e-3)
+pj3, pe3, how3 = phi_j3_of(5e-3)
+for big in sorted(sw["sigma_max"] for sw in C["sweeps"] if sw["sigma_max"] > 5e-3):
+    if how3 == "none":
+        row(f"Fig. 9: at larger σ_m, ε_r > 0 also above φ_j3 (σ_m = {big:g})", "ε_r > 0", "φ_j3 at σ_m = 5·10⁻³ not found",
+            cpu(cruns[cruns.sigma_m == big]), rel(sm.input.cycle), "not measured")
+        continue
+    above = pj3 + pe3  # above the whole bracket / one error
+    pts = csum[(csum.case == "point") & (abs(csum.sigma_m - big) < 1e-12) & (csum.ramp_time == ramp0) & (csum.phi >= above)]
     pos = pts[pts.residual_strain > 2 * pts.residual_strain_err]
-    row(f"Fig. 9: at larger σ_m, ε_r > 0 also above φ_j3 (σ_m = {big:g}, φ > {pj3:.4f})", "ε_r > 0",
+    row(f"Fig. 9: at larger σ_m, ε_r > 0 also above φ_j3 (σ_m = {big:g}, φ ≥ {above:.4f})", "ε_r > 0",
         f"{len(pos)}/{len(pts)} points with ε_r > 2u: " +
         "; ".join(f"φ = {r.phi:g}: {r.residual_strain:.2g} ± {r.residual_strain_err:.1g}" for _, r in pts.iterrows()),
         cpu(cruns[cruns.sigma_m == big]), rel(sm.input.cycle),
-        "agrees" if len(pts) and len(pos) else ("not measured (no φ above φ_j3)" if not len(pts) else "disagrees"))
-else:
-    row(f"Fig. 9: at larger σ_m, ε_r > 0 also above φ_j3 (σ_m = {big:g})", "ε_r > 0", "φ_j3 at σ_m = 5·10⁻³ not fitted",
-        cpu(cruns[cruns.sigma_m == big]), rel(sm.input.cycle), "not measured")
+        ("agrees" if len(pos) else "disagrees") if len(pts) else "not measured (no φ above φ_j3)",
+        "ε_r significantly > 0 at one φ above φ_j3 or more; u as in tables/cycle_summary.md")
 
 # 10. rate check (cycle)
 for _, r in csum[csum.case == "rate_check"].iterrows():

@@ -66,8 +66,18 @@ for k, s in enumerate(sorted(pts.sigma_m.unique())):
         xx = np.logspace(np.log10(max(x[ok].min(), 1e-4)), np.log10(x[ok].max()), 50) if ok.any() else np.array([])
         b.plot(xx, f.a * xx ** f.b, color=col,
                label=f"σ_m = {s:g}: a = {f.a:.3g}, φ_j3 = {f.phi_j3:.4f} ± {f.phi_j3_err:.4f}, b = {f.b:.2f} ± {f.b_err:.2f}")
-    elif len(f):
-        b.plot([], [], color=col, label=f"σ_m = {s:g}: {f.note.iloc[0][:60]}")
+    else:
+        br = summ[(summ.case == "bracket") & (summ.sigma_m == s) & (summ.ramp_time == ramp0)]
+        note = f.note.iloc[0][:50] if len(f) else "no fit"
+        if len(br) and br.phi_j3.notna().iloc[0]:
+            pj = br.phi_j3.iloc[0]
+            x = pj - d.phi
+            ok = (x > 0) & (d.residual_strain > 0)
+            plotted = plotted or bool(ok.any())
+            b.errorbar(x[ok], d.residual_strain[ok], yerr=d.residual_strain_err[ok], fmt="s", mfc="none", color=col,
+                       ms=4, capsize=2, label=f"σ_m = {s:g}: {note}; x from the φ_j3 bracket midpoint {pj:.4f}")
+        else:
+            b.plot([], [], color=col, label=f"σ_m = {s:g}: {note}")
 a.axhline(0, color="grey", lw=0.6)
 a.set_xlabel("φ")
 a.set_ylabel("residual strain ε_r")

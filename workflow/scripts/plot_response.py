@@ -47,7 +47,11 @@ for k, (_, r) in enumerate(sel.iterrows()):
     a.plot(np.array(p["dx"]) * 1e6, np.array(p["dy"]) * 1e6, color=cmap(k / max(1, len(sel) - 1)),
            label=f"φ = {r.phi:g} ({'closed' if r.closed else 'OPEN'}, G = {r.G:.3g})")
 a.set_aspect("equal", "datalim")
-a.set_xlabel("δx / 10⁻⁶ D")
+jammed = sel[sel.closed] if sel.closed.any() else sel
+lim = 2.5e6 * jammed.mean_displacement.max() if len(jammed) else 1
+a.set_xlim(-lim, lim)
+a.set_ylim(-lim, lim)
+a.set_xlabel("δx / 10⁻⁶ D  (clipped at 2.5× the largest closed path)")
 a.set_ylabel("δy / 10⁻⁶ D")
 a.set_title(f"(a) σ = {R['sigma']:g}, δσ = {R['paths']['delta_sigma']:g}, seed {first_seed}", fontsize=9)
 a.legend(fontsize=7)
@@ -78,8 +82,11 @@ phis = sorted(sel.phi.unique(), reverse=True)
 for _, r in sel.iterrows():
     p = path_of(r)
     ax.plot(np.array(p["theta"]), np.array(p["xi"]) * 100, color=cmap(phis.index(r.phi) / max(1, len(phis) - 1)),
-            ls="-" if r.seed == first_seed else "--", lw=1,
-            label=f"φ = {r.phi:g}, seed {r.seed}: max|ξ| = {100 * r.max_abs_xi:.1f} %")
+            ls="-" if r.seed == first_seed else "--", lw=1.4 if r.closed else 0.8, alpha=1 if r.closed else 0.35,
+            label=f"φ = {r.phi:g}, seed {r.seed}: max|ξ| = {100 * r.max_abs_xi:.1f} %" + ("" if r.closed else " (open)"))
+closed_xi = sel[sel.closed].max_abs_xi
+ylim = max(10.0, 250 * closed_xi.max()) if len(closed_xi) else 100.0
+ax.set_ylim(-ylim, ylim)
 ax.axhspan(-4, 4, color="grey", alpha=0.15, label="paper: |ξ| < 4 %")
 ax.set_xlabel("θ")
 ax.set_ylabel("ξ(θ) / %")
