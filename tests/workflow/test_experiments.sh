@@ -96,7 +96,7 @@ assert (r.G > 0).all() and r.max_abs_xi.between(0, 10).all(), r
 c = pd.read_csv("results/tiny/tables/cycle_runs.csv", comment="#")
 assert len(c) == 5 and set(c.ramp_time) == {3.0, 6.0}, c
 s = pd.read_csv("results/tiny/tables/cycle_summary.csv", comment="#")
-assert set(s.case) == {"point", "fit", "rate_check"}, s.case
+assert {"point", "fit", "bracket", "rate_check"} <= set(s.case), s.case
 PY
 "${SM[@]}" --configfile tiny.yaml -n experiments > again.log 2>&1
 grep -q "Nothing to be done" again.log || { echo "FAIL: second dry run has work to do"; cat again.log; exit 1; }
