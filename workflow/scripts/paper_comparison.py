@@ -219,13 +219,21 @@ for big in sorted(sw["sigma_max"] for sw in C["sweeps"] if sw["sigma_max"] > 5e-
         continue
     above = pj3 + pe3  # above the whole bracket / one error
     pts = csum[(csum.case == "point") & (abs(csum.sigma_m - big) < 1e-12) & (csum.ramp_time == ramp0) & (csum.phi >= above)]
-    pos = pts[pts.residual_strain > 2 * pts.residual_strain_err]
+    small = csum[(csum.case == "point") & (abs(csum.sigma_m - 5e-3) < 1e-12) & (csum.ramp_time == ramp0)].set_index("phi")
+    texts, crossover = [], 0
+    for _, r in pts.iterrows():
+        plastic = r.residual_strain > 2 * r.residual_strain_err
+        elastic_small = r.phi in small.index and \
+            abs(small.loc[r.phi, "residual_strain"]) <= 2 * small.loc[r.phi, "residual_strain_err"]
+        crossover += bool(plastic and elastic_small)
+        texts.append(f"φ = {r.phi:g}: {r.residual_strain:.2g} ± {r.residual_strain_err:.1g} "
+                     f"(ε_r/peak {r.residual_strain / r.peak_strain:.2f}; at σ_m = 5·10⁻³ "
+                     f"{'elastic' if elastic_small else 'already > 0'})")
     row(f"Fig. 9: at larger σ_m, ε_r > 0 also above φ_j3 (σ_m = {big:g}, φ ≥ {above:.4f})", "ε_r > 0",
-        f"{len(pos)}/{len(pts)} points with ε_r > 2u: " +
-        "; ".join(f"φ = {r.phi:g}: {r.residual_strain:.2g} ± {r.residual_strain_err:.1g}" for _, r in pts.iterrows()),
+        f"{crossover}/{len(pts)} φ elastic at σ_m = 5·10⁻³ with ε_r > 2u here: " + "; ".join(texts),
         cpu(cruns[cruns.sigma_m == big]), rel(sm.input.cycle),
-        ("agrees" if len(pos) else "disagrees") if len(pts) else "not measured (no φ above φ_j3)",
-        "ε_r significantly > 0 at one φ above φ_j3 or more; u as in tables/cycle_summary.md")
+        ("agrees" if crossover else "disagrees") if len(pts) else "not measured (no φ above φ_j3)",
+        "a crossover needs a φ where ε_r is zero (≤ 2u) at σ_m = 5·10⁻³ and > 2u at this σ_m; u as in tables/cycle_summary.md")
 
 # 10. rate check (cycle)
 for _, r in csum[csum.case == "rate_check"].iterrows():
