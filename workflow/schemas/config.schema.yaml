@@ -6,8 +6,6 @@ description: >
 type: object
 additionalProperties: false
 required: [name, grid]
-definitions:
-  positive_list: {type: array, minItems: 1, uniqueItems: true, items: {type: number, exclusiveMinimum: 0}}
 properties:
   name:
     type: string
@@ -138,25 +136,25 @@ properties:
             type: object
             additionalProperties: false
             properties:
-              dt_over_tc: {$ref: "#/definitions/positive_list"}
-              k_n: {$ref: "#/definitions/positive_list"}
+              dt_over_tc: {type: array, minItems: 1, uniqueItems: true, items: {type: number, exclusiveMinimum: 0}}
+              k_n: {type: array, minItems: 1, uniqueItems: true, items: {type: number, exclusiveMinimum: 0}}
           static:
             type: object
             additionalProperties: false
             properties:
-              dt_over_tc: {$ref: "#/definitions/positive_list"}
-              k_n: {$ref: "#/definitions/positive_list"}
-              skin: {$ref: "#/definitions/positive_list"}
-              box: {$ref: "#/definitions/positive_list"}
+              dt_over_tc: {type: array, minItems: 1, uniqueItems: true, items: {type: number, exclusiveMinimum: 0}}
+              k_n: {type: array, minItems: 1, uniqueItems: true, items: {type: number, exclusiveMinimum: 0}}
+              skin: {type: array, minItems: 1, uniqueItems: true, items: {type: number, exclusiveMinimum: 0}}
+              box: {type: array, minItems: 1, uniqueItems: true, items: {type: number, exclusiveMinimum: 0}}
           phase:
             type: object
             additionalProperties: false
             properties:
-              dt_over_tc: {$ref: "#/definitions/positive_list"}
-              k_n: {$ref: "#/definitions/positive_list"}
-              skin: {$ref: "#/definitions/positive_list"}
-              box: {$ref: "#/definitions/positive_list"}
-              t_max: {$ref: "#/definitions/positive_list"}
+              dt_over_tc: {type: array, minItems: 1, uniqueItems: true, items: {type: number, exclusiveMinimum: 0}}
+              k_n: {type: array, minItems: 1, uniqueItems: true, items: {type: number, exclusiveMinimum: 0}}
+              skin: {type: array, minItems: 1, uniqueItems: true, items: {type: number, exclusiveMinimum: 0}}
+              box: {type: array, minItems: 1, uniqueItems: true, items: {type: number, exclusiveMinimum: 0}}
+              t_max: {type: array, minItems: 1, uniqueItems: true, items: {type: number, exclusiveMinimum: 0}}
               seeds: {type: array, minItems: 1, uniqueItems: true, items: {type: integer, minimum: 1}}
       contact:
         type: object

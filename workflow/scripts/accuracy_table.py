@@ -17,7 +17,7 @@ from jammap_tables import atomic_write, load_json, params_of, provenance_lines  
 sm = snakemake  # noqa: F821  (injected by Snakemake)
 sys.stderr = open(sm.log[0], "w")
 
-SETTING_RE = re.compile(r"/(?P<knob>reference|dt_over_tc|k_n|skin|box|t_max|seeds)~(?P<value>[^/]+)/")
+SETTING_RE = re.compile(r"/(?P<knob>reference|dt_over_tc|k_n|skin|box|t_max|seeds)~(?P<value>[^/]+?)(?=/|\.collision\.json$)")
 REF = sm.params.reference
 REF_STATIC = sm.params.static_reference
 
@@ -79,6 +79,10 @@ for (knob, value), s in static.items():
     r["static_G"] = resp["modulus"]
     r["static_G_spread"] = resp.get("modulus_spread")
     r["static_G_rel_error"] = resp["modulus"] / G_ref - 1
+    # G scales with the contact stiffness: G/k_n shows what a softer k_n changes beyond that.
+    k_n = float(value) if knob == "k_n" else REF["k_n"]
+    r["static_G_over_kn"] = resp["modulus"] / k_n
+    r["static_G_over_kn_rel_error"] = r["static_G_over_kn"] / (G_ref / REF["k_n"]) - 1
     r["static_closed"] = resp["closed"]
     r["static_max_abs_xi"] = resp["max_abs_xi"]
     r["static_force_balance"] = cont["force_balance"]["mean_relative"]
@@ -120,7 +124,7 @@ ref_lines = line_values(phase_ref)
 for (knob, value), diagram in phase.items():
     r = row(knob, value)
     if knob == "seeds":  # the same runs, fewer of them: only the lines can move
-        changed, compared = None, len(regimes("seeds", value))
+        changed, compared = None, diagram["runs"]
     else:
         mine = regimes(knob, value)
         compared = sum(1 for k in mine if k in reference_regimes)
@@ -194,9 +198,9 @@ def fmt(x, spec=".3g"):
 
 
 md = ["# Accuracy against cost", ""] + [f"- {line}" for line in header] + [""]
-md.append("| knob | value | e bias | e max err | energy err | G | G err | force bal. | "
+md.append("| knob | value | e bias | e max err | energy err | G | G/k_n | G/k_n err | force bal. | "
           "regime changes | φ_j1 shift | φ_j2 shift | φ_j3 shift | static CPU s | phase CPU s |")
-md.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+md.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
 for _, r in df.iterrows():
     def g(k):
         return r[k] if k in r and not (isinstance(r[k], float) and math.isnan(r[k])) else None
@@ -205,7 +209,8 @@ for _, r in df.iterrows():
     md.append(f"| {r['knob']} | {fmt(g('value')) if r['knob'] != 'reference' else 'all reference'} | "
               f"{fmt(g('contact_e_bias'), '.2e')} | {fmt(g('contact_e_max_error'), '.2e')} | "
               f"{fmt(g('contact_energy_max_error'), '.2e')} | {fmt(g('static_G'), '.4g')} | "
-              f"{fmt(g('static_G_rel_error'), '+.3f')} | {fmt(g('static_force_balance'), '.2e')} | {changes} | "
+              f"{fmt(g('static_G_over_kn'), '.3f')} | {fmt(g('static_G_over_kn_rel_error'), '+.4f')} | "
+              f"{fmt(g('static_force_balance'), '.2e')} | {changes} | "
               f"{fmt(g('phi_j1_shift'), '+.4f')} | {fmt(g('phi_j2_shift'), '+.4f')} | {fmt(g('phi_j3_shift'), '+.4f')} | "
               f"{fmt(g('static_cpu_s'), '.0f')} | {fmt(g('phase_cpu_s'), '.0f')} |")
 n_early = len(early_df)

@@ -1,5 +1,5 @@
 """results/accuracy/accuracy.png: error against cost, one curve per knob, at the static
-level (|G error|) and the phase level (share of runs whose regime changed), with the
+level (|G/k_n error|) and the phase level (share of runs whose regime changed), with the
 Pareto front (no other setting is both cheaper and more accurate) marked."""
 import math
 import os
@@ -33,7 +33,9 @@ def pareto(points):
 
 fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
 panels = [
-    ("static_cpu_s", lambda d: d["static_G_rel_error"].abs(), "static level: |G / G_ref − 1|", axes[0]),
+    # G scales with k_n (a softer contact is a softer material): the error is that of G/k_n
+    ("static_cpu_s", lambda d: d["static_G_over_kn_rel_error"].abs(),
+     "static level: |(G/k_n) / (G/k_n)_ref − 1|", axes[0]),
     ("phase_cpu_s", lambda d: d["phase_regime_changes"] / d["phase_runs"], "phase level: runs whose regime changed",
      axes[1]),
 ]
@@ -62,7 +64,8 @@ for cost_col, error_of, title, ax in panels:
     ax.set_title(title, fontsize=10)
     ax.axhline(floor, color="grey", lw=0.5, ls=":")
     ax.text(ax.get_xlim()[0], floor, " zero error drawn here", fontsize=7, va="bottom", color="grey")
-axes[0].legend(fontsize=8)
+for ax in axes:
+    ax.legend(fontsize=8)
 fig.suptitle(f"error against cost, one knob at a time from the reference ({len(df)} settings)", fontsize=11)
 fig.tight_layout()
 atomic_savefig(fig, sm.output[0])
