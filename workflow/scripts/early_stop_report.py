@@ -37,5 +37,12 @@ by_regime = df.groupby("regime_full").agg(runs=("saved_time", "size"), stopped=(
                                           saved_tau=("saved_time", "sum"), changed=("same_regime", lambda s: int((~s).sum())))
 md = ["# Early stop judged on the sweep", ""] + [f"- {h}" for h in header] + ["", "| regime (full run) | runs | "
       "would stop early | τ saved | classifications changed |", "|---|---|---|---|---|"]
-md += [f"| {k} | {r.runs} | {r.stopped} | {r.saved_tau:.0f} | {r.changed} |" for k, r in by_regime.iterrows()]
+md += [f"| {k} | {int(r.runs)} | {int(r.stopped)} | {r.saved_tau:.0f} | {int(r.changed)} |" for k, r in by_regime.iterrows()]
+late = df[df["delta_t_jam"].abs() > 0.1]
+if len(late):
+    md += ["", f"Runs whose t_jam moves by more than 0.1 τ (the plate slipped again after the stop would have fired; "
+           f"the early-stopped run reports the first arrest): {len(late)}", "",
+           "| φ | σ | seed | regime | stop time | t_jam full | Δt_jam | Δ slip strain |", "|---|---|---|---|---|---|---|---|"]
+    md += [f"| {r.phi} | {r.sigma} | {r.seed} | {r.regime_full} | {r.stop_time:.2f} | {r.t_jam_full:.2f} | "
+           f"{r.delta_t_jam:+.2f} | {r.delta_slip_strain:+.2g} |" for r in late.itertuples()]
 atomic_write(sm.output.md, "\n".join(md) + "\n")
