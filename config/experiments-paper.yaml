@@ -14,6 +14,9 @@ grid:
 experiments:
   mu: 0.8
   note: "paper config: paper fidelity (16x16x8 D, k_n = 2e5), 5 seeds, 2 turns of 200 tau, cycle ramps of 100 tau"
+  hessian:
+    phi: [0.655, 0.63, 0.617]
+    rattler_min_contacts: [2, 3]
   response:
     sigma: 0.01
     seeds: {first: 1, count: 5}

@@ -29,6 +29,9 @@ experiments:
   comparison: results/paper-comparison.md
   discussion: results/experiments/discussion.md   # hand-written, appended to the comparison
   note: "machine config: draft fidelity (8x8x8 D), 2 seeds, 100 tau under sigma then 1 turn of 50 tau, cycle ramps of 20 tau; not paper-grade"
+  hessian:             # the final states of the rotate paths at these phi (paper Sec. 3)
+    phi: [0.655, 0.63]
+    rattler_min_contacts: [2, 3]
   response:
     sigma: 0.01
     seeds: [1, 2]

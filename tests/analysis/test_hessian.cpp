@@ -3,6 +3,8 @@
 // own pair kernels on a small frictional packing; Spectra against a dense solver and
 // the sign of the modes of that packing; the command line.
 #include <gtest/gtest.h>
+
+#include <limits>
 #include <sys/wait.h>
 
 #include <Eigen/Dense>
@@ -204,13 +206,18 @@ Eigen::VectorXd engine_forces(const Law& law, const FrictionalPacking& p, const 
   const PairGeometry gg{s.grain_diameter, 0.5, rg, rg}, gp{rg + rp, 1, rg, rp};
   std::vector<Vec3> force(s.n_grains), torque(s.n_grains);
   Vec3 on_partner[3];
+  // One "thread" that owns every grain: no halo.
+  const auto all = std::numeric_limits<std::uint32_t>::max();
+  std::vector<std::uint32_t> touching;
   add_pair_forces<Partner::grain, false>(law, lists.grain_grain, 0, lists.grain_grain.pairs.size(), position.data(), k,
-                                         gg, 1.0, force.data(), torque.data(), on_partner[0], nullptr);
+                                         gg, 1.0, force.data(), torque.data(), on_partner[0], nullptr, all, nullptr,
+                                         touching);
   add_pair_forces<Partner::fixed_plate, false>(law, lists.grain_bottom, 0, lists.grain_bottom.pairs.size(),
                                                position.data(), k, gp, 1.0, force.data(), torque.data(), on_partner[1],
-                                               nullptr);
+                                               nullptr, all, nullptr, touching);
   add_pair_forces<Partner::moving_plate, false>(law, lists.grain_top, 0, lists.grain_top.pairs.size(), position.data(),
-                                                k, gp, 1.0, force.data(), torque.data(), on_partner[2], nullptr);
+                                                k, gp, 1.0, force.data(), torque.data(), on_partner[2], nullptr, all,
+                                                nullptr, touching);
   Eigen::VectorXd out = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(net.dof));
   for (std::size_t g = 0; g < s.n_grains; ++g) {
     const std::int64_t f = net.first_dof[g];

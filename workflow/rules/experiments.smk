@@ -141,7 +141,7 @@ else:
     localrules:
         rotate_scene, response, response_threshold, cycle_scene, cycle_analysis, cycle_fit_table,
         cycle_fit, force_network_tables, response_tables, response_figures, cycle_tables,
-        cycle_figures, paper_comparison, force_network, fragility, cycles, experiments,
+        cycle_figures, paper_comparison, force_network, fragility, cycles, experiments, hessian_tables,
 
     # --- rotate --------------------------------------------------------------------
     rule rotate_scene:
@@ -379,8 +379,47 @@ else:
         script:
             "../scripts/plot_cycles.py"
 
+    # --- Hessian (paper Sec. 3) ------------------------------------------------------
+    HESS = EXP.get("hessian", {})
+    HESS_RUNS = [r for r in ROT_RUNS if HESS and float(r["phi"]) in [float(p) for p in HESS["phi"]]
+                 and r["dsigma"] == canon(RESP["paths"]["delta_sigma"]) and r["period"] == canon(RESP["period"])]
+    HESS_RULES = [canon(n) for n in HESS.get("rattler_min_contacts", [2, 3])]
+
+    wildcard_constraints:
+        rattler=r"[0-9]+",
+
+    rule hessian:
+        input:
+            f"{WORK}/rotate/{{fid}}/{ROT_PATTERN}.h5",
+        output:
+            f"{WORK}/hessian/{{fid}}/{ROT_PATTERN}/rattler~{{rattler}}.json",
+        log:
+            f"{WORK}/logs/hessian/{{fid}}/{ROT_PATTERN}/rattler~{{rattler}}.log",
+        resources:
+            runtime=30,
+        shell:
+            "{JAMANA:q} hessian {input} --coulomb both --rattler-min-contacts {wildcards.rattler}"
+            " -o {output} > {log} 2>&1"
+
+    rule hessian_tables:
+        input:
+            hessian=[f"{WORK}/hessian/{FID}/" + ROT_PATTERN.format(**r) + f"/rattler~{n}.json"
+                     for r in HESS_RUNS for n in HESS_RULES],
+            runs=[f"{WORK}/rotate/{FID}/" + ROT_PATTERN.format(**r) + ".h5" for r in HESS_RUNS],
+            packings=exp_packings(HESS_RUNS),
+        output:
+            csv=f"{EXP_T}/hessian.csv",
+            md=f"{EXP_T}/hessian.md",
+        params:
+            **EXP_PARAMS,
+        log:
+            f"{WORK}/logs/experiments/hessian_tables.log",
+        script:
+            "../scripts/exp_hessian_table.py"
+
     rule paper_comparison:
         input:
+            **({"hessian": f"{EXP_T}/hessian.csv"} if HESS_RUNS else {}),
             force=rules.force_network_tables.output.csv,
             response_runs=rules.response_tables.output.runs_csv,
             response=rules.response_tables.output.summary_csv,
@@ -413,8 +452,13 @@ else:
             rules.cycle_tables.output,
             rules.cycle_figures.output,
 
+    rule hessian_modes:
+        input:
+            rules.hessian_tables.output if HESS_RUNS else [],
+
     rule experiments:
         input:
+            rules.hessian_modes.input,
             rules.force_network.input,
             rules.fragility.input,
             rules.cycles.input,

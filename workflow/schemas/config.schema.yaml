@@ -215,6 +215,16 @@ properties:
         minLength: 1
         description: where the paper-comparison page goes (default RESULTS/paper-comparison.md)
       note: {type: string, description: one line on the fidelity and sizing, copied into every table}
+      hessian:
+        type: object
+        additionalProperties: false
+        description: >
+          the Hessian (paper Sec. 3) of the final, jammed states of the rotate runs at these phi
+          (response.paths: delta_sigma, base period, every seed), with each rattler rule
+        required: [phi]
+        properties:
+          phi: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.74}}
+          rattler_min_contacts: {type: array, minItems: 1, default: [2, 3], items: {type: integer, minimum: 1}}
       discussion:
         type: string
         minLength: 1

@@ -1,7 +1,7 @@
 """results/paper-comparison.md: each claim of the paper (physics.md §6) beside our number,
 the fidelity and CPU time that produced it, and whether it agrees. Every number is read
 from a table this workflow wrote (the path is given in each row); nothing is typed in.
-The Hessian row is left for `jamana hessian` (another engineer's work)."""
+The Hessian rows come from tables/hessian.csv (jamana hessian)."""
 import math
 import os
 import sys
@@ -243,10 +243,27 @@ for _, r in csum[csum.case == "rate_check"].iterrows():
         cpu(cruns[(cruns.sigma_m == r.sigma_m) & (cruns.phi == r.phi)]), rel(sm.input.cycle),
         "agrees" if bool(r.agrees) else "disagrees", "2σ criterion (tables/cycle_summary.md)")
 
-# 11. Hessian: another engineer's result
-row("§3: the Hessian of the jammed states has no unstable modes (only zero modes from rattlers and modes of the stable sign)",
-    "no unstable modes", "**NOT MEASURED HERE** — the result of another engineer's `jamana hessian` goes in this row",
-    "–", "–", "pending", "")
+# 11. Hessian (jamana hessian on the final states of the rotate runs)
+if "hessian" in sm.input.keys():
+    hess = read_table(sm.input.hessian)
+    for n, g in hess.groupby("rattler_min_contacts"):
+        states = g.groupby(["phi", "seed"])
+        unstable = g[g.negative > 0]
+        text = "; ".join(f"φ = {phi:g} seed {seed}: " + ", ".join(
+            f"{r.coulomb} {int(r.negative)} negative / {int(r.zero)} zero / {int(r.positive)} positive"
+            for r in s_.itertuples()) for (phi, seed), s_ in states)
+        rule_text = f"rattlers = grains with < {n} contacts"
+        row(f"§3: the Hessian of the jammed states has no unstable modes ({rule_text})",
+            "no unstable modes", text, f"{len(states)} states", rel(sm.input.hessian),
+            "agrees" if unstable.empty else "disagrees",
+            "negative = unstable. With the frictional default (< 2 contacts) a grain held by exactly two "
+            "contacts can roll on both without straining a spring, and the prestress term −(f_n/r)|PΔu|² makes "
+            "that mode negative (docs/analysis.md, hessian); counting such grains as rattlers (< 3) is the "
+            "other reading of the paper's 'rattlers removed'" if n < 3 else
+            "rattlers removed iteratively as in jamana contacts, with the stricter rule")
+else:
+    row("§3: the Hessian of the jammed states has no unstable modes", "no unstable modes",
+        "not run (the config has no experiments.hessian section)", "–", "–", "not measured", "")
 
 total = rruns.cost_run_s.sum() + cruns.cost_run_s.sum() + force.cost_run_s.sum()
 md = "# The paper's claims beside our numbers\n\n"
