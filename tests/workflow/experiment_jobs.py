@@ -56,6 +56,11 @@ if "simulate" in jobs:
 jobs.update(prepare_scene=len(keys), prepare=len(keys))
 if target == "experiments":
     jobs["paper_comparison"] = 1
+    H = E.get("hessian")
+    if H:  # the final states of the path runs at hessian.phi, every seed, each rattler rule
+        states = {(canon(phi), s) for phi in H["phi"] for s in seeds(R["seeds"])
+                  if (canon(phi), canon(R["paths"]["delta_sigma"]), canon(p0), s) in rot}
+        jobs.update(hessian=len(states) * len(H.get("rattler_min_contacts", [2, 3])), hessian_tables=1)
 jobs[target] = 1
 for k, v in sorted(jobs.items()):
     print(k, v)

@@ -51,6 +51,7 @@ fit: {bootstrap: 20}
 resources: {runtime: 5}
 experiments:
   note: "tiny CI config: 6x6x6 D slab, seconds-long runs; tests the plumbing, not the physics"
+  hessian: {phi: [0.64], rattler_min_contacts: [2]}
   response:
     sigma: 0.01
     seeds: [1]
@@ -87,7 +88,7 @@ for fig in force_network response_paths response_anisotropy response_open respon
   [ "$(head -c 8 "$f" | od -An -tx1 | tr -d ' ')" = 89504e470d0a1a0a ] && [ "$(stat -c %s "$f")" -gt 5000 ] \
     || { echo "FAIL: $f missing or not a PNG"; exit 1; }
 done
-grep -q "jamana hessian" results/tiny/paper-comparison.md || { echo "FAIL: comparison lacks the Hessian row"; exit 1; }
+grep -q "tables/hessian.csv" results/tiny/paper-comparison.md || { echo "FAIL: comparison lacks the Hessian row"; exit 1; }
 /usr/bin/python3 - <<'PY'
 import pandas as pd
 r = pd.read_csv("results/tiny/tables/response_runs.csv", comment="#")
