@@ -167,7 +167,11 @@ const FrictionalPacking& frictional_packing() {
     f.scene.prepare.t_relax_max = 1;
     f.scene.contact = f.spec;
     const StateRecord packing = prepare_packing(f.scene).state;
-    Simulation sim(System::from_record(packing), jammap::testing::shear_settings(f.spec, 2.0, 1e-4, 20));
+    // No spatial reordering: the finite differences below index the stored system, and the
+    // Hessian is built from the record in original ids; with reordering off they coincide.
+    SimulationSettings settings = jammap::testing::shear_settings(f.spec, 2.0, 1e-4, 20);
+    settings.reorder_every = 0;
+    Simulation sim(System::from_record(packing), settings);
     for (int step = 0; step < 20000; ++step) sim.step();
     sim.measure(&f.contacts);  // also leaves every spring projected, u = −F_t/k_t
     f.kinetic_energy = sim.kinetic_energy();
