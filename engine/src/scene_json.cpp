@@ -395,7 +395,7 @@ void check_numbers(const Spec& spec, const std::string& section, NumberTable<Spe
 
 // ---- Fidelity presets -------------------------------------------------------------
 
-// Provisional until an accuracy study fixes them (docs/scene.md). The softer presets
+// Each departure from `paper` measured alone by the accuracy study (docs/accuracy.md). The softer presets
 // scale gamma_n by sqrt(k_n / 2e5), which keeps the restitution coefficient exactly:
 // omega_d^2 = 2 k_n - gamma_n^2 / 4 then scales with k_n, so gamma_n t_c is unchanged.
 struct FidelityPreset {
