@@ -21,11 +21,13 @@ accuracy:
       k_n: [2000, 6324.6, 20000, 63246, 200000]
       skin: [0.1, 0.2, 0.4]
       box: [8, 12, 16]
+      preset: [draft, standard, paper]
     phase:
       dt_over_tc: [0.1, 0.04, 0.02, 0.01, 0.005]
       k_n: [2000, 6324.6, 20000, 63246, 200000]
       skin: [0.1, 0.2, 0.4]
       box: [8, 12, 16]
+      preset: [standard, paper]
       t_max: [50, 100, 200, 500]
       seeds: [2, 5, 10]
   contact:

@@ -26,10 +26,12 @@ accuracy:
       k_n: [2000, 20000, 200000]
       skin: [0.1, 0.2]
       box: [8, 12, 16]
+      preset: [draft, standard, paper]
     phase:
       dt_over_tc: [0.04, 0.02, 0.01]
       k_n: [2000, 20000, 200000]
       skin: [0.1, 0.2]
+      preset: [draft, paper]
       t_max: [10, 20, 40]
       seeds: [1, 2]
   contact:

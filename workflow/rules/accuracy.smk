@@ -15,7 +15,8 @@ ACC = f"{WORK}/accuracy"
 ACC_TABLES = ACC_CONFIG["tables"]
 ACC_LEVELS = ACC_CONFIG["levels"]  # level -> {knob: values}
 STATIC = ACC_CONFIG["static"]
-SIMULATED_KNOBS = ("dt_over_tc", "k_n", "skin", "box")  # the others are judged on the reference runs
+# `preset` runs a whole fidelity preset (several knobs at once): the presets' own errors.
+SIMULATED_KNOBS = ("dt_over_tc", "k_n", "skin", "box", "preset")  # the others are judged on the reference runs
 
 
 def _effective_reference_scene():
@@ -31,6 +32,18 @@ def _effective_reference_scene():
 
 
 _REF_SCENE = _effective_reference_scene()
+
+
+def _preset_scene(name):
+    p = subprocess.run([JAMSIM, "check", "/dev/stdin", "--print"], capture_output=True, text=True,
+                       input=json.dumps({"fidelity": name}))
+    if p.returncode != 0:
+        raise WorkflowError(f"accuracy: jamsim check: {p.stderr.strip()}")
+    return json.loads(p.stdout)
+
+
+PRESET_SCENE = {name: _preset_scene(name) for name in ("draft", "standard", "paper")}
+PRESET_BOX = {name: scene["system"]["box"] for name, scene in PRESET_SCENE.items()}
 ACC_REFERENCE = {
     "dt_over_tc": _REF_SCENE["integration"]["dt_over_tc"],
     "k_n": _REF_SCENE["contact"]["k_n"],
@@ -38,18 +51,32 @@ ACC_REFERENCE = {
     "box": _REF_SCENE["system"]["box"][0],  # the phase level's l_x = l_y
     "t_max": config["t_max"],
     "seeds": len(SEEDS),
+    "preset": FID,
 }
 STATIC_REFERENCE = dict(ACC_REFERENCE, box=STATIC["box"][0])
 REF_GAMMA_N = _REF_SCENE["contact"]["gamma_n"]
 for _level, _knobs in ACC_LEVELS.items():
     for _knob, _values in _knobs.items():
         _ref = (STATIC_REFERENCE if _level == "static" else ACC_REFERENCE)[_knob]
+        if _knob == "preset":
+            if _ref not in _values:
+                raise WorkflowError(f"invalid config: accuracy.levels.{_level}.preset: must contain the "
+                                    f"reference preset {_ref}")
+            if _level == "phase":
+                for _v in _values:
+                    if _v != _ref and PRESET_BOX[_v][:2] != _REF_SCENE["system"]["box"][:2]:
+                        raise WorkflowError(
+                            f"invalid config: accuracy.levels.phase.preset: {_v} has box {PRESET_BOX[_v]}, "
+                            f"but the phase level's packings are {_REF_SCENE['system']['box']} (use the static level)")
+            continue
         if not any(math.isclose(v, _ref) for v in _values):
             raise WorkflowError(f"invalid config: accuracy.levels.{_level}.{_knob}: must contain the reference "
                                 f"value {_ref} (the setting every error is measured against)")
 
 
 def _is_reference(knob, value, reference=ACC_REFERENCE):
+    if knob == "preset":
+        return value == reference[knob]
     return math.isclose(float(value), float(reference[knob]))
 
 
@@ -59,13 +86,16 @@ def knob_settings(level):
     reference = STATIC_REFERENCE if level == "static" else ACC_REFERENCE
     for knob, values in ACC_LEVELS.get(level, {}).items():
         if knob in SIMULATED_KNOBS:
-            out += [(knob, canon(v)) for v in values if not _is_reference(knob, v, reference)]
+            out += [(knob, v if knob == "preset" else canon(v)) for v in values if not _is_reference(knob, v, reference)]
     return out
 
 
 def apply_knob(scene, knob, value, lz):
     """The scene with one knob changed. k_n keeps the restitution: gamma_n scales as sqrt(k_n)."""
     scene = json.loads(json.dumps(scene))
+    if knob == "preset":  # the preset's box, k_n, gamma_n and dt; an explicit box is the level's own
+        scene["fidelity"] = value
+        return scene
     v = float(value)
     if knob == "dt_over_tc":
         scene.setdefault("integration", {})["dt_over_tc"] = v
@@ -81,8 +111,8 @@ def apply_knob(scene, knob, value, lz):
 
 
 wildcard_constraints:
-    knob=r"reference|dt_over_tc|k_n|skin|box",
-    value=NUM,
+    knob=r"reference|dt_over_tc|k_n|skin|box|preset",
+    value=NUM + r"|draft|standard|paper",
     kind=r"damped|undamped",
 
 
@@ -154,10 +184,14 @@ def static_scene(knob, value, prepare=False):
         scene["stop"] = {}
         scene["contact"] = {k: v for k, v in scene["contact"].items() if k != "mu"}
         return scene
+    if knob == "preset":
+        scene["system"]["box"] = list(PRESET_BOX[value])
     return apply_knob(scene, knob, value, box[2])
 
 
 def static_box(w):
+    if w.knob == "preset":
+        return canon(float(PRESET_BOX[w.value][0]))
     return canon(float(w.value)) if w.knob == "box" else canon(float(STATIC["box"][0]))
 
 
@@ -296,7 +330,7 @@ def _phase_classified(knob, value):
 
 
 wildcard_constraints:
-    pknob=r"reference|dt_over_tc|k_n|skin|box|t_max|seeds",
+    pknob=r"reference|dt_over_tc|k_n|skin|box|preset|t_max|seeds",
 
 
 rule acc_phase_lines:
@@ -347,6 +381,7 @@ rule accuracy_table:
         early_csv=f"{ACC_TABLES}/early_stop.csv",
     params:
         reference=ACC_REFERENCE,
+        preset_k_n={name: scene["contact"]["k_n"] for name, scene in PRESET_SCENE.items()},
         phase_runs={f"{k}~{v}": [phase_run_file(k, v, p) for p in RUNS.instance_patterns]
                     for k, v in knob_settings("phase")},
         static_reference=STATIC_REFERENCE,

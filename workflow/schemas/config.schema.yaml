@@ -146,6 +146,7 @@ properties:
               k_n: {type: array, minItems: 1, uniqueItems: true, items: {type: number, exclusiveMinimum: 0}}
               skin: {type: array, minItems: 1, uniqueItems: true, items: {type: number, exclusiveMinimum: 0}}
               box: {type: array, minItems: 1, uniqueItems: true, items: {type: number, exclusiveMinimum: 0}}
+              preset: {type: array, minItems: 1, uniqueItems: true, items: {enum: [draft, standard, paper]}}
           phase:
             type: object
             additionalProperties: false
@@ -154,6 +155,7 @@ properties:
               k_n: {type: array, minItems: 1, uniqueItems: true, items: {type: number, exclusiveMinimum: 0}}
               skin: {type: array, minItems: 1, uniqueItems: true, items: {type: number, exclusiveMinimum: 0}}
               box: {type: array, minItems: 1, uniqueItems: true, items: {type: number, exclusiveMinimum: 0}}
+              preset: {type: array, minItems: 1, uniqueItems: true, items: {enum: [draft, standard, paper]}}
               t_max: {type: array, minItems: 1, uniqueItems: true, items: {type: number, exclusiveMinimum: 0}}
               seeds: {type: array, minItems: 1, uniqueItems: true, items: {type: integer, minimum: 1}}
       contact:

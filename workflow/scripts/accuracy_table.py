@@ -17,7 +17,7 @@ from jammap_tables import atomic_write, load_json, params_of, provenance_lines  
 sm = snakemake  # noqa: F821  (injected by Snakemake)
 sys.stderr = open(sm.log[0], "w")
 
-SETTING_RE = re.compile(r"/(?P<knob>reference|dt_over_tc|k_n|skin|box|t_max|seeds)~(?P<value>[^/]+?)(?=/|\.collision\.json$)")
+SETTING_RE = re.compile(r"/(?P<knob>reference|dt_over_tc|k_n|skin|box|preset|t_max|seeds)~(?P<value>[^/]+?)(?=/|\.collision\.json$)")
 REF = sm.params.reference
 REF_STATIC = sm.params.static_reference
 
@@ -80,7 +80,8 @@ for (knob, value), s in static.items():
     r["static_G_spread"] = resp.get("modulus_spread")
     r["static_G_rel_error"] = resp["modulus"] / G_ref - 1
     # G scales with the contact stiffness: G/k_n shows what a softer k_n changes beyond that.
-    k_n = float(value) if knob == "k_n" else REF["k_n"]
+    k_n = float(value) if knob == "k_n" else sm.params.preset_k_n.get(value, REF["k_n"]) if knob == "preset" \
+        else REF["k_n"]
     r["static_G_over_kn"] = resp["modulus"] / k_n
     r["static_G_over_kn_rel_error"] = r["static_G_over_kn"] / (G_ref / REF["k_n"]) - 1
     r["static_closed"] = resp["closed"]
@@ -136,7 +137,7 @@ for (knob, value), diagram in phase.items():
         r[f"{name}_err"] = err
         ref_phi = ref_lines[name][0]
         r[f"{name}_shift"] = (phi - ref_phi) if phi is not None and ref_phi is not None else None
-    if knob in ("reference", "dt_over_tc", "k_n", "skin", "box"):
+    if knob in ("reference", "dt_over_tc", "k_n", "skin", "box", "preset"):
         r["phase_cpu_s"], r["phase_particle_steps"] = cost_of(runs_by_setting.get((knob, value), []))
     elif knob == "t_max":
         # The reference runs cut at t_max: the cost scales with the simulated time.
@@ -166,16 +167,21 @@ r["phase_cpu_s"], r["phase_particle_steps"] = s * frac, n * frac
 
 # --- write -----------------------------------------------------------------------------
 df = pd.DataFrame(list(rows.values()))
-df["value"] = [math.nan if k == "reference" else float(v) for k, v in zip(df["knob"], df["value"])]
+# value: a number, or a preset's name (knob preset); empty for the reference
+df["value"] = ["" if k == "reference" else (v if k == "preset" else float(v)) for k, v in zip(df["knob"], df["value"])]
 df["is_reference"] = df["knob"] == "reference"
-order = {"reference": 0, "dt_over_tc": 1, "k_n": 2, "skin": 3, "box": 4, "t_max": 5, "seeds": 6, "early": 7}
-df = df.sort_values(["knob", "value"], key=lambda c: c.map(order) if c.name == "knob" else c).reset_index(drop=True)
+order = {"reference": 0, "dt_over_tc": 1, "k_n": 2, "skin": 3, "box": 4, "t_max": 5, "seeds": 6, "early": 7,
+         "preset": 8}
+df["_order"] = df["knob"].map(order)
+df["_num"] = [v if isinstance(v, float) else math.nan for v in df["value"]]
+df = df.sort_values(["_order", "_num", "value"], key=lambda c: c.astype(str) if c.name == "value" else c)
+df = df.drop(columns=["_order", "_num"]).reset_index(drop=True)
 
 prov = load_json(sm.input.runs_provenance)
 prov["config_name"] = sm.params.config["name"]
 total_cpu = float(df.get("static_cpu_s", pd.Series(dtype=float)).fillna(0).sum()
                   + df.get("phase_cpu_s", pd.Series(dtype=float)).where(
-                      df["knob"].isin(["reference", "dt_over_tc", "k_n", "skin", "box"])).fillna(0).sum())
+                      df["knob"].isin(["reference", "dt_over_tc", "k_n", "skin", "box", "preset"])).fillna(0).sum())
 reference_text = ", ".join(f"{k} = {v}" for k, v in REF.items()) + f"; static level box l_x = {REF_STATIC['box']}"
 header = provenance_lines(prov) + [
     f"accuracy study: reference {reference_text}; jamsim CPU of the study's own simulations {total_cpu:.0f} s "
@@ -206,7 +212,8 @@ for _, r in df.iterrows():
         return r[k] if k in r and not (isinstance(r[k], float) and math.isnan(r[k])) else None
     runs, changed = g("phase_runs"), g("phase_regime_changes")
     changes = "–" if runs is None else (f"same runs ({int(runs)})" if changed is None else f"{int(changed)}/{int(runs)}")
-    md.append(f"| {r['knob']} | {fmt(g('value')) if r['knob'] != 'reference' else 'all reference'} | "
+    shown = "all reference" if r["knob"] == "reference" else (r["value"] if r["knob"] == "preset" else fmt(g("value")))
+    md.append(f"| {r['knob']} | {shown} | "
               f"{fmt(g('contact_e_bias'), '.2e')} | {fmt(g('contact_e_max_error'), '.2e')} | "
               f"{fmt(g('contact_energy_max_error'), '.2e')} | {fmt(g('static_G'), '.4g')} | "
               f"{fmt(g('static_G_over_kn'), '.3f')} | {fmt(g('static_G_over_kn_rel_error'), '+.4f')} | "

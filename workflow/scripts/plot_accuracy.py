@@ -17,8 +17,13 @@ from jammap_tables import atomic_savefig  # noqa: E402
 sm = snakemake  # noqa: F821
 sys.stderr = open(sm.log[0], "w")
 
-df = pd.read_csv(sm.input.csv, comment="#")
-MARKERS = {"reference": "*", "dt_over_tc": "o", "k_n": "s", "skin": "^", "box": "D", "t_max": "v", "seeds": "P",
+df = pd.read_csv(sm.input.csv, comment="#", dtype={"value": str}, keep_default_na=False,
+                 na_values={c: [""] for c in ("static_cpu_s", "phase_cpu_s", "static_G_over_kn_rel_error",
+                                               "phase_regime_changes", "phase_runs")})
+for c in df.columns:
+    if c not in ("knob", "value"):
+        df[c] = pd.to_numeric(df[c], errors="ignore")
+MARKERS = {"preset": "h", "reference": "*", "dt_over_tc": "o", "k_n": "s", "skin": "^", "box": "D", "t_max": "v", "seeds": "P",
            "early": "X"}
 
 
@@ -53,9 +58,9 @@ for cost_col, error_of, title, ax in panels:
         ax.plot(g[cost_col], g["shown"], marker=MARKERS.get(knob, "o"), ms=9 if knob == "reference" else 6,
                 ls="-" if len(g) > 1 else "none", label=knob)
         for _, r in g.iterrows():
-            if knob != "reference" and not math.isnan(r["value"]):
-                ax.annotate(f"{r['value']:g}", (r[cost_col], r["shown"]), fontsize=7, xytext=(3, 3),
-                            textcoords="offset points")
+            if knob != "reference" and isinstance(r["value"], str) and r["value"]:
+                ax.annotate(r["value"] if knob == "preset" else f"{float(r['value']):g}", (r[cost_col], r["shown"]),
+                            fontsize=7, xytext=(3, 3), textcoords="offset points")
     front = d.iloc[pareto(list(zip(d[cost_col], d["error"])))].sort_values(cost_col)
     ax.plot(front[cost_col], front["shown"], color="k", lw=2, alpha=0.3, label="Pareto front")
     ax.set_xscale("log")
