@@ -227,12 +227,16 @@ Checkpoint read_checkpoint(const std::string& path) {
     c.simulation.builder.diameter_at_build = r.scalar<double>("/builder/diameter_at_build");
     c.simulation.builder.builds = r.scalar<std::uint64_t>("/builder/builds");
     c.simulation.step = r.scalar<std::int64_t>("/run/step");
-    const std::vector<double> window = r.values<double>("/run/arrest_window");
-    if (window.size() != 6) throw Failure("/run/arrest_window: expected 6 values");
-    c.progress.arrest.started = window[0] != 0;
-    c.progress.arrest.quiet_since = window[1];
-    c.progress.arrest.low = {window[2], window[3]};
-    c.progress.arrest.high = {window[4], window[5]};
+    // Checkpoints from before the displacement rule have no window: start an empty one
+    // (the early stop then waits a full jam_duration from the resume).
+    if (in.has("/run/arrest_window")) {
+      const std::vector<double> window = r.values<double>("/run/arrest_window");
+      if (window.size() != 6) throw Failure("/run/arrest_window: expected 6 values");
+      c.progress.arrest.started = window[0] != 0;
+      c.progress.arrest.quiet_since = window[1];
+      c.progress.arrest.low = {window[2], window[3]};
+      c.progress.arrest.high = {window[4], window[5]};
+    }
     c.scene = nlohmann::json::parse(r.text("/run/scene"));
     c.origin = nlohmann::json::parse(r.text("/run/origin"));
     c.run_file_image = r.values<std::uint8_t>("/run/run_file_image");

@@ -72,14 +72,16 @@ else:
             runtime=run_minutes(BATCH),
         group:
             "simulate"
-        # Each run file inside is committed atomically by jamsim; the directory counts
-        # as complete only when the whole job succeeded.
+        # Each run file inside is committed atomically by jamsim, but the batch is the
+        # unit of failure: if one run fails the job fails and Snakemake removes the
+        # directory. With --keep-incomplete the finished run files stay, and the rerun's
+        # `jamsim batch --resume` skips them (and resumes any run from its checkpoint).
         run:
             os.makedirs(output[0], exist_ok=True)
             listing = os.path.join(output[0], "batch.txt")
             with open(listing, "w") as f:
                 f.write(_batch_list(wildcards, input, output))
-            shell("{JAMSIM:q} batch {listing:q} > {log:q} 2>&1")
+            shell("{JAMSIM:q} batch {listing:q} --resume > {log:q} 2>&1")
 
     rule unbatch:
         # A hard link: the run file is not copied, and the batch directory stays intact.
