@@ -2,17 +2,15 @@
 error against the reference at the contact, static and phase levels, and its cost
 (docs/accuracy.md). Reads only the files of the previous stages: jamana outputs and
 the /jammap/timing of the run files."""
-import json
 import math
 import os
 import re
 import sys
 
-import h5py
 import pandas as pd
 
 sys.path.insert(0, os.path.dirname(__file__))
-from jammap_tables import atomic_write, load_json, params_of, provenance_lines  # noqa: E402
+from jammap_tables import atomic_write, early_stop_rows, jamsim_timing, load_json, params_of, provenance_lines  # noqa: E402
 
 sm = snakemake  # noqa: F821  (injected by Snakemake)
 sys.stderr = open(sm.log[0], "w")
@@ -30,14 +28,9 @@ def setting_of(path):
 
 
 def cost_of(paths):
-    """CPU seconds (single-threaded wall time of jamsim) and particle-steps of run files."""
-    seconds = steps = 0.0
-    for path in paths:
-        with h5py.File(path, "r") as f:
-            profile = json.loads(f["/jammap/timing"].attrs["profile"])
-        seconds += float(profile.get("total_wall_seconds", profile["wall_seconds"]))
-        steps += float(profile["particle_steps_per_second"]) * float(profile["wall_seconds"])
-    return seconds, steps
+    """jamsim seconds and particle-steps of run files (jammap_tables.jamsim_timing)."""
+    timings = [jamsim_timing(p) for p in paths]
+    return sum(t[0] for t in timings), sum(t[1] for t in timings)
 
 
 rows = {}
@@ -148,16 +141,7 @@ for (knob, value), diagram in phase.items():
         r["phase_cpu_s"], r["phase_particle_steps"] = s * float(value) / REF["seeds"], n * float(value) / REF["seeds"]
 
 # --- the early stop, judged on the reference runs ------------------------------------
-early = []
-for path in sm.input.early_stop:
-    e = load_json(path)
-    p = params_of(path)
-    early.append({**p, "regime_full": e["full"]["regime"], "regime_stopped": e["stopped"]["regime"],
-                  "same_regime": e["same_regime"], "stop_time": e["stop_time"], "run_until": e["run_until"],
-                  "saved_time": e["saved_time"], "delta_t_jam": e["delta_t_jam"],
-                  "delta_slip_strain": e["delta_slip_strain"]})
-early_df = pd.DataFrame(early).sort_values(["mu", "sigma", "phi", "seed"])
-early_df["delta_t_jam"] = pd.to_numeric(early_df["delta_t_jam"])
+early_df = early_stop_rows(sm.input.early_stop)
 r = row("early", "1")
 r["phase_runs"] = len(early_df)
 r["phase_regime_changes"] = int((~early_df["same_regime"]).sum())

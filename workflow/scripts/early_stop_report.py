@@ -3,24 +3,14 @@
 import os
 import sys
 
-import pandas as pd
 
 sys.path.insert(0, os.path.dirname(__file__))
-from jammap_tables import atomic_write, load_json, params_of, provenance_lines  # noqa: E402
+from jammap_tables import atomic_write, early_stop_rows, load_json, provenance_lines  # noqa: E402
 
 sm = snakemake  # noqa: F821
 sys.stderr = open(sm.log[0], "w")
 
-rows = []
-for path in sm.input.runs:
-    e = load_json(path)
-    rows.append({**params_of(path), "regime_full": e["full"]["regime"], "regime_stopped": e["stopped"]["regime"],
-                 "same_regime": e["same_regime"], "stop_time": e["stop_time"], "run_until": e["run_until"],
-                 "saved_time": e["saved_time"], "t_jam_full": e["full"]["t_jam"],
-                 "delta_t_jam": e["delta_t_jam"], "delta_slip_strain": e["delta_slip_strain"]})
-df = pd.DataFrame(rows).sort_values(["mu", "sigma", "phi", "seed"]).reset_index(drop=True)
-for c in ("delta_t_jam", "delta_slip_strain", "stop_time", "t_jam_full"):
-    df[c] = pd.to_numeric(df[c])
+df = early_stop_rows(sm.input.runs)
 prov = load_json(sm.input.provenance)
 saved, total = df["saved_time"].sum(), df["run_until"].sum()
 changed = int((~df["same_regime"]).sum())

@@ -4,7 +4,6 @@ Markdown and CSV writers. Every table is written atomically (jammap_tables.atomi
 import hashlib
 import json
 import math
-import os
 import platform
 import re
 import subprocess
@@ -16,7 +15,7 @@ import pandas as pd
 import snakemake as snakemake_module
 import yaml
 
-from jammap_tables import atomic_write  # noqa: F401  (re-exported)
+from jammap_tables import atomic_write, wall_seconds  # noqa: F401  (re-exported)
 
 KEY_RE = re.compile(r"([a-z_]+)~([^/]+?)(?:\.h5|\.json|/|$)")
 
@@ -24,13 +23,6 @@ KEY_RE = re.compile(r"([a-z_]+)~([^/]+?)(?:\.h5|\.json|/|$)")
 def path_params(path):
     """{'phi': '0.617', 'sigma': '0.01', ...} from a path of name~value levels."""
     return {k: v for k, v in KEY_RE.findall(path)}
-
-
-def wall_seconds(path):
-    """jamsim's own wall clock of one run or packing (single-threaded: its CPU time)."""
-    with h5py.File(path, "r") as f:
-        profile = json.loads(f["/jammap/timing"].attrs["profile"])
-    return float(profile.get("total_wall_seconds", profile["wall_seconds"]))
 
 
 def _tool_version(path, name):

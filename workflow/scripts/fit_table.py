@@ -7,7 +7,6 @@ residual_strain: slip strain of every jammed run (it includes the elastic strain
                  to 1e-3). error = 5e-4, about the elastic strain at draft stiffness.
 With a seed column jamana uses the scatter over seeds, so these errors only matter when
 all seeds agree."""
-import json
 import os
 import sys
 

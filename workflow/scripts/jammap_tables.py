@@ -62,3 +62,37 @@ def atomic_savefig(fig, path, dpi=120):
     os.close(fd)
     fig.savefig(tmp, dpi=dpi)
     os.replace(tmp, path)
+
+
+def jamsim_timing(path):
+    """jamsim's own clock of one run or packing file (/jammap/timing): wall seconds of the
+    whole command (single-threaded: its CPU time on a quiet machine) and particle-steps."""
+    import h5py  # only the scripts that read run files need it
+
+    with h5py.File(path, "r") as f:
+        profile = json.loads(f["/jammap/timing"].attrs["profile"])
+    seconds = float(profile.get("total_wall_seconds", profile["wall_seconds"]))
+    steps = float(profile.get("particle_steps_per_second", 0)) * float(profile["wall_seconds"])
+    return seconds, steps
+
+
+def wall_seconds(path):
+    return jamsim_timing(path)[0]
+
+
+def early_stop_rows(paths):
+    """One row per `jamana early-stop` output: the run's parameters, both regimes, the stop
+    time, the simulated time saved and what moved (tables/early_stop.csv and the accuracy study)."""
+    import pandas as pd
+
+    rows = []
+    for path in paths:
+        e = load_json(path)
+        rows.append({**params_of(path), "regime_full": e["full"]["regime"], "regime_stopped": e["stopped"]["regime"],
+                     "same_regime": e["same_regime"], "stop_time": e["stop_time"], "run_until": e["run_until"],
+                     "saved_time": e["saved_time"], "t_jam_full": e["full"]["t_jam"],
+                     "delta_t_jam": e["delta_t_jam"], "delta_slip_strain": e["delta_slip_strain"]})
+    df = pd.DataFrame(rows).sort_values(["mu", "sigma", "phi", "seed"]).reset_index(drop=True)
+    for c in ("delta_t_jam", "delta_slip_strain", "stop_time", "t_jam_full"):
+        df[c] = pd.to_numeric(df[c])
+    return df

@@ -6,7 +6,6 @@ import math
 import os
 import sys
 
-import pandas as pd
 
 sys.path.insert(0, os.path.dirname(__file__))
 from experiments_common import atomic_write, read_table  # noqa: E402

@@ -1,7 +1,6 @@
 """results/accuracy/accuracy.png: error against cost, one curve per knob, at the static
 level (|G/k_n error|) and the phase level (share of runs whose regime changed), with the
 Pareto front (no other setting is both cheaper and more accurate) marked."""
-import math
 import os
 import sys
 

@@ -15,16 +15,10 @@ import snakemake as snakemake_module
 import yaml
 
 sys.path.insert(0, os.path.dirname(__file__))
-from jammap_tables import atomic_write, csv_with_header, load_json, params_of  # noqa: E402
+from jammap_tables import atomic_write, csv_with_header, load_json, params_of, wall_seconds  # noqa: E402
 
 sm = snakemake  # noqa: F821  (injected by Snakemake)
 sys.stderr = open(sm.log[0], "w")
-
-
-def wall_seconds(path):
-    with h5py.File(path, "r") as f:
-        profile = json.loads(f["/jammap/timing"].attrs["profile"])
-    return float(profile.get("total_wall_seconds", profile["wall_seconds"]))
 
 
 def repository_version():
