@@ -10,30 +10,14 @@
 #include <nlohmann/json.hpp>
 
 #include "synthetic_run.h"
+#include "jamana_cli.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
-
-Result run(const std::string& arguments) {
-  const fs::path err_file = fs::temp_directory_path() / ("jamana_cli_err_" + std::to_string(::getpid()));
-  const std::string command = std::string(JAMANA_EXE) + " " + arguments + " 2>" + err_file.string();
-  Result r;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  std::array<char, 4096> buffer{};
-  for (std::size_t n; (n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0;) r.out.append(buffer.data(), n);
-  const int status = ::pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(err_file);
-  r.err.assign(std::istreambuf_iterator<char>(in), {});
-  fs::remove(err_file);
-  return r;
-}
+using Result = jammap::testing::JamanaResult;
+Result run(const std::string& arguments) { return jammap::testing::run_jamana(arguments); }
 
 // Exactly one line, naming the file.
 void expect_one_line_naming(const Result& r, const std::string& name) {

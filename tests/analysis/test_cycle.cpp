@@ -12,6 +12,7 @@
 
 #include "cycle.h"
 #include "synthetic_run.h"
+#include "jamana_cli.h"
 
 namespace fs = std::filesystem;
 using namespace jammap::analysis;
@@ -88,32 +89,10 @@ TEST(Cycle, CreepingOrShortRunIsNotSettled) {
   EXPECT_NEAR(s.residual_strain, 2e-4, 1e-12);
 }
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
+using Result = jammap::testing::JamanaResult;
+Result jamana(const std::string& arguments) { return jammap::testing::run_jamana(arguments); }
 
-Result jamana(const std::string& arguments) {
-  const fs::path err_file = fs::temp_directory_path() / ("jamana_cycle_err_" + std::to_string(::getpid()));
-  const std::string command = std::string(JAMANA_EXE) + " " + arguments + " 2>" + err_file.string();
-  Result r;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  std::array<char, 4096> buffer{};
-  for (std::size_t n; (n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0;) r.out.append(buffer.data(), n);
-  const int status = ::pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(err_file);
-  r.err.assign(std::istreambuf_iterator<char>(in), {});
-  fs::remove(err_file);
-  return r;
-}
-
-void expect_one_line(const Result& r, const std::string& file, const std::string& what) {
-  EXPECT_EQ(r.code, 2) << r.err;
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  EXPECT_NE(r.err.find(file), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find(what), std::string::npos) << r.err;
-}
+using jammap::testing::expect_one_line;
 
 TEST(CycleFile, ReadsTheProtocolAndRefusesOtherRuns) {
   const fs::path dir = fs::temp_directory_path() / "jamana_cycle_file";

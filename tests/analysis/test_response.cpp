@@ -13,6 +13,7 @@
 
 #include "response.h"
 #include "synthetic_run.h"
+#include "jamana_cli.h"
 
 namespace fs = std::filesystem;
 using namespace jammap::analysis;
@@ -21,32 +22,10 @@ namespace {
 
 constexpr double kGap = 8.0;  // l_z of the synthetic scene, D
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
+using Result = jammap::testing::JamanaResult;
+Result jamana(const std::string& arguments) { return jammap::testing::run_jamana(arguments); }
 
-Result jamana(const std::string& arguments) {
-  const fs::path err_file = fs::temp_directory_path() / ("jamana_response_err_" + std::to_string(::getpid()));
-  const std::string command = std::string(JAMANA_EXE) + " " + arguments + " 2>" + err_file.string();
-  Result r;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  std::array<char, 4096> buffer{};
-  for (std::size_t n; (n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0;) r.out.append(buffer.data(), n);
-  const int status = ::pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(err_file);
-  r.err.assign(std::istreambuf_iterator<char>(in), {});
-  fs::remove(err_file);
-  return r;
-}
-
-void expect_one_line(const Result& r, const std::string& file, const std::string& what) {
-  EXPECT_EQ(r.code, 2) << r.err;
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  EXPECT_NE(r.err.find(file), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find(what), std::string::npos) << r.err;
-}
+using jammap::testing::expect_one_line;
 
 RotateProtocol protocol(double delta_sigma = 1e-3, double t_hold = 5, double period = 20, double turns = 1) {
   return {0.01, delta_sigma, t_hold, period, turns};
