@@ -12,6 +12,7 @@
 #include "contact_numbers.h"
 #include "force_balance.h"
 #include "hdf5_handle.h"
+#include "jamana_cli.h"
 
 namespace jammap::analysis {
 namespace {
@@ -80,14 +81,10 @@ TEST(CollisionRealRun, PaperStepGivesTheAnalyticRestitution) {
                                          {"stop", {{"t_max", 0.02 + 2 * t_c}}}}
                               .dump();
   ASSERT_EQ(std::system((std::string(JAMSIM_EXE) + " run " + scene.string() + " -o " + out.string()).c_str()), 0);
-  std::string text;
-  if (FILE* p = ::popen((std::string(JAMANA_EXE) + " collision " + out.string()).c_str(), "r")) {
-    char buf[4096];
-    while (std::fgets(buf, sizeof buf, p)) text += buf;
-    ::pclose(p);
-  }
+  const jammap::testing::JamanaResult r = jammap::testing::run_jamana("collision " + out.string());
   fs::remove_all(dir);
-  const auto j = nlohmann::json::parse(text);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["pairs"], 6);
   EXPECT_NEAR(j["restitution_exact"].get<double>(), std::exp(-25 * t_c), 1e-15);
   EXPECT_LT(j["restitution_max_error"].get<double>(), 3e-3);

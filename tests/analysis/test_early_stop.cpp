@@ -10,6 +10,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "jamana_cli.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -24,7 +26,11 @@ std::string capture(const std::string& command) {
   return out;
 }
 
-nlohmann::json jamana(const std::string& args) { return nlohmann::json::parse(capture(std::string(JAMANA_EXE) + " " + args)); }
+nlohmann::json jamana(const std::string& args) {
+  const jammap::testing::JamanaResult r = jammap::testing::run_jamana(args);
+  EXPECT_EQ(r.code, 0) << args << ": " << r.err;
+  return nlohmann::json::parse(r.out);
+}
 
 TEST(EarlyStopReplay, AgreesWithARealEarlyStoppedRun) {
   const fs::path dir = fs::temp_directory_path() / ("jamana_early_stop_" + std::to_string(::getpid()));

@@ -15,7 +15,7 @@ import pandas as pd
 import snakemake as snakemake_module
 import yaml
 
-from jammap_tables import atomic_write, wall_seconds  # noqa: F401  (re-exported)
+from jammap_tables import atomic_write, tool_version, wall_seconds  # noqa: F401  (re-exported)
 
 KEY_RE = re.compile(r"([a-z_]+)~([^/]+?)(?:\.h5|\.json|/|$)")
 
@@ -23,11 +23,6 @@ KEY_RE = re.compile(r"([a-z_]+)~([^/]+?)(?:\.h5|\.json|/|$)")
 def path_params(path):
     """{'phi': '0.617', 'sigma': '0.01', ...} from a path of name~value levels."""
     return {k: v for k, v in KEY_RE.findall(path)}
-
-
-def _tool_version(path, name):
-    out = subprocess.run([path, "--version"], text=True, capture_output=True, check=True).stdout
-    return out.strip().removeprefix(name + " ")
 
 
 def _repository(root):
@@ -47,7 +42,7 @@ def provenance(sm, runs, packings):
         "config_name": config["name"], "config_sha256": hashlib.sha256(text.encode()).hexdigest(),
         "fidelity": sm.params.fidelity, "note": config.get("experiments", {}).get("note", ""),
         "versions": {
-            "jamsim": _tool_version(sm.params.jamsim, "jamsim"), "jamana": _tool_version(sm.params.jamana, "jamana"),
+            "jamsim": tool_version(sm.params.jamsim, "jamsim"), "jamana": tool_version(sm.params.jamana, "jamana"),
             "snakemake": snakemake_module.__version__, "python": platform.python_version(),
             "numpy": numpy.__version__, "pandas": pd.__version__, "h5py": h5py.__version__,
             "matplotlib": matplotlib.__version__, "repository": _repository(sm.params.repo)},

@@ -96,3 +96,11 @@ def early_stop_rows(paths):
     for c in ("delta_t_jam", "delta_slip_strain", "stop_time", "t_jam_full"):
         df[c] = pd.to_numeric(df[c])
     return df
+
+
+def tool_version(path, name):
+    """`jamsim --version` -> "0.1.0 (git revision)"."""
+    import subprocess
+
+    out = subprocess.run([path, "--version"], text=True, capture_output=True, check=True).stdout
+    return out.strip().removeprefix(name + " ")
