@@ -22,10 +22,10 @@ experiments:
     seeds: {first: 1, count: 5}
     t_settle: 300
     t_ramp: 20
-    t_hold: 330
+    t_hold: 340         # 20 tau at constant stress on both sides of the turns (--smooth x 2)
     period: 200
     turns: 2
-    t_after: 1
+    t_after: 20
     smooth: 10
     paths: {phi: [0.655, 0.63, 0.617, 0.613, 0.61], delta_sigma: 1.0e-4}
     threshold: {phi: [0.617], delta_sigma: [1.0e-3, 5.0e-3, 1.0e-2, 2.5e-2, 5.0e-2, 7.5e-2, 1.0e-1]}

@@ -28,7 +28,7 @@ experiments:
   mu: 0.8
   comparison: results/paper-comparison.md
   discussion: results/experiments/discussion.md   # hand-written, appended to the comparison
-  note: "machine config: draft fidelity (8x8x8 D), 2 seeds, 100 tau under sigma then 1 turn of 50 tau, cycle ramps of 20 tau; not paper-grade"
+  note: "machine config: draft fidelity (8x8x8 D), 2 seeds, 100 tau under sigma then 1 turn of 50 tau between 20 tau holds, cycle ramps of 20 tau; not paper-grade"
   hessian:             # the final states of the rotate paths at these phi (paper Sec. 3)
     phi: [0.655, 0.63]
     rattler_min_contacts: [2, 3]
@@ -38,10 +38,13 @@ experiments:
     t_settle: 100       # jam under sigma alone: at sigma = 1e-2 a draft packing at phi = 0.617 slips
                         # ~0.28 D and stops only after ~70 tau (20 tau left it creeping: every path open)
     t_ramp: 5           # bring delta_sigma in smoothly (no ringing from a step)
-    t_hold: 110
+    t_hold: 125         # 20 tau at sigma + delta_sigma before theta turns, 20 after (t_after): rows
+                        # at constant stress on both sides of the turn for --smooth (x2 at the
+                        # rate check's period). With 1 tau after it, phi = 0.655 read "open"
+                        # (gap 0.24-0.34, the ringing leaking into the end points); with 20, closed
     period: 50          # the analysis engineer: G and max|xi| agree at period 50 and 100 (draft, phi = 0.66)
     turns: 1
-    t_after: 1
+    t_after: 20
     smooth: 10          # jamana response --smooth: removes plate ringing, T << period
     paths: {phi: [0.655, 0.63, 0.617, 0.613, 0.61], delta_sigma: 1.0e-4}
     # The threshold at the paper's 0.617 and at 0.63: at this fidelity the states at

@@ -48,40 +48,63 @@ std::pair<double, double> weighted_moments(const std::vector<double>& v, const s
   return {mean, std::sqrt(s2 / sw)};
 }
 
-// The fit plus its residual smoothed by two passes of a moving average `width` wide
-// (in θ), each window shifted to stay inside [θ_first, θ_last] so that the end points
-// are smoothed too. θ is uniformly sampled apart from the end points.
-std::vector<Point> smoothed_path(const std::vector<double>& theta, const std::vector<Point>& path,
-                                 const std::function<Point(double)>& fitted, double width) {
-  const std::size_t n = theta.size();
-  std::vector<Point> e(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Point q = fitted(theta[i]);
-    e[i] = {path[i][0] - q[0], path[i][1] - q[1]};
-  }
-  auto pass = [&](const std::vector<Point>& in) {
-    std::vector<Point> prefix(n + 1, Point{0, 0});
-    for (std::size_t i = 0; i < n; ++i) prefix[i + 1] = {prefix[i][0] + in[i][0], prefix[i][1] + in[i][1]};
-    std::vector<Point> out(n);
-    const double span = theta.back() - theta.front();
-    const double half = 0.5 * std::min(width, span);
-    for (std::size_t i = 0; i < n; ++i) {
-      const double lo = std::clamp(theta[i] - half, theta.front(), theta.back() - 2 * half);
-      const auto first = static_cast<std::size_t>(std::lower_bound(theta.begin(), theta.end(), lo) - theta.begin());
-      const auto last = static_cast<std::size_t>(
-          std::upper_bound(theta.begin(), theta.end(), lo + 2 * half) - theta.begin());  // one past
-      const double count = static_cast<double>(last - first);
-      out[i] = {(prefix[last][0] - prefix[first][0]) / count, (prefix[last][1] - prefix[first][1]) / count};
+// The residual e at rows [begin, end) of x, low-passed by a local linear regression
+// with a triangular kernel of half-width `width` (in θ) over all rows of x. Where the
+// kernel has data on both sides this is the filter of two passes of a moving average
+// `width` long. Where it is cut off (no data beyond an end of the series) the local
+// linear term removes the bias a one-sided average would have: such an average
+// reports the residual's mean over the window, not its value at the end point, and
+// the gap test compares exactly those end points.
+std::vector<Point> low_passed(const std::vector<double>& x, const std::vector<Point>& e, std::size_t begin,
+                              std::size_t end, double width) {
+  std::vector<Point> out;
+  out.reserve(end - begin);
+  std::size_t first = 0, last = 0;  // the kernel's support [first, last)
+  for (std::size_t i = begin; i < end; ++i) {
+    while (x[first] <= x[i] - width) ++first;
+    while (last < x.size() && x[last] < x[i] + width) ++last;
+    double s0 = 0, s1 = 0, s2 = 0;
+    Point t0{0, 0}, t1{0, 0};
+    for (std::size_t j = first; j < last; ++j) {
+      const double d = x[j] - x[i];
+      const double w = 1 - std::abs(d) / width;
+      s0 += w, s1 += w * d, s2 += w * d * d;
+      for (int a = 0; a < 2; ++a) t0[a] += w * e[j][a], t1[a] += w * d * e[j][a];
     }
-    return out;
-  };
-  e = pass(pass(e));
-  std::vector<Point> out(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Point q = fitted(theta[i]);
-    out[i] = {q[0] + e[i][0], q[1] + e[i][1]};
+    const double det = s0 * s2 - s1 * s1;
+    Point q;
+    for (int a = 0; a < 2; ++a) q[a] = det > 1e-12 * s0 * s2 ? (s2 * t0[a] - s1 * t1[a]) / det : e[i][a];
+    out.push_back(q);
   }
   return out;
+}
+
+// r(θ) = c + a cos θ + b sin θ + v θ/2π, each axis; coefficients in that order.
+struct PathFit {
+  std::array<double, 4> x{}, y{};
+  static std::array<double, 4> basis(double th) { return {1.0, std::cos(th), std::sin(th), th / (2 * M_PI)}; }
+  Point operator()(double th) const {
+    const auto f = basis(th);
+    Point q{0, 0};
+    for (std::size_t a = 0; a < 4; ++a) q[0] += f[a] * x[a], q[1] += f[a] * y[a];
+    return q;
+  }
+};
+
+// Weighted least squares of the path on PathFit's basis.
+PathFit fit_path(const std::vector<double>& theta, const std::vector<Point>& path, const std::vector<double>& w) {
+  std::array<std::array<double, 4>, 4> normal{};
+  PathFit fit;
+  for (std::size_t i = 0; i < theta.size(); ++i) {
+    const auto f = PathFit::basis(theta[i]);
+    for (std::size_t a = 0; a < 4; ++a) {
+      for (std::size_t b = 0; b < 4; ++b) normal[a][b] += w[i] * f[a] * f[b];
+      fit.x[a] += w[i] * f[a] * path[i][0];
+      fit.y[a] += w[i] * f[a] * path[i][1];
+    }
+  }
+  if (!solve(normal, fit.x) || !solve(normal, fit.y)) throw InputError("the rotation path cannot be fitted (singular)");
+  return fit;
 }
 
 }  // namespace
@@ -135,36 +158,74 @@ ResponseResult analyse_response(const std::vector<double>& time, const std::vect
   const std::vector<double> w = trapezoid_weights(theta);
 
   // Least squares, each axis: r = c + a cos θ + b sin θ + v θ/2π.
-  std::array<std::array<double, 4>, 4> normal{};
-  std::array<double, 4> bx{}, by{};
-  auto basis = [](double th) { return std::array<double, 4>{1.0, std::cos(th), std::sin(th), th / (2 * M_PI)}; };
-  for (std::size_t i = 0; i < theta.size(); ++i) {
-    const auto f = basis(theta[i]);
-    for (std::size_t a = 0; a < 4; ++a) {
-      for (std::size_t b = 0; b < 4; ++b) normal[a][b] += w[i] * f[a] * f[b];
-      bx[a] += w[i] * f[a] * path[i][0];
-      by[a] += w[i] * f[a] * path[i][1];
-    }
-  }
-  if (!solve(normal, bx) || !solve(normal, by)) throw InputError("the rotation path cannot be fitted (singular)");
-  r.fit_center = {bx[0], by[0]};
-  r.drift_per_turn = {bx[3], by[3]};
-  const std::array<double, 4> A{bx[1], bx[2], by[1], by[2]};  // row-major
-  for (std::size_t k = 0; k < 4; ++k) r.compliance_matrix[k] = A[k] / p.delta_sigma;
-
-  auto fitted = [&](double th) {
-    const auto f = basis(th);
-    Point q{0, 0};
-    for (std::size_t a = 0; a < 4; ++a) q[0] += f[a] * bx[a], q[1] += f[a] * by[a];
-    return q;
-  };
+  const PathFit raw_fit = fit_path(theta, path, w);
   double residual2 = 0, sw = 0;
   for (std::size_t i = 0; i < path.size(); ++i) {
-    const Point q = fitted(theta[i]);
+    const Point q = raw_fit(theta[i]);
     residual2 += w[i] * ((path[i][0] - q[0]) * (path[i][0] - q[0]) + (path[i][1] - q[1]) * (path[i][1] - q[1]));
     sw += w[i];
   }
-  if (options.smooth > 0) path = smoothed_path(theta, path, fitted, 2 * M_PI * options.smooth / p.period);
+  PathFit fit = raw_fit;
+  if (options.smooth > 0) {
+    // The fit plus its low-passed residual. Rows outside the turns at constant stress
+    // (δσ fully on, θ held at 0 before t_hold or at its final value after the turns)
+    // extend the kernel past the ends of the path, in time, so that the end points,
+    // which the gap test compares, are filtered like any other point.
+    const double width = 2 * M_PI * options.smooth / p.period;
+    auto time_angle = [&](double t) { return 2 * M_PI * (t - p.t_hold) / p.period; };
+    const double final_angle = 2 * M_PI * p.turns;
+    std::vector<double> x;
+    std::vector<Point> at;
+    std::vector<double> stress_angle;
+    auto add = [&](double angle, const Point& q, double stress) {
+      x.push_back(angle);
+      at.push_back(q);
+      stress_angle.push_back(stress);
+    };
+    for (std::size_t i = 0; i < time.size(); ++i)
+      if (time[i] >= p.t_on && time[i] < p.t_hold && time_angle(time[i]) > -width) add(time_angle(time[i]), position[i], 0);
+    const std::size_t begin = x.size();
+    for (std::size_t i = 0; i < path.size(); ++i) add(theta[i], path[i], theta[i]);
+    const std::size_t end = x.size();
+    for (std::size_t i = 0; i < time.size(); ++i)
+      if (time[i] > t_end && time_angle(time[i]) < 2 * M_PI * n + width)
+        add(time_angle(time[i]), position[i], std::min(time_angle(time[i]), final_angle));
+    r.smooth_support = {std::min(1.0, (x[begin] - x.front()) / width),
+                        std::min(1.0, (x.back() - x[end - 1]) / width)};
+    const std::vector<Point> raw(path);
+    auto smooth_about = [&](const PathFit& f) {
+      std::vector<Point> e(x.size());
+      for (std::size_t i = 0; i < x.size(); ++i) {
+        const Point q = f(stress_angle[i]);
+        e[i] = {at[i][0] - q[0], at[i][1] - q[1]};
+      }
+      const std::vector<Point> low = low_passed(x, e, begin, end, width);
+      for (std::size_t i = 0; i < path.size(); ++i) {
+        const Point q = f(theta[i]);
+        path[i] = {q[0] + low[i][0], q[1] + low[i][1]};
+      }
+    };
+    // Ringing much larger than the response leaks into the fit of the raw path (its
+    // centre and drift, through the ends of the window): refit the smoothed path and
+    // smooth the raw one again about the new fit, until the fit stops moving (each
+    // round removes most of what is left; 8 rounds at most).
+    smooth_about(raw_fit);
+    for (int round = 0; round < 8; ++round) {
+      const PathFit next = fit_path(theta, path, w);
+      double change = 0, size = 0;
+      for (std::size_t a = 0; a < 4; ++a) {
+        change = std::max({change, std::abs(next.x[a] - fit.x[a]), std::abs(next.y[a] - fit.y[a])});
+        if (a == 1 || a == 2) size = std::max({size, std::abs(next.x[a]), std::abs(next.y[a])});
+      }
+      fit = next;
+      smooth_about(fit);
+      if (change <= 1e-6 * size) break;
+    }
+  }
+  r.fit_center = {fit.x[0], fit.y[0]};
+  r.drift_per_turn = {fit.x[3], fit.y[3]};
+  const std::array<double, 4> A{fit.x[1], fit.x[2], fit.y[1], fit.y[2]};  // row-major
+  for (std::size_t k = 0; k < 4; ++k) r.compliance_matrix[k] = A[k] / p.delta_sigma;
 
   r.start_position = position.front();
   r.reference_position = options.reference == ResponseReference::start ? r.start_position : r.fit_center;
@@ -252,6 +313,7 @@ nlohmann::json ResponseResult::to_json() const {
        {{"sigma", protocol.sigma},
         {"delta_sigma", protocol.delta_sigma},
         {"t_hold", protocol.t_hold},
+        {"t_on", protocol.t_on},
         {"period", protocol.period},
         {"turns", protocol.turns}}},
       {"gap", gap_between_plates},
@@ -271,6 +333,7 @@ nlohmann::json ResponseResult::to_json() const {
       {"max_gap", max_gap},
       {"drift_per_turn", drift_per_turn},
       {"residual_rms", residual_rms},
+      {"smooth_support", smooth_support},
       {"ellipse",
        {{"compliance_matrix", compliance_matrix},
         {"semi_major", semi_major},

@@ -20,6 +20,7 @@ struct RotateProtocol {
   double t_hold = 0;       // τ: θ = 0 until then
   double period = 0;       // τ per turn
   double turns = 1;
+  double t_on = 0;  // τ: δσ fully on from here (t_settle + t_ramp), <= t_hold
 };
 
 // Where δr = 0 is: the plate position under σ alone.
@@ -34,9 +35,12 @@ struct ResponseOptions {
   double gap_tolerance = 0.1;       // closed iff every turn's gap < this × ⟨|δr|⟩
   double min_rows_per_turn = 64;    // series rows per turn below this: refuse the run
   std::size_t points_per_turn = 256;  // output path samples per turn
-  // τ: 0 = raw path. Otherwise the path is the fit plus its residual low-passed by two
-  // passes of a moving average this long (kept inside the turning window), which
-  // removes plate ringing of period ≲ smooth/2 while keeping the slow anisotropy.
+  // τ: 0 = raw path. Otherwise the path is the fit plus its residual low-passed by a
+  // triangular kernel of this half-width in time (two passes of a moving average this
+  // long), which removes plate ringing of period ≲ smooth/2 while keeping the slow
+  // anisotropy. Rows at constant stress before t_hold (after t_on) and after the turns
+  // extend the kernel past the path's ends; where they do not reach, a local linear
+  // fit keeps the end points unbiased (noisier, though: see smooth_support).
   double smooth = 0;
 
   nlohmann::json to_json() const;
@@ -62,6 +66,9 @@ struct ResponseResult {
   double max_gap = 0;
   bool closed = false;
   std::array<double, 2> drift_per_turn{0, 0};  // v of the fit, D per turn
+  // With smooth > 0: how much of the kernel's half-width had data beyond the start and
+  // the end of the path (1 = all; less and the end points, hence the gaps, are noisier).
+  std::array<double, 2> smooth_support{0, 0};
   double residual_rms = 0;  // rms distance (raw path) of the path from the fit / ⟨|δr|⟩: ringing and nonlinearity
 
   // Linear fit r − r₀ = A (cos θ, sin θ): an ellipse with semi-axes the singular values of A.

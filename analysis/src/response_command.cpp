@@ -45,8 +45,14 @@ AnalysedRun analyse_file(const std::string& path, const ResponseOptions& options
   p.t_hold = protocol_number(path, scene, "t_hold");
   p.period = protocol_number(path, scene, "period");
   p.turns = protocol_number(path, scene, "turns");
-  if (!(p.delta_sigma > 0) || !(p.period > 0) || !(p.turns > 0) || !(p.t_hold >= 0)) {
-    throw InputError(path + ": protocol.delta_sigma, period, turns must be > 0 and t_hold >= 0 for \"rotate\"");
+  // Run files from before the settle/ramp protocol have neither: δσ acted from t = 0.
+  auto optional = [&](const char* key) {
+    return scene.contains("protocol") && scene["protocol"].contains(key) ? protocol_number(path, scene, key) : 0.0;
+  };
+  p.t_on = optional("t_settle") + optional("t_ramp");
+  if (!(p.delta_sigma > 0) || !(p.period > 0) || !(p.turns > 0) || !(p.t_on >= 0) || !(p.t_hold >= p.t_on)) {
+    throw InputError(path + ": protocol.delta_sigma, period, turns must be > 0 and t_hold >= t_settle + t_ramp >= 0 "
+                     "for \"rotate\"");
   }
   const PlateSeries s = read_plate_series(path);
   try {

@@ -175,6 +175,66 @@ TEST(Response, SmoothingRemovesRingingButKeepsTheCircle) {
   EXPECT_NEAR(smooth.residual_rms * smooth.mean_radius, raw.residual_rms * raw.mean_radius, 1e-15);  // raw path
 }
 
+// The plate rings at 10× the response, as a draft packing does at φ = 0.655 (period
+// ~0.4 τ, beating): a kernel cut off at the end of the path leaks that ringing into the
+// end points, which the gap test compares. Rows at constant stress before t_hold and
+// after the turns carry the kernel past both ends, and the gap is the circle's (zero).
+TEST(Response, SmoothingUsesTheRowsAtConstantStressBeyondTheTurns) {
+  RotateProtocol p = protocol(1e-3, 20, 40, 1);
+  p.t_on = 5;  // δσ fully on; θ = 0 until t_hold = 20
+  const double radius = 1e-4;
+  auto ringing = [&](Sampled s) {
+    for (std::size_t i = 1; i < s.t.size(); ++i) {
+      s.r[i][0] += 10 * radius * std::sin(2 * M_PI * s.t[i] / 0.37);
+      s.r[i][1] += 10 * radius * std::cos(2 * M_PI * s.t[i] / 0.41);
+    }
+    return s;
+  };
+  ResponseOptions o;
+  o.smooth = 8;
+  // Series to t_end + 10 τ: full support at both ends (15 τ of hold before).
+  const Sampled full = ringing(sample(p, 70, ellipse(radius, radius, 0), kCenter));
+  const ResponseResult r = analyse_response(full.t, full.r, p, kGap, o);
+  EXPECT_NEAR(r.smooth_support[0], 1, 0.01);  // up to the last row inside the kernel
+  EXPECT_NEAR(r.smooth_support[1], 1, 0.01);
+  EXPECT_LT(r.max_gap, 0.01);
+  EXPECT_LT(r.max_abs_xi, 0.01);
+  EXPECT_NEAR(r.modulus / (1e-3 * kGap / radius), 1, 0.005);
+  // The series ends with the turn and δσ came on at t_hold: the kernel is one-sided at
+  // both ends and the ringing shows in the gap.
+  RotateProtocol late = p;
+  late.t_on = p.t_hold;
+  const Sampled cut = ringing(sample(p, 60, ellipse(radius, radius, 0), kCenter));
+  const ResponseResult one_sided = analyse_response(cut.t, cut.r, late, kGap, o);
+  EXPECT_DOUBLE_EQ(one_sided.smooth_support[0], 0);
+  EXPECT_DOUBLE_EQ(one_sided.smooth_support[1], 0);
+  EXPECT_GT(one_sided.max_gap, 10 * r.max_gap);
+}
+
+// With no rows beyond the ends, the end points are estimated from one side only; a
+// local linear fit keeps them unbiased where a one-sided average reports the mean over
+// its window. A closed path with a slow distortion (its residual from the fitted
+// ellipse rises steeply at θ = 0 and falls at θ = 2π) stays closed when smoothed over
+// a twentieth of the period (the one-sided average made a gap of 0.35 of the radius).
+TEST(Response, SmoothedEndPointsOfAClosedDistortedPathStayClosed) {
+  RotateProtocol p = protocol(1e-3, 5, 40, 1);
+  p.t_on = p.t_hold;
+  const double radius = 1e-4;
+  const Sampled s = sample(p, 45, [&](double th) {
+    std::array<double, 2> q = ellipse(radius, radius, 0)(th);
+    q[0] += 0.2 * radius * std::sin(2 * th);
+    q[1] += 0.2 * radius * std::sin(3 * th);
+    return q;
+  }, kCenter);
+  const ResponseResult raw = analyse_response(s.t, s.r, p, kGap, {});
+  EXPECT_LT(raw.max_gap, 1e-9);
+  ResponseOptions o;
+  o.smooth = 2;
+  const ResponseResult smooth = analyse_response(s.t, s.r, p, kGap, o);
+  EXPECT_LT(smooth.max_gap, 0.01);
+  EXPECT_NEAR(smooth.max_abs_xi, raw.max_abs_xi, 0.05);
+}
+
 TEST(Response, StartReferenceSeesARunThatDidNotStartUnderSigma) {
   // The plate at t = 0 is 5 radii away from the path's centre: the default reference
   // still gives the circle; `start` does not, and start_offset says why.

@@ -3,7 +3,7 @@
 #  1. dry runs of the `experiments`, `fragility`, `cycles` and `force_network` targets for
 #     config/experiments.yaml and config/experiments-paper.yaml list exactly the jobs
 #     experiment_jobs.py expects (per rule and in total);
-#  2. a bad `experiments:` key fails on load naming the key;
+#  2. a bad `experiments:` key, and holds too short for the smoothing, fail on load naming the key;
 #  3. a tiny config (6x6x6 D slab, 9 short runs) runs end to end: every table has its
 #     provenance header, every figure is a PNG, the comparison page has the Hessian row,
 #     and a second dry run has nothing to do.  ~1-2 min on 2 cores.
@@ -37,6 +37,12 @@ grep -q "perod" bad.yaml
 if "${SM[@]}" --configfile bad.yaml -n experiments > bad.log 2>&1; then echo "FAIL: bad key accepted"; exit 1; fi
 grep -qF "experiments.response.perod: unknown key" bad.log || { echo "FAIL: message does not name the key"; cat bad.log; exit 1; }
 echo "ok bad key: $(grep -o 'invalid config: .*' bad.log | head -1)"
+# ... and holds too short for `jamana response --smooth` are refused, naming the key
+sed 's/    t_after: 20$/    t_after: 1/' "$REPO/config/experiments.yaml" > short.yaml
+grep -q "t_after: 1$" short.yaml
+if "${SM[@]}" --configfile short.yaml -n experiments > short.log 2>&1; then echo "FAIL: short hold accepted"; exit 1; fi
+grep -qF "experiments.response.t_after = 1: expected >= 20" short.log || { echo "FAIL: short hold message"; cat short.log; exit 1; }
+echo "ok short hold: $(grep -o 'invalid config: .*' short.log | head -1)"
 
 # 3. a tiny real run
 cat > tiny.yaml <<'YAML'
@@ -57,9 +63,9 @@ experiments:
     seeds: [1]
     t_settle: 4
     t_ramp: 1
-    t_hold: 5
+    t_hold: 7
     period: 8
-    t_after: 0.5
+    t_after: 2
     smooth: 1
     paths: {phi: [0.64], delta_sigma: 1.0e-4}
     threshold: {phi: [0.64], delta_sigma: [1.0e-3]}

@@ -39,6 +39,17 @@ else:
     DISCUSSION = EXP.get("discussion")
     if DISCUSSION and not os.path.isabs(DISCUSSION):
         DISCUSSION = os.path.join(REPO, DISCUSSION)
+    # `jamana response --smooth T` filters the path with rows at constant stress beyond
+    # both ends of the turns; without them the end points, which the gap test compares,
+    # are estimated from one side and carry the plate's ringing (docs/analysis.md). T
+    # scales with the period, so the rate check's longer period needs the longest hold.
+    _smooth_longest = float(RESP["smooth"]) * max(1.0, float(RESP["rate_check"].get("period_factor", 2)))
+    _hold_on = float(RESP["t_hold"]) - float(RESP["t_settle"]) - float(RESP["t_ramp"])
+    for _key, _value in (("t_hold - t_settle - t_ramp", _hold_on), ("t_after", float(RESP["t_after"]))):
+        if _value < _smooth_longest:
+            raise WorkflowError(f"invalid config: experiments.response.{_key} = {_value:g}: expected >= "
+                                f"{_smooth_longest:g} (smooth x the rate check's period_factor, tau: rows at constant "
+                                "stress on both sides of the turns for jamana response --smooth)")
     ROT_PATTERN = "phi~{phi}/sigma~{sigma}/dsigma~{dsigma}/period~{period}/mu~{mu}/seed~{seed}"
     CYC_PATTERN = "phi~{phi}/sigma_m~{sigma_m}/ramp~{ramp}/mu~{mu}/seed~{seed}"
 

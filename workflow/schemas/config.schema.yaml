@@ -241,10 +241,10 @@ properties:
           seeds: {$ref: "#/definitions/seeds"}
           t_settle: {type: number, minimum: 0, default: 20, description: tau under sigma alone (the state jams)}
           t_ramp: {type: number, minimum: 0, default: 5, description: tau over which delta_sigma rises}
-          t_hold: {type: number, minimum: 0, default: 30, description: tau at which theta starts turning}
+          t_hold: {type: number, minimum: 0, default: 45, description: tau at which theta starts turning; t_hold - t_settle - t_ramp >= smooth x rate_check.period_factor}
           period: {type: number, exclusiveMinimum: 0, default: 50}
           turns: {type: number, exclusiveMinimum: 0, default: 1}
-          t_after: {type: number, minimum: 0, default: 1, description: tau simulated after the last turn}
+          t_after: {type: number, minimum: 0, default: 20, description: tau simulated after the last turn; >= smooth x rate_check.period_factor}
           smooth: {type: number, minimum: 0, default: 10, description: jamana response --smooth (tau)}
           paths:
             type: object

@@ -94,6 +94,9 @@ for res_path, run_path in zip(sm.input.response, sm.input.runs):
         "creep_over_dr": creep / r["mean_displacement"] if r["mean_displacement"] > 0 else float("nan"),
         "noise_over_dr": noise / r["mean_displacement"] if r["mean_displacement"] > 0 else float("nan"),
         "smooth": float(R["smooth"]) * period / period0,
+        # the fraction of the filter's half-width with rows beyond the ends of the turns
+        # (< 1: the end points, and so the gap, are estimated from one side)
+        "smooth_support": min(r.get("smooth_support", [float("nan")] * 2)),
         "cost_run_s": cost[run_path], "response_file": os.path.relpath(res_path, os.path.dirname(sm.output.runs_csv)),
     })
 runs = pd.DataFrame(rows).sort_values(["period", "delta_sigma", "phi", "seed"]).reset_index(drop=True)
@@ -166,9 +169,12 @@ md += (f"σ = {R['sigma']:g}; t_settle {R['t_settle']:g} τ under σ alone, δσ
        "of t_settle, the plate position low-passed like `--smooth`: creep/δr = its drift over the last 5 τ over "
        "⟨|δr|⟩ (≪ 1: the state had stopped before δσ came in); noise/δr = its peak-to-peak about the straight line "
        "through the window, over ⟨|δr|⟩: what the filtered path carries that is not the response (≳ 0.1: the gap test and ξ are not "
-       "resolved at this δσ). `--smooth` scales with the period (same θ filter at every period).\n\n")
+       "resolved at this δσ). `--smooth` scales with the period (same θ filter at every period). smooth_support: the "
+       "fraction of the filter's half-width with rows at constant stress beyond the ends of the turns (1 = the end "
+       "points, which the gap compares, are filtered like the rest).\n\n")
 md += md_table(runs, ["phi", "delta_sigma", "period", "seed", "roles", "closed", "max_gap", "max_abs_xi", "G", "G_spread",
-                      "axis_ratio", "phase_lag", "creep_over_dr", "noise_over_dr", "cost_run_s"])
+                      "axis_ratio", "phase_lag", "creep_over_dr", "noise_over_dr", "smooth_support",
+                      "cost_run_s"])
 atomic_write(sm.output.runs_md, md)
 
 md = md_header("Rotating perturbation: summary", prov)
