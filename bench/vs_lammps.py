@@ -69,6 +69,8 @@ LOAD_TIME = 3.0            # tau of shear that loads each scaling packing before
 # targets (issue 4)
 TARGET_RATIO, AIM_RATIO = 2.0, 3.0
 TARGET_THREADS = 1.8
+THREAD_CHECK_STEPS = 100   # threads vs one thread compared after this many steps ...
+THREAD_TOLERANCE = 1e-12   # ... to within this (D): summation-order round-off only
 TARGET_FLAT = 0.20
 TARGET_FRICTIONLESS = 0.95   # "measurably cheaper": median paired cost ratio mu=0 / mu=0.8
 
@@ -485,7 +487,14 @@ def threads(js, st, steps, reps, work):
         rows.append((a, b, dx))
         log("  rep %d  1 thread %.3g, 2 threads %.3g particle-steps/s: speed-up %.2f; final positions differ by %.3g D"
             % (rep + 1, a["pss"], b["pss"], b["pss"] / a["pss"], dx))
-    return rows
+    # Threads sum the forces on a grain in another order (the halo), so the two runs
+    # differ by round-off from the first step, and a sheared packing amplifies that over
+    # 20000 steps. The tolerance is stated on a short run, where only round-off shows.
+    a = js.run(work, "thr1s", bench_scene(st, MU, THREAD_CHECK_STEPS), st["start"], cpus="0", threads=1)
+    b = js.run(work, "thr2s", bench_scene(st, MU, THREAD_CHECK_STEPS), st["start"], cpus="0,1", threads=2)
+    short_dx = float(np.max(np.abs(a["final_pos"] - b["final_pos"])))
+    log("  after %d steps final positions differ by %.3g D" % (THREAD_CHECK_STEPS, short_dx))
+    return rows, short_dx
 
 
 # ---- report ------------------------------------------------------------------------------
@@ -563,7 +572,7 @@ def main():
     log()
     if js.threads:
         log("2 threads vs 1 (jammed state)")
-        thr = threads(js, meta["states"]["jammed"], steps, reps, work)
+        thr, thr_short_dx = threads(js, meta["states"]["jammed"], steps, reps, work)
     else:
         thr = None
         log("threads: not supported by this jamsim")
@@ -674,11 +683,14 @@ def main():
         dx = max(dx for a, b, dx in thr)
         fig("2-thread speed-up (jammed state, taskset -c 0,1), median of paired runs", sp, "", "%.2f" % sp,
             ">= %g" % TARGET_THREADS, status(sp >= TARGET_THREADS))
+        fig("2 threads vs 1: max |dx| of final grain positions after %d steps" % THREAD_CHECK_STEPS, thr_short_dx, "D",
+            "%.3g D" % thr_short_dx, "<= %g D (round-off)" % THREAD_TOLERANCE,
+            status(thr_short_dx <= THREAD_TOLERANCE))
         fig("2 threads vs 1: max |dx| of final grain positions after %d steps" % steps, dx, "D", "%.3g D" % dx,
-            "", "bitwise identical" if dx == 0 else "differs")
+            "", "bitwise identical" if dx == 0 else "differs (round-off, amplified by the shear)")
     else:
         fig("2-thread speed-up", float("nan"), "", "threads: not supported by this jamsim", ">= %g" % TARGET_THREADS, "n/a")
-    for f in figs[-(2 if thr else 1):]:
+    for f in figs[-(3 if thr else 1):]:
         log("  %-70s %-28s %-14s %s" % (f["quantity"], f["text"], f["target"], f["status"]))
     if file_hash(js.path) != js_hash:
         log("WARNING: %s changed during this run (rebuilt?): the figures may mix two builds; run again" % js.path)
