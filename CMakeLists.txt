@@ -33,14 +33,6 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 
-# The git revision is baked into every run file (design.md: creator = jammap + sha).
-execute_process(COMMAND git rev-parse --short=12 HEAD
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE JAMMAP_GIT_SHA
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT JAMMAP_GIT_SHA)
-  set(JAMMAP_GIT_SHA "unknown")
-endif()
-
 enable_testing()
 add_subdirectory(engine)
 if(EXISTS ${CMAKE_SOURCE_DIR}/analysis/CMakeLists.txt)

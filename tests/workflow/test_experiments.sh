@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The paper's experiments (workflow/rules/experiments.smk):
 #  1. dry runs of the `experiments`, `fragility`, `cycles` and `force_network` targets for
-#     config/experiments.yaml and config/experiments-paper.yaml list exactly the jobs
+#     config/experiments{,-paper,-probe}.yaml list exactly the jobs
 #     experiment_jobs.py expects (per rule and in total);
 #  2. a bad `experiments:` key, and holds too short for the smoothing, fail on load naming the key;
 #  3. a tiny config (6x6x6 D slab, 9 short runs) runs end to end: every table has its
@@ -17,7 +17,7 @@ cd "$WORK"
 SM=(/usr/bin/snakemake -s "$REPO/workflow/Snakefile" --config build_dir="$BUILD")
 
 # 1. job counts of the dry runs
-for cfg in experiments experiments-paper; do
+for cfg in experiments experiments-paper experiments-probe; do
   for target in experiments fragility cycles force_network; do
     "${SM[@]}" --configfile "$REPO/config/$cfg.yaml" -n "$target" --quiet > "dry-$cfg-$target.log" 2>&1 \
       || { cat "dry-$cfg-$target.log"; exit 1; }

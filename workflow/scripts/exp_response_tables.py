@@ -122,6 +122,13 @@ for phi, g in paths.groupby("phi"):
                     "note": ""})
 for tpath in sm.input.threshold:
     t = load_json(tpath)
+    if "threshold" not in t:
+        # one delta_sigma for the state: jamana response wrote a single run, whose verdict
+        # bounds delta_sigma_c from one side
+        ds = t["protocol"]["delta_sigma"]
+        t = {"parameters": t["parameters"], "runs": [t],
+             "threshold": {"largest_closed_delta_sigma": ds if t["closed"] else None,
+                           "smallest_open_delta_sigma": None if t["closed"] else ds, "monotonic": True}}
     th = t["threshold"]
     lo, hi = th["largest_closed_delta_sigma"], th["smallest_open_delta_sigma"]
     sigma = t["parameters"]["sigma"]

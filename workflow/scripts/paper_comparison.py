@@ -57,18 +57,28 @@ for _, r in force.iterrows():
         "agrees" if ratio >= 2 and r.angle_strong_to_compression_deg < 25 else "partly",
         "criterion: strong anisotropy ≥ 2× that of all contacts, and the strong principal direction within 25° of the compressive axis")
 
-# 2. |xi| < 4 %
+# 2. |xi| < 4 %, judged per phi: "agrees" if every run of every phi is below, "partly"
+# if every run of some phi is.
+def per_phi(df, values):
+    """'φ = a: x, y; φ = b: z' and the verdict over phi."""
+    parts, good = [], []
+    for phi, g in df.assign(v=values).groupby("phi"):
+        parts.append(f"φ = {phi:g}: " + ", ".join(f"{v:.3f}" for v in g.v))
+        good.append(bool((g.v < 0.04).all()))
+    verdict = "agrees" if all(good) else "partly" if any(good) else "disagrees"
+    return "; ".join(parts), verdict
+
+
 paths = rruns[rruns.roles.str.contains("paths")]
 closed_paths = paths[paths.closed & (paths.noise_over_dr <= 0.1)]
 if len(closed_paths):
-    worst = closed_paths.max_abs_xi.max()
-    w = closed_paths.loc[closed_paths.max_abs_xi.idxmax()]
+    text, verdict = per_phi(closed_paths, closed_paths.max_abs_xi)
     row("Fig. 5: |ξ(θ)| < 4 % for small δσ", "< 0.04",
-        f"max|ξ| over the {len(closed_paths)} closed, resolved (noise/δr ≤ 0.1) runs at δσ = {R['paths']['delta_sigma']:g}: {worst:.3f} "
-        f"(φ = {w.phi:g}, seed {w.seed}); median {closed_paths.max_abs_xi.median():.3f}",
-        cpu(paths), rel(sm.input.response_runs), "agrees" if worst < 0.04 else "disagrees",
-        f"--smooth {R['smooth']:g} τ at period {R['period']:g} τ keeps an elliptic (2θ) anisotropy to "
-        f"sinc²(2π·{R['smooth']:g}/{R['period']:g}) = {sinc2(2 * math.pi * R['smooth'] / R['period']):.2f} of its amplitude")
+        f"max|ξ| of the {len(closed_paths)} closed, resolved (noise/δr ≤ 0.1) runs at δσ = {R['paths']['delta_sigma']:g}, "
+        f"per seed: {text}", cpu(paths), rel(sm.input.response_runs), verdict,
+        f"--smooth {R['smooth']:g} τ at period {R['period']:g} τ: the fitted ellipse is not filtered; the path's "
+        f"harmonics k ≥ 2 in θ are kept to sinc²(kπ·{R['smooth']:g}/{R['period']:g}) (k = 2: "
+        f"{sinc2(2 * math.pi * R['smooth'] / R['period']):.2f}). Verdict per φ: agrees if every run of every φ is below")
 else:
     row("Fig. 5: |ξ(θ)| < 4 % for small δσ", "< 0.04", "no closed path to measure ξ on", cpu(paths),
         rel(sm.input.response_runs), "not measured")
@@ -78,12 +88,10 @@ else:
 # max|xi| = (1 - q)/(1 + q) about its mean radius, to first order.
 still = paths[paths.creep_over_dr <= 0.01]
 if len(still):
-    xi_e = (1 - still.axis_ratio) / (1 + still.axis_ratio)
-    w = still.loc[xi_e.idxmax()]
+    text, verdict = per_phi(still, (1 - still.axis_ratio) / (1 + still.axis_ratio))
     row("Fig. 5: |ξ(θ)| < 4 %, from the fitted ellipse (jammed states only)", "< 0.04",
-        f"(1 − q)/(1 + q) of the fitted ellipse over the {len(still)} runs that had stopped under σ: "
-        + "; ".join(f"φ = {r.phi:g} seed {r.seed}: {(1 - r.axis_ratio) / (1 + r.axis_ratio):.3f}" for _, r in still.iterrows()),
-        cpu(still), rel(sm.input.response_runs), "agrees" if xi_e.max() < 0.04 else "disagrees",
+        f"(1 − q)/(1 + q) of the fitted ellipse over the {len(still)} runs that had stopped under σ, per seed: {text}",
+        cpu(still), rel(sm.input.response_runs), verdict,
         "q = axis_ratio of jamana's least-squares ellipse (not filtered); first-order max|ξ| of an ellipse")
 
 # 3. closed paths at the listed phi. An open run is classed by what the settle window shows:
