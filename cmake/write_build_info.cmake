@@ -1,6 +1,7 @@
 # Writes build_info.h with the revision of the source tree NOW (run at every build, not
 # only at configure time: a binary rebuilt after a commit or an edit must not claim the
-# revision it was configured at). "-dirty" marks uncommitted changes to tracked files.
+# revision it was configured at). "-dirty" marks uncommitted changes to the sources the
+# binaries are built from (not to results/ or docs/).
 # The header is replaced only when its text changes, so an unchanged tree rebuilds nothing.
 # Inputs: SRC (source dir), IN (template), OUT (header), PROJECT_VERSION.
 execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${SRC}
@@ -8,7 +9,8 @@ execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${SRC}
 if(NOT JAMMAP_GIT_SHA)
   set(JAMMAP_GIT_SHA "unknown")
 else()
-  execute_process(COMMAND git status --porcelain --untracked-files=no WORKING_DIRECTORY ${SRC}
+  execute_process(COMMAND git status --porcelain --untracked-files=no -- CMakeLists.txt cmake engine analysis
+    WORKING_DIRECTORY ${SRC}
     OUTPUT_VARIABLE changes OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
   if(changes)
     string(APPEND JAMMAP_GIT_SHA "-dirty")
