@@ -19,6 +19,11 @@ target_include_directories(jammap_engine SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(jammap_engine PUBLIC ${HDF5_C_LIBRARIES} nlohmann_json::nlohmann_json Threads::Threads
   OpenMP::OpenMP_CXX)
 target_compile_definitions(jammap_engine PUBLIC ${HDF5_DEFINITIONS})
+# Floating-point flags that change no result but let the contact arithmetic of the pair
+# loop vectorise (pair_forces.h, compute_contacts): sqrt need not set errno (nothing
+# reads it), and operations may be computed speculatively, as the Coulomb cap's selects
+# need (no floating-point traps are enabled, and no exception flags are read).
+target_compile_options(jammap_engine PUBLIC -fno-math-errno -fno-trapping-math)
 
 add_executable(jamsim src/main.cpp)
 target_link_libraries(jamsim PRIVATE jammap_engine)

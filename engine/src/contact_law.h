@@ -50,15 +50,20 @@ struct CoulombSpring {
   // Tangential force on i from spring u and tangential velocity vt (dashpot), capped at
   // the Coulomb limit; when capped the spring is reset to the length that produces the
   // capped force (the elastic part of the slip is kept, the rest is lost).
+  // Written with selects instead of branches, so that the pair loop vectorises: both
+  // outcomes are computed and one is kept (ft * 1.0 is ft exactly, so the uncapped
+  // result is bitwise the branchy one's).
   Vec3 force(Vec3& u, const Vec3& vt, double m_eff, double fn_total, double fn_elastic) const {
     const double damping = gamma_t * m_eff;
     Vec3 ft = -k_t * u - damping * vt;
     const double limit = mu * (Cap == CoulombCap::total ? std::abs(fn_total) : std::abs(fn_elastic));
     const double ft2 = norm2(ft);
-    if (ft2 > limit * limit) {
-      ft *= limit / std::sqrt(ft2);
-      if (k_t > 0) u = (-1.0 / k_t) * (ft + damping * vt);
-    }
+    const bool capped = ft2 > limit * limit;
+    const double scale = limit / std::sqrt(ft2);  // computed either way: no branch
+    ft *= capped ? scale : 1.0;
+    const Vec3 reset = (-1.0 / k_t) * (ft + damping * vt);
+    const bool keep = !(capped & (k_t > 0));
+    u = {keep ? u.x : reset.x, keep ? u.y : reset.y, keep ? u.z : reset.z};
     return ft;
   }
 };

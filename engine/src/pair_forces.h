@@ -5,6 +5,7 @@
 // on the steps that asked for them.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <vector>
@@ -48,6 +49,60 @@ struct HaloForce {
   std::uint32_t j;
   Vec3 force, torque;
 };
+
+// Pass 2 of add_pair_forces works on blocks of touching pairs in structure-of-arrays
+// form, so that the per-contact arithmetic (compute_contacts) vectorises.
+struct ContactBlock {
+  static constexpr std::size_t size = 64;
+  // In: r_ij (with its periodic shift), v_i - v_j, R_i w_i + R_j w_j, the spring u.
+  // Out: the force f on i, n x ft, the advanced spring (in u), and for the
+  // observables the normal magnitude fn, the normal n, the overlap and ft.
+  double rx[size], ry[size], rz[size];
+  double vx[size], vy[size], vz[size];
+  double wx[size], wy[size], wz[size];
+  double ux[size], uy[size], uz[size];
+  double fx[size], fy[size], fz[size];
+  double tx[size], ty[size], tz[size];
+  double nx[size], ny[size], nz[size];
+  double fn[size], delta[size];
+  double ftx[size], fty[size], ftz[size];
+};
+
+// The contact law on contacts [0, m) of a block: every expression as in a one-loop
+// kernel, so each element is bitwise what the scalar code gives. Baseline x86-64 has
+// 2-double vectors (SSE2); an AVX2 clone with 4, picked at load time on CPUs that have
+// it, is the same arithmetic (AVX2 alone has no fused multiply-add to contract into).
+template <class Law>
+__attribute__((target_clones("avx2", "default"))) void compute_contacts(const Law& law, double sigma, double m_eff, double slip_dt, ContactBlock& b,
+                      std::size_t m) {
+  const NormalSpringDashpot normal = law.normal;
+  [[maybe_unused]] const auto tan = law.tangential;
+  for (std::size_t c = 0; c < m; ++c) {
+    const Vec3 r{b.rx[c], b.ry[c], b.rz[c]};
+    const double dist = std::sqrt(norm2(r));
+    const Vec3 nrm = (1.0 / dist) * r;
+    const double delta = sigma - dist;
+    const Vec3 v_rel{b.vx[c], b.vy[c], b.vz[c]};
+    const double fn = normal.magnitude(delta, dot(v_rel, nrm), m_eff);
+    Vec3 f = fn * nrm;
+    if constexpr (Law::frictional) {
+      // Contact-point velocity: (v_i - v_j) - (R_i w_i + R_j w_j) x n.
+      const Vec3 w_sum{b.wx[c], b.wy[c], b.wz[c]};
+      const Vec3 vc = v_rel - cross(w_sum, nrm);
+      const Vec3 vt = vc - dot(vc, nrm) * nrm;
+      Vec3 u = tan.advance_spring(Vec3{b.ux[c], b.uy[c], b.uz[c]}, nrm, slip_dt * vt);
+      const Vec3 ft = tan.force(u, vt, m_eff, fn, normal.k_n * delta);
+      f += ft;
+      const Vec3 n_x_ft = cross(nrm, ft);
+      b.ux[c] = u.x, b.uy[c] = u.y, b.uz[c] = u.z;
+      b.tx[c] = n_x_ft.x, b.ty[c] = n_x_ft.y, b.tz[c] = n_x_ft.z;
+      b.ftx[c] = ft.x, b.fty[c] = ft.y, b.ftz[c] = ft.z;
+    }
+    b.fx[c] = f.x, b.fy[c] = f.y, b.fz[c] = f.z;
+    b.fn[c] = fn, b.delta[c] = delta;
+    b.nx[c] = nrm.x, b.ny[c] = nrm.y, b.nz[c] = nrm.z;
+  }
+}
 
 // Adds the forces of pairs [begin, end) of `list`. Threads call it on disjoint ranges
 // of pairs whose i they own (grains below `halo_begin`); a partner grain j >= halo_begin
@@ -94,85 +149,84 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
   if constexpr (frictional)
     for (std::size_t d = 0; d < n_dead; ++d) springs[touch[n - 1 - d]] = Vec3{};
 
-  // Pass 2, the touching pairs. They come sorted by i: what belongs to i is loaded once
-  // and its force and torque are summed in registers, stored once per i.
+  // Pass 2, the touching pairs, in blocks: (a) gather each contact's inputs, (b) the
+  // arithmetic on structure-of-arrays, where it vectorises, (c) the sums, serially in
+  // pair order, so the floating-point summation order is that of a one-loop kernel
+  // and the results are bitwise the same (IEEE +, *, / and sqrt are exact per element).
+  // The pairs come sorted by i: what belongs to i is summed in registers, stored once.
+  ContactBlock b;
   std::uint32_t current = n_touch > 0 ? pairs[touch[0]].i : 0;
   Vec3 force_i, torque_i, on_partner;
-  Vec3 x_i = n_touch > 0 ? position[current] : Vec3{};
-  Vec3 v_i = n_touch > 0 ? velocity[current] : Vec3{};
-  Vec3 w_i = (frictional && n_touch > 0) ? angular_velocity[current] : Vec3{};
-  for (std::size_t c = 0; c < n_touch; ++c) {
-    const std::size_t p = touch[c];
-    const Pair pair = pairs[p];
-    const std::uint32_t i = pair.i, j = pair.j;
-    if (i != current) {
-      force[current] += force_i;
-      if constexpr (frictional) torque[current] += torque_i;
-      force_i = torque_i = Vec3{};
-      current = i;
-      x_i = position[i];
-      v_i = velocity[i];
-      if constexpr (frictional) w_i = angular_velocity[i];
-    }
-    Vec3 r = x_i - position[j];
-    r.x += pair.shift_x;
-    r.y += pair.shift_y;
-    const double r2 = norm2(r);
-    const double dist = std::sqrt(r2);
-    const Vec3 nrm = (1.0 / dist) * r;
-    const double delta = sigma - dist;
-
-    Vec3 v_rel = v_i;
-    if constexpr (P == Partner::grain) v_rel -= velocity[j];
-    if constexpr (P == Partner::moving_plate) v_rel -= plate_velocity;
-    const double fn = normal.magnitude(delta, dot(v_rel, nrm), m_eff);
-    Vec3 f = fn * nrm;
-
-    [[maybe_unused]] Vec3 ft;
-    if constexpr (frictional) {
-      const auto& tan = law.tangential;
-      // Contact-point velocity: (v_i - v_j) - (R_i w_i + R_j w_j) x n.
-      Vec3 w_sum = radius_i * w_i;
-      if constexpr (P == Partner::grain) w_sum += radius_j * angular_velocity[j];
-      const Vec3 vc = v_rel - cross(w_sum, nrm);
-      const Vec3 vt = vc - dot(vc, nrm) * nrm;
-      Vec3 u = tan.advance_spring(springs[p], nrm, slip_dt * vt);
-      ft = tan.force(u, vt, m_eff, fn, normal.k_n * delta);
-      springs[p] = u;
-      f += ft;
-      const Vec3 n_x_ft = cross(nrm, ft);
-      torque_i -= radius_i * n_x_ft;
-      if constexpr (P == Partner::grain) {
-        if (j < halo_begin)
-          torque[j] -= radius_j * n_x_ft;
-        else
-          halo->push_back({j, -f, -(radius_j * n_x_ft)});
+  for (std::size_t c0 = 0; c0 < n_touch; c0 += ContactBlock::size) {
+    const std::size_t m = std::min(ContactBlock::size, n_touch - c0);
+    for (std::size_t c = 0; c < m; ++c) {
+      const std::size_t p = touch[c0 + c];
+      const Pair pair = pairs[p];
+      const std::uint32_t i = pair.i, j = pair.j;
+      Vec3 r = position[i] - position[j];
+      r.x += pair.shift_x;
+      r.y += pair.shift_y;
+      Vec3 v_rel = velocity[i];
+      if constexpr (P == Partner::grain) v_rel -= velocity[j];
+      if constexpr (P == Partner::moving_plate) v_rel -= plate_velocity;
+      b.rx[c] = r.x, b.ry[c] = r.y, b.rz[c] = r.z;
+      b.vx[c] = v_rel.x, b.vy[c] = v_rel.y, b.vz[c] = v_rel.z;
+      if constexpr (frictional) {
+        Vec3 w_sum = radius_i * angular_velocity[i];
+        if constexpr (P == Partner::grain) w_sum += radius_j * angular_velocity[j];
+        const Vec3& u = springs[p];
+        b.wx[c] = w_sum.x, b.wy[c] = w_sum.y, b.wz[c] = w_sum.z;
+        b.ux[c] = u.x, b.uy[c] = u.y, b.uz[c] = u.z;
       }
-    } else if constexpr (P == Partner::grain) {
-      if (j >= halo_begin) halo->push_back({j, -f, Vec3{}});
     }
+    compute_contacts(law, sigma, m_eff, slip_dt, b, m);
+    for (std::size_t c = 0; c < m; ++c) {
+      const std::size_t p = touch[c0 + c];
+      const std::uint32_t i = pairs[p].i, j = pairs[p].j;
+      if (i != current) {
+        force[current] += force_i;
+        if constexpr (frictional) torque[current] += torque_i;
+        force_i = torque_i = Vec3{};
+        current = i;
+      }
+      const Vec3 f{b.fx[c], b.fy[c], b.fz[c]};
+      if constexpr (frictional) {
+        springs[p] = {b.ux[c], b.uy[c], b.uz[c]};
+        const Vec3 n_x_ft{b.tx[c], b.ty[c], b.tz[c]};
+        torque_i -= radius_i * n_x_ft;
+        if constexpr (P == Partner::grain) {
+          if (j < halo_begin)
+            torque[j] -= radius_j * n_x_ft;
+          else
+            halo->push_back({j, -f, -(radius_j * n_x_ft)});
+        }
+      } else if constexpr (P == Partner::grain) {
+        if (j >= halo_begin) halo->push_back({j, -f, Vec3{}});
+      }
 
-    force_i += f;
-    if constexpr (P == Partner::grain) {
-      if (j < halo_begin) force[j] -= f;
-    } else {
-      on_partner -= f;
-    }
+      force_i += f;
+      if constexpr (P == Partner::grain) {
+        if (j < halo_begin) force[j] -= f;
+      } else {
+        on_partner -= f;
+      }
 
-    if constexpr (Observe) {
-      ++obs->contacts;
-      obs->elastic_energy += 0.5 * normal.k_n * delta * delta;
-      if constexpr (frictional) obs->elastic_energy += 0.5 * law.tangential.k_t * norm2(springs[p]);
-      const double ra[3] = {r.x, r.y, r.z}, fa[3] = {f.x, f.y, f.z};
-      for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b) obs->virial[3 * a + b] += ra[a] * fa[b];
-      if (obs->records) {
-        ContactRecord rec;
-        rec.pair = {static_cast<std::int64_t>(i), static_cast<std::int64_t>(j)};
-        const Vec3 fnv = fn * nrm;
-        rec.normal_force = {fnv.x, fnv.y, fnv.z};
-        if constexpr (frictional) rec.tangential_force = {ft.x, ft.y, ft.z};
-        obs->records->push_back(rec);
+      if constexpr (Observe) {
+        const double delta = b.delta[c];
+        ++obs->contacts;
+        obs->elastic_energy += 0.5 * normal.k_n * delta * delta;
+        if constexpr (frictional) obs->elastic_energy += 0.5 * law.tangential.k_t * norm2(springs[p]);
+        const double ra[3] = {b.rx[c], b.ry[c], b.rz[c]}, fa[3] = {f.x, f.y, f.z};
+        for (int a = 0; a < 3; ++a)
+          for (int d = 0; d < 3; ++d) obs->virial[3 * a + d] += ra[a] * fa[d];
+        if (obs->records) {
+          ContactRecord rec;
+          rec.pair = {static_cast<std::int64_t>(i), static_cast<std::int64_t>(j)};
+          const Vec3 fnv = b.fn[c] * Vec3{b.nx[c], b.ny[c], b.nz[c]};
+          rec.normal_force = {fnv.x, fnv.y, fnv.z};
+          if constexpr (frictional) rec.tangential_force = {b.ftx[c], b.fty[c], b.ftz[c]};
+          obs->records->push_back(rec);
+        }
       }
     }
   }
