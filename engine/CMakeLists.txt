@@ -23,7 +23,10 @@ target_compile_definitions(jammap_engine PUBLIC ${HDF5_DEFINITIONS})
 # loop vectorise (pair_forces.h, compute_contacts): sqrt need not set errno (nothing
 # reads it), and operations may be computed speculatively, as the Coulomb cap's selects
 # need (no floating-point traps are enabled, and no exception flags are read).
-target_compile_options(jammap_engine PUBLIC -fno-math-errno -fno-trapping-math)
+# -ffp-contract=off: never fuse a multiply-add, which would change results at round-off
+# (GCC fuses by default in C++ wherever the target has FMA: an AVX-512 clone of
+# compute_contacts did; the AVX2 one has no FMA, and neither has baseline x86-64).
+target_compile_options(jammap_engine PUBLIC -fno-math-errno -fno-trapping-math -ffp-contract=off)
 
 add_executable(jamsim src/main.cpp)
 target_link_libraries(jamsim PRIVATE jammap_engine)
