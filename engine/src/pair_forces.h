@@ -72,9 +72,11 @@ struct ContactBlock {
 // kernel, so each element is bitwise what the scalar code gives. Baseline x86-64 has
 // 2-double vectors (SSE2); an AVX2 clone with 4, picked at load time on CPUs that have
 // it, is the same arithmetic (AVX2 alone has no fused multiply-add to contract into).
-template <class Law>
-__attribute__((target_clones("avx2", "default"))) void compute_contacts(const Law& law, double sigma, double m_eff, double slip_dt, ContactBlock& b,
-                      std::size_t m) {
+// What only the observables need is stored only when they are observed.
+template <bool Observe, class Law>
+__attribute__((target_clones("avx2", "default"))) void compute_contacts(const Law& law, double sigma, double m_eff,
+                                                                        double slip_dt, ContactBlock& b,
+                                                                        std::size_t m) {
   const NormalSpringDashpot normal = law.normal;
   [[maybe_unused]] const auto tan = law.tangential;
   for (std::size_t c = 0; c < m; ++c) {
@@ -96,11 +98,13 @@ __attribute__((target_clones("avx2", "default"))) void compute_contacts(const La
       const Vec3 n_x_ft = cross(nrm, ft);
       b.ux[c] = u.x, b.uy[c] = u.y, b.uz[c] = u.z;
       b.tx[c] = n_x_ft.x, b.ty[c] = n_x_ft.y, b.tz[c] = n_x_ft.z;
-      b.ftx[c] = ft.x, b.fty[c] = ft.y, b.ftz[c] = ft.z;
+      if constexpr (Observe) b.ftx[c] = ft.x, b.fty[c] = ft.y, b.ftz[c] = ft.z;
     }
     b.fx[c] = f.x, b.fy[c] = f.y, b.fz[c] = f.z;
-    b.fn[c] = fn, b.delta[c] = delta;
-    b.nx[c] = nrm.x, b.ny[c] = nrm.y, b.nz[c] = nrm.z;
+    if constexpr (Observe) {
+      b.fn[c] = fn, b.delta[c] = delta;
+      b.nx[c] = nrm.x, b.ny[c] = nrm.y, b.nz[c] = nrm.z;
+    }
   }
 }
 
@@ -179,7 +183,7 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
         b.ux[c] = u.x, b.uy[c] = u.y, b.uz[c] = u.z;
       }
     }
-    compute_contacts(law, sigma, m_eff, slip_dt, b, m);
+    compute_contacts<Observe>(law, sigma, m_eff, slip_dt, b, m);
     for (std::size_t c = 0; c < m; ++c) {
       const std::size_t p = touch[c0 + c];
       const std::uint32_t i = pairs[p].i, j = pairs[p].j;
