@@ -15,7 +15,7 @@ import pandas as pd
 import snakemake as snakemake_module
 import yaml
 
-from jammap_tables import atomic_write, tool_version, wall_seconds  # noqa: F401  (re-exported)
+from jammap_tables import atomic_write, creator_versions, tool_version, wall_seconds  # noqa: F401  (re-exported)
 
 KEY_RE = re.compile(r"([a-z_]+)~([^/]+?)(?:\.h5|\.json|/|$)")
 
@@ -42,7 +42,9 @@ def provenance(sm, runs, packings):
         "config_name": config["name"], "config_sha256": hashlib.sha256(text.encode()).hexdigest(),
         "fidelity": sm.params.fidelity, "note": config.get("experiments", {}).get("note", ""),
         "versions": {
-            "jamsim": tool_version(sm.params.jamsim, "jamsim"), "jamana": tool_version(sm.params.jamana, "jamana"),
+            # jamsim: as the run files record it; jamana: the build that made the table
+            "jamsim": creator_versions(list(runs) + list(packings)),
+            "jamana": tool_version(sm.params.jamana, "jamana"),
             "snakemake": snakemake_module.__version__, "python": platform.python_version(),
             "numpy": numpy.__version__, "pandas": pd.__version__, "h5py": h5py.__version__,
             "matplotlib": matplotlib.__version__, "repository": _repository(sm.params.repo)},

@@ -98,6 +98,24 @@ def early_stop_rows(paths):
     return df
 
 
+def creator_versions(paths):
+    """The jamsim that made these run or packing files, as they record it
+    (/h5md/creator version): "0.1.0 (rev)", or "0.1.0 (a) for 40 files, 0.1.0 (b) for 6"
+    when they were made by several builds. The binary at table time may be another one."""
+    import collections
+
+    import h5py  # only the scripts that read run files need it
+
+    counts = collections.Counter()
+    for path in paths:
+        with h5py.File(path, "r") as f:
+            v = f["/h5md/creator"].attrs["version"]
+        counts[v.decode() if isinstance(v, bytes) else str(v)] += 1
+    if len(counts) == 1:
+        return next(iter(counts))
+    return ", ".join(f"{v} for {n} files" for v, n in counts.most_common())
+
+
 def tool_version(path, name):
     """`jamsim --version` -> "0.1.0 (git revision)"."""
     import subprocess

@@ -15,7 +15,7 @@ import snakemake as snakemake_module
 import yaml
 
 sys.path.insert(0, os.path.dirname(__file__))
-from jammap_tables import atomic_write, csv_with_header, load_json, params_of, tool_version, wall_seconds  # noqa: E402
+from jammap_tables import atomic_write, creator_versions, csv_with_header, load_json, params_of, tool_version, wall_seconds  # noqa: E402
 
 sm = snakemake  # noqa: F821  (injected by Snakemake)
 sys.stderr = open(sm.log[0], "w")
@@ -58,7 +58,8 @@ for cls_path, con_path, run_path in zip(sm.input.classify, sm.input.contacts, sm
 df = pd.DataFrame(rows).sort_values(["mu", "sigma", "phi", "seed"]).reset_index(drop=True)
 
 config_text = yaml.safe_dump(sm.params.config, sort_keys=True)
-jamsim_version = tool_version(sm.params.jamsim, "jamsim")
+# as the run files record it (the binary at table time may be another build)
+jamsim_version = creator_versions(list(sm.input.runs) + list(sm.input.packings))
 prov = {
     "config_name": sm.params.config["name"],
     "config_sha256": hashlib.sha256(config_text.encode()).hexdigest(),
