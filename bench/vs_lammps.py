@@ -487,6 +487,15 @@ def threads(js, st, steps, reps, work):
         rows.append((a, b, dx))
         log("  rep %d  1 thread %.3g, 2 threads %.3g particle-steps/s: speed-up %.2f; final positions differ by %.3g D"
             % (rep + 1, a["pss"], b["pss"], b["pss"] / a["pss"], dx))
+    # What this machine allows: threads split the grains evenly, so a 2-thread step
+    # takes as long as the slower core's half. One thread on each core alone, in turn.
+    core_speed = {}
+    for cpu in ("0", "1"):
+        r = js.run(work, "core" + cpu, bench_scene(st, MU, steps), st["start"], cpus=cpu, threads=1)
+        core_speed[cpu] = r["pss"]
+    ceiling = 2 * min(core_speed.values()) / core_speed["0"]
+    log("  one thread alone on cpu 0: %.3g, on cpu 1: %.3g particle-steps/s: an even split can reach %.2f"
+        % (core_speed["0"], core_speed["1"], ceiling))
     # Threads sum the forces on a grain in another order (the halo), so the two runs
     # differ by round-off from the first step, and a sheared packing amplifies that over
     # 20000 steps. The tolerance is stated on a short run, where only round-off shows.
@@ -494,7 +503,7 @@ def threads(js, st, steps, reps, work):
     b = js.run(work, "thr2s", bench_scene(st, MU, THREAD_CHECK_STEPS), st["start"], cpus="0,1", threads=2)
     short_dx = float(np.max(np.abs(a["final_pos"] - b["final_pos"])))
     log("  after %d steps final positions differ by %.3g D" % (THREAD_CHECK_STEPS, short_dx))
-    return rows, short_dx
+    return rows, short_dx, (core_speed, ceiling)
 
 
 # ---- report ------------------------------------------------------------------------------
@@ -572,7 +581,7 @@ def main():
     log()
     if js.threads:
         log("2 threads vs 1 (jammed state)")
-        thr, thr_short_dx = threads(js, meta["states"]["jammed"], steps, reps, work)
+        thr, thr_short_dx, thr_cores = threads(js, meta["states"]["jammed"], steps, reps, work)
     else:
         thr = None
         log("threads: not supported by this jamsim")
@@ -683,6 +692,9 @@ def main():
         dx = max(dx for a, b, dx in thr)
         fig("2-thread speed-up (jammed state, taskset -c 0,1), median of paired runs", sp, "", "%.2f" % sp,
             ">= %g" % TARGET_THREADS, status(sp >= TARGET_THREADS))
+        cores, ceiling = thr_cores
+        fig("2-thread ceiling of this machine: 2 x (slower core / cpu 0), single-thread speeds %.3g and %.3g"
+            % (cores["0"], cores["1"]), ceiling, "", "%.2f" % ceiling, "", "")
         fig("2 threads vs 1: max |dx| of final grain positions after %d steps" % THREAD_CHECK_STEPS, thr_short_dx, "D",
             "%.3g D" % thr_short_dx, "<= %g D (round-off)" % THREAD_TOLERANCE,
             status(thr_short_dx <= THREAD_TOLERANCE))
@@ -690,7 +702,7 @@ def main():
             "", "bitwise identical" if dx == 0 else "differs (round-off, amplified by the shear)")
     else:
         fig("2-thread speed-up", float("nan"), "", "threads: not supported by this jamsim", ">= %g" % TARGET_THREADS, "n/a")
-    for f in figs[-(3 if thr else 1):]:
+    for f in figs[-(4 if thr else 1):]:
         log("  %-70s %-28s %-14s %s" % (f["quantity"], f["text"], f["target"], f["status"]))
     if file_hash(js.path) != js_hash:
         log("WARNING: %s changed during this run (rebuilt?): the figures may mix two builds; run again" % js.path)
