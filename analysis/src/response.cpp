@@ -1,7 +1,6 @@
 #include "response.h"
 
 #include <algorithm>
-#include <functional>
 #include <cmath>
 #include <limits>
 
@@ -192,7 +191,6 @@ ResponseResult analyse_response(const std::vector<double>& time, const std::vect
         add(time_angle(time[i]), position[i], std::min(time_angle(time[i]), final_angle));
     r.smooth_support = {std::min(1.0, (x[begin] - x.front()) / width),
                         std::min(1.0, (x.back() - x[end - 1]) / width)};
-    const std::vector<Point> raw(path);
     auto smooth_about = [&](const PathFit& f) {
       std::vector<Point> e(x.size());
       for (std::size_t i = 0; i < x.size(); ++i) {
