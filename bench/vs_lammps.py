@@ -69,6 +69,7 @@ LOAD_TIME = 3.0            # tau of shear that loads each scaling packing before
 # targets (issue 4)
 TARGET_RATIO, AIM_RATIO = 2.0, 3.0
 TARGET_THREADS = 1.8
+JAMSIM_SKINS = (0.1, 0.15, 0.2, 0.3)  # the skins of the jamsim skin survey (LAMMPS': 0.1/0.2/0.3)
 THREAD_CHECK_STEPS = 100   # threads vs one thread compared after this many steps ...
 THREAD_TOLERANCE = 1e-12   # ... to within this (D): summation-order round-off only
 TARGET_FLAT = 0.20
@@ -478,6 +479,26 @@ def frictionless(js, st, steps, reps, work):
     return rows
 
 
+def skins(js, meta, steps, reps, work):
+    """jamsim's cost at the skins LAMMPS is tried at, per state (its default is JAMSIM_SKIN):
+    information for users, not part of the head-to-head. The skins take turns in each
+    repetition."""
+    out = {}
+    for name in ("jammed", "flowing"):
+        st = meta["states"][name]
+        rates = {sk: [] for sk in JAMSIM_SKINS}
+        for rep in range(reps):
+            for sk in JAMSIM_SKINS:
+                sc = bench_scene(st, MU, steps)
+                sc["integration"]["skin"] = sk
+                r = js.run(work, "skin_%s_%g" % (name, sk), sc, st["start"])
+                rates[sk].append((r["pss"], r["neighbour_builds"]))
+        out[name] = {sk: (statistics.median(p for p, b in v), v[-1][1]) for sk, v in rates.items()}
+        log("  %-8s " % name + "   ".join("skin %g: %.3g particle-steps/s (%d builds)" % (sk, p, b)
+                                          for sk, (p, b) in out[name].items()))
+    return out
+
+
 def threads(js, st, steps, reps, work):
     rows = []
     for rep in range(reps):
@@ -575,6 +596,9 @@ def main():
     log("cost per particle-step vs box size (l_z = 8, phi = 0.62, sigma = 0.5, mu = 0.8; jamsim, one core)")
     scale = scaling(js, sides, args.quick, reps, work, cache)
     base_kb, _ = memory_baseline(js, work)
+    log()
+    log("jamsim's skin (its default %g; head to head uses the default)" % JAMSIM_SKIN)
+    skin = skins(js, meta, steps, reps, work)
     log()
     log("frictionless vs frictional (jammed state, same start)")
     fric = frictionless(js, meta["states"]["jammed"], steps, reps, work)
@@ -685,6 +709,14 @@ def main():
     log("  (the frictionless slab is not jammed at sigma = %g: its plate ends at v_x = %.3g D/tau, neighbour builds %s vs %s)"
         % (SIGMA, pv0, fric[-1][0]["neighbour_builds"], fric[-1][1]["neighbour_builds"]))
     for f in figs[-4:]:
+        log("  %-70s %-28s %-14s %s" % (f["quantity"], f["text"], f["target"], f["status"]))
+    # jamsim's skin
+    for name, by_skin in skin.items():
+        best = max(by_skin, key=lambda sk: by_skin[sk][0])
+        gain = by_skin[best][0] / by_skin[JAMSIM_SKIN][0]
+        fig("%s: jamsim at its best skin (%g) vs its default (%g), medians" % (name, best, JAMSIM_SKIN), gain, "",
+            "%.2f (%s)" % (gain, ", ".join("%g: %.3g" % (sk, p) for sk, (p, b) in by_skin.items())), "", "")
+    for f in figs[-2:]:
         log("  %-70s %-28s %-14s %s" % (f["quantity"], f["text"], f["target"], f["status"]))
     # threads
     if thr:
