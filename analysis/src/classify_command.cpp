@@ -30,7 +30,9 @@ std::vector<double> driven_displacement(const PlateSeries& s) {
 }  // namespace
 
 nlohmann::json parameters_json(const RunParameters& p) {
-  return {{"sigma", p.sigma},
+  // A cycle's stress is protocol.sigma_max and its ramp; the stored protocol.sigma is an
+  // unused default there, so it is not reported as the run's stress.
+  return {{"sigma", p.protocol == "cycle" ? nlohmann::json(nullptr) : nlohmann::json(p.sigma)},
           {"mu", p.mu},
           {"phi", p.phi},
           {"phi_achieved", p.phi_achieved ? nlohmann::json(*p.phi_achieved) : nlohmann::json(nullptr)},

@@ -116,6 +116,7 @@ TEST(CycleFile, ReadsTheProtocolAndRefusesOtherRuns) {
   EXPECT_TRUE(j["settled"].get<bool>());
   EXPECT_EQ(j["curve"]["t"].size(), 50u);
   EXPECT_DOUBLE_EQ(j["options"]["settle_time"].get<double>(), 10);
+  EXPECT_TRUE(j["parameters"]["sigma"].is_null());  // the stored 0.5 is not the cycle's stress
 
   expect_one_line(jamana("cycle " + write("short.h5", 80)), "short.h5", "before the stress is back at 0");
   jammap::testing::SyntheticRun constant;
