@@ -6,33 +6,12 @@ add_library(spectra INTERFACE)
 target_include_directories(spectra SYSTEM INTERFACE ${SPECTRA_INCLUDE_DIR})
 target_link_libraries(spectra INTERFACE Eigen3::Eigen)
 
-# Everything but main(), so that tests exercise the same code as the executable.
-add_library(jammap_analysis STATIC
-  src/hdf5_handle.cpp
-  src/command_line.cpp
-  src/repro.cpp
-  src/repro_command.cpp
-  src/run_data.cpp
-  src/classify.cpp
-  src/classify_command.cpp
-  src/contacts.cpp
-  src/contacts_command.cpp
-  src/fit.cpp
-  src/fit_command.cpp
-  src/statistics.cpp
-  src/phase.cpp
-  src/phase_command.cpp
-  src/response.cpp
-  src/response_command.cpp
-  src/cycle.cpp
-  src/cycle_command.cpp
-  src/early_stop_command.cpp
-  src/collision.cpp
-  src/collision_command.cpp
-  src/force_balance.cpp
-  src/hessian.cpp
-  src/hessian_command.cpp
-)
+# Everything but main(), so that tests exercise the same code as the executable. Every
+# source file of src/ belongs to the library: a new command is a new *_command.cpp and a
+# row in commands.h, with no edit here.
+file(GLOB JAMMAP_ANALYSIS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+list(REMOVE_ITEM JAMMAP_ANALYSIS_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/main.cpp)
+add_library(jammap_analysis STATIC ${JAMMAP_ANALYSIS_SOURCES})
 target_include_directories(jammap_analysis PUBLIC src)
 target_link_libraries(jammap_analysis PUBLIC jammap_engine GSL::gsl spectra)
 

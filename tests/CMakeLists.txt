@@ -47,3 +47,9 @@ add_test(NAME workflow.experiments
 set_tests_properties(workflow.end_to_end workflow.paper_dryrun workflow.bad_config workflow.accuracy_dryrun workflow.experiments
   PROPERTIES LABELS workflow TIMEOUT 240)
 set_tests_properties(workflow.experiments PROPERTIES TIMEOUT 600)
+
+# The config schema's classify keys and bounds against jamana's one list of thresholds.
+add_test(NAME workflow.classify_schema
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_classify_schema.py $<TARGET_FILE:jamana>
+          ${CMAKE_SOURCE_DIR}/workflow/schemas/config.schema.yaml)
+set_tests_properties(workflow.classify_schema PROPERTIES LABELS workflow)

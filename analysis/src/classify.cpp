@@ -111,10 +111,9 @@ std::optional<Regime> regime_from_name(const std::string& name) {
 }
 
 nlohmann::json ClassifyThresholds::to_json() const {
-  return {{"block_time", block_time},     {"arrest_displacement", arrest_displacement},
-          {"arrest_hold", arrest_hold},   {"flow_velocity", flow_velocity},
-          {"steady_ratio", steady_ratio}, {"steady_duration", steady_duration},
-          {"slip_strain", slip_strain},   {"until", until}};
+  nlohmann::json out = nlohmann::json::object();
+  for (const auto& f : kClassifyThresholdFields) out[std::string(f.key)] = this->*f.member;
+  return out;
 }
 
 nlohmann::json Classification::to_json() const {

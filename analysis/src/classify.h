@@ -4,9 +4,11 @@
 // of only ~1e-3 D, and ringing must not read as flow.
 #pragma once
 
+#include <array>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace jammap::analysis {
@@ -16,7 +18,9 @@ enum class Regime { Flow, FlowAndJam, SlipAndJam, Jam, Undecided };
 std::string regime_name(Regime regime);  // "Flow", "Flow & Jam", ...
 std::optional<Regime> regime_from_name(const std::string& name);
 
-// Defaults are argued in docs/analysis.md; all are CLI flags of `jamana classify`.
+// Defaults are argued in docs/analysis.md; all are CLI flags of `jamana classify` (and of
+// `phase` and `early-stop`) and keys of the workflow config's `classify:` section, all
+// read from kClassifyThresholdFields below.
 struct ClassifyThresholds {
   double block_time = 2.0;            // τ: velocity is averaged over blocks this long
   double arrest_displacement = 1e-2;  // D: peak-to-peak plate excursion allowed once arrested
@@ -30,6 +34,30 @@ struct ClassifyThresholds {
   double until = 0;
 
   nlohmann::json to_json() const;
+};
+
+// The one list of the thresholds: the CLI flag (also the workflow config key), the key in
+// outputs, the member, and the allowed range. Options, parsing, validation, outputs and
+// --help all iterate it; tests/workflow checks the config schema against it.
+struct ClassifyThresholdField {
+  std::string_view flag;  // without "--"
+  std::string_view key;   // in the JSON outputs
+  double ClassifyThresholds::*member;
+  double minimum;
+  bool minimum_allowed;   // true: value >= minimum; false: value > minimum
+  std::string_view unit;
+};
+
+inline constexpr std::array kClassifyThresholdFields{
+    ClassifyThresholdField{"block-time", "block_time", &ClassifyThresholds::block_time, 0, false, "τ"},
+    ClassifyThresholdField{"arrest-displacement", "arrest_displacement", &ClassifyThresholds::arrest_displacement, 0,
+                           false, "D"},
+    ClassifyThresholdField{"arrest-hold", "arrest_hold", &ClassifyThresholds::arrest_hold, 0, false, "τ"},
+    ClassifyThresholdField{"flow-velocity", "flow_velocity", &ClassifyThresholds::flow_velocity, 0, false, "D/τ"},
+    ClassifyThresholdField{"steady-ratio", "steady_ratio", &ClassifyThresholds::steady_ratio, 1, true, "-"},
+    ClassifyThresholdField{"steady-duration", "steady_duration", &ClassifyThresholds::steady_duration, 0, true, "τ"},
+    ClassifyThresholdField{"slip-strain", "slip_strain", &ClassifyThresholds::slip_strain, 0, true, "-"},
+    ClassifyThresholdField{"until", "until", &ClassifyThresholds::until, 0, true, "τ (0 = the whole run)"},
 };
 
 struct Classification {

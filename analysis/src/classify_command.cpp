@@ -42,29 +42,35 @@ nlohmann::json parameters_json(const RunParameters& p) {
 }
 
 std::map<std::string, double> classify_option_defaults() {
-  const ClassifyThresholds d;
-  return {{"block-time", d.block_time},     {"arrest-displacement", d.arrest_displacement},
-          {"arrest-hold", d.arrest_hold},   {"flow-velocity", d.flow_velocity},
-          {"steady-ratio", d.steady_ratio}, {"steady-duration", d.steady_duration},
-          {"slip-strain", d.slip_strain},   {"until", d.until}};
+  const ClassifyThresholds defaults;
+  std::map<std::string, double> out;
+  for (const auto& f : kClassifyThresholdFields) out[std::string(f.flag)] = defaults.*f.member;
+  return out;
 }
 
 ClassifyThresholds classify_thresholds(const CommandLine& cli) {
   ClassifyThresholds th;
-  th.block_time = cli.number("block-time");
-  th.arrest_displacement = cli.number("arrest-displacement");
-  th.arrest_hold = cli.number("arrest-hold");
-  th.flow_velocity = cli.number("flow-velocity");
-  th.steady_ratio = cli.number("steady-ratio");
-  th.steady_duration = cli.number("steady-duration");
-  th.slip_strain = cli.number("slip-strain");
-  th.until = cli.number("until");
-  if (th.block_time <= 0 || th.arrest_displacement <= 0 || th.arrest_hold <= 0 || th.flow_velocity <= 0 ||
-      th.steady_ratio < 1 || th.steady_duration < 0 || th.slip_strain < 0) {
-    throw UsageError("classify thresholds must be > 0 (steady-ratio >= 1)");
+  for (const auto& f : kClassifyThresholdFields) {
+    const double value = cli.number(std::string(f.flag));
+    if (f.minimum_allowed ? !(value >= f.minimum) : !(value > f.minimum)) {
+      std::ostringstream why;
+      why << "--" << f.flag << ": expected " << (f.minimum_allowed ? ">= " : "> ") << f.minimum << ", got " << value;
+      throw UsageError(why.str());
+    }
+    th.*f.member = value;
   }
-  if (th.until < 0) throw UsageError("--until: expected a time >= 0 (0 = the whole run)");
   return th;
+}
+
+std::string classify_thresholds_help() {
+  const ClassifyThresholds defaults;
+  std::ostringstream out;
+  out << "classify thresholds (also taken by phase and early-stop; docs/analysis.md):\n";
+  for (const auto& f : kClassifyThresholdFields) {
+    out << "  --" << f.flag << " X   default " << defaults.*f.member << ", " << (f.minimum_allowed ? ">= " : "> ")
+        << f.minimum << ", unit " << f.unit << "\n";
+  }
+  return out.str();
 }
 
 Classification classify_run_file(const std::string& path, const ClassifyThresholds& th, RunParameters& parameters) {

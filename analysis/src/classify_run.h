@@ -12,7 +12,8 @@
 namespace jammap::analysis {
 
 std::map<std::string, double> classify_option_defaults();
-ClassifyThresholds classify_thresholds(const CommandLine& cli);
+ClassifyThresholds classify_thresholds(const CommandLine& cli);  // "--flag: expected ..., got ..."
+std::string classify_thresholds_help();                          // the flags, defaults and ranges
 Classification classify_run_file(const std::string& path, const ClassifyThresholds& th, RunParameters& parameters);
 
 }  // namespace jammap::analysis

@@ -1,21 +1,56 @@
-// One entry point per jamana subcommand. Each returns the process exit code and
-// throws InputError or UsageError for bad input (main turns those into exit 2).
+// jamana's subcommands, in one table: name, entry point, synopsis and a one-line summary.
+// main() dispatches from it and builds the usage text and each subcommand's --help from
+// it, so a new command is its own *_command.cpp plus one row here (docs/architecture.md,
+// "Adding a jamana command"). Each entry point returns the exit code and throws
+// InputError or UsageError for bad input (main turns those into exit 2).
 #pragma once
 
+#include <array>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace jammap::analysis {
 
-int repro_command(const std::vector<std::string>& args);
-int classify_command(const std::vector<std::string>& args);
-int contacts_command(const std::vector<std::string>& args);
-int fit_command(const std::vector<std::string>& args);
-int phase_command(const std::vector<std::string>& args);
-int response_command(const std::vector<std::string>& args);
-int cycle_command(const std::vector<std::string>& args);
-int early_stop_command(const std::vector<std::string>& args);
-int collision_command(const std::vector<std::string>& args);
-int hessian_command(const std::vector<std::string>& args);
+using CommandArgs = std::vector<std::string>;  // the arguments after the subcommand's name
+
+int repro_command(const CommandArgs& args);
+int classify_command(const CommandArgs& args);
+int contacts_command(const CommandArgs& args);
+int fit_command(const CommandArgs& args);
+int phase_command(const CommandArgs& args);
+int response_command(const CommandArgs& args);
+int cycle_command(const CommandArgs& args);
+int early_stop_command(const CommandArgs& args);
+int collision_command(const CommandArgs& args);
+int hessian_command(const CommandArgs& args);
+
+std::string classify_thresholds_help();  // classify_command.cpp
+
+struct Command {
+  std::string_view name;
+  int (*run)(const CommandArgs&);
+  std::string_view synopsis;  // arguments after the name
+  std::string_view summary;   // what it computes, one line
+  std::string (*options_help)() = nullptr;  // extra lines for --help
+};
+
+inline constexpr std::array kCommands{
+    Command{"repro", repro_command, "A.h5 B.h5 [--exclude GROUP]", "compare the physics content of two run files"},
+    Command{"classify", classify_command, "RUN.h5 [classify thresholds]",
+            "regime, t_jam, steady velocity, slip, censoring", classify_thresholds_help},
+    Command{"contacts", contacts_command, "RUN.h5 [--snapshot K]", "Z, rattlers, forces, fabric, percolation"},
+    Command{"fit", fit_command, "TABLE.csv --law residual_strain|jam_time", "nonlinear least squares (GSL)"},
+    Command{"phase", phase_command, "RUNS... | --list FILE [--tables PREFIX]",
+            "regime probabilities and transition lines", classify_thresholds_help},
+    Command{"response", response_command, "RUN.h5 [RUN2.h5...]", "rotating perturbation: path, xi, closed/open, G"},
+    Command{"cycle", cycle_command, "RUN.h5", "stress cycle: strain curve, residual strain"},
+    Command{"early-stop", early_stop_command, "RUN.h5 [--rule displacement|velocity]",
+            "where an early-stop rule would end a full run, and what it changes", classify_thresholds_help},
+    Command{"collision", collision_command, "RUN.h5",
+            "restitution and energy of binary collisions (accuracy study)"},
+    Command{"hessian", hessian_command, "RUN.h5 [--snapshot K] [--modes N] [--coulomb keep|drop|both]",
+            "stiffness spectrum"},
+};
 
 }  // namespace jammap::analysis

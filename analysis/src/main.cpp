@@ -11,20 +11,30 @@
 
 namespace {
 
-constexpr const char* kUsage =
-    "usage: jamana <command> [arguments] [-o FILE] [--human]\n"
-    "  repro A.h5 B.h5          compare the physics content of two run files\n"
-    "  classify RUN.h5          regime, t_jam, steady velocity, slip, censoring\n"
-    "  contacts RUN.h5 [--snapshot K]  Z, rattlers, forces, fabric, percolation\n"
-    "  fit TABLE.csv --law residual_strain|jam_time   nonlinear least squares (GSL)\n"
-    "  phase RUNS... | --list FILE   regime probabilities and transition lines\n"
-    "  response RUN.h5 [RUN2.h5...]  rotating perturbation: path, xi, closed/open, G\n"
-    "  cycle RUN.h5             stress cycle: strain curve, residual strain\n"
-    "  early-stop RUN.h5        where an early-stop rule would end a full run, and what it changes\n"
-    "  collision RUN.h5         restitution and energy of binary collisions (accuracy study)\n"
-    "  hessian RUN.h5 [--snapshot K] [--modes N] [--coulomb keep|drop|both]  stiffness spectrum\n"
-    "  --version                version and git revision\n"
-    "see docs/analysis.md\n";
+using jammap::analysis::Command;
+using jammap::analysis::kCommands;
+
+std::string usage() {
+  std::string out = "usage: jamana <command> [arguments] [-o FILE] [--human]\n";
+  for (const Command& c : kCommands) {
+    out += "  " + std::string(c.name) + " " + std::string(c.synopsis) + "\n      " + std::string(c.summary) + "\n";
+  }
+  out += "  --version\n      version and git revision\n";
+  out += "jamana COMMAND --help for one command; exit codes: 0 ok, 1 repro found a difference, 2 bad input;\n"
+         "see docs/analysis.md\n";
+  return out;
+}
+
+std::string command_help(const Command& c) {
+  std::string out = "usage: jamana " + std::string(c.name) + " " + std::string(c.synopsis) +
+                    " [-o FILE] [--human]\n  " + std::string(c.summary) + "\n";
+  if (c.options_help) out += c.options_help();
+  return out + "every option and output: docs/analysis.md, section `" + std::string(c.name) + "`\n";
+}
+
+bool asks_for_help(const std::vector<std::string>& args) {
+  return args.size() == 1 && (args[0] == "--help" || args[0] == "-h");
+}
 
 }  // namespace
 
@@ -32,31 +42,29 @@ int main(int argc, char** argv) {
   using namespace jammap::analysis;
   silence_hdf5_errors();
   if (argc < 2) {
-    std::cerr << kUsage;
+    std::cerr << usage();
     return 2;
   }
   const std::string command = argv[1];
   const std::vector<std::string> args(argv + 2, argv + argc);
   try {
-    if (command == "repro") return repro_command(args);
-    if (command == "classify") return classify_command(args);
-    if (command == "contacts") return contacts_command(args);
-    if (command == "fit") return fit_command(args);
-    if (command == "phase") return phase_command(args);
-    if (command == "response") return response_command(args);
-    if (command == "cycle") return cycle_command(args);
-    if (command == "early-stop") return early_stop_command(args);
-    if (command == "collision") return collision_command(args);
-    if (command == "hessian") return hessian_command(args);
+    for (const Command& c : kCommands) {
+      if (c.name != command) continue;
+      if (asks_for_help(args)) {
+        std::cout << command_help(c);
+        return 0;
+      }
+      return c.run(args);
+    }
     if (command == "--version") {
       std::cout << "jamana " << jammap::jammap_version() << " (" << jammap::jammap_git_revision() << ")\n";
       return 0;
     }
     if (command == "-h" || command == "--help" || command == "help") {
-      std::cout << kUsage;
+      std::cout << usage();
       return 0;
     }
-    std::cerr << "jamana: unknown command \"" << command << "\"\n" << kUsage;
+    std::cerr << "jamana: unknown command \"" << command << "\"\n" << usage();
     return 2;
   } catch (const std::exception& e) {
     // InputError, UsageError and output failures alike: one line, exit 2.

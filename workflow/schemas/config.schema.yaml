@@ -85,16 +85,17 @@ properties:
   classify:
     type: object
     default: {}
-    description: jamana classify thresholds (docs/analysis.md); absent keys keep jamana's defaults
+    description: jamana classify thresholds (docs/analysis.md); absent keys keep jamana's defaults; names and bounds are jamana's (`jamana classify --help`, checked by tests/workflow/test_classify_schema.py)
     additionalProperties: false
     properties:
       block-time: {type: number, exclusiveMinimum: 0}
       arrest-displacement: {type: number, exclusiveMinimum: 0}
       arrest-hold: {type: number, exclusiveMinimum: 0}
       flow-velocity: {type: number, exclusiveMinimum: 0}
-      steady-ratio: {type: number, exclusiveMinimum: 1}
-      steady-duration: {type: number, exclusiveMinimum: 0}
-      slip-strain: {type: number, exclusiveMinimum: 0}
+      steady-ratio: {type: number, minimum: 1}
+      steady-duration: {type: number, minimum: 0}
+      slip-strain: {type: number, minimum: 0}
+      until: {type: number, minimum: 0}
   contacts:
     type: object
     default: {}
