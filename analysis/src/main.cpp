@@ -20,7 +20,7 @@ std::string usage() {
     out += "  " + std::string(c.name) + " " + std::string(c.synopsis) + "\n      " + std::string(c.summary) + "\n";
   }
   out += "  --version\n      version and git revision\n";
-  out += "jamana COMMAND --help for one command; exit codes: 0 ok, 1 repro found a difference, 2 bad input;\n"
+  out += "jamana COMMAND --help for one command (--version works there too); exit codes: 0 ok, 1 repro found a difference, 2 bad input;\n"
          "see docs/analysis.md\n";
   return out;
 }
@@ -34,6 +34,12 @@ std::string command_help(const Command& c) {
 
 bool asks_for_help(const std::vector<std::string>& args) {
   return args.size() == 1 && (args[0] == "--help" || args[0] == "-h");
+}
+
+bool asks_for_version(const std::vector<std::string>& args) { return args.size() == 1 && args[0] == "--version"; }
+
+void print_version() {
+  std::cout << "jamana " << jammap::jammap_version() << " (" << jammap::jammap_git_revision() << ")\n";
 }
 
 }  // namespace
@@ -54,10 +60,14 @@ int main(int argc, char** argv) {
         std::cout << command_help(c);
         return 0;
       }
+      if (asks_for_version(args)) {
+        print_version();
+        return 0;
+      }
       return c.run(args);
     }
     if (command == "--version") {
-      std::cout << "jamana " << jammap::jammap_version() << " (" << jammap::jammap_git_revision() << ")\n";
+      print_version();
       return 0;
     }
     if (command == "-h" || command == "--help" || command == "help") {

@@ -144,3 +144,38 @@ TEST(CliRealRuns, DenseJamsAndDiluteFlows) {
 }
 
 }  // namespace
+
+// Every command of the table answers --help (exit 0, its own usage line) and --version.
+TEST(CliTable, EveryCommandAnswersHelpAndVersion) {
+  const Result all = run("--help");
+  ASSERT_EQ(all.code, 0);
+  int commands = 0;
+  for (const char* name : {"repro", "classify", "contacts", "fit", "phase", "response", "cycle", "early-stop",
+                           "collision", "hessian"}) {
+    EXPECT_NE(all.out.find(std::string("  ") + name + " "), std::string::npos) << name << " missing from usage";
+    const Result help = run(std::string(name) + " --help");
+    EXPECT_EQ(help.code, 0) << name << ": " << help.err;
+    EXPECT_EQ(help.out.rfind(std::string("usage: jamana ") + name + " ", 0), 0u) << help.out;
+    const Result version = run(std::string(name) + " --version");
+    EXPECT_EQ(version.code, 0) << name;
+    EXPECT_EQ(version.out.rfind("jamana ", 0), 0u) << version.out;
+    ++commands;
+  }
+  EXPECT_EQ(commands, 10);
+}
+
+// A threshold out of its range is bad input naming the flag and the bound, from the one
+// table of thresholds; classify's --help lists every threshold with its range.
+TEST_F(Cli, ThresholdOutOfRangeNamesTheFlag) {
+  const Result r = run("classify " + path("run.h5") + " --steady-ratio 0.5");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--steady-ratio: expected >= 1, got 0.5"), std::string::npos) << r.err;
+  const Result p = run("phase " + path("run.h5") + " --block-time 0");
+  EXPECT_EQ(p.code, 2);
+  EXPECT_NE(p.err.find("--block-time: expected > 0, got 0"), std::string::npos) << p.err;
+  const Result help = run("classify --help");
+  for (const char* flag : {"--block-time", "--arrest-displacement", "--arrest-hold", "--flow-velocity",
+                           "--steady-ratio", "--steady-duration", "--slip-strain", "--until"}) {
+    EXPECT_NE(help.out.find(flag), std::string::npos) << flag;
+  }
+}
