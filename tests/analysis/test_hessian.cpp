@@ -400,8 +400,16 @@ TEST(Hessian, WithoutSpringsOnlyTranslationsAreDegreesOfFreedom) {
   SpectrumSettings dense;
   dense.dense = true;
   const Spectrum b = lowest_modes(k, dense);
-  std::printf("frictionless K of the frictional state: %zu dof, %zu negative, %zu zero, %zu positive\n", net.dof,
-              b.negative, b.zero, b.positive);
+  std::printf("frictionless K of the frictional state: %zu dof, %zu contacts, %zu negative, %zu zero, %zu positive\n",
+              net.dof, net.contacts.size(), b.negative, b.zero, b.positive);
+  EXPECT_EQ(b.negative + b.zero + b.positive, net.dof);
+  // Without springs K = sum over contacts of k_n n n^T (rank one each) minus the stress
+  // terms (f_n/r) P (negative semi-definite): adding a negative semi-definite part never
+  // adds a positive eigenvalue, so at most one positive mode per contact (Maxwell).
+  EXPECT_LE(b.positive, net.contacts.size());
+  // A state that friction holds has fewer contacts than frictionless rigidity needs
+  // (Z < 6): unstable or floppy modes must appear once the springs are gone.
+  EXPECT_GT(b.negative + b.zero, 0u);
 }
 
 // ---- the command line ---------------------------------------------------------

@@ -362,7 +362,8 @@ TEST(ResponseRealRun, DensePackingIsElasticAndAgreesWithTheCycle) {
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_TRUE(j["closed"].get<bool>()) << j["gaps"];
   EXPECT_LT(j["max_abs_xi"].get<double>(), 0.15);
-  // Sane: well above 0 (jammed) and below k_n/D = 2e4 (no packing of springs k_n is stiffer).
+  // Sane: well above 0 (jammed) and below k_n/D = 2e4 (no packing of springs k_n is
+  // stiffer); the cycle below pins it much closer.
   const double G = j["modulus"].get<double>();
   EXPECT_GT(G, 1e3);
   EXPECT_LT(G, 2e4);
@@ -372,8 +373,13 @@ TEST(ResponseRealRun, DensePackingIsElasticAndAgreesWithTheCycle) {
   ASSERT_EQ(c.code, 0) << c.err;
   const auto k = nlohmann::json::parse(c.out);
   const double secant = k["secant_modulus"].get<double>();
-  EXPECT_GT(secant / G, 0.5) << secant << " vs " << G;
-  EXPECT_LT(secant / G, 2.0) << secant << " vs " << G;
+  // Two measurements of one modulus: the springs are linear and σ/k_n ~ 1e-7, so the
+  // prestress (σ = 1e-2 here, 0 there) changes K only through the stress terms, ~1e-7;
+  // what separates them is the direction (the cycle pushes along x, the turn averages
+  // over θ: an anisotropy of the size of |ξ|, a few %) and the slow creep. Measured
+  // 1.004 (k_n = 2e4, seed 1); a factor-2 band would pass a G off by 50 %.
+  EXPECT_GT(secant / G, 0.95) << secant << " vs " << G;
+  EXPECT_LT(secant / G, 1.05) << secant << " vs " << G;
   EXPECT_LT(std::abs(k["residual_strain"].get<double>()), 0.2 * k["peak_strain"].get<double>());
   fs::remove_all(dir);
 }

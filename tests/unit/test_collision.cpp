@@ -13,6 +13,26 @@ using testing::free_grains;
 using testing::paper_contact;
 using testing::settings_for;
 
+// The same collision integrated by hand in one dimension: the relative coordinate under
+// the engine's scheme (velocity Verlet; the dashpot sees the half-step velocity; the
+// contact exists while the overlap is positive). An independent value for one touch
+// phase: the 3-D engine, its lists and its force sums must give this to round-off.
+// `gap0` is the initial surface gap, `u0` the approach speed (> 0), `k` and `g` the
+// spring and dashpot per unit reduced mass, m_rel the relative acceleration per unit
+// force (2 for two grains of mass 1, 1 for a grain on a body of infinite mass).
+double discrete_map_restitution(double gap0, double u0, double k_n, double gamma_n, double m_eff, double m_rel,
+                                double dt, double t_end) {
+  double gap = gap0, u = -u0, a = 0;
+  for (double t = 0; t < t_end - dt / 2; t += dt) {
+    const double u_half = u + 0.5 * dt * a;
+    gap += u_half * dt;
+    const double force = gap < 0 ? k_n * (-gap) - gamma_n * m_eff * u_half : 0.0;
+    a = m_rel * force;
+    u = u_half + 0.5 * dt * a;
+  }
+  return u / u0;
+}
+
 struct CollisionResult {
   double restitution = 0;
   double contact_time = 0;
@@ -46,6 +66,10 @@ TEST(HeadOnCollision, RestitutionAndContactTimeAtPaperStep) {
   // the tolerance at dt = 1e-4 is 0.003 (LAMMPS' half-step dashpot is off by 0.0032).
   EXPECT_NEAR(r.restitution, std::exp(-25 * t_c), 0.003);
   EXPECT_NEAR(r.contact_time, t_c, 0.01 * t_c);
+  // At this touch phase the scheme's own answer is exact to round-off: a dashpot 3 %
+  // off, or a force applied a half step late, moves e by ~1e-3 and fails here.
+  const double dt = 1e-4, exact = discrete_map_restitution(0.01 + 0.37 * dt, 1.0, 2e5, 50, 0.5, 2.0, dt, 0.2);
+  EXPECT_NEAR(r.restitution, exact, 1e-9);
 }
 
 TEST(HeadOnCollision, ConvergesAtSmallStep) {
@@ -97,6 +121,9 @@ TEST(PlateCollision, SphereOnFixedPlateSphere) {
   ASSERT_NEAR(t_c, 7.036e-3, 1e-6);
   EXPECT_NEAR(sim.system().velocity[0].z, std::exp(-25 * t_c), 0.003);
   EXPECT_NEAR(std::exp(-25 * t_c), 0.8387, 1e-4);
+  // The discrete map at this touch phase (m_eff = m = 1): exact to round-off.
+  const double exact = discrete_map_restitution(0.01 + 0.37 * dt, 1.0, 2e5, 50, 1.0, 1.0, dt, sim.time());
+  EXPECT_NEAR(sim.system().velocity[0].z, exact, 1e-9);
 }
 
 }  // namespace
