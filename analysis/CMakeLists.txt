@@ -8,11 +8,10 @@ target_link_libraries(spectra INTERFACE Eigen3::Eigen)
 
 # Everything but main(), so that tests exercise the same code as the executable.
 add_library(jammap_analysis STATIC
-  src/hdf5_handle.cpp
   src/command_line.cpp
   src/repro.cpp
   src/repro_command.cpp
-  src/run_data.cpp
+  src/parameters_json.cpp
   src/classify.cpp
   src/classify_command.cpp
   src/contacts.cpp
@@ -34,7 +33,7 @@ add_library(jammap_analysis STATIC
   src/hessian_command.cpp
 )
 target_include_directories(jammap_analysis PUBLIC src)
-target_link_libraries(jammap_analysis PUBLIC jammap_engine GSL::gsl spectra)
+target_link_libraries(jammap_analysis PUBLIC jammap_io GSL::gsl spectra)
 
 add_executable(jamana src/main.cpp)
 target_link_libraries(jamana PRIVATE jammap_analysis)

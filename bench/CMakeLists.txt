@@ -1,3 +1,3 @@
 # Benchmarks print their figures; they are never timed tests.
 add_executable(bench_contact_laws contact_laws.cpp)
-target_link_libraries(bench_contact_laws PRIVATE jammap_engine)
+target_link_libraries(bench_contact_laws PRIVATE jammap_core)

@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
               prepared.state.position.size(),
               prepared.state.bottom_plate.size() + prepared.state.top_plate_reference.size());
   std::printf("# %d steps x %d repetitions (median), dt = 1e-4, one thread, Z_prep = %.2f\n", steps, reps,
-              prepared.summary["mean_contact_number"].get<double>());
+              prepared.summary.mean_contact_number);
   std::printf("%-48s %14s %18s %10s\n", "law", "ns/particle-step", "particle-steps/s", "vs frictionless");
   const double base = median(times[0]);
   for (std::size_t k = 0; k < cases.size(); ++k) {

@@ -1,34 +1,35 @@
+# Three targets, one per layer, so that the build holds the boundaries:
+#   jammap_core  physics: scene structs, contact laws, the step, protocols, preparation.
+#                Links neither HDF5 nor nlohmann-json, and its include path is
+#                src/core only: an I/O include in physics does not compile.
+#   jammap_io    run files (writer and the one reader), checkpoints, scene JSON,
+#                the JSON of the engine's reports. The HDF5 helpers (src/hdf5) are
+#                private to it.
+#   jammap_cli   the jamsim subcommands (jamana does not link it) and the jamsim executable.
+
 # The git revision is baked into every run file (design.md: creator = jammap + sha),
 # taken at every build (cmake/write_build_info.cmake).
 set(JAMMAP_BUILD_INFO ${CMAKE_CURRENT_BINARY_DIR}/generated/build_info.h)
 add_custom_target(jammap_build_info
-  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DIN=${CMAKE_CURRENT_SOURCE_DIR}/src/build_info.h.in
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DIN=${CMAKE_CURRENT_SOURCE_DIR}/src/io/build_info.h.in
           -DOUT=${JAMMAP_BUILD_INFO} -DPROJECT_VERSION=${PROJECT_VERSION}
           -P ${CMAKE_SOURCE_DIR}/cmake/write_build_info.cmake
   BYPRODUCTS ${JAMMAP_BUILD_INFO}
   COMMENT "build_info.h: the source revision"
   VERBATIM)
 
-add_library(jammap_engine STATIC
-  src/scene_json.cpp
-  src/contact_law.cpp
-  src/run_file.cpp
-  src/plates.cpp
-  src/neighbour_list.cpp
-  src/system.cpp
-  src/simulation.cpp
-  src/prepare.cpp
-  src/protocol.cpp
-  src/commands.cpp
-  src/checkpoint.cpp
-  src/batch.cpp
+add_library(jammap_core STATIC
+  src/core/contact_law.cpp
+  src/core/plates.cpp
+  src/core/neighbour_list.cpp
+  src/core/system.cpp
+  src/core/simulation.cpp
+  src/core/observables.cpp
+  src/core/prepare.cpp
+  src/core/protocol.cpp
 )
-add_dependencies(jammap_engine jammap_build_info)
-target_include_directories(jammap_engine PUBLIC src ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_include_directories(jammap_engine SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
-target_link_libraries(jammap_engine PUBLIC ${HDF5_C_LIBRARIES} nlohmann_json::nlohmann_json Threads::Threads
-  OpenMP::OpenMP_CXX)
-target_compile_definitions(jammap_engine PUBLIC ${HDF5_DEFINITIONS})
+target_include_directories(jammap_core PUBLIC src/core)
+target_link_libraries(jammap_core PUBLIC Threads::Threads OpenMP::OpenMP_CXX)
 # Floating-point flags that change no result but let the contact arithmetic of the pair
 # loop vectorise (pair_forces.h, compute_contacts): sqrt need not set errno (nothing
 # reads it), and operations may be computed speculatively, as the Coulomb cap's selects
@@ -36,7 +37,30 @@ target_compile_definitions(jammap_engine PUBLIC ${HDF5_DEFINITIONS})
 # -ffp-contract=off: never fuse a multiply-add, which would change results at round-off
 # (GCC fuses by default in C++ wherever the target has FMA: an AVX-512 clone of
 # compute_contacts did; the AVX2 one has no FMA, and neither has baseline x86-64).
-target_compile_options(jammap_engine PUBLIC -fno-math-errno -fno-trapping-math -ffp-contract=off)
+# PUBLIC: every target built on the core (io, cli, analysis) compiles with them, as
+# before the split.
+target_compile_options(jammap_core PUBLIC -fno-math-errno -fno-trapping-math -ffp-contract=off)
 
-add_executable(jamsim src/main.cpp)
-target_link_libraries(jamsim PRIVATE jammap_engine)
+add_library(jammap_io STATIC
+  src/io/scene_json.cpp
+  src/io/report_json.cpp
+  src/io/hdf5_file.cpp
+  src/io/run_file.cpp
+  src/io/run_file_reader.cpp
+  src/io/checkpoint.cpp
+)
+add_dependencies(jammap_io jammap_build_info)
+target_include_directories(jammap_io PUBLIC src/io PRIVATE src/hdf5 ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_include_directories(jammap_io SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
+target_link_libraries(jammap_io PUBLIC jammap_core ${HDF5_C_LIBRARIES} nlohmann_json::nlohmann_json)
+target_compile_definitions(jammap_io PUBLIC ${HDF5_DEFINITIONS})
+
+add_library(jammap_cli STATIC
+  src/cli/commands.cpp
+  src/cli/batch.cpp
+)
+target_include_directories(jammap_cli PUBLIC src/cli)
+target_link_libraries(jammap_cli PUBLIC jammap_io)
+
+add_executable(jamsim src/cli/main.cpp)
+target_link_libraries(jamsim PRIVATE jammap_cli)

@@ -3,9 +3,11 @@ include(GoogleTest)
 
 file(GLOB JAMMAP_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 add_executable(unit_tests ${JAMMAP_UNIT_TESTS})
-target_link_libraries(unit_tests PRIVATE jammap_engine GTest::gtest GTest::gtest_main)
+target_link_libraries(unit_tests PRIVATE jammap_cli GTest::gtest GTest::gtest_main)
 target_compile_definitions(unit_tests PRIVATE JAMMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   JAMSIM_EXE="$<TARGET_FILE:jamsim>")
+# build_info.h: the revision the run files record (test_run_file checks it).
+target_include_directories(unit_tests PRIVATE ${CMAKE_BINARY_DIR}/engine/generated)
 add_dependencies(unit_tests jamsim)
 gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
@@ -21,7 +23,7 @@ set_tests_properties(stability.kill_and_resume PROPERTIES LABELS stability)
 file(GLOB JAMMAP_STABILITY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/stability/*.cpp)
 add_executable(stability_tests ${JAMMAP_STABILITY_TESTS})
 target_include_directories(stability_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit)
-target_link_libraries(stability_tests PRIVATE jammap_engine GTest::gtest GTest::gtest_main)
+target_link_libraries(stability_tests PRIVATE jammap_cli GTest::gtest GTest::gtest_main)
 target_compile_definitions(stability_tests PRIVATE JAMSIM_EXE="$<TARGET_FILE:jamsim>")
 add_dependencies(stability_tests jamsim)
 gtest_discover_tests(stability_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS stability)

@@ -6,8 +6,8 @@
 #include "classify_run.h"
 #include "command_line.h"
 #include "commands.h"
-#include "hdf5_handle.h"
-#include "run_data.h"
+#include "input_error.h"
+#include "parameters_json.h"
 
 namespace jammap::analysis {
 namespace {
@@ -28,18 +28,6 @@ std::vector<double> driven_displacement(const PlateSeries& s) {
 }
 
 }  // namespace
-
-nlohmann::json parameters_json(const RunParameters& p) {
-  // A cycle's stress is protocol.sigma_max and its ramp; the stored protocol.sigma is an
-  // unused default there, so it is not reported as the run's stress.
-  return {{"sigma", p.protocol == "cycle" ? nlohmann::json(nullptr) : nlohmann::json(p.sigma)},
-          {"mu", p.mu},
-          {"phi", p.phi},
-          {"phi_achieved", p.phi_achieved ? nlohmann::json(*p.phi_achieved) : nlohmann::json(nullptr)},
-          {"seed", p.seed},
-          {"gap", p.box[2]},
-          {"protocol", p.protocol}};
-}
 
 std::map<std::string, double> classify_option_defaults() {
   const ClassifyThresholds d;
@@ -68,8 +56,9 @@ ClassifyThresholds classify_thresholds(const CommandLine& cli) {
 }
 
 Classification classify_run_file(const std::string& path, const ClassifyThresholds& th, RunParameters& parameters) {
-  parameters = read_run_parameters(path);
-  PlateSeries s = read_plate_series(path);
+  const RunFileReader in(path);
+  parameters = in.parameters();
+  PlateSeries s = in.plate_series();
   if (th.until > 0) {
     std::size_t n = 0;
     while (n < s.time.size() && s.time[n] <= th.until) ++n;

@@ -7,7 +7,7 @@
 
 #include "classify.h"
 #include "command_line.h"
-#include "run_data.h"
+#include "parameters_json.h"
 
 namespace jammap::analysis {
 

@@ -5,7 +5,7 @@
 #include <numeric>
 #include <string>
 
-#include "hdf5_handle.h"
+#include "input_error.h"
 
 namespace jammap::analysis {
 namespace {

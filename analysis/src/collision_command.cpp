@@ -7,8 +7,8 @@
 #include "command_line.h"
 #include "commands.h"
 #include "contact_numbers.h"
-#include "hdf5_handle.h"
-#include "run_file.h"
+#include "input_error.h"
+#include "run_file_reader.h"
 #include "scene_json.h"
 
 namespace jammap::analysis {
@@ -19,14 +19,14 @@ int collision_command(const std::vector<std::string>& args) {
     throw UsageError("collision: expected one run file, got " + std::to_string(cli.positional().size()));
   }
   const std::string& path = cli.positional()[0];
+  const RunFileReader in(path);
   Scene scene;
-  RunHistory history;
   try {
-    scene = scene_from_json(read_effective_scene(path));
-    history = read_history(path);
+    scene = scene_from_json(in.effective_scene());
   } catch (const std::exception& e) {
     throw InputError(path + ": " + e.what());
   }
+  const RunHistory history = in.history();
   if (history.snapshots.size() < 2) throw InputError(path + ": expected a first and a last snapshot");
   const StateRecord& before = history.snapshots.front();
   const StateRecord& after = history.snapshots.back();

@@ -6,7 +6,7 @@
 #include "commands.h"
 #include "contacts.h"
 #include "force_balance.h"
-#include "run_data.h"
+#include "parameters_json.h"
 
 namespace jammap::analysis {
 
@@ -31,8 +31,9 @@ int contacts_command(const std::vector<std::string>& args) {
     throw UsageError("contacts: --snapshot must be an integer, --strong-fraction in (0, 1], histogram settings > 0");
   }
   const std::string& path = cli.positional()[0];
-  const RunParameters p = read_run_parameters(path);
-  const ContactNetwork net = read_contact_network(path, static_cast<long>(snapshot));
+  const RunFileReader in(path);
+  const RunParameters p = in.parameters();
+  const ContactNetwork net = in.contact_network(static_cast<long>(snapshot));
   const ContactAnalysis a = analyse_contacts(net.state, net.contacts, p.mu, settings);
   nlohmann::json out = a.to_json();
   out["file"] = path;

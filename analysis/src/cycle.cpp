@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "hdf5_handle.h"
+#include "input_error.h"
 #include "series_interpolation.h"
 
 namespace jammap::analysis {

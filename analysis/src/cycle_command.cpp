@@ -5,8 +5,8 @@
 #include "command_line.h"
 #include "commands.h"
 #include "cycle.h"
-#include "hdf5_handle.h"
-#include "run_data.h"
+#include "input_error.h"
+#include "parameters_json.h"
 #include "run_file.h"
 
 namespace jammap::analysis {
@@ -31,12 +31,13 @@ int cycle_command(const std::vector<std::string>& args) {
   options.points = static_cast<std::size_t>(points);
 
   const std::string& path = cli.positional()[0];
-  const RunParameters parameters = read_run_parameters(path);
+  const RunFileReader in(path);
+  const RunParameters parameters = in.parameters();
   if (parameters.protocol != "cycle") {
     throw InputError(path + ": protocol.type is \"" + parameters.protocol +
                      "\", expected \"cycle\" (jamana cycle needs a stress-cycle run)");
   }
-  const nlohmann::json scene = read_effective_scene(path);
+  const nlohmann::json scene = in.effective_scene();
   CycleProtocol p;
   for (const auto& [key, value] : {std::pair{"sigma_max", &p.sigma_max}, std::pair{"rate", &p.rate}}) {
     try {
@@ -46,7 +47,7 @@ int cycle_command(const std::vector<std::string>& args) {
     }
     if (!(*value > 0)) throw InputError(path + ": protocol." + key + " must be > 0 for \"cycle\"");
   }
-  const PlateSeries s = read_plate_series(path);
+  const PlateSeries s = in.plate_series();
   CycleResult r;
   try {
     r = analyse_cycle(s.time, s.displacement, s.applied_stress, p, parameters.box[2], options);

@@ -15,9 +15,9 @@
 #include "command_line.h"
 #include "commands.h"
 #include "early_stop.h"
-#include "hdf5_handle.h"
+#include "input_error.h"
 #include "protocol.h"
-#include "run_file.h"
+#include "run_file_reader.h"
 #include "scene_json.h"
 
 namespace jammap::analysis {
@@ -61,14 +61,14 @@ int early_stop_command(const std::vector<std::string>& args) {
   if (th.until != 0) throw UsageError("--until: not an option of early-stop (the rule decides where the run ends)");
 
   const std::string& path = cli.positional()[0];
+  const RunFileReader in(path);
   Scene scene;
-  std::vector<SeriesRow> series;
   try {
-    scene = scene_from_json(read_effective_scene(path));
-    series = read_history(path).series;
+    scene = scene_from_json(in.effective_scene());
   } catch (const std::exception& e) {
     throw InputError(path + ": " + e.what());
   }
+  const std::vector<SeriesRow> series = in.series();
   if (series.size() < 2) throw InputError(path + ": fewer than two series rows");
   const double protocol_end = protocol_duration(scene.protocol);
   ArrestWatch watch;

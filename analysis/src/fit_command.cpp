@@ -13,7 +13,7 @@
 #include "command_line.h"
 #include "commands.h"
 #include "fit.h"
-#include "hdf5_handle.h"
+#include "input_error.h"
 
 namespace jammap::analysis {
 namespace {

@@ -9,9 +9,9 @@
 
 #include "command_line.h"
 #include "commands.h"
-#include "hdf5_handle.h"
+#include "input_error.h"
 #include "hessian.h"
-#include "run_data.h"
+#include "parameters_json.h"
 #include "scene_json.h"
 
 namespace jammap::analysis {
@@ -54,10 +54,11 @@ int hessian_command(const std::vector<std::string>& args) {
   }
 
   const std::string& path = cli.positional()[0];
-  const RunParameters p = read_run_parameters(path);
+  const RunFileReader in(path);
+  const RunParameters p = in.parameters();
   Scene scene;
   try {
-    scene = scene_from_json(read_scene(path));
+    scene = scene_from_json(in.effective_scene());
   } catch (const SceneError& e) {
     throw InputError(path + ": /parameters scene: " + e.what());
   }
@@ -66,7 +67,7 @@ int hessian_command(const std::vector<std::string>& args) {
   law.mu = scene.contact.mu;
   law.k_t = law.mu > 0 ? scene.contact.kt_over_kn * scene.contact.k_n : 0.0;  // μ = 0: no springs at all
   law.cap_on_total = scene.contact.cap == CoulombCap::total;
-  const ContactNetwork net = read_contact_network(path, static_cast<long>(snapshot));
+  const ContactNetwork net = in.contact_network(static_cast<long>(snapshot));
   law.grain_radius = 0.5 * net.state.grain_diameter;
 
   const auto start = std::chrono::steady_clock::now();

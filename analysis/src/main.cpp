@@ -6,7 +6,8 @@
 
 #include "command_line.h"
 #include "commands.h"
-#include "hdf5_handle.h"
+#include "hdf5_file.h"
+#include "input_error.h"
 #include "run_file.h"
 
 namespace {
@@ -30,7 +31,7 @@ constexpr const char* kUsage =
 
 int main(int argc, char** argv) {
   using namespace jammap::analysis;
-  silence_hdf5_errors();
+  jammap::h5::quiet_hdf5();
   if (argc < 2) {
     std::cerr << kUsage;
     return 2;

@@ -6,7 +6,7 @@
 #include "classify_run.h"
 #include "command_line.h"
 #include "commands.h"
-#include "hdf5_handle.h"
+#include "input_error.h"
 #include "phase.h"
 
 namespace jammap::analysis {

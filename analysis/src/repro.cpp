@@ -9,7 +9,8 @@
 #include <functional>
 #include <set>
 
-#include "hdf5_handle.h"
+#include "hdf5_file.h"
+#include "input_error.h"
 
 namespace jammap::analysis {
 namespace {
@@ -141,7 +142,7 @@ nlohmann::json shape_json(const Dims& shape) { return nlohmann::json(std::vector
 // What the walk needs from a dataset or an attribute: its type, shape and a way to
 // read a block of leading-axis rows in the file representation.
 struct ArrayView {
-  H5Handle type;
+  h5::Handle type;
   Dims shape;
   // Reads rows [first, first + count) of the leading axis (the whole array if scalar).
   std::function<void(hsize_t first, hsize_t count, void* out)> read_rows;
@@ -159,9 +160,9 @@ Dims extent_of(hid_t space, const Side& side, const std::string& what) {
 
 ArrayView dataset_view(hid_t dataset, const Side& side, const std::string& path) {
   ArrayView view;
-  view.type = H5Handle(H5Dget_type(dataset), H5Tclose);
+  view.type = h5::Handle(H5Dget_type(dataset), H5Tclose);
   if (!view.type.valid()) unreadable(side, "the datatype of " + path);
-  const H5Handle space(H5Dget_space(dataset), H5Sclose);
+  const h5::Handle space(H5Dget_space(dataset), H5Sclose);
   if (!space.valid()) unreadable(side, "the dataspace of " + path);
   view.shape = extent_of(space.get(), side, path);
   const hid_t type = view.type.get();
@@ -174,8 +175,8 @@ ArrayView dataset_view(hid_t dataset, const Side& side, const std::string& path)
       Dims start(shape.size(), 0), block = shape;
       start[0] = first;
       block[0] = count;
-      const H5Handle file_space(H5Dget_space(dataset), H5Sclose);
-      const H5Handle memory_space(H5Screate_simple(static_cast<int>(block.size()), block.data(), nullptr), H5Sclose);
+      const h5::Handle file_space(H5Dget_space(dataset), H5Sclose);
+      const h5::Handle memory_space(H5Screate_simple(static_cast<int>(block.size()), block.data(), nullptr), H5Sclose);
       status = file_space.valid() && memory_space.valid()
                    ? H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, block.data(), nullptr)
                    : -1;
@@ -190,9 +191,9 @@ ArrayView dataset_view(hid_t dataset, const Side& side, const std::string& path)
 
 ArrayView attribute_view(hid_t attribute, const Side& side, const std::string& what) {
   ArrayView view;
-  view.type = H5Handle(H5Aget_type(attribute), H5Tclose);
+  view.type = h5::Handle(H5Aget_type(attribute), H5Tclose);
   if (!view.type.valid()) unreadable(side, "the datatype of " + what);
-  const H5Handle space(H5Aget_space(attribute), H5Sclose);
+  const h5::Handle space(H5Aget_space(attribute), H5Sclose);
   if (!space.valid()) unreadable(side, "the dataspace of " + what);
   view.shape = extent_of(space.get(), side, what);
   const hid_t type = view.type.get();
@@ -382,8 +383,8 @@ class Walk {
                 in_a ? nlohmann::json("attribute") : nlohmann::json(nullptr),
                 in_b ? nlohmann::json("attribute") : nlohmann::json(nullptr)});
       }
-      const H5Handle aa(H5Aopen(oa, name.c_str(), H5P_DEFAULT), H5Aclose);
-      const H5Handle ab(H5Aopen(ob, name.c_str(), H5P_DEFAULT), H5Aclose);
+      const h5::Handle aa(H5Aopen(oa, name.c_str(), H5P_DEFAULT), H5Aclose);
+      const h5::Handle ab(H5Aopen(ob, name.c_str(), H5P_DEFAULT), H5Aclose);
       const std::string what = path + " attribute " + name;
       if (!aa.valid()) unreadable(a_, what);
       if (!ab.valid()) unreadable(b_, what);
@@ -422,8 +423,8 @@ class Walk {
         if (la.type != lb.type || ta != tb) report({child, "", "link", {}, ta, tb});
         continue;
       }
-      const H5Handle oa(H5Oopen(ga, name.c_str(), H5P_DEFAULT), H5Oclose);
-      const H5Handle ob(H5Oopen(gb, name.c_str(), H5P_DEFAULT), H5Oclose);
+      const h5::Handle oa(H5Oopen(ga, name.c_str(), H5P_DEFAULT), H5Oclose);
+      const h5::Handle ob(H5Oopen(gb, name.c_str(), H5P_DEFAULT), H5Oclose);
       if (!oa.valid()) unreadable(a_, child);
       if (!ob.valid()) unreadable(b_, child);
       object(oa.get(), ob.get(), child);
@@ -439,10 +440,10 @@ class Walk {
 
 ReproResult compare_physics_content(const std::string& path_a, const std::string& path_b,
                                     const std::vector<std::string>& excluded) {
-  const H5Handle file_a = open_hdf5_file(path_a);
-  const H5Handle file_b = open_hdf5_file(path_b);
-  const H5Handle root_a(H5Gopen2(file_a.get(), "/", H5P_DEFAULT), H5Gclose);
-  const H5Handle root_b(H5Gopen2(file_b.get(), "/", H5P_DEFAULT), H5Gclose);
+  const h5::Handle file_a = h5::open_hdf5_file(path_a);
+  const h5::Handle file_b = h5::open_hdf5_file(path_b);
+  const h5::Handle root_a(H5Gopen2(file_a.get(), "/", H5P_DEFAULT), H5Gclose);
+  const h5::Handle root_b(H5Gopen2(file_b.get(), "/", H5P_DEFAULT), H5Gclose);
   if (!root_a.valid()) unreadable({path_a, file_a.get()}, "the root group");
   if (!root_b.valid()) unreadable({path_b, file_b.get()}, "the root group");
   Walk walk({path_a, file_a.get()}, {path_b, file_b.get()}, excluded);

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "hdf5_handle.h"
+#include "input_error.h"
 #include "series_interpolation.h"
 
 namespace jammap::analysis {

@@ -8,9 +8,9 @@
 
 #include "command_line.h"
 #include "commands.h"
-#include "hdf5_handle.h"
+#include "input_error.h"
 #include "response.h"
-#include "run_data.h"
+#include "parameters_json.h"
 #include "run_file.h"
 
 namespace jammap::analysis {
@@ -33,12 +33,13 @@ struct AnalysedRun {
 AnalysedRun analyse_file(const std::string& path, const ResponseOptions& options) {
   AnalysedRun a;
   a.path = path;
-  a.parameters = read_run_parameters(path);
+  const RunFileReader in(path);
+  a.parameters = in.parameters();
   if (a.parameters.protocol != "rotate") {
     throw InputError(path + ": protocol.type is \"" + a.parameters.protocol +
                      "\", expected \"rotate\" (jamana response needs a rotating-perturbation run)");
   }
-  const nlohmann::json scene = read_effective_scene(path);
+  const nlohmann::json scene = in.effective_scene();
   RotateProtocol p;
   p.sigma = a.parameters.sigma;
   p.delta_sigma = protocol_number(path, scene, "delta_sigma");
@@ -54,7 +55,7 @@ AnalysedRun analyse_file(const std::string& path, const ResponseOptions& options
     throw InputError(path + ": protocol.delta_sigma, period, turns must be > 0 and t_hold >= t_settle + t_ramp >= 0 "
                      "for \"rotate\"");
   }
-  const PlateSeries s = read_plate_series(path);
+  const PlateSeries s = in.plate_series();
   try {
     a.result = analyse_response(s.time, s.displacement, p, a.parameters.box[2], options);
   } catch (const InputError& e) {

@@ -7,7 +7,7 @@
 #include <random>
 
 #include "classify.h"
-#include "run_data.h"
+#include "run_file_reader.h"
 #include "synthetic_run.h"
 
 using namespace jammap::analysis;
@@ -145,11 +145,11 @@ TEST(ClassifyFile, ReadsTheSeriesAndParametersOfARunFile) {
   spec.phi = 0.629;
   spec.displacement = [](double t) { return 0.3 * (1 - std::exp(-t / 0.7)) + ringing(t); };
   jammap::testing::write_synthetic_run(path, spec);
-  const RunParameters p = read_run_parameters(path);
+  const jammap::RunParameters p = jammap::RunFileReader(path).parameters();
   EXPECT_DOUBLE_EQ(p.phi, 0.629);
   EXPECT_DOUBLE_EQ(p.sigma, 0.5);
   EXPECT_DOUBLE_EQ(p.box[2], 8.0);
-  const PlateSeries s = read_plate_series(path);
+  const jammap::PlateSeries s = jammap::RunFileReader(path).plate_series();
   ASSERT_EQ(s.time.size(), 3001u);
   std::vector<double> x;
   for (const auto& d : s.displacement) x.push_back(d[0]);

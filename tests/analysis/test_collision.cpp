@@ -11,7 +11,7 @@
 #include "collision.h"
 #include "contact_numbers.h"
 #include "force_balance.h"
-#include "hdf5_handle.h"
+#include "input_error.h"
 #include "jamana_cli.h"
 
 namespace jammap::analysis {

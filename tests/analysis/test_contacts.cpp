@@ -5,8 +5,8 @@
 #include <filesystem>
 
 #include "contacts.h"
-#include "hdf5_handle.h"
-#include "run_data.h"
+#include "input_error.h"
+#include "run_file_reader.h"
 #include "run_file.h"
 #include "synthetic_run.h"
 
@@ -121,12 +121,12 @@ TEST(Contacts, NetworkSurvivesTheRunFileRoundTrip) {
     writer.append_snapshot(net.state, net.contacts);
     writer.commit();
   }
-  const ContactNetwork last = read_contact_network(path, -1);
+  const ContactNetwork last = RunFileReader(path).contact_network(-1);
   EXPECT_EQ(last.snapshot, 1u);
   ASSERT_EQ(last.contacts.size(), 15u);
   check_network(analyse_contacts(last.state, last.contacts, 0.8, {}));
-  EXPECT_TRUE(read_contact_network(path, 0).contacts.empty());
-  EXPECT_THROW(read_contact_network(path, 2), InputError);
+  EXPECT_TRUE(RunFileReader(path).contact_network(0).contacts.empty());
+  EXPECT_THROW(RunFileReader(path).contact_network(2), InputError);
   std::filesystem::remove(path);
 }
 

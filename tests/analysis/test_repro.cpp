@@ -5,7 +5,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "hdf5_handle.h"
+#include "hdf5_file.h"
+#include "input_error.h"
 #include "repro.h"
 #include "synthetic_run.h"
 
@@ -91,7 +92,7 @@ TEST_F(Repro, MissingDatasetIsAStructuralDifference) {
   write_synthetic_run(path("a.h5"), run_);
   write_synthetic_run(path("b.h5"), run_);
   {
-    silence_hdf5_errors();
+    h5::quiet_hdf5();
     const hid_t file = H5Fopen(path("b.h5").c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
     ASSERT_GE(file, 0);
     ASSERT_GE(H5Ldelete(file, "/observables/stress/value", H5P_DEFAULT), 0);

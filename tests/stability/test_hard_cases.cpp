@@ -6,6 +6,7 @@
 
 #include "contact_numbers.h"
 #include "plates.h"
+#include "observables.h"
 #include "prepare.h"
 #include "protocol.h"
 #include "random.h"
@@ -45,7 +46,7 @@ TEST(HardCases, TinyOverlapsStillBalanceForces) {
     speed = std::hypot(sim.system().top.motion.velocity[0], sim.system().top.motion.velocity[1]);
   }
   ASSERT_LT(speed, 1e-10);
-  const SeriesRow row = sim.series_row();
+  const SeriesRow row = series_row(sim);
   EXPECT_NEAR(row.bottom_wall_stress[0], sigma, 1e-3 * sigma);
   EXPECT_NEAR(-row.top_wall_stress[0], sigma, 1e-3 * sigma);
   EXPECT_GT(std::abs(sim.system().top.motion.unwrapped(0, scene.system.box)), 0);
@@ -56,8 +57,8 @@ TEST(HardCases, OverCompressedStartRelaxesStably) {
   // strongly compressed but must relax to a finite, quiet state, and then shear stably.
   const Scene scene = small_slab(0.70, 4);
   const PreparedState prepared = prepare_packing(scene);
-  EXPECT_TRUE(prepared.summary["relaxed"].get<bool>());
-  const double overlap = prepared.summary["max_overlap_estimate"].get<double>();
+  EXPECT_TRUE(prepared.summary.relaxed);
+  const double overlap = prepared.summary.max_overlap_estimate;
   EXPECT_GT(overlap, 1e-3);  // it really is over-compressed
   EXPECT_LT(overlap, 0.1);   // but no grain sits inside another
   Simulation sim(System::from_record(prepared.state), sheared(scene.contact, 0.5));

@@ -57,7 +57,7 @@ TEST(Checkpoint, ResumedRunIsBitwiseTheUninterruptedOne) {
 }
 
 TEST(Checkpoint, MissingOrIncompleteFileIsRejected) {
-  EXPECT_THROW(read_checkpoint("/nonexistent/run.state.h5"), RunFileError);
+  EXPECT_THROW(read_checkpoint("/nonexistent/run.state.h5"), InputError);
   const std::string junk = (std::filesystem::temp_directory_path() / "jammap_junk.state.h5").string();
   std::FILE* f = std::fopen(junk.c_str(), "w");
   std::fputs("junk", f);
@@ -65,7 +65,7 @@ TEST(Checkpoint, MissingOrIncompleteFileIsRejected) {
   try {
     read_checkpoint(junk);
     ADD_FAILURE() << "accepted junk";
-  } catch (const RunFileError& e) {
+  } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find(junk), std::string::npos);
   }
   std::filesystem::remove(junk);

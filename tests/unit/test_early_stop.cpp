@@ -8,7 +8,7 @@
 
 #include "commands.h"
 #include "early_stop.h"
-#include "run_file.h"
+#include "run_file_reader.h"
 #include "test_support.h"
 
 namespace jammap {
@@ -61,8 +61,8 @@ TEST(EarlyStop, StoppedRunIsThePrefixOfTheFullRun) {
   run_command(scene, packing, (dir / "full.h5").string());
   scene.stop.early = true;
   run_command(scene, packing, (dir / "early.h5").string());
-  const RunHistory full = read_history((dir / "full.h5").string());
-  const RunHistory early = read_history((dir / "early.h5").string());
+  const RunHistory full = RunFileReader((dir / "full.h5").string()).history();
+  const RunHistory early = RunFileReader((dir / "early.h5").string()).history();
   fs::remove_all(dir);
 
   ASSERT_LT(early.series.size(), full.series.size());

@@ -18,6 +18,7 @@
 
 #include "build_info.h"
 #include "run_file.h"
+#include "run_file_reader.h"
 
 namespace fs = std::filesystem;
 using namespace jammap;
@@ -170,8 +171,8 @@ class RunFileTest : public testing::Test {
                                     const std::string& expected_part) {
     try {
       read();
-      ADD_FAILURE() << "no RunFileError for " << file;
-    } catch (const RunFileError& e) {
+      ADD_FAILURE() << "no InputError for " << file;
+    } catch (const InputError& e) {
       const std::string message = e.what();
       EXPECT_NE(message.find(file), std::string::npos) << message;
       EXPECT_NE(message.find(expected_part), std::string::npos) << message;
@@ -186,7 +187,7 @@ TEST_F(RunFileTest, FinalStateIsTheLastSnapshotBitwise) {
   const std::string file = path("packing.h5");
   write_packing(file);
   const StateRecord expected = make_state(kGrains, 2);
-  const StateRecord actual = read_final_state(file);
+  const StateRecord actual = RunFileReader(file).final_state();
 
   EXPECT_TRUE(same_bits(actual.box, expected.box));
   EXPECT_TRUE(same_bits(actual.grain_diameter, expected.grain_diameter));
@@ -207,7 +208,7 @@ TEST_F(RunFileTest, FinalStateIsTheLastSnapshotBitwise) {
 TEST_F(RunFileTest, EffectiveSceneRoundTrips) {
   const std::string file = path("packing.h5");
   write_packing(file);
-  EXPECT_EQ(read_effective_scene(file), make_scene());
+  EXPECT_EQ(RunFileReader(file).effective_scene(), make_scene());
   // Stored as nlohmann's 2-space dump (sorted keys), in the attribute and the dataset alike.
   EXPECT_EQ(read_string_attribute(file, "/parameters", "scene"), make_scene().dump(2));
   const hid_t h5 = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
@@ -227,7 +228,7 @@ TEST_F(RunFileTest, LargeSceneRoundTrips) {
   RunFileWriter writer(file, "run");
   writer.write_parameters(scene, 1);
   writer.commit();
-  EXPECT_EQ(read_effective_scene(file), scene);
+  EXPECT_EQ(RunFileReader(file).effective_scene(), scene);
 }
 
 TEST_F(RunFileTest, CommitPublishesOnlyTheFinalFile) {
@@ -363,7 +364,7 @@ TEST_F(RunFileTest, FileWithoutPlatesReadsWithoutPlates) {
     writer.append_snapshot(state, {});
     writer.commit();
   }
-  const StateRecord actual = read_final_state(file);
+  const StateRecord actual = RunFileReader(file).final_state();
   expect_same_bits(actual.position, state.position, "position");
   EXPECT_TRUE(actual.bottom_plate.empty());
   EXPECT_TRUE(actual.top_plate_reference.empty());
@@ -390,9 +391,9 @@ TEST_F(RunFileTest, MisuseFailsAndNothingIsPublished) {
   {
     RunFileWriter writer(file, "run");
     writer.append_snapshot(make_state(kGrains, 1), {});
-    EXPECT_THROW(writer.append_snapshot(make_state(kGrains + 1, 2), {}), RunFileError);
+    EXPECT_THROW(writer.append_snapshot(make_state(kGrains + 1, 2), {}), InputError);
     // After a failure the writer refuses to go on, so the file cannot be committed.
-    EXPECT_THROW(writer.commit(), RunFileError);
+    EXPECT_THROW(writer.commit(), InputError);
   }
   EXPECT_TRUE(directory_listing(dir_).empty());
 
@@ -401,23 +402,23 @@ TEST_F(RunFileTest, MisuseFailsAndNothingIsPublished) {
   try {
     writer.write_plates(make_state(kGrains, 1));
     ADD_FAILURE() << "write_plates after a snapshot was accepted";
-  } catch (const RunFileError& e) {
+  } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find(file), std::string::npos) << e.what();
   }
-  EXPECT_THROW({ RunFileWriter unknown_kind(path("x.h5"), "checkpoint"); }, RunFileError);
+  EXPECT_THROW({ RunFileWriter unknown_kind(path("x.h5"), "checkpoint"); }, InputError);
 }
 
 TEST_F(RunFileTest, NonHdf5FileIsRejected) {
   const std::string file = path("not.h5");
   std::ofstream(file) << "this is not HDF5\n";
-  expect_one_line_error([&] { read_final_state(file); }, file, "not an HDF5 file");
-  expect_one_line_error([&] { read_effective_scene(file); }, file, "not an HDF5 file");
+  expect_one_line_error([&] { RunFileReader(file).final_state(); }, file, "not an HDF5 file");
+  expect_one_line_error([&] { RunFileReader(file).effective_scene(); }, file, "not an HDF5 file");
 }
 
 TEST_F(RunFileTest, MissingFileIsRejected) {
   const std::string file = path("missing.h5");
-  expect_one_line_error([&] { read_final_state(file); }, file, "no such file");
-  expect_one_line_error([&] { read_effective_scene(file); }, file, "no such file");
+  expect_one_line_error([&] { RunFileReader(file).final_state(); }, file, "no such file");
+  expect_one_line_error([&] { RunFileReader(file).effective_scene(); }, file, "no such file");
 }
 
 TEST_F(RunFileTest, FileLackingADatasetIsRejected) {
@@ -426,7 +427,7 @@ TEST_F(RunFileTest, FileLackingADatasetIsRejected) {
   const hid_t h5 = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
   ASSERT_GE(H5Ldelete(h5, "/particles/grains/velocity/value", H5P_DEFAULT), 0);
   H5Fclose(h5);
-  expect_one_line_error([&] { read_final_state(file); }, file, "missing dataset /particles/grains/velocity/value");
+  expect_one_line_error([&] { RunFileReader(file).final_state(); }, file, "missing dataset /particles/grains/velocity/value");
 
   const std::string series_only = path("series_only.h5");
   {
@@ -434,9 +435,9 @@ TEST_F(RunFileTest, FileLackingADatasetIsRejected) {
     writer.append_series(make_row(0));
     writer.commit();
   }
-  expect_one_line_error([&] { read_final_state(series_only); }, series_only,
+  expect_one_line_error([&] { RunFileReader(series_only).final_state(); }, series_only,
                         "missing dataset /particles/grains/position/value");
-  expect_one_line_error([&] { read_effective_scene(series_only); }, series_only, "missing group /parameters");
+  expect_one_line_error([&] { RunFileReader(series_only).effective_scene(); }, series_only, "missing group /parameters");
 }
 
 TEST_F(RunFileTest, FileWithoutSnapshotIsRejected) {
@@ -457,7 +458,7 @@ TEST_F(RunFileTest, FileWithoutSnapshotIsRejected) {
   H5Sclose(space);
   H5Pclose(lcpl);
   H5Fclose(h5);
-  expect_one_line_error([&] { read_final_state(file); }, file, "no snapshot");
+  expect_one_line_error([&] { RunFileReader(file).final_state(); }, file, "no snapshot");
 }
 
 TEST_F(RunFileTest, TruncatedFileIsRejected) {
@@ -466,8 +467,8 @@ TEST_F(RunFileTest, TruncatedFileIsRejected) {
   const std::string bytes = file_bytes(whole);
   const std::string file = path("truncated.h5");
   std::ofstream(file, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size() / 2));
-  expect_one_line_error([&] { read_final_state(file); }, file, "truncated");
-  expect_one_line_error([&] { read_effective_scene(file); }, file, "truncated");
+  expect_one_line_error([&] { RunFileReader(file).final_state(); }, file, "truncated");
+  expect_one_line_error([&] { RunFileReader(file).effective_scene(); }, file, "truncated");
 }
 
 TEST(RunFileVersion, ComesFromTheBuild) {

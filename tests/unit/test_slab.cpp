@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "observables.h"
 #include "prepare.h"
 #include "protocol.h"
 #include "test_support.h"
@@ -57,7 +58,7 @@ TEST(ShearedSlab, JammedPackingTransmitsTheAppliedStress) {
     if (sim.time() > 5 && speed < 1e-7) break;
   }
   ASSERT_LT(speed, 1e-7) << "the packing did not come to rest";
-  const SeriesRow row = sim.series_row();
+  const SeriesRow row = series_row(sim);
   EXPECT_NEAR(row.bottom_wall_stress[0], sigma, 1e-3 * sigma);
   EXPECT_NEAR(-row.top_wall_stress[0], sigma, 1e-3 * sigma);
   EXPECT_NEAR(row.bottom_wall_stress[1], 0, 1e-3 * sigma);

@@ -19,7 +19,6 @@
 #include "contact_law.h"
 #include "neighbour_list.h"
 #include "pair_forces.h"
-#include "run_file.h"
 #include "stage_profile.h"
 #include "system.h"
 
@@ -73,8 +72,8 @@ class Simulation {
   // slip added to the springs), observing, and listing the contacts if asked.
   void measure(std::vector<ContactRecord>* records = nullptr);
 
-  // Observables of the current state; valid after a step with observe = true.
-  SeriesRow series_row() const;
+  // What the last observed step (or measure) measured; observables.h turns it into
+  // the series row.
   const StepObservation& last_observation() const { return observation_; }
 
   // The system with grains in original-id order (a copy made when first asked for
@@ -112,13 +111,31 @@ class Simulation {
   }
   template <class Law>
   void step_with(const Law& law, bool observe, std::vector<ContactRecord>* records);
+
+  // The stages of a step (step_with), each one named call.
+  // First half-kick of the grains, then their drift, on each thread's own grains in
+  // one parallel region; returns the largest squared displacement since the build.
   template <class Law>
-  void compute_forces(const Law& law, double slip_dt, bool observe, std::vector<ContactRecord>* records);
-  // The same, and then `finish(first, end)` on each thread's own grains once their
-  // forces are complete (the step's second half-kick), inside the same parallel region.
+  double kick_and_drift_grains(StageProfile::Laps& laps);
+  void kick_plate();  // half-kick of a free top plate
+  void drift_plate();
+  void update_neighbours(double max_displacement2);
+  // Forces on the top plate beyond the grains': drag (preparation) and the applied
+  // stress sigma(t) l_x l_y.
+  void add_plate_forces(bool observe);
+
+  // Forces of the current state without a step (constructor, measure).
+  template <class Law>
+  void compute_forces(const Law& law, bool observe, std::vector<ContactRecord>* records);
+  // The pair loop on every thread's own grains, then `finish(thread, first, end)` on
+  // them once their forces are complete (the step's second half-kick), inside the
+  // same parallel region.
   template <class Law, class Finish>
-  void compute_forces_then(const Law& law, double slip_dt, bool observe, std::vector<ContactRecord>* records,
-                           Finish&& finish);
+  void pair_forces_then(const Law& law, double slip_dt, bool observe, std::vector<ContactRecord>* records,
+                        Finish&& finish);
+  // The threads' observations, plate forces and contact records, combined in thread
+  // order; sets the grains' force on the top plate.
+  void combine_thread_results(bool observe, std::vector<ContactRecord>* records);
 
   // Grain ranges of the threads (and the pair ranges of each list) from the lists.
   void split_among_threads();

@@ -14,10 +14,13 @@
 #include "checkpoint.h"
 #include "contact_law.h"
 #include "contact_numbers.h"
+#include "observables.h"
 #include "prepare.h"
 #include "progress.h"
 #include "protocol.h"
+#include "report_json.h"
 #include "run_file.h"
+#include "run_file_reader.h"
 #include "scene_json.h"
 #include "simulation.h"
 
@@ -59,6 +62,14 @@ void check_finite(const System& s, std::int64_t step) {
     if (!std::isfinite(v)) fail(s.top_begin(), "top plate velocity");
 }
 
+// Runs `prepare(progress)` with the preparation's progress line on stderr (when it
+// is a terminal).
+template <class Prepare>
+PreparedState with_progress_line(const Scene& scene, Prepare&& prepare) {
+  ProgressLine line("prepare", scene.prepare.t_grow + scene.prepare.t_relax_max);
+  return prepare([&](double t, std::int64_t steps) { line.update(t, steps); });
+}
+
 double scene_time_step(const Scene& scene) {
   return effective_time_step(scene.integration.dt, scene.integration.dt_over_tc, scene.contact.k_n,
                              scene.contact.gamma_n);
@@ -71,7 +82,7 @@ nlohmann::json timing_json(Simulation& sim, double wall, std::int64_t steps) {
           {"steps_per_second", static_cast<double>(steps) / wall},
           {"particle_steps_per_second", particles * static_cast<double>(steps) / wall},
           {"particles_counted", "grains + plate spheres"},
-          {"stages", sim.profile().to_json()},
+          {"stages", stage_profile_json(sim.profile())},
           {"neighbour_builds", sim.neighbour_builds()}};
 }
 
@@ -79,22 +90,23 @@ nlohmann::json timing_json(Simulation& sim, double wall, std::int64_t steps) {
 StateRecord starting_state(const Scene& scene, const std::string& from, nlohmann::json& origin, int threads) {
   StateRecord state;
   if (from.empty()) {
-    PreparedState prepared = initial_state(scene, threads);
-    origin = {{"source", "prepared in this run"}, {"preparation", prepared.summary}};
+    PreparedState prepared = with_progress_line(
+        scene, [&](const PreparationProgress& progress) { return initial_state(scene, threads, progress); });
+    origin = {{"source", "prepared in this run"}, {"preparation", preparation_summary_json(prepared.summary)}};
     state = std::move(prepared.state);
   } else {
-    state = read_final_state(from);
+    state = RunFileReader(from).final_state();
     origin = {{"source", from}, {"source_step", state.step}, {"source_time", state.time}};
     for (int a = 0; a < 3; ++a)
       if (state.box[a] != scene.system.box[a])
-        throw RunFileError(from + ": box differs from the scene's system.box[" + std::to_string(a) + "] (" +
+        throw InputError(from + ": box differs from the scene's system.box[" + std::to_string(a) + "] (" +
                            std::to_string(state.box[a]) + " vs " + std::to_string(scene.system.box[a]) + ")");
-    if (state.grain_diameter != 1.0) throw RunFileError(from + ": grains are not at full diameter D = 1");
+    if (state.grain_diameter != 1.0) throw InputError(from + ": grains are not at full diameter D = 1");
     for (std::size_t i = 0; i < state.position.size(); ++i)
       for (int a = 0; a < 3; ++a)
         if (!std::isfinite(state.position[i][a]) || !std::isfinite(state.velocity[i][a]) ||
             !std::isfinite(state.angular_velocity[i][a]))
-          throw RunFileError(from + ": grain " + std::to_string(i) + " has a non-finite position or velocity");
+          throw InputError(from + ": grain " + std::to_string(i) + " has a non-finite position or velocity");
   }
   if (scene.plates.top_mass > 0) state.top_mass = scene.plates.top_mass;
   // The run measures the plate from where it starts: its displacement so far (from
@@ -118,11 +130,12 @@ StateRecord starting_state(const Scene& scene, const std::string& from, nlohmann
 void prepare_command(const Scene& scene, const std::string& output, int threads) {
   const auto start = WallClock::now();
   RunFileWriter writer(output, "packing");
-  PreparedState prepared = prepare_packing(scene, threads);
+  PreparedState prepared = with_progress_line(
+      scene, [&](const PreparationProgress& progress) { return prepare_packing(scene, threads, progress); });
   writer.write_parameters(scene_to_json(scene), scene.system.seed);
   writer.write_plates(prepared.state);
   writer.append_snapshot(prepared.state, {});
-  writer.write_summary(prepared.summary);
+  writer.write_summary(preparation_summary_json(prepared.summary));
   writer.write_timing({{"wall_seconds", seconds_since(start)}});
   writer.commit();
 }
@@ -155,11 +168,11 @@ void replay(const std::vector<std::uint8_t>& image, const StateRecord& plates, c
   {
     std::ofstream out(scratch, std::ios::binary);
     out.write(reinterpret_cast<const char*>(image.data()), static_cast<std::streamsize>(image.size()));
-    if (!out) throw RunFileError(scratch + ": cannot write the checkpointed run file");
+    if (!out) throw InputError(scratch + ": cannot write the checkpointed run file");
   }
   RunHistory history;
   try {
-    history = read_history(scratch);
+    history = RunFileReader(scratch).history();
   } catch (...) {
     std::filesystem::remove(scratch);
     throw;
@@ -227,7 +240,7 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
     simulation.emplace(System::from_record(initial), settings);
     writer.write_parameters(effective_scene, scene.system.seed);
     writer.write_plates(initial);
-    writer.append_series(simulation->series_row());
+    writer.append_series(series_row(*simulation));
     std::vector<ContactRecord> initial_contacts;
     simulation->measure(&initial_contacts);
     writer.append_snapshot(simulation->stored_system().to_record(0, 0.0), initial_contacts);
@@ -267,7 +280,7 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
         if (!all_finite(sim.stored_system())) check_finite(sim.system(), k);
       }
       StageProfile::Scope timer(sim.profile(), Stage::write);
-      const SeriesRow row = sim.series_row();
+      const SeriesRow row = series_row(sim);
       writer.append_series(row);
       // The window only opens once the protocol has finished: arrest under a stress
       // that is still changing does not count.

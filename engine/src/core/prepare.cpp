@@ -6,8 +6,8 @@
 #include "contact_law.h"
 #include "contact_numbers.h"
 #include "plates.h"
-#include "progress.h"
 #include "random.h"
+#include "observables.h"
 #include "simulation.h"
 
 namespace jammap {
@@ -98,8 +98,8 @@ std::size_t grain_count(const SystemSpec& system) {
   return static_cast<std::size_t>(std::llround(system.phi * b[0] * b[1] * b[2] / (M_PI / 6)));
 }
 
-PreparedState initial_state(const Scene& scene, int threads) {
-  if (scene.system.particles.empty()) return prepare_packing(scene, threads);
+PreparedState initial_state(const Scene& scene, int threads, const PreparationProgress& progress) {
+  if (scene.system.particles.empty()) return prepare_packing(scene, threads, progress);
   PreparedState out;
   out.state = plates_and_box(scene);
   for (const ParticleSpec& p : scene.system.particles) {
@@ -108,11 +108,11 @@ PreparedState initial_state(const Scene& scene, int threads) {
     out.state.velocity.push_back(p.velocity);
     out.state.angular_velocity.push_back(p.angular_velocity);
   }
-  out.summary = {{"grains", scene.system.particles.size()}, {"prepared", false}};
+  out.summary.grains = scene.system.particles.size();
   return out;
 }
 
-PreparedState prepare_packing(const Scene& scene, int threads) {
+PreparedState prepare_packing(const Scene& scene, int threads, const PreparationProgress& progress) {
   const double dt =
       effective_time_step(scene.integration.dt, scene.integration.dt_over_tc, scene.contact.k_n, scene.contact.gamma_n);
   const PrepareSpec& prep = scene.prepare;
@@ -145,11 +145,10 @@ PreparedState prepare_packing(const Scene& scene, int threads) {
 
   const auto grow_steps = static_cast<std::int64_t>(std::ceil(prep.t_grow / dt));
   const auto relax_steps = static_cast<std::int64_t>(std::ceil(prep.t_relax_max / dt));
-  ProgressLine progress("prepare", prep.t_grow + prep.t_relax_max);
   for (std::int64_t k = 1; k <= grow_steps; ++k) {
     sim.set_grain_diameter(d0 + (1.0 - d0) * static_cast<double>(k) / static_cast<double>(grow_steps));
     sim.step();
-    progress.update(sim.time(), sim.step_count());
+    if (progress) progress(sim.time(), sim.step_count());
   }
   sim.set_grain_diameter(1.0);
   // The top plate is released in x and y for the relaxation, so that a jammed packing
@@ -162,7 +161,7 @@ PreparedState prepare_packing(const Scene& scene, int threads) {
   for (; k < relax_steps && !relaxed; ++k) {
     sim.step();
     if (k % 100 == 99) relaxed = sim.kinetic_energy() / n_grains < prep.ke_tol;
-    progress.update(sim.time(), sim.step_count());
+    if (progress) progress(sim.time(), sim.step_count());
   }
   std::vector<ContactRecord> contacts;
   sim.step(true, &contacts);
@@ -177,30 +176,25 @@ PreparedState prepare_packing(const Scene& scene, int threads) {
   // The run starts from rest; the residual kinetic energy is recorded below.
   for (auto& v : out.state.velocity) v = {0, 0, 0};
   out.state.top.velocity = {0, 0};
-  const SeriesRow row = sim.series_row();
-  out.summary = {
-      {"prepared", true},
-      {"grains", n},
-      {"phi", volume_fraction(out.state)},
-      {"phi_bulk", bulk_volume_fraction(out.state)},
-      {"gap_definition",
-       "l_z between the plates' surfaces: planes through the inner faces of plate spheres "
-       "centred at z = -D/2 and z = l_z + D/2 (+- roughness/2)"},
-      {"initial_diameter", d0},
-      {"grow_time", static_cast<double>(grow_steps) * dt},
-      {"relax_time", static_cast<double>(k) * dt},
-      {"relaxed", relaxed},
-      {"relax_top_plate", "free in x and y (zero shear stress)"},
-      {"top_plate_offset", {out.state.top.unwrapped(0, out.state.box), out.state.top.unwrapped(1, out.state.box)}},
-      {"kinetic_energy_per_grain", row.kinetic_energy / n_grains},
-      {"max_overlap_estimate", max_overlap},
-      {"mean_contact_number", row.mean_contact_number},
-      {"bottom_plate_spheres", out.state.bottom_plate.size()},
-      {"top_plate_spheres", out.state.top_plate_reference.size()},
-      {"top_mass", out.state.top_mass},
-      {"neighbour_builds", sim.neighbour_builds()},
-      {"threads", threads},
-  };
+  const SeriesRow row = series_row(sim);
+  PreparationSummary& summary = out.summary;
+  summary.prepared = true;
+  summary.grains = n;
+  summary.phi = volume_fraction(out.state);
+  summary.phi_bulk = bulk_volume_fraction(out.state);
+  summary.initial_diameter = d0;
+  summary.grow_time = static_cast<double>(grow_steps) * dt;
+  summary.relax_time = static_cast<double>(k) * dt;
+  summary.relaxed = relaxed;
+  summary.top_plate_offset = {out.state.top.unwrapped(0, out.state.box), out.state.top.unwrapped(1, out.state.box)};
+  summary.kinetic_energy_per_grain = row.kinetic_energy / n_grains;
+  summary.max_overlap_estimate = max_overlap;
+  summary.mean_contact_number = row.mean_contact_number;
+  summary.bottom_plate_spheres = out.state.bottom_plate.size();
+  summary.top_plate_spheres = out.state.top_plate_reference.size();
+  summary.top_mass = out.state.top_mass;
+  summary.neighbour_builds = sim.neighbour_builds();
+  summary.threads = threads;
   return out;
 }
 

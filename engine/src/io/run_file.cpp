@@ -1,31 +1,13 @@
-// Run and packing files on the HDF5 C API, laid out along H5MD 1.1.
-//
-// Layout (T = snapshots, R = series rows, N grains, Nb/Nt plate particles, M contacts):
-//   /h5md                      version = [1, 1]; author{name}; creator{name, version}
-//   /jammap                    kind = "packing" | "run"; summary (JSON); timing{profile} (wall clock)
-//   /parameters                scene (JSON text), seed, version, git_sha; scene_json dataset
-//   /particles/grains          box{dimension, boundary, edges[3]}; id, mass, diameter [N]
-//       position, image, velocity, angular_velocity      {step, time, value [T, N, 3]}
-//   /particles/bottom_plate    box (hard link), position [Nb, 3], mass, id
-//   /particles/top_plate       box (hard link), position [Nt, 3] (reference), mass, id,
-//                              top_mass; motion_image, motion_fraction, motion_velocity
-//                              {step, time, value [T, 2]}
-//   /connectivity/contacts     {step, time, value int64 [T, M, 2], padded with -1}
-//   /observables/<SeriesRow field>           {step, time, value [R, ...]}
-//   /observables/contacts/normal_force, tangential_force {..., value [T, M, 3], NaN padding}
-//   /observables/contacts/count              {..., value int64 [T]}
-//
-// Everything sampled together shares one pair of step/time datasets through hard
-// links (H5MD allows this): series elements share those stored in
-// /observables/kinetic_energy, snapshot elements those in /particles/grains/position.
-// Each instant is thus stored once and the elements cannot disagree about it.
+// Writing run and packing files on the HDF5 C API, laid out along H5MD 1.1
+// (run_file_layout.h). Each instant is stored once (one clock per sampling schedule,
+// shared by hard links), so the elements cannot disagree about it.
 //
 // Strings are fixed-length, null-terminated UTF-8: no global heap, so the bytes of a
 // file depend only on the calls that made it. Plate particles get mass 1 like grains;
 // the top plate's rigid-body mass is the top_mass attribute.
 //
-// The HDF5 library used here is serial: a writer and the readers must not be used
-// from several threads at once.
+// The HDF5 library used here is serial: a writer must not be used from several
+// threads at once.
 #include "run_file.h"
 
 #include <fcntl.h>
@@ -46,6 +28,7 @@
 
 #include "build_info.h"
 #include "hdf5_io.h"
+#include "run_file_layout.h"
 
 namespace jammap {
 namespace {
@@ -57,9 +40,9 @@ constexpr hsize_t kFrameChunkRows = 1;        // per-particle snapshot data: one
 constexpr hsize_t kSmallFrameChunkRows = 64;  // clocks, counts, plate motion: tiny rows
 constexpr hsize_t kContactChunkWidth = 1024;  // contacts per chunk along the padded axis
 
-constexpr const char* kGrains = "/particles/grains";
-constexpr const char* kBottomPlate = "/particles/bottom_plate";
-constexpr const char* kTopPlate = "/particles/top_plate";
+constexpr const char* kGrains = layout::grains;
+constexpr const char* kBottomPlate = layout::bottom_plate;
+constexpr const char* kTopPlate = layout::top_plate;
 
 // ---- extensible tables ---------------------------------------------------------
 
@@ -163,49 +146,29 @@ Table<T> element(hid_t file, const std::string& group, const Clock& clock, const
 
 // ---- the series ----------------------------------------------------------------
 
-struct SeriesField {
-  const char* name;
-  Dims shape;
-  const double* (*values)(const SeriesRow&);
-};
-
-const std::vector<SeriesField>& series_fields() {
-  static const std::vector<SeriesField> fields{
-      {"plate_position", {2}, [](const SeriesRow& r) { return r.plate_position.data(); }},
-      {"plate_velocity", {2}, [](const SeriesRow& r) { return r.plate_velocity.data(); }},
-      {"applied_stress", {2}, [](const SeriesRow& r) { return r.applied_stress.data(); }},
-      {"top_wall_stress", {2}, [](const SeriesRow& r) { return r.top_wall_stress.data(); }},
-      {"bottom_wall_stress", {2}, [](const SeriesRow& r) { return r.bottom_wall_stress.data(); }},
-      {"kinetic_energy", {}, [](const SeriesRow& r) { return &r.kinetic_energy; }},
-      {"elastic_energy", {}, [](const SeriesRow& r) { return &r.elastic_energy; }},
-      {"mean_contact_number", {}, [](const SeriesRow& r) { return &r.mean_contact_number; }},
-      {"stress", {3, 3}, [](const SeriesRow& r) { return r.stress.data(); }},
-  };
-  return fields;
-}
-
 class SeriesTables {
  public:
-  explicit SeriesTables(hid_t file) : clock_(file, "/observables/kinetic_energy", kSeriesChunkRows) {
-    for (const SeriesField& field : series_fields()) {
-      const std::string group = std::string("/observables/") + field.name;
-      if (group != "/observables/kinetic_energy") {
+  explicit SeriesTables(hid_t file) : clock_(file, layout::series_clock, kSeriesChunkRows) {
+    for (const layout::SeriesField& field : layout::series_fields()) {
+      const std::string group = layout::series_element(field);
+      if (group != layout::series_clock) {
         make_group(file, group);
         clock_.share_with(group);
       }
-      columns_.emplace_back(file, group + "/value", field.shape, kSeriesChunkRows, 0.0);
+      columns_.emplace_back(file, group + "/value", Dims(field.shape.begin(), field.shape.end()), kSeriesChunkRows,
+                            0.0);
     }
   }
 
   void append(const SeriesRow& row) {
     clock_.tick(row.step, row.time);
-    const auto& fields = series_fields();
+    const auto& fields = layout::series_fields();
     for (std::size_t i = 0; i < fields.size(); ++i) columns_[i].append(fields[i].values(row));
   }
 
  private:
   Clock clock_;
-  std::vector<Table<double>> columns_;  // in series_fields() order
+  std::vector<Table<double>> columns_;  // in layout::series_fields() order
 };
 
 // ---- snapshots -----------------------------------------------------------------
@@ -246,12 +209,12 @@ class SnapshotTables {
         image_(element<std::int32_t>(file, grains("image"), clock_, {n, 3}, kFrameChunkRows, 0)),
         velocity_(element<double>(file, grains("velocity"), clock_, {n, 3}, kFrameChunkRows, 0.0)),
         angular_velocity_(element<double>(file, grains("angular_velocity"), clock_, {n, 3}, kFrameChunkRows, 0.0)),
-        pairs_(element<std::int64_t>(file, "/connectivity/contacts", clock_, {0, 2}, kFrameChunkRows, -1, true)),
-        normal_force_(element<double>(file, "/observables/contacts/normal_force", clock_, {0, 3}, kFrameChunkRows,
+        pairs_(element<std::int64_t>(file, layout::contacts, clock_, {0, 2}, kFrameChunkRows, -1, true)),
+        normal_force_(element<double>(file, layout::contact_normal_force, clock_, {0, 3}, kFrameChunkRows,
                                       std::numeric_limits<double>::quiet_NaN(), true)),
-        tangential_force_(element<double>(file, "/observables/contacts/tangential_force", clock_, {0, 3},
+        tangential_force_(element<double>(file, layout::contact_tangential_force, clock_, {0, 3},
                                           kFrameChunkRows, std::numeric_limits<double>::quiet_NaN(), true)),
-        count_(element<std::int64_t>(file, "/observables/contacts/count", clock_, {}, kSmallFrameChunkRows, 0)) {
+        count_(element<std::int64_t>(file, layout::contact_count, clock_, {}, kSmallFrameChunkRows, 0)) {
     if (top_plate) motion_.emplace(file, clock_);
   }
 
@@ -332,13 +295,13 @@ struct RunFileWriter::Impl {
   template <typename Action>
   void guard(Action&& action) {
     quiet_hdf5();
-    if (committed) throw RunFileError(path + ": writer already committed");
-    if (broken) throw RunFileError(path + ": writer unusable after an earlier error");
+    if (committed) throw InputError(path + ": writer already committed");
+    if (broken) throw InputError(path + ": writer unusable after an earlier error");
     try {
       action();
     } catch (const Failure& e) {
       broken = true;
-      throw RunFileError(path + ": " + e.what());
+      throw InputError(path + ": " + e.what());
     } catch (...) {
       broken = true;
       throw;
@@ -346,15 +309,15 @@ struct RunFileWriter::Impl {
   }
 
   void write_header(const std::string& kind) {
-    const Handle h5md = make_group(file.get(), "/h5md");
+    const Handle h5md = make_group(file.get(), layout::h5md);
     const std::int32_t version[2] = {1, 1};
     write_attribute<std::int32_t>(h5md.get(), "version", {2}, version);
-    const Handle author = make_group(file.get(), "/h5md/author");
+    const Handle author = make_group(file.get(), layout::path(layout::h5md, "author"));
     write_string_attribute(author.get(), "name", "jammap");
-    const Handle creator = make_group(file.get(), "/h5md/creator");
+    const Handle creator = make_group(file.get(), layout::path(layout::h5md, "creator"));
     write_string_attribute(creator.get(), "name", "jammap");
     write_string_attribute(creator.get(), "version", creator_version());
-    const Handle jammap = make_group(file.get(), "/jammap");
+    const Handle jammap = make_group(file.get(), layout::jammap);
     write_string_attribute(jammap.get(), "kind", kind);
   }
 
@@ -366,12 +329,12 @@ struct RunFileWriter::Impl {
     } catch (const nlohmann::json::exception& e) {
       throw Failure(std::string("effective scene is not serialisable: ") + e.what());
     }
-    const Handle parameters = make_group(file.get(), "/parameters");
+    const Handle parameters = make_group(file.get(), layout::parameters);
     write_string_attribute(parameters.get(), "scene", text);
     write_attribute<std::uint64_t>(parameters.get(), "seed", {}, &seed);
     write_string_attribute(parameters.get(), "version", JAMMAP_VERSION);
     write_string_attribute(parameters.get(), "git_sha", JAMMAP_GIT_SHA);
-    write_string_dataset(file.get(), "/parameters/scene_json", text);
+    write_string_dataset(file.get(), layout::scene_dataset, text);
     parameters_written = true;
   }
 
@@ -484,10 +447,10 @@ struct RunFileWriter::Impl {
   }
 
   // Physics outcome: part of the reproducible content.
-  void write_summary(const nlohmann::json& summary) { replace_json_attribute("/jammap", "summary", summary); }
+  void write_summary(const nlohmann::json& summary) { replace_json_attribute(layout::jammap, "summary", summary); }
 
   // Wall-clock content: rewritten on every call, so the last profile wins.
-  void write_timing(const nlohmann::json& timing) { replace_json_attribute("/jammap/timing", "profile", timing); }
+  void write_timing(const nlohmann::json& timing) { replace_json_attribute(layout::timing, "profile", timing); }
 
   void commit() {
     series.reset();
@@ -505,12 +468,12 @@ struct RunFileWriter::Impl {
 RunFileWriter::RunFileWriter(const std::string& path, const std::string& kind) {
   quiet_hdf5();
   if (kind != "packing" && kind != "run") {
-    throw RunFileError(path + ": kind must be \"packing\" or \"run\", got \"" + kind + "\"");
+    throw InputError(path + ": kind must be \"packing\" or \"run\", got \"" + kind + "\"");
   }
   try {
     impl_ = std::make_unique<Impl>(path, kind);
   } catch (const Failure& e) {
-    throw RunFileError(path + ": " + e.what());
+    throw InputError(path + ": " + e.what());
   }
 }
 
@@ -554,167 +517,6 @@ std::vector<std::uint8_t> RunFileWriter::flushed_image() {
 
 void RunFileWriter::commit() {
   impl_->guard([&] { impl_->commit(); });
-}
-
-// ---- readers --------------------------------------------------------------------
-
-namespace {
-
-std::vector<Triple> to_triples(const std::vector<double>& flat_values) {
-  std::vector<Triple> triples(flat_values.size() / 3);
-  for (std::size_t i = 0; i < triples.size(); ++i) {
-    triples[i] = {flat_values[3 * i], flat_values[3 * i + 1], flat_values[3 * i + 2]};
-  }
-  return triples;
-}
-
-std::vector<std::array<std::int32_t, 3>> to_int_triples(const std::vector<std::int32_t>& flat_values) {
-  std::vector<std::array<std::int32_t, 3>> triples(flat_values.size() / 3);
-  for (std::size_t i = 0; i < triples.size(); ++i) {
-    triples[i] = {flat_values[3 * i], flat_values[3 * i + 1], flat_values[3 * i + 2]};
-  }
-  return triples;
-}
-
-// Number of snapshots in the file (checks the grains' position table's shape).
-hsize_t snapshot_count(const InputFile& in) {
-  const InputDataset position(in, grains("position/value"), {});
-  const Dims& shape = position.shape;
-  if (shape.size() != 3 || shape[2] != 3) {
-    throw Failure(position.name + " has shape " + shape_text(shape) + ", expected [T, N, 3]");
-  }
-  if (shape[0] == 0) throw Failure("no snapshot");
-  return shape[0];
-}
-
-// Reads the grains of snapshot `frame` (of `frames`).
-void read_grains(const InputFile& in, hsize_t frame, hsize_t frames, StateRecord& s) {
-  const InputDataset position(in, grains("position/value"), {});
-  const Dims& shape = position.shape;
-  const hsize_t n = shape[1];
-  s.position = to_triples(position.row<double>(frame));
-  s.image = to_int_triples(InputDataset(in, grains("image/value"), shape).row<std::int32_t>(frame));
-  s.velocity = to_triples(InputDataset(in, grains("velocity/value"), shape).row<double>(frame));
-  s.angular_velocity = to_triples(InputDataset(in, grains("angular_velocity/value"), shape).row<double>(frame));
-  s.step = InputDataset(in, grains("position/step"), {frames}).row<std::int64_t>(frame).at(0);
-  s.time = InputDataset(in, grains("position/time"), {frames}).row<double>(frame).at(0);
-  const auto edges = InputDataset(in, grains("box/edges"), {3}).all<double>();
-  s.box = {edges[0], edges[1], edges[2]};
-  const auto diameters = InputDataset(in, grains("diameter"), {n}).all<double>();
-  if (!diameters.empty()) s.grain_diameter = diameters[0];
-}
-
-std::vector<Triple> read_positions(const InputFile& in, const std::string& group) {
-  const InputDataset positions(in, group + "/position", {});
-  if (positions.shape.size() != 2 || positions.shape[1] != 3) {
-    throw Failure(positions.name + " has shape " + shape_text(positions.shape) + ", expected [n, 3]");
-  }
-  return to_triples(positions.all<double>());
-}
-
-PlateMotion read_motion(const InputFile& in, hsize_t frame, hsize_t frames) {
-  const hsize_t last = frame;
-  const auto image = InputDataset(in, top("motion_image/value"), {frames, 2}).row<std::int64_t>(last);
-  const auto fraction = InputDataset(in, top("motion_fraction/value"), {frames, 2}).row<double>(last);
-  const auto velocity = InputDataset(in, top("motion_velocity/value"), {frames, 2}).row<double>(last);
-  PlateMotion motion;
-  motion.image = {image[0], image[1]};
-  motion.frac = {fraction[0], fraction[1]};
-  motion.velocity = {velocity[0], velocity[1]};
-  return motion;
-}
-
-void read_plates(const InputFile& in, hsize_t frame, hsize_t frames, StateRecord& s) {
-  if (in.has(kBottomPlate)) s.bottom_plate = read_positions(in, kBottomPlate);
-  if (!in.has(kTopPlate)) return;
-  s.top_plate_reference = read_positions(in, kTopPlate);
-  const Handle group = in.group(kTopPlate);
-  s.top_mass = read_scalar_attribute<double>(group.get(), kTopPlate, "top_mass");
-  s.top = read_motion(in, frame, frames);
-}
-
-// Runs one reader: failures name the file, on one line.
-template <typename Read>
-auto guarded_read(const std::string& path, Read&& read) -> decltype(read()) {
-  quiet_hdf5();
-  try {
-    return read();
-  } catch (const Failure& e) {
-    throw RunFileError(path + ": " + e.what());
-  }
-}
-
-}  // namespace
-
-StateRecord read_final_state(const std::string& path) {
-  return guarded_read(path, [&] {
-    const InputFile in(path);
-    StateRecord state;
-    const hsize_t frames = snapshot_count(in);
-    read_grains(in, frames - 1, frames, state);
-    read_plates(in, frames - 1, frames, state);
-    return state;
-  });
-}
-
-RunHistory read_history(const std::string& path) {
-  return guarded_read(path, [&] {
-    const InputFile in(path);
-    RunHistory h;
-    // A run checkpointed before its first snapshot has series rows only.
-    const hsize_t frames = in.has(grains("position/value")) ? snapshot_count(in) : 0;
-    for (hsize_t f = 0; f < frames; ++f) {
-      const InputDataset pairs(in, "/connectivity/contacts/value", {});
-      const InputDataset normal(in, "/observables/contacts/normal_force/value", {});
-      const InputDataset tangential(in, "/observables/contacts/tangential_force/value", {});
-      const auto counts = InputDataset(in, "/observables/contacts/count/value", {frames}).all<std::int64_t>();
-      StateRecord s;
-      read_grains(in, f, frames, s);
-      if (in.has(kTopPlate)) s.top = read_motion(in, f, frames);
-      h.snapshots.push_back(std::move(s));
-      const auto p = pairs.row<std::int64_t>(f);
-      const auto fn = normal.row<double>(f), ft = tangential.row<double>(f);
-      std::vector<ContactRecord> contacts(static_cast<std::size_t>(counts[f]));
-      for (std::size_t c = 0; c < contacts.size(); ++c) {
-        contacts[c].pair = {p[2 * c], p[2 * c + 1]};
-        contacts[c].normal_force = {fn[3 * c], fn[3 * c + 1], fn[3 * c + 2]};
-        contacts[c].tangential_force = {ft[3 * c], ft[3 * c + 1], ft[3 * c + 2]};
-      }
-      h.contacts.push_back(std::move(contacts));
-    }
-    const auto steps = InputDataset(in, "/observables/kinetic_energy/step", {}).all<std::int64_t>();
-    const auto times = InputDataset(in, "/observables/kinetic_energy/time", {}).all<double>();
-    h.series.resize(steps.size());
-    for (std::size_t r = 0; r < steps.size(); ++r) {
-      h.series[r].step = steps[r];
-      h.series[r].time = times[r];
-    }
-    for (const SeriesField& field : series_fields()) {
-      const auto values = InputDataset(in, std::string("/observables/") + field.name + "/value", {}).all<double>();
-      const std::size_t width = element_count(field.shape);
-      if (values.size() != width * steps.size())
-        throw Failure(std::string("series ") + field.name + " has the wrong length");
-      for (std::size_t r = 0; r < steps.size(); ++r) {
-        // The field's accessor points into the row; the row itself is ours to fill.
-        double* target = const_cast<double*>(field.values(h.series[r]));
-        std::copy_n(values.begin() + static_cast<std::ptrdiff_t>(r * width), width, target);
-      }
-    }
-    return h;
-  });
-}
-
-nlohmann::json read_effective_scene(const std::string& path) {
-  return guarded_read(path, [&] {
-    const InputFile in(path);
-    const Handle parameters = in.group("/parameters");
-    const std::string text = read_string_attribute(parameters.get(), "/parameters", "scene");
-    try {
-      return nlohmann::json::parse(text);
-    } catch (const nlohmann::json::exception& e) {
-      throw Failure(std::string("/parameters attribute scene is not valid JSON: ") + e.what());
-    }
-  });
 }
 
 std::string jammap_version() { return JAMMAP_VERSION; }

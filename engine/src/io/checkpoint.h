@@ -37,7 +37,7 @@ struct Checkpoint {
 std::string checkpoint_path_for(const std::string& output);
 
 void write_checkpoint(const std::string& path, const Checkpoint& checkpoint);
-// Throws RunFileError naming the file if it is missing, truncated or incomplete.
+// Throws InputError naming the file if it is missing, truncated or incomplete.
 Checkpoint read_checkpoint(const std::string& path);
 
 }  // namespace jammap

@@ -1,11 +1,11 @@
 // Wall-clock time per named stage of the step (Box2D style). The profile is written
-// to the run file's /jammap/timing group, never into hashed physics content.
+// to the run file's /jammap/timing group (io/report_json.h), never into hashed
+// physics content.
 #pragma once
 
 #include <array>
 #include <chrono>
-#include <cstdint>
-#include <nlohmann/json.hpp>
+#include <cstddef>
 
 namespace jammap {
 
@@ -32,17 +32,31 @@ class StageProfile {
     Clock::time_point start_;
   };
 
+  // Times consecutive stages: lap(s) books the time since the previous lap (or the
+  // start) to s, so that every stage's time is measured, never computed by
+  // subtracting another's. Used by one thread only (thread 0 inside a parallel region).
+  class Laps {
+   public:
+    explicit Laps(StageProfile& p) : profile_(p), last_(Clock::now()) {}
+    void lap(Stage s) {
+      const Clock::time_point now = Clock::now();
+      profile_.add(s, std::chrono::duration<double>(now - last_).count());
+      last_ = now;
+    }
+    Laps(const Laps&) = delete;
+    Laps& operator=(const Laps&) = delete;
+
+   private:
+    StageProfile& profile_;
+    Clock::time_point last_;
+  };
+
   void add(Stage s, double seconds) { seconds_[static_cast<std::size_t>(s)] += seconds; }
   double seconds(Stage s) const { return seconds_[static_cast<std::size_t>(s)]; }
   double total() const {
     double t = 0;
     for (double s : seconds_) t += s;
     return t;
-  }
-  nlohmann::json to_json() const {
-    nlohmann::json j;
-    for (std::size_t k = 0; k < seconds_.size(); ++k) j[stage_names[k]] = seconds_[k];
-    return j;
   }
 
  private:

@@ -3,7 +3,7 @@
 #include <cstdio>
 
 #include "hdf5_io.h"
-#include "run_file.h"
+#include "input_error.h"
 
 namespace jammap {
 
@@ -163,14 +163,14 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
       throw Failure("cannot rename " + temporary.path() + " onto it: " + std::strerror(errno));
     temporary.keep();
   } catch (const Failure& e) {
-    throw RunFileError(path + ": " + e.what());
+    throw InputError(path + ": " + e.what());
   }
 }
 
 Checkpoint read_checkpoint(const std::string& path) {
   quiet_hdf5();
   try {
-    const InputFile in(path);
+    const InputFile in(open_hdf5_file(path));
     if (!in.has("/complete")) throw Failure("incomplete checkpoint");
     StateReader r(in);
     Checkpoint c;
@@ -242,9 +242,9 @@ Checkpoint read_checkpoint(const std::string& path) {
     c.run_file_image = r.values<std::uint8_t>("/run/run_file_image");
     return c;
   } catch (const Failure& e) {
-    throw RunFileError(path + ": " + e.what());
+    throw InputError(path + ": " + e.what());
   } catch (const nlohmann::json::exception& e) {
-    throw RunFileError(path + ": stored JSON is invalid: " + e.what());
+    throw InputError(path + ": stored JSON is invalid: " + e.what());
   }
 }
 

@@ -1,12 +1,14 @@
-#include "hdf5_handle.h"
+#include "hdf5_file.h"
 
 #include <filesystem>
 #include <fstream>
 
-namespace jammap::analysis {
+#include "input_error.h"
 
-H5Handle open_hdf5_file(const std::string& path) {
-  silence_hdf5_errors();
+namespace jammap::h5 {
+
+Handle open_hdf5_file(const std::string& path) {
+  quiet_hdf5();
   std::error_code error;
   if (!std::filesystem::is_regular_file(path, error)) {
     throw InputError(path + ": no such file (expected an HDF5 run file)");
@@ -17,7 +19,7 @@ H5Handle open_hdf5_file(const std::string& path) {
   const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   // H5Fis_hdf5 only checks the signature: a file cut short still has one.
   if (file < 0) throw InputError(path + ": cannot open: truncated or corrupt HDF5 file");
-  return H5Handle(file, H5Fclose);
+  return Handle(file, H5Fclose);
 }
 
-}  // namespace jammap::analysis
+}  // namespace jammap::h5

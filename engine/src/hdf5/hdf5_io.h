@@ -1,6 +1,7 @@
-// HDF5 C API helpers shared by the run-file and checkpoint layers: owned handles,
-// one-line failures, untimed (reproducible) object creation, atomic temporary files,
-// and readers that name what is missing. Internal to the engine's I/O files.
+// HDF5 C API helpers shared by the run-file and checkpoint layers: one-line failures,
+// untimed (reproducible) object creation, atomic temporary files, and readers that
+// name what is missing. Private to the io target (not on its public include path):
+// nothing outside io writes or parses run files.
 #pragma once
 
 #include <fcntl.h>
@@ -18,6 +19,8 @@
 #include <utility>
 #include <vector>
 
+#include "hdf5_file.h"
+
 namespace jammap::h5 {
 
 using Dims = std::vector<hsize_t>;
@@ -25,14 +28,10 @@ using Dims = std::vector<hsize_t>;
 constexpr std::size_t kCompactBytes = 8192;  // H5MD advises compact layout for small data
 
 // A failure described without the file name; the public entry points prefix the
-// path and rethrow it as a RunFileError.
+// path and rethrow it as an InputError.
 struct Failure : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
-
-// HDF5 would otherwise print its whole error stack to stderr on every failed call,
-// including the expected ones (probing a file that is not HDF5).
-inline void quiet_hdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
 
 // The innermost message on the HDF5 error stack: the most specific cause.
 inline std::string hdf5_cause() {
@@ -57,40 +56,6 @@ inline std::string hdf5_cause() {
 inline void check(herr_t status, std::string_view what, std::string_view object = {}) {
   if (status < 0) fail(what, object);
 }
-
-// Owns one HDF5 identifier and closes it with the matching H5?close.
-class Handle {
- public:
-  using Closer = herr_t (*)(hid_t);
-  Handle() = default;
-  Handle(hid_t id, Closer closer) : id_(id), closer_(closer) {}
-  Handle(Handle&& other) noexcept : id_(std::exchange(other.id_, H5I_INVALID_HID)), closer_(other.closer_) {}
-  Handle& operator=(Handle&& other) noexcept {
-    if (this != &other) {
-      close();
-      id_ = std::exchange(other.id_, H5I_INVALID_HID);
-      closer_ = other.closer_;
-    }
-    return *this;
-  }
-  Handle(const Handle&) = delete;
-  Handle& operator=(const Handle&) = delete;
-  ~Handle() { close(); }
-
-  hid_t get() const { return id_; }
-  bool valid() const { return id_ >= 0; }
-  // False if HDF5 reported an error while closing (commit must know).
-  bool close() {
-    if (id_ < 0) return true;
-    const herr_t status = closer_(id_);
-    id_ = H5I_INVALID_HID;
-    return status >= 0;
-  }
-
- private:
-  hid_t id_ = H5I_INVALID_HID;
-  Closer closer_ = nullptr;
-};
 
 inline Handle checked(hid_t id, Handle::Closer closer, std::string_view what, std::string_view object = {}) {
   if (id < 0) fail(what, object);
@@ -326,16 +291,10 @@ inline std::string shape_text(const Dims& shape) {
 // An open input file; every lookup failure names the missing object.
 class InputFile {
  public:
-  explicit InputFile(const std::string& path) {
-    std::error_code error;
-    if (!std::filesystem::exists(path, error)) throw Failure("no such file");
-    const htri_t is_hdf5 = H5Fis_hdf5(path.c_str());
-    if (is_hdf5 == 0) throw Failure("not an HDF5 file");
-    if (is_hdf5 < 0) fail("cannot read the file", "");
-    file_ = checked(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose,
-                    "cannot open: truncated or corrupt HDF5 file");
-  }
+  // The file as opened by open_hdf5_file (which names the file in its errors).
+  explicit InputFile(Handle file) : file_(std::move(file)) {}
 
+  hid_t id() const { return file_.get(); }
   bool has(const std::string& name) const { return link_exists(file_.get(), name); }
 
   Handle group(const std::string& name) const {

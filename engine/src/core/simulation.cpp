@@ -1,0 +1,395 @@
+#include "simulation.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+#include <variant>
+
+#include "numerical_error.h"
+
+namespace jammap {
+
+namespace {
+
+bool law_is_frictional(const AnyContactLaw& law) {
+  return std::visit([](const auto& l) { return std::decay_t<decltype(l)>::frictional; }, law);
+}
+
+void ensure_grain_ids(System& s) {
+  if (s.grain_id.size() == s.n_grains) return;
+  s.grain_id.resize(s.n_grains);
+  for (std::size_t k = 0; k < s.n_grains; ++k) s.grain_id[k] = static_cast<std::uint32_t>(k);
+}
+
+// Contact records of one list [begin, end) in original ids, i < j, sorted by pair: the
+// order an unreordered run lists them in. Forces act on i, so a swap negates them.
+void records_in_original_ids(std::vector<ContactRecord>& records, std::size_t begin, std::size_t end,
+                             const System& s) {
+  for (std::size_t c = begin; c < end; ++c) {
+    ContactRecord& r = records[c];
+    r.pair[0] = s.grain_id[static_cast<std::size_t>(r.pair[0])];
+    if (static_cast<std::size_t>(r.pair[1]) < s.n_grains) r.pair[1] = s.grain_id[static_cast<std::size_t>(r.pair[1])];
+    if (r.pair[0] > r.pair[1]) {
+      std::swap(r.pair[0], r.pair[1]);
+      for (int a = 0; a < 3; ++a) {
+        r.normal_force[a] = -r.normal_force[a];
+        r.tangential_force[a] = -r.tangential_force[a];
+      }
+    }
+  }
+  std::sort(records.begin() + static_cast<std::ptrdiff_t>(begin), records.begin() + static_cast<std::ptrdiff_t>(end),
+            [](const ContactRecord& a, const ContactRecord& b) { return a.pair < b.pair; });
+}
+
+}  // namespace
+
+Simulation::Simulation(System system, SimulationSettings settings)
+    : system_(std::move(system)),
+      settings_(std::move(settings)),
+      builder_(settings_.skin, law_is_frictional(settings_.law), settings_.reorder_every) {
+  ensure_grain_ids(system_);
+  if (settings_.top_plate_free && system_.n_top > 0 && !(system_.top.mass > 0))
+    throw std::invalid_argument("plates.top_mass: expected a top plate of positive mass");
+  system_.force.assign(system_.n_grains, Vec3{});
+  system_.torque.assign(system_.n_grains, Vec3{});
+  builder_.build(system_, lists_);
+  split_among_threads();
+  // Forces of the initial state, with no slip: springs advance only during steps.
+  std::visit([&](const auto& law) { compute_forces(law, true, nullptr); }, settings_.law);
+}
+
+Simulation::Simulation(SimulationState state, SimulationSettings settings)
+    : system_(std::move(state.system)),
+      settings_(std::move(settings)),
+      builder_(settings_.skin, law_is_frictional(settings_.law), settings_.reorder_every),
+      lists_(std::move(state.lists)),
+      step_(state.step),
+      time_(static_cast<double>(state.step) * settings_.dt) {
+  ensure_grain_ids(system_);
+  builder_.restore(state.builder);
+  split_among_threads();
+}
+
+const System& Simulation::system() const {
+  if (!original_system_) original_system_ = system_.in_original_order();
+  return *original_system_;
+}
+
+std::size_t Simulation::memory_index(std::size_t id) const {
+  for (std::size_t k = 0; k < system_.n_grains; ++k)
+    if (system_.grain_id[k] == id) return k;
+  return id;
+}
+
+const NeighbourLists& Simulation::neighbour_lists() const {
+  if (!original_lists_) {
+    NeighbourLists l = lists_;
+    const std::vector<std::uint32_t>& id = system_.grain_id;
+    rename_grains(l.grain_grain, id, system_.n_grains);
+    rename_grains(l.grain_bottom, id, system_.n_grains);
+    rename_grains(l.grain_top, id, system_.n_grains);
+    original_lists_ = std::move(l);
+  }
+  return *original_lists_;
+}
+
+void Simulation::measure(std::vector<ContactRecord>* records) {
+  invalidate_views();
+  std::visit([&](const auto& law) { compute_forces(law, true, records); }, settings_.law);
+}
+
+void Simulation::step(bool observe, std::vector<ContactRecord>* records) {
+  invalidate_views();
+  try {
+    std::visit([&](const auto& law) { step_with(law, observe || records, records); }, settings_.law);
+  } catch (const NumericalError& e) {
+    throw NumericalError("step " + std::to_string(step_ + 1) + ": " + e.what());
+  }
+}
+
+void Simulation::split_among_threads() {
+  // Threads own contiguous ranges of grains (in memory order: slabs of x-y columns),
+  // balanced by their grain-grain pairs; each thread takes the pairs of every list
+  // whose i it owns, and integrates its own grains.
+  const std::size_t threads = static_cast<std::size_t>(std::max(1, settings_.threads));
+  const std::size_t n = system_.n_grains;
+  const auto& gg = lists_.grain_grain.pairs;
+  grain_bound_.assign(threads + 1, n);
+  grain_bound_[0] = 0;
+  for (std::size_t t = 1; t < threads; ++t)
+    grain_bound_[t] = gg.empty() ? n * t / threads : std::max<std::size_t>(grain_bound_[t - 1], gg[gg.size() * t / threads].i);
+  const PairList* lists[3] = {&lists_.grain_grain, &lists_.grain_bottom, &lists_.grain_top};
+  for (int l = 0; l < 3; ++l) {
+    const auto& pairs = lists[l]->pairs;
+    pair_bound_[l].assign(threads + 1, pairs.size());
+    for (std::size_t t = 0; t < threads; ++t)
+      pair_bound_[l][t] = static_cast<std::size_t>(
+          std::lower_bound(pairs.begin(), pairs.end(), grain_bound_[t],
+                           [](const Pair& p, std::size_t i) { return p.i < i; }) -
+          pairs.begin());
+  }
+}
+
+template <class F>
+void Simulation::for_each_thread(F&& f) {
+  const int threads = settings_.threads;
+  if (threads == 1) {
+    f(0, std::size_t{0}, system_.n_grains);
+    return;
+  }
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num();
+    f(t, grain_bound_[static_cast<std::size_t>(t)], grain_bound_[static_cast<std::size_t>(t) + 1]);
+  }
+}
+
+template <class Law>
+void Simulation::compute_forces(const Law& law, bool observe, std::vector<ContactRecord>* records) {
+  // No slip: springs advance only during steps.
+  StageProfile::Laps laps(profile_);
+  pair_forces_then(law, 0.0, observe, records, [](int, std::size_t, std::size_t) {});
+  combine_thread_results(observe, records);
+  laps.lap(Stage::pair_forces);
+  add_plate_forces(observe);
+  laps.lap(Stage::plate);
+}
+
+template <class Law, class Finish>
+void Simulation::pair_forces_then(const Law& law, double slip_dt, bool observe, std::vector<ContactRecord>* records,
+                                  Finish&& finish) {
+  System& s = system_;
+  Kinematics k;
+  k.velocity = s.velocity.data();
+  k.angular_velocity = s.angular_velocity.data();
+  k.plate_velocity = {s.top.motion.velocity[0], s.top.motion.velocity[1], 0};
+
+  const double rg = 0.5 * s.grain_diameter, rp = 0.5 * s.plate_diameter;
+  const double m = s.grain_mass;
+  const PairGeometry gg{s.grain_diameter, 0.5 * m, rg, rg};
+  const PairGeometry gb{rg + rp, m, rg, rp};
+  const double m_top = settings_.top_plate_free ? m * s.top.mass / (m + s.top.mass) : m;
+  const PairGeometry gt{rg + rp, m_top, rg, rp};
+
+  // Each thread zeroes and sums the forces of its own grains; a reaction on a grain
+  // of a later thread goes to the thread's halo list and is added by the owner after
+  // the loop, in thread order. For one thread this is exactly the serial loop; for
+  // several the summation order, and so the round-off, depends on the thread count
+  // (only).
+  const int threads = settings_.threads;
+  if (static_cast<int>(scratch_.size()) != threads) scratch_.resize(static_cast<std::size_t>(threads));
+  const Vec3* pos = s.position.data();
+  PairList* lists[3] = {&lists_.grain_grain, &lists_.grain_bottom, &lists_.grain_top};
+  auto work = [&](int t, std::size_t lo, std::size_t hi, auto observe_tag) {
+    constexpr bool obs = decltype(observe_tag)::value;
+    ThreadScratch& w = scratch_[static_cast<std::size_t>(t)];
+    Vec3* force = s.force.data();
+    Vec3* torque = s.torque.data();
+    std::fill(force + lo, force + hi, Vec3{});
+    if constexpr (Law::frictional) std::fill(torque + lo, torque + hi, Vec3{});
+    w.halo.clear();
+    for (int l = 0; l < 3; ++l) {
+      w.observation[l] = Observation{};
+      w.records[l].clear();
+      w.observation[l].records = records ? &w.records[l] : nullptr;
+      w.partner_force[l] = Vec3{};
+    }
+    const auto ut = static_cast<std::size_t>(t);
+    const auto halo_begin = static_cast<std::uint32_t>(hi);
+    add_pair_forces<Partner::grain, obs>(law, *lists[0], pair_bound_[0][ut], pair_bound_[0][ut + 1], pos, k, gg,
+                                         slip_dt, force, torque, w.partner_force[0], &w.observation[0], halo_begin,
+                                         &w.halo, w.touching);
+    add_pair_forces<Partner::fixed_plate, obs>(law, *lists[1], pair_bound_[1][ut], pair_bound_[1][ut + 1], pos, k,
+                                               gb, slip_dt, force, torque, w.partner_force[1], &w.observation[1],
+                                               halo_begin, nullptr, w.touching);
+    add_pair_forces<Partner::moving_plate, obs>(law, *lists[2], pair_bound_[2][ut], pair_bound_[2][ut + 1], pos, k,
+                                                gt, slip_dt, force, torque, w.partner_force[2], &w.observation[2],
+                                                halo_begin, nullptr, w.touching);
+  };
+  auto collect_halo = [&](std::size_t lo, std::size_t hi) {
+    for (const ThreadScratch& w : scratch_)
+      for (const HaloForce& h : w.halo)
+        if (h.j >= lo && h.j < hi) {
+          s.force[h.j] += h.force;
+          if constexpr (Law::frictional) s.torque[h.j] += h.torque;
+        }
+  };
+  auto drag = [&](std::size_t lo, std::size_t hi) {
+    if (settings_.drag > 0) {
+      const double c = settings_.drag * s.grain_mass;
+      for (std::size_t i = lo; i < hi; ++i) s.force[i] -= c * s.velocity[i];
+    }
+  };
+  if (threads == 1) {
+    if (observe)
+      work(0, 0, s.n_grains, std::true_type{});
+    else
+      work(0, 0, s.n_grains, std::false_type{});
+    drag(0, s.n_grains);
+    finish(0, std::size_t{0}, s.n_grains);
+  } else {
+#pragma omp parallel num_threads(threads)
+    {
+      const int t = omp_get_thread_num();
+      const std::size_t lo = grain_bound_[static_cast<std::size_t>(t)],
+                        hi = grain_bound_[static_cast<std::size_t>(t) + 1];
+      if (observe)
+        work(t, lo, hi, std::true_type{});
+      else
+        work(t, lo, hi, std::false_type{});
+#pragma omp barrier
+      collect_halo(lo, hi);
+      drag(lo, hi);
+      finish(t, lo, hi);
+    }
+  }
+}
+
+void Simulation::combine_thread_results(bool observe, std::vector<ContactRecord>* records) {
+  System& s = system_;
+  const int threads = settings_.threads;
+  Observation obs_gg, obs_gb, obs_gt;
+  Observation* combined[3] = {&obs_gg, &obs_gb, &obs_gt};
+  Vec3 bottom_force, top_force;
+  for (int t = 0; t < threads; ++t) {
+    const ThreadScratch& w = scratch_[static_cast<std::size_t>(t)];
+    bottom_force += w.partner_force[1];
+    top_force += w.partner_force[2];
+    for (int l = 0; l < 3; ++l) {
+      combined[l]->contacts += w.observation[l].contacts;
+      combined[l]->elastic_energy += w.observation[l].elastic_energy;
+      for (int a = 0; a < 9; ++a) combined[l]->virial[a] += w.observation[l].virial[a];
+    }
+  }
+  if (records)
+    for (int l = 0; l < 3; ++l) {
+      const std::size_t first = records->size();
+      for (int t = 0; t < threads; ++t) {
+        const auto& r = scratch_[static_cast<std::size_t>(t)].records[l];
+        records->insert(records->end(), r.begin(), r.end());
+      }
+      records_in_original_ids(*records, first, records->size(), s);
+    }
+
+  if (observe) {
+    observation_.contacts_grain_grain = obs_gg.contacts;
+    observation_.contacts_bottom = obs_gb.contacts;
+    observation_.contacts_top = obs_gt.contacts;
+    observation_.elastic_energy = obs_gg.elastic_energy + obs_gb.elastic_energy + obs_gt.elastic_energy;
+    for (int a = 0; a < 9; ++a) observation_.virial[a] = obs_gg.virial[a] + obs_gb.virial[a] + obs_gt.virial[a];
+    observation_.bottom_force = bottom_force;
+    observation_.top_force = top_force;
+  }
+  s.top.force = {top_force.x, top_force.y};
+}
+
+void Simulation::add_plate_forces(bool observe) {
+  System& s = system_;
+  // A free plate is dragged too during preparation, or it would ring (damped only
+  // through the grains' contacts) long after the grains have come to rest.
+  if (settings_.drag > 0 && settings_.top_plate_free && s.n_top > 0)
+    for (int a = 0; a < 2; ++a) s.top.force[a] -= settings_.drag * s.top.mass * s.top.motion.velocity[a];
+  std::array<double, 2> applied{0, 0};
+  if (settings_.applied_stress) applied = settings_.applied_stress(time_);
+  const double area = s.box[0] * s.box[1];
+  s.top.force[0] += applied[0] * area;
+  s.top.force[1] += applied[1] * area;
+  if (observe) observation_.applied_stress = applied;
+}
+
+namespace {
+
+// v += dt/2 F/m and, for frictional laws, w += dt/2 tau/I on grains [lo, hi).
+template <class Law>
+void kick_grains(System& s, double h, std::size_t lo, std::size_t hi) {
+  const double inv_m = 1.0 / s.grain_mass, inv_i = 1.0 / s.grain_inertia();
+  for (std::size_t i = lo; i < hi; ++i) s.velocity[i] += (h * inv_m) * s.force[i];
+  if constexpr (Law::frictional)
+    for (std::size_t i = lo; i < hi; ++i) s.angular_velocity[i] += (h * inv_i) * s.torque[i];
+}
+
+}  // namespace
+
+void Simulation::kick_plate() {
+  System& s = system_;
+  const double h = 0.5 * settings_.dt;
+  if (settings_.top_plate_free && s.n_top > 0)
+    for (int a = 0; a < 2; ++a) s.top.motion.velocity[a] += h * s.top.force[a] / s.top.mass;
+}
+
+void Simulation::drift_plate() {
+  if (settings_.top_plate_free && system_.n_top > 0) system_.move_top_plate(settings_.dt);
+}
+
+template <class Law>
+double Simulation::kick_and_drift_grains(StageProfile::Laps& laps) {
+  System& s = system_;
+  const double dt = settings_.dt, h = 0.5 * dt;
+  // The drift also measures how far the grains moved since the last build: the
+  // largest of exact per-thread maxima, independent of the thread count.
+  const Vec3* at_build = builder_.position_at_build().data();
+  if (static_cast<int>(displacement_.size()) != settings_.threads)
+    displacement_.assign(static_cast<std::size_t>(settings_.threads), 0.0);
+  for_each_thread([&](int t, std::size_t lo, std::size_t hi) {
+    kick_grains<Law>(s, h, lo, hi);
+    if (t == 0) laps.lap(Stage::kick);
+    double max2 = 0;
+    for (std::size_t i = lo; i < hi; ++i) {
+      s.position[i] += dt * s.velocity[i];
+      max2 = std::max(max2, norm2(s.position[i] - at_build[i]));
+    }
+    displacement_[static_cast<std::size_t>(t)] = max2;
+  });
+  double max_displacement2 = 0;
+  for (double d : displacement_) max_displacement2 = std::max(max_displacement2, d);
+  return max_displacement2;
+}
+
+void Simulation::update_neighbours(double max_displacement2) {
+  System& s = system_;
+  max_displacement2 = std::max(max_displacement2, norm2(s.top.drift_since_build));
+  if (builder_.needs_rebuild_for(s, max_displacement2)) {
+    builder_.build(s, lists_);
+    split_among_threads();
+  }
+}
+
+// Velocity Verlet. Each thread kicks and drifts the grains it owns, so that they stay
+// in its cache: the kick and the drift share one parallel region, and so do the pair
+// loop and the second half-kick (docs/architecture.md, "Threads and performance").
+// Stage times inside a region are thread 0's.
+template <class Law>
+void Simulation::step_with(const Law& law, bool observe, std::vector<ContactRecord>* records) {
+  StageProfile::Laps laps(profile_);
+  kick_plate();
+  const double max_displacement2 = kick_and_drift_grains<Law>(laps);  // laps kick
+  drift_plate();
+  laps.lap(Stage::drift);
+  update_neighbours(max_displacement2);
+  laps.lap(Stage::neighbours);
+  pair_forces_then(law, settings_.dt, observe, records, [&](int t, std::size_t lo, std::size_t hi) {
+    if (t == 0) laps.lap(Stage::pair_forces);
+    kick_grains<Law>(system_, 0.5 * settings_.dt, lo, hi);
+    if (t == 0) laps.lap(Stage::kick);
+  });
+  combine_thread_results(observe, records);
+  laps.lap(Stage::pair_forces);
+  add_plate_forces(observe);
+  laps.lap(Stage::plate);
+  kick_plate();
+  laps.lap(Stage::kick);
+  ++step_;
+  time_ = static_cast<double>(step_) * settings_.dt;
+}
+
+double Simulation::kinetic_energy() const {
+  double ke = 0;
+  const double inertia = system_.grain_inertia();
+  for (std::size_t i = 0; i < system_.n_grains; ++i)
+    ke += 0.5 * system_.grain_mass * norm2(system_.velocity[i]) + 0.5 * inertia * norm2(system_.angular_velocity[i]);
+  return ke;
+}
+
+}  // namespace jammap
