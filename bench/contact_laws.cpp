@@ -32,10 +32,7 @@ double seconds_for(const StateRecord& start, const ContactSpec& c, int steps) {
   SimulationSettings settings;
   settings.law = make_contact_law(c);
   settings.dt = 1e-4;
-  ProtocolSpec p;
-  p.kind = ProtocolKind::constant;
-  p.sigma = 0.5;
-  settings.applied_stress = make_stress_protocol(p);
+  settings.applied_stress = make_stress_protocol(ConstantStress{0.5});
   Simulation sim(System::from_record(start), settings);
   const auto t0 = std::chrono::steady_clock::now();
   for (int k = 0; k < steps; ++k) sim.step();

@@ -52,8 +52,7 @@ TEST(EarlyStop, StoppedRunIsThePrefixOfTheFullRun) {
   scene.contact.k_n = 2e4;
   scene.contact.gamma_n = 50 * std::sqrt(0.1);
   scene.contact.mu = 0.8;
-  scene.protocol.kind = ProtocolKind::constant;
-  scene.protocol.sigma = 0.5;
+  scene.protocol = ConstantStress{0.5};
   scene.stop.t_max = 25;
   const std::string packing = (dir / "packing.h5").string();
   prepare_command(scene, packing);

@@ -9,20 +9,18 @@ namespace jammap {
 namespace {
 
 TEST(Protocol, ConstantAndNone) {
-  ProtocolSpec p;
-  p.kind = ProtocolKind::constant;
-  p.sigma = 0.5;
+  const ProtocolSpec p = ConstantStress{0.5};
   EXPECT_EQ(applied_stress(p, 0), (std::array<double, 2>{0.5, 0}));
   EXPECT_EQ(applied_stress(p, 1e4), (std::array<double, 2>{0.5, 0}));
-  p.kind = ProtocolKind::none;
-  EXPECT_FALSE(make_stress_protocol(p));  // no stage at all
+  EXPECT_EQ(make_stress_protocol(p)(3), (std::array<double, 2>{0.5, 0}));
+  EXPECT_FALSE(make_stress_protocol(NoStress{}));  // no stage at all
 }
 
 TEST(Protocol, RampRisesLinearlyThenHolds) {
-  ProtocolSpec p;
-  p.kind = ProtocolKind::ramp;
-  p.sigma = 0.5;
-  p.rate = 0.1;
+  StressRamp ramp;
+  ramp.sigma = 0.5;
+  ramp.rate = 0.1;
+  const ProtocolSpec p = ramp;
   EXPECT_DOUBLE_EQ(applied_stress(p, 2)[0], 0.2);
   EXPECT_DOUBLE_EQ(applied_stress(p, 5)[0], 0.5);
   EXPECT_DOUBLE_EQ(applied_stress(p, 50)[0], 0.5);
@@ -30,10 +28,10 @@ TEST(Protocol, RampRisesLinearlyThenHolds) {
 }
 
 TEST(Protocol, CycleGoesUpToThePeakAndBackToZero) {
-  ProtocolSpec p;
-  p.kind = ProtocolKind::cycle;
-  p.sigma_max = 5e-3;
-  p.rate = 1e-4;
+  StressCycle cycle;
+  cycle.sigma_max = 5e-3;
+  cycle.rate = 1e-4;
+  const ProtocolSpec p = cycle;
   EXPECT_DOUBLE_EQ(applied_stress(p, 25)[0], 2.5e-3);
   EXPECT_DOUBLE_EQ(applied_stress(p, 50)[0], 5e-3);
   EXPECT_NEAR(applied_stress(p, 75)[0], 2.5e-3, 1e-18);
@@ -43,13 +41,13 @@ TEST(Protocol, CycleGoesUpToThePeakAndBackToZero) {
 }
 
 TEST(Protocol, RotateTurnsThePerturbationAtConstantMagnitude) {
-  ProtocolSpec p;
-  p.kind = ProtocolKind::rotate;
-  p.sigma = 1e-2;
-  p.delta_sigma = 1e-4;
-  p.t_hold = 10;
-  p.period = 100;
-  p.turns = 1;
+  RotatingStress rotate;
+  rotate.sigma = 1e-2;
+  rotate.delta_sigma = 1e-4;
+  rotate.t_hold = 10;
+  rotate.period = 100;
+  rotate.turns = 1;
+  const ProtocolSpec p = rotate;
   EXPECT_DOUBLE_EQ(applied_stress(p, 5)[0], 1e-2 + 1e-4);  // held at theta = 0
   EXPECT_DOUBLE_EQ(applied_stress(p, 5)[1], 0);
   const auto quarter = applied_stress(p, 35);  // theta = pi/2
@@ -66,14 +64,14 @@ TEST(Protocol, RotateTurnsThePerturbationAtConstantMagnitude) {
 }
 
 TEST(Protocol, RotateSettlesUnderSigmaThenRampsThePerturbationInSmoothly) {
-  ProtocolSpec p;
-  p.kind = ProtocolKind::rotate;
-  p.sigma = 1e-2;
-  p.delta_sigma = 1e-4;
-  p.t_settle = 20;
-  p.t_ramp = 10;
-  p.t_hold = 40;
-  p.period = 100;
+  RotatingStress rotate;
+  rotate.sigma = 1e-2;
+  rotate.delta_sigma = 1e-4;
+  rotate.t_settle = 20;
+  rotate.t_ramp = 10;
+  rotate.t_hold = 40;
+  rotate.period = 100;
+  const ProtocolSpec p = rotate;
   EXPECT_DOUBLE_EQ(applied_stress(p, 19.9)[0], 1e-2);  // sigma alone
   EXPECT_NEAR(applied_stress(p, 25)[0], 1e-2 + 0.5e-4, 1e-18);  // half way up the ramp
   // Zero slope at the start: quadratic, 2.5e-6 of delta_sigma after 1e-3 of the ramp (a linear

@@ -27,8 +27,19 @@ auto fields(const ContactSpec& c) {
 }
 auto fields(const PlateSpec& p) { return std::tie(p.enabled, p.spacing, p.roughness, p.top_mass); }
 auto fields(const PrepareSpec& p) { return std::tie(p.phi_initial, p.t_grow, p.drag, p.ke_tol, p.t_relax_max); }
-auto fields(const ProtocolSpec& p) {
-  return std::tie(p.kind, p.sigma, p.sigma_max, p.rate, p.delta_sigma, p.t_settle, p.t_ramp, p.t_hold, p.period, p.turns);
+auto fields(const NoStress&) { return std::tuple<>(); }
+auto fields(const ConstantStress& p) { return std::tie(p.sigma); }
+auto fields(const StressRamp& p) { return std::tie(p.sigma, p.rate); }
+auto fields(const StressCycle& p) { return std::tie(p.sigma_max, p.rate); }
+auto fields(const RotatingStress& p) {
+  return std::tie(p.sigma, p.delta_sigma, p.t_settle, p.t_ramp, p.t_hold, p.period, p.turns);
+}
+
+void expect_same_protocol(const Scene& a, const Scene& b) {
+  ASSERT_EQ(a.protocol.index(), b.protocol.index());
+  std::visit([&](const auto& pa) { EXPECT_EQ(fields(pa), fields(std::get<std::decay_t<decltype(pa)>>(b.protocol))); },
+             a.protocol);
+  EXPECT_EQ(a.unused_protocol_numbers, b.unused_protocol_numbers);
 }
 auto fields(const IntegrationSpec& i) { return std::tie(i.dt, i.dt_over_tc, i.skin); }
 auto fields(const StopSpec& s) { return std::tie(s.t_max, s.early, s.rule, s.jam_displacement, s.jam_velocity, s.jam_duration); }
@@ -45,7 +56,7 @@ void expect_same(const Scene& a, const Scene& b) {
   EXPECT_EQ(fields(a.contact), fields(b.contact));
   EXPECT_EQ(fields(a.plates), fields(b.plates));
   EXPECT_EQ(fields(a.prepare), fields(b.prepare));
-  EXPECT_EQ(fields(a.protocol), fields(b.protocol));
+  expect_same_protocol(a, b);
   EXPECT_EQ(fields(a.integration), fields(b.integration));
   EXPECT_EQ(fields(a.stop), fields(b.stop));
   EXPECT_EQ(fields(a.output), fields(b.output));
@@ -111,7 +122,8 @@ Scene unusual_scene() {
   s.contact = {1.5e5, 0.3, 12.5, 3.25, 0.45, CoulombCap::elastic, SpringRotation::project_rescale};
   s.plates = {false, 0.95, 0.35, 200};
   s.prepare = {0.15, 12, 2.5, 1e-10, 75};
-  s.protocol = {ProtocolKind::rotate, 0.01, 0.02, 0.03, 1e-4, 0.5, 1.25, 2.5, 100, 1.5};
+  s.protocol = RotatingStress{0.01, 1e-4, 0.5, 1.25, 2.5, 100, 1.5};
+  s.unused_protocol_numbers = {{"sigma_max", 0.02}, {"rate", 0.03}};  // echoed, not used
   s.integration = {5e-5, 0.015, 0.3};
   s.stop = {40, true, StopRule::velocity, 0.02, 2e-5, 7};
   s.output = {0.05, 1.5, 20};
@@ -265,7 +277,7 @@ TEST(SceneJson, EnumsFromStrings) {
       {{"contact", {{"cap", "elastic"}, {"rotation", "project_rescale"}}}, {"protocol", {{"type", "none"}}}});
   EXPECT_EQ(s.contact.cap, CoulombCap::elastic);
   EXPECT_EQ(s.contact.rotation, SpringRotation::project_rescale);
-  EXPECT_EQ(s.protocol.kind, ProtocolKind::none);
+  EXPECT_TRUE(std::holds_alternative<NoStress>(s.protocol));
 }
 
 TEST(SceneJsonErrors, BadEnumString) {
@@ -353,9 +365,23 @@ TEST(SceneJsonErrors, RampNeedsPositiveStress) {
 
 TEST(SceneJson, ProtocolIgnoresNumbersItDoesNotUse) {
   const json j = {{"protocol", {{"type", "constant"}, {"sigma", 0.1}, {"rate", -5}}}};
-  EXPECT_EQ(scene_from_json(j).protocol.rate, -5);
+  const Scene s = scene_from_json(j);
+  EXPECT_EQ(std::get<ConstantStress>(s.protocol).sigma, 0.1);
+  // Not the constant protocol's: unchecked, unused, but echoed by the effective scene.
+  EXPECT_EQ(scene_to_json(s)["protocol"]["rate"], -5);
   const json complete = {{"protocol", {{"type", "rotate"}, {"sigma", 0.01}, {"delta_sigma", 1e-4}, {"period", 50}}}};
-  EXPECT_EQ(scene_from_json(complete).protocol.period, 50);
+  EXPECT_EQ(std::get<RotatingStress>(scene_from_json(complete).protocol).period, 50);
+}
+
+// Every protocol number is in every effective scene (run files have always listed
+// them all; jamana reads protocol.sigma of any run), at its default where the scene's
+// protocol has no such number.
+TEST(SceneJson, EffectiveSceneListsEveryProtocolNumber) {
+  const json cycle = scene_to_json(scene_from_json({{"protocol", {{"type", "cycle"}, {"sigma_max", 1}, {"rate", 2}}}}));
+  const json expected = {{"type", "cycle"}, {"sigma", 0.5}, {"sigma_max", 1.0}, {"rate", 2.0},
+                         {"delta_sigma", 0.0}, {"t_settle", 0.0}, {"t_ramp", 0.0}, {"t_hold", 0.0},
+                         {"period", 0.0}, {"turns", 1.0}};
+  EXPECT_EQ(cycle["protocol"], expected);
 }
 
 // ---- Time step --------------------------------------------------------------------
@@ -474,7 +500,7 @@ TEST(SceneExamples, CollisionExample) {
   ASSERT_EQ(s.system.particles.size(), 2u);
   EXPECT_FALSE(s.plates.enabled);
   EXPECT_EQ(s.contact.mu, 0);
-  EXPECT_EQ(s.protocol.kind, ProtocolKind::none);
+  EXPECT_TRUE(std::holds_alternative<NoStress>(s.protocol));
   const auto& a = s.system.particles[0];
   const auto& b = s.system.particles[1];
   EXPECT_DOUBLE_EQ(a.velocity[0] - b.velocity[0], 1.0);  // head-on at relative speed 1
@@ -487,8 +513,7 @@ TEST(SceneExamples, ShearExample) {
   EXPECT_EQ(s.system.box, (std::array<double, 3>{16, 16, 8}));
   EXPECT_EQ(s.system.phi, 0.62);
   EXPECT_TRUE(s.plates.enabled);
-  EXPECT_EQ(s.protocol.kind, ProtocolKind::constant);
-  EXPECT_EQ(s.protocol.sigma, 0.5);
+  EXPECT_EQ(std::get<ConstantStress>(s.protocol).sigma, 0.5);
   EXPECT_NEAR(s.stop.t_max / s.integration.dt, 5000, 1e-9);
 }
 #endif

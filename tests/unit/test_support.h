@@ -66,10 +66,7 @@ inline StateRecord quick_packing(Triple box, double phi) {
 // Settings for a constant shear stress sigma on the top plate.
 inline SimulationSettings shear_settings(const ContactSpec& c, double sigma, double dt = 1e-4, double drag = 0) {
   SimulationSettings s = settings_for(c, dt);
-  ProtocolSpec p;
-  p.kind = ProtocolKind::constant;
-  p.sigma = sigma;
-  s.applied_stress = make_stress_protocol(p);
+  s.applied_stress = make_stress_protocol(ConstantStress{sigma});
   s.drag = drag;
   return s;
 }

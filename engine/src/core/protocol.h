@@ -9,6 +9,7 @@
 namespace jammap {
 
 // (sigma_zx, sigma_zy) at time t since the start of the run:
+//   none:     (0, 0)
 //   constant: (sigma, 0)
 //   ramp:     (min(sigma, rate t), 0)
 //   cycle:    0 -> sigma_max at `rate`, back to 0 at the same rate, then 0
@@ -20,7 +21,8 @@ std::array<double, 2> applied_stress(const ProtocolSpec& p, double t);
 // Simulated time the protocol needs to finish (0 for constant/none).
 double protocol_duration(const ProtocolSpec& p);
 
-// Empty function for ProtocolKind::none, so the plate stage does no work at all.
+// sigma(t) of the chosen protocol; empty for NoStress, so the plate stage does no
+// work at all.
 std::function<std::array<double, 2>(double)> make_stress_protocol(const ProtocolSpec& p);
 
 }  // namespace jammap

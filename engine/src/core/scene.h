@@ -7,8 +7,10 @@
 
 #include <array>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 namespace jammap {
@@ -73,20 +75,30 @@ struct PrepareSpec {
   double t_relax_max = 50;   // give up relaxing after this time, tau (recorded)
 };
 
-enum class ProtocolKind { none, constant, ramp, cycle, rotate };
-
-struct ProtocolSpec {
-  ProtocolKind kind = ProtocolKind::constant;
-  double sigma = 0.5;      // shear stress sigma_zx, m/(D tau^2)
-  double sigma_max = 0;    // cycle: peak stress
-  double rate = 0;         // ramp/cycle: d sigma / dt, m/(D tau^3)
-  double delta_sigma = 0;  // rotate: perturbation amplitude
-  double t_settle = 0;     // rotate: time under sigma alone before delta_sigma, tau
-  double t_ramp = 0;       // rotate: delta_sigma rises smoothly over this time (0 = a step), tau
-  double t_hold = 0;       // rotate: time (from t = 0) at which theta starts turning, tau
-  double period = 0;       // rotate: time for one turn of theta, tau
-  double turns = 1;        // rotate: number of turns
+// The applied-stress protocols, one struct each with only the numbers it uses
+// (sigma(t) in protocol.h; JSON names, defaults and ranges in io/scene_json.cpp).
+struct NoStress {};  // "none": no plate stress, no plate stage work at all
+struct ConstantStress {  // "constant": (sigma, 0)
+  double sigma = 0.5;    // shear stress sigma_zx, m/(D tau^2)
 };
+struct StressRamp {  // "ramp": (min(sigma, rate t), 0)
+  double sigma = 0.5;
+  double rate = 0;  // d sigma / dt, m/(D tau^3)
+};
+struct StressCycle {  // "cycle": 0 -> sigma_max at `rate`, back to 0 at the same rate
+  double sigma_max = 0;
+  double rate = 0;
+};
+struct RotatingStress {  // "rotate": sigma x + delta_sigma (cos theta, sin theta)
+  double sigma = 0.5;
+  double delta_sigma = 0;  // perturbation amplitude
+  double t_settle = 0;     // time under sigma alone before delta_sigma, tau
+  double t_ramp = 0;       // delta_sigma rises smoothly over this time (0 = a step), tau
+  double t_hold = 0;       // time (from t = 0) at which theta starts turning, tau
+  double period = 0;       // time for one turn of theta, tau
+  double turns = 1;        // number of turns
+};
+using ProtocolSpec = std::variant<NoStress, ConstantStress, StressRamp, StressCycle, RotatingStress>;
 
 struct IntegrationSpec {
   // Time step, tau. If dt_over_tc > 0 it wins: dt = dt_over_tc * t_c.
@@ -122,7 +134,11 @@ struct Scene {
   ContactSpec contact;
   PlateSpec plates;
   PrepareSpec prepare;
-  ProtocolSpec protocol;
+  ProtocolSpec protocol = ConstantStress{};
+  // Protocol numbers the scene gave that its protocol does not use (a protocol ignores
+  // the numbers it does not list): no physics reads them; the effective scene echoes
+  // them, as it lists every protocol number.
+  std::map<std::string, double> unused_protocol_numbers;
   IntegrationSpec integration;
   StopSpec stop;
   OutputSpec output;

@@ -9,6 +9,7 @@
 #include "scene_json.h"
 
 #include <array>
+#include <bit>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -16,10 +17,13 @@
 #include <fstream>
 #include <initializer_list>
 #include <limits>
+#include <optional>
 #include <set>
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <variant>
 #include <vector>
 
 #include "contact_numbers.h"
@@ -236,13 +240,21 @@ constexpr std::array<EnumName<SpringRotation>, 2> kRotationNames{{
     {"project", SpringRotation::project},
     {"project_rescale", SpringRotation::project_rescale},
 }};
-constexpr std::array<EnumName<ProtocolKind>, 5> kProtocolNames{{
-    {"none", ProtocolKind::none},
-    {"constant", ProtocolKind::constant},
-    {"ramp", ProtocolKind::ramp},
-    {"cycle", ProtocolKind::cycle},
-    {"rotate", ProtocolKind::rotate},
+// protocol.type: the JSON name of each alternative of ProtocolSpec, by its index.
+constexpr std::array<EnumName<std::size_t>, std::variant_size_v<ProtocolSpec>> kProtocolNames{{
+    {"none", ProtocolSpec(NoStress{}).index()},
+    {"constant", ProtocolSpec(ConstantStress{}).index()},
+    {"ramp", ProtocolSpec(StressRamp{}).index()},
+    {"cycle", ProtocolSpec(StressCycle{}).index()},
+    {"rotate", ProtocolSpec(RotatingStress{}).index()},
 }};
+// A protocol added to ProtocolSpec without a name here would read as "" of index 0.
+constexpr bool names_every_protocol() {
+  for (std::size_t i = 0; i < kProtocolNames.size(); ++i)
+    if (kProtocolNames[i].value != i || kProtocolNames[i].name.empty()) return false;
+  return true;
+}
+static_assert(names_every_protocol(), "kProtocolNames: one name per ProtocolSpec alternative, in its order");
 constexpr std::array<EnumName<StopRule>, 2> kStopRuleNames{{
     {"displacement", StopRule::displacement},
     {"velocity", StopRule::velocity},
@@ -304,14 +316,6 @@ constexpr NumberField<PrepareSpec> kPrepareNumbers[] = {
     {"ke_tol", &PrepareSpec::ke_tol, kPositive},
     {"t_relax_max", &PrepareSpec::t_relax_max, kNonNegative},
 };
-// Protocol numbers are constrained only by the protocol that uses them (below).
-constexpr NumberField<ProtocolSpec> kProtocolNumbers[] = {
-    {"sigma", &ProtocolSpec::sigma, kAnyNumber},   {"sigma_max", &ProtocolSpec::sigma_max, kAnyNumber},
-    {"rate", &ProtocolSpec::rate, kAnyNumber},     {"delta_sigma", &ProtocolSpec::delta_sigma, kAnyNumber},
-    {"t_settle", &ProtocolSpec::t_settle, kAnyNumber}, {"t_ramp", &ProtocolSpec::t_ramp, kAnyNumber},
-    {"t_hold", &ProtocolSpec::t_hold, kAnyNumber}, {"period", &ProtocolSpec::period, kAnyNumber},
-    {"turns", &ProtocolSpec::turns, kAnyNumber},
-};
 constexpr NumberField<IntegrationSpec> kIntegrationNumbers[] = {
     {"dt", &IntegrationSpec::dt, kPositive},
     {"dt_over_tc", &IntegrationSpec::dt_over_tc, kNonNegative},
@@ -329,40 +333,67 @@ constexpr NumberField<OutputSpec> kOutputNumbers[] = {
     {"checkpoint_interval", &OutputSpec::checkpoint_interval, kNonNegative},
 };
 
-// What each protocol needs; a protocol ignores the numbers it does not list.
-constexpr NumberField<ProtocolSpec> kConstantNeeds[] = {
-    {"sigma", &ProtocolSpec::sigma, kNonNegative},
+// Each protocol's numbers, with the range its protocol needs (checked in this
+// order). A protocol ignores the numbers it does not list.
+constexpr NumberField<ConstantStress> kConstantNumbers[] = {
+    {"sigma", &ConstantStress::sigma, kNonNegative},
 };
-constexpr NumberField<ProtocolSpec> kRampNeeds[] = {
-    {"sigma", &ProtocolSpec::sigma, kPositive},
-    {"rate", &ProtocolSpec::rate, kPositive},
+constexpr NumberField<StressRamp> kRampNumbers[] = {
+    {"sigma", &StressRamp::sigma, kPositive},
+    {"rate", &StressRamp::rate, kPositive},
 };
-constexpr NumberField<ProtocolSpec> kCycleNeeds[] = {
-    {"sigma_max", &ProtocolSpec::sigma_max, kPositive},
-    {"rate", &ProtocolSpec::rate, kPositive},
+constexpr NumberField<StressCycle> kCycleNumbers[] = {
+    {"sigma_max", &StressCycle::sigma_max, kPositive},
+    {"rate", &StressCycle::rate, kPositive},
 };
-constexpr NumberField<ProtocolSpec> kRotateNeeds[] = {
-    {"sigma", &ProtocolSpec::sigma, kNonNegative}, {"delta_sigma", &ProtocolSpec::delta_sigma, kPositive},
-    {"period", &ProtocolSpec::period, kPositive},  {"t_hold", &ProtocolSpec::t_hold, kNonNegative},
-    {"turns", &ProtocolSpec::turns, kPositive},    {"t_settle", &ProtocolSpec::t_settle, kNonNegative},
-    {"t_ramp", &ProtocolSpec::t_ramp, kNonNegative},
+constexpr NumberField<RotatingStress> kRotateNumbers[] = {
+    {"sigma", &RotatingStress::sigma, kNonNegative}, {"delta_sigma", &RotatingStress::delta_sigma, kPositive},
+    {"period", &RotatingStress::period, kPositive},  {"t_hold", &RotatingStress::t_hold, kNonNegative},
+    {"turns", &RotatingStress::turns, kPositive},    {"t_settle", &RotatingStress::t_settle, kNonNegative},
+    {"t_ramp", &RotatingStress::t_ramp, kNonNegative},
 };
 
-NumberTable<ProtocolSpec> protocol_needs(ProtocolKind kind) {
-  switch (kind) {
-    case ProtocolKind::none:
-      return {};
-    case ProtocolKind::constant:
-      return kConstantNeeds;
-    case ProtocolKind::ramp:
-      return kRampNeeds;
-    case ProtocolKind::cycle:
-      return kCycleNeeds;
-    case ProtocolKind::rotate:
-      return kRotateNeeds;
-  }
-  return {};
+NumberTable<NoStress> protocol_numbers(const NoStress&) { return {}; }
+NumberTable<ConstantStress> protocol_numbers(const ConstantStress&) { return kConstantNumbers; }
+NumberTable<StressRamp> protocol_numbers(const StressRamp&) { return kRampNumbers; }
+NumberTable<StressCycle> protocol_numbers(const StressCycle&) { return kCycleNumbers; }
+NumberTable<RotatingStress> protocol_numbers(const RotatingStress&) { return kRotateNumbers; }
+
+// Every protocol number any protocol has, in the order the reader asks for them (and
+// an unknown-key message lists them); the effective scene lists them all.
+constexpr std::string_view kProtocolNumberKeys[] = {"sigma",    "sigma_max", "rate",   "delta_sigma", "t_settle",
+                                                    "t_ramp",   "t_hold",    "period", "turns"};
+
+template <class Spec>
+const NumberField<Spec>* field_named(NumberTable<Spec> fields, std::string_view key) {
+  for (const auto& f : fields)
+    if (f.key == key) return &f;
+  return nullptr;
 }
+
+// The default-constructed protocol of alternative `index`.
+template <std::size_t... I>
+ProtocolSpec protocol_with_index(std::size_t index, std::index_sequence<I...>) {
+  ProtocolSpec p;
+  ((index == I ? void(p = std::variant_alternative_t<I, ProtocolSpec>{}) : void()), ...);
+  return p;
+}
+
+// A number the chosen protocol does not use: its default in the first protocol that
+// has it (the effective scene lists it with this value unless the scene gave another).
+template <std::size_t... I>
+double default_protocol_number(std::string_view key, std::index_sequence<I...>) {
+  std::optional<double> value;
+  auto look_in = [&](const auto& protocol) {
+    if (const auto* f = field_named(protocol_numbers(protocol), key); f && !value) value = protocol.*(f->member);
+  };
+  (look_in(std::variant_alternative_t<I, ProtocolSpec>{}), ...);
+  return value.value_or(0);
+}
+
+constexpr auto kProtocolIndices = std::make_index_sequence<std::variant_size_v<ProtocolSpec>>{};
+
+bool same_bits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
 
 template <class Spec>
 void read_numbers(ObjectReader& reader, Spec& spec, NumberTable<Spec> fields) {
@@ -513,12 +544,28 @@ void read_prepare(const json& j, Scene& s, Provenance& provenance) {
   reader.finish();
 }
 
+// The type first, then every protocol number: the chosen protocol's go into its
+// struct; the others are only type-checked, and kept for the effective scene when
+// they differ from their defaults.
 void read_protocol(const json& j, Scene& s, Provenance& provenance) {
   ObjectReader reader(j, "protocol", &provenance);
   if (const json* v = reader.find("type")) {
-    s.protocol.kind = read_choice(*v, reader.path_of("type"), kProtocolNames);
+    s.protocol = protocol_with_index(read_choice(*v, reader.path_of("type"), kProtocolNames), kProtocolIndices);
   }
-  read_numbers<ProtocolSpec>(reader, s.protocol, kProtocolNumbers);
+  std::visit(
+      [&](auto& protocol) {
+        for (std::string_view key : kProtocolNumberKeys) {
+          const json* v = reader.find(key);
+          if (!v) continue;
+          const double x = read_number(*v, reader.path_of(key), kAnyNumber);
+          if (const auto* f = field_named(protocol_numbers(protocol), key)) {
+            protocol.*(f->member) = x;
+          } else if (!same_bits(x, default_protocol_number(key, kProtocolIndices))) {
+            s.unused_protocol_numbers[std::string(key)] = x;
+          }
+        }
+      },
+      s.protocol);
   reader.finish();
 }
 
@@ -612,13 +659,15 @@ void check_prepare(const Scene& s, const Provenance& provenance) {
 }
 
 void check_protocol(const Scene& s, const Provenance& provenance) {
-  const std::string why = " for protocol.type \"" + name_of(s.protocol.kind, kProtocolNames) + "\"";
-  check_numbers<ProtocolSpec>(s.protocol, "protocol", protocol_needs(s.protocol.kind), provenance, why);
-  if (s.protocol.kind == ProtocolKind::rotate && !(s.protocol.t_hold >= s.protocol.t_settle + s.protocol.t_ramp)) {
+  const std::string why = " for protocol.type \"" + name_of(s.protocol.index(), kProtocolNames) + "\"";
+  std::visit([&](const auto& protocol) { check_numbers(protocol, "protocol", protocol_numbers(protocol), provenance, why); },
+             s.protocol);
+  const auto* rotate = std::get_if<RotatingStress>(&s.protocol);
+  if (rotate && !(rotate->t_hold >= rotate->t_settle + rotate->t_ramp)) {
     const std::string path = "protocol.t_hold";
     fail(path, "a number >= protocol.t_settle + protocol.t_ramp = " +
-                   format_number(s.protocol.t_settle + s.protocol.t_ramp) + " (theta turns once delta_sigma is on)",
-         format_number(s.protocol.t_hold) + provenance.note(path));
+                   format_number(rotate->t_settle + rotate->t_ramp) + " (theta turns once delta_sigma is on)",
+         format_number(rotate->t_hold) + provenance.note(path));
   }
 }
 
@@ -695,9 +744,24 @@ json plates_json(const PlateSpec& p) {
   return out;
 }
 
-json protocol_json(const ProtocolSpec& p) {
-  json out = {{"type", name_of(p.kind, kProtocolNames)}};
-  write_numbers<ProtocolSpec>(out, p, kProtocolNumbers);
+// The type and every protocol number: the chosen protocol's, then those the scene
+// gave for others, then defaults.
+json protocol_json(const Scene& s) {
+  json out = {{"type", name_of(s.protocol.index(), kProtocolNames)}};
+  for (std::string_view key : kProtocolNumberKeys) {
+    std::visit(
+        [&](const auto& protocol) {
+          const std::string name(key);
+          if (const auto* f = field_named(protocol_numbers(protocol), key)) {
+            out[name] = protocol.*(f->member);
+          } else if (const auto given = s.unused_protocol_numbers.find(name); given != s.unused_protocol_numbers.end()) {
+            out[name] = given->second;
+          } else {
+            out[name] = default_protocol_number(key, kProtocolIndices);
+          }
+        },
+        s.protocol);
+  }
   return out;
 }
 
@@ -756,7 +820,7 @@ json scene_to_json(const Scene& s) {
   out["contact"] = contact_json(s.contact);
   out["plates"] = plates_json(s.plates);
   out["prepare"] = numbers_json<PrepareSpec>(s.prepare, kPrepareNumbers);
-  out["protocol"] = protocol_json(s.protocol);
+  out["protocol"] = protocol_json(s);
   out["integration"] = numbers_json<IntegrationSpec>(s.integration, kIntegrationNumbers);
   out["stop"] = stop_json(s.stop);
   out["output"] = numbers_json<OutputSpec>(s.output, kOutputNumbers);
