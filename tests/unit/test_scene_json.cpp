@@ -5,11 +5,13 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <string>
 #include <string_view>
 #include <tuple>
+#include <type_traits>
 
 #include "scene_json.h"
 
@@ -27,18 +29,19 @@ auto fields(const ContactSpec& c) {
 }
 auto fields(const PlateSpec& p) { return std::tie(p.enabled, p.spacing, p.roughness, p.top_mass); }
 auto fields(const PrepareSpec& p) { return std::tie(p.phi_initial, p.t_grow, p.drag, p.ke_tol, p.t_relax_max); }
-auto fields(const NoStress&) { return std::tuple<>(); }
-auto fields(const ConstantStress& p) { return std::tie(p.sigma); }
-auto fields(const StressRamp& p) { return std::tie(p.sigma, p.rate); }
-auto fields(const StressCycle& p) { return std::tie(p.sigma_max, p.rate); }
-auto fields(const RotatingStress& p) {
-  return std::tie(p.sigma, p.delta_sigma, p.t_settle, p.t_ramp, p.t_hold, p.period, p.turns);
-}
-
+// Protocol structs are plain aggregates of doubles: equal bytes are a bitwise round
+// trip, whatever the protocol (no per-protocol list to keep in step here).
 void expect_same_protocol(const Scene& a, const Scene& b) {
   ASSERT_EQ(a.protocol.index(), b.protocol.index());
-  std::visit([&](const auto& pa) { EXPECT_EQ(fields(pa), fields(std::get<std::decay_t<decltype(pa)>>(b.protocol))); },
-             a.protocol);
+  std::visit(
+      [&](const auto& pa) {
+        using P = std::decay_t<decltype(pa)>;
+        if constexpr (!std::is_empty_v<P>) {  // NoStress: nothing to compare
+          static_assert(std::is_trivially_copyable_v<P> && sizeof(P) % sizeof(double) == 0, "doubles only");
+          EXPECT_EQ(std::memcmp(&pa, &std::get<P>(b.protocol), sizeof(P)), 0) << "protocol " << a.protocol.index();
+        }
+      },
+      a.protocol);
   EXPECT_EQ(a.unused_protocol_numbers, b.unused_protocol_numbers);
 }
 auto fields(const IntegrationSpec& i) { return std::tie(i.dt, i.dt_over_tc, i.skin); }
