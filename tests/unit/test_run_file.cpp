@@ -76,7 +76,6 @@ SeriesRow make_row(int k) {
   r.kinetic_energy = irregular(k, 11);
   r.elastic_energy = irregular(k, 12);
   r.mean_contact_number = irregular(k, 13);
-  r.rotational_energy = irregular(k, 15);
   for (int i = 0; i < 9; ++i) r.stress[i] = irregular(9 * k + i, 14);
   return r;
 }
@@ -353,18 +352,6 @@ TEST_F(RunFileTest, SeriesSpansSeveralChunks) {
   ASSERT_EQ(steps.size(), static_cast<std::size_t>(kRows));
   EXPECT_EQ(steps[kRows - 1], make_row(kRows - 1).step);
   EXPECT_EQ(steps, read_dataset<std::int64_t>(file, "/observables/kinetic_energy/step", H5T_NATIVE_INT64));
-}
-
-TEST_F(RunFileTest, RotationalEnergyRoundTrips) {
-  const std::string file = path("rotational.h5");
-  {
-    RunFileWriter writer(file, "run");
-    for (int k = 0; k < 3; ++k) writer.append_series(make_row(k));
-    writer.commit();
-  }
-  const std::vector<SeriesRow> rows = RunFileReader(file).series();
-  ASSERT_EQ(rows.size(), 3u);
-  for (int k = 0; k < 3; ++k) EXPECT_TRUE(same_bits(rows[k].rotational_energy, make_row(k).rotational_energy)) << k;
 }
 
 TEST_F(RunFileTest, FileWithoutPlatesReadsWithoutPlates) {

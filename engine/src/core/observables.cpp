@@ -19,8 +19,6 @@ SeriesRow series_row(const Simulation& sim) {
   row.top_wall_stress = {o.top_force.x / area, o.top_force.y / area};
   row.bottom_wall_stress = {o.bottom_force.x / area, o.bottom_force.y / area};
   row.kinetic_energy = sim.kinetic_energy();
-  for (std::size_t i = 0; i < s.n_grains; ++i)
-    row.rotational_energy += 0.5 * s.grain_inertia() * norm2(s.angular_velocity[i]);
   row.elastic_energy = o.elastic_energy;
   row.mean_contact_number = s.n_grains
                                 ? static_cast<double>(2 * o.contacts_grain_grain + o.contacts_bottom + o.contacts_top) /

@@ -20,7 +20,6 @@ struct SeriesRow {
   std::array<double, 2> top_wall_stress{0, 0};     // grain force on the top plate / (l_x l_y)
   std::array<double, 2> bottom_wall_stress{0, 0};  // grain force on the bottom plate / (l_x l_y)
   double kinetic_energy = 0;                       // translational + rotational, grains only
-  double rotational_energy = 0;                    // rotational part of kinetic_energy
   double elastic_energy = 0;                       // normal + tangential springs
   double mean_contact_number = 0;                  // contacts per grain (grain-grain counted twice, plates once)
   std::array<double, 9> stress{};                  // grain stress tensor (virial + kinetic), row-major

@@ -69,7 +69,6 @@ inline const std::vector<SeriesField>& series_fields() {
       {"top_wall_stress", {2}, [](const SeriesRow& r) { return r.top_wall_stress.data(); }},
       {"bottom_wall_stress", {2}, [](const SeriesRow& r) { return r.bottom_wall_stress.data(); }},
       {"kinetic_energy", {}, [](const SeriesRow& r) { return &r.kinetic_energy; }},
-      {"rotational_energy", {}, [](const SeriesRow& r) { return &r.rotational_energy; }},
       {"elastic_energy", {}, [](const SeriesRow& r) { return &r.elastic_energy; }},
       {"mean_contact_number", {}, [](const SeriesRow& r) { return &r.mean_contact_number; }},
       {"stress", {3, 3}, [](const SeriesRow& r) { return r.stress.data(); }},
