@@ -84,17 +84,5 @@ TEST(Protocol, RotateSettlesUnderSigmaThenRampsThePerturbationInSmoothly) {
   EXPECT_DOUBLE_EQ(protocol_duration(p), 140);
 }
 
-TEST(Protocol, SineOscillatesAboutSigma) {
-  SineStress sine;
-  sine.sigma = 0.1;
-  sine.delta_sigma = 0.01;
-  sine.period = 4;
-  const ProtocolSpec p = sine;
-  EXPECT_DOUBLE_EQ(applied_stress(p, 1)[0], 0.11);
-  EXPECT_NEAR(applied_stress(p, 2)[0], 0.1, 1e-15);
-  EXPECT_DOUBLE_EQ(applied_stress(p, 3)[0], 0.09);
-  EXPECT_EQ(protocol_duration(p), 0);
-}
-
 }  // namespace
 }  // namespace jammap

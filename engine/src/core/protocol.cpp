@@ -35,12 +35,7 @@ std::array<double, 2> stress(const RotatingStress& p, double t) {
   return {p.sigma + d * std::cos(theta), d * std::sin(theta)};
 }
 
-std::array<double, 2> stress(const SineStress& p, double t) {
-  return {p.sigma + p.delta_sigma * std::sin(2 * M_PI * t / p.period), 0};
-}
-
 double duration(const NoStress&) { return 0; }
-double duration(const SineStress&) { return 0; }
 double duration(const ConstantStress&) { return 0; }
 double duration(const StressRamp& p) { return p.sigma / p.rate; }
 double duration(const StressCycle& p) { return 2 * p.sigma_max / p.rate; }

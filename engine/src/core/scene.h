@@ -98,12 +98,7 @@ struct RotatingStress {  // "rotate": sigma x + delta_sigma (cos theta, sin thet
   double period = 0;       // time for one turn of theta, tau
   double turns = 1;        // number of turns
 };
-struct SineStress {  // "sine": (sigma + delta_sigma sin(2 pi t / period), 0)
-  double sigma = 0.5;
-  double delta_sigma = 0;
-  double period = 0;
-};
-using ProtocolSpec = std::variant<NoStress, ConstantStress, StressRamp, StressCycle, RotatingStress, SineStress>;
+using ProtocolSpec = std::variant<NoStress, ConstantStress, StressRamp, StressCycle, RotatingStress>;
 
 struct IntegrationSpec {
   // Time step, tau. If dt_over_tc > 0 it wins: dt = dt_over_tc * t_c.

@@ -247,7 +247,6 @@ constexpr std::array<EnumName<std::size_t>, std::variant_size_v<ProtocolSpec>> k
     {"ramp", ProtocolSpec(StressRamp{}).index()},
     {"cycle", ProtocolSpec(StressCycle{}).index()},
     {"rotate", ProtocolSpec(RotatingStress{}).index()},
-    {"sine", ProtocolSpec(SineStress{}).index()},
 }};
 // A protocol added to ProtocolSpec without a name here would read as "" of index 0.
 constexpr bool names_every_protocol() {
@@ -354,14 +353,7 @@ constexpr NumberField<RotatingStress> kRotateNumbers[] = {
     {"t_ramp", &RotatingStress::t_ramp, kNonNegative},
 };
 
-constexpr NumberField<SineStress> kSineNumbers[] = {
-    {"sigma", &SineStress::sigma, kNonNegative},
-    {"delta_sigma", &SineStress::delta_sigma, kNonNegative},
-    {"period", &SineStress::period, kPositive},
-};
-
 NumberTable<NoStress> protocol_numbers(const NoStress&) { return {}; }
-NumberTable<SineStress> protocol_numbers(const SineStress&) { return kSineNumbers; }
 NumberTable<ConstantStress> protocol_numbers(const ConstantStress&) { return kConstantNumbers; }
 NumberTable<StressRamp> protocol_numbers(const StressRamp&) { return kRampNumbers; }
 NumberTable<StressCycle> protocol_numbers(const StressCycle&) { return kCycleNumbers; }
