@@ -13,7 +13,7 @@ file(GLOB JAMMAP_ANALYSIS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/
 list(REMOVE_ITEM JAMMAP_ANALYSIS_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/main.cpp)
 add_library(jammap_analysis STATIC ${JAMMAP_ANALYSIS_SOURCES})
 target_include_directories(jammap_analysis PUBLIC src)
-target_link_libraries(jammap_analysis PUBLIC jammap_engine GSL::gsl spectra)
+target_link_libraries(jammap_analysis PUBLIC jammap_io GSL::gsl spectra)
 
 add_executable(jamana src/main.cpp)
 target_link_libraries(jamana PRIVATE jammap_analysis)

@@ -32,10 +32,7 @@ double seconds_for(const StateRecord& start, const ContactSpec& c, int steps) {
   SimulationSettings settings;
   settings.law = make_contact_law(c);
   settings.dt = 1e-4;
-  ProtocolSpec p;
-  p.kind = ProtocolKind::constant;
-  p.sigma = 0.5;
-  settings.applied_stress = make_stress_protocol(p);
+  settings.applied_stress = make_stress_protocol(ConstantStress{0.5});
   Simulation sim(System::from_record(start), settings);
   const auto t0 = std::chrono::steady_clock::now();
   for (int k = 0; k < steps; ++k) sim.step();
@@ -85,7 +82,7 @@ int main(int argc, char** argv) {
               prepared.state.position.size(),
               prepared.state.bottom_plate.size() + prepared.state.top_plate_reference.size());
   std::printf("# %d steps x %d repetitions (median), dt = 1e-4, one thread, Z_prep = %.2f\n", steps, reps,
-              prepared.summary["mean_contact_number"].get<double>());
+              prepared.summary.mean_contact_number);
   std::printf("%-48s %14s %18s %10s\n", "law", "ns/particle-step", "particle-steps/s", "vs frictionless");
   const double base = median(times[0]);
   for (std::size_t k = 0; k < cases.size(); ++k) {

@@ -8,7 +8,7 @@
 
 #include "commands.h"
 #include "early_stop.h"
-#include "run_file.h"
+#include "run_file_reader.h"
 #include "test_support.h"
 
 namespace jammap {
@@ -52,8 +52,7 @@ TEST(EarlyStop, StoppedRunIsThePrefixOfTheFullRun) {
   scene.contact.k_n = 2e4;
   scene.contact.gamma_n = 50 * std::sqrt(0.1);
   scene.contact.mu = 0.8;
-  scene.protocol.kind = ProtocolKind::constant;
-  scene.protocol.sigma = 0.5;
+  scene.protocol = ConstantStress{0.5};
   scene.stop.t_max = 25;
   const std::string packing = (dir / "packing.h5").string();
   prepare_command(scene, packing);
@@ -61,8 +60,8 @@ TEST(EarlyStop, StoppedRunIsThePrefixOfTheFullRun) {
   run_command(scene, packing, (dir / "full.h5").string());
   scene.stop.early = true;
   run_command(scene, packing, (dir / "early.h5").string());
-  const RunHistory full = read_history((dir / "full.h5").string());
-  const RunHistory early = read_history((dir / "early.h5").string());
+  const RunHistory full = RunFileReader((dir / "full.h5").string()).history();
+  const RunHistory early = RunFileReader((dir / "early.h5").string()).history();
   fs::remove_all(dir);
 
   ASSERT_LT(early.series.size(), full.series.size());
