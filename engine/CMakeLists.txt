@@ -29,6 +29,10 @@ add_library(jammap_core STATIC
   src/core/protocol.cpp
 )
 target_include_directories(jammap_core PUBLIC src/core)
+# nlohmann-json is header-only and on the compiler's default include path, so the
+# include path alone would not keep it out of physics: its include guards are defined
+# for the core's own sources, and a core file that uses it does not compile.
+target_compile_definitions(jammap_core PRIVATE INCLUDE_NLOHMANN_JSON_HPP_ INCLUDE_NLOHMANN_JSON_FWD_HPP_)
 target_link_libraries(jammap_core PUBLIC Threads::Threads OpenMP::OpenMP_CXX)
 # Floating-point flags that change no result but let the contact arithmetic of the pair
 # loop vectorise (pair_forces.h, compute_contacts): sqrt need not set errno (nothing

@@ -9,7 +9,8 @@ namespace jammap {
 
 namespace {
 
-// One stress(p, t) and duration(p) per protocol.
+// One stress(p, t) and duration(p) per protocol (duration: the time it needs to
+// finish; 0 for those that never do).
 std::array<double, 2> stress(const NoStress&, double) { return {0, 0}; }
 std::array<double, 2> stress(const ConstantStress& p, double) { return {p.sigma, 0}; }
 std::array<double, 2> stress(const StressRamp& p, double t) { return {std::min(p.sigma, p.rate * t), 0}; }

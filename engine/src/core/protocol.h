@@ -8,14 +8,8 @@
 
 namespace jammap {
 
-// (sigma_zx, sigma_zy) at time t since the start of the run:
-//   none:     (0, 0)
-//   constant: (sigma, 0)
-//   ramp:     (min(sigma, rate t), 0)
-//   cycle:    0 -> sigma_max at `rate`, back to 0 at the same rate, then 0
-//   rotate:   sigma x alone for t < t_settle, then + delta_sigma (cos theta, sin theta)
-//             with delta_sigma rising smoothly over t_ramp; theta = 0 for t < t_hold,
-//             then turns at 2 pi / period for `turns` turns and stays there.
+// (sigma_zx, sigma_zy) at time t since the start of the run, as each protocol struct
+// in scene.h defines it (docs/scene.md).
 std::array<double, 2> applied_stress(const ProtocolSpec& p, double t);
 
 // Simulated time the protocol needs to finish (0 for constant/none).
