@@ -20,6 +20,10 @@ add_library(jammap_analysis STATIC
   src/fit.cpp
   src/fit_command.cpp
   src/statistics.cpp
+  src/line_posterior.cpp
+  src/run_inputs.cpp
+  src/proposal.cpp
+  src/propose_command.cpp
   src/phase.cpp
   src/phase_command.cpp
   src/response.cpp

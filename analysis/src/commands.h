@@ -12,6 +12,7 @@ int classify_command(const std::vector<std::string>& args);
 int contacts_command(const std::vector<std::string>& args);
 int fit_command(const std::vector<std::string>& args);
 int phase_command(const std::vector<std::string>& args);
+int propose_command(const std::vector<std::string>& args);
 int response_command(const std::vector<std::string>& args);
 int cycle_command(const std::vector<std::string>& args);
 int early_stop_command(const std::vector<std::string>& args);

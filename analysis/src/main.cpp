@@ -18,6 +18,7 @@ constexpr const char* kUsage =
     "  contacts RUN.h5 [--snapshot K]  Z, rattlers, forces, fabric, percolation\n"
     "  fit TABLE.csv --law residual_strain|jam_time   nonlinear least squares (GSL)\n"
     "  phase RUNS... | --list FILE   regime probabilities and transition lines\n"
+    "  propose --plan PLAN.json [RUNS... | --list FILE] [--outcomes CSV]  next runs of a mapping\n"
     "  response RUN.h5 [RUN2.h5...]  rotating perturbation: path, xi, closed/open, G\n"
     "  cycle RUN.h5             stress cycle: strain curve, residual strain\n"
     "  early-stop RUN.h5        where an early-stop rule would end a full run, and what it changes\n"
@@ -43,6 +44,7 @@ int main(int argc, char** argv) {
     if (command == "contacts") return contacts_command(args);
     if (command == "fit") return fit_command(args);
     if (command == "phase") return phase_command(args);
+    if (command == "propose") return propose_command(args);
     if (command == "response") return response_command(args);
     if (command == "cycle") return cycle_command(args);
     if (command == "early-stop") return early_stop_command(args);

@@ -1,5 +1,8 @@
 #include "phase.h"
 
+#include "line_posterior.h"
+
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -32,6 +35,11 @@ nlohmann::json boundary_json(const Boundary& b) {
   nlohmann::json out{{"found", b.found}, {"estimator", b.estimator}, {"note", b.note}};
   out["phi"] = b.found ? nlohmann::json(b.phi) : nlohmann::json(nullptr);
   out["error"] = b.found ? nlohmann::json(b.error) : nlohmann::json(nullptr);
+  if (b.found) {
+    out["se"] = b.error;
+    out["interval68"] = {b.lo68, b.hi68};
+    out["interval95"] = {b.lo95, b.hi95};
+  }
   if (b.found && b.width > 0) out["logistic_width"] = b.width;
   return out;
 }
@@ -40,7 +48,7 @@ std::string boundary_cell(const Boundary& b) { return b.found ? number(b.phi, 5)
 
 }  // namespace
 
-PhaseDiagram build_phase_diagram(const std::vector<RunOutcome>& runs, double z) {
+PhaseDiagram build_phase_diagram(const std::vector<RunOutcome>& runs, double z, double w_min, double w_max) {
   PhaseDiagram d;
   d.z = z;
   std::map<Key, std::vector<const RunOutcome*>> grouped;
@@ -71,6 +79,10 @@ PhaseDiagram build_phase_diagram(const std::vector<RunOutcome>& runs, double z) 
   for (const auto& [key, points] : by_line) {
     PhaseLine line;
     line.sigma = key[0], line.mu = key[1];
+    // The mapped range is the scanned one: φ_c's flat prior covers it (slightly extended).
+    double lo = points.front()->phi, hi = lo;
+    for (const PhasePoint* p : points) lo = std::min(lo, p->phi), hi = std::max(hi, p->phi);
+    const LinePrior prior = prior_for_range(lo, hi > lo ? hi : lo + 1e-3, w_min, w_max);
     for (int which = 1; which <= 3; ++which) {
       std::vector<BinaryCounts> counts;
       for (const PhasePoint* p : points) {
@@ -79,7 +91,7 @@ PhaseDiagram build_phase_diagram(const std::vector<RunOutcome>& runs, double z) 
           if (above(which, kDecidedRegimes[i])) c.k += p->counts[i];
         counts.push_back(c);
       }
-      (which == 1 ? line.j1 : which == 2 ? line.j2 : line.j3) = estimate_boundary(counts);
+      (which == 1 ? line.j1 : which == 2 ? line.j2 : line.j3) = posterior_boundary(counts, prior);
     }
     if (line.j1.found)
       line.j1.note += (line.j1.note.empty() ? "" : "; ") +
@@ -150,12 +162,18 @@ std::string PhaseDiagram::points_csv() const {
 
 std::string PhaseDiagram::lines_csv() const {
   std::ostringstream out;
-  out << "sigma,mu,phi_j1,err_j1,phi_j2,err_j2,phi_j3,err_j3,estimator_j1,estimator_j2,estimator_j3\n";
+  // The first eleven columns are those of the MLE/bracket era; the intervals follow.
+  out << "sigma,mu,phi_j1,err_j1,phi_j2,err_j2,phi_j3,err_j3,estimator_j1,estimator_j2,estimator_j3";
+  for (const char* k : {"j1", "j2", "j3"})
+    out << ",lo68_" << k << ",hi68_" << k << ",lo95_" << k << ",hi95_" << k;
+  out << '\n';
   for (const PhaseLine& l : lines) {
     out << number(l.sigma, 17) << ',' << number(l.mu, 17);
     for (const Boundary* b : {&l.j1, &l.j2, &l.j3})
       out << ',' << (b->found ? number(b->phi) : "") << ',' << (b->found ? number(b->error) : "");
     for (const Boundary* b : {&l.j1, &l.j2, &l.j3}) out << ',' << b->estimator;
+    for (const Boundary* b : {&l.j1, &l.j2, &l.j3})
+      for (const double v : {b->lo68, b->hi68, b->lo95, b->hi95}) out << ',' << (b->found ? number(v) : "");
     out << '\n';
   }
   return out.str();

@@ -49,6 +49,9 @@ struct PhaseDiagram {
   std::string points_csv() const, lines_csv() const, points_markdown() const, lines_markdown() const;
 };
 
-PhaseDiagram build_phase_diagram(const std::vector<RunOutcome>& runs, double z);
+// Lines: the posterior of line_posterior.h, φ_c flat over each (σ, μ)'s scanned φ range
+// (extended by 5 %), w log-uniform on [w_min, w_max] (w_max = 0: a quarter of the range).
+PhaseDiagram build_phase_diagram(const std::vector<RunOutcome>& runs, double z, double w_min = 1e-4,
+                                 double w_max = 0);
 
 }  // namespace jammap::analysis

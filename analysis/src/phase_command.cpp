@@ -1,5 +1,7 @@
-// jamana phase RUNS... | --list FILE [--z 1.96] [--tables PREFIX] [classify thresholds]
-// Inputs are run files (classified here) or JSON outputs of `jamana classify`.
+// jamana phase RUNS... | --list FILE | --outcomes CSV [--z 1.96] [--tables PREFIX]
+//   [--w-min 1e-4] [--w-max 0] [classify thresholds]
+// Inputs are run files (classified here), JSON outputs of `jamana classify`, or an
+// outcomes CSV (synthetic data; run_inputs.h).
 #include <fstream>
 #include <sstream>
 
@@ -8,6 +10,7 @@
 #include "commands.h"
 #include "hdf5_handle.h"
 #include "phase.h"
+#include "run_inputs.h"
 
 namespace jammap::analysis {
 namespace {
@@ -16,57 +19,29 @@ bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-std::vector<std::string> read_list(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open (expected a list of run files, one per line)");
-  std::vector<std::string> files;
-  for (std::string line; std::getline(in, line);) {
-    line.erase(0, line.find_first_not_of(" \t\r"));
-    line.erase(line.find_last_not_of(" \t\r") + 1);
-    if (!line.empty() && line[0] != '#') files.push_back(line);
-  }
-  if (files.empty()) throw InputError(path + ": empty list (expected one run file per line)");
-  return files;
-}
-
-RunOutcome from_classification_json(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open (expected a jamana classify JSON output)");
-  try {
-    const nlohmann::json j = nlohmann::json::parse(in);
-    RunOutcome r;
-    const auto& p = j.at("parameters");
-    r.sigma = p.at("sigma").get<double>(), r.mu = p.at("mu").get<double>(), r.phi = p.at("phi").get<double>();
-    r.seed = p.at("seed").get<std::uint64_t>();
-    const auto regime = regime_from_name(j.at("regime").get<std::string>());
-    if (!regime) throw InputError(path + ": unknown regime " + j.at("regime").dump());
-    r.regime = *regime;
-    r.jammed = j.at("jammed").get<bool>();
-    if (!j.at("t_jam").is_null()) r.t_jam = j.at("t_jam").get<double>();
-    r.observed_until = j.at("observed_until").get<double>();
-    r.source = path;
-    return r;
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path + ": not a jamana classify output (" + std::string(e.what()) + ")");
-  }
-}
-
 }  // namespace
 
 int phase_command(const std::vector<std::string>& args) {
   auto options = classify_option_defaults();
   options["z"] = 1.96;
-  const CommandLine cli(args, options, {{"list", ""}, {"tables", ""}});
+  options["w-min"] = 1e-4;
+  options["w-max"] = 0;
+  const CommandLine cli(args, options, {{"list", ""}, {"tables", ""}, {"outcomes", ""}});
   std::vector<std::string> files = cli.positional();
   if (!cli.text("list").empty()) {
     const auto listed = read_list(cli.text("list"));
     files.insert(files.end(), listed.begin(), listed.end());
   }
-  if (files.empty()) throw UsageError("phase: no runs given (expected run files or --list FILE)");
+  if (files.empty() && cli.text("outcomes").empty())
+    throw UsageError("phase: no runs given (expected run files, --list FILE or --outcomes CSV)");
   const ClassifyThresholds th = classify_thresholds(cli);
   const double z = cli.number("z");
   if (!(z > 0)) throw UsageError("--z: expected > 0");
+  const double w_min = cli.number("w-min"), w_max = cli.number("w-max");
+  if (!(w_min > 0)) throw UsageError("--w-min: expected > 0");
+  if (w_max != 0 && !(w_max > w_min)) throw UsageError("--w-max: expected 0 (a quarter of the range) or > --w-min");
   std::vector<RunOutcome> runs;
+  if (!cli.text("outcomes").empty()) runs = read_outcomes_csv(cli.text("outcomes"));
   for (const std::string& file : files) {
     if (ends_with(file, ".json")) {
       runs.push_back(from_classification_json(file));
@@ -76,7 +51,7 @@ int phase_command(const std::vector<std::string>& args) {
     const Classification c = classify_run_file(file, th, p);
     runs.push_back({p.sigma, p.mu, p.phi, p.seed, c.regime, c.jammed, c.t_jam, c.observed_until, file});
   }
-  const PhaseDiagram diagram = build_phase_diagram(runs, z);
+  const PhaseDiagram diagram = build_phase_diagram(runs, z, w_min, w_max);
   nlohmann::json out = diagram.to_json();
   out["runs"] = runs.size();
   out["thresholds"] = th.to_json();

@@ -103,35 +103,22 @@ Boundary estimate_boundary(const std::vector<BinaryCounts>& input) {
   const auto first_positive = std::find_if(c.begin(), c.end(), [](const BinaryCounts& x) { return x.k > 0; });
   const bool separated = std::all_of(c.begin(), first_positive, [](const BinaryCounts& x) { return x.k == 0; }) &&
                          std::all_of(first_positive, c.end(), [](const BinaryCounts& x) { return x.k == x.n; });
-  // The line somewhere in [lo, hi]: the midpoint, with the half gap as the error.
-  auto bracket = [&b](double lo, double hi, const char* estimator, const std::string& why) {
-    b.found = true;
-    b.phi = (lo + hi) / 2;
-    b.error = (hi - lo) / 2;
-    b.estimator = estimator;
-    b.note = why + " between phi = " + std::to_string(lo) + " and " + std::to_string(hi) +
-             "; the error is the half gap";
+  b.estimator = "logistic maximum likelihood";
+  if (separated) {
+    b.note = "perfectly separated: no maximum-likelihood estimate";
     return b;
-  };
-  if (separated)
-    return bracket((first_positive - 1)->phi, first_positive->phi, "bracket (perfect separation)",
-                   "no run shows the other outcome");
+  }
   // Centred, scaled coordinates keep the Newton steps well conditioned.
   const double centre = (c.front().phi + c.back().phi) / 2;
   const double scale = std::max((c.back().phi - c.front().phi) / 2, 1e-12);
   std::vector<double> x;
   for (const BinaryCounts& v : c) x.push_back((v.phi - centre) / scale);
   const LogisticFit f = logistic(x, c);
-  b.estimator = "logistic maximum likelihood";
   if (!f.converged) {
     // Quasi-separation (mixed outcomes at only one phi, say): the likelihood keeps
-    // growing as the slope grows, so there is no maximum. The data then say only that
-    // the line lies between the last phi with no positive run and the first phi with
-    // only positive runs.
-    const auto last_negative = std::find_if(c.rbegin(), c.rend(), [](const BinaryCounts& v) { return v.k < v.n; });
-    const double lo = first_positive == c.begin() ? first_positive->phi : (first_positive - 1)->phi;
-    const double hi = last_negative == c.rbegin() ? last_negative->phi : (last_negative - 1)->phi;
-    return bracket(lo, hi, "bracket (quasi-separated: logistic fit does not converge)", "mixed outcomes only");
+    // growing as the slope grows, so there is no maximum.
+    b.note = "quasi-separated: the logistic fit does not converge";
+    return b;
   }
   if (!(f.b1 > 0)) {
     b.note = "the outcome does not become more likely with phi";
@@ -143,6 +130,8 @@ Boundary estimate_boundary(const std::vector<BinaryCounts>& input) {
   b.phi = centre + scale * cx;
   b.error = scale * std::sqrt(std::max(var, 0.0));
   b.width = scale / f.b1;
+  b.lo68 = b.phi - b.error, b.hi68 = b.phi + b.error;
+  b.lo95 = b.phi - 1.959963984540054 * b.error, b.hi95 = b.phi + 1.959963984540054 * b.error;
   if (b.phi < c.front().phi || b.phi > c.back().phi) {
     b.note = "the estimate lies outside the scanned range: extrapolated";
   }

@@ -42,17 +42,16 @@ struct Boundary {
   bool found = false;
   double phi = 0, error = 0;  // estimate and one standard error
   double width = 0;           // logistic width (φ over which P goes from 27 % to 73 %)
-  std::string estimator;      // "logistic maximum likelihood" or "bracket (...)"
+  double lo68 = 0, hi68 = 0, lo95 = 0, hi95 = 0;  // intervals (credible, or ±z·error for the MLE)
+  std::string estimator;      // which estimator gave the numbers
   std::string note;           // why not found, or a caveat
 };
 
 // P(outcome | φ) = 1 / (1 + exp(-(φ - φ_c)/w)) fitted by maximum likelihood, with the
-// standard error of φ_c from the inverse Fisher information. When the data are
-// perfectly separated (the MLE does not exist) the boundary is the midpoint of the
-// gap between the last all-negative and the first all-positive φ, with the half
-// gap as its error (a uniform prior over the gap would give half-gap/√3). Quasi-
-// separated data (no MLE: the fit does not converge) are bracketed the same way by the
-// last φ without a positive run and the first φ with only positive runs.
+// standard error of φ_c from the inverse Fisher information. Separated and
+// quasi-separated data have no MLE: not found, with the reason. `jamana phase` uses
+// the posterior of line_posterior.h, which exists for those too; this is its
+// large-sample reference (the tests check that the two agree on rich data).
 Boundary estimate_boundary(const std::vector<BinaryCounts>& counts);
 
 }  // namespace jammap::analysis

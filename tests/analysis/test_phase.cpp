@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+#include "line_posterior.h"
 #include "phase.h"
 #include "statistics.h"
 
@@ -61,23 +62,13 @@ TEST(Statistics, LogisticBoundaryIsWithinTwoStandardErrorsForMostSeeds) {
   EXPECT_GE(static_cast<double>(inside) / trials, 0.88);  // 95 % expected; binomial spread 2 %
 }
 
-TEST(Statistics, PerfectlySeparatedDataGiveABracket) {
+TEST(Statistics, SeparatedDataHaveNoMaximumLikelihoodEstimate) {
   const Boundary b = estimate_boundary({{0.60, 0, 5}, {0.61, 0, 5}, {0.62, 5, 5}, {0.63, 5, 5}});
-  ASSERT_TRUE(b.found);
-  EXPECT_EQ(b.estimator, "bracket (perfect separation)");
-  EXPECT_DOUBLE_EQ(b.phi, 0.615);
-  EXPECT_NEAR(b.error, 0.005, 1e-12);
-  EXPECT_FALSE(estimate_boundary({{0.60, 0, 5}, {0.61, 0, 5}}).found);
-}
-
-TEST(Statistics, QuasiSeparatedDataGiveABracketAroundTheMixedPoints) {
-  // Mixed outcomes at one phi only: the likelihood has no maximum (it grows without
-  // bound with the slope), so the line is bracketed by the pure neighbours.
-  const Boundary b = estimate_boundary({{0.59, 0, 4}, {0.60, 0, 4}, {0.61, 2, 4}, {0.62, 4, 4}, {0.63, 4, 4}});
-  ASSERT_TRUE(b.found);
-  EXPECT_EQ(b.estimator, "bracket (quasi-separated: logistic fit does not converge)");
-  EXPECT_NEAR(b.phi, 0.61, 1e-12);
-  EXPECT_NEAR(b.error, 0.01, 1e-12);
+  EXPECT_FALSE(b.found);
+  EXPECT_NE(b.note.find("separated"), std::string::npos);
+  const Boundary q = estimate_boundary({{0.59, 0, 4}, {0.60, 0, 4}, {0.61, 2, 4}, {0.62, 4, 4}, {0.63, 4, 4}});
+  EXPECT_FALSE(q.found);
+  EXPECT_NE(q.note.find("quasi-separated"), std::string::npos);
 }
 
 TEST(Phase, RecoversThreeKnownLinesFromSyntheticClassifications) {
@@ -109,6 +100,9 @@ TEST(Phase, RecoversThreeKnownLinesFromSyntheticClassifications) {
     ASSERT_TRUE(found[i]->found) << found[i]->note;
     EXPECT_NEAR(found[i]->phi, lines[i], 2.5 * found[i]->error) << "line " << i + 1;
     EXPECT_LT(found[i]->error, 0.003);
+    EXPECT_EQ(found[i]->estimator, kPosteriorEstimator);
+    EXPECT_LT(found[i]->lo95, found[i]->lo68);
+    EXPECT_LT(found[i]->hi68, found[i]->hi95);
   }
   EXPECT_EQ(d.points.front().undecided, 1u);
   EXPECT_EQ(d.points.front().runs, 17u);

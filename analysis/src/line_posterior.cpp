@@ -1,0 +1,181 @@
+#include "line_posterior.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace jammap::analysis {
+
+const char* const kPosteriorEstimator = "logistic posterior (grid; flat phi_c, log-uniform w)";
+
+namespace {
+
+// Coarse pass: enough φ_c nodes that a gap of one φ step (5e-4) over a 0.1-wide range
+// holds at least two; fine pass: the region with mass, resolved to < 1/100 of its width.
+constexpr std::size_t kCoarsePhi = 512, kCoarseW = 20, kFinePhi = 192, kFineW = 32;
+// Cells below e^-30 of the best carry < 1e-13 of the mass: outside the fine region.
+constexpr double kMassCut = 30;
+
+// log(1 + e^x); beyond |x| = 37 the correction is below 1e-16 of the result and is
+// skipped (most cells of a sharp width are far from most data: this halves the cost).
+double softplus(double x) {
+  const double a = std::abs(x);
+  return a > 37 ? std::max(x, 0.0) : std::max(x, 0.0) + std::log1p(std::exp(-a));
+}
+
+struct Distinct {
+  double phi;
+  double k, n;
+};
+
+std::vector<Distinct> merge(const std::vector<BinaryCounts>& counts) {
+  std::vector<Distinct> d;
+  for (const BinaryCounts& c : counts)
+    if (c.n > 0) d.push_back({c.phi, static_cast<double>(c.k), static_cast<double>(c.n)});
+  std::sort(d.begin(), d.end(), [](const Distinct& a, const Distinct& b) { return a.phi < b.phi; });
+  return d;
+}
+
+double log_likelihood(const std::vector<Distinct>& data, double phi_c, double w) {
+  double ll = 0;
+  for (const Distinct& x : data) {
+    const double z = (x.phi - phi_c) / w;
+    // log P = −softplus(−z), log(1 − P) = −softplus(z): stable for |z| ≫ 1.
+    ll -= x.k * softplus(-z) + (x.n - x.k) * softplus(z);
+  }
+  return ll;
+}
+
+struct Grid {
+  std::vector<double> phi, log_w;  // node centres of equal cells
+  std::vector<double> log_post;    // [iw * phi.size() + ip]
+};
+
+Grid evaluate(const std::vector<Distinct>& data, double phi_lo, double phi_hi, std::size_t nphi, double lw_lo,
+              double lw_hi, std::size_t nw) {
+  Grid g;
+  for (std::size_t i = 0; i < nphi; ++i) g.phi.push_back(phi_lo + (phi_hi - phi_lo) * (i + 0.5) / nphi);
+  for (std::size_t j = 0; j < nw; ++j) g.log_w.push_back(lw_lo + (lw_hi - lw_lo) * (j + 0.5) / nw);
+  g.log_post.resize(nphi * nw);
+  for (std::size_t j = 0; j < nw; ++j) {
+    const double w = std::exp(g.log_w[j]);
+    for (std::size_t i = 0; i < nphi; ++i) g.log_post[j * nphi + i] = log_likelihood(data, g.phi[i], w);
+  }
+  return g;
+}
+
+// The quantile q of a marginal given as masses of equal cells of width h centred at x:
+// each cell's mass spread uniformly over it, so the CDF is piecewise linear.
+double quantile(const std::vector<double>& x, const std::vector<double>& mass, double h, double q) {
+  double cumulative = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (cumulative + mass[i] >= q && mass[i] > 0) return x[i] - h / 2 + h * (q - cumulative) / mass[i];
+    cumulative += mass[i];
+  }
+  return x.back() + h / 2;
+}
+
+}  // namespace
+
+LinePrior prior_for_range(double lo, double hi, double w_min, double w_max) {
+  const double span = hi - lo;
+  LinePrior p;
+  p.phi_lo = lo - 0.05 * span;
+  p.phi_hi = hi + 0.05 * span;
+  p.w_min = w_min;
+  p.w_max = w_max > 0 ? w_max : std::max(span / 4, 2 * w_min);
+  return p;
+}
+
+LinePosterior line_posterior(const std::vector<BinaryCounts>& counts, const LinePrior& prior) {
+  const std::vector<Distinct> data = merge(counts);
+  LinePosterior post;
+  for (const Distinct& x : data) post.runs += static_cast<std::size_t>(x.n), post.positive += static_cast<std::size_t>(x.k);
+  const double lw_lo = std::log(prior.w_min), lw_hi = std::log(prior.w_max);
+
+  // Coarse pass: the bounding box of the cells that carry mass.
+  const Grid coarse = evaluate(data, prior.phi_lo, prior.phi_hi, kCoarsePhi, lw_lo, lw_hi, kCoarseW);
+  const double best = *std::max_element(coarse.log_post.begin(), coarse.log_post.end());
+  std::size_t ip_lo = kCoarsePhi, ip_hi = 0, iw_lo = kCoarseW, iw_hi = 0;
+  for (std::size_t j = 0; j < kCoarseW; ++j)
+    for (std::size_t i = 0; i < kCoarsePhi; ++i)
+      if (coarse.log_post[j * kCoarsePhi + i] > best - kMassCut) {
+        ip_lo = std::min(ip_lo, i), ip_hi = std::max(ip_hi, i);
+        iw_lo = std::min(iw_lo, j), iw_hi = std::max(iw_hi, j);
+      }
+  // One coarse cell of margin on each side (the mass may begin inside the next cell).
+  const double hp = (prior.phi_hi - prior.phi_lo) / kCoarsePhi, hw = (lw_hi - lw_lo) / kCoarseW;
+  const double f_lo = std::max(prior.phi_lo, coarse.phi[ip_lo] - 1.5 * hp);
+  const double f_hi = std::min(prior.phi_hi, coarse.phi[ip_hi] + 1.5 * hp);
+  const double fw_lo = std::max(lw_lo, coarse.log_w[iw_lo] - 1.5 * hw);
+  const double fw_hi = std::min(lw_hi, coarse.log_w[iw_hi] + 1.5 * hw);
+
+  // Fine pass. Both priors are flat in (φ_c, log w) and the cells are equal, so the
+  // posterior mass of a cell is proportional to its likelihood at the centre.
+  const Grid fine = evaluate(data, f_lo, f_hi, kFinePhi, fw_lo, fw_hi, kFineW);
+  const double top = *std::max_element(fine.log_post.begin(), fine.log_post.end());
+  std::vector<double> marginal(kFinePhi, 0.0), w_marginal(kFineW, 0.0);
+  double total = 0;
+  for (std::size_t j = 0; j < kFineW; ++j)
+    for (std::size_t i = 0; i < kFinePhi; ++i) {
+      const double m = std::exp(fine.log_post[j * kFinePhi + i] - top);
+      post.phi_c.push_back(fine.phi[i]);
+      post.w.push_back(std::exp(fine.log_w[j]));
+      post.weight.push_back(m);
+      marginal[i] += m, w_marginal[j] += m, total += m;
+    }
+  for (double& m : post.weight) m /= total;
+  for (double& m : marginal) m /= total;
+  for (double& m : w_marginal) m /= total;
+  double mean = 0, second = 0;
+  const double h = (f_hi - f_lo) / kFinePhi;
+  for (std::size_t i = 0; i < kFinePhi; ++i) {
+    mean += marginal[i] * fine.phi[i];
+    // A cell's mass is spread over its width: its own variance h²/12 adds to the spread.
+    second += marginal[i] * (fine.phi[i] * fine.phi[i] + h * h / 12);
+  }
+  post.mean = mean;
+  post.sd = std::sqrt(std::max(second - mean * mean, 0.0));
+  post.lo68 = quantile(fine.phi, marginal, h, 0.15865525393145707);
+  post.hi68 = quantile(fine.phi, marginal, h, 0.8413447460685429);
+  post.lo95 = quantile(fine.phi, marginal, h, 0.025);
+  post.hi95 = quantile(fine.phi, marginal, h, 0.975);
+  post.width_median = std::exp(quantile(fine.log_w, w_marginal, (fw_hi - fw_lo) / kFineW, 0.5));
+  return post;
+}
+
+Boundary posterior_boundary(const std::vector<BinaryCounts>& counts, const LinePrior& prior) {
+  Boundary b;
+  b.estimator = kPosteriorEstimator;
+  std::size_t n = 0, k = 0, distinct = 0;
+  double first = std::numeric_limits<double>::infinity(), last = -first;
+  for (const BinaryCounts& c : counts)
+    if (c.n > 0) {
+      n += c.n, k += c.k, ++distinct;
+      first = std::min(first, c.phi), last = std::max(last, c.phi);
+    }
+  if (distinct < 2) {
+    b.note = "fewer than two volume fractions with decided runs";
+    return b;
+  }
+  // All negative (or all positive): the data place the line beyond their range, and
+  // any number would be the prior's edge, not a measurement.
+  if (k == 0) {
+    b.note = "outcome never seen: boundary above phi = " + std::to_string(last);
+    return b;
+  }
+  if (k == n) {
+    b.note = "outcome always seen: boundary below phi = " + std::to_string(first);
+    return b;
+  }
+  const LinePosterior p = line_posterior(counts, prior);
+  b.found = true;
+  b.phi = p.mean;
+  b.error = p.sd;
+  b.lo68 = p.lo68, b.hi68 = p.hi68, b.lo95 = p.lo95, b.hi95 = p.hi95;
+  b.width = p.width_median;
+  if (b.phi < first || b.phi > last) b.note = "the estimate lies outside the scanned range";
+  return b;
+}
+
+}  // namespace jammap::analysis
