@@ -10,9 +10,10 @@ const char* const kPosteriorEstimator = "logistic posterior (grid; flat phi_c, l
 
 namespace {
 
-// Coarse pass: enough φ_c nodes that a gap of one φ step (5e-4) over a 0.1-wide range
-// holds at least two; fine pass: the region with mass, resolved to < 1/100 of its width.
-constexpr std::size_t kCoarsePhi = 512, kCoarseW = 20, kFinePhi = 192, kFineW = 32;
+// Coarse pass: a node every ~3e-4 over a 0.12-wide prior (about one φ step: a gap
+// between data holds a node or borders one); fine pass: the region with mass, resolved
+// to 1/160 of its width and 1/24 of its log-width range.
+constexpr std::size_t kCoarsePhi = 384, kCoarseW = 16, kFinePhi = 160, kFineW = 24;
 // Cells below e^-30 of the best carry < 1e-13 of the mass: outside the fine region.
 constexpr double kMassCut = 30;
 
@@ -36,22 +37,49 @@ std::vector<Distinct> merge(const std::vector<BinaryCounts>& counts) {
   return d;
 }
 
-double log_likelihood(const std::vector<Distinct>& data, double phi_c, double w) {
-  double ll = 0;
-  for (const Distinct& x : data) {
-    const double z = (x.phi - phi_c) / w;
-    // log P = −softplus(−z), log(1 − P) = −softplus(z): stable for |z| ≫ 1.
-    ll -= x.k * softplus(-z) + (x.n - x.k) * softplus(z);
+// The data sorted by φ with prefix sums, so that the points far from a cell's φ_c
+// (|z| > 37, where log P or log(1 − P) is linear in z to 1e-16) cost O(1) together and
+// only the points within 37 w of φ_c are summed one by one.
+struct Data {
+  std::vector<Distinct> points;
+  std::vector<double> k, kphi, m, mphi;  // prefix sums of k, k φ, n − k, (n − k) φ
+
+  explicit Data(std::vector<Distinct> d) : points(std::move(d)) {
+    k = kphi = m = mphi = std::vector<double>(points.size() + 1, 0.0);
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const Distinct& x = points[i];
+      k[i + 1] = k[i] + x.k, kphi[i + 1] = kphi[i] + x.k * x.phi;
+      m[i + 1] = m[i] + (x.n - x.k), mphi[i + 1] = mphi[i] + (x.n - x.k) * x.phi;
+    }
   }
-  return ll;
-}
+
+  std::size_t index_above(double phi) const {
+    return static_cast<std::size_t>(
+        std::lower_bound(points.begin(), points.end(), phi, [](const Distinct& x, double v) { return x.phi < v; }) -
+        points.begin());
+  }
+
+  double log_likelihood(double phi_c, double w) const {
+    constexpr double kFar = 37;
+    const std::size_t a = index_above(phi_c - kFar * w), b = index_above(phi_c + kFar * w);
+    // Far below φ_c (z < −37): log P = z, log(1 − P) = 0. Far above: log P = 0, log(1 − P) = −z.
+    double ll = (kphi[a] - phi_c * k[a]) / w - ((mphi.back() - mphi[b]) - phi_c * (m.back() - m[b])) / w;
+    for (std::size_t i = a; i < b; ++i) {
+      const Distinct& x = points[i];
+      const double z = (x.phi - phi_c) / w;
+      // log P = −softplus(−z), log(1 − P) = −softplus(z): stable for |z| ≫ 1.
+      ll -= x.k * softplus(-z) + (x.n - x.k) * softplus(z);
+    }
+    return ll;
+  }
+};
 
 struct Grid {
   std::vector<double> phi, log_w;  // node centres of equal cells
   std::vector<double> log_post;    // [iw * phi.size() + ip]
 };
 
-Grid evaluate(const std::vector<Distinct>& data, double phi_lo, double phi_hi, std::size_t nphi, double lw_lo,
+Grid evaluate(const Data& data, double phi_lo, double phi_hi, std::size_t nphi, double lw_lo,
               double lw_hi, std::size_t nw) {
   Grid g;
   for (std::size_t i = 0; i < nphi; ++i) g.phi.push_back(phi_lo + (phi_hi - phi_lo) * (i + 0.5) / nphi);
@@ -59,7 +87,7 @@ Grid evaluate(const std::vector<Distinct>& data, double phi_lo, double phi_hi, s
   g.log_post.resize(nphi * nw);
   for (std::size_t j = 0; j < nw; ++j) {
     const double w = std::exp(g.log_w[j]);
-    for (std::size_t i = 0; i < nphi; ++i) g.log_post[j * nphi + i] = log_likelihood(data, g.phi[i], w);
+    for (std::size_t i = 0; i < nphi; ++i) g.log_post[j * nphi + i] = data.log_likelihood(g.phi[i], w);
   }
   return g;
 }
@@ -88,9 +116,9 @@ LinePrior prior_for_range(double lo, double hi, double w_min, double w_max) {
 }
 
 LinePosterior line_posterior(const std::vector<BinaryCounts>& counts, const LinePrior& prior) {
-  const std::vector<Distinct> data = merge(counts);
+  const Data data(merge(counts));
   LinePosterior post;
-  for (const Distinct& x : data) post.runs += static_cast<std::size_t>(x.n), post.positive += static_cast<std::size_t>(x.k);
+  for (const Distinct& x : data.points) post.runs += static_cast<std::size_t>(x.n), post.positive += static_cast<std::size_t>(x.k);
   const double lw_lo = std::log(prior.w_min), lw_hi = std::log(prior.w_max);
 
   // Coarse pass: the bounding box of the cells that carry mass.
