@@ -121,6 +121,7 @@ namespace {
 struct LineState {
   std::vector<double> phi_c, w, weight;
   double precision = 0, mean = 0, var = 0;
+  double expected_var = 0;  // Var(φ_c) expected after the runs chosen so far
   bool active = false;
 
   void moments() {
@@ -240,6 +241,7 @@ ProposalResult propose(const std::vector<RunOutcome>& runs, const Plan& plan) {
           s.weight.push_back(status.posterior.weight[i]);
         }
       s.moments();
+      s.expected_var = status.posterior.sd * status.posterior.sd;
       s.precision = status.precision;
       s.active = !status.at_target;
       result.lines.push_back(status);
@@ -290,6 +292,8 @@ ProposalResult propose(const std::vector<RunOutcome>& runs, const Plan& plan) {
         if (score > best_score * (1 + 1e-12)) best_score = score, best_phi = phi;  // ties: the smaller φ
       }
       if (!(best_score > 0)) break;
+      const double decides = 1 - static_cast<double>(count_near(t.undecided_at, best_phi)) /
+                                     static_cast<double>(count_near(t.runs_at, best_phi) + 1);
       // Extension rule: where at least half of the runs at φ are Undecided, a new run
       // there would likely be Undecided too; resume one of them to twice its length
       // (capped at t_max_cap) instead — for the same cost as a new run of its length.
@@ -310,9 +314,11 @@ ProposalResult propose(const std::vector<RunOutcome>& runs, const Plan& plan) {
       }
       bool any = false;
       for (LineState& s : state) {
+        // The expected variance after the outcome (law of total variance) decides when a
+        // line needs no more runs in this batch; the fantasy only steers the next choice.
+        s.expected_var -= variance_reduction(s, best_phi) * decides;
         fantasise(s, best_phi);
-        // A line expected at its target after the batch so far needs no more runs.
-        if (s.active && std::sqrt(s.var) <= s.precision) s.active = false;
+        if (s.active && s.expected_var <= s.precision * s.precision) s.active = false;
         any = any || s.active;
       }
       if (!any) break;
