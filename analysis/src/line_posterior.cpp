@@ -17,12 +17,11 @@ constexpr std::size_t kCoarsePhi = 384, kCoarseW = 16, kFinePhi = 160, kFineW = 
 // Cells below e^-30 of the best carry < 1e-13 of the mass: outside the fine region.
 constexpr double kMassCut = 30;
 
-// log(1 + e^x); beyond |x| = 37 the correction is below 1e-16 of the result and is
-// skipped (most cells of a sharp width are far from most data: this halves the cost).
-double softplus(double x) {
-  const double a = std::abs(x);
-  return a > 37 ? std::max(x, 0.0) : std::max(x, 0.0) + std::log1p(std::exp(-a));
-}
+// Beyond |z| = kFar the softplus correction log(1 + e^−|z|) < 2e-9 per run is dropped:
+// far below what moves a posterior (log-likelihood differences of order 0.01 matter).
+constexpr double kFar = 20;
+
+double softplus(double x) { return std::max(x, 0.0) + std::log1p(std::exp(-std::abs(x))); }
 
 struct Distinct {
   double phi;
@@ -38,8 +37,8 @@ std::vector<Distinct> merge(const std::vector<BinaryCounts>& counts) {
 }
 
 // The data sorted by φ with prefix sums, so that the points far from a cell's φ_c
-// (|z| > 37, where log P or log(1 − P) is linear in z to 1e-16) cost O(1) together and
-// only the points within 37 w of φ_c are summed one by one.
+// (|z| > kFar, where log P or log(1 − P) is linear in z) cost O(1) together and only
+// the points within kFar w of φ_c are summed one by one.
 struct Data {
   std::vector<Distinct> points;
   std::vector<double> k, kphi, m, mphi;  // prefix sums of k, k φ, n − k, (n − k) φ
@@ -60,9 +59,8 @@ struct Data {
   }
 
   double log_likelihood(double phi_c, double w) const {
-    constexpr double kFar = 37;
     const std::size_t a = index_above(phi_c - kFar * w), b = index_above(phi_c + kFar * w);
-    // Far below φ_c (z < −37): log P = z, log(1 − P) = 0. Far above: log P = 0, log(1 − P) = −z.
+    // Far below φ_c (z < −kFar): log P = z, log(1 − P) = 0. Far above: log P = 0, log(1 − P) = −z.
     double ll = (kphi[a] - phi_c * k[a]) / w - ((mphi.back() - mphi[b]) - phi_c * (m.back() - m[b])) / w;
     for (std::size_t i = a; i < b; ++i) {
       const Distinct& x = points[i];
