@@ -18,6 +18,7 @@ add_library(jammap_analysis STATIC
   src/contacts.cpp
   src/contacts_command.cpp
   src/fit.cpp
+  src/censored_fit.cpp
   src/fit_command.cpp
   src/statistics.cpp
   src/line_posterior.cpp

@@ -1,4 +1,6 @@
-// jamana fit TABLE.csv --law residual_strain|jam_time [--bootstrap N] [--seed S]
+// jamana fit TABLE.csv --law residual_strain|jam_time|jam_time_censored [--bootstrap N] [--seed S]
+// jam_time_censored: single runs (columns phi, t_jam, observed_until; t_jam empty when
+// the run did not jam; the outcomes CSV of `jamana phase` qualifies), censored likelihood.
 // TABLE: a header naming columns phi, value and error, optionally seed. With a
 // seed column, rows are single runs: points are per-φ means with standard errors,
 // and the bootstrap resamples seeds within each φ. Without it, the bootstrap is
@@ -12,7 +14,9 @@
 
 #include "command_line.h"
 #include "commands.h"
+#include "censored_fit.h"
 #include "fit.h"
+#include "run_inputs.h"
 #include "hdf5_handle.h"
 
 namespace jammap::analysis {
@@ -104,13 +108,62 @@ std::vector<FitPoint> points_of(const std::vector<std::vector<Row>>& groups, boo
   return points;
 }
 
+// Per-run table → censored <t_jam> law (censored_fit.h).
+int censored_fit_command(const CommandLine& cli) {
+  const std::string& path = cli.positional()[0];
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open (expected a CSV with columns phi, t_jam, observed_until)");
+  std::string line;
+  std::vector<std::string> header;
+  while (header.empty() && std::getline(in, line))
+    if (!line.empty() && line[0] != '#') header = split(line);
+  auto column = [&](const std::string& name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end()) throw InputError(path + ": no column " + name + " (expected phi, t_jam, observed_until)");
+    return static_cast<std::size_t>(it - header.begin());
+  };
+  const std::size_t phi = column("phi"), t_jam = column("t_jam"), until = column("observed_until");
+  std::vector<JamTimeRun> runs;
+  for (int number = 2; std::getline(in, line); ++number) {
+    if (line.empty() || line[0] == '#') continue;
+    auto cells = split(line);
+    if (!line.empty() && line.back() == ',') cells.emplace_back();
+    auto value = [&](std::size_t k) {
+      try {
+        std::size_t used = 0;
+        const double x = std::stod(cells.at(k), &used);
+        if (used == cells[k].size() && std::isfinite(x)) return x;
+      } catch (const std::exception&) {
+      }
+      throw InputError(path + ": line " + std::to_string(number) + ": expected a number in column " + header[k]);
+    };
+    const bool jammed = t_jam < cells.size() && !cells[t_jam].empty();
+    runs.push_back({value(phi), jammed ? value(t_jam) : value(until), jammed});
+  }
+  const JamTimeFit fit = fit_jam_time_censored(runs);
+  nlohmann::json out = fit.to_json();
+  out["file"] = path;
+  out["law"] = "jam_time_censored";
+  std::ostringstream human;
+  human << path << ": jam_time_censored fit ";
+  if (fit.ok)
+    human << "A = " << fit.A << " +- " << fit.se_A << "  phi_j1 = " << fit.phi_j1 << " +- " << fit.se_phi_j1
+          << "  nu = " << fit.nu << " +- " << fit.se_nu << "\n";
+  else
+    human << "FAILED: " << fit.failure << "\n";
+  emit(cli, out, human.str());
+  return fit.ok ? 0 : 1;
+}
+
 }  // namespace
 
 int fit_command(const std::vector<std::string>& args) {
   const CommandLine cli(args, {{"bootstrap", 200}, {"seed", 1}}, {{"law", ""}});
   if (cli.positional().size() != 1) throw UsageError("fit: expected one CSV table");
+  if (cli.text("law") == "jam_time_censored") return censored_fit_command(cli);
   const auto law = fit_law_from_name(cli.text("law"));
-  if (!law) throw UsageError("--law: expected residual_strain or jam_time, got \"" + cli.text("law") + "\"");
+  if (!law)
+    throw UsageError("--law: expected residual_strain, jam_time or jam_time_censored, got \"" + cli.text("law") + "\"");
   const auto replicas = static_cast<int>(cli.number("bootstrap"));
   if (replicas < 0) throw UsageError("--bootstrap: expected >= 0");
   const std::string& path = cli.positional()[0];

@@ -93,6 +93,12 @@ PhaseDiagram build_phase_diagram(const std::vector<RunOutcome>& runs, double z, 
       }
       (which == 1 ? line.j1 : which == 2 ? line.j2 : line.j3) = posterior_boundary(counts, prior);
     }
+    // The paper's φ_j1: where <t_jam> diverges, from every run (censored ones as censored).
+    std::vector<JamTimeRun> times;
+    for (const RunOutcome& r : runs)
+      if (r.sigma == line.sigma && r.mu == line.mu)
+        times.push_back(r.jammed && r.t_jam ? JamTimeRun{r.phi, *r.t_jam, true} : JamTimeRun{r.phi, r.observed_until, false});
+    line.jam_time = fit_jam_time_censored(times);
     if (line.j1.found)
       line.j1.note += (line.j1.note.empty() ? "" : "; ") +
                       std::string(
@@ -134,7 +140,8 @@ nlohmann::json PhaseDiagram::to_json() const {
                           {"mu", l.mu},
                           {"phi_j1", boundary_json(l.j1)},
                           {"phi_j2", boundary_json(l.j2)},
-                          {"phi_j3", boundary_json(l.j3)}});
+                          {"phi_j3", boundary_json(l.j3)},
+                          {"jam_time_law", l.jam_time.to_json()}});
   }
   return {{"points", points_json}, {"lines", lines_json}, {"interval", "Wilson score, z = " + number(z)}};
 }
@@ -166,7 +173,7 @@ std::string PhaseDiagram::lines_csv() const {
   out << "sigma,mu,phi_j1,err_j1,phi_j2,err_j2,phi_j3,err_j3,estimator_j1,estimator_j2,estimator_j3";
   for (const char* k : {"j1", "j2", "j3"})
     out << ",lo68_" << k << ",hi68_" << k << ",lo95_" << k << ",hi95_" << k;
-  out << '\n';
+  out << ",phi_j1_tjam,err_j1_tjam,nu_tjam,err_nu_tjam,tjam_note\n";
   for (const PhaseLine& l : lines) {
     out << number(l.sigma, 17) << ',' << number(l.mu, 17);
     for (const Boundary* b : {&l.j1, &l.j2, &l.j3})
@@ -174,7 +181,10 @@ std::string PhaseDiagram::lines_csv() const {
     for (const Boundary* b : {&l.j1, &l.j2, &l.j3}) out << ',' << b->estimator;
     for (const Boundary* b : {&l.j1, &l.j2, &l.j3})
       for (const double v : {b->lo68, b->hi68, b->lo95, b->hi95}) out << ',' << (b->found ? number(v) : "");
-    out << '\n';
+    const JamTimeFit& t = l.jam_time;
+    out << ',' << (t.ok ? number(t.phi_j1) : "") << ',' << (t.ok ? number(t.se_phi_j1) : "") << ','
+        << (t.ok ? number(t.nu) : "") << ',' << (t.ok ? number(t.se_nu) : "") << ",\""
+        << (t.ok ? "censored exponential likelihood" : "not determined: " + t.failure) << "\"\n";
   }
   return out.str();
 }
@@ -201,6 +211,15 @@ std::string PhaseDiagram::lines_markdown() const {
   for (const PhaseLine& l : lines) {
     out << "| " << number(l.sigma) << " | " << number(l.mu) << " | " << boundary_cell(l.j1) << " | "
         << boundary_cell(l.j2) << " | " << boundary_cell(l.j3) << " |\n";
+  }
+  out << "\nφ_j1 from the divergence of ⟨t_jam⟩ (censored law fit, `jamana fit --law jam_time_censored`):\n\n";
+  for (const PhaseLine& l : lines) {
+    const JamTimeFit& t = l.jam_time;
+    out << "- σ = " << number(l.sigma) << ", μ = " << number(l.mu) << ": "
+        << (t.ok ? "φ_j1 = " + number(t.phi_j1, 5) + " ± " + number(t.se_phi_j1, 2) + ", ν = " + number(t.nu, 3) +
+                       " ± " + number(t.se_nu, 2)
+                 : "not determined: " + t.failure)
+        << "\n";
   }
   return out.str();
 }

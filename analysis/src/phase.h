@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "censored_fit.h"
 #include "classify.h"
 #include "statistics.h"
 
@@ -39,6 +40,7 @@ struct PhasePoint {
 struct PhaseLine {
   double sigma = 0, mu = 0;
   Boundary j1, j2, j3;
+  JamTimeFit jam_time;  // the censored <t_jam> law over all runs at (σ, μ)
 };
 
 struct PhaseDiagram {
