@@ -151,7 +151,12 @@ FitResult fit_law(FitLaw law, const std::vector<FitPoint>& points) {
   std::size_t positive = 0;
   for (const FitPoint& pt : points) positive += pt.value > 0 ? 1 : 0;
   if (positive < kParameters) {
-    result.failure = "need at least 3 points with a positive value to fix the power law";
+    // Say which data are missing, in the law's own terms.
+    result.failure = std::string(law == FitLaw::ResidualStrain
+                                     ? "fewer than 3 phi below phi_j3 with a positive residual strain"
+                                     : "fewer than 3 phi above phi_j1 with a finite <t_jam>") +
+                     ": have " + std::to_string(positive) + " of " + std::to_string(n) +
+                     " points (a power law and its end point need 3)";
     return result;
   }
   const std::vector<double> start = initial_guess(law, points);
@@ -192,8 +197,15 @@ FitResult fit_law(FitLaw law, const std::vector<FitPoint>& points) {
   if (status != GSL_SUCCESS) {
     result.failure = std::string("the solver did not converge: ") + gsl_strerror(status);
   } else if (!(result.rcond >= kMinRcond)) {
-    result.failure =
-        "the data do not determine all three parameters (Jacobian rcond " + std::to_string(result.rcond) + ")";
+    std::string where;
+    for (const FitPoint& pt : points)
+      if (pt.value > 0) where += (where.empty() ? "" : ", ") + std::to_string(pt.phi);
+    result.failure = "the data do not determine all three parameters (Jacobian rcond " + std::to_string(result.rcond) +
+                     "): the positive values at phi = " + where +
+                     (law == FitLaw::ResidualStrain ? " do not fix both the exponent and phi_j3; points closer to "
+                                                      "phi_j3 (and one beyond it, at zero) are needed"
+                                                    : " do not fix both nu and phi_j1; points closer to phi_j1 are "
+                                                      "needed");
   } else if (std::any_of(result.errors.begin(), result.errors.end(), [](double e) { return !std::isfinite(e); }) ||
              std::any_of(result.values.begin(), result.values.end(), [](double v) { return !std::isfinite(v); })) {
     result.failure = "non-finite parameters or standard errors";

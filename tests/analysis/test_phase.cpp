@@ -110,4 +110,44 @@ TEST(Phase, RecoversThreeKnownLinesFromSyntheticClassifications) {
   EXPECT_NE(d.lines_markdown().find("φ_j1"), std::string::npos);
 }
 
+TEST(Phase, TheDefaultSweepGivesEveryLineAnEstimateWithAnError) {
+  // config/default.yaml's grid (11 φ, σ = 0.3 and 0.5, 4 seeds) with the regimes its
+  // comment places at σ = 0.5: Flow ≤ 0.58, Flow & Jam to 0.60, Slip & Jam to 0.62, Jam
+  // above; at σ = 0.3 one φ step later, with a mixed point. Perfectly separated data,
+  // where the MLE does not exist: every line must still be an estimate with an error
+  // no larger than its gap would allow.
+  const double grid[] = {0.56, 0.57, 0.58, 0.585, 0.59, 0.595, 0.6, 0.61, 0.62, 0.63, 0.64};
+  std::vector<RunOutcome> runs;
+  for (const double sigma : {0.3, 0.5})
+    for (const double phi : grid)
+      for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+        const double shift = sigma == 0.3 ? 0.005 : 0;
+        int passed = (phi > 0.58 + shift) + (phi >= 0.60 + shift) + (phi >= 0.625 + shift);
+        if (sigma == 0.3 && phi == 0.59 && seed == 1) passed = 1;  // one early Flow & Jam
+        RunOutcome r;
+        r.sigma = sigma, r.mu = 0.8, r.phi = phi, r.seed = seed, r.observed_until = 100;
+        r.regime = kDecidedRegimes[static_cast<std::size_t>(passed)];
+        r.jammed = passed > 0;
+        if (r.jammed) r.t_jam = 5 + 100 * (0.64 - phi);
+        runs.push_back(r);
+      }
+  const PhaseDiagram d = build_phase_diagram(runs, 1.96);
+  ASSERT_EQ(d.lines.size(), 2u);
+  for (const PhaseLine& l : d.lines)
+    for (const Boundary* b : {&l.j1, &l.j2, &l.j3}) {
+      ASSERT_TRUE(b->found) << "sigma " << l.sigma << ": " << b->note;
+      EXPECT_EQ(b->estimator, kPosteriorEstimator);
+      EXPECT_GT(b->error, 0);
+      EXPECT_LT(b->error, 0.01);  // the widest gap is 0.01
+      EXPECT_LE(b->lo95, b->phi);
+      EXPECT_GE(b->hi95, b->phi);
+    }
+  // σ = 0.5, φ_j1 in the gap 0.58–0.585; φ_j3 in 0.62–0.63.
+  EXPECT_GT(d.lines[1].j1.phi, 0.578);
+  EXPECT_LT(d.lines[1].j1.phi, 0.587);
+  EXPECT_GT(d.lines[1].j3.phi, 0.618);
+  EXPECT_LT(d.lines[1].j3.phi, 0.632);
+  EXPECT_NE(d.lines_csv().find("lo95_j1"), std::string::npos);
+}
+
 }  // namespace
