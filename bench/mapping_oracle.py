@@ -196,14 +196,20 @@ def main():
     # As a user would: one design (d, n) for every mapping, chosen before the lines are
     # known, the cheapest that reaches the target in at least as many mappings as the
     # adaptive mode did (same precision, same success rate).
-    user = None
-    for d in SPACINGS:
-        ns = sorted(r["uniform"][d][0] if r["uniform"][d][0] is not None else math.inf for r in results)
-        n = ns[done - 1] if done > 0 else math.inf
-        if math.isfinite(n):
-            cost = n * len(uniform_grid(args, d))
-            if user is None or cost < user[0]:
-                user = (cost, d, n)
+    def user_design(successes):
+        best = None
+        for d in SPACINGS:
+            ns = sorted(r["uniform"][d][0] if r["uniform"][d][0] is not None else math.inf for r in results)
+            n = ns[successes - 1] if successes > 0 else math.inf
+            if math.isfinite(n):
+                cost = n * len(uniform_grid(args, d))
+                if best is None or cost < best[0]:
+                    best = (cost, d, n)
+        return best
+
+    user = user_design(done)
+    # For information: a user content with the target in 95 % of the mappings.
+    user95 = user_design(math.ceil(0.95 * len(results)))
     for r in results:
         if args.verbose:
             print(f"mapping {r['m']}: adaptive {r['runs']} runs in {r['rounds']} rounds (done {r['done']}), "
@@ -218,7 +224,9 @@ def main():
     ratio = user[0] / mean_adaptive if user else math.inf
     print(f"mappings {len(results)}, converged {done}, adaptive runs {adaptive_runs} (mean {mean_adaptive:.1f}); "
           f"uniform as a user would: d = {user[1] if user else None}, n = {user[2] if user else None} seeds, "
-          f"{user[0] if user else None} runs per mapping; uniform in hindsight (each mapping's cheapest design): "
+          f"{user[0] if user else None} runs per mapping (ratio {user[0] / mean_adaptive if user else math.inf:.2f}); "
+          f"reaching the target in 95 % of mappings: {user95} (ratio "
+          f"{user95[0] / mean_adaptive if user95 else math.inf:.2f}); uniform in hindsight (each mapping's cheapest design): "
           f"ratio {hindsight:.2f} over {len(paired)} mappings; truth widths log-uniform {args.widths}, "
           f"range {args.range}, precision {args.precision}, seed {args.seed}")
     print(f"coverage68 {c68:.3f} coverage95 {c95:.3f} runs_ratio {ratio:.2f}")

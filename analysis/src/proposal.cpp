@@ -208,6 +208,13 @@ ProposalResult propose(const std::vector<RunOutcome>& runs, const Plan& plan) {
         ++t.runs_at[r.phi];
         if (r.regime == Regime::Undecided) ++t.undecided_at[r.phi];
       }
+    // The paper's φ_j1 law, so that a driver sees when its runs (docs: "where runs must
+    // go for it") have made it determined.
+    std::vector<JamTimeRun> times;
+    for (const RunOutcome* r : t.all)
+      times.push_back(r->jammed && r->t_jam ? JamTimeRun{r->phi, *r->t_jam, true}
+                                            : JamTimeRun{r->phi, r->observed_until, false});
+    result.laws.push_back({target.sigma, target.mu, fit_jam_time_censored(times)});
     const std::string where = "sigma=" + number_text(target.sigma) + " mu=" + number_text(target.mu);
     const LinePrior prior = prior_for_range(target.phi_lo, target.phi_hi, plan.w_min, plan.w_max);
     std::array<LineState, 3> state;
@@ -365,7 +372,9 @@ nlohmann::json ProposalResult::to_json() const {
                            {"seed", e.run->seed},
                            {"observed_until", e.run->observed_until},
                            {"t_max", e.t_max}});
-  return {{"lines", lines_json}, {"proposals", proposals_json}, {"extend", extend_json}, {"done", done}, {"reason", reason}};
+  nlohmann::json laws_json = nlohmann::json::array();
+  for (const TargetLaw& l : laws) laws_json.push_back({{"sigma", l.sigma}, {"mu", l.mu}, {"jam_time", l.jam_time.to_json()}});
+  return {{"lines", lines_json}, {"laws", laws_json}, {"proposals", proposals_json}, {"extend", extend_json}, {"done", done}, {"reason", reason}};
 }
 
 }  // namespace jammap::analysis

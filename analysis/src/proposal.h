@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "censored_fit.h"
 #include "line_posterior.h"
 #include "phase.h"
 
@@ -56,8 +57,14 @@ struct Extension {
   double t_max = 0;
 };
 
+struct TargetLaw {
+  double sigma = 0, mu = 0;
+  JamTimeFit jam_time;  // the censored <t_jam> law over the target's runs
+};
+
 struct ProposalResult {
   std::vector<LineStatus> lines;
+  std::vector<TargetLaw> laws;
   std::vector<ProposedRun> proposals;
   std::vector<Extension> extend;
   bool done = false;
