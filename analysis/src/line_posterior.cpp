@@ -6,7 +6,7 @@
 
 namespace jammap::analysis {
 
-const char* const kPosteriorEstimator = "logistic posterior (grid; flat phi_c, log-uniform w)";
+const char* const kPosteriorEstimator = "logistic posterior (grid; flat phi_c; log-uniform w)";
 
 namespace {
 
