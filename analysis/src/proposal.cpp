@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -260,7 +261,7 @@ ProposalResult propose(const std::vector<RunOutcome>& runs, const Plan& plan) {
       continue;
     }
     open.insert(open.end(), above_target.begin(), above_target.end());
-    std::size_t room = target.budget ? *target.budget - have : plan.batch;
+    const std::size_t room = target.budget ? *target.budget - have : std::numeric_limits<std::size_t>::max();
     const auto steps = static_cast<std::size_t>(std::floor((target.phi_hi - target.phi_lo) / plan.phi_step + 1e-9));
     std::vector<double> lattice;
     for (std::size_t i = 0; i <= steps; ++i) lattice.push_back(tidy(target.phi_lo + static_cast<double>(i) * plan.phi_step));

@@ -49,6 +49,11 @@ TEST(Propose, CoarseStartFromNoRunsIsEvenOnTheLattice) {
     EXPECT_NEAR(k, std::round(k), 1e-6);
     EXPECT_EQ(r.proposals[i].seed, 1u);
   }
+  // The coarse start is its own size, not the batch's.
+  EXPECT_EQ(propose({}, plan_of(R"({"targets":[{"sigma":0.5,"mu":0.8,"phi":[0.56,0.64],"precision":0.002}],)"
+                                R"("batch":4,"coarse":12,"phi_step":0.0005,"first_seed":3,"t_max":100})"))
+                .proposals.size(),
+            12u);
   ASSERT_EQ(r.lines.size(), 3u);
   EXPECT_NEAR(r.lines[0].posterior.sd, 0.088 / std::sqrt(12.0), 1e-4);  // flat prior over 0.556–0.644
 }
