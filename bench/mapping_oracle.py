@@ -16,18 +16,29 @@ What it does
 
   Uniform: the same estimator (`jamana phase --outcomes`, whose prior over the grid's
   range [lo, hi] is the one propose uses for the plan's range) on uniform grids
-  phi = lo, lo + d, ..., hi with seeds first..first+n-1 at every phi, for
-  d in {0.01, 0.005, 0.0025, 0.001, 0.0005} and n = 1, 2, ... . The uniform cost of a
-  mapping is the smallest design (fewest runs) whose three lines all reach the target on
-  that mapping's draws: the best uniform grid in hindsight, which no user could pick in
-  advance, so runs_ratio = sum(uniform) / sum(adaptive) is conservative.
+  phi = lo, lo + d, ..., hi with seeds 1..n at every phi, d in {0.01, 0.005, 0.0025,
+  0.001}. For each mapping and d the oracle finds (doubling, then bisection) the fewest
+  seeds n at which all three lines reach the target on that mapping's draws.
+  runs_ratio (the last line) is "as a user would": one design (d, n) for every mapping,
+  fixed before the lines are known, the cheapest that reaches the target in as many
+  mappings as the adaptive mode did (the same precision at the same success rate),
+  divided by the adaptive mode's mean runs per mapping. The summary line also gives the
+  design that reaches the target in 95 % of the mappings, and the ratio "in hindsight":
+  each mapping's own cheapest uniform design, which no user could pick in advance (a
+  lower bound on what uniform could cost), summed, over the adaptive runs summed.
 
 Truth vs prior
   The estimator's prior is phi_c flat over the range (+5 %), w log-uniform on
   [1e-4, range/4]. The truth is not drawn from it: lines avoid the outer 10 % of the
-  range and widths come from --widths (default 0.001-0.005: the default sweep's 4-seed
-  grid at 0.005 spacing gave separated data for every line at sigma = 0.5, issue 13,
-  which a width >= 0.005 would make unlikely).
+  range and widths come from --widths. Default 0.001-0.005: in the default sweep (issue
+  13; 4 seeds, spacing 0.005-0.01) all three lines at sigma = 0.3 and phi_j3 at 0.5 came
+  out separated, which widths >= 0.005 would make unlikely, and the two lines with an MLE
+  had Fisher errors 0.0016-0.0024, as widths of a few 1e-3 give. bench/RESULTS.md also
+  reports --widths 0.001 0.01.
+
+Cost
+  About 2.5 CPU-minutes for 200 mappings (most of it jamana); deterministic. --jobs N
+  runs mappings in N processes (same output).
 
 Usage
   bench/mapping_oracle.py [--jamana build/analysis/jamana] [--mappings 200] [--jobs 1]
