@@ -150,13 +150,18 @@ double variance_reduction(const LineState& s, double phi) {
   return denominator > 1e-15 ? cov * cov / denominator : 0.0;
 }
 
-// The expected outcome p̄ as a fractional observation: weights × P^p̄ (1 − P)^(1−p̄).
+// The fantasy for the rest of the batch: the more probable outcome (p̄ ≥ 1/2: y = 1),
+// applied as a real observation ("believer"). Deterministic, and it spreads a batch:
+// for a sharp line in a gap the next run goes into the half the fantasy leaves open,
+// as bisection would, where the expected outcome as a fractional observation
+// (weights × P^p̄ (1 − P)^(1−p̄)) piles every run of the batch onto one φ.
 void fantasise(LineState& s, double phi) {
   double pbar = 0;
   for (std::size_t i = 0; i < s.weight.size(); ++i) pbar += s.weight[i] * probability(phi, s.phi_c[i], s.w[i]);
+  const bool positive = pbar >= 0.5;
   for (std::size_t i = 0; i < s.weight.size(); ++i) {
-    const double p = std::clamp(probability(phi, s.phi_c[i], s.w[i]), 1e-300, 1 - 1e-16);
-    s.weight[i] *= std::exp(pbar * std::log(p) + (1 - pbar) * std::log1p(-p));
+    const double p = probability(phi, s.phi_c[i], s.w[i]);
+    s.weight[i] *= positive ? p : 1 - p;
   }
   s.moments();
 }
