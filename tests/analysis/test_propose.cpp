@@ -192,4 +192,17 @@ TEST(Propose, CommandReadsOutcomesAndWritesTheContract) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(Propose, BadOutcomesCsvIsOneLineNamingTheColumn) {
+  using jammap::testing::expect_one_line;
+  using jammap::testing::run_jamana;
+  const auto dir = std::filesystem::temp_directory_path() / ("jamana_outcomes_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string csv = (dir / "runs.csv").string();
+  std::ofstream(csv) << "sigma,mu,phi,seed,regime,t_jam,observed_until\n0.5,0.8,0.6,1,Stuck,,100\n";
+  expect_one_line(run_jamana("phase --outcomes " + csv), "runs.csv: line 2", "regime: expected Flow");
+  std::ofstream(csv) << "sigma,mu,phi,seed,regime,observed_until\n";
+  expect_one_line(run_jamana("phase --outcomes " + csv), "runs.csv", "no column t_jam");
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
