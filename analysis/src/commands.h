@@ -19,6 +19,7 @@ int classify_command(const CommandArgs& args);
 int contacts_command(const CommandArgs& args);
 int fit_command(const CommandArgs& args);
 int phase_command(const CommandArgs& args);
+int propose_command(const CommandArgs& args);
 int response_command(const CommandArgs& args);
 int cycle_command(const CommandArgs& args);
 int early_stop_command(const CommandArgs& args);
@@ -40,9 +41,11 @@ inline constexpr std::array kCommands{
     Command{"classify", classify_command, "RUN.h5 [classify thresholds]",
             "regime, t_jam, steady velocity, slip, censoring", classify_thresholds_help},
     Command{"contacts", contacts_command, "RUN.h5 [--snapshot K]", "Z, rattlers, forces, fabric, percolation"},
-    Command{"fit", fit_command, "TABLE.csv --law residual_strain|jam_time", "nonlinear least squares (GSL)"},
+    Command{"fit", fit_command, "TABLE.csv --law residual_strain|jam_time|jam_time_censored", "nonlinear least squares (GSL)"},
     Command{"phase", phase_command, "RUNS... | --list FILE [--tables PREFIX]",
             "regime probabilities and transition lines", classify_thresholds_help},
+    Command{"propose", propose_command, "--plan PLAN.json [RUNS... | --list FILE] [--outcomes CSV]",
+            "the lines so far and the next runs of a mapping", classify_thresholds_help},
     Command{"response", response_command, "RUN.h5 [RUN2.h5...]", "rotating perturbation: path, xi, closed/open, G"},
     Command{"cycle", cycle_command, "RUN.h5", "stress cycle: strain curve, residual strain"},
     Command{"early-stop", early_stop_command, "RUN.h5 [--rule displacement|velocity]",

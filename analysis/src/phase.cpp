@@ -1,5 +1,8 @@
 #include "phase.h"
 
+#include "line_posterior.h"
+
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -32,6 +35,11 @@ nlohmann::json boundary_json(const Boundary& b) {
   nlohmann::json out{{"found", b.found}, {"estimator", b.estimator}, {"note", b.note}};
   out["phi"] = b.found ? nlohmann::json(b.phi) : nlohmann::json(nullptr);
   out["error"] = b.found ? nlohmann::json(b.error) : nlohmann::json(nullptr);
+  if (b.found) {
+    out["se"] = b.error;
+    out["interval68"] = {b.lo68, b.hi68};
+    out["interval95"] = {b.lo95, b.hi95};
+  }
   if (b.found && b.width > 0) out["logistic_width"] = b.width;
   return out;
 }
@@ -40,7 +48,7 @@ std::string boundary_cell(const Boundary& b) { return b.found ? number(b.phi, 5)
 
 }  // namespace
 
-PhaseDiagram build_phase_diagram(const std::vector<RunOutcome>& runs, double z) {
+PhaseDiagram build_phase_diagram(const std::vector<RunOutcome>& runs, double z, double w_min, double w_max) {
   PhaseDiagram d;
   d.z = z;
   std::map<Key, std::vector<const RunOutcome*>> grouped;
@@ -71,6 +79,10 @@ PhaseDiagram build_phase_diagram(const std::vector<RunOutcome>& runs, double z) 
   for (const auto& [key, points] : by_line) {
     PhaseLine line;
     line.sigma = key[0], line.mu = key[1];
+    // The mapped range is the scanned one: φ_c's flat prior covers it (slightly extended).
+    double lo = points.front()->phi, hi = lo;
+    for (const PhasePoint* p : points) lo = std::min(lo, p->phi), hi = std::max(hi, p->phi);
+    const LinePrior prior = prior_for_range(lo, hi > lo ? hi : lo + 1e-3, w_min, w_max);
     for (int which = 1; which <= 3; ++which) {
       std::vector<BinaryCounts> counts;
       for (const PhasePoint* p : points) {
@@ -79,8 +91,14 @@ PhaseDiagram build_phase_diagram(const std::vector<RunOutcome>& runs, double z) 
           if (above(which, kDecidedRegimes[i])) c.k += p->counts[i];
         counts.push_back(c);
       }
-      (which == 1 ? line.j1 : which == 2 ? line.j2 : line.j3) = estimate_boundary(counts);
+      (which == 1 ? line.j1 : which == 2 ? line.j2 : line.j3) = posterior_boundary(counts, prior);
     }
+    // The paper's φ_j1: where <t_jam> diverges, from every run (censored ones as censored).
+    std::vector<JamTimeRun> times;
+    for (const RunOutcome& r : runs)
+      if (r.sigma == line.sigma && r.mu == line.mu)
+        times.push_back(r.jammed && r.t_jam ? JamTimeRun{r.phi, *r.t_jam, true} : JamTimeRun{r.phi, r.observed_until, false});
+    line.jam_time = fit_jam_time_censored(times);
     if (line.j1.found)
       line.j1.note += (line.j1.note.empty() ? "" : "; ") +
                       std::string(
@@ -122,7 +140,8 @@ nlohmann::json PhaseDiagram::to_json() const {
                           {"mu", l.mu},
                           {"phi_j1", boundary_json(l.j1)},
                           {"phi_j2", boundary_json(l.j2)},
-                          {"phi_j3", boundary_json(l.j3)}});
+                          {"phi_j3", boundary_json(l.j3)},
+                          {"jam_time_law", l.jam_time.to_json()}});
   }
   return {{"points", points_json}, {"lines", lines_json}, {"interval", "Wilson score, z = " + number(z)}};
 }
@@ -150,13 +169,22 @@ std::string PhaseDiagram::points_csv() const {
 
 std::string PhaseDiagram::lines_csv() const {
   std::ostringstream out;
-  out << "sigma,mu,phi_j1,err_j1,phi_j2,err_j2,phi_j3,err_j3,estimator_j1,estimator_j2,estimator_j3\n";
+  // The first eleven columns are those of the MLE/bracket era; the intervals follow.
+  out << "sigma,mu,phi_j1,err_j1,phi_j2,err_j2,phi_j3,err_j3,estimator_j1,estimator_j2,estimator_j3";
+  for (const char* k : {"j1", "j2", "j3"})
+    out << ",lo68_" << k << ",hi68_" << k << ",lo95_" << k << ",hi95_" << k;
+  out << ",phi_j1_tjam,err_j1_tjam,nu_tjam,err_nu_tjam,tjam_note\n";
   for (const PhaseLine& l : lines) {
     out << number(l.sigma, 17) << ',' << number(l.mu, 17);
     for (const Boundary* b : {&l.j1, &l.j2, &l.j3})
       out << ',' << (b->found ? number(b->phi) : "") << ',' << (b->found ? number(b->error) : "");
     for (const Boundary* b : {&l.j1, &l.j2, &l.j3}) out << ',' << b->estimator;
-    out << '\n';
+    for (const Boundary* b : {&l.j1, &l.j2, &l.j3})
+      for (const double v : {b->lo68, b->hi68, b->lo95, b->hi95}) out << ',' << (b->found ? number(v) : "");
+    const JamTimeFit& t = l.jam_time;
+    out << ',' << (t.ok ? number(t.phi_j1) : "") << ',' << (t.ok ? number(t.se_phi_j1) : "") << ','
+        << (t.ok ? number(t.nu) : "") << ',' << (t.ok ? number(t.se_nu) : "") << ",\""
+        << (t.ok ? "censored exponential likelihood" : "not determined: " + t.failure) << "\"\n";
   }
   return out.str();
 }
@@ -183,6 +211,15 @@ std::string PhaseDiagram::lines_markdown() const {
   for (const PhaseLine& l : lines) {
     out << "| " << number(l.sigma) << " | " << number(l.mu) << " | " << boundary_cell(l.j1) << " | "
         << boundary_cell(l.j2) << " | " << boundary_cell(l.j3) << " |\n";
+  }
+  out << "\nφ_j1 from the divergence of ⟨t_jam⟩ (censored law fit, `jamana fit --law jam_time_censored`):\n\n";
+  for (const PhaseLine& l : lines) {
+    const JamTimeFit& t = l.jam_time;
+    out << "- σ = " << number(l.sigma) << ", μ = " << number(l.mu) << ": "
+        << (t.ok ? "φ_j1 = " + number(t.phi_j1, 5) + " ± " + number(t.se_phi_j1, 2) + ", ν = " + number(t.nu, 3) +
+                       " ± " + number(t.se_nu, 2)
+                 : "not determined: " + t.failure)
+        << "\n";
   }
   return out.str();
 }

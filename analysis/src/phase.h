@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "censored_fit.h"
 #include "classify.h"
 #include "statistics.h"
 
@@ -39,6 +40,7 @@ struct PhasePoint {
 struct PhaseLine {
   double sigma = 0, mu = 0;
   Boundary j1, j2, j3;
+  JamTimeFit jam_time;  // the censored <t_jam> law over all runs at (σ, μ)
 };
 
 struct PhaseDiagram {
@@ -49,6 +51,9 @@ struct PhaseDiagram {
   std::string points_csv() const, lines_csv() const, points_markdown() const, lines_markdown() const;
 };
 
-PhaseDiagram build_phase_diagram(const std::vector<RunOutcome>& runs, double z);
+// Lines: the posterior of line_posterior.h, φ_c flat over each (σ, μ)'s scanned φ range
+// (extended by 5 %), w log-uniform on [w_min, w_max] (w_max = 0: a quarter of the range).
+PhaseDiagram build_phase_diagram(const std::vector<RunOutcome>& runs, double z, double w_min = 1e-4,
+                                 double w_max = 0);
 
 }  // namespace jammap::analysis

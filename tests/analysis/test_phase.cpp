@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+#include "line_posterior.h"
 #include "phase.h"
 #include "statistics.h"
 
@@ -61,23 +62,13 @@ TEST(Statistics, LogisticBoundaryIsWithinTwoStandardErrorsForMostSeeds) {
   EXPECT_GE(static_cast<double>(inside) / trials, 0.88);  // 95 % expected; binomial spread 2 %
 }
 
-TEST(Statistics, PerfectlySeparatedDataGiveABracket) {
+TEST(Statistics, SeparatedDataHaveNoMaximumLikelihoodEstimate) {
   const Boundary b = estimate_boundary({{0.60, 0, 5}, {0.61, 0, 5}, {0.62, 5, 5}, {0.63, 5, 5}});
-  ASSERT_TRUE(b.found);
-  EXPECT_EQ(b.estimator, "bracket (perfect separation)");
-  EXPECT_DOUBLE_EQ(b.phi, 0.615);
-  EXPECT_NEAR(b.error, 0.005, 1e-12);
-  EXPECT_FALSE(estimate_boundary({{0.60, 0, 5}, {0.61, 0, 5}}).found);
-}
-
-TEST(Statistics, QuasiSeparatedDataGiveABracketAroundTheMixedPoints) {
-  // Mixed outcomes at one phi only: the likelihood has no maximum (it grows without
-  // bound with the slope), so the line is bracketed by the pure neighbours.
-  const Boundary b = estimate_boundary({{0.59, 0, 4}, {0.60, 0, 4}, {0.61, 2, 4}, {0.62, 4, 4}, {0.63, 4, 4}});
-  ASSERT_TRUE(b.found);
-  EXPECT_EQ(b.estimator, "bracket (quasi-separated: logistic fit does not converge)");
-  EXPECT_NEAR(b.phi, 0.61, 1e-12);
-  EXPECT_NEAR(b.error, 0.01, 1e-12);
+  EXPECT_FALSE(b.found);
+  EXPECT_NE(b.note.find("separated"), std::string::npos);
+  const Boundary q = estimate_boundary({{0.59, 0, 4}, {0.60, 0, 4}, {0.61, 2, 4}, {0.62, 4, 4}, {0.63, 4, 4}});
+  EXPECT_FALSE(q.found);
+  EXPECT_NE(q.note.find("quasi-separated"), std::string::npos);
 }
 
 TEST(Phase, RecoversThreeKnownLinesFromSyntheticClassifications) {
@@ -109,11 +100,54 @@ TEST(Phase, RecoversThreeKnownLinesFromSyntheticClassifications) {
     ASSERT_TRUE(found[i]->found) << found[i]->note;
     EXPECT_NEAR(found[i]->phi, lines[i], 2.5 * found[i]->error) << "line " << i + 1;
     EXPECT_LT(found[i]->error, 0.003);
+    EXPECT_EQ(found[i]->estimator, kPosteriorEstimator);
+    EXPECT_LT(found[i]->lo95, found[i]->lo68);
+    EXPECT_LT(found[i]->hi68, found[i]->hi95);
   }
   EXPECT_EQ(d.points.front().undecided, 1u);
   EXPECT_EQ(d.points.front().runs, 17u);
   EXPECT_FALSE(d.points_csv().empty());
   EXPECT_NE(d.lines_markdown().find("φ_j1"), std::string::npos);
+}
+
+TEST(Phase, TheDefaultSweepGivesEveryLineAnEstimateWithAnError) {
+  // config/default.yaml's grid (11 φ, σ = 0.3 and 0.5, 4 seeds) with the regimes its
+  // comment places at σ = 0.5: Flow ≤ 0.58, Flow & Jam to 0.60, Slip & Jam to 0.62, Jam
+  // above; at σ = 0.3 one φ step later, with a mixed point. Perfectly separated data,
+  // where the MLE does not exist: every line must still be an estimate with an error
+  // no larger than its gap would allow.
+  const double grid[] = {0.56, 0.57, 0.58, 0.585, 0.59, 0.595, 0.6, 0.61, 0.62, 0.63, 0.64};
+  std::vector<RunOutcome> runs;
+  for (const double sigma : {0.3, 0.5})
+    for (const double phi : grid)
+      for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+        const double shift = sigma == 0.3 ? 0.005 : 0;
+        int passed = (phi > 0.58 + shift) + (phi >= 0.60 + shift) + (phi >= 0.625 + shift);
+        if (sigma == 0.3 && phi == 0.59 && seed == 1) passed = 1;  // one early Flow & Jam
+        RunOutcome r;
+        r.sigma = sigma, r.mu = 0.8, r.phi = phi, r.seed = seed, r.observed_until = 100;
+        r.regime = kDecidedRegimes[static_cast<std::size_t>(passed)];
+        r.jammed = passed > 0;
+        if (r.jammed) r.t_jam = 5 + 100 * (0.64 - phi);
+        runs.push_back(r);
+      }
+  const PhaseDiagram d = build_phase_diagram(runs, 1.96);
+  ASSERT_EQ(d.lines.size(), 2u);
+  for (const PhaseLine& l : d.lines)
+    for (const Boundary* b : {&l.j1, &l.j2, &l.j3}) {
+      ASSERT_TRUE(b->found) << "sigma " << l.sigma << ": " << b->note;
+      EXPECT_EQ(b->estimator, kPosteriorEstimator);
+      EXPECT_GT(b->error, 0);
+      EXPECT_LT(b->error, 0.01);  // the widest gap is 0.01
+      EXPECT_LE(b->lo95, b->phi);
+      EXPECT_GE(b->hi95, b->phi);
+    }
+  // σ = 0.5, φ_j1 in the gap 0.58–0.585; φ_j3 in 0.62–0.63.
+  EXPECT_GT(d.lines[1].j1.phi, 0.578);
+  EXPECT_LT(d.lines[1].j1.phi, 0.587);
+  EXPECT_GT(d.lines[1].j3.phi, 0.618);
+  EXPECT_LT(d.lines[1].j3.phi, 0.632);
+  EXPECT_NE(d.lines_csv().find("lo95_j1"), std::string::npos);
 }
 
 }  // namespace
