@@ -150,7 +150,7 @@ TEST(CliTable, EveryCommandAnswersHelpAndVersion) {
   const Result all = run("--help");
   ASSERT_EQ(all.code, 0);
   int commands = 0;
-  for (const char* name : {"repro", "classify", "contacts", "fit", "phase", "response", "cycle", "early-stop",
+  for (const char* name : {"repro", "classify", "contacts", "fit", "phase", "propose", "response", "cycle", "early-stop",
                            "collision", "hessian"}) {
     EXPECT_NE(all.out.find(std::string("  ") + name + " "), std::string::npos) << name << " missing from usage";
     const Result help = run(std::string(name) + " --help");
@@ -161,7 +161,7 @@ TEST(CliTable, EveryCommandAnswersHelpAndVersion) {
     EXPECT_EQ(version.out.rfind("jamana ", 0), 0u) << version.out;
     ++commands;
   }
-  EXPECT_EQ(commands, 10);
+  EXPECT_EQ(commands, 11);
 }
 
 // A threshold out of its range is bad input naming the flag and the bound, from the one
