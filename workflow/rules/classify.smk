@@ -2,7 +2,7 @@
 
 rule classify:
     input:
-        f"{WORK}/runs/{{fid}}/{RUN_PATTERN}.h5",
+        LAYOUT.run,
     output:
         f"{WORK}/classify/{{fid}}/{RUN_PATTERN}.json",
     params:
@@ -17,7 +17,7 @@ rule classify:
 
 rule contacts:
     input:
-        f"{WORK}/runs/{{fid}}/{RUN_PATTERN}.h5",
+        LAYOUT.run,
     output:
         f"{WORK}/contacts/{{fid}}/{RUN_PATTERN}.json",
     params:

@@ -1,68 +1,25 @@
-# Configuration, the grid and the path helpers shared by every stage.
-import hashlib
-import json
+# Configuration, the grid and the path helpers shared by every stage. The logic lives in
+# the jammap package (workflow/scripts/jammap); this file binds it to the config.
 import os
-import random
-import subprocess
+import sys
 
-import jsonschema
-import pandas as pd
-import yaml
-from snakemake.utils import Paramspace, validate
+sys.path.insert(0, os.path.join(workflow.basedir, "scripts"))
+from jammap import config as jm_config, grid as jm_grid, jamsim as jm_jamsim, paths as jm_paths  # noqa: E402
+from jammap.paths import canon  # noqa: E402
+from jammap.scenes import prepare_scene, run_scene, scene_text  # noqa: E402
+from snakemake.utils import Paramspace  # noqa: E402
 
 REPO = os.path.abspath(os.path.join(workflow.basedir, ".."))
-SCHEMA = os.path.join(workflow.basedir, "schemas", "config.schema.yaml")
-
-
-# --- configuration ---------------------------------------------------------------
-def _path_of(error):
-    """JSON path of a jsonschema error, written as in jamsim's messages: grid.phi[0]."""
-    out = ""
-    for part in error.absolute_path:
-        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
-    return out or "(top level)"
-
-
-def _message(error):
-    """One line naming the key: `grid.phi[1]: expected a number ..., got "a"`."""
-    path = _path_of(error)
-    if error.validator == "additionalProperties":
-        allowed = sorted(error.schema.get("properties", {}))
-        extra = sorted(set(error.instance) - set(allowed))
-        where = path + "." if path != "(top level)" else ""
-        return f"{where}{extra[0]}: unknown key (expected one of {', '.join(allowed)})"
-    if error.validator == "required":
-        missing = [k for k in error.validator_value if k not in error.instance]
-        where = path + "." if path != "(top level)" else ""
-        return f"{where}{missing[0]}: required key missing"
-    if error.validator == "minItems" and error.validator_value == 1:
-        return f"{path}: expected a non-empty list (an empty grid axis gives no runs), got []"
-    if error.validator == "not" and path == "scene":
-        return ("scene: the grid keys (system.phi, system.seed, system.particles, contact.mu, "
-                "protocol.sigma, stop.t_max, fidelity) are set by the workflow, not here")
-    if error.validator == "oneOf" and error.context:
-        deepest = max(error.context, key=lambda e: len(e.absolute_path))
-        return _message(deepest) if len(deepest.absolute_path) > len(error.absolute_path) else \
-            f"{path}: expected a list of seeds or {{first, count}}, got {json.dumps(error.instance)}"
-    return f"{path}: {error.message}"
-
-
-def load_config(config):
-    with open(SCHEMA) as f:
-        schema = yaml.safe_load(f)
-    errors = sorted(jsonschema.Draft7Validator(schema).iter_errors(config),
-                    key=lambda e: (len(list(e.absolute_path)), str(list(e.absolute_path))))
-    if errors:
-        raise WorkflowError("invalid config: " + _message(errors[-1] if errors[-1].validator in
-                            ("additionalProperties", "required") else errors[0]))
-    validate(config, SCHEMA, set_default=True)  # fills the schema defaults
-    return config
-
-
-load_config(config)
+jm_config.load(config, os.path.join(workflow.basedir, "schemas", "config.schema.yaml"))
 OUT = config["results"]
-WORK = f"{OUT}/work"
 FID = config["fidelity"]
+LAYOUT = jm_paths.Layout(OUT, jm_grid.NAMES, jm_grid.PACKING_NAMES)
+WORK = LAYOUT.work
+RUN_PATTERN = LAYOUT.run_levels
+PACKING = LAYOUT.packing
+LINE_LEVELS = jm_paths.levels(jm_grid.LINE_NAMES)  # one phase line and its fits per (sigma, mu)
+# the config that shapes the results, for the tables' provenance
+SHAPING = jm_config.shaping(config)
 
 
 def _tool(name, sub):
@@ -74,135 +31,60 @@ def _tool(name, sub):
 JAMSIM = _tool("jamsim", "engine")
 JAMANA = _tool("jamana", "analysis")
 
-
-# --- canonical numbers and the grid ----------------------------------------------
-def canon(x):
-    """The one spelling of a number in paths: shortest round-trip form, no trailing zeros
-    (0.60 -> 0.6, 1.0 -> 1, 1e-05 -> 1e-05)."""
-    if isinstance(x, bool):
-        raise ValueError(x)
-    if isinstance(x, int):
-        return str(x)
-    s = repr(float(x))
-    if s.endswith(".0"):
-        s = s[:-2]
-    return s
-
-
-def _seeds(spec):
-    if isinstance(spec, list):
-        return spec
-    first = spec.get("first", 1)
-    return list(range(first, first + spec["count"]))
-
-
-SEEDS = _seeds(config["grid"]["seeds"])
-GRID = pd.DataFrame(
-    [(canon(phi), canon(sigma), canon(mu), canon(seed))
-     for mu in config["grid"]["mu"] for sigma in config["grid"]["sigma"]
-     for phi in config["grid"]["phi"] for seed in SEEDS],
-    columns=["phi", "sigma", "mu", "seed"], dtype=str)
+# The grid: a Paramspace over a table of canonical strings, one row per run.
+SEEDS = jm_grid.seeds(config["grid"]["seeds"])
+GRID = jm_grid.grid_table(config["grid"])
 RUNS = Paramspace(GRID, param_sep="~")
-
-# batch.seeds = K > 1: K seeds of one (phi, sigma, mu) run in one jamsim process
-# (`jamsim batch`), in chunks of the seed list in config order. The chunk's seeds name
-# it (seeds~1_2_3_4), so adding seeds in whole chunks leaves existing batches alone.
-BATCH = config["batch"]["seeds"]
-SEED_CHUNKS = ["_".join(canon(s) for s in SEEDS[k:k + BATCH]) for k in range(0, len(SEEDS), BATCH)]
-CHUNK_OF_SEED = {seed: chunk for chunk in SEED_CHUNKS for seed in chunk.split("_")}
 # One packing per (phi, seed), shared by every sigma and mu of the same fidelity.
-PACKINGS = GRID[["phi", "seed"]].drop_duplicates()
-LINES = GRID[["sigma", "mu"]].drop_duplicates()
+PACKINGS = GRID[jm_grid.PACKING_NAMES].drop_duplicates()
+LINES = GRID[jm_grid.LINE_NAMES].drop_duplicates()
+# batch.seeds = K > 1: K seeds of one (phi, sigma, mu) in one jamsim process.
+BATCH = config["batch"]["seeds"]
+SEED_CHUNKS = jm_grid.seed_chunks(SEEDS, BATCH)
+CHUNK_OF_SEED = {seed: chunk for chunk in SEED_CHUNKS for seed in chunk.split("_")}
 
-NUM = r"[0-9]+(\.[0-9]+)?(e-?[0-9]+)?"
+NUM = jm_paths.NUM
+workflow.global_wildcard_constraints(**jm_grid.wildcard_constraints())
 wildcard_constraints:
-    phi=NUM, sigma=NUM, mu=NUM, seed=r"[0-9]+", seeds=r"[0-9]+(_[0-9]+)*", fid=r"draft|standard|paper",
-    law=r"jam_time|residual_strain"
-
-RUN_PATTERN = "phi~{phi}/sigma~{sigma}/mu~{mu}/seed~{seed}"
+    seeds=r"[0-9]+(_[0-9]+)*", fid=r"draft|standard|paper", law=r"jam_time|residual_strain"
 
 
 def run_files(kind, ext):
-    return expand(f"{WORK}/{kind}/{FID}/{{params}}.{ext}", params=RUNS.instance_patterns)
+    return LAYOUT.run_files(kind, ext, FID, RUNS.instance_patterns)
 
 
-def checked(w, *keys):
-    """Refuse a path whose numbers are not in canonical form (phi~0.60 would be a second
-    name for phi~0.6 and silently duplicate a run)."""
-    for k in keys:
-        v = w[k]
-        if canon(int(v) if k == "seed" else float(v)) != v:
-            raise WorkflowError(f"{k}~{v}: not the canonical spelling {canon(float(v))}")
+PACKING_FILES = expand(PACKING, zip, fid=[FID] * len(PACKINGS), **{k: list(PACKINGS[k]) for k in PACKINGS})
 
 
-# --- scenes ----------------------------------------------------------------------
-def _merge(base, extra):
-    out = dict(base)
-    for k, v in extra.items():
-        out[k] = _merge(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else v
-    return out
+def scene_param(build, names):
+    """A rule's scene param: the scene of the wildcards' point, after refusing a path whose
+    numbers are not canonical."""
+    def param(w):
+        jm_paths.check_canonical(w, names)
+        return scene_text(build(config, dict(w.items())))
+    return param
 
 
-def run_scene(phi, sigma, mu, seed):
-    scene = {"fidelity": FID,
-             "system": {"phi": float(phi), "seed": int(seed)},
-             "contact": {"mu": float(mu)},
-             "protocol": {"type": "constant", "sigma": float(sigma)},
-             "stop": {"t_max": float(config["t_max"])}}
-    return _merge(scene, config["scene"])
+# Let jamsim validate one scene of the grid at load time, so that a bad value under
+# `scene:` fails with jamsim's message before any job runs.
+if jm_jamsim.built(JAMSIM):
+    try:
+        jm_jamsim.check(JAMSIM, run_scene(config, GRID.iloc[0]))
+    except jm_jamsim.SceneError as e:
+        raise WorkflowError(f"invalid config: scene.{e} (jamsim check)")
+else:
+    logger.warning(f"jammap: {JAMSIM} not built yet; scene values are checked when jobs run")
 
 
-def prepare_scene(phi, seed):
-    """The preparation is frictionless and undriven: only system, plates, prepare,
-    integration and the normal contact matter. mu and sigma are left out so that one
-    packing serves them all."""
-    scene = run_scene(phi, 0, 0, seed)
-    del scene["protocol"]
-    scene["contact"] = {k: v for k, v in scene["contact"].items() if k != "mu"}
-    scene["stop"] = {}
-    scene.pop("output", None)
-    return scene
-
-
-def scene_text(scene):
-    return json.dumps(scene, sort_keys=True, separators=(",", ":"))
-
-
-def _check_scenes_with_jamsim():
-    """Let jamsim validate one scene of the grid at load time, so that a bad value under
-    `scene:` fails with jamsim's message before any job runs."""
-    if not os.access(JAMSIM, os.X_OK):
-        logger.warning(f"jammap: {JAMSIM} not built yet; scene values are checked when jobs run")
-        return
-    row = GRID.iloc[0]
-    scene = run_scene(row.phi, row.sigma, row.mu, row.seed)
-    p = subprocess.run([JAMSIM, "check", "/dev/stdin"], input=scene_text(scene), text=True,
-                       capture_output=True)
-    if p.returncode != 0:
-        message = (p.stderr or p.stdout).strip().removeprefix("jamsim: ").removeprefix("/dev/stdin: ")
-        raise WorkflowError(f"invalid config: scene.{message} (jamsim check)")
-
-
-_check_scenes_with_jamsim()
-
-
-# --- resources -------------------------------------------------------------------
 # Measured single-core cost per simulated tau (docs/workflow.md), with a 3x margin below.
 SECONDS_PER_TAU = {"draft": 0.17, "standard": 1.5, "paper": 5.0}
 
 
-def run_minutes(runs=1):
+def run_minutes(runs=1, t_max=config["t_max"]):
     if "runtime" in config["resources"]:
         return runs * config["resources"]["runtime"]
-    return int(3 * SECONDS_PER_TAU[FID] * config["t_max"] * runs / 60) + 5
+    return int(3 * SECONDS_PER_TAU[FID] * t_max * runs / 60) + 5
 
 
 def flags(section):
     return " ".join(f"--{k} {v}" for k, v in sorted(config[section].items()))
-
-
-# --- the reproducibility sample --------------------------------------------------
-def repro_sample():
-    rows = list(RUNS.instance_patterns)
-    k = min(config["repro"]["sample"], len(rows))
-    return sorted(random.Random(config["repro"]["seed"]).sample(rows, k))

@@ -6,7 +6,7 @@
 
 rule early_stop:
     input:
-        f"{WORK}/runs/{{fid}}/{RUN_PATTERN}.h5",
+        LAYOUT.run,
     output:
         f"{WORK}/early_stop/{{fid}}/{RUN_PATTERN}.json",
     params:

@@ -6,9 +6,9 @@ rule fit_table:
         runs=f"{OUT}/tables/runs.csv",
         phase=rules.phase.output.json,
     output:
-        f"{WORK}/fit/sigma~{{sigma}}/mu~{{mu}}/{{law}}.csv",
+        f"{WORK}/fit/{LINE_LEVELS}/{{law}}.csv",
     log:
-        f"{WORK}/logs/fit_table/sigma~{{sigma}}/mu~{{mu}}/{{law}}.log",
+        f"{WORK}/logs/fit_table/{LINE_LEVELS}/{{law}}.log",
     script:
         "../scripts/fit_table.py"
 
@@ -17,20 +17,18 @@ rule fit:
     input:
         rules.fit_table.output[0],
     output:
-        f"{WORK}/fit/sigma~{{sigma}}/mu~{{mu}}/{{law}}.json",
+        f"{WORK}/fit/{LINE_LEVELS}/{{law}}.json",
     params:
         jamana=JAMANA,
         bootstrap=config["fit"]["bootstrap"],
         seed=config["fit"]["seed"],
     log:
-        f"{WORK}/logs/fit/sigma~{{sigma}}/mu~{{mu}}/{{law}}.log",
+        f"{WORK}/logs/fit/{LINE_LEVELS}/{{law}}.log",
     # "The law does not fit these data" (jamana exit 1, or too few points) is a result
     # recorded as {"ok": false, "failure": ...}, not an error of the workflow.
     script:
         "../scripts/fit.py"
 
 
-FITS = expand(f"{WORK}/fit/sigma~{{sigma}}/mu~{{mu}}/{{law}}.json", zip,
-              sigma=[s for s in LINES.sigma for _ in (0, 1)],
-              mu=[m for m in LINES.mu for _ in (0, 1)],
-              law=["jam_time", "residual_strain"] * len(LINES))
+FITS = [f"{WORK}/fit/" + LINE_LEVELS.format(**line) + f"/{law}.json"
+        for line in LINES.to_dict("records") for law in ("jam_time", "residual_strain")]

@@ -17,11 +17,9 @@ rule phase:
         runs=run_files("classify", "json"),
     output:
         json=f"{WORK}/phase/phase.json",
-        tables=multiext(f"{WORK}/phase/phase", "_points.csv", "_points.md", "_lines.csv", "_lines.md"),
     params:
         flags=flags("classify"),
     log:
         f"{WORK}/logs/phase.log",
     shell:
-        "{JAMANA:q} phase --list {input.lst} {params.flags} --tables {WORK}/phase/phase"
-        " -o {output.json} > {log} 2>&1"
+        "{JAMANA:q} phase --list {input.lst} {params.flags} -o {output.json} > {log} 2>&1"

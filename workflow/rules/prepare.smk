@@ -2,11 +2,11 @@
 
 rule prepare_scene:
     output:
-        f"{WORK}/scenes/{{fid}}/phi~{{phi}}/seed~{{seed}}/prepare.json",
+        f"{WORK}/scenes/{{fid}}/{LAYOUT.packing_levels}/prepare.json",
     params:
-        scene=lambda w: (checked(w, "phi", "seed"), scene_text(prepare_scene(w.phi, w.seed)))[1],
+        scene=scene_param(prepare_scene, jm_grid.PACKING_NAMES),
     log:
-        f"{WORK}/logs/prepare_scene/{{fid}}/phi~{{phi}}/seed~{{seed}}.log",
+        f"{WORK}/logs/prepare_scene/{{fid}}/{LAYOUT.packing_levels}.log",
     shell:
         "printf '%s\\n' {params.scene:q} > {output} 2> {log}"
 
@@ -15,11 +15,11 @@ rule prepare:
     input:
         scene=rules.prepare_scene.output[0],
     output:
-        f"{WORK}/packings/{{fid}}/phi~{{phi}}/seed~{{seed}}.h5",
+        PACKING,
     log:
-        f"{WORK}/logs/prepare/{{fid}}/phi~{{phi}}/seed~{{seed}}.log",
+        f"{WORK}/logs/prepare/{{fid}}/{LAYOUT.packing_levels}.log",
     benchmark:
-        f"{WORK}/benchmarks/prepare/{{fid}}/phi~{{phi}}/seed~{{seed}}.tsv"
+        f"{WORK}/benchmarks/prepare/{{fid}}/{LAYOUT.packing_levels}.tsv"
     threads: 1
     resources:
         mem_mb=config["resources"]["mem_mb"],

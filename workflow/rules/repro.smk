@@ -4,15 +4,15 @@
 
 rule repro_prepare:
     input:
-        scene=f"{WORK}/scenes/{{fid}}/phi~{{phi}}/seed~{{seed}}/prepare.json",
-        original=f"{WORK}/packings/{{fid}}/phi~{{phi}}/seed~{{seed}}.h5",
+        scene=rules.prepare_scene.output[0],
+        original=PACKING,
     output:
-        packing=temp(f"{WORK}/repro/packings/{{fid}}/phi~{{phi}}/seed~{{seed}}.h5"),
-        report=f"{WORK}/repro/packings/{{fid}}/phi~{{phi}}/seed~{{seed}}.json",
+        packing=temp(f"{WORK}/repro/packings/{{fid}}/{LAYOUT.packing_levels}.h5"),
+        report=f"{WORK}/repro/packings/{{fid}}/{LAYOUT.packing_levels}.json",
     log:
-        f"{WORK}/logs/repro_prepare/{{fid}}/phi~{{phi}}/seed~{{seed}}.log",
+        f"{WORK}/logs/repro_prepare/{{fid}}/{LAYOUT.packing_levels}.log",
     benchmark:
-        f"{WORK}/benchmarks/repro_prepare/{{fid}}/phi~{{phi}}/seed~{{seed}}.tsv"
+        f"{WORK}/benchmarks/repro_prepare/{{fid}}/{LAYOUT.packing_levels}.tsv"
     threads: 1
     resources:
         mem_mb=config["resources"]["mem_mb"],
@@ -26,10 +26,10 @@ rule repro_run:
     # The run starts from the original packing path: the run file records where it
     # started from, so a different path would be a (meaningless) difference.
     input:
-        scene=f"{WORK}/scenes/{{fid}}/{RUN_PATTERN}/run.json",
-        packing=f"{WORK}/packings/{{fid}}/phi~{{phi}}/seed~{{seed}}.h5",
-        original=f"{WORK}/runs/{{fid}}/{RUN_PATTERN}.h5",
-        packing_check=f"{WORK}/repro/packings/{{fid}}/phi~{{phi}}/seed~{{seed}}.json",
+        scene=rules.run_scene.output[0],
+        packing=PACKING,
+        original=LAYOUT.run,
+        packing_check=f"{WORK}/repro/packings/{{fid}}/{LAYOUT.packing_levels}.json",
     output:
         run=temp(f"{WORK}/repro/runs/{{fid}}/{RUN_PATTERN}.h5"),
         report=f"{WORK}/repro/runs/{{fid}}/{RUN_PATTERN}.json",
@@ -48,7 +48,8 @@ rule repro_run:
 
 rule repro:
     input:
-        expand(f"{WORK}/repro/runs/{FID}/{{params}}.json", params=repro_sample()),
+        LAYOUT.run_files("repro/runs", "json", FID,
+                         jm_grid.sample(RUNS.instance_patterns, config["repro"]["sample"], config["repro"]["seed"])),
     output:
         f"{OUT}/repro/report.json",
     log:

@@ -7,8 +7,7 @@ rule run_scene:
     output:
         f"{WORK}/scenes/{{fid}}/{RUN_PATTERN}/run.json",
     params:
-        scene=lambda w: (checked(w, "phi", "sigma", "mu", "seed"),
-                         scene_text(run_scene(w.phi, w.sigma, w.mu, w.seed)))[1],
+        scene=scene_param(run_scene, jm_grid.NAMES),
     log:
         f"{WORK}/logs/run_scene/{{fid}}/{RUN_PATTERN}.log",
     shell:
@@ -20,9 +19,9 @@ if BATCH == 1:
     rule simulate:
         input:
             scene=rules.run_scene.output[0],
-            packing=f"{WORK}/packings/{{fid}}/phi~{{phi}}/seed~{{seed}}.h5",
+            packing=PACKING,
         output:
-            f"{WORK}/runs/{{fid}}/{RUN_PATTERN}.h5",
+            LAYOUT.run,
         log:
             f"{WORK}/logs/simulate/{{fid}}/{RUN_PATTERN}.log",
         benchmark:
@@ -39,29 +38,24 @@ if BATCH == 1:
             "{JAMSIM:q} run {input.scene} --from {input.packing} -o {output} > {log} 2>&1"
 
 else:
-    BATCH_PATTERN = "phi~{phi}/sigma~{sigma}/mu~{mu}/seeds~{seeds}"
+    BATCH_PATTERN = LAYOUT.batch_levels
 
-    def _batch_inputs(kind):
+    def _batch_inputs(pattern):
+        """The scene or packing of every seed of the chunk."""
         def inputs(w):
-            seeds = w.seeds.split("_")
             if w.seeds not in SEED_CHUNKS:
                 raise WorkflowError(f"seeds~{w.seeds}: not a chunk of this config's seeds ({', '.join(SEED_CHUNKS)})")
-            if kind == "scenes":
-                return [f"{WORK}/scenes/{w.fid}/phi~{w.phi}/sigma~{w.sigma}/mu~{w.mu}/seed~{s}/run.json" for s in seeds]
-            return [f"{WORK}/packings/{w.fid}/phi~{w.phi}/seed~{s}.h5" for s in seeds]
+            return [pattern.format(**dict(w.items(), seed=s)) for s in w.seeds.split("_")]
         return inputs
-
-    def _batch_list(w, input, output):
-        """The `jamsim batch` list: one SCENE FROM OUTPUT line per seed of the chunk."""
-        return "".join(f"{scene} {packing} {output[0]}/seed~{seed}.h5\n"
-                       for scene, packing, seed in zip(input.scenes, input.packings, w.seeds.split("_")))
 
     rule simulate_batch:
         input:
-            scenes=_batch_inputs("scenes"),
-            packings=_batch_inputs("packings"),
+            scenes=_batch_inputs(rules.run_scene.output[0]),
+            packings=_batch_inputs(PACKING),
         output:
             directory(f"{WORK}/batches/{{fid}}/{BATCH_PATTERN}"),
+        params:
+            listing=lambda w, input, output: jm_jamsim.batch_list(input.scenes, input.packings, w.seeds.split("_"), output[0]),
         log:
             f"{WORK}/logs/simulate_batch/{{fid}}/{BATCH_PATTERN}.log",
         benchmark:
@@ -76,19 +70,16 @@ else:
         # unit of failure: if one run fails the job fails and Snakemake removes the
         # directory. With --keep-incomplete the finished run files stay, and the rerun's
         # `jamsim batch --resume` skips them (and resumes any run from its checkpoint).
-        run:
-            os.makedirs(output[0], exist_ok=True)
-            listing = os.path.join(output[0], "batch.txt")
-            with open(listing, "w") as f:
-                f.write(_batch_list(wildcards, input, output))
-            shell("{JAMSIM:q} batch {listing:q} --resume > {log:q} 2>&1")
+        shell:
+            "mkdir -p {output:q} && printf '%s' {params.listing:q} > {output:q}/batch.txt"
+            " && {JAMSIM:q} batch {output:q}/batch.txt --resume > {log:q} 2>&1"
 
     rule unbatch:
         # A hard link: the run file is not copied, and the batch directory stays intact.
         input:
-            lambda w: f"{WORK}/batches/{w.fid}/phi~{w.phi}/sigma~{w.sigma}/mu~{w.mu}/seeds~{CHUNK_OF_SEED[w.seed]}",
+            lambda w: rules.simulate_batch.output[0].format(**dict(w.items(), seeds=CHUNK_OF_SEED[w.seed])),
         output:
-            f"{WORK}/runs/{{fid}}/{RUN_PATTERN}.h5",
+            LAYOUT.run,
         log:
             f"{WORK}/logs/unbatch/{{fid}}/{RUN_PATTERN}.log",
         group:

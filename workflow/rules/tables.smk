@@ -5,8 +5,7 @@ rule runs_table:
         classify=run_files("classify", "json"),
         contacts=run_files("contacts", "json"),
         runs=run_files("runs", "h5"),
-        packings=expand(f"{WORK}/packings/{FID}/phi~{{phi}}/seed~{{seed}}.h5", zip,
-                        phi=PACKINGS.phi, seed=PACKINGS.seed),
+        packings=PACKING_FILES,
     output:
         csv=f"{OUT}/tables/runs.csv",
         provenance=f"{OUT}/tables/provenance.json",
@@ -15,8 +14,7 @@ rule runs_table:
         jamsim=JAMSIM,
         jamana=JAMANA,
         repo=REPO,
-        # the config that shapes the results (not where they go or the repro sample)
-        config={k: v for k, v in config.items() if k not in ("results", "build_dir", "repro", "resources", "batch")},
+        config=SHAPING,
         fidelity=FID,
     log:
         f"{WORK}/logs/runs_table.log",

@@ -1,0 +1,19 @@
+"""The workflow's Python package (docs/workflow.md, "The jammap package").
+
+Imported by the rules (workflow/rules/*.smk) and the rule scripts (workflow/scripts/*.py);
+one module per purpose, each usable without a running workflow (tests/workflow/
+test_jammap_package.py):
+
+  grid         the grid axes (one table), the grid as canonical strings, seed chunks
+  paths        canonical numbers, the file layout under WORK, parameters parsed from paths
+  scenes       the scenes generated for jamsim: run, preparation
+  jamsim       the calls of `jamsim check`, the collision time
+  config       loading and validating a config against the schema
+  experiments  the paper's experiments: rotate and cycle runs, their scenes
+  accuracy     the accuracy study: knobs, collision, static and phase-level scenes
+  provenance   what produced a table: config hash, versions, jamsim CPU time
+  tables       atomic writers, CSV with provenance header, Markdown tables
+  stats        means over seeds with their uncertainty, agreement at 2 sigma
+  regimes      the regime names and their colours
+  early_stop   rows of `jamana early-stop` outputs
+"""

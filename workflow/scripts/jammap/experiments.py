@@ -1,0 +1,121 @@
+"""The paper's experiments (workflow/rules/experiments.smk; docs/workflow.md, "The paper's
+experiments"): which rotate and cycle runs a config asks for, and their scenes. Every
+experiment is one jamsim run from a packing of the grid's `prepare` rule."""
+from snakemake.exceptions import WorkflowError
+
+from .grid import seeds
+from .paths import canon, levels
+from .scenes import run_scene
+
+ROTATE = ("phi", "sigma", "dsigma", "period", "mu", "seed")
+CYCLE = ("phi", "sigma_m", "ramp", "mu", "seed")
+ROTATE_LEVELS = levels(ROTATE)
+CYCLE_LEVELS = levels(CYCLE)
+THRESHOLD_LEVELS = levels(("phi", "sigma", "period", "mu", "seed"))
+
+
+def _unique(cases, seed_list, names, make_key):
+    """Every run of the cases over the seeds, as a dict of canonical strings, each once
+    (a run that several cases share is run once), in a fixed order."""
+    out, seen = [], set()
+    for case in cases:
+        for seed in seed_list:
+            key = make_key(case, seed)
+            if key not in seen:
+                seen.add(key)
+                out.append(dict(zip(names, key)))
+    return out
+
+
+def rotate_runs(exp):
+    resp, mu = exp["response"], canon(exp["mu"])
+    period0 = canon(resp["period"])
+    period2 = canon(float(resp["period"]) * resp["rate_check"].get("period_factor", 2))
+    cases = [(phi, resp["paths"]["delta_sigma"], period0) for phi in resp["paths"]["phi"]]
+    cases += [(phi, ds, period0) for phi in resp["threshold"]["phi"] for ds in resp["threshold"]["delta_sigma"]]
+    cases += [(phi, resp["open"]["delta_sigma"], period0) for phi in resp["open"]["phi"]]
+    for phi in resp["rate_check"]["phi"]:
+        cases += [(phi, resp["rate_check"]["delta_sigma"], p) for p in (period0, period2)]
+    return _unique(cases, seeds(resp["seeds"]), ROTATE,
+                   lambda c, s: (canon(c[0]), canon(resp["sigma"]), canon(c[1]), c[2], mu, canon(s)))
+
+
+def cycle_runs(exp):
+    cyc, mu = exp["cycle"], canon(exp["mu"])
+    ramp0 = canon(cyc["t_ramp"])
+    ramp2 = canon(float(cyc["t_ramp"]) * cyc["rate_check"].get("factor", 2))
+    cases = [(phi, sw["sigma_max"], ramp0) for sw in cyc["sweeps"] for phi in sw["phi"]]
+    for phi in cyc["rate_check"]["phi"]:
+        cases += [(phi, cyc["rate_check"]["sigma_max"], r) for r in (ramp0, ramp2)]
+    return _unique(cases, seeds(cyc["seeds"]), CYCLE, lambda c, s: (canon(c[0]), canon(c[1]), c[2], mu, canon(s)))
+
+
+def threshold_states(exp):
+    """The (phi, sigma, period, mu, seed) of each threshold state: one `jamana response`
+    over all its delta_sigma."""
+    resp = exp["response"]
+    return [{"phi": canon(phi), "sigma": canon(resp["sigma"]), "period": canon(resp["period"]),
+             "mu": canon(exp["mu"]), "seed": canon(s)}
+            for phi in resp["threshold"]["phi"] for s in seeds(resp["seeds"])]
+
+
+def hessian_runs(exp, rotate):
+    """The rotate runs whose final state `jamana hessian` analyses: the paths' delta_sigma
+    and period at the hessian section's phi."""
+    hess, resp = exp.get("hessian", {}), exp["response"]
+    return [r for r in rotate if hess and float(r["phi"]) in [float(p) for p in hess["phi"]]
+            and r["dsigma"] == canon(resp["paths"]["delta_sigma"]) and r["period"] == canon(resp["period"])]
+
+
+def check_holds(resp):
+    """`jamana response --smooth T` filters the path with rows at constant stress beyond
+    both ends of the turns; without them the end points, which the gap test compares, are
+    estimated from one side and carry the plate's ringing (docs/analysis.md). T scales
+    with the period, so the rate check's longer period needs the longest hold."""
+    longest = float(resp["smooth"]) * max(1.0, float(resp["rate_check"].get("period_factor", 2)))
+    hold_on = float(resp["t_hold"]) - float(resp["t_settle"]) - float(resp["t_ramp"])
+    for key, value in (("t_hold - t_settle - t_ramp", hold_on), ("t_after", float(resp["t_after"]))):
+        if value < longest:
+            raise WorkflowError(f"invalid config: experiments.response.{key} = {value:g}: expected >= "
+                                f"{longest:g} (smooth x the rate check's period_factor, tau: rows at constant "
+                                "stress on both sides of the turns for jamana response --smooth)")
+
+
+def smooth_for(resp, period):
+    """`--smooth` scales with the period: the filter then keeps each harmonic of theta by
+    the same factor sinc^2(k pi T/period) at every period, so a rate check compares the
+    same theta resolution (at a fixed T, doubling the period alone would raise max|xi|)."""
+    return float(resp["smooth"]) * float(period) / float(resp["period"])
+
+
+def rotate_t_max(resp, period):
+    return float(resp["t_hold"]) + float(resp["turns"]) * float(period) + float(resp["t_after"])
+
+
+def cycle_t_max(cyc, ramp):
+    return 2 * float(ramp) + float(cyc["t_after"])
+
+
+def rotate_scene(config, run):
+    """run_scene() (fidelity, phi, seed, mu, the config's scene values) with the rotate
+    protocol: sigma alone for t_settle, delta_sigma ramped in over t_ramp, theta turning
+    from t_hold. The protocol and stop are the experiment's."""
+    resp = config["experiments"]["response"]
+    scene = run_scene(config, run)
+    scene["protocol"] = {"type": "rotate", "sigma": float(run["sigma"]), "delta_sigma": float(run["dsigma"]),
+                         "t_settle": float(resp["t_settle"]), "t_ramp": float(resp["t_ramp"]),
+                         "t_hold": float(resp["t_hold"]), "period": float(run["period"]),
+                         "turns": float(resp["turns"])}
+    scene["stop"] = {"t_max": rotate_t_max(resp, run["period"])}
+    return scene
+
+
+def cycle_scene(config, run):
+    """The stress cycle from sigma = 0 on the packing: up to sigma_m in `ramp` tau, down
+    in `ramp` tau, then t_after at sigma = 0."""
+    cyc = config["experiments"]["cycle"]
+    scene = run_scene(config, dict(run, sigma="0"))
+    sigma_m, ramp = float(run["sigma_m"]), float(run["ramp"])
+    scene["protocol"] = {"type": "cycle", "sigma_max": sigma_m, "rate": sigma_m / ramp}
+    scene["stop"] = {"t_max": cycle_t_max(cyc, ramp)}
+    return scene

@@ -1,0 +1,121 @@
+"""What produced a table (docs/workflow.md, "Outputs"): the config's name, fidelity and
+hash, the versions of everything involved, and the jamsim CPU time behind it."""
+import collections
+import hashlib
+import json
+import platform
+import subprocess
+
+import yaml
+
+
+def jamsim_timing(path):
+    """jamsim's own clock of one run or packing file (/jammap/timing): wall seconds of the
+    whole command (single-threaded: its CPU time on a quiet machine) and particle-steps."""
+    import h5py  # only what reads run files needs it
+
+    with h5py.File(path, "r") as f:
+        profile = json.loads(f["/jammap/timing"].attrs["profile"])
+    seconds = float(profile.get("total_wall_seconds", profile["wall_seconds"]))
+    steps = float(profile.get("particle_steps_per_second", 0)) * float(profile["wall_seconds"])
+    return seconds, steps
+
+
+def wall_seconds(path):
+    return jamsim_timing(path)[0]
+
+
+def creator_versions(paths):
+    """The jamsim that made these run or packing files, as they record it
+    (/h5md/creator version): "0.1.0 (rev)", or "0.1.0 (a) for 40 files, 0.1.0 (b) for 6"
+    when they were made by several builds. The binary at table time may be another one."""
+    import h5py
+
+    counts = collections.Counter()
+    for path in paths:
+        with h5py.File(path, "r") as f:
+            v = f["/h5md/creator"].attrs["version"]
+        counts[v.decode() if isinstance(v, bytes) else str(v)] += 1
+    if len(counts) == 1:
+        return next(iter(counts))
+    return ", ".join(f"{v} for {n} files" for v, n in counts.most_common())
+
+
+def tool_version(path, name):
+    """`jamana --version` -> "0.1.0 (git revision)"."""
+    out = subprocess.run([path, "--version"], text=True, capture_output=True, check=True).stdout
+    return out.strip().removeprefix(name + " ")
+
+
+def repository_version(root):
+    """`git describe --always --dirty` of the repository, or "unknown" outside git."""
+    try:
+        return subprocess.run(["git", "-C", root, "describe", "--always", "--dirty"], text=True,
+                              capture_output=True, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
+def config_text(config):
+    return yaml.safe_dump(config, sort_keys=True)
+
+
+def versions(jamsim_files, jamana, repo):
+    import h5py
+    import matplotlib
+    import numpy
+    import pandas
+    import snakemake
+
+    return {
+        # jamsim: as the run files record it; jamana: the build that made the table
+        "jamsim": creator_versions(jamsim_files),
+        "jamana": tool_version(jamana, "jamana"),
+        "snakemake": snakemake.__version__, "python": platform.python_version(),
+        "numpy": numpy.__version__, "pandas": pandas.__version__, "h5py": h5py.__version__,
+        "matplotlib": matplotlib.__version__, "repository": repository_version(repo)}
+
+
+def provenance(params, runs, packings, note=None):
+    """(provenance, {run file: jamsim seconds}) of a table made from these run and packing
+    files; params: a rule's params with config, fidelity, jamana and repo."""
+    config = params.config
+    run_cost = {p: wall_seconds(p) for p in runs}
+    pack_cost = [wall_seconds(p) for p in packings]
+    prov = {
+        "config_name": config["name"], "config_sha256": hashlib.sha256(config_text(config).encode()).hexdigest(),
+        "fidelity": params.fidelity,
+        "versions": versions(list(runs) + list(packings), params.jamana, params.repo),
+        "runs": len(runs), "packings": len(packings),
+        "cpu_seconds_runs": float(sum(run_cost.values())), "cpu_seconds_packings": float(sum(pack_cost)),
+    }
+    if note is not None:
+        prov["note"] = note
+    prov["cpu_seconds_total"] = prov["cpu_seconds_runs"] + prov["cpu_seconds_packings"]
+    return prov, run_cost
+
+
+# where a table says the full config is: the phase sweep writes tables/config.yaml, the
+# experiments point at the config file
+CONFIG_IN_TABLES = "full config in tables/config.yaml"
+
+
+def config_in_repository(prov):
+    return f"config/{prov['config_name']}.yaml with schema defaults"
+
+
+def lines(prov, where=CONFIG_IN_TABLES):
+    """The header every table carries: config, versions, CPU time (and the sizing note)."""
+    v = prov["versions"]
+    out = [
+        f"config: {prov['config_name']} (fidelity {prov['fidelity']}, sha256 {prov['config_sha256'][:12]}; {where})",
+        f"versions: jamsim {v['jamsim']}; jamana {v.get('jamana', 'same build')}; snakemake {v['snakemake']}; "
+        f"python {v['python']}; numpy {v['numpy']}; pandas {v['pandas']}; h5py {v['h5py']}; "
+        f"matplotlib {v['matplotlib']}; repository {v['repository']}",
+        f"cpu time: {prov['cpu_seconds_total']:.1f} s in jamsim ({prov['runs']} runs "
+        f"{prov['cpu_seconds_runs']:.1f} s + {prov['packings']} packings {prov['cpu_seconds_packings']:.1f} s), "
+        f"single-threaded",
+    ]
+    if prov.get("note"):
+        out.append(f"sizing: {prov['note']}")
+    return out
