@@ -10,12 +10,16 @@ import sys
 import pandas as pd
 
 sys.path.insert(0, os.path.dirname(__file__))
-from jammap_tables import atomic_write, early_stop_rows, jamsim_timing, load_json, params_of, provenance_lines  # noqa: E402
+from jammap import early_stop, provenance  # noqa: E402
+from jammap.accuracy import PHASE_KNOBS  # noqa: E402
+from jammap.paths import params_of  # noqa: E402
+from jammap.provenance import jamsim_timing  # noqa: E402
+from jammap.tables import atomic_write, load_json  # noqa: E402
 
 sm = snakemake  # noqa: F821  (injected by Snakemake)
 sys.stderr = open(sm.log[0], "w")
 
-SETTING_RE = re.compile(r"/(?P<knob>reference|dt_over_tc|k_n|skin|box|preset|t_max|seeds)~(?P<value>[^/]+?)(?=/|\.collision\.json$)")
+SETTING_RE = re.compile(r"/(?P<knob>reference|" + "|".join(PHASE_KNOBS) + r")~(?P<value>[^/]+?)(?=/|\.collision\.json$)")
 REF = sm.params.reference
 REF_STATIC = sm.params.static_reference
 
@@ -28,7 +32,7 @@ def setting_of(path):
 
 
 def cost_of(paths):
-    """jamsim seconds and particle-steps of run files (jammap_tables.jamsim_timing)."""
+    """jamsim seconds and particle-steps of run files (jammap.provenance.jamsim_timing)."""
     timings = [jamsim_timing(p) for p in paths]
     return sum(t[0] for t in timings), sum(t[1] for t in timings)
 
@@ -141,7 +145,7 @@ for (knob, value), diagram in phase.items():
         r["phase_cpu_s"], r["phase_particle_steps"] = s * float(value) / REF["seeds"], n * float(value) / REF["seeds"]
 
 # --- the early stop, judged on the reference runs ------------------------------------
-early_df = early_stop_rows(sm.input.early_stop)
+early_df = early_stop.rows(sm.input.early_stop)
 r = row("early", "1")
 r["phase_runs"] = len(early_df)
 r["phase_regime_changes"] = int((~early_df["same_regime"]).sum())
@@ -167,7 +171,7 @@ total_cpu = float(df.get("static_cpu_s", pd.Series(dtype=float)).fillna(0).sum()
                   + df.get("phase_cpu_s", pd.Series(dtype=float)).where(
                       df["knob"].isin(["reference", "dt_over_tc", "k_n", "skin", "box", "preset"])).fillna(0).sum())
 reference_text = ", ".join(f"{k} = {v}" for k, v in REF.items()) + f"; static level box l_x = {REF_STATIC['box']}"
-header = provenance_lines(prov) + [
+header = provenance.lines(prov) + [
     f"accuracy study: reference {reference_text}; jamsim CPU of the study's own simulations {total_cpu:.0f} s "
     f"(phase-level reference runs included; packings and collisions not counted)",
     "levels: contact = collisions (contact_*), static = one jammed state under a rotating perturbation "

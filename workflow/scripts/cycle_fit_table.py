@@ -8,14 +8,15 @@ import sys
 import pandas as pd
 
 sys.path.insert(0, os.path.dirname(__file__))
-from experiments_common import atomic_write, load_json, path_params  # noqa: E402
+from jammap.paths import params_of  # noqa: E402
+from jammap.tables import atomic_write, load_json  # noqa: E402
 
 sm = snakemake  # noqa: F821
 sys.stderr = open(sm.log[0], "w")
 rows = []
 for p in sm.input:
     c = load_json(p)
-    w = path_params(p)
+    w = params_of(p)
     rows.append({"phi": float(w["phi"]), "value": c["residual_strain"],
                  "error": max(c["residual_strain_spread"] or 0.0, sm.params.error_floor), "seed": int(w["seed"])})
 table = pd.DataFrame(rows, columns=["phi", "value", "error", "seed"]).sort_values(["phi", "seed"])

@@ -5,12 +5,13 @@ import sys
 
 
 sys.path.insert(0, os.path.dirname(__file__))
-from jammap_tables import atomic_write, early_stop_rows, load_json, provenance_lines  # noqa: E402
+from jammap import early_stop, provenance  # noqa: E402
+from jammap.tables import atomic_write, load_json  # noqa: E402
 
 sm = snakemake  # noqa: F821
 sys.stderr = open(sm.log[0], "w")
 
-df = early_stop_rows(sm.input.runs)
+df = early_stop.rows(sm.input.runs)
 prov = load_json(sm.input.provenance)
 saved, total = df["saved_time"].sum(), df["run_until"].sum()
 changed = int((~df["same_regime"]).sum())
@@ -21,7 +22,7 @@ summary = (f"rule displacement (band 1e-2 D, 10 tau, classify's arrest test): {s
            f"max |delta slip strain| {df['delta_slip_strain'].abs().max():.3g}")
 if sm.params.early:
     summary += " -- NOTE: this sweep ran with stop.early, so its runs are already stopped and nothing is left to save"
-header = provenance_lines(prov) + [summary]
+header = provenance.lines(prov) + [summary]
 atomic_write(sm.output.csv, "".join(f"# {h}\n" for h in header) + df.to_csv(index=False))
 by_regime = df.groupby("regime_full").agg(runs=("saved_time", "size"), stopped=("stop_time", "count"),
                                           saved_tau=("saved_time", "sum"), changed=("same_regime", lambda s: int((~s).sum())))

@@ -10,15 +10,16 @@ tables/cycle_summary.{csv,md}: epsilon_r per (sigma_m, ramp, phi) over seeds; th
 Uncertainty of a mean over seeds: u = sqrt(SEM^2 + mean(spread)^2 / n), spread being
 jamana's residual_strain_spread (std of the strain over the settle window). Two values
 agree when |a - b| <= 2 sqrt(u_a^2 + u_b^2)."""
-import math
 import os
 import sys
 
-import numpy as np
 import pandas as pd
 
 sys.path.insert(0, os.path.dirname(__file__))
-from experiments_common import atomic_write, load_json, md_header, md_table, path_params, provenance, write_csv  # noqa: E402
+from jammap.experiment_tables import md_header, provenance, write_csv  # noqa: E402
+from jammap.paths import params_of  # noqa: E402
+from jammap.stats import agree, combine  # noqa: E402
+from jammap.tables import atomic_write, load_json, md_table, plus_minus  # noqa: E402
 
 sm = snakemake  # noqa: F821
 sys.stderr = open(sm.log[0], "w")
@@ -29,7 +30,7 @@ ramp2 = ramp0 * C["rate_check"].get("factor", 2)
 
 rows = []
 for res_path, run_path in zip(sm.input.cycle, sm.input.runs):
-    w = path_params(run_path)
+    w = params_of(run_path)
     c = load_json(res_path)
     sig_m, ramp, phi = float(w["sigma_m"]), float(w["ramp"]), float(w["phi"])
     roles = [f"sweep σ_m={sig_m:g}" for sw in C["sweeps"] if sw["sigma_max"] == sig_m and phi in sw["phi"] and ramp == ramp0]
@@ -47,13 +48,6 @@ for res_path, run_path in zip(sm.input.cycle, sm.input.runs):
 runs = pd.DataFrame(rows).sort_values(["sigma_m", "ramp_time", "phi", "seed"]).reset_index(drop=True)
 
 
-def combine(values, errors):
-    v, e = np.asarray(values, float), np.asarray(errors, float)
-    n = len(v)
-    sem = v.std(ddof=1) / math.sqrt(n) if n > 1 else 0.0
-    return float(v.mean()), float(math.sqrt(sem ** 2 + np.nanmean(e) ** 2 / n))
-
-
 summary = []
 for (s, r, phi), g in runs.groupby(["sigma_m", "ramp_time", "phi"]):
     m, u = combine(g.residual_strain, g.residual_strain_spread)
@@ -61,7 +55,7 @@ for (s, r, phi), g in runs.groupby(["sigma_m", "ramp_time", "phi"]):
                     "settled": int(g.settled.sum()), "residual_strain": m, "residual_strain_err": u,
                     "peak_strain": g.peak_strain.mean(), "secant_modulus": g.secant_modulus.mean()})
 for p in sm.input.fits:
-    w = path_params(p)
+    w = params_of(p)
     f = load_json(p)
     row = {"case": "fit", "sigma_m": float(w["sigma_m"]), "ramp_time": float(w["ramp"]), "fit_ok": bool(f.get("ok"))}
     if f.get("ok"):
@@ -96,7 +90,7 @@ for phi in rc["phi"]:
         continue
     ma, ua = combine(a.residual_strain, a.residual_strain_spread)
     mb, ub = combine(b.residual_strain, b.residual_strain_spread)
-    ok = abs(ma - mb) <= 2 * math.hypot(ua, ub)
+    ok = agree(ma, ua, mb, ub)
     summary.append({"case": "rate_check", "sigma_m": rc["sigma_max"], "ramp_time": ramp0, "ramp_time2": ramp2,
                     "phi": phi, "seeds": len(a), "residual_strain": ma, "residual_strain_err": ua,
                     "residual_strain2": mb, "residual_strain2_err": ub, "agrees": ok,
@@ -115,7 +109,10 @@ md += md_table(runs, ["phi", "sigma_m", "ramp_time", "seed", "residual_strain", 
                       "peak_strain", "secant_modulus", "cost_run_s"])
 atomic_write(sm.output.runs_md, md)
 
-pm = lambda v, e: "–" if v is None or (isinstance(v, float) and math.isnan(v)) else f"{v:.3g} ± {e:.2g}"  # noqa: E731
+def pm(v, e):
+    return plus_minus(v, e, ".3g")
+
+
 md = md_header("Stress cycles: summary", prov)
 md += "## Residual strain per point (mean over seeds)\n\n| σ_m | ramp (τ) | φ | seeds | settled | ε_r | peak strain |\n"
 md += "|---|---|---|---|---|---|---|\n"

@@ -17,8 +17,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.collections import LineCollection  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(__file__))
-from experiments_common import (load_json, md_header, md_table, path_params, provenance,  # noqa: E402
-                                write_csv, atomic_write)
+from jammap.experiment_tables import md_header, provenance, write_csv  # noqa: E402
+from jammap.paths import params_of  # noqa: E402
+from jammap.tables import atomic_write, load_json, md_table  # noqa: E402
 
 sm = snakemake  # noqa: F821
 sys.stderr = open(sm.log[0], "w")
@@ -31,7 +32,7 @@ def angle(v):
 
 rows = []
 for con_path, run_path in zip(sm.input.contacts, sm.input.runs):
-    w = path_params(run_path)
+    w = params_of(run_path)
     c = load_json(con_path)
     fa, fs = c["fabric_all"], c["fabric_strong"]
     rows.append({

@@ -8,7 +8,9 @@ import sys
 import pandas as pd
 
 sys.path.insert(0, os.path.dirname(__file__))
-from experiments_common import atomic_write, load_json, md_header, md_table, path_params, provenance, write_csv  # noqa: E402
+from jammap.experiment_tables import md_header, provenance, write_csv  # noqa: E402
+from jammap.paths import params_of  # noqa: E402
+from jammap.tables import atomic_write, load_json, md_table  # noqa: E402
 
 sm = snakemake  # noqa: F821
 sys.stderr = open(sm.log[0], "w")
@@ -16,7 +18,7 @@ prov, cost = provenance(sm, list(sm.input.runs), list(sm.input.packings))
 
 rows = []
 for path in sm.input.hessian:
-    w = path_params(path)
+    w = params_of(path)
     h = load_json(path)
     for t in h["treatments"]:
         lowest = t["lowest_eigenvalues"]

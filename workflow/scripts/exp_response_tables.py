@@ -21,8 +21,10 @@ import numpy as np
 import pandas as pd
 
 sys.path.insert(0, os.path.dirname(__file__))
-from experiments_common import (atomic_write, load_json, md_header, md_table, path_params,  # noqa: E402
-                                provenance, write_csv)
+from jammap.experiment_tables import md_header, provenance, write_csv  # noqa: E402
+from jammap.paths import params_of  # noqa: E402
+from jammap.stats import agree, combine  # noqa: E402
+from jammap.tables import atomic_write, load_json, md_table, plus_minus  # noqa: E402
 
 sm = snakemake  # noqa: F821
 sys.stderr = open(sm.log[0], "w")
@@ -76,7 +78,7 @@ def roles(phi, ds, period):
 
 rows = []
 for res_path, run_path in zip(sm.input.response, sm.input.runs):
-    w = path_params(run_path)
+    w = params_of(run_path)
     r = load_json(res_path)
     phi, ds, period = float(w["phi"]), float(w["dsigma"]), float(w["period"])
     creep, slip, noise = settle_creep(run_path, float(R["t_settle"]), float(R["smooth"]) * period / period0)
@@ -102,14 +104,6 @@ for res_path, run_path in zip(sm.input.response, sm.input.runs):
 runs = pd.DataFrame(rows).sort_values(["period", "delta_sigma", "phi", "seed"]).reset_index(drop=True)
 
 
-def combine(values, errors):
-    """Mean over seeds and its uncertainty sqrt(SEM^2 + mean(err)^2/n)."""
-    v, e = np.asarray(values, float), np.asarray(errors, float)
-    n = len(v)
-    sem = v.std(ddof=1) / math.sqrt(n) if n > 1 else 0.0
-    return float(v.mean()), float(math.sqrt(sem ** 2 + (np.nanmean(e) ** 2) / n))
-
-
 summary = []
 paths = runs[runs.roles.str.contains("paths")]
 for phi, g in paths.groupby("phi"):
@@ -132,12 +126,12 @@ for tpath in sm.input.threshold:
     th = t["threshold"]
     lo, hi = th["largest_closed_delta_sigma"], th["smallest_open_delta_sigma"]
     sigma = t["parameters"]["sigma"]
-    summary.append({"case": "threshold", "phi": float(path_params(tpath)["phi"]), "delta_sigma": float("nan"), "period": period0,
+    summary.append({"case": "threshold", "phi": float(params_of(tpath)["phi"]), "delta_sigma": float("nan"), "period": period0,
                     "seeds": 1, "closed": sum(bool(x["closed"]) for x in t["runs"]),
                     "dsc_lower": lo if lo is not None else float("nan"), "dsc_upper": hi if hi is not None else float("nan"),
                     "dsc_lower_over_sigma": lo / sigma if lo is not None else float("nan"),
                     "dsc_upper_over_sigma": hi / sigma if hi is not None else float("nan"),
-                    "monotonic": th["monotonic"], "seed": int(path_params(tpath)["seed"]),
+                    "monotonic": th["monotonic"], "seed": int(params_of(tpath)["seed"]),
                     "note": f"delta_sigma_c in ({lo}, {hi}] over {len(t['runs'])} delta_sigma"})
 opened = runs[runs.roles.str.contains("open")]
 for phi, g in opened.groupby("phi"):
@@ -154,8 +148,8 @@ for phi, g in rate.groupby("phi"):
     Gb, uGb = combine(b.G, b.G_spread)
     Xa, uXa = combine(a.max_abs_xi, a.rms_xi)
     Xb, uXb = combine(b.max_abs_xi, b.rms_xi)
-    okG = abs(Ga - Gb) <= 2 * math.hypot(uGa, uGb)
-    okX = abs(Xa - Xb) <= 2 * math.hypot(uXa, uXb)
+    okG = agree(Ga, uGa, Gb, uGb)
+    okX = agree(Xa, uXa, Xb, uXb)
     summary.append({"case": "rate_check", "phi": phi, "delta_sigma": g.delta_sigma.iloc[0], "period": period0,
                     "period2": period2, "seeds": len(a), "closed": int(a.closed.sum()), "closed2": int(b.closed.sum()),
                     "G": Ga, "G_err": uGa, "G2": Gb, "G2_err": uGb, "max_abs_xi": Xa, "max_abs_xi_err": uXa,
@@ -185,7 +179,7 @@ md += md_table(runs, ["phi", "delta_sigma", "period", "seed", "roles", "closed",
 atomic_write(sm.output.runs_md, md)
 
 md = md_header("Rotating perturbation: summary", prov)
-fmt_pm = lambda v, e: "–" if v is None or (isinstance(v, float) and math.isnan(v)) else f"{v:.4g} ± {e:.2g}"  # noqa: E731
+fmt_pm = plus_minus
 md += f"## G(φ) and anisotropy, σ = {R['sigma']:g}, δσ = {R['paths']['delta_sigma']:g}, period {period0:g} τ\n\n"
 md += ("| φ | seeds | closed | G | max\\|ξ\\| (mean) | max\\|ξ\\| (worst seed) | worst gap | worst creep/δr | "
        "worst noise/δr |\n|---|---|---|---|---|---|---|---|---|\n")

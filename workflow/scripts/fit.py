@@ -8,7 +8,7 @@ import sys
 import pandas as pd
 
 sys.path.insert(0, os.path.dirname(__file__))
-from jammap_tables import atomic_write  # noqa: E402
+from jammap.tables import atomic_write  # noqa: E402
 
 sm = snakemake  # noqa: F821
 log = open(sm.log[0], "w")

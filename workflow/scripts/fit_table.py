@@ -13,13 +13,13 @@ import sys
 import pandas as pd
 
 sys.path.insert(0, os.path.dirname(__file__))
-from jammap_tables import atomic_write, load_json  # noqa: E402
+from jammap.tables import atomic_write, load_json, read_table  # noqa: E402
 
 sm = snakemake  # noqa: F821
 sys.stderr = open(sm.log[0], "w")
 sigma, mu, law = float(sm.wildcards.sigma), float(sm.wildcards.mu), sm.wildcards.law
 
-runs = pd.read_csv(sm.input.runs, comment="#")
+runs = read_table(sm.input.runs)
 runs = runs[(runs.sigma == sigma) & (runs.mu == mu)]
 if law == "jam_time":
     complete = {p["phi"] for p in load_json(sm.input.phase)["points"]

@@ -8,7 +8,7 @@ import sys
 
 
 sys.path.insert(0, os.path.dirname(__file__))
-from experiments_common import atomic_write, read_table  # noqa: E402
+from jammap.tables import atomic_write, missing as nan, read_table  # noqa: E402
 
 sm = snakemake  # noqa: F821
 sys.stderr = open(sm.log[0], "w")
@@ -27,10 +27,6 @@ ramp0 = float(C["t_ramp"])
 
 def cpu(df):
     return f"{df.cost_run_s.sum():.0f} s ({len(df)} runs)"
-
-
-def nan(v):
-    return v is None or (isinstance(v, float) and math.isnan(v))
 
 
 rows = []

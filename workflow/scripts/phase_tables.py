@@ -5,23 +5,25 @@ The lines are jamana phase's (P(group | phi) = 1/2: logistic MLE, or a bracket w
 data are separated), with the estimator jamana names. The fitted lines of jamana fit are
 added: phi_j1 where <t_jam> diverges (the paper's definition) and phi_j3 where the
 residual strain vanishes."""
-import math
 import os
 import sys
 
 import pandas as pd
 
 sys.path.insert(0, os.path.dirname(__file__))
-from jammap_tables import REGIMES, atomic_write, csv_with_header, load_json, provenance_lines  # noqa: E402
+from jammap import provenance  # noqa: E402
+from jammap.paths import params_of  # noqa: E402
+from jammap.regimes import REGIMES  # noqa: E402
+from jammap.tables import atomic_write, csv_text, load_json, md_header, missing, read_table  # noqa: E402
 
 sm = snakemake  # noqa: F821
 sys.stderr = open(sm.log[0], "w")
 phase = load_json(sm.input.phase)
-prov = load_json(sm.input.provenance)
-runs = pd.read_csv(sm.input.runs, comment="#")
+header = provenance.lines(load_json(sm.input.provenance))
+runs = read_table(sm.input.runs)
 fits = {}
 for p in sm.input.fits:
-    parts = dict(s.split("~") for s in p.split("/") if "~" in s)
+    parts = params_of(p)
     fits[(float(parts["sigma"]), float(parts["mu"]), os.path.basename(p)[:-5])] = load_json(p)
 
 rows = []
@@ -59,16 +61,12 @@ points = pd.DataFrame(prow).sort_values(["mu", "sigma", "phi"])
 
 
 def fmt(v, e=None):
-    if v is None or (isinstance(v, float) and math.isnan(v)):
+    if missing(v):
         return "–"
-    return f"{v:.4f} ± {e:.4f}" if e is not None and not (isinstance(e, float) and math.isnan(e)) else f"{v:.4f}"
+    return f"{v:.4f}" if missing(e) else f"{v:.4f} ± {e:.4f}"
 
 
-def md_header(title):
-    return f"# {title}\n\n" + "\n".join(f"- {line}" for line in provenance_lines(prov)) + "\n\n"
-
-
-md = md_header("Phase lines: P(regime group | phi) = 1/2")
+md = md_header("Phase lines: P(regime group | phi) = 1/2", header)
 md += "| σ | μ | runs | φ_j1 | φ_j2 | φ_j3 | φ_j1 from ⟨t_jam⟩ divergence | φ_j3 from residual strain |\n"
 md += "|---|---|---|---|---|---|---|---|\n"
 for _, r in lines.iterrows():
@@ -81,7 +79,7 @@ for _, r in lines.iterrows():
     md += (f"- σ = {r.sigma:g}, μ = {r.mu:g}: j1 {r.estimator_j1}; j2 {r.estimator_j2}; j3 {r.estimator_j3}; "
            f"t_jam fit: {r.note_j1_tjam}; strain fit: {r.note_j3_strain}\n")
 
-pmd = md_header("Regime probabilities per point (Wilson intervals) and Kaplan-Meier t_jam")
+pmd = md_header("Regime probabilities per point (Wilson intervals) and Kaplan-Meier t_jam", header)
 pmd += "| σ | μ | φ | runs | undecided | " + " | ".join(f"P({g})" for g in REGIMES) + " | median t_jam | restricted mean t_jam |\n"
 pmd += "|" + "---|" * (7 + len(REGIMES)) + "\n"
 for _, r in points.iterrows():
@@ -90,7 +88,7 @@ for _, r in points.iterrows():
             + " | ".join(f"{r[f'P({g})']:.2f}" for g in REGIMES)
             + f" | {fmt(r.t_jam_median)} | {r.t_jam_restricted_mean:.3g}{lb} |\n")
 
-atomic_write(sm.output.lines_csv, csv_with_header(lines, prov, "phase lines per (sigma, mu); err_* = one standard error or half gap"))
+atomic_write(sm.output.lines_csv, csv_text(lines, header, "phase lines per (sigma, mu); err_* = one standard error or half gap"))
 atomic_write(sm.output.lines_md, md)
-atomic_write(sm.output.points_csv, csv_with_header(points, prov, "regime probabilities per (sigma, mu, phi)"))
+atomic_write(sm.output.points_csv, csv_text(points, header, "regime probabilities per (sigma, mu, phi)"))
 atomic_write(sm.output.points_md, pmd)

@@ -12,7 +12,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(__file__))
-from experiments_common import load_json, read_table  # noqa: E402
+from jammap.tables import atomic_savefig, load_json, read_table  # noqa: E402
 
 sm = snakemake  # noqa: F821
 sys.stderr = open(sm.log[0], "w")
@@ -23,13 +23,6 @@ base = os.path.dirname(sm.input.runs)
 ramp0 = float(C["t_ramp"])
 first_seed = runs.seed.min()
 cmap = plt.get_cmap("viridis")
-
-
-def save(fig, out):
-    fig.tight_layout()
-    tmp = out + ".tmp.png"
-    fig.savefig(tmp, dpi=130)
-    os.replace(tmp, out)
 
 
 sweeps = sorted(sw["sigma_max"] for sw in C["sweeps"])[:2]
@@ -45,7 +38,8 @@ for ax, s in zip(axes[0], sweeps):
     ax.set_xscale("symlog", linthresh=1e-6)
     ax.set_title(f"stress cycle 0 → σ_m = {s:g} → 0 in 2×{ramp0:g} τ, seed {first_seed} (paper Fig. 7)", fontsize=9)
     ax.legend(fontsize=6)
-save(fig, sm.output.curves)
+fig.tight_layout()
+atomic_savefig(fig, sm.output.curves, dpi=130)
 
 fig, (a, b) = plt.subplots(1, 2, figsize=(12, 4.8))
 pts = summ[(summ.case == "point") & (summ.ramp_time == ramp0)]
@@ -93,4 +87,5 @@ b.set_xlabel("φ_j3 − φ")
 b.set_ylabel("ε_r")
 b.set_title("(b) ε_r = a (φ_j3 − φ)^b, jamana fit (paper Fig. 8: b ≈ 1.2, φ_j3 ≈ 0.6495 at σ_m = 5·10⁻³)", fontsize=9)
 b.legend(fontsize=6)
-save(fig, sm.output.strain)
+fig.tight_layout()
+atomic_savefig(fig, sm.output.strain, dpi=130)

@@ -13,7 +13,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(__file__))
-from experiments_common import load_json, read_table  # noqa: E402
+from jammap.tables import atomic_savefig, load_json, read_table  # noqa: E402
 
 sm = snakemake  # noqa: F821
 sys.stderr = open(sm.log[0], "w")
@@ -26,13 +26,6 @@ first_seed = runs.seed.min()
 
 def path_of(row):
     return load_json(os.path.join(base, row.response_file))["path"]
-
-
-def save(fig, out):
-    fig.tight_layout()
-    tmp = out + ".tmp.png"
-    fig.savefig(tmp, dpi=130)
-    os.replace(tmp, out)
 
 
 cmap = plt.get_cmap("viridis")
@@ -72,7 +65,8 @@ for j, tphi in enumerate(thr):
     b.set_title(f"({chr(98 + j)}) φ = {tphi:g}, σ = {R['sigma']:g}: response per unit δσ (clipped)", fontsize=9)
     b.legend(fontsize=6)
 fig.suptitle("Response to a rotating perturbing stress (paper Fig. 4)", fontsize=10)
-save(fig, sm.output.paths)
+fig.tight_layout()
+atomic_savefig(fig, sm.output.paths, dpi=130)
 
 # Fig. 5
 fig, ax = plt.subplots(figsize=(7, 4.5))
@@ -91,7 +85,8 @@ ax.set_xlabel("θ")
 ax.set_ylabel("ξ(θ) / %")
 ax.set_title(f"Anisotropy of the response, σ = {R['sigma']:g}, δσ = {R['paths']['delta_sigma']:g} (paper Fig. 5)", fontsize=9)
 ax.legend(fontsize=6, ncol=2)
-save(fig, sm.output.xi)
+fig.tight_layout()
+atomic_savefig(fig, sm.output.xi, dpi=130)
 
 # Fig. 6
 fig, ax = plt.subplots(figsize=(6, 5.2))
@@ -105,7 +100,8 @@ ax.set_xlabel("δx / 10⁻⁶ D")
 ax.set_ylabel("δy / 10⁻⁶ D")
 ax.set_title(f"σ = {R['sigma']:g}, δσ = {R['open']['delta_sigma']:g} (paper Fig. 6: φ = 0.606 open)", fontsize=9)
 ax.legend(fontsize=7)
-save(fig, sm.output.spiral)
+fig.tight_layout()
+atomic_savefig(fig, sm.output.spiral, dpi=130)
 
 # G(phi)
 fig, ax = plt.subplots(figsize=(6, 4.5))
@@ -118,4 +114,5 @@ ax.set_ylabel("G = δσ L_z / ⟨|δr|⟩")
 ax.set_yscale("log")
 ax.set_title(f"Shear modulus of the jammed states, σ = {R['sigma']:g}, δσ = {R['paths']['delta_sigma']:g}", fontsize=9)
 ax.legend(fontsize=7)
-save(fig, sm.output.modulus)
+fig.tight_layout()
+atomic_savefig(fig, sm.output.modulus, dpi=130)

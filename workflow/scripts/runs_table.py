@@ -1,48 +1,34 @@
 """tables/runs.csv: one row per run (parameters, regime, t_jam, Z, cost), plus the
 provenance (config, versions, CPU time) that every table states."""
-import hashlib
 import json
 import os
-import platform
-import subprocess
 import sys
 
-import h5py
-import matplotlib
-import numpy
 import pandas as pd
-import snakemake as snakemake_module
-import yaml
 
 sys.path.insert(0, os.path.dirname(__file__))
-from jammap_tables import atomic_write, creator_versions, csv_with_header, load_json, params_of, tool_version, wall_seconds  # noqa: E402
+from jammap import grid, provenance, tables  # noqa: E402
+from jammap.paths import params_of  # noqa: E402
 
 sm = snakemake  # noqa: F821  (injected by Snakemake)
 sys.stderr = open(sm.log[0], "w")
+prov, cost = provenance.provenance(sm.params, list(sm.input.runs), list(sm.input.packings))
 
 
-def repository_version():
-    root = sm.params.repo
-    try:
-        return subprocess.run(["git", "-C", root, "describe", "--always", "--dirty"], text=True,
-                              capture_output=True, check=True).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown"
+def packing_key(path):
+    w = params_of(path)
+    return tuple(w[n] for n in grid.PACKING_NAMES)
 
 
-packing_cost = {}
-for p in sm.input.packings:
-    m = params_of(p.replace(".h5", "").replace("/seed~", "/sigma~x/mu~x/seed~"))
-    packing_cost[(m["phi"], m["seed"])] = wall_seconds(p)
-
+packing_cost = {packing_key(p): cost[p] for p in sm.input.packings}
 rows = []
 for cls_path, con_path, run_path in zip(sm.input.classify, sm.input.contacts, sm.input.runs):
     w = params_of(run_path)
     assert params_of(cls_path) == w and params_of(con_path) == w, (cls_path, con_path, run_path)
-    c, z = load_json(cls_path), load_json(con_path)
+    c, z = tables.load_json(cls_path), tables.load_json(con_path)
     rows.append({
         "fidelity": sm.params.fidelity,
-        "phi": float(w["phi"]), "sigma": float(w["sigma"]), "mu": float(w["mu"]), "seed": int(w["seed"]),
+        **grid.typed(w),
         "phi_achieved": c["parameters"]["phi_achieved"],
         "regime": c["regime"],
         "jammed": c["jammed"], "censored": c["censored"],
@@ -51,37 +37,17 @@ for cls_path, con_path, run_path in zip(sm.input.classify, sm.input.contacts, sm
         "slip_strain": c["slip_strain"], "final_displacement": c["final_displacement"],
         "z": z["z_without_rattlers"], "z_all": z["z_all"], "rattlers": z["rattlers"],
         "grains": z["grains"], "contacts": z["contacts"], "strong_percolates": z["strong_percolates"],
-        "cost_run_s": wall_seconds(run_path),
-        "cost_packing_s": packing_cost[(w["phi"], w["seed"])],
+        "cost_run_s": cost[run_path],
+        "cost_packing_s": packing_cost[packing_key(run_path)],
         "run_file": os.path.relpath(run_path, os.path.dirname(sm.output.csv)),
     })
-df = pd.DataFrame(rows).sort_values(["mu", "sigma", "phi", "seed"]).reset_index(drop=True)
-
-config_text = yaml.safe_dump(sm.params.config, sort_keys=True)
-# as the run files record it (the binary at table time may be another build)
-jamsim_version = creator_versions(list(sm.input.runs) + list(sm.input.packings))
-prov = {
-    "config_name": sm.params.config["name"],
-    "config_sha256": hashlib.sha256(config_text.encode()).hexdigest(),
-    "fidelity": sm.params.fidelity,
-    "versions": {
-        "jamsim": jamsim_version,
-        "jamana": tool_version(sm.params.jamana, "jamana"),
-        "snakemake": snakemake_module.__version__,
-        "python": platform.python_version(),
-        "numpy": numpy.__version__, "pandas": pd.__version__, "h5py": h5py.__version__,
-        "matplotlib": matplotlib.__version__,
-        "repository": repository_version(),
-    },
-    "runs": len(df), "packings": len(packing_cost),
-    "cpu_seconds_runs": float(df["cost_run_s"].sum()),
-    "cpu_seconds_packings": float(sum(packing_cost.values())),
-}
-prov["cpu_seconds_total"] = prov["cpu_seconds_runs"] + prov["cpu_seconds_packings"]
+df = pd.DataFrame(rows).sort_values(list(grid.ROW_ORDER)).reset_index(drop=True)
 prov["regimes"] = {k: int(v) for k, v in df["regime"].value_counts().items()}
 
-atomic_write(sm.output.config, "# the effective config of this sweep (schema defaults filled in)\n" + config_text)
-atomic_write(sm.output.provenance, json.dumps(prov, indent=1, sort_keys=True) + "\n")
-atomic_write(sm.output.csv, csv_with_header(df, prov, "one row per run; cost_* = jamsim wall seconds on one core; "
-                                                      "cost_packing_s is shared by every sigma and mu at (phi, seed)"))
+tables.atomic_write(sm.output.config, "# the effective config of this sweep (schema defaults filled in)\n"
+                    + provenance.config_text(sm.params.config))
+tables.atomic_write(sm.output.provenance, json.dumps(prov, indent=1, sort_keys=True) + "\n")
+tables.atomic_write(sm.output.csv, tables.csv_text(df, provenance.lines(prov), "one row per run; cost_* = jamsim wall "
+                                                   "seconds on one core; cost_packing_s is shared by every sigma and mu "
+                                                   "at (phi, seed)"))
 print(f"{len(df)} runs; regimes {prov['regimes']}", file=sys.stderr)

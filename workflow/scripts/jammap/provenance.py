@@ -77,22 +77,22 @@ def versions(jamsim_files, jamana, repo):
 
 
 def provenance(params, runs, packings, note=None):
-    """(provenance, {run file: jamsim seconds}) of a table made from these run and packing
+    """(provenance, {run or packing file: jamsim seconds}) of a table made from these
     files; params: a rule's params with config, fidelity, jamana and repo."""
     config = params.config
     run_cost = {p: wall_seconds(p) for p in runs}
-    pack_cost = [wall_seconds(p) for p in packings]
+    pack_cost = {p: wall_seconds(p) for p in packings}
     prov = {
         "config_name": config["name"], "config_sha256": hashlib.sha256(config_text(config).encode()).hexdigest(),
         "fidelity": params.fidelity,
         "versions": versions(list(runs) + list(packings), params.jamana, params.repo),
         "runs": len(runs), "packings": len(packings),
-        "cpu_seconds_runs": float(sum(run_cost.values())), "cpu_seconds_packings": float(sum(pack_cost)),
+        "cpu_seconds_runs": float(sum(run_cost.values())), "cpu_seconds_packings": float(sum(pack_cost.values())),
     }
     if note is not None:
         prov["note"] = note
     prov["cpu_seconds_total"] = prov["cpu_seconds_runs"] + prov["cpu_seconds_packings"]
-    return prov, run_cost
+    return prov, {**run_cost, **pack_cost}
 
 
 # where a table says the full config is: the phase sweep writes tables/config.yaml, the
