@@ -40,10 +40,13 @@ add_test(NAME workflow.bad_config
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_bad_config.sh ${CMAKE_BINARY_DIR})
 add_test(NAME workflow.accuracy_dryrun
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_accuracy_dryrun.sh ${CMAKE_BINARY_DIR})
+# The workflow's Python package (workflow/scripts/jammap): unit tests, no simulation.
+add_test(NAME workflow.package
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_jammap_package.py)
 # The paper's experiments: dry-run job counts of both experiment configs, a bad key, and a
 # tiny config end to end (tests/workflow/test_experiments.sh).
 add_test(NAME workflow.experiments
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_experiments.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(workflow.end_to_end workflow.paper_dryrun workflow.bad_config workflow.accuracy_dryrun workflow.experiments
-  PROPERTIES LABELS workflow TIMEOUT 240)
+  workflow.package PROPERTIES LABELS workflow TIMEOUT 240)
 set_tests_properties(workflow.experiments PROPERTIES TIMEOUT 600)

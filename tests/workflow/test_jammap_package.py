@@ -1,0 +1,225 @@
+#!/usr/bin/python3
+"""Unit tests of the workflow's jammap package (workflow/scripts/jammap): no simulation,
+no jamsim, well under a second. Run: /usr/bin/python3 tests/workflow/test_jammap_package.py"""
+import math
+import os
+import sys
+import tempfile
+import types
+import unittest
+
+import pandas as pd
+
+REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+sys.path.insert(0, os.path.join(REPO, "workflow", "scripts"))
+from jammap import config as jm_config, experiments, grid, jamsim, paths, provenance, scenes, stats, tables  # noqa: E402
+from snakemake.exceptions import WorkflowError  # noqa: E402
+
+SCHEMA = os.path.join(REPO, "workflow", "schemas", "config.schema.yaml")
+
+
+def small_config(**extra):
+    config = {"name": "unit", "fidelity": "draft", "grid": {"phi": [0.6, 0.64], "sigma": [0.5], "mu": [0, 0.8],
+                                                             "seeds": {"first": 3, "count": 2}},
+              "scene": {"system": {"box": [6, 6, 6]}, "contact": {"k_n": 1e4}}}
+    config.update(extra)
+    return jm_config.load(config, SCHEMA)
+
+
+class Paths(unittest.TestCase):
+    def test_canonical_numbers(self):
+        # one spelling per number: the shortest round trip, no trailing zeros
+        self.assertEqual([paths.canon(x) for x in (0.60, 1.0, 1e-05, 3, 0.617)], ["0.6", "1", "1e-05", "3", "0.617"])
+        with self.assertRaises(ValueError):
+            paths.canon(True)
+
+    def test_non_canonical_path_is_refused(self):
+        paths.check_canonical({"phi": "0.6", "seed": "1"}, ["phi", "seed"])
+        with self.assertRaisesRegex(WorkflowError, "phi~0.60: not the canonical spelling 0.6"):
+            paths.check_canonical({"phi": "0.60"}, ["phi"])
+
+    def test_params_of_paths(self):
+        self.assertEqual(paths.params_of("out/work/runs/draft/phi~0.6/sigma~0.5/mu~0.8/seed~12.h5"),
+                         {"phi": "0.6", "sigma": "0.5", "mu": "0.8", "seed": "12"})
+        # a value ends at ".<letter>", not at the decimal point or an exponent
+        self.assertEqual(paths.params_of("acc/phase/k_n~2e-05/phi~0.64/seed~1.classify.json"),
+                         {"k_n": "2e-05", "phi": "0.64", "seed": "1"})
+        with self.assertRaises(ValueError):
+            paths.params_of("out/tables/runs.csv")
+
+    def test_layout(self):
+        layout = paths.Layout("out", grid.NAMES, grid.PACKING_NAMES)
+        self.assertEqual(layout.packing, "out/work/packings/{fid}/phi~{phi}/seed~{seed}.h5")
+        self.assertEqual(layout.run, "out/work/runs/{fid}/phi~{phi}/sigma~{sigma}/mu~{mu}/seed~{seed}.h5")
+        self.assertEqual(layout.batch_levels, "phi~{phi}/sigma~{sigma}/mu~{mu}/seeds~{seeds}")
+        self.assertEqual(layout.run_files("classify", "json", "draft", ["phi~0.6/sigma~0.5/mu~0/seed~1"]),
+                         ["out/work/classify/draft/phi~0.6/sigma~0.5/mu~0/seed~1.json"])
+
+
+class Grid(unittest.TestCase):
+    def test_product_in_table_order(self):
+        table = grid.grid_table(small_config()["grid"])
+        self.assertEqual(list(table.columns), ["phi", "sigma", "mu", "seed"])
+        self.assertEqual(len(table), 2 * 1 * 2 * 2)
+        # mu outermost, then sigma, phi, seed: the order of the tables' rows
+        self.assertEqual(table.iloc[:3].values.tolist(), [["0.6", "0.5", "0", "3"], ["0.6", "0.5", "0", "4"],
+                                                          ["0.64", "0.5", "0", "3"]])
+
+    def test_seeds_and_chunks(self):
+        self.assertEqual(grid.seeds({"count": 3}), [1, 2, 3])
+        self.assertEqual(grid.seeds([5, 2]), [5, 2])
+        self.assertEqual(grid.seed_chunks(list(range(1, 11)), 4), ["1_2_3_4", "5_6_7_8", "9_10"])
+
+    def test_every_axis_has_a_constraint_and_a_scene_key(self):
+        constraints = grid.wildcard_constraints()
+        self.assertEqual(set(constraints), set(grid.NAMES))
+        for a in grid.AXES:
+            self.assertEqual(len(a.scene_key.split(".")), 2, a)
+
+    def test_sample_is_reproducible(self):
+        rows = [f"p{i}" for i in range(10)]
+        self.assertEqual(grid.sample(rows, 3, 0), grid.sample(rows, 3, 0))
+        self.assertEqual(len(grid.sample(rows, 30, 0)), 10)
+
+
+class Scenes(unittest.TestCase):
+    def test_run_scene(self):
+        s = scenes.run_scene(small_config(), {"phi": "0.6", "sigma": "0.5", "mu": "0.8", "seed": "3"})
+        self.assertEqual(s["system"], {"phi": 0.6, "seed": 3, "box": [6, 6, 6]})
+        self.assertEqual(s["contact"], {"mu": 0.8, "k_n": 1e4})
+        self.assertEqual(s["protocol"], {"type": "constant", "sigma": 0.5})
+        self.assertEqual(s["stop"], {"t_max": 100.0})
+
+    def test_one_packing_for_every_sigma_and_mu(self):
+        config = small_config()
+        a = scenes.prepare_scene(config, {"phi": "0.6", "sigma": "0.5", "mu": "0.8", "seed": "3"})
+        b = scenes.prepare_scene(config, {"phi": "0.6", "sigma": "0.1", "mu": "0", "seed": "3"})
+        self.assertEqual(scenes.scene_text(a), scenes.scene_text(b))
+        self.assertNotIn("protocol", a)
+        self.assertEqual(a["contact"], {"k_n": 1e4})
+        self.assertEqual(a["stop"], {})
+
+    def test_scene_text_is_canonical(self):
+        self.assertEqual(scenes.scene_text({"b": 1, "a": {"y": 2, "x": 1}}), '{"a":{"x":1,"y":2},"b":1}')
+
+
+EXPERIMENTS = {"mu": 0.8, "response": {
+    "sigma": 0.01, "seeds": [1, 2], "t_settle": 4, "t_ramp": 1, "t_hold": 7, "period": 8, "turns": 1, "t_after": 2,
+    "smooth": 1, "paths": {"phi": [0.64], "delta_sigma": 1e-4}, "threshold": {"phi": [0.64], "delta_sigma": [1e-3, 1e-4]},
+    "open": {"phi": [0.6], "delta_sigma": 1e-4}, "rate_check": {"phi": [0.64], "delta_sigma": 1e-4}},
+    "cycle": {"seeds": [1], "t_ramp": 3, "t_after": 11, "sweeps": [{"sigma_max": 5e-3, "phi": [0.6, 0.64]}],
+              "rate_check": {"sigma_max": 5e-3, "phi": [0.64]}}}
+
+
+class Experiments(unittest.TestCase):
+    def test_shared_runs_are_run_once(self):
+        runs = experiments.rotate_runs(EXPERIMENTS)
+        keys = [tuple(r.values()) for r in runs]
+        self.assertEqual(len(keys), len(set(keys)))
+        # paths (1 phi) + threshold (1e-3; 1e-4 is the paths' run) + open (1) + rate check x2 (one shared): 4 per seed
+        self.assertEqual(len(runs), 4 * 2)
+        self.assertIn({"phi": "0.64", "sigma": "0.01", "dsigma": "0.0001", "period": "16", "mu": "0.8", "seed": "1"}, runs)
+        cycles = experiments.cycle_runs(EXPERIMENTS)
+        self.assertEqual([(r["phi"], r["ramp"]) for r in cycles], [("0.6", "3"), ("0.64", "3"), ("0.64", "6")])
+
+    def test_scenes(self):
+        config = small_config(experiments=EXPERIMENTS)
+        rot = experiments.rotate_scene(config, experiments.rotate_runs(EXPERIMENTS)[0])
+        self.assertEqual(rot["protocol"]["type"], "rotate")
+        self.assertEqual(rot["stop"]["t_max"], 7 + 1 * 8 + 2)
+        cyc = experiments.cycle_scene(config, experiments.cycle_runs(EXPERIMENTS)[0])
+        self.assertEqual(cyc["protocol"], {"type": "cycle", "sigma_max": 5e-3, "rate": 5e-3 / 3})
+        self.assertEqual(cyc["stop"]["t_max"], 2 * 3 + 11)
+        self.assertEqual(experiments.smooth_for(EXPERIMENTS["response"], 16), 2.0)
+
+    def test_short_hold_is_refused(self):
+        with self.assertRaisesRegex(WorkflowError, r"experiments.response.t_after = 1: expected >= 2"):
+            experiments.check_holds(dict(EXPERIMENTS["response"], t_after=1))
+
+
+class Config(unittest.TestCase):
+    def test_defaults_filled_in(self):
+        config = small_config()
+        self.assertEqual((config["t_max"], config["results"], config["batch"]["seeds"]), (100, "results", 1))
+
+    def test_errors_name_the_key(self):
+        for bad, text in (({"grid": {"phi": [0.6], "sigma": [0.5], "mu": [0.8], "seeds": [1], "phii": [1]}},
+                           "grid.phii: unknown key"),
+                          ({"grid": {"phi": [], "sigma": [0.5], "mu": [0.8], "seeds": [1]}},
+                           "grid.phi: expected a non-empty list"),
+                          ({"grid": {"phi": [0.6], "sigma": [0.5], "mu": [0.8]}}, "grid.seeds: required key missing")):
+            with self.assertRaisesRegex(WorkflowError, "invalid config: " + text):
+                jm_config.load(dict({"name": "bad"}, **bad), SCHEMA)
+
+    def test_shaping_leaves_out_where_and_how(self):
+        self.assertEqual(set(jm_config.shaping(small_config())) & {"results", "build_dir", "repro", "resources", "batch"},
+                         set())
+
+
+class Jamsim(unittest.TestCase):
+    def test_collision_time(self):
+        # the restitution of the draft preset: e = exp(-gamma_n t_c / 2) = 0.8831 (docs/scene.md)
+        t_c = jamsim.collision_time(2e4, 15.811388300841896)
+        self.assertAlmostEqual(math.exp(-15.811388300841896 * t_c / 2), 0.8831, places=4)
+        self.assertAlmostEqual(jamsim.collision_time(2e4, 0), math.pi / 200)
+
+    def test_batch_list(self):
+        self.assertEqual(jamsim.batch_list(["a.json", "b.json"], ["p1.h5", "p2.h5"], ["1", "2"], "out"),
+                         "a.json p1.h5 out/seed~1.h5\nb.json p2.h5 out/seed~2.h5\n")
+
+
+class Tables(unittest.TestCase):
+    PROV = {"config_name": "unit", "fidelity": "draft", "config_sha256": "0123456789abcdef",
+            "versions": {k: "v" for k in ("jamsim", "jamana", "snakemake", "python", "numpy", "pandas", "h5py",
+                                          "matplotlib", "repository")},
+            "runs": 2, "packings": 1, "cpu_seconds_runs": 1.0, "cpu_seconds_packings": 0.5, "cpu_seconds_total": 1.5}
+
+    def test_provenance_lines(self):
+        lines = provenance.lines(self.PROV)
+        self.assertEqual(lines[0], "config: unit (fidelity draft, sha256 0123456789ab; full config in tables/config.yaml)")
+        self.assertEqual(lines[2], "cpu time: 1.5 s in jamsim (2 runs 1.0 s + 1 packings 0.5 s), single-threaded")
+        self.assertEqual(len(lines), 3)
+        noted = provenance.lines(dict(self.PROV, note="small"), provenance.config_in_repository(self.PROV))
+        self.assertEqual(noted[-1], "sizing: small")
+        self.assertIn("config/unit.yaml with schema defaults", noted[0])
+
+    def test_csv_round_trip(self):
+        df = pd.DataFrame({"phi": [0.6, 0.64], "value": [1 / 3, float("nan")]})
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "sub", "t.csv")
+            tables.atomic_write(path, tables.csv_text(df, provenance.lines(self.PROV), "what"))
+            with open(path) as f:
+                self.assertEqual(f.readline(), "# what\n")
+            back = tables.read_table(path)
+            self.assertEqual(os.listdir(os.path.dirname(path)), ["t.csv"])  # no temporary left behind
+        self.assertAlmostEqual(back.value[0], 0.333333)
+        self.assertTrue(math.isnan(back.value[1]))
+
+    def test_markdown(self):
+        df = pd.DataFrame({"phi": [0.6], "G": [float("nan")], "ok": [True]})
+        self.assertEqual(tables.md_table(df, ["phi", "G", "ok"]), "| phi | G | ok |\n|---|---|---|\n| 0.6 | – | True |\n")
+        self.assertEqual(tables.plus_minus(1.23456, 0.011), "1.235 ± 0.011")
+        self.assertEqual(tables.plus_minus(None, 1), "–")
+
+
+class Stats(unittest.TestCase):
+    def test_combine(self):
+        # two seeds 1 and 3 with errors 1: SEM = 1, mean error^2 / n = 0.5
+        self.assertEqual(stats.combine([1, 3], [1, 1]), (2.0, math.sqrt(1 + 0.5)))
+        self.assertEqual(stats.combine([2], [0.5]), (2.0, 0.5))
+
+    def test_agree(self):
+        self.assertTrue(stats.agree(1.0, 0.1, 1.2, 0.1))
+        self.assertFalse(stats.agree(1.0, 0.1, 1.3, 0.1))
+
+
+class RuleParams(unittest.TestCase):
+    def test_provenance_of_no_files(self):
+        # a table over no run files still states its config and versions
+        params = types.SimpleNamespace(config={"name": "unit"}, fidelity="draft", jamana="/bin/echo", repo=REPO)
+        prov, cost = provenance.provenance(params, [], [], note="")
+        self.assertEqual((prov["runs"], prov["cpu_seconds_total"], prov["note"], cost), (0, 0.0, "", {}))
+
+
+if __name__ == "__main__":
+    unittest.main()
