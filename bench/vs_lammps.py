@@ -10,7 +10,7 @@ One command, one run:
      flowing 16x16x8, phi = 0.56 (or the first of 0.55, 0.54 that flows steadily), taken
      while flowing; and exports each to a LAMMPS data file (same positions, images,
      velocities, angular velocities, plate spheres and plate velocity; the springs start
-     from zero in both codes, as in tests/lammps/compare_lammps.py);
+     from zero in both codes, as in tests/lammps/compare_lammps.py; tools/lammps_bridge.py);
   b. picks LAMMPS' best neighbour settings once per state (skin 0.1/0.2/0.3 x
      `neigh_modify every 1 delay 0 check yes` vs LAMMPS' defaults; cached), then runs
      jamsim and lmp alternately (A B A B) for 20000 steps at dt = 1e-4 on each state,
@@ -45,11 +45,11 @@ import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
-sys.path.insert(0, os.path.join(ROOT, "tests", "lammps"))
-import compare_lammps as cl  # noqa: E402  (our own exporter: JamsimRun, packing_lammps, fmt)
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+import lammps_bridge as lb  # noqa: E402  (the parameters, run files as arrays, the export to LAMMPS)
 
-fmt = cl.fmt
-K_N, KT_OVER_KN, GAMMA_N, GAMMA_T, DT = cl.K_N, cl.KT_OVER_KN, cl.GAMMA_N, cl.GAMMA_T, cl.DT
+fmt = lb.fmt
+K_N, GAMMA_N, DT = lb.K_N, lb.GAMMA_N, lb.DT
 SIGMA = 0.5
 MU = 0.8
 JAMSIM_SKIN = 0.2          # jamsim's default skin (docs/scene.md); LAMMPS gets its best
@@ -76,7 +76,7 @@ TARGET_FLAT = 0.20
 TARGET_FRICTIONLESS = 0.95   # "measurably cheaper": median paired cost ratio mu=0 / mu=0.8
 
 
-class BenchError(Exception):
+class BenchError(lb.Failure):
     pass
 
 
@@ -84,17 +84,8 @@ def log(msg=""):
     print(msg, flush=True)
 
 
-def run(cmd, cwd, logname, env=None):
-    with open(os.path.join(cwd, logname), "w") as out:
-        p = subprocess.run(cmd, cwd=cwd, stdout=out, stderr=subprocess.STDOUT, env=env)
-    if p.returncode != 0:
-        with open(os.path.join(cwd, logname)) as f:
-            tail = f.read()[-3000:]
-        raise BenchError("command failed (%d): %s\n%s" % (p.returncode, " ".join(cmd), tail))
-
-
-def contact(mu):
-    return cl.contact_json(mu)
+run = lb.run
+contact = lb.contact_json
 
 
 def scene(box, phi, mu, t_max, series, seed=1, early=False, prepare=None):
@@ -183,22 +174,8 @@ def read_jamsim_run(path):
 # ---- LAMMPS ------------------------------------------------------------------------------
 
 def lammps_script(data_path, ntop, box, steps, mu, skin, mode):
-    fx = SIGMA * box[0] * box[1] / ntop
-    neigh = "neigh_modify exclude type 2 2 exclude type 3 3 exclude type 2 3"
-    if mode == "every1":
-        neigh = "neigh_modify every 1 delay 0 check yes exclude type 2 2 exclude type 3 3 exclude type 2 3"
-    return cl.lammps_preamble(data_path, mu) + f"""group grains type 1
-group bottom type 2
-group top type 3
-pair_coeff * *
-neighbor {fmt(skin)} bin
-{neigh}
-timestep {fmt(DT)}
-fix freeze bottom freeze
-fix push top addforce {fmt(fx)} 0.0 0.0
-fix plate top rigid single force * on on off torque * off off off
-fix integrate grains nve/sphere
-variable vtop equal vcm(top,x)
+    neigh = "neigh_modify every 1 delay 0 check yes" if mode == "every1" else "neigh_modify"
+    return lb.lammps_preamble(data_path, mu) + lb.sheared_slab(SIGMA, box, ntop, skin, neigh) + f"""variable vtop equal vcm(top,x)
 variable xtop equal xcm(top,x)
 thermo 10000
 thermo_style custom step atoms ke v_vtop v_xtop
@@ -241,19 +218,13 @@ def export_state(run_h5, out_dir, name):
     """Exports the final state of a jamsim run file: start file for jamsim (the run file
     itself) and a LAMMPS data file with the same positions, images, velocities, angular
     velocities, plate spheres and plate velocity (tests/lammps/compare_lammps.py)."""
-    pk = cl.JamsimRun(run_h5)
-    with h5py.File(run_h5, "r") as f:
-        plate_v = np.array(f["/particles/top_plate/motion_velocity/value"][()])[-1]
-    t = len(pk.steps) - 1
-    init = {"box": pk.box, "x": pk.all_positions(t), "img": pk.img[t], "v": pk.vel[t], "w": pk.omega[t],
-            "ng": pk.n, "nb": len(pk.bottom), "nt": len(pk.top_ref), "plate_v": plate_v}
-    data, _ = cl.packing_lammps(init, SIGMA, 0, 1)
+    init = lb.JamsimRun(run_h5).final_state()
     data_path = os.path.join(out_dir, name + ".data")
     with open(data_path, "w") as f:
-        f.write(data)
-    return {"data": data_path, "grains": int(pk.n), "bottom": int(len(pk.bottom)), "top": int(len(pk.top_ref)),
-            "plate_v": [float(plate_v[0]), float(plate_v[1])],
-            "max_grain_speed": float(np.max(np.linalg.norm(pk.vel[t], axis=1)))}
+        f.write(lb.packing_data(init))
+    return {"data": data_path, "grains": int(init["ng"]), "bottom": int(init["nb"]), "top": int(init["nt"]),
+            "plate_v": [float(init["plate_v"][0]), float(init["plate_v"][1])],
+            "max_grain_speed": float(np.max(np.linalg.norm(init["v"], axis=1)))}
 
 
 def plate_stats(r, window):
@@ -807,6 +778,6 @@ def write_results(figs, meta, tuning, h2h, mach, started, command, js, lmp_versi
 if __name__ == "__main__":
     try:
         sys.exit(main())
-    except BenchError as e:
+    except lb.Failure as e:
         print("ERROR:", e)
         sys.exit(1)

@@ -19,7 +19,6 @@ import json
 import math
 import os
 import shutil
-import subprocess
 import sys
 import tempfile
 import time
@@ -27,13 +26,10 @@ import time
 import h5py
 import numpy as np
 
-# ---- parameters shared by every scene (physics.md §1, the paper's values) ------------
-K_N = 2.0e5
-KT_OVER_KN = 2.0 / 7.0
-GAMMA_N = 50.0
-GAMMA_T = 0.0
-DT = 1.0e-4
-SKIN = 0.2
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
+# the parameters both codes get, run files as arrays, the export to LAMMPS (tools/)
+from lammps_bridge import (DT, GAMMA_N, GAMMA_T, K_N, SKIN, Failure, JamsimRun, contact_json,  # noqa: E402
+                           fmt, lammps_preamble, packing_data, run, sheared_slab)
 
 # ---- tolerances (docs/validation.md) ----------------------------------------------------
 FORCE_TOL = 1e-9          # relative force / torque agreement at the first steps
@@ -45,30 +41,6 @@ E_DISCRETISATION = 5e-3   # first-order error of the half-step dashpot at dt = 1
 THRESHOLDS = (1e-10, 1e-6, 1e-3)
 FLOOR_ULPS = 4            # (c): absolute allowance per contact, in k_n x ULP of a coordinate
 EARLIEST_1E10 = 500       # (c): trajectories must agree to 1e-10 for at least this many steps
-
-
-def fmt(x):
-    return "%.17g" % x
-
-
-class Failure(Exception):
-    pass
-
-
-# ---- running the codes ----------------------------------------------------------------
-
-def run(cmd, cwd, log):
-    with open(os.path.join(cwd, log), "w") as out:
-        p = subprocess.run(cmd, cwd=cwd, stdout=out, stderr=subprocess.STDOUT)
-    if p.returncode != 0:
-        with open(os.path.join(cwd, log)) as f:
-            tail = f.read()[-3000:]
-        raise Failure("command failed (%d): %s\n%s" % (p.returncode, " ".join(cmd), tail))
-
-
-def contact_json(mu):
-    return {"k_n": K_N, "kt_over_kn": KT_OVER_KN, "gamma_n": GAMMA_N, "gamma_t": GAMMA_T, "mu": mu,
-            "cap": "total", "rotation": "project"}
 
 
 def jamsim_run(args, wd, name, scene, packing=None):
@@ -110,107 +82,11 @@ def read_dump(path, columns):
     return frames
 
 
-class JamsimRun:
-    """Snapshots of a jamsim run file, as numpy arrays indexed by snapshot."""
-
-    def __init__(self, path):
-        with h5py.File(path, "r") as f:
-            g = f["/particles/grains"]
-            self.box = np.array(g["box/edges"][()], dtype=float)
-            self.steps = np.array(g["position/step"][()]).reshape(-1)
-            self.pos = np.array(g["position/value"][()])
-            self.img = np.array(g["image/value"][()])
-            self.vel = np.array(g["velocity/value"][()])
-            self.omega = np.array(g["angular_velocity/value"][()])
-            self.pairs = np.array(f["/connectivity/contacts/value"][()])
-            self.fn = np.array(f["/observables/contacts/normal_force/value"][()])
-            self.ft = np.array(f["/observables/contacts/tangential_force/value"][()])
-            self.bottom = np.array(f["/particles/bottom_plate/position"][()]) if "/particles/bottom_plate/position" in f else np.zeros((0, 3))
-            self.top_ref = np.array(f["/particles/top_plate/position"][()]) if "/particles/top_plate/position" in f else np.zeros((0, 3))
-            if len(self.top_ref):
-                self.motion_frac = np.array(f["/particles/top_plate/motion_fraction/value"][()])
-                self.motion_img = np.array(f["/particles/top_plate/motion_image/value"][()])
-            obs = f["/observables"]
-            self.series_step = np.array(obs["kinetic_energy/step"][()]).reshape(-1) if "kinetic_energy" in obs else None
-            self.plate_position = np.array(obs["plate_position/value"][()]) if "plate_position" in obs else None
-            self.plate_velocity = np.array(obs["plate_velocity/value"][()]) if "plate_velocity" in obs else None
-            self.bottom_stress = np.array(obs["bottom_wall_stress/value"][()]) if "bottom_wall_stress" in obs else None
-        self.n = self.pos.shape[1]
-
-    def snapshot(self, step):
-        hit = np.nonzero(self.steps == step)[0]
-        if len(hit) != 1:
-            raise Failure("jamsim run has no snapshot at step %d" % step)
-        return int(hit[0])
-
-    def all_positions(self, t):
-        """Grain, bottom-plate and top-plate positions at snapshot t, as the engine has them."""
-        parts = [self.pos[t], self.bottom]
-        if len(self.top_ref):
-            top = self.top_ref.copy()
-            for a in range(2):
-                for k in range(len(top)):
-                    top[k, a] = wrap(top[k, a] + self.motion_frac[t, a], self.box[a])
-            parts.append(top)
-        return np.concatenate(parts)
-
-    def grain_loads(self, t):
-        """Per-grain total contact force and torque at snapshot t, summed from the contact
-        records, and the scales they are compared against: the sum of contact force
-        magnitudes and of lever arm x tangential force magnitudes on each grain."""
-        n = self.n
-        x = self.all_positions(t)
-        force = np.zeros((n, 3)); torque = np.zeros((n, 3))
-        fscale = np.zeros(n); tscale = np.zeros(n); ncontacts = np.zeros(n, dtype=int)
-        for c in range(self.pairs.shape[1]):
-            i, j = (int(v) for v in self.pairs[t, c])
-            if i < 0:
-                continue
-            fn, ft = self.fn[t, c], self.ft[t, c]
-            r = x[i] - x[j]
-            for a in range(2):
-                r[a] -= self.box[a] * round(r[a] / self.box[a])
-            nrm = r / math.sqrt(r @ r)
-            f = fn + ft
-            tq = -0.5 * np.cross(nrm, ft)  # lever arm D/2 for grains and plate spheres alike
-            mag = math.sqrt(f @ f); tmag = 0.5 * math.sqrt(ft @ ft)
-            force[i] += f; torque[i] += tq; fscale[i] += mag; tscale[i] += tmag; ncontacts[i] += 1
-            if j < n:
-                force[j] -= f; torque[j] += tq; fscale[j] += mag; tscale[j] += tmag; ncontacts[j] += 1
-        return force, torque, fscale, tscale, ncontacts
-
-
-def wrap(x, length):
-    # as System::wrap in the engine (exact subtraction for small excursions)
-    while x >= length:
-        x -= length
-    while x < 0:
-        x += length
-    return x
-
-
 def rel(a, b, scale):
     return float(np.max(np.abs(a - b)) / scale) if scale > 0 else float(np.max(np.abs(a - b)))
 
 
 # ---- (a), (b): two-grain collisions ------------------------------------------------------
-
-def lammps_preamble(data_file, mu):
-    """The LAMMPS set-up every comparison shares: lj units, spheres, x and y periodic,
-    the data file with unit masses (a density of 6/pi does not give exactly 1), and the
-    gran/hooke/history law with jamsim's parameters."""
-    return f"""units lj
-atom_style sphere
-dimension 3
-boundary p p f
-newton off
-comm_modify vel yes
-atom_modify map array
-read_data {data_file}
-set group all mass 1.0
-pair_style gran/hooke/history {fmt(K_N)} {fmt(KT_OVER_KN * K_N)} {fmt(GAMMA_N)} {fmt(GAMMA_T)} {fmt(mu)} 1
-"""
-
 
 def two_grain_lammps(particles, box, mu, steps):
     lines = ["LAMMPS data file: two grains (jammap validation)", "", "2 atoms", "1 atom types", "",
@@ -305,35 +181,10 @@ def packing_scene(args):
 
 
 def packing_lammps(init, sigma, steps, dump_every):
-    """LAMMPS data file and input script for the state `init` (a JamsimRun snapshot 0 view)."""
-    box, x, img, v, w, nb, nt, ng = init["box"], init["x"], init["img"], init["v"], init["w"], init["nb"], init["nt"], init["ng"]
-    zlo, zhi = -2.0, box[2] + 2.0
-    n = ng + nb + nt
-    lines = ["LAMMPS data file: jamsim packing (jammap validation)", "", "%d atoms" % n, "3 atom types", "",
-             "0 %s xlo xhi" % fmt(box[0]), "0 %s ylo yhi" % fmt(box[1]), "%s %s zlo zhi" % (fmt(zlo), fmt(zhi)), "",
-             "Atoms # sphere", ""]
-    for k in range(n):
-        typ = 1 if k < ng else (2 if k < ng + nb else 3)
-        ix, iy = (int(img[k][0]), int(img[k][1])) if k < ng else (0, 0)
-        lines.append("%d %d 1 %s %s %s %s %d %d 0" % (k + 1, typ, fmt(6 / math.pi), fmt(x[k][0]), fmt(x[k][1]), fmt(x[k][2]), ix, iy))
-    lines += ["", "Velocities", ""]
-    for k in range(n):
-        vv = list(v[k]) + list(w[k]) if k < ng else ([init["plate_v"][0], init["plate_v"][1], 0.0, 0, 0, 0] if k >= ng + nb else [0.0] * 6)
-        lines.append("%d %s" % (k + 1, " ".join(fmt(c) for c in vv)))
-    data = "\n".join(lines) + "\n"
-    fx = sigma * box[0] * box[1] / nt
-    script = lammps_preamble("packing.data", 0.8) + f"""group grains type 1
-group bottom type 2
-group top type 3
-pair_coeff * *
-neighbor {fmt(SKIN)} bin
-neigh_modify delay 0 every 1 check yes exclude type 2 2 exclude type 3 3 exclude type 2 3
-timestep {fmt(DT)}
-fix freeze bottom freeze
-fix push top addforce {fmt(fx)} 0.0 0.0
-fix plate top rigid single force * on on off torque * off off off
-fix integrate grains nve/sphere
-fix out all print 1 "$(step) $(f_plate[1][1]:%.17g) $(f_plate[1][2]:%.17g) $(f_plate[1][4]:%.17g) $(f_plate[1][5]:%.17g) $(f_plate[1][13]) $(f_plate[1][14]) $(f_freeze[1]:%.17g) $(f_freeze[2]:%.17g)" file plate.txt screen no
+    """LAMMPS data file and input script for the state `init` (JamsimRun.final_state):
+    forces dumped at the first steps, trajectories every dump_every steps."""
+    script = lammps_preamble("packing.data", 0.8) + sheared_slab(
+        sigma, init["box"], init["nt"], SKIN, "neigh_modify delay 0 every 1 check yes") + f"""fix out all print 1 "$(step) $(f_plate[1][1]:%.17g) $(f_plate[1][2]:%.17g) $(f_plate[1][4]:%.17g) $(f_plate[1][5]:%.17g) $(f_plate[1][13]) $(f_plate[1][14]) $(f_freeze[1]:%.17g) $(f_freeze[2]:%.17g)" file plate.txt screen no
 variable fnext equal "(step<{FIRST_STEPS})*(step+1)+(step>={FIRST_STEPS})*1000000000"
 dump f grains custom 1 forces.dump id x y z vx vy vz omegax omegay omegaz fx fy fz tqx tqy tqz
 dump_modify f sort id format float %.17g every v_fnext first yes
@@ -344,7 +195,7 @@ thermo_style custom step atoms ke
 thermo_modify lost error
 run {steps}
 """
-    return data, script
+    return packing_data(init), script
 
 
 def first_exceed(steps, values, thresholds):
@@ -373,13 +224,8 @@ def sheared_packing(args, wd):
     t_prep = time.time() - t0
     # The common initial state, exactly as the engine starts its run from that file.
     pk = JamsimRun(os.path.join(sub, "jamsim_preshear.h5"))
-    with h5py.File(os.path.join(sub, "jamsim_preshear.h5"), "r") as f:
-        plate_v = np.array(f["/particles/top_plate/motion_velocity/value"][()])[-1]
-    t_last = len(pk.steps) - 1
-    xall = pk.all_positions(t_last)
-    ng, nb, nt = pk.n, len(pk.bottom), len(pk.top_ref)
-    init = {"box": pk.box, "x": xall, "img": pk.img[t_last], "v": pk.vel[t_last], "w": pk.omega[t_last],
-            "ng": ng, "nb": nb, "nt": nt, "plate_v": plate_v}
+    init = pk.final_state()
+    ng, nb, nt = init["ng"], init["nb"], init["nt"]
 
     # jamsim: the first steps with a snapshot (and every contact) per step, then the long run.
     s1 = dict(scene, stop={"t_max": FIRST_STEPS * DT},
