@@ -73,6 +73,7 @@ class Grid(unittest.TestCase):
     def test_every_axis_has_a_constraint_and_a_scene_key(self):
         constraints = grid.wildcard_constraints()
         self.assertEqual(set(constraints), set(grid.NAMES))
+        self.assertEqual(sorted(grid.ROW_ORDER), sorted(grid.NAMES))
         for a in grid.AXES:
             self.assertEqual(len(a.scene_key.split(".")), 2, a)
 
