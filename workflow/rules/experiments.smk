@@ -48,8 +48,9 @@ else:
         dsigma=NUM, period=NUM, sigma_m=NUM, ramp=NUM
 
     # --- the runs ------------------------------------------------------------------
-    ROT_RUNS = jm_exp.rotate_runs(EXP)
-    CYC_RUNS = jm_exp.cycle_runs(EXP)
+    FIXED = jm_exp.fixed_values(config["grid"])
+    ROT_RUNS = jm_exp.rotate_runs(EXP, FIXED)
+    CYC_RUNS = jm_exp.cycle_runs(EXP, FIXED)
     # Cycle sweeps with their ramp: one residual-strain fit each (the rate check is a
     # second ramp of one sweep; it is fitted too when it has enough phi).
     CYC_FITS = sorted({(r["sigma_m"], r["ramp"]) for r in CYC_RUNS})
@@ -61,7 +62,8 @@ else:
         return [f"{WORK}/{kind}/{FID}/" + CYC_PATTERN.format(**r) + f".{ext}" for r in runs]
 
     def exp_packings(runs):
-        return [PACKING.format(fid=FID, phi=phi, seed=seed) for phi, seed in sorted({(r["phi"], r["seed"]) for r in runs})]
+        keys = sorted({tuple(r[n] for n in jm_grid.PACKING_NAMES) for r in runs})
+        return [PACKING.format(fid=FID, **dict(zip(jm_grid.PACKING_NAMES, k))) for k in keys]
 
     # One rotate and one cycle scene through `jamsim check` at load time.
     if jm_jamsim.built(JAMSIM):
@@ -121,7 +123,7 @@ else:
 
     def _threshold_runs(w):
         """Every rotate run of the threshold state (phi, sigma, period, mu, seed), all delta_sigma."""
-        state = ("phi", "sigma", "period", "mu", "seed")
+        state = jm_exp.THRESHOLD
         return rot_files("rotate", "h5", [r for r in ROT_RUNS if all(r[k] == w[k] for k in state)])
 
     rule response_threshold:
@@ -137,7 +139,7 @@ else:
         shell:
             "{JAMANA:q} response {input} --smooth {params.smooth} -o {output} > {log} 2>&1"
 
-    THRESHOLD_FILES = [rules.response_threshold.output[0].format(fid=FID, **t) for t in jm_exp.threshold_states(EXP)]
+    THRESHOLD_FILES = [rules.response_threshold.output[0].format(fid=FID, **t) for t in jm_exp.threshold_states(EXP, FIXED)]
 
     # --- cycle ---------------------------------------------------------------------
     rule cycle_scene:

@@ -3,18 +3,31 @@ experiments"): which rotate and cycle runs a config asks for, and their scenes. 
 experiment is one jamsim run from a packing of the grid's `prepare` rule."""
 from snakemake.exceptions import WorkflowError
 
-from .grid import seeds
+from .grid import NAMES, axis_values, seeds
 from .paths import canon, levels
 from .scenes import run_scene
 
-ROTATE = ("phi", "sigma", "dsigma", "period", "mu", "seed")
-CYCLE = ("phi", "sigma_m", "ramp", "mu", "seed")
+# The grid's other axes (beyond phi, sigma, mu, seed) are not varied by the experiments:
+# each takes the grid's one value, and is a path level before the seed, as in the grid.
+FIXED = tuple(n for n in NAMES if n not in ("phi", "sigma", "mu", "seed"))
+ROTATE = ("phi", "sigma", "dsigma", "period", "mu") + FIXED + ("seed",)
+CYCLE = ("phi", "sigma_m", "ramp", "mu") + FIXED + ("seed",)
+THRESHOLD = ("phi", "sigma", "period", "mu") + FIXED + ("seed",)
 ROTATE_LEVELS = levels(ROTATE)
 CYCLE_LEVELS = levels(CYCLE)
-THRESHOLD_LEVELS = levels(("phi", "sigma", "period", "mu", "seed"))
+THRESHOLD_LEVELS = levels(THRESHOLD)
 
 
-def _unique(cases, seed_list, names, make_key):
+def fixed_values(grid):
+    """{axis: its one value} of the grid's axes the experiments do not vary."""
+    values = axis_values(grid)
+    for name in FIXED:
+        if len(values[name]) != 1:
+            raise WorkflowError(f"invalid config: grid.{name}: the experiments take one value, got {values[name]}")
+    return {name: values[name][0] for name in FIXED}
+
+
+def _unique(cases, seed_list, names, make_key, fixed):
     """Every run of the cases over the seeds, as a dict of canonical strings, each once
     (a run that several cases share is run once), in a fixed order."""
     out, seen = [], set()
@@ -23,11 +36,11 @@ def _unique(cases, seed_list, names, make_key):
             key = make_key(case, seed)
             if key not in seen:
                 seen.add(key)
-                out.append(dict(zip(names, key)))
+                out.append(dict(zip(names, key), **fixed))
     return out
 
 
-def rotate_runs(exp):
+def rotate_runs(exp, fixed=None):
     resp, mu = exp["response"], canon(exp["mu"])
     period0 = canon(resp["period"])
     period2 = canon(float(resp["period"]) * resp["rate_check"].get("period_factor", 2))
@@ -36,26 +49,27 @@ def rotate_runs(exp):
     cases += [(phi, resp["open"]["delta_sigma"], period0) for phi in resp["open"]["phi"]]
     for phi in resp["rate_check"]["phi"]:
         cases += [(phi, resp["rate_check"]["delta_sigma"], p) for p in (period0, period2)]
-    return _unique(cases, seeds(resp["seeds"]), ROTATE,
-                   lambda c, s: (canon(c[0]), canon(resp["sigma"]), canon(c[1]), c[2], mu, canon(s)))
+    return _unique(cases, seeds(resp["seeds"]), ("phi", "sigma", "dsigma", "period", "mu", "seed"),
+                   lambda c, s: (canon(c[0]), canon(resp["sigma"]), canon(c[1]), c[2], mu, canon(s)), fixed or {})
 
 
-def cycle_runs(exp):
+def cycle_runs(exp, fixed=None):
     cyc, mu = exp["cycle"], canon(exp["mu"])
     ramp0 = canon(cyc["t_ramp"])
     ramp2 = canon(float(cyc["t_ramp"]) * cyc["rate_check"].get("factor", 2))
     cases = [(phi, sw["sigma_max"], ramp0) for sw in cyc["sweeps"] for phi in sw["phi"]]
     for phi in cyc["rate_check"]["phi"]:
         cases += [(phi, cyc["rate_check"]["sigma_max"], r) for r in (ramp0, ramp2)]
-    return _unique(cases, seeds(cyc["seeds"]), CYCLE, lambda c, s: (canon(c[0]), canon(c[1]), c[2], mu, canon(s)))
+    return _unique(cases, seeds(cyc["seeds"]), ("phi", "sigma_m", "ramp", "mu", "seed"),
+                   lambda c, s: (canon(c[0]), canon(c[1]), c[2], mu, canon(s)), fixed or {})
 
 
-def threshold_states(exp):
+def threshold_states(exp, fixed=None):
     """The (phi, sigma, period, mu, seed) of each threshold state: one `jamana response`
     over all its delta_sigma."""
     resp = exp["response"]
     return [{"phi": canon(phi), "sigma": canon(resp["sigma"]), "period": canon(resp["period"]),
-             "mu": canon(exp["mu"]), "seed": canon(s)}
+             "mu": canon(exp["mu"]), **(fixed or {}), "seed": canon(s)}
             for phi in resp["threshold"]["phi"] for s in seeds(resp["seeds"])]
 
 
