@@ -18,6 +18,13 @@ from snakemake.exceptions import WorkflowError  # noqa: E402
 SCHEMA = os.path.join(REPO, "workflow", "schemas", "config.schema.yaml")
 
 
+def point(config, **values):
+    """A grid point: the given values, any other axis at the grid's first value (so the
+    tests hold whatever axes grid.AXES lists)."""
+    first = {name: v[0] for name, v in grid.axis_values(config["grid"]).items()}
+    return dict(first, **values)
+
+
 def small_config(**extra):
     config = {"name": "unit", "fidelity": "draft", "grid": {"phi": [0.6, 0.64], "sigma": [0.5], "mu": [0, 0.8],
                                                              "seeds": {"first": 3, "count": 2}},
@@ -48,7 +55,7 @@ class Paths(unittest.TestCase):
             paths.params_of("out/tables/runs.csv")
 
     def test_layout(self):
-        layout = paths.Layout("out", grid.NAMES, grid.PACKING_NAMES)
+        layout = paths.Layout("out", ["phi", "sigma", "mu", "seed"], ["phi", "seed"])
         self.assertEqual(layout.packing, "out/work/packings/{fid}/phi~{phi}/seed~{seed}.h5")
         self.assertEqual(layout.run, "out/work/runs/{fid}/phi~{phi}/sigma~{sigma}/mu~{mu}/seed~{seed}.h5")
         self.assertEqual(layout.batch_levels, "phi~{phi}/sigma~{sigma}/mu~{mu}/seeds~{seeds}")
@@ -58,12 +65,14 @@ class Paths(unittest.TestCase):
 
 class Grid(unittest.TestCase):
     def test_product_in_table_order(self):
-        table = grid.grid_table(small_config()["grid"])
-        self.assertEqual(list(table.columns), ["phi", "sigma", "mu", "seed"])
-        self.assertEqual(len(table), 2 * 1 * 2 * 2)
-        # mu outermost, then sigma, phi, seed: the order of the tables' rows
-        self.assertEqual(table.iloc[:3].values.tolist(), [["0.6", "0.5", "0", "3"], ["0.6", "0.5", "0", "4"],
-                                                          ["0.64", "0.5", "0", "3"]])
+        config = small_config()
+        table = grid.grid_table(config["grid"])
+        self.assertEqual(list(table.columns), grid.NAMES)
+        self.assertEqual(len(table), math.prod(len(v) for v in grid.axis_values(config["grid"]).values()))
+        # in ROW_ORDER (mu outermost, the seed innermost): the order of the tables' rows
+        rows = table[list(grid.ROW_ORDER)].values.tolist()
+        self.assertEqual(rows, sorted(rows, key=lambda r: [float(x) for x in r]))
+        self.assertEqual(table.seed.iloc[:2].tolist(), ["3", "4"])
 
     def test_seeds_and_chunks(self):
         self.assertEqual(grid.seeds({"count": 3}), [1, 2, 3])
@@ -85,19 +94,25 @@ class Grid(unittest.TestCase):
 
 class Scenes(unittest.TestCase):
     def test_run_scene(self):
-        s = scenes.run_scene(small_config(), {"phi": "0.6", "sigma": "0.5", "mu": "0.8", "seed": "3"})
-        self.assertEqual(s["system"], {"phi": 0.6, "seed": 3, "box": [6, 6, 6]})
-        self.assertEqual(s["contact"], {"mu": 0.8, "k_n": 1e4})
-        self.assertEqual(s["protocol"], {"type": "constant", "sigma": 0.5})
+        config = small_config()
+        p = point(config, phi="0.6", sigma="0.5", mu="0.8", seed="3")
+        s = scenes.run_scene(config, p)
+        self.assertEqual({k: s["system"][k] for k in ("phi", "seed", "box")}, {"phi": 0.6, "seed": 3, "box": [6, 6, 6]})
+        self.assertEqual((s["contact"]["mu"], s["contact"]["k_n"]), (0.8, 1e4))
+        self.assertEqual((s["protocol"]["type"], s["protocol"]["sigma"]), ("constant", 0.5))
         self.assertEqual(s["stop"], {"t_max": 100.0})
+        for a in grid.AXES:  # every axis lands at its scene key
+            section, key = a.scene_key.split(".")
+            self.assertEqual(s[section][key], a.kind(p[a.name]))
 
     def test_one_packing_for_every_sigma_and_mu(self):
         config = small_config()
-        a = scenes.prepare_scene(config, {"phi": "0.6", "sigma": "0.5", "mu": "0.8", "seed": "3"})
-        b = scenes.prepare_scene(config, {"phi": "0.6", "sigma": "0.1", "mu": "0", "seed": "3"})
+        a = scenes.prepare_scene(config, point(config, phi="0.6", sigma="0.5", mu="0.8", seed="3"))
+        b = scenes.prepare_scene(config, point(config, phi="0.6", sigma="0.1", mu="0", seed="3"))
         self.assertEqual(scenes.scene_text(a), scenes.scene_text(b))
         self.assertNotIn("protocol", a)
-        self.assertEqual(a["contact"], {"k_n": 1e4})
+        self.assertNotIn("mu", a["contact"])
+        self.assertEqual(a["contact"]["k_n"], 1e4)
         self.assertEqual(a["stop"], {})
 
     def test_scene_text_is_canonical(self):
@@ -125,10 +140,11 @@ class Experiments(unittest.TestCase):
 
     def test_scenes(self):
         config = small_config(experiments=EXPERIMENTS)
-        rot = experiments.rotate_scene(config, experiments.rotate_runs(EXPERIMENTS)[0])
+        fixed = experiments.fixed_values(config["grid"])
+        rot = experiments.rotate_scene(config, experiments.rotate_runs(EXPERIMENTS, fixed)[0])
         self.assertEqual(rot["protocol"]["type"], "rotate")
         self.assertEqual(rot["stop"]["t_max"], 7 + 1 * 8 + 2)
-        cyc = experiments.cycle_scene(config, experiments.cycle_runs(EXPERIMENTS)[0])
+        cyc = experiments.cycle_scene(config, experiments.cycle_runs(EXPERIMENTS, fixed)[0])
         self.assertEqual(cyc["protocol"], {"type": "cycle", "sigma_max": 5e-3, "rate": 5e-3 / 3})
         self.assertEqual(cyc["stop"]["t_max"], 2 * 3 + 11)
         self.assertEqual(experiments.smooth_for(EXPERIMENTS["response"], 16), 2.0)
