@@ -8,7 +8,6 @@ grid:
   phi: [0.56, 0.6, 0.64]
   sigma: [0.5]
   mu: [0.8]
-  roughness: [0.2, 0.3]
   seeds: [1, 2]
 scene:
   system: {box: [6, 6, 6]}

@@ -45,12 +45,6 @@ properties:
         minItems: 1
         uniqueItems: true
         items: {type: number, minimum: 0}
-      roughness:
-        type: array
-        minItems: 1
-        uniqueItems: true
-        default: [0.2]
-        items: {type: number, minimum: 0}
       seeds:
         description: a list of seeds, or {first, count}
         oneOf:

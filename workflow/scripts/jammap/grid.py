@@ -26,11 +26,10 @@ AXES = (
     Axis("phi", "system.phi", float, packing=True),
     Axis("sigma", "protocol.sigma", float, packing=False),
     Axis("mu", "contact.mu", float, packing=False),
-    Axis("roughness", "plates.roughness", float, packing=True),
     Axis("seed", "system.seed", int, packing=True),
 )
 # The order of the grid's rows (and so of every list of run files): the tables' order.
-ROW_ORDER = ("mu", "roughness", "sigma", "phi", "seed")
+ROW_ORDER = ("mu", "sigma", "phi", "seed")
 NAMES = [a.name for a in AXES]
 PACKING_NAMES = [a.name for a in AXES if a.packing]
 # one phase line per value of these (jamana phase and fit work along phi over seeds)
