@@ -10,14 +10,14 @@ import sys
 import pandas as pd
 
 sys.path.insert(0, os.path.dirname(__file__))
+from jammap.rule import start  # noqa: E402
 from jammap import early_stop, provenance  # noqa: E402
 from jammap.accuracy import PHASE_KNOBS  # noqa: E402
 from jammap.paths import params_of  # noqa: E402
 from jammap.provenance import jamsim_timing  # noqa: E402
 from jammap.tables import atomic_write, load_json  # noqa: E402
 
-sm = snakemake  # noqa: F821  (injected by Snakemake)
-sys.stderr = open(sm.log[0], "w")
+sm = start(snakemake)  # noqa: F821  (injected by Snakemake)
 
 SETTING_RE = re.compile(r"/(?P<knob>reference|" + "|".join(PHASE_KNOBS) + r")~(?P<value>[^/]+?)(?=/|\.collision\.json$)")
 REF = sm.params.reference

@@ -5,11 +5,11 @@ import sys
 
 
 sys.path.insert(0, os.path.dirname(__file__))
+from jammap.rule import start  # noqa: E402
 from jammap import early_stop, provenance  # noqa: E402
 from jammap.tables import atomic_write, load_json  # noqa: E402
 
-sm = snakemake  # noqa: F821
-sys.stderr = open(sm.log[0], "w")
+sm = start(snakemake)  # noqa: F821  (injected by Snakemake)
 
 df = early_stop.rows(sm.input.runs)
 prov = load_json(sm.input.provenance)

@@ -7,31 +7,29 @@ tables/cycle_summary.{csv,md}: epsilon_r per (sigma_m, ramp, phi) over seeds; th
   epsilon_r = a (phi_j3 - phi)^b per sweep (or why it failed); the rate check (ramp time
   x factor, i.e. the rate divided by it).
 
-Uncertainty of a mean over seeds: u = sqrt(SEM^2 + mean(spread)^2 / n), spread being
-jamana's residual_strain_spread (std of the strain over the settle window). Two values
-agree when |a - b| <= 2 sqrt(u_a^2 + u_b^2)."""
+A mean over seeds and its uncertainty, and whether two values agree: jammap.stats
+(combine, agree), with one run's error = jamana's residual_strain_spread (std of the
+strain over the settle window)."""
 import os
 import sys
 
 import pandas as pd
 
 sys.path.insert(0, os.path.dirname(__file__))
-from jammap.experiment_tables import md_header, provenance, write_csv  # noqa: E402
+from jammap.rule import start  # noqa: E402
+from jammap.experiment_tables import md_header, per_run, provenance, write_csv  # noqa: E402
+from jammap.experiments import ramps  # noqa: E402
 from jammap.paths import params_of  # noqa: E402
 from jammap.stats import agree, combine  # noqa: E402
-from jammap.tables import atomic_write, load_json, md_table, plus_minus  # noqa: E402
+from jammap.tables import atomic_write, load_json, md_rows, md_table, plus_minus  # noqa: E402
 
-sm = snakemake  # noqa: F821
-sys.stderr = open(sm.log[0], "w")
+sm = start(snakemake)  # noqa: F821  (injected by Snakemake)
 C = sm.params.cycle
 prov, cost = provenance(sm, list(sm.input.runs), list(sm.input.packings))
-ramp0 = float(C["t_ramp"])
-ramp2 = ramp0 * C["rate_check"].get("factor", 2)
+ramp0, ramp2 = ramps(C)
 
 rows = []
-for res_path, run_path in zip(sm.input.cycle, sm.input.runs):
-    w = params_of(run_path)
-    c = load_json(res_path)
+for w, c, res_path, run_path in per_run(sm.input.cycle, sm.input.runs):
     sig_m, ramp, phi = float(w["sigma_m"]), float(w["ramp"]), float(w["phi"])
     roles = [f"sweep σ_m={sig_m:g}" for sw in C["sweeps"] if sw["sigma_max"] == sig_m and phi in sw["phi"] and ramp == ramp0]
     if sig_m == C["rate_check"]["sigma_max"] and phi in C["rate_check"]["phi"]:
@@ -127,15 +125,15 @@ for _, r in summ[summ.case == "fit"].iterrows():
                f"{r.b:.3g} ± {r.b_err:.2g} | {r.chi2_per_dof:.3g} | {r.note} |\n")
     else:
         md += f"| {r.sigma_m:g} | {r.ramp_time:g} | – | – | – | – | {r.note} |\n"
-md += ("\n## φ_j3 as a bracket (where the fit cannot be made)\n\n| σ_m | ramp (τ) | φ_j3 | note |\n"
-       "|---|---|---|---|\n")
-for _, r in summ[summ.case == "bracket"].iterrows():
-    md += f"| {r.sigma_m:g} | {r.ramp_time:g} | {pm(r.phi_j3, r.phi_j3_err)} | {r.note} |\n"
-md += "\n## Rate check: the ramp rate halved\n\n| σ_m | φ | ramp (τ) | ε_r | ramp ×2 (τ) | ε_r | agrees (2σ) |\n"
-md += "|---|---|---|---|---|---|---|\n"
-for _, r in summ[summ.case == "rate_check"].iterrows():
-    md += (f"| {r.sigma_m:g} | {r.phi:g} | {r.ramp_time:g} | {pm(r.residual_strain, r.residual_strain_err)} | "
-           f"{r.ramp_time2:g} | {pm(r.residual_strain2, r.residual_strain2_err)} | {r.agrees} |\n")
+md += "\n## φ_j3 as a bracket (where the fit cannot be made)\n\n" + md_rows(
+    ["σ_m", "ramp (τ)", "φ_j3", "note"],
+    [[f"{r.sigma_m:g}", f"{r.ramp_time:g}", pm(r.phi_j3, r.phi_j3_err), str(r.note)]
+     for _, r in summ[summ.case == "bracket"].iterrows()])
+md += "\n## Rate check: the ramp rate halved\n\n" + md_rows(
+    ["σ_m", "φ", "ramp (τ)", "ε_r", "ramp ×2 (τ)", "ε_r", "agrees (2σ)"],
+    [[f"{r.sigma_m:g}", f"{r.phi:g}", f"{r.ramp_time:g}", pm(r.residual_strain, r.residual_strain_err),
+      f"{r.ramp_time2:g}", pm(r.residual_strain2, r.residual_strain2_err), str(r.agrees)]
+     for _, r in summ[summ.case == "rate_check"].iterrows()])
 md += ("\nUncertainty of a mean over seeds: sqrt(SEM² + mean(spread)²/n), spread = std of the strain over the settle "
        "window. Agreement: |a − b| ≤ 2·sqrt(u_a² + u_b²).\n")
 atomic_write(sm.output.summary_md, md)

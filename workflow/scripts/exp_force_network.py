@@ -17,12 +17,11 @@ import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.collections import LineCollection  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(__file__))
-from jammap.experiment_tables import md_header, provenance, write_csv  # noqa: E402
-from jammap.paths import params_of  # noqa: E402
-from jammap.tables import atomic_write, load_json, md_table  # noqa: E402
+from jammap.rule import start  # noqa: E402
+from jammap.experiment_tables import md_header, per_run, provenance, write_csv  # noqa: E402
+from jammap.tables import atomic_write, md_table  # noqa: E402
 
-sm = snakemake  # noqa: F821
-sys.stderr = open(sm.log[0], "w")
+sm = start(snakemake)  # noqa: F821  (injected by Snakemake)
 prov, cost = provenance(sm, list(sm.input.runs), list(sm.input.packings))
 
 def angle(v):
@@ -31,9 +30,7 @@ def angle(v):
 
 
 rows = []
-for con_path, run_path in zip(sm.input.contacts, sm.input.runs):
-    w = params_of(run_path)
-    c = load_json(con_path)
+for w, c, _, run_path in per_run(sm.input.contacts, sm.input.runs):
     fa, fs = c["fabric_all"], c["fabric_strong"]
     rows.append({
         "phi": float(w["phi"]), "sigma": float(w["sigma"]), "mu": float(w["mu"]), "seed": int(w["seed"]),

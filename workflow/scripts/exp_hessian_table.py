@@ -8,12 +8,12 @@ import sys
 import pandas as pd
 
 sys.path.insert(0, os.path.dirname(__file__))
+from jammap.rule import start  # noqa: E402
 from jammap.experiment_tables import md_header, provenance, write_csv  # noqa: E402
 from jammap.paths import params_of  # noqa: E402
 from jammap.tables import atomic_write, load_json, md_table  # noqa: E402
 
-sm = snakemake  # noqa: F821
-sys.stderr = open(sm.log[0], "w")
+sm = start(snakemake)  # noqa: F821  (injected by Snakemake)
 prov, cost = provenance(sm, list(sm.input.runs), list(sm.input.packings))
 
 rows = []

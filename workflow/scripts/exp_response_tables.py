@@ -10,8 +10,7 @@ tables/response_summary.{csv,md}: G(phi) and max|xi| over seeds for the paths ca
 Uncertainties. One run's G: modulus_spread (jamana: the std over theta of
 delta_sigma l_z/|dr(theta)|), an upper bound on the error of the theta average. One run's
 max|xi|: rms_xi (a maximum over theta of a curve fluctuates at about its rms). A value over
-seeds: the mean, with u = sqrt(SEM_seeds^2 + (mean within-run error)^2 / n). Two values
-agree when |a - b| <= 2 sqrt(u_a^2 + u_b^2)."""
+seeds, and whether two values agree: jammap.stats (combine, agree)."""
 import math
 import os
 import sys
@@ -21,17 +20,17 @@ import numpy as np
 import pandas as pd
 
 sys.path.insert(0, os.path.dirname(__file__))
-from jammap.experiment_tables import md_header, provenance, write_csv  # noqa: E402
+from jammap.rule import start  # noqa: E402
+from jammap.experiment_tables import md_header, per_run, provenance, write_csv  # noqa: E402
+from jammap.experiments import periods  # noqa: E402
 from jammap.paths import params_of  # noqa: E402
 from jammap.stats import agree, combine  # noqa: E402
-from jammap.tables import atomic_write, load_json, md_table, plus_minus  # noqa: E402
+from jammap.tables import atomic_write, load_json, md_rows, md_table, plus_minus  # noqa: E402
 
-sm = snakemake  # noqa: F821
-sys.stderr = open(sm.log[0], "w")
+sm = start(snakemake)  # noqa: F821  (injected by Snakemake)
 R = sm.params.response
 prov, cost = provenance(sm, list(sm.input.runs), list(sm.input.packings))
-period0 = float(R["period"])
-period2 = period0 * R["rate_check"].get("period_factor", 2)
+period0, period2 = periods(R)
 
 
 def settle_creep(path, t_settle, smooth):
@@ -77,9 +76,7 @@ def roles(phi, ds, period):
 
 
 rows = []
-for res_path, run_path in zip(sm.input.response, sm.input.runs):
-    w = params_of(run_path)
-    r = load_json(res_path)
+for w, r, res_path, run_path in per_run(sm.input.response, sm.input.runs):
     phi, ds, period = float(w["phi"]), float(w["dsigma"]), float(w["period"])
     creep, slip, noise = settle_creep(run_path, float(R["t_settle"]), float(R["smooth"]) * period / period0)
     ell = r["ellipse"]
@@ -193,14 +190,14 @@ for _, r in summ[summ.case == "threshold"].iterrows():
     md += (f"| {r.phi:g} | {int(r.seed)} | {int(r.closed)} | {f3(r.dsc_lower)} | {f3(r.dsc_upper)} | ({f3(r.dsc_lower_over_sigma)}, "
            f"{f3(r.dsc_upper_over_sigma)}] | {r.monotonic} |\n")
 md += f"\n## Open paths (paper Fig. 6: φ = 0.606 open), δσ = {R['open']['delta_sigma']:g}\n\n"
-md += "| φ | seeds | closed | worst gap | verdict |\n|---|---|---|---|---|\n"
-for _, r in summ[summ.case == "open"].iterrows():
-    md += f"| {r.phi:g} | {int(r.seeds)} | {int(r.closed)}/{int(r.seeds)} | {r.max_gap_worst:.3g} | {r.note} |\n"
-md += "\n## Rate check: the same runs with the period doubled\n\n"
-md += "| φ | δσ | period | G | max\\|ξ\\| | period ×2 | G | max\\|ξ\\| | G agrees | max\\|ξ\\| agrees |\n|---|---|---|---|---|---|---|---|---|---|\n"
-for _, r in summ[summ.case == "rate_check"].iterrows():
-    md += (f"| {r.phi:g} | {r.delta_sigma:g} | {r.period:g} | {fmt_pm(r.G, r.G_err)} | {fmt_pm(r.max_abs_xi, r.max_abs_xi_err)} | "
-           f"{r.period2:g} | {fmt_pm(r.G2, r.G2_err)} | {fmt_pm(r.max_abs_xi2, r.max_abs_xi2_err)} | {r.G_agrees} | {r.xi_agrees} |\n")
+md += md_rows(["φ", "seeds", "closed", "worst gap", "verdict"],
+              [[f"{r.phi:g}", f"{int(r.seeds)}", f"{int(r.closed)}/{int(r.seeds)}", f"{r.max_gap_worst:.3g}", str(r.note)]
+               for _, r in summ[summ.case == "open"].iterrows()])
+md += "\n## Rate check: the same runs with the period doubled\n\n" + md_rows(
+    ["φ", "δσ", "period", "G", "max\\|ξ\\|", "period ×2", "G", "max\\|ξ\\|", "G agrees", "max\\|ξ\\| agrees"],
+    [[f"{r.phi:g}", f"{r.delta_sigma:g}", f"{r.period:g}", fmt_pm(r.G, r.G_err), fmt_pm(r.max_abs_xi, r.max_abs_xi_err),
+      f"{r.period2:g}", fmt_pm(r.G2, r.G2_err), fmt_pm(r.max_abs_xi2, r.max_abs_xi2_err), str(r.G_agrees), str(r.xi_agrees)]
+     for _, r in summ[summ.case == "rate_check"].iterrows()])
 md += ("\nUncertainties: one run's G ± modulus_spread (std over θ), max|ξ| ± rms_xi; over seeds the mean with "
        "sqrt(SEM² + mean error²/n). Agreement: |a − b| ≤ 2·sqrt(u_a² + u_b²).\n")
 atomic_write(sm.output.summary_md, md)

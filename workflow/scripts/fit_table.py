@@ -13,10 +13,10 @@ import sys
 import pandas as pd
 
 sys.path.insert(0, os.path.dirname(__file__))
+from jammap.rule import start  # noqa: E402
 from jammap.tables import atomic_write, load_json, read_table  # noqa: E402
 
-sm = snakemake  # noqa: F821
-sys.stderr = open(sm.log[0], "w")
+sm = start(snakemake)  # noqa: F821  (injected by Snakemake)
 sigma, mu, law = float(sm.wildcards.sigma), float(sm.wildcards.mu), sm.wildcards.law
 
 runs = read_table(sm.input.runs)

@@ -8,10 +8,10 @@ import sys
 
 
 sys.path.insert(0, os.path.dirname(__file__))
+from jammap.rule import start  # noqa: E402
 from jammap.tables import atomic_write, missing as nan, read_table  # noqa: E402
 
-sm = snakemake  # noqa: F821
-sys.stderr = open(sm.log[0], "w")
+sm = start(snakemake)  # noqa: F821  (injected by Snakemake)
 R, C = sm.params.response, sm.params.cycle
 fid = sm.params.fidelity
 cfg = sm.params.config

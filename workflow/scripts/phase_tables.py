@@ -11,13 +11,13 @@ import sys
 import pandas as pd
 
 sys.path.insert(0, os.path.dirname(__file__))
+from jammap.rule import start  # noqa: E402
 from jammap import provenance  # noqa: E402
 from jammap.paths import params_of  # noqa: E402
 from jammap.regimes import REGIMES  # noqa: E402
 from jammap.tables import atomic_write, csv_text, load_json, md_header, missing, read_table  # noqa: E402
 
-sm = snakemake  # noqa: F821
-sys.stderr = open(sm.log[0], "w")
+sm = start(snakemake)  # noqa: F821  (injected by Snakemake)
 phase = load_json(sm.input.phase)
 header = provenance.lines(load_json(sm.input.provenance))
 runs = read_table(sm.input.runs)

@@ -11,10 +11,10 @@ import matplotlib.pyplot as plt  # noqa: E402
 import pandas as pd  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(__file__))
+from jammap.rule import start  # noqa: E402
 from jammap.tables import atomic_savefig  # noqa: E402
 
-sm = snakemake  # noqa: F821
-sys.stderr = open(sm.log[0], "w")
+sm = start(snakemake)  # noqa: F821  (injected by Snakemake)
 
 df = pd.read_csv(sm.input.csv, comment="#", dtype={"value": str}, keep_default_na=False,
                  na_values={c: [""] for c in ("static_cpu_s", "phase_cpu_s", "static_G_over_kn_rel_error",

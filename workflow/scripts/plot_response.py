@@ -13,10 +13,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(__file__))
+from jammap.rule import start  # noqa: E402
 from jammap.tables import atomic_savefig, load_json, read_table  # noqa: E402
 
-sm = snakemake  # noqa: F821
-sys.stderr = open(sm.log[0], "w")
+sm = start(snakemake)  # noqa: F821  (injected by Snakemake)
 R = sm.params.response
 runs = read_table(sm.input.runs)
 summ = read_table(sm.input.summary)

@@ -11,11 +11,11 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(__file__))
+from jammap.rule import start  # noqa: E402
 from jammap.regimes import COLOURS, REGIMES  # noqa: E402
 from jammap.tables import load_json  # noqa: E402
 
-sm = snakemake  # noqa: F821
-sys.stderr = open(sm.log[0], "w")
+sm = start(snakemake)  # noqa: F821  (injected by Snakemake)
 runs = pd.read_csv(sm.input.runs, comment="#")
 points = load_json(sm.input.phase)["points"]
 keys = sorted({(p["sigma"], p["mu"]) for p in points}, key=lambda k: (k[1], k[0]))

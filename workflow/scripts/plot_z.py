@@ -10,10 +10,10 @@ import matplotlib.pyplot as plt  # noqa: E402
 import pandas as pd  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(__file__))
+from jammap.rule import start  # noqa: E402
 from jammap.regimes import COLOURS, REGIMES  # noqa: E402
 
-sm = snakemake  # noqa: F821
-sys.stderr = open(sm.log[0], "w")
+sm = start(snakemake)  # noqa: F821  (injected by Snakemake)
 runs = pd.read_csv(sm.input.runs, comment="#")
 mus = sorted(runs.mu.unique())
 markers = "osD^v<>p*"

@@ -5,10 +5,10 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(__file__))
+from jammap.rule import start  # noqa: E402
 from jammap.tables import atomic_write, load_json  # noqa: E402
 
-sm = snakemake  # noqa: F821
-sys.stderr = open(sm.log[0], "w")
+sm = start(snakemake)  # noqa: F821  (injected by Snakemake)
 checks = []
 for p in sm.input:
     r = load_json(p)

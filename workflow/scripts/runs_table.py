@@ -7,11 +7,11 @@ import sys
 import pandas as pd
 
 sys.path.insert(0, os.path.dirname(__file__))
+from jammap.rule import start  # noqa: E402
 from jammap import grid, provenance, tables  # noqa: E402
 from jammap.paths import params_of  # noqa: E402
 
-sm = snakemake  # noqa: F821  (injected by Snakemake)
-sys.stderr = open(sm.log[0], "w")
+sm = start(snakemake)  # noqa: F821  (injected by Snakemake)
 prov, cost = provenance.provenance(sm.params, list(sm.input.runs), list(sm.input.packings))
 
 

@@ -1,13 +1,21 @@
 """The header of the experiments' tables: the phase sweep's provenance, pointing at the
 config file, and the config's sizing note (experiments.note)."""
 from . import provenance as prov_
-from .tables import atomic_write, csv_text
+from .paths import params_of
+from .tables import atomic_write, csv_text, load_json
 from .tables import md_header as _md_header
 
 
 def provenance(sm, runs, packings):
     """(provenance, {file: jamsim seconds}) of an experiments table (sm: the snakemake object)."""
     return prov_.provenance(sm.params, runs, packings, note=sm.params.config.get("experiments", {}).get("note", ""))
+
+
+def per_run(results, runs):
+    """(the run's path parameters, its jamana result, the result file, the run file) of
+    each run; results and runs are in the same order (the rule lists them so)."""
+    for result, run in zip(results, runs):
+        yield params_of(run), load_json(result), result, run
 
 
 def header_lines(prov):

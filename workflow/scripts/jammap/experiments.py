@@ -40,10 +40,25 @@ def _unique(cases, seed_list, names, make_key, fixed):
     return out
 
 
+def period_factor(resp):
+    return resp["rate_check"].get("period_factor", 2)
+
+
+def periods(resp):
+    """The turn's period, and the rate check's: the period x period_factor (default 2)."""
+    period = float(resp["period"])
+    return period, period * period_factor(resp)
+
+
+def ramps(cyc):
+    """The ramp time, and the rate check's: the ramp time x factor (default 2), the rate divided."""
+    ramp = float(cyc["t_ramp"])
+    return ramp, ramp * cyc["rate_check"].get("factor", 2)
+
+
 def rotate_runs(exp, fixed=None):
     resp, mu = exp["response"], canon(exp["mu"])
-    period0 = canon(resp["period"])
-    period2 = canon(float(resp["period"]) * resp["rate_check"].get("period_factor", 2))
+    period0, period2 = (canon(p) for p in periods(resp))
     cases = [(phi, resp["paths"]["delta_sigma"], period0) for phi in resp["paths"]["phi"]]
     cases += [(phi, ds, period0) for phi in resp["threshold"]["phi"] for ds in resp["threshold"]["delta_sigma"]]
     cases += [(phi, resp["open"]["delta_sigma"], period0) for phi in resp["open"]["phi"]]
@@ -55,8 +70,7 @@ def rotate_runs(exp, fixed=None):
 
 def cycle_runs(exp, fixed=None):
     cyc, mu = exp["cycle"], canon(exp["mu"])
-    ramp0 = canon(cyc["t_ramp"])
-    ramp2 = canon(float(cyc["t_ramp"]) * cyc["rate_check"].get("factor", 2))
+    ramp0, ramp2 = (canon(r) for r in ramps(cyc))
     cases = [(phi, sw["sigma_max"], ramp0) for sw in cyc["sweeps"] for phi in sw["phi"]]
     for phi in cyc["rate_check"]["phi"]:
         cases += [(phi, cyc["rate_check"]["sigma_max"], r) for r in (ramp0, ramp2)]
@@ -86,7 +100,7 @@ def check_holds(resp):
     both ends of the turns; without them the end points, which the gap test compares, are
     estimated from one side and carry the plate's ringing (docs/analysis.md). T scales
     with the period, so the rate check's longer period needs the longest hold."""
-    longest = float(resp["smooth"]) * max(1.0, float(resp["rate_check"].get("period_factor", 2)))
+    longest = float(resp["smooth"]) * max(1.0, float(period_factor(resp)))
     hold_on = float(resp["t_hold"]) - float(resp["t_settle"]) - float(resp["t_ramp"])
     for key, value in (("t_hold - t_settle - t_ramp", hold_on), ("t_after", float(resp["t_after"]))):
         if value < longest:

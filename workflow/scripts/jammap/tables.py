@@ -70,6 +70,12 @@ def md_table(df, columns, formats=None):
     return out
 
 
+def md_rows(header, rows):
+    """A Markdown table from its header cells and one list of cell texts per row."""
+    out = "| " + " | ".join(header) + " |\n" + "|---" * len(header) + "|\n"
+    return out + "".join("| " + " | ".join(cells) + " |\n" for cells in rows)
+
+
 def missing(v):
     return v is None or (isinstance(v, float) and math.isnan(v))
 
