@@ -12,8 +12,10 @@ test_jammap_package.py):
   experiments  the paper's experiments: rotate and cycle runs, their scenes
   accuracy     the accuracy study: knobs, collision, static and phase-level scenes
   provenance   what produced a table: config hash, versions, jamsim CPU time
+  experiment_tables  the experiments' table header; their runs with jamana's results
   tables       atomic writers, CSV with provenance header, Markdown tables
   stats        means over seeds with their uncertainty, agreement at 2 sigma
   regimes      the regime names and their colours
   early_stop   rows of `jamana early-stop` outputs
+  rule         the start of every rule script (stderr to the rule's log)
 """
