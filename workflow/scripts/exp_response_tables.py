@@ -10,8 +10,7 @@ tables/response_summary.{csv,md}: G(phi) and max|xi| over seeds for the paths ca
 Uncertainties. One run's G: modulus_spread (jamana: the std over theta of
 delta_sigma l_z/|dr(theta)|), an upper bound on the error of the theta average. One run's
 max|xi|: rms_xi (a maximum over theta of a curve fluctuates at about its rms). A value over
-seeds: the mean, with u = sqrt(SEM_seeds^2 + (mean within-run error)^2 / n). Two values
-agree when |a - b| <= 2 sqrt(u_a^2 + u_b^2)."""
+seeds, and whether two values agree: jammap.stats (combine, agree)."""
 import math
 import os
 import sys
@@ -21,15 +20,17 @@ import numpy as np
 import pandas as pd
 
 sys.path.insert(0, os.path.dirname(__file__))
-from experiments_common import (atomic_write, load_json, md_header, md_table, path_params,  # noqa: E402
-                                provenance, write_csv)
+from jammap.rule import start  # noqa: E402
+from jammap.experiment_tables import md_header, per_run, provenance, write_csv  # noqa: E402
+from jammap.experiments import periods  # noqa: E402
+from jammap.paths import params_of  # noqa: E402
+from jammap.stats import agree, combine  # noqa: E402
+from jammap.tables import atomic_write, load_json, md_rows, md_table, plus_minus  # noqa: E402
 
-sm = snakemake  # noqa: F821
-sys.stderr = open(sm.log[0], "w")
+sm = start(snakemake)  # noqa: F821  (injected by Snakemake)
 R = sm.params.response
 prov, cost = provenance(sm, list(sm.input.runs), list(sm.input.packings))
-period0 = float(R["period"])
-period2 = period0 * R["rate_check"].get("period_factor", 2)
+period0, period2 = periods(R)
 
 
 def settle_creep(path, t_settle, smooth):
@@ -75,9 +76,7 @@ def roles(phi, ds, period):
 
 
 rows = []
-for res_path, run_path in zip(sm.input.response, sm.input.runs):
-    w = path_params(run_path)
-    r = load_json(res_path)
+for w, r, res_path, run_path in per_run(sm.input.response, sm.input.runs):
     phi, ds, period = float(w["phi"]), float(w["dsigma"]), float(w["period"])
     creep, slip, noise = settle_creep(run_path, float(R["t_settle"]), float(R["smooth"]) * period / period0)
     ell = r["ellipse"]
@@ -102,14 +101,6 @@ for res_path, run_path in zip(sm.input.response, sm.input.runs):
 runs = pd.DataFrame(rows).sort_values(["period", "delta_sigma", "phi", "seed"]).reset_index(drop=True)
 
 
-def combine(values, errors):
-    """Mean over seeds and its uncertainty sqrt(SEM^2 + mean(err)^2/n)."""
-    v, e = np.asarray(values, float), np.asarray(errors, float)
-    n = len(v)
-    sem = v.std(ddof=1) / math.sqrt(n) if n > 1 else 0.0
-    return float(v.mean()), float(math.sqrt(sem ** 2 + (np.nanmean(e) ** 2) / n))
-
-
 summary = []
 paths = runs[runs.roles.str.contains("paths")]
 for phi, g in paths.groupby("phi"):
@@ -132,12 +123,12 @@ for tpath in sm.input.threshold:
     th = t["threshold"]
     lo, hi = th["largest_closed_delta_sigma"], th["smallest_open_delta_sigma"]
     sigma = t["parameters"]["sigma"]
-    summary.append({"case": "threshold", "phi": float(path_params(tpath)["phi"]), "delta_sigma": float("nan"), "period": period0,
+    summary.append({"case": "threshold", "phi": float(params_of(tpath)["phi"]), "delta_sigma": float("nan"), "period": period0,
                     "seeds": 1, "closed": sum(bool(x["closed"]) for x in t["runs"]),
                     "dsc_lower": lo if lo is not None else float("nan"), "dsc_upper": hi if hi is not None else float("nan"),
                     "dsc_lower_over_sigma": lo / sigma if lo is not None else float("nan"),
                     "dsc_upper_over_sigma": hi / sigma if hi is not None else float("nan"),
-                    "monotonic": th["monotonic"], "seed": int(path_params(tpath)["seed"]),
+                    "monotonic": th["monotonic"], "seed": int(params_of(tpath)["seed"]),
                     "note": f"delta_sigma_c in ({lo}, {hi}] over {len(t['runs'])} delta_sigma"})
 opened = runs[runs.roles.str.contains("open")]
 for phi, g in opened.groupby("phi"):
@@ -154,8 +145,8 @@ for phi, g in rate.groupby("phi"):
     Gb, uGb = combine(b.G, b.G_spread)
     Xa, uXa = combine(a.max_abs_xi, a.rms_xi)
     Xb, uXb = combine(b.max_abs_xi, b.rms_xi)
-    okG = abs(Ga - Gb) <= 2 * math.hypot(uGa, uGb)
-    okX = abs(Xa - Xb) <= 2 * math.hypot(uXa, uXb)
+    okG = agree(Ga, uGa, Gb, uGb)
+    okX = agree(Xa, uXa, Xb, uXb)
     summary.append({"case": "rate_check", "phi": phi, "delta_sigma": g.delta_sigma.iloc[0], "period": period0,
                     "period2": period2, "seeds": len(a), "closed": int(a.closed.sum()), "closed2": int(b.closed.sum()),
                     "G": Ga, "G_err": uGa, "G2": Gb, "G2_err": uGb, "max_abs_xi": Xa, "max_abs_xi_err": uXa,
@@ -185,7 +176,7 @@ md += md_table(runs, ["phi", "delta_sigma", "period", "seed", "roles", "closed",
 atomic_write(sm.output.runs_md, md)
 
 md = md_header("Rotating perturbation: summary", prov)
-fmt_pm = lambda v, e: "–" if v is None or (isinstance(v, float) and math.isnan(v)) else f"{v:.4g} ± {e:.2g}"  # noqa: E731
+fmt_pm = plus_minus
 md += f"## G(φ) and anisotropy, σ = {R['sigma']:g}, δσ = {R['paths']['delta_sigma']:g}, period {period0:g} τ\n\n"
 md += ("| φ | seeds | closed | G | max\\|ξ\\| (mean) | max\\|ξ\\| (worst seed) | worst gap | worst creep/δr | "
        "worst noise/δr |\n|---|---|---|---|---|---|---|---|---|\n")
@@ -199,14 +190,14 @@ for _, r in summ[summ.case == "threshold"].iterrows():
     md += (f"| {r.phi:g} | {int(r.seed)} | {int(r.closed)} | {f3(r.dsc_lower)} | {f3(r.dsc_upper)} | ({f3(r.dsc_lower_over_sigma)}, "
            f"{f3(r.dsc_upper_over_sigma)}] | {r.monotonic} |\n")
 md += f"\n## Open paths (paper Fig. 6: φ = 0.606 open), δσ = {R['open']['delta_sigma']:g}\n\n"
-md += "| φ | seeds | closed | worst gap | verdict |\n|---|---|---|---|---|\n"
-for _, r in summ[summ.case == "open"].iterrows():
-    md += f"| {r.phi:g} | {int(r.seeds)} | {int(r.closed)}/{int(r.seeds)} | {r.max_gap_worst:.3g} | {r.note} |\n"
-md += "\n## Rate check: the same runs with the period doubled\n\n"
-md += "| φ | δσ | period | G | max\\|ξ\\| | period ×2 | G | max\\|ξ\\| | G agrees | max\\|ξ\\| agrees |\n|---|---|---|---|---|---|---|---|---|---|\n"
-for _, r in summ[summ.case == "rate_check"].iterrows():
-    md += (f"| {r.phi:g} | {r.delta_sigma:g} | {r.period:g} | {fmt_pm(r.G, r.G_err)} | {fmt_pm(r.max_abs_xi, r.max_abs_xi_err)} | "
-           f"{r.period2:g} | {fmt_pm(r.G2, r.G2_err)} | {fmt_pm(r.max_abs_xi2, r.max_abs_xi2_err)} | {r.G_agrees} | {r.xi_agrees} |\n")
+md += md_rows(["φ", "seeds", "closed", "worst gap", "verdict"],
+              [[f"{r.phi:g}", f"{int(r.seeds)}", f"{int(r.closed)}/{int(r.seeds)}", f"{r.max_gap_worst:.3g}", str(r.note)]
+               for _, r in summ[summ.case == "open"].iterrows()])
+md += "\n## Rate check: the same runs with the period doubled\n\n" + md_rows(
+    ["φ", "δσ", "period", "G", "max\\|ξ\\|", "period ×2", "G", "max\\|ξ\\|", "G agrees", "max\\|ξ\\| agrees"],
+    [[f"{r.phi:g}", f"{r.delta_sigma:g}", f"{r.period:g}", fmt_pm(r.G, r.G_err), fmt_pm(r.max_abs_xi, r.max_abs_xi_err),
+      f"{r.period2:g}", fmt_pm(r.G2, r.G2_err), fmt_pm(r.max_abs_xi2, r.max_abs_xi2_err), str(r.G_agrees), str(r.xi_agrees)]
+     for _, r in summ[summ.case == "rate_check"].iterrows()])
 md += ("\nUncertainties: one run's G ± modulus_spread (std over θ), max|ξ| ± rms_xi; over seeds the mean with "
        "sqrt(SEM² + mean error²/n). Agreement: |a − b| ≤ 2·sqrt(u_a² + u_b²).\n")
 atomic_write(sm.output.summary_md, md)
