@@ -13,7 +13,7 @@ import subprocess
 import h5py
 import numpy as np
 
-# ---- parameters shared by every scene (physics.md §1, the paper's values) ------------
+# ---- parameters shared by every scene (docs/physics.md §1, the paper's values) ------------
 K_N = 2.0e5
 KT_OVER_KN = 2.0 / 7.0
 GAMMA_N = 50.0

@@ -1,4 +1,4 @@
-// The regime of one run from the top plate's trajectory (physics.md §5), decided
+// The regime of one run from the top plate's trajectory (docs/physics.md §5), decided
 // on displacement and block-averaged velocity, never on the instantaneous velocity:
 // a jammed plate rings (§4) with a velocity of up to ~1e-2 D/τ but a displacement
 // of only ~1e-3 D, and ringing must not read as flow.

@@ -1,6 +1,6 @@
 // The contact network of one snapshot: coordination with and without rattlers,
 // the normal-force distribution, fabric tensors of all and of the strongest
-// contacts, and whether the strong network spans the gap (physics.md §6.1).
+// contacts, and whether the strong network spans the gap (docs/physics.md §6.1).
 #pragma once
 
 #include <array>

@@ -1,4 +1,4 @@
-// The response to a stress cycle (physics.md §6.4, the paper's Figs. 7–9): σ ramps
+// The response to a stress cycle (docs/physics.md §6.4, the paper's Figs. 7–9): σ ramps
 // 0 → σ_m → 0 at `rate`; the strain is ε(t) = Δx_plate(t)/l_z, and the residual strain
 // ε_r = ΔL/l_z is the plate displacement once the stress is back at 0 and the plate
 // has settled.

@@ -1,5 +1,5 @@
 // The stiffness matrix (Hessian) of a jammed state with rotations and tangential
-// springs, after Somfai et al. (PRE 75, 020301, 2007); physics.md §6.3.
+// springs, after Somfai et al. (PRE 75, 020301, 2007); docs/physics.md §6.3.
 //
 // Degrees of freedom: 3 translations and 3 rotations per grain that is not a rattler
 // (translations only without tangential springs), then the top plate's x and y (it moves rigidly at fixed height). The

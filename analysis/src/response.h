@@ -1,4 +1,4 @@
-// The response of a jammed state to a rotating perturbation (physics.md §6.2, the
+// The response of a jammed state to a rotating perturbation (docs/physics.md §6.2, the
 // paper's Figs. 4–6): the applied stress is (σ + δσ cos θ, δσ sin θ), θ turning from
 // 0 at t_hold over `period`. δr(θ) is the top plate's displacement from the position
 // it has under σ alone, so a linear, isotropic, elastic response is a circle of radius

@@ -1,5 +1,5 @@
 // classify_regime on synthetic plate trajectories with known answers, with the
-// ringing amplitudes and periods of physics.md §4, and one file-level check.
+// ringing amplitudes and periods of docs/physics.md §4, and one file-level check.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -12,7 +12,7 @@ using namespace jammap::analysis;
 
 namespace {
 
-// The paper's residual-strain law: b ≈ 1.2, φ_j3 ≈ 0.6495 (physics.md §6.4).
+// The paper's residual-strain law: b ≈ 1.2, φ_j3 ≈ 0.6495 (docs/physics.md §6.4).
 constexpr double kA = 2.0, kPhiJ3 = 0.6495, kB = 1.2;
 constexpr int kSeeds = 200;
 

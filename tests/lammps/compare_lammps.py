@@ -12,7 +12,8 @@ and exits non-zero on failure (docs/validation.md explains the figures):
       round-off thresholds.
 
 Usage: compare_lammps.py --jamsim PATH [--lmp lmp] [--workdir DIR] [--steps N]
-Exits 0 with 'SKIPPED: lmp not found' only when LAMMPS is not installed.
+Exits 77 with 'SKIPPED: lmp not found' when LAMMPS is not installed: ctest reports a skip
+(SKIP_RETURN_CODE 77), never a pass. ./jammap.sh installs Debian's lammps, so CI runs it.
 """
 import argparse
 import json
@@ -36,9 +37,10 @@ FORCE_TOL = 1e-9          # relative force / torque agreement at the first steps
 FIRST_STEPS = 10          # steps of (c) compared force by force
 COLLISION_TOL = 1e-9      # (a), (b): relative agreement of force, torque, velocities
 RESTITUTION_TOL = 1e-9    # |e_jamsim - e_lammps|
-E_ANALYTIC = 0.883133     # physics.md §2 (contact ends at delta = 0)
+E_ANALYTIC = 0.883133     # docs/physics.md §2 (contact ends at delta = 0)
 E_DISCRETISATION = 5e-3   # first-order error of the half-step dashpot at dt = 1e-4
 THRESHOLDS = (1e-10, 1e-6, 1e-3)
+SKIP = 77                 # ctest SKIP_RETURN_CODE: LAMMPS is not installed
 FLOOR_ULPS = 4            # (c): absolute allowance per contact, in k_n x ULP of a coordinate
 EARLIEST_1E10 = 500       # (c): trajectories must agree to 1e-10 for at least this many steps
 
@@ -348,7 +350,7 @@ def main():
     lmp = shutil.which(args.lmp)
     if lmp is None:
         print("SKIPPED: lmp not found (install Debian's lammps to run the LAMMPS validation)")
-        return 0
+        return SKIP
     args.lmp = lmp
     args.jamsim = os.path.abspath(args.jamsim)
     wd = os.path.abspath(args.workdir) if args.workdir else tempfile.mkdtemp(prefix="jammap_lammps_")
@@ -361,7 +363,7 @@ def main():
         return "ok" if ok else "FAIL"
 
     try:
-        # (a) head-on: relative speed 1, first touch between steps (physics.md §2)
+        # (a) head-on: relative speed 1, first touch between steps (docs/physics.md §2)
         a = collision(args, wd, "headon", [
             {"position": [4.49963, 5, 5], "velocity": [0.5, 0, 0]},
             {"position": [5.51, 5, 5], "velocity": [-0.5, 0, 0]}], 0.8, 200)

@@ -1,4 +1,4 @@
-// Binary collisions against the analytic numbers of physics.md §2.
+// Binary collisions against the analytic numbers of docs/physics.md §2.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -60,7 +60,7 @@ CollisionResult head_on(double dt, double mu, double phase = 0.37) {
 
 TEST(HeadOnCollision, RestitutionAndContactTimeAtPaperStep) {
   const double t_c = collision_time(2e5, 50);
-  ASSERT_NEAR(t_c, 4.9712e-3, 1e-7);  // physics.md §2
+  ASSERT_NEAR(t_c, 4.9712e-3, 1e-7);  // docs/physics.md §2
   const CollisionResult r = head_on(1e-4, 0.0);
   // Analytic e = exp(-gamma_n t_c / 2) = 0.8831 for a contact ending at delta = 0;
   // the tolerance at dt = 1e-4 is 0.003 (LAMMPS' half-step dashpot is off by 0.0032).

@@ -389,7 +389,7 @@ TEST(SceneJson, EffectiveSceneListsEveryProtocolNumber) {
 
 // ---- Time step --------------------------------------------------------------------
 
-// Bound 2/(sqrt(12) omega_0), omega_0 = sqrt(2 k_n) = 632.456 at k_n = 2e5 (physics.md §2).
+// Bound 2/(sqrt(12) omega_0), omega_0 = sqrt(2 k_n) = 632.456 at k_n = 2e5 (docs/physics.md §2).
 TEST(SceneJsonErrors, DtAboveStabilityBound) {
   const std::string message = error_of({{"integration", {{"dt", 0.001}}}});
   EXPECT_TRUE(message_starts_with(message, "integration.dt: expected <= 9.129e-04"));
@@ -405,7 +405,7 @@ TEST(SceneJsonErrors, DtBoundFollowsStiffness) {
   EXPECT_TRUE(message_starts_with(message, "integration.dt: expected <= 2.887e-03"));
 }
 
-// With t_c = 4.9712e-3 (physics.md §2) the largest stable ratio is 9.1287e-4 / t_c = 0.1836.
+// With t_c = 4.9712e-3 (docs/physics.md §2) the largest stable ratio is 9.1287e-4 / t_c = 0.1836.
 TEST(SceneJsonErrors, DtOverTcAboveStabilityBound) {
   const std::string message = error_of({{"integration", {{"dt_over_tc", 0.5}}}});
   EXPECT_TRUE(message_starts_with(message, "integration.dt_over_tc: expected <= 1.836e-01"));

@@ -1,4 +1,4 @@
-// The tangential spring on its own: Cundall-Strack path dependence (physics.md §2)
+// The tangential spring on its own: Cundall-Strack path dependence (docs/physics.md §2)
 // and the frame-rotation options.
 #include <gtest/gtest.h>
 

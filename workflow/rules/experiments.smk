@@ -1,4 +1,4 @@
-# The paper's experiments (physics.md §6; docs/workflow.md, "The paper's experiments"):
+# The paper's experiments (docs/physics.md §6; docs/workflow.md, "The paper's experiments"):
 #   force_network  Fig. 3     constant-sigma states of the grid -> jamana contacts
 #   fragility      Figs. 4-6  protocol rotate -> jamana response --smooth
 #   cycles         Figs. 7-9  protocol cycle -> jamana cycle -> jamana fit --law residual_strain

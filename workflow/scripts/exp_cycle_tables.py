@@ -1,4 +1,4 @@
-"""Tables of the stress cycle 0 -> sigma_m -> 0 (paper Figs. 7-9; physics.md §6.4) from
+"""Tables of the stress cycle 0 -> sigma_m -> 0 (paper Figs. 7-9; docs/physics.md §6.4) from
 `jamana cycle` of every cycle run and `jamana fit --law residual_strain` per sweep:
 
 tables/cycle_runs.{csv,md}: one row per run (epsilon_r, its ringing spread, settled, peak

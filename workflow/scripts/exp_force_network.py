@@ -1,4 +1,4 @@
-"""The force network of states jammed under a constant sigma (paper Fig. 3; physics.md §6.1):
+"""The force network of states jammed under a constant sigma (paper Fig. 3; docs/physics.md §6.1):
 tables/force_network.{csv,md} from `jamana contacts` (Z, both fabric anisotropies,
 principal directions, strong-network percolation) and figures/force_network.png: the
 contact bonds of the last snapshot projected on the shear plane (x, z), coloured and

@@ -1,4 +1,4 @@
-"""Tables of the rotating perturbation (paper Figs. 4-6; physics.md §6.2), from `jamana
+"""Tables of the rotating perturbation (paper Figs. 4-6; docs/physics.md §6.2), from `jamana
 response --smooth T` of every rotate run and its multi-run threshold block:
 
 tables/response_runs.{csv,md}: one row per run (closed/open, gaps, max|xi|, G, ellipse,

@@ -1,4 +1,4 @@
-"""results/paper-comparison.md: each claim of the paper (physics.md §6) beside our number,
+"""results/paper-comparison.md: each claim of the paper (docs/physics.md §6) beside our number,
 the fidelity and CPU time that produced it, and whether it agrees. Every number is read
 from a table this workflow wrote (the path is given in each row); nothing is typed in.
 The Hessian rows come from tables/hessian.csv (jamana hessian)."""

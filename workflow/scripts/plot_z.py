@@ -1,5 +1,5 @@
 """Mean contact number Z (rattlers excluded) at the end of each run vs phi, coloured by
-regime; Silbert's isotropic frictional value Z_c = 4.07 for reference (physics.md §5)."""
+regime; Silbert's isotropic frictional value Z_c = 4.07 for reference (docs/physics.md §5)."""
 import os
 import sys
 

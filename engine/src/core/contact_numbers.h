@@ -1,5 +1,5 @@
 // Numbers derived from the contact law that validation and presets need
-// (physics.md §2). Equal spheres of mass m; reduced mass m/2.
+// (docs/physics.md §2). Equal spheres of mass m; reduced mass m/2.
 #pragma once
 
 #include <cmath>

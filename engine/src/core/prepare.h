@@ -1,4 +1,4 @@
-// Preparation of a packing (physics.md §3): friction off, small grains placed at
+// Preparation of a packing (docs/physics.md §3): friction off, small grains placed at
 // random between the rough plates, inflated to D with dissipation, then relaxed.
 #pragma once
 

@@ -2,7 +2,7 @@
 //
 // Physics code reads these structs and nothing else; parsing and validation of
 // the JSON form live in scene_json.{h,cpp}. Units: D = m = 1, time tau with
-// k_n = 2e5 m/tau^2 in the paper's parameter set (physics.md §1).
+// k_n = 2e5 m/tau^2 in the paper's parameter set (docs/physics.md §1).
 #pragma once
 
 #include <array>

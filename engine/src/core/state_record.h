@@ -13,7 +13,7 @@ using Triple = std::array<double, 3>;
 
 // The top plate moves rigidly in x and y. Its displacement from the reference
 // position is kept as whole periods plus a fraction in [0, l) so that positions
-// stay near the origin however far the plate travels (physics.md §4).
+// stay near the origin however far the plate travels (docs/physics.md §4).
 struct PlateMotion {
   std::array<std::int64_t, 2> image{0, 0};  // whole box periods travelled in x, y
   std::array<double, 2> frac{0, 0};         // remaining displacement, in [0, l_x), [0, l_y)
