@@ -33,7 +33,7 @@ Truth vs prior
   range and widths come from --widths. Default 0.001-0.005: in the default sweep (issue
   13; 4 seeds, spacing 0.005-0.01) all three lines at sigma = 0.3 and phi_j3 at 0.5 came
   out separated, which widths >= 0.005 would make unlikely, and the two lines with an MLE
-  had Fisher errors 0.0016-0.0024, as widths of a few 1e-3 give. bench/RESULTS.md also
+  had Fisher errors 0.0016-0.0024, as widths of a few 1e-3 give. bench/MAPPING_ORACLE.md also
   reports --widths 0.001 0.01.
 
 Cost
