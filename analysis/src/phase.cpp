@@ -8,13 +8,8 @@
 #include <sstream>
 
 namespace jammap::analysis {
-namespace {
 
-using Key = std::array<double, 3>;  // σ, μ, φ as stored in the scenes
-
-// Which decided regimes lie above each line: φ_j1 separates Flow from jamming
-// within the run, φ_j2 flow-before-jamming from none, φ_j3 everything from Jam.
-bool above(int line, Regime r) {
+bool regime_above_line(int line, Regime r) {
   switch (line) {
     case 1:
       return r != Regime::Flow;
@@ -24,6 +19,9 @@ bool above(int line, Regime r) {
       return r == Regime::Jam;
   }
 }
+namespace {
+
+using Key = std::array<double, 3>;  // σ, μ, φ as stored in the scenes
 
 std::string number(double x, int digits = 6) {
   std::ostringstream out;
@@ -88,7 +86,7 @@ PhaseDiagram build_phase_diagram(const std::vector<RunOutcome>& runs, double z, 
       for (const PhasePoint* p : points) {
         BinaryCounts c{p->phi, 0, p->runs - p->undecided};
         for (std::size_t i = 0; i < 4; ++i)
-          if (above(which, kDecidedRegimes[i])) c.k += p->counts[i];
+          if (regime_above_line(which, kDecidedRegimes[i])) c.k += p->counts[i];
         counts.push_back(c);
       }
       (which == 1 ? line.j1 : which == 2 ? line.j2 : line.j3) = posterior_boundary(counts, prior);

@@ -26,6 +26,11 @@ struct RunOutcome {
   std::string source;
 };
 
+// Which decided regimes lie above each line (1, 2, 3): φ_j1 separates Flow from jamming
+// within the run, φ_j2 flow-before-jamming from none, φ_j3 everything from Jam. The one
+// definition of the lines, shared by `phase` and `propose`.
+bool regime_above_line(int line, Regime r);
+
 constexpr std::array<Regime, 4> kDecidedRegimes{Regime::Flow, Regime::FlowAndJam, Regime::SlipAndJam, Regime::Jam};
 
 struct PhasePoint {

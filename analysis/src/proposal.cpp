@@ -13,13 +13,6 @@ namespace {
 
 const char* const kLineNames[3] = {"phi_j1", "phi_j2", "phi_j3"};
 
-// Which decided regimes lie above line 1, 2, 3 (as in phase.cpp).
-bool above(int line, Regime r) {
-  if (line == 1) return r != Regime::Flow;
-  if (line == 2) return r == Regime::SlipAndJam || r == Regime::Jam;
-  return r == Regime::Jam;
-}
-
 bool same(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(a) + std::abs(b)); }
 
 // Lattice values are rounded to 1e-10 so that they print as the decimals they are.
@@ -236,7 +229,7 @@ ProposalResult propose(const std::vector<RunOutcome>& runs, const Plan& plan) {
           continue;
         }
         BinaryCounts& c = counts[r->phi];
-        c.phi = r->phi, ++c.n, c.k += above(k, r->regime) ? 1 : 0;
+        c.phi = r->phi, ++c.n, c.k += regime_above_line(k, r->regime) ? 1 : 0;
         ++status.decided;
       }
       std::vector<BinaryCounts> list;
