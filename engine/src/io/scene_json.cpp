@@ -22,6 +22,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <utility>
 #include <variant>
 #include <vector>
@@ -385,7 +386,11 @@ template <std::size_t... I>
 double default_protocol_number(std::string_view key, std::index_sequence<I...>) {
   std::optional<double> value;
   auto look_in = [&](const auto& protocol) {
-    if (const auto* f = field_named(protocol_numbers(protocol), key); f && !value) value = protocol.*(f->member);
+    // A protocol without numbers has nothing to look in (and GCC's -Warray-bounds,
+    // seeing a member access into an empty struct, would refuse the dead code).
+    if constexpr (!std::is_empty_v<std::decay_t<decltype(protocol)>>) {
+      if (const auto* f = field_named(protocol_numbers(protocol), key); f && !value) value = protocol.*(f->member);
+    }
   };
   (look_in(std::variant_alternative_t<I, ProtocolSpec>{}), ...);
   return value.value_or(0);
