@@ -4,6 +4,7 @@ import json
 import os
 import random
 import subprocess
+import sys
 
 import jsonschema
 import pandas as pd
@@ -12,6 +13,9 @@ from snakemake.utils import Paramspace, validate
 
 REPO = os.path.abspath(os.path.join(workflow.basedir, ".."))
 SCHEMA = os.path.join(workflow.basedir, "schemas", "config.schema.yaml")
+SCRIPTS = os.path.join(workflow.basedir, "scripts")
+sys.path.insert(0, SCRIPTS)
+from jammap import mapping  # noqa: E402
 
 
 # --- configuration ---------------------------------------------------------------
@@ -48,6 +52,9 @@ def _message(error):
 
 
 def load_config(config):
+    shape = mapping.check_shape(config)
+    if shape:
+        raise WorkflowError("invalid config: " + shape)
     with open(SCHEMA) as f:
         schema = yaml.safe_load(f)
     errors = sorted(jsonschema.Draft7Validator(schema).iter_errors(config),
@@ -56,6 +63,10 @@ def load_config(config):
         raise WorkflowError("invalid config: " + _message(errors[-1] if errors[-1].validator in
                             ("additionalProperties", "required") else errors[0]))
     validate(config, SCHEMA, set_default=True)  # fills the schema defaults
+    if "map" in config:
+        bad = mapping.check_values(config)
+        if bad:
+            raise WorkflowError("invalid config: " + bad)
     return config
 
 
@@ -96,13 +107,30 @@ def _seeds(spec):
     return list(range(first, first + spec["count"]))
 
 
-SEEDS = _seeds(config["grid"]["seeds"])
-GRID = pd.DataFrame(
-    [(canon(phi), canon(sigma), canon(mu), canon(seed))
-     for mu in config["grid"]["mu"] for sigma in config["grid"]["sigma"]
-     for phi in config["grid"]["phi"] for seed in SEEDS],
-    columns=["phi", "sigma", "mu", "seed"], dtype=str)
-RUNS = Paramspace(GRID, param_sep="~")
+MAPPING = "map" in config
+if MAPPING:
+    # The points of the recorded rounds (round 0 alone, in memory, before the first one is
+    # recorded): every run, and the effective ones (an extended run supersedes its shorter
+    # self). RUN_SETS[i] is the directory level of EFFECTIVE[i]: the fidelity, or
+    # FID-tT for a run extended to t_max = T.
+    MAP_ROUNDS = mapping.planned_rounds(config, WORK)
+    ALL_RUNS, _effective = mapping.runs_of(config, MAP_ROUNDS)
+    EFFECTIVE = sorted(_effective, key=lambda r: (float(r[3]), float(r[2]), float(r[1]), int(r[4])))
+    SEEDS = sorted({int(r[4]) for r in ALL_RUNS})
+    GRID = pd.DataFrame([r[1:] for r in EFFECTIVE], columns=["phi", "sigma", "mu", "seed"], dtype=str)
+    RUN_SETS = [r[0] for r in EFFECTIVE]
+    # the repro sample is drawn from the runs at the config's t_max
+    RUNS = Paramspace(GRID[[s == FID for s in RUN_SETS]].reset_index(drop=True), param_sep="~")
+    ALL_PACKINGS = sorted({(r[1], r[4]) for r in ALL_RUNS}, key=lambda p: (float(p[0]), int(p[1])))
+else:
+    SEEDS = _seeds(config["grid"]["seeds"])
+    GRID = pd.DataFrame(
+        [(canon(phi), canon(sigma), canon(mu), canon(seed))
+         for mu in config["grid"]["mu"] for sigma in config["grid"]["sigma"]
+         for phi in config["grid"]["phi"] for seed in SEEDS],
+        columns=["phi", "sigma", "mu", "seed"], dtype=str)
+    RUNS = Paramspace(GRID, param_sep="~")
+    RUN_SETS = [FID] * len(GRID)
 
 # batch.seeds = K > 1: K seeds of one (phi, sigma, mu) run in one jamsim process
 # (`jamsim batch`), in chunks of the seed list in config order. The chunk's seeds name
@@ -112,27 +140,56 @@ SEED_CHUNKS = ["_".join(canon(s) for s in SEEDS[k:k + BATCH]) for k in range(0, 
 CHUNK_OF_SEED = {seed: chunk for chunk in SEED_CHUNKS for seed in chunk.split("_")}
 # One packing per (phi, seed), shared by every sigma and mu of the same fidelity.
 PACKINGS = GRID[["phi", "seed"]].drop_duplicates()
+if MAPPING:
+    PACKINGS = pd.DataFrame(ALL_PACKINGS, columns=["phi", "seed"], dtype=str)
 LINES = GRID[["sigma", "mu"]].drop_duplicates()
+
+if os.environ.get("JAMMAP_PRINT_CONFIG"):  # the mapping driver reads the effective config
+    print("MAPCONFIG " + json.dumps(dict(config, _jamana=JAMANA)))
 
 NUM = r"[0-9]+(\.[0-9]+)?(e-?[0-9]+)?"
 wildcard_constraints:
-    phi=NUM, sigma=NUM, mu=NUM, seed=r"[0-9]+", seeds=r"[0-9]+(_[0-9]+)*", fid=r"draft|standard|paper",
+    phi=NUM, sigma=NUM, mu=NUM, seed=r"[0-9]+", seeds=r"[0-9]+(_[0-9]+)*",
+    fid=r"(draft|standard|paper)(-t[0-9]+(\.[0-9]+)?)?",
     law=r"jam_time|residual_strain"
 
 RUN_PATTERN = "phi~{phi}/sigma~{sigma}/mu~{mu}/seed~{seed}"
 
 
 def run_files(kind, ext):
-    return expand(f"{WORK}/{kind}/{FID}/{{params}}.{ext}", params=RUNS.instance_patterns)
+    """One file per (effective) run: WORK/KIND/SET/phi~…/sigma~…/mu~…/seed~….EXT, SET the
+    fidelity (or FID-tT for a mapping's run extended to t_max = T)."""
+    return [f"{WORK}/{kind}/{run_set}/phi~{r.phi}/sigma~{r.sigma}/mu~{r.mu}/seed~{r.seed}.{ext}"
+            for run_set, r in zip(RUN_SETS, GRID.itertuples())]
+
+
+def base_fid(fid):
+    """The fidelity of a run set (draft-t200 -> draft): its packings are the fidelity's."""
+    return fid.split("-t")[0]
+
+
+def t_max_of(fid):
+    """t_max of a run set: the config's, or T for FID-tT (a mapping's extended run)."""
+    return float(fid.split("-t")[1]) if "-t" in fid else float(config["t_max"])
+
+
+def packing_of(w):
+    return f"{WORK}/packings/{base_fid(w.fid)}/phi~{w.phi}/seed~{w.seed}.h5"
 
 
 def checked(w, *keys):
     """Refuse a path whose numbers are not in canonical form (phi~0.60 would be a second
-    name for phi~0.6 and silently duplicate a run)."""
+    name for phi~0.6 and silently duplicate a run). Any canonical point is accepted: a
+    mapping's points are not on a config grid. A run set must be the config's fidelity,
+    and an extended one (FID-tT) only in a mapping."""
     for k in keys:
         v = w[k]
         if canon(int(v) if k == "seed" else float(v)) != v:
             raise WorkflowError(f"{k}~{v}: not the canonical spelling {canon(float(v))}")
+    fid = getattr(w, "fid", FID)
+    if base_fid(fid) != FID or ("-t" in fid and (not MAPPING or canon(t_max_of(fid)) != fid.split("-t")[1])):
+        raise WorkflowError(f"{fid}: not a run set of this config (expected {FID}"
+                            f"{' or ' + FID + '-tT for an extended run' if MAPPING else ''})")
 
 
 # --- scenes ----------------------------------------------------------------------
@@ -143,12 +200,12 @@ def _merge(base, extra):
     return out
 
 
-def run_scene(phi, sigma, mu, seed):
+def run_scene(phi, sigma, mu, seed, t_max=None):
     scene = {"fidelity": FID,
              "system": {"phi": float(phi), "seed": int(seed)},
              "contact": {"mu": float(mu)},
              "protocol": {"type": "constant", "sigma": float(sigma)},
-             "stop": {"t_max": float(config["t_max"])}}
+             "stop": {"t_max": float(config["t_max"] if t_max is None else t_max)}}
     return _merge(scene, config["scene"])
 
 
@@ -191,10 +248,14 @@ _check_scenes_with_jamsim()
 SECONDS_PER_TAU = {"draft": 0.17, "standard": 1.5, "paper": 5.0}
 
 
-def run_minutes(runs=1):
+def run_minutes(runs=1, t_max=None):
     if "runtime" in config["resources"]:
         return runs * config["resources"]["runtime"]
-    return int(3 * SECONDS_PER_TAU[FID] * config["t_max"] * runs / 60) + 5
+    return int(3 * SECONDS_PER_TAU[FID] * (t_max or config["t_max"]) * runs / 60) + 5
+
+
+# jamsim's CPU seconds (getrusage of the process, workflow/scripts/jammap/cost.py)
+COST = f"PYTHONPATH={SCRIPTS} /usr/bin/python3 -m jammap.cost"
 
 
 def flags(section):

@@ -15,7 +15,8 @@ rule prepare:
     input:
         scene=rules.prepare_scene.output[0],
     output:
-        f"{WORK}/packings/{{fid}}/phi~{{phi}}/seed~{{seed}}.h5",
+        packing=f"{WORK}/packings/{{fid}}/phi~{{phi}}/seed~{{seed}}.h5",
+        cost=f"{WORK}/cost/packings/{{fid}}/phi~{{phi}}/seed~{{seed}}.json",
     log:
         f"{WORK}/logs/prepare/{{fid}}/phi~{{phi}}/seed~{{seed}}.log",
     benchmark:
@@ -26,5 +27,6 @@ rule prepare:
         runtime=config["resources"]["prepare_runtime"],
     group:
         "simulate"
+    # cost: jamsim's CPU seconds (getrusage of the process), not the job's wall time
     shell:
-        "{JAMSIM:q} prepare {input.scene} -o {output} > {log} 2>&1"
+        "{COST} run {output.cost:q} -- {JAMSIM:q} prepare {input.scene} -o {output.packing} > {log} 2>&1"

@@ -8,7 +8,7 @@ rule run_scene:
         f"{WORK}/scenes/{{fid}}/{RUN_PATTERN}/run.json",
     params:
         scene=lambda w: (checked(w, "phi", "sigma", "mu", "seed"),
-                         scene_text(run_scene(w.phi, w.sigma, w.mu, w.seed)))[1],
+                         scene_text(run_scene(w.phi, w.sigma, w.mu, w.seed, t_max_of(w.fid))))[1],
     log:
         f"{WORK}/logs/run_scene/{{fid}}/{RUN_PATTERN}.log",
     shell:
@@ -20,9 +20,10 @@ if BATCH == 1:
     rule simulate:
         input:
             scene=rules.run_scene.output[0],
-            packing=f"{WORK}/packings/{{fid}}/phi~{{phi}}/seed~{{seed}}.h5",
+            packing=packing_of,
         output:
-            f"{WORK}/runs/{{fid}}/{RUN_PATTERN}.h5",
+            run=f"{WORK}/runs/{{fid}}/{RUN_PATTERN}.h5",
+            cost=f"{WORK}/cost/runs/{{fid}}/{RUN_PATTERN}.json",
         log:
             f"{WORK}/logs/simulate/{{fid}}/{RUN_PATTERN}.log",
         benchmark:
@@ -30,13 +31,15 @@ if BATCH == 1:
         threads: 1
         resources:
             mem_mb=config["resources"]["mem_mb"],
-            runtime=run_minutes(),
+            runtime=lambda w: run_minutes(t_max=t_max_of(w.fid)),
         group:
             "simulate"
         # jamsim writes the run file under a temporary name and renames it when it is
-        # complete, so a killed job never leaves a file that looks finished.
+        # complete, so a killed job never leaves a file that looks finished. The cost
+        # file holds jamsim's CPU seconds (getrusage of the process).
         shell:
-            "{JAMSIM:q} run {input.scene} --from {input.packing} -o {output} > {log} 2>&1"
+            "{COST} run {output.cost:q} -- {JAMSIM:q} run {input.scene} --from {input.packing} -o {output.run}"
+            " > {log} 2>&1"
 
 else:
     BATCH_PATTERN = "phi~{phi}/sigma~{sigma}/mu~{mu}/seeds~{seeds}"
@@ -81,17 +84,20 @@ else:
             listing = os.path.join(output[0], "batch.txt")
             with open(listing, "w") as f:
                 f.write(_batch_list(wildcards, input, output))
-            shell("{JAMSIM:q} batch {listing:q} --resume > {log:q} 2>&1")
+            shell("{COST} run {output[0]:q}/cost.json -- {JAMSIM:q} batch {listing:q} --resume > {log:q} 2>&1")
 
     rule unbatch:
         # A hard link: the run file is not copied, and the batch directory stays intact.
         input:
             lambda w: f"{WORK}/batches/{w.fid}/phi~{w.phi}/sigma~{w.sigma}/mu~{w.mu}/seeds~{CHUNK_OF_SEED[w.seed]}",
         output:
-            f"{WORK}/runs/{{fid}}/{RUN_PATTERN}.h5",
+            run=f"{WORK}/runs/{{fid}}/{RUN_PATTERN}.h5",
+            cost=f"{WORK}/cost/runs/{{fid}}/{RUN_PATTERN}.json",
         log:
             f"{WORK}/logs/unbatch/{{fid}}/{RUN_PATTERN}.log",
         group:
             "simulate"
+        # the run's cost: its share of the batch process's CPU seconds, by the runs' own clocks
         shell:
-            "ln -f {input:q}/seed~{wildcards.seed}.h5 {output:q} 2> {log:q} || cp {input:q}/seed~{wildcards.seed}.h5 {output:q} 2>> {log:q}"
+            "( ln -f {input:q}/seed~{wildcards.seed}.h5 {output.run:q} || cp {input:q}/seed~{wildcards.seed}.h5 {output.run:q} )"
+            " 2> {log:q} && {COST} share {input:q} {wildcards.seed} {output.cost:q} 2>> {log:q}"

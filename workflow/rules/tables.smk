@@ -7,6 +7,12 @@ rule runs_table:
         runs=run_files("runs", "h5"),
         packings=expand(f"{WORK}/packings/{FID}/phi~{{phi}}/seed~{{seed}}.h5", zip,
                         phi=PACKINGS.phi, seed=PACKINGS.seed),
+        # jamsim CPU seconds (getrusage) of every run and packing
+        costs=run_files("cost/runs", "json"),
+        packing_costs=expand(f"{WORK}/cost/packings/{FID}/phi~{{phi}}/seed~{{seed}}.json", zip,
+                             phi=PACKINGS.phi, seed=PACKINGS.seed),
+        superseded=[f"{WORK}/cost/runs/{mapping.run_pattern(r)}.json" for r in (ALL_RUNS if MAPPING else [])
+                    if r not in EFFECTIVE],
     output:
         csv=f"{OUT}/tables/runs.csv",
         provenance=f"{OUT}/tables/provenance.json",

@@ -5,7 +5,7 @@ description: >
   workflow before any job runs, naming the key.
 type: object
 additionalProperties: false
-required: [name, grid]
+required: [name]
 properties:
   name:
     type: string
@@ -26,6 +26,7 @@ properties:
     default: standard
     description: jamsim fidelity preset (docs/scene.md); explicit values under `scene` win
   grid:
+    description: the uniform sweep (a config has either grid or map)
     type: object
     additionalProperties: false
     required: [phi, sigma, mu, seeds]
@@ -58,6 +59,61 @@ properties:
             properties:
               first: {type: integer, minimum: 0, default: 1}
               count: {type: integer, minimum: 1}
+  map:
+    type: object
+    additionalProperties: false
+    description: >
+      the mapping mode (docs/workflow.md, Mapping): rounds of runs placed by jamana propose
+      until every line's standard error is at most `precision` or the budget is spent. Run it
+      with workflow/scripts/map.py. A config has either grid or map.
+    required: [precision, budget, coarse, targets]
+    properties:
+      precision: {type: number, exclusiveMinimum: 0, description: target standard error of every line (phi units)}
+      budget:
+        description: "{runs: N} or {cpu_seconds: S} (jamsim CPU of runs and packings, coarse start included)"
+        oneOf:
+          - type: object
+            additionalProperties: false
+            required: [runs]
+            properties: {runs: {type: integer, minimum: 1}}
+          - type: object
+            additionalProperties: false
+            required: [cpu_seconds]
+            properties: {cpu_seconds: {type: number, exclusiveMinimum: 0}}
+      batch: {type: integer, minimum: 1, default: 8, description: points jamana propose places per target and round}
+      phi_step: {type: number, exclusiveMinimum: 0, default: 0.0005, description: proposed phi are multiples of it}
+      first_seed: {type: integer, minimum: 0, default: 1}
+      max_rounds: {type: integer, minimum: 1, default: 30}
+      coarse:
+        type: object
+        additionalProperties: false
+        required: [phi, seeds]
+        description: the coarse start, round 0 (the phi inside each target's range, seeds first_seed...)
+        properties:
+          phi: {$ref: "#/definitions/phis"}
+          seeds: {type: integer, minimum: 1}
+      targets:
+        type: array
+        minItems: 1
+        items:
+          type: object
+          additionalProperties: false
+          required: [sigma, mu, phi]
+          properties:
+            sigma: {type: number, minimum: 0}
+            mu: {type: number, minimum: 0}
+            phi:
+              description: "[lo, hi], 0 < lo < hi < 0.74: where the lines are sought"
+              type: array
+              minItems: 2
+              maxItems: 2
+              items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.74}
+      uniform_reference:
+        type: array
+        items: {type: string}
+        description: >
+          optional: map_rounds.csv-style CSV files (uniform sweeps' se vs CPU, from
+          workflow/scripts/uniform_convergence.py) drawn in the convergence figure
   t_max:
     type: number
     exclusiveMinimum: 0

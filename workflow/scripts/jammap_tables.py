@@ -38,9 +38,11 @@ def provenance_lines(prov):
         f"versions: jamsim {v['jamsim']}; jamana {v.get('jamana', 'same build')}; snakemake {v['snakemake']}; "
         f"python {v['python']}; numpy {v['numpy']}; pandas {v['pandas']}; h5py {v['h5py']}; "
         f"matplotlib {v['matplotlib']}; repository {v['repository']}",
-        f"cpu time: {prov['cpu_seconds_total']:.1f} s in jamsim ({prov['runs']} runs "
-        f"{prov['cpu_seconds_runs']:.1f} s + {prov['packings']} packings {prov['cpu_seconds_packings']:.1f} s), "
-        f"single-threaded",
+        f"cpu time: {prov['cpu_seconds_total']:.1f} s of jamsim CPU ({prov['runs']} runs "
+        f"{prov['cpu_seconds_runs']:.1f} s + {prov['packings']} packings {prov['cpu_seconds_packings']:.1f} s; "
+        f"user + system seconds of each jamsim process, getrusage"
+        + (f"; includes {prov['superseded_runs']} runs superseded by an extension" if prov.get('superseded_runs') else "")
+        + ")",
     ]
 
 

@@ -1,0 +1,90 @@
+"""The cost of a jamsim process is its CPU time: user + system seconds of the child from
+getrusage (os.wait4), not the wall time of a job that may have shared its core.
+
+    python3 -m jammap.cost run COST.json -- jamsim run SCENE --from PACKING -o RUN.h5
+        runs the command, waits for it with wait4 and writes COST.json
+        {"cpu_seconds", "user_seconds", "system_seconds", "wall_seconds", "max_rss_kb"}
+        atomically, only if the command succeeded; exits with the command's status.
+    python3 -m jammap.cost share BATCH_DIR SEED COST.json
+        one run's share of a `jamsim batch` process: the batch's CPU seconds split over its
+        runs in proportion to each run's own clock (/jammap/timing total_wall_seconds;
+        the runs of a batch run one after the other in one single-threaded process).
+"""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+
+def atomic_json(path, obj):
+    d = os.path.dirname(os.path.abspath(path))
+    os.makedirs(d, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=d, prefix=os.path.basename(path) + ".tmp.")
+    with os.fdopen(fd, "w") as f:
+        json.dump(obj, f, indent=1, sort_keys=True)
+        f.write("\n")
+        f.flush()
+        os.fsync(f.fileno())
+    os.replace(tmp, path)
+
+
+def measure(command):
+    """Run command; return (exit status, cost dict from the child's rusage)."""
+    start = time.monotonic()
+    child = subprocess.Popen(command)
+    _, status, usage = os.wait4(child.pid, 0)
+    child.returncode = os.waitstatus_to_exitcode(status)
+    cost = {"cpu_seconds": usage.ru_utime + usage.ru_stime, "user_seconds": usage.ru_utime,
+            "system_seconds": usage.ru_stime, "wall_seconds": time.monotonic() - start,
+            "max_rss_kb": usage.ru_maxrss, "measure": "getrusage of the jamsim process (os.wait4)"}
+    return child.returncode, cost
+
+
+def load(path):
+    with open(path) as f:
+        return json.load(f)
+
+
+def cpu_seconds(path):
+    return float(load(path)["cpu_seconds"])
+
+
+def _own_clock(run_path):
+    import h5py
+
+    with h5py.File(run_path, "r") as f:
+        profile = json.loads(f["/jammap/timing"].attrs["profile"])
+    return float(profile.get("total_wall_seconds", profile["wall_seconds"]))
+
+
+def share(batch_dir, seed, out):
+    batch = load(os.path.join(batch_dir, "cost.json"))
+    runs = sorted(p for p in os.listdir(batch_dir) if p.startswith("seed~") and p.endswith(".h5"))
+    clocks = {p: _own_clock(os.path.join(batch_dir, p)) for p in runs}
+    mine = clocks[f"seed~{seed}.h5"]
+    fraction = mine / sum(clocks.values()) if sum(clocks.values()) > 0 else 1 / len(runs)
+    cost = {k: batch[k] * fraction for k in ("cpu_seconds", "user_seconds", "system_seconds", "wall_seconds")}
+    cost.update({"max_rss_kb": batch["max_rss_kb"], "batch_fraction": fraction,
+                 "measure": "share of the jamsim batch process's getrusage, by the runs' own clocks"})
+    atomic_json(out, cost)
+
+
+def main(argv):
+    if len(argv) >= 4 and argv[0] == "run" and argv[2] == "--":
+        status, cost = measure(argv[3:])
+        if status == 0:
+            cost["command"] = argv[3:]
+            atomic_json(argv[1], cost)
+        return status
+    if len(argv) == 4 and argv[0] == "share":
+        share(*argv[1:])
+        return 0
+    print("usage: python3 -m jammap.cost run COST.json -- COMMAND... | share BATCH_DIR SEED COST.json",
+          file=sys.stderr)
+    return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
