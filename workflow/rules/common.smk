@@ -44,6 +44,11 @@ def _message(error):
     if error.validator == "not" and path == "scene":
         return ("scene: the grid keys (system.phi, system.seed, system.particles, contact.mu, "
                 "protocol.sigma, stop.t_max, fidelity) are set by the workflow, not here")
+    if path.startswith("map.") and error.validator in ("exclusiveMinimum", "minimum"):
+        op = ">" if error.validator == "exclusiveMinimum" else ">="
+        return f"{path}: expected a number {op} {error.validator_value}, got {json.dumps(error.instance)}"
+    if path == "map.budget" and error.validator == "oneOf":
+        return f"{path}: expected {{runs: N}} or {{cpu_seconds: S}}, got {json.dumps(error.instance)}"
     if error.validator == "oneOf" and error.context:
         deepest = max(error.context, key=lambda e: len(e.absolute_path))
         return _message(deepest) if len(deepest.absolute_path) > len(error.absolute_path) else \
