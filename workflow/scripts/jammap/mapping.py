@@ -22,6 +22,7 @@ loads, so every point is an ordinary run of the ordinary rules.
 import argparse
 import hashlib
 import json
+import math
 import os
 import subprocess
 import sys
@@ -242,7 +243,8 @@ def propose_target(config, work, jamana, k, target, effective):
         run = by_path.get(os.path.realpath(e["source"]))
         if run is None:
             raise RuntimeError(f"jamana propose: extend source {e['source']} is not one of the runs it was given")
-        extend.append({"phi": float(run[1]), "seed": int(run[4]), "t_max": float(e["t_max"])})
+        # to a whole tau (propose doubles observed_until, which falls a step short of t_max)
+        extend.append({"phi": float(run[1]), "seed": int(run[4]), "t_max": float(math.ceil(float(e["t_max"]) - 1e-3))})
     step = m["phi_step"]
     points = [{"phi": on_step(float(q["phi"]), step), "seed": int(q["seed"]), "t_max": config["t_max"]}
               for q in answer.get("proposals", [])]
