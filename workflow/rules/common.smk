@@ -1,84 +1,36 @@
-# Configuration, the grid and the path helpers shared by every stage.
-import hashlib
+# Configuration, the grid and the path helpers shared by every stage. The logic lives in
+# the jammap package (workflow/scripts/jammap); this file binds it to the config.
 import json
 import os
-import random
-import subprocess
 import sys
 
-import jsonschema
 import pandas as pd
-import yaml
-from snakemake.utils import Paramspace, validate
+
+sys.path.insert(0, os.path.join(workflow.basedir, "scripts"))
+from jammap import config as jm_config, grid as jm_grid, jamsim as jm_jamsim, mapping, paths as jm_paths  # noqa: E402
+from jammap.paths import canon  # noqa: E402
+from jammap.scenes import prepare_scene, run_scene, scene_text  # noqa: E402
+from snakemake.utils import Paramspace  # noqa: E402
 
 REPO = os.path.abspath(os.path.join(workflow.basedir, ".."))
-SCHEMA = os.path.join(workflow.basedir, "schemas", "config.schema.yaml")
 SCRIPTS = os.path.join(workflow.basedir, "scripts")
-sys.path.insert(0, SCRIPTS)
-from jammap import mapping  # noqa: E402
-
-
-# --- configuration ---------------------------------------------------------------
-def _path_of(error):
-    """JSON path of a jsonschema error, written as in jamsim's messages: grid.phi[0]."""
-    out = ""
-    for part in error.absolute_path:
-        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
-    return out or "(top level)"
-
-
-def _message(error):
-    """One line naming the key: `grid.phi[1]: expected a number ..., got "a"`."""
-    path = _path_of(error)
-    if error.validator == "additionalProperties":
-        allowed = sorted(error.schema.get("properties", {}))
-        extra = sorted(set(error.instance) - set(allowed))
-        where = path + "." if path != "(top level)" else ""
-        return f"{where}{extra[0]}: unknown key (expected one of {', '.join(allowed)})"
-    if error.validator == "required":
-        missing = [k for k in error.validator_value if k not in error.instance]
-        where = path + "." if path != "(top level)" else ""
-        return f"{where}{missing[0]}: required key missing"
-    if error.validator == "minItems" and error.validator_value == 1:
-        return f"{path}: expected a non-empty list (an empty grid axis gives no runs), got []"
-    if error.validator == "not" and path == "scene":
-        return ("scene: the grid keys (system.phi, system.seed, system.particles, contact.mu, "
-                "protocol.sigma, stop.t_max, fidelity) are set by the workflow, not here")
-    if path.startswith("map.") and error.validator in ("exclusiveMinimum", "minimum"):
-        op = ">" if error.validator == "exclusiveMinimum" else ">="
-        return f"{path}: expected a number {op} {error.validator_value}, got {json.dumps(error.instance)}"
-    if path == "map.budget" and error.validator == "oneOf":
-        return f"{path}: expected {{runs: N}} or {{cpu_seconds: S}}, got {json.dumps(error.instance)}"
-    if error.validator == "oneOf" and error.context:
-        deepest = max(error.context, key=lambda e: len(e.absolute_path))
-        return _message(deepest) if len(deepest.absolute_path) > len(error.absolute_path) else \
-            f"{path}: expected a list of seeds or {{first, count}}, got {json.dumps(error.instance)}"
-    return f"{path}: {error.message}"
-
-
-def load_config(config):
-    shape = mapping.check_shape(config)
-    if shape:
-        raise WorkflowError("invalid config: " + shape)
-    with open(SCHEMA) as f:
-        schema = yaml.safe_load(f)
-    errors = sorted(jsonschema.Draft7Validator(schema).iter_errors(config),
-                    key=lambda e: (len(list(e.absolute_path)), str(list(e.absolute_path))))
-    if errors:
-        raise WorkflowError("invalid config: " + _message(errors[-1] if errors[-1].validator in
-                            ("additionalProperties", "required") else errors[0]))
-    validate(config, SCHEMA, set_default=True)  # fills the schema defaults
-    if "map" in config:
-        bad = mapping.check_values(config)
-        if bad:
-            raise WorkflowError("invalid config: " + bad)
-    return config
-
-
-load_config(config)
+# a mapping config (map:) or a grid config (grid:); the mapping's own checks before and
+# after the schema (jammap.mapping: a map key on a grid config, budget vs coarse start, ...)
+if mapping.check_shape(config):
+    raise WorkflowError("invalid config: " + mapping.check_shape(config))
+jm_config.load(config, os.path.join(workflow.basedir, "schemas", "config.schema.yaml"))
+MAPPING = "map" in config
+if MAPPING and mapping.check_values(config):
+    raise WorkflowError("invalid config: " + mapping.check_values(config))
 OUT = config["results"]
-WORK = f"{OUT}/work"
 FID = config["fidelity"]
+LAYOUT = jm_paths.Layout(OUT, jm_grid.NAMES, jm_grid.PACKING_NAMES)
+WORK = LAYOUT.work
+RUN_PATTERN = LAYOUT.run_levels
+PACKING = LAYOUT.packing
+LINE_LEVELS = jm_paths.levels(jm_grid.LINE_NAMES)  # one phase line and its fits per (sigma, mu)
+# the config that shapes the results, for the tables' provenance
+SHAPING = jm_config.shaping(config)
 
 
 def _tool(name, sub):
@@ -90,82 +42,47 @@ def _tool(name, sub):
 JAMSIM = _tool("jamsim", "engine")
 JAMANA = _tool("jamana", "analysis")
 
-
-# --- canonical numbers and the grid ----------------------------------------------
-def canon(x):
-    """The one spelling of a number in paths: shortest round-trip form, no trailing zeros
-    (0.60 -> 0.6, 1.0 -> 1, 1e-05 -> 1e-05)."""
-    if isinstance(x, bool):
-        raise ValueError(x)
-    if isinstance(x, int):
-        return str(x)
-    s = repr(float(x))
-    if s.endswith(".0"):
-        s = s[:-2]
-    return s
-
-
-def _seeds(spec):
-    if isinstance(spec, list):
-        return spec
-    first = spec.get("first", 1)
-    return list(range(first, first + spec["count"]))
-
-
-MAPPING = "map" in config
+# The grid: a Paramspace over a table of canonical strings, one row per run. RUN_SETS[i]
+# is the directory level {fid} of row i: the fidelity, or FID-tT for a mapping's run
+# extended to t_max = T (jammap.mapping.run_set).
 if MAPPING:
-    # The points of the recorded rounds (round 0 alone, in memory, before the first one is
-    # recorded): every run, and the effective ones (an extended run supersedes its shorter
-    # self). RUN_SETS[i] is the directory level of EFFECTIVE[i]: the fidelity, or
-    # FID-tT for a run extended to t_max = T.
+    # The points of the recorded rounds (round 0 alone, in memory, before it is recorded):
+    # every run, and the effective ones (an extended run supersedes its shorter self).
     MAP_ROUNDS = mapping.planned_rounds(config, WORK)
     ALL_RUNS, _effective = mapping.runs_of(config, MAP_ROUNDS)
     EFFECTIVE = sorted(_effective, key=lambda r: (float(r[3]), float(r[2]), float(r[1]), int(r[4])))
     SEEDS = sorted({int(r[4]) for r in ALL_RUNS})
-    GRID = pd.DataFrame([r[1:] for r in EFFECTIVE], columns=["phi", "sigma", "mu", "seed"], dtype=str)
+    GRID = pd.DataFrame([r[1:] for r in EFFECTIVE], columns=jm_grid.NAMES, dtype=str)
     RUN_SETS = [r[0] for r in EFFECTIVE]
     # the repro sample is drawn from the runs at the config's t_max
     RUNS = Paramspace(GRID[[s == FID for s in RUN_SETS]].reset_index(drop=True), param_sep="~")
-    ALL_PACKINGS = sorted({(r[1], r[4]) for r in ALL_RUNS}, key=lambda p: (float(p[0]), int(p[1])))
+    PACKINGS = pd.DataFrame(sorted({(r[1], r[4]) for r in ALL_RUNS}, key=lambda p: (float(p[0]), int(p[1]))),
+                            columns=jm_grid.PACKING_NAMES, dtype=str)
 else:
-    SEEDS = _seeds(config["grid"]["seeds"])
-    GRID = pd.DataFrame(
-        [(canon(phi), canon(sigma), canon(mu), canon(seed))
-         for mu in config["grid"]["mu"] for sigma in config["grid"]["sigma"]
-         for phi in config["grid"]["phi"] for seed in SEEDS],
-        columns=["phi", "sigma", "mu", "seed"], dtype=str)
+    SEEDS = jm_grid.seeds(config["grid"]["seeds"])
+    GRID = jm_grid.grid_table(config["grid"])
     RUNS = Paramspace(GRID, param_sep="~")
     RUN_SETS = [FID] * len(GRID)
-
-# batch.seeds = K > 1: K seeds of one (phi, sigma, mu) run in one jamsim process
-# (`jamsim batch`), in chunks of the seed list in config order. The chunk's seeds name
-# it (seeds~1_2_3_4), so adding seeds in whole chunks leaves existing batches alone.
+    # One packing per (phi, seed), shared by every sigma and mu of the same fidelity.
+    PACKINGS = GRID[jm_grid.PACKING_NAMES].drop_duplicates()
+LINES = GRID[jm_grid.LINE_NAMES].drop_duplicates()
+# batch.seeds = K > 1: K seeds of one (phi, sigma, mu) in one jamsim process.
 BATCH = config["batch"]["seeds"]
-SEED_CHUNKS = ["_".join(canon(s) for s in SEEDS[k:k + BATCH]) for k in range(0, len(SEEDS), BATCH)]
+SEED_CHUNKS = jm_grid.seed_chunks(SEEDS, BATCH)
 CHUNK_OF_SEED = {seed: chunk for chunk in SEED_CHUNKS for seed in chunk.split("_")}
-# One packing per (phi, seed), shared by every sigma and mu of the same fidelity.
-PACKINGS = GRID[["phi", "seed"]].drop_duplicates()
-if MAPPING:
-    PACKINGS = pd.DataFrame(ALL_PACKINGS, columns=["phi", "seed"], dtype=str)
-LINES = GRID[["sigma", "mu"]].drop_duplicates()
-
 if os.environ.get("JAMMAP_PRINT_CONFIG"):  # the mapping driver reads the effective config
     print("MAPCONFIG " + json.dumps(dict(config, _jamana=JAMANA)))
 
-NUM = r"[0-9]+(\.[0-9]+)?(e-?[0-9]+)?"
+NUM = jm_paths.NUM
+workflow.global_wildcard_constraints(**jm_grid.wildcard_constraints())
 wildcard_constraints:
-    phi=NUM, sigma=NUM, mu=NUM, seed=r"[0-9]+", seeds=r"[0-9]+(_[0-9]+)*",
-    fid=r"(draft|standard|paper)(-t[0-9]+(\.[0-9]+)?)?",
-    law=r"jam_time|residual_strain"
-
-RUN_PATTERN = "phi~{phi}/sigma~{sigma}/mu~{mu}/seed~{seed}"
+    seeds=r"[0-9]+(_[0-9]+)*", fid=r"(draft|standard|paper)(-t[0-9]+(\.[0-9]+)?)?", law=r"jam_time|residual_strain"
 
 
 def run_files(kind, ext):
-    """One file per (effective) run: WORK/KIND/SET/phi~…/sigma~…/mu~…/seed~….EXT, SET the
-    fidelity (or FID-tT for a mapping's run extended to t_max = T)."""
-    return [f"{WORK}/{kind}/{run_set}/phi~{r.phi}/sigma~{r.sigma}/mu~{r.mu}/seed~{r.seed}.{ext}"
-            for run_set, r in zip(RUN_SETS, GRID.itertuples())]
+    """One file per (effective) run: WORK/KIND/SET/phi~…/seed~….EXT (SET: RUN_SETS)."""
+    return [LAYOUT.per_run(kind, ext).format(fid=run_set, **dict(r._asdict()))
+            for run_set, r in zip(RUN_SETS, GRID.itertuples(index=False))]
 
 
 def base_fid(fid):
@@ -178,97 +95,64 @@ def t_max_of(fid):
     return float(fid.split("-t")[1]) if "-t" in fid else float(config["t_max"])
 
 
-def packing_of(w):
-    return f"{WORK}/packings/{base_fid(w.fid)}/phi~{w.phi}/seed~{w.seed}.h5"
+def packing_of_run(w):
+    """The packing a run starts from: its fidelity's, shared by every t_max."""
+    return PACKING.format(**dict(w.items(), fid=base_fid(w.fid)))
 
 
-def checked(w, *keys):
-    """Refuse a path whose numbers are not in canonical form (phi~0.60 would be a second
-    name for phi~0.6 and silently duplicate a run). Any canonical point is accepted: a
-    mapping's points are not on a config grid. A run set must be the config's fidelity,
-    and an extended one (FID-tT) only in a mapping."""
-    for k in keys:
-        v = w[k]
-        if canon(int(v) if k == "seed" else float(v)) != v:
-            raise WorkflowError(f"{k}~{v}: not the canonical spelling {canon(float(v))}")
-    fid = getattr(w, "fid", FID)
-    if base_fid(fid) != FID or ("-t" in fid and (not MAPPING or canon(t_max_of(fid)) != fid.split("-t")[1])):
+def check_run_set(fid):
+    """A run set must be the config's fidelity, or FID-tT (canonical T) in a mapping. Any
+    canonical point is accepted: a mapping's points are not on a config grid."""
+    if base_fid(fid) != FID or ("-t" in fid and (not MAPPING or mapping.canon(t_max_of(fid)) != fid.split("-t")[1])):
         raise WorkflowError(f"{fid}: not a run set of this config (expected {FID}"
-                            f"{' or ' + FID + '-tT for an extended run' if MAPPING else ''})")
+                            f"{' or ' + FID + '-tT, an extended run' if MAPPING else ''})")
 
 
-# --- scenes ----------------------------------------------------------------------
-def _merge(base, extra):
-    out = dict(base)
-    for k, v in extra.items():
-        out[k] = _merge(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else v
-    return out
+def extended_run_scene(config, point):
+    """run_scene at the run set's t_max."""
+    check_run_set(point.get("fid", FID))
+    return run_scene(dict(config, t_max=t_max_of(point.get("fid", FID))), point)
 
 
-def run_scene(phi, sigma, mu, seed, t_max=None):
-    scene = {"fidelity": FID,
-             "system": {"phi": float(phi), "seed": int(seed)},
-             "contact": {"mu": float(mu)},
-             "protocol": {"type": "constant", "sigma": float(sigma)},
-             "stop": {"t_max": float(config["t_max"] if t_max is None else t_max)}}
-    return _merge(scene, config["scene"])
+PACKING_FILES = expand(PACKING, zip, fid=[FID] * len(PACKINGS), **{k: list(PACKINGS[k]) for k in PACKINGS})
 
 
-def prepare_scene(phi, seed):
-    """The preparation is frictionless and undriven: only system, plates, prepare,
-    integration and the normal contact matter. mu and sigma are left out so that one
-    packing serves them all."""
-    scene = run_scene(phi, 0, 0, seed)
-    del scene["protocol"]
-    scene["contact"] = {k: v for k, v in scene["contact"].items() if k != "mu"}
-    scene["stop"] = {}
-    scene.pop("output", None)
-    return scene
+def scene_param(build, names):
+    """A rule's scene param: the scene of the wildcards' point, after refusing a path whose
+    numbers are not canonical."""
+    def param(w):
+        jm_paths.check_canonical(w, names)
+        return scene_text(build(config, dict(w.items())))
+    return param
 
 
-def scene_text(scene):
-    return json.dumps(scene, sort_keys=True, separators=(",", ":"))
+# Let jamsim validate one scene of the grid at load time, so that a bad value under
+# `scene:` fails with jamsim's message before any job runs.
+if jm_jamsim.built(JAMSIM):
+    try:
+        jm_jamsim.check(JAMSIM, run_scene(config, GRID.iloc[0]))
+    except jm_jamsim.SceneError as e:
+        raise WorkflowError(f"invalid config: scene.{e} (jamsim check)")
+else:
+    logger.warning(f"jammap: {JAMSIM} not built yet; scene values are checked when jobs run")
 
 
-def _check_scenes_with_jamsim():
-    """Let jamsim validate one scene of the grid at load time, so that a bad value under
-    `scene:` fails with jamsim's message before any job runs."""
-    if not os.access(JAMSIM, os.X_OK):
-        logger.warning(f"jammap: {JAMSIM} not built yet; scene values are checked when jobs run")
-        return
-    row = GRID.iloc[0]
-    scene = run_scene(row.phi, row.sigma, row.mu, row.seed)
-    p = subprocess.run([JAMSIM, "check", "/dev/stdin"], input=scene_text(scene), text=True,
-                       capture_output=True)
-    if p.returncode != 0:
-        message = (p.stderr or p.stdout).strip().removeprefix("jamsim: ").removeprefix("/dev/stdin: ")
-        raise WorkflowError(f"invalid config: scene.{message} (jamsim check)")
-
-
-_check_scenes_with_jamsim()
-
-
-# --- resources -------------------------------------------------------------------
 # Measured single-core cost per simulated tau (docs/workflow.md), with a 3x margin below.
 SECONDS_PER_TAU = {"draft": 0.17, "standard": 1.5, "paper": 5.0}
 
 
-def run_minutes(runs=1, t_max=None):
+def run_minutes(runs=1, t_max=config["t_max"]):
+    """Minutes of a job of `runs` runs of t_max (SLURM's --time)."""
     if "runtime" in config["resources"]:
         return runs * config["resources"]["runtime"]
-    return int(3 * SECONDS_PER_TAU[FID] * (t_max or config["t_max"]) * runs / 60) + 5
+    return int(3 * SECONDS_PER_TAU[FID] * t_max * runs / 60) + 5
 
 
 # jamsim's CPU seconds (getrusage of the process, workflow/scripts/jammap/cost.py)
 COST = f"PYTHONPATH={SCRIPTS} /usr/bin/python3 -m jammap.cost"
+PACKING_COST = f"{WORK}/cost/packings/{{fid}}/{LAYOUT.packing_levels}.json"
+RUN_COST = LAYOUT.per_run("cost/runs", "json")
 
 
 def flags(section):
     return " ".join(f"--{k} {v}" for k, v in sorted(config[section].items()))
-
-
-# --- the reproducibility sample --------------------------------------------------
-def repro_sample():
-    rows = list(RUNS.instance_patterns)
-    k = min(config["repro"]["sample"], len(rows))
-    return sorted(random.Random(config["repro"]["seed"]).sample(rows, k))

@@ -5,12 +5,11 @@ rule runs_table:
         classify=run_files("classify", "json"),
         contacts=run_files("contacts", "json"),
         runs=run_files("runs", "h5"),
-        packings=expand(f"{WORK}/packings/{FID}/phi~{{phi}}/seed~{{seed}}.h5", zip,
-                        phi=PACKINGS.phi, seed=PACKINGS.seed),
-        # jamsim CPU seconds (getrusage) of every run and packing
+        packings=PACKING_FILES,
+        # jamsim CPU seconds (getrusage) of every run and packing; a mapping's runs
+        # superseded by an extension cost too
         costs=run_files("cost/runs", "json"),
-        packing_costs=expand(f"{WORK}/cost/packings/{FID}/phi~{{phi}}/seed~{{seed}}.json", zip,
-                             phi=PACKINGS.phi, seed=PACKINGS.seed),
+        packing_costs=expand(PACKING_COST, zip, fid=[FID] * len(PACKINGS), **{k: list(PACKINGS[k]) for k in PACKINGS}),
         superseded=[f"{WORK}/cost/runs/{mapping.run_pattern(r)}.json" for r in (ALL_RUNS if MAPPING else [])
                     if r not in EFFECTIVE],
     output:
@@ -21,8 +20,7 @@ rule runs_table:
         jamsim=JAMSIM,
         jamana=JAMANA,
         repo=REPO,
-        # the config that shapes the results (not where they go or the repro sample)
-        config={k: v for k, v in config.items() if k not in ("results", "build_dir", "repro", "resources", "batch")},
+        config=SHAPING,
         fidelity=FID,
     log:
         f"{WORK}/logs/runs_table.log",

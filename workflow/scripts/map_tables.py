@@ -8,7 +8,8 @@ import sys
 import pandas as pd
 
 sys.path.insert(0, os.path.dirname(__file__))
-from jammap_tables import atomic_write, csv_with_header, load_json, provenance_lines  # noqa: E402
+from jammap import provenance  # noqa: E402
+from jammap.tables import atomic_write, csv_text, load_json  # noqa: E402
 
 sm = snakemake  # noqa: F821
 sys.stderr = open(sm.log[0], "w")
@@ -33,15 +34,15 @@ final["stop"] = stop["why"]
 what = (f"the mapping's rounds: each round's line estimates come from the runs of the rounds before it "
         f"(runs_before, cpu_seconds_before = jamsim CPU of runs and packings); precision {sm.params.precision}, "
         f"budget {sm.params.budget}; stop: {stop['message']}")
-atomic_write(sm.output.rounds_csv, csv_with_header(df, prov, what))
-atomic_write(sm.output.lines_csv, csv_with_header(final, prov, "the mapping's final lines; " + what))
+atomic_write(sm.output.rounds_csv, csv_text(df, provenance.lines(prov), what))
+atomic_write(sm.output.lines_csv, csv_text(final, provenance.lines(prov), "the mapping's final lines; " + what))
 
 
 def f(v, nd=4):
     return "–" if v is None or pd.isna(v) else f"{v:.{nd}f}"
 
 
-head = "\n".join(f"- {line}" for line in provenance_lines(prov))
+head = "\n".join(f"- {line}" for line in provenance.lines(prov))
 md = f"# Mapping rounds\n\n{head}\n- stop: {stop['message']}\n\n"
 md += "| round | σ | μ | runs before | CPU s before | φ_j1 ± se | φ_j2 ± se | φ_j3 ± se | points placed | extended |\n"
 md += "|---|---|---|---|---|---|---|---|---|---|\n"

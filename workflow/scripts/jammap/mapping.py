@@ -28,6 +28,7 @@ import subprocess
 import sys
 
 from jammap import cost as cost_module
+from jammap.paths import canon
 
 # Keys that only belong under map: (a grid config that has one is refused by name).
 MAP_ONLY_KEYS = ("precision", "budget", "coarse", "targets", "phi_step", "max_rounds", "first_seed")
@@ -37,16 +38,6 @@ PHI_MAX = 0.74
 # cannot pay for the coarse start.
 LOW_SECONDS_PER_TAU = {"draft": 0.04, "standard": 0.32, "paper": 0.96}
 LINES = ("phi_j1", "phi_j2", "phi_j3")
-
-
-def canon(x):
-    """Shortest round-trip spelling of a number, no trailing zeros (as common.smk)."""
-    if isinstance(x, bool):
-        raise ValueError(x)
-    if isinstance(x, int):
-        return str(x)
-    s = repr(float(x))
-    return s[:-2] if s.endswith(".0") else s
 
 
 def on_step(phi, step):
