@@ -34,10 +34,10 @@ build() {
 }
 
 run_main_job() {
-  # The default sweep (config/default.yaml): phi x sigma x seeds at mu = 0.8 to the
-  # phase-diagram tables and figures in results/. Incremental: a finished sweep
-  # has nothing left to do.
-  /usr/bin/snakemake -s workflow/Snakefile --profile workflow/profiles/local --cores "$JOBS"
+  # The main job (config/default.yaml): the phase diagram at mu = 0.8, mapped in rounds
+  # (workflow/scripts/map.py, docs/workflow.md "Mapping") to the tables and figures in
+  # results/. Incremental: a finished mapping has nothing left to do.
+  /usr/bin/python3 workflow/scripts/map.py --profile workflow/profiles/local --cores "$JOBS"
   echo "jammap: tables in results/tables/, figures in results/figures/" >&2
 }
 

@@ -1,18 +1,23 @@
-# The default sweep (./jammap.sh run): a real, small phase-diagram scan at mu = 0.8 that
-# shows all four regimes on a 2-core machine in about 12 minutes of compute.
-# Draft fidelity (8 x 8 x 8 D slab, k_n = 2e4, dt = t_c/25): NOT paper-grade
-# (docs/scene.md, fidelity presets). Where the regimes fall at this fidelity and run
-# length is in docs/workflow.md ("Placing the default grid").
+# The main job (./jammap.sh run): the phase diagram at mu = 0.8, sigma = 0.3 and 0.5, mapped
+# to a precision by rounds of runs placed where they shrink the lines' uncertainty most
+# (docs/workflow.md, "Mapping"), within the jamsim CPU that the uniform sweep it replaces
+# (config/uniform.yaml: 88 runs) cost. Draft fidelity (8 x 8 x 8 D slab, k_n = 2e4,
+# dt = t_c/25): NOT paper-grade (docs/scene.md). The before/after table is in results/README.md.
 name: default
 results: results
 fidelity: draft
 t_max: 100            # tau; a Flow run that has not jammed by then is censored
-grid:
-  # Flow <= 0.58, Flow & Jam 0.585-0.60, Slip & Jam 0.60-0.62, Jam >= 0.63 (sigma = 0.5)
-  phi: [0.56, 0.57, 0.58, 0.585, 0.59, 0.595, 0.6, 0.61, 0.62, 0.63, 0.64]
-  sigma: [0.3, 0.5]
-  mu: [0.8]
-  seeds: {first: 1, count: 4}
+map:
+  precision: 0.002    # target standard error of every line
+  budget: {cpu_seconds: 600}   # jamsim CPU of runs and packings, coarse start included
+  batch: 8            # points per (sigma, mu) and round
+  phi_step: 0.0005
+  coarse: {phi: [0.56, 0.58, 0.6, 0.62, 0.64], seeds: 2}
+  targets:
+    - {sigma: 0.3, mu: 0.8, phi: [0.56, 0.64]}
+    - {sigma: 0.5, mu: 0.8, phi: [0.56, 0.64]}
+  # the uniform sweep's se vs CPU, drawn in figures/convergence.png
+  uniform_reference: [results/uniform/tables/uniform_convergence.csv]
 scene: {}             # explicit scene values (docs/scene.md); they win over the preset
 classify: {}          # jamana classify thresholds; jamana's defaults (docs/analysis.md)
 repro:

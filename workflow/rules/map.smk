@@ -40,7 +40,8 @@ rule map_tables:
 rule figure_convergence:
     input:
         rounds=rules.map_tables.output.rounds_csv,
-        uniform=config.get("map", {}).get("uniform_reference", []),
+        # drawn when present (a uniform sweep's committed table; absent: the mapping alone)
+        uniform=[p for p in config.get("map", {}).get("uniform_reference", []) if os.path.exists(p)],
     output:
         f"{OUT}/figures/convergence.png",
     params:
@@ -53,3 +54,31 @@ rule figure_convergence:
 
 MAP_OUTPUTS = ([rules.map_tables.output.rounds_csv, rules.map_tables.output.lines_csv,
                 rules.figure_convergence.output[0]] if MAPPING and MAP_ROUND_FILES else [])
+
+
+# A grid sweep's lines with the mapping's estimator (jamana propose's posterior over the
+# grid's phi range) from its first 1, 2, ... seeds, against the jamsim CPU they cost: the
+# uniform curve of the convergence figure (map.uniform_reference) and the "before" of the
+# before/after table (results/README.md).
+if not MAPPING:
+
+    rule uniform_convergence:
+        input:
+            classify=run_files("classify", "json"),
+            costs=run_files("cost/runs", "json"),
+            packing_costs=expand(PACKING_COST, zip, fid=[FID] * len(PACKINGS), **{k: list(PACKINGS[k]) for k in PACKINGS}),
+            provenance=f"{OUT}/tables/provenance.json",
+        output:
+            csv=f"{OUT}/tables/uniform_convergence.csv",
+            md=f"{OUT}/tables/uniform_convergence.md",
+        params:
+            jamana=JAMANA,
+            seeds=SEEDS,
+            phi=[min(config["grid"]["phi"]), max(config["grid"]["phi"])],
+            precision=0.002,
+            t_max=config["t_max"],
+            scratch=f"{WORK}/uniform_convergence",
+        log:
+            f"{WORK}/logs/uniform_convergence.log",
+        script:
+            "../scripts/uniform_convergence.py"
