@@ -64,9 +64,7 @@ if not MAPPING:
 
     rule uniform_convergence:
         input:
-            classify=run_files("classify", "json"),
-            costs=run_files("cost/runs", "json"),
-            packing_costs=expand(PACKING_COST, zip, fid=[FID] * len(PACKINGS), **{k: list(PACKINGS[k]) for k in PACKINGS}),
+            runs=f"{OUT}/tables/runs.csv",
             provenance=f"{OUT}/tables/provenance.json",
         output:
             csv=f"{OUT}/tables/uniform_convergence.csv",
