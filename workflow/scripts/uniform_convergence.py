@@ -5,7 +5,10 @@ map_rounds.csv, so the convergence figure draws both). Reads the sweep's tables/
 (regime, t_jam, observed_until, cost_run_s, cost_packing_s), so it also works on a
 committed runs.csv:
 
-    /usr/bin/python3 workflow/scripts/uniform_convergence.py RUNS.csv OUT_PREFIX JAMANA PHI_LO PHI_HI [T_MAX]
+    /usr/bin/python3 workflow/scripts/uniform_convergence.py RUNS.csv OUT_PREFIX JAMANA PHI_LO PHI_HI [T_MAX [SCALE]]
+
+SCALE multiplies the costs (for a runs.csv whose costs are jamsim's wall clock on a shared
+machine: the ratio of getrusage CPU to that clock, measured on re-runs of some of its runs).
 """
 import json
 import os
@@ -21,7 +24,7 @@ from jammap.tables import atomic_write, csv_text, load_json  # noqa: E402
 COLUMNS = ["sigma", "mu", "phi", "seed", "regime", "t_jam", "observed_until"]
 
 
-def convergence(runs_csv, jamana, phi, t_max, scratch, precision=0.002):
+def convergence(runs_csv, jamana, phi, t_max, scratch, precision=0.002, scale=1.0):
     runs = pd.read_csv(runs_csv, comment="#")
     seeds = sorted(runs.seed.unique())
     targets = sorted({(float(s), float(m)) for s, m in zip(runs.sigma, runs.mu)}, key=lambda t: (t[1], t[0]))
@@ -29,7 +32,7 @@ def convergence(runs_csv, jamana, phi, t_max, scratch, precision=0.002):
     rows = []
     for n in range(1, len(seeds) + 1):
         sub = runs[runs.seed.isin(seeds[:n])]
-        cpu = float(sub.cost_run_s.sum() + sub.drop_duplicates(["phi", "seed"]).cost_packing_s.sum())
+        cpu = scale * float(sub.cost_run_s.sum() + sub.drop_duplicates(["phi", "seed"]).cost_packing_s.sum())
         outcomes = os.path.join(scratch, f"outcomes-{n}.csv")
         sub[COLUMNS].to_csv(outcomes, index=False)
         plan = {"targets": [{"sigma": s, "mu": m, "phi": list(phi), "precision": precision} for s, m in targets],
@@ -72,7 +75,9 @@ if "snakemake" in globals():
 elif __name__ == "__main__":
     runs_csv, prefix, jamana, lo, hi = sys.argv[1:6]
     t_max = float(sys.argv[6]) if len(sys.argv) > 6 else 100.0
+    scale = float(sys.argv[7]) if len(sys.argv) > 7 else 1.0
     header = [line[2:].strip() for line in open(runs_csv) if line.startswith("# ")][1:]
-    df, targets = convergence(runs_csv, jamana, [float(lo), float(hi)], t_max, prefix + "_scratch")
-    write(df, targets, header + [f"made from {runs_csv}"], WHAT.format(phi=[float(lo), float(hi)]),
-          prefix + ".csv", prefix + ".md")
+    df, targets = convergence(runs_csv, jamana, [float(lo), float(hi)], t_max, prefix + "_scratch", scale=scale)
+    note = f"made from {runs_csv}" + (f"; costs x {scale:g} (CPU per unit of that table's clock)" if scale != 1 else "")
+    write(df, targets, header + [note, f"lines by {jamana} ({provenance.tool_version(jamana, 'jamana')})"],
+          WHAT.format(phi=[float(lo), float(hi)]), prefix + ".csv", prefix + ".md")
