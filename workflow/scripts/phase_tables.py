@@ -38,12 +38,18 @@ for line in phase["lines"]:
         row[f"phi_{key}"], row[f"err_{key}"], row[f"estimator_{key}"] = value, err, est
     for law, key, name in (("jam_time", "phi_j1", "phi_j1_tjam"), ("residual_strain", "phi_j3", "phi_j3_strain")):
         f = fits.get((s, m, law), {"ok": False, "failure": "not run"})
+        if law == "jam_time" and "jam_time_law" in line:
+            # jamana phase's censored law over every run (censored runs as censored, never
+            # dropped or set to t_max): the paper's phi_j1, where <t_jam> diverges
+            f, law = dict(line["jam_time_law"], chi2_per_dof=float("nan")), "jam_time_censored (jamana phase)"
         ok = f.get("ok")
         p = f.get("parameters", {}).get(key, {}) if ok else {}
         row[name] = p.get("value") if ok else None
         row[f"err_{name[4:]}"] = p.get("error") if ok else None
-        row[f"note_{name[4:]}"] = (f"jamana fit --law {law}, chi2/dof {f.get('chi2_per_dof', float('nan')):.3g}"
-                                   if ok else f"fit failed: {f.get('failure')}")
+        row[f"note_{name[4:]}"] = ((f"jamana fit --law {law}, chi2/dof {f.get('chi2_per_dof', float('nan')):.3g}"
+                                    if "censored" not in law else f"{law}: {f.get('events')} jammed and "
+                                    f"{f.get('censored')} censored runs, errors from the observed information")
+                                   if ok else f"fit failed ({law}): {f.get('failure')}")
     rows.append(row)
 lines = pd.DataFrame(rows).sort_values(["mu", "sigma"])
 
