@@ -5,27 +5,35 @@ fidelity: draft
 fit:
   bootstrap: 200
   seed: 1
-grid:
-  mu:
-  - 0.8
-  phi:
-  - 0.56
-  - 0.57
-  - 0.58
-  - 0.585
-  - 0.59
-  - 0.595
-  - 0.6
-  - 0.61
-  - 0.62
-  - 0.63
-  - 0.64
-  seeds:
-    count: 4
-    first: 1
-  sigma:
-  - 0.3
-  - 0.5
+map:
+  batch: 8
+  budget:
+    cpu_seconds: 600
+  coarse:
+    phi:
+    - 0.56
+    - 0.58
+    - 0.6
+    - 0.62
+    - 0.64
+    seeds: 2
+  first_seed: 1
+  max_rounds: 30
+  phi_step: 0.0005
+  precision: 0.002
+  targets:
+  - mu: 0.8
+    phi:
+    - 0.56
+    - 0.64
+    sigma: 0.3
+  - mu: 0.8
+    phi:
+    - 0.56
+    - 0.64
+    sigma: 0.5
+  uniform_reference:
+  - results/uniform/tables/uniform_convergence.csv
 name: default
 scene: {}
 t_max: 100
