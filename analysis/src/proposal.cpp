@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -208,6 +209,13 @@ ProposalResult propose(const std::vector<RunOutcome>& runs, const Plan& plan) {
         ++t.runs_at[r.phi];
         if (r.regime == Regime::Undecided) ++t.undecided_at[r.phi];
       }
+    // The paper's φ_j1 law, so that a driver sees when its runs (docs: "where runs must
+    // go for it") have made it determined.
+    std::vector<JamTimeRun> times;
+    for (const RunOutcome* r : t.all)
+      times.push_back(r->jammed && r->t_jam ? JamTimeRun{r->phi, *r->t_jam, true}
+                                            : JamTimeRun{r->phi, r->observed_until, false});
+    result.laws.push_back({target.sigma, target.mu, fit_jam_time_censored(times)});
     const std::string where = "sigma=" + number_text(target.sigma) + " mu=" + number_text(target.mu);
     const LinePrior prior = prior_for_range(target.phi_lo, target.phi_hi, plan.w_min, plan.w_max);
     std::array<LineState, 3> state;
@@ -253,7 +261,7 @@ ProposalResult propose(const std::vector<RunOutcome>& runs, const Plan& plan) {
       continue;
     }
     open.insert(open.end(), above_target.begin(), above_target.end());
-    std::size_t room = target.budget ? *target.budget - have : plan.batch;
+    const std::size_t room = target.budget ? *target.budget - have : std::numeric_limits<std::size_t>::max();
     const auto steps = static_cast<std::size_t>(std::floor((target.phi_hi - target.phi_lo) / plan.phi_step + 1e-9));
     std::vector<double> lattice;
     for (std::size_t i = 0; i <= steps; ++i) lattice.push_back(tidy(target.phi_lo + static_cast<double>(i) * plan.phi_step));
@@ -365,7 +373,9 @@ nlohmann::json ProposalResult::to_json() const {
                            {"seed", e.run->seed},
                            {"observed_until", e.run->observed_until},
                            {"t_max", e.t_max}});
-  return {{"lines", lines_json}, {"proposals", proposals_json}, {"extend", extend_json}, {"done", done}, {"reason", reason}};
+  nlohmann::json laws_json = nlohmann::json::array();
+  for (const TargetLaw& l : laws) laws_json.push_back({{"sigma", l.sigma}, {"mu", l.mu}, {"jam_time", l.jam_time.to_json()}});
+  return {{"lines", lines_json}, {"laws", laws_json}, {"proposals", proposals_json}, {"extend", extend_json}, {"done", done}, {"reason", reason}};
 }
 
 }  // namespace jammap::analysis
