@@ -10,10 +10,10 @@ import matplotlib.pyplot as plt  # noqa: E402
 import pandas as pd  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(__file__))
+from jammap.rule import start  # noqa: E402
 from jammap.tables import atomic_savefig  # noqa: E402
 
-sm = snakemake  # noqa: F821
-sys.stderr = open(sm.log[0], "w")
+sm = start(snakemake)  # noqa: F821
 rounds = pd.read_csv(sm.input.rounds, comment="#").dropna(subset=["se"])
 uniform = pd.concat([pd.read_csv(p, comment="#") for p in sm.input.uniform]) if sm.input.uniform else None
 targets = sorted({(r.sigma, r.mu) for r in rounds.itertuples()}, key=lambda t: (t[1], t[0]))

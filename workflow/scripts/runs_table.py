@@ -7,11 +7,11 @@ import sys
 import pandas as pd
 
 sys.path.insert(0, os.path.dirname(__file__))
+from jammap.rule import start  # noqa: E402
 from jammap import cost as cost_module, grid, provenance, tables  # noqa: E402
 from jammap.paths import params_of  # noqa: E402
 
-sm = snakemake  # noqa: F821  (injected by Snakemake)
-sys.stderr = open(sm.log[0], "w")
+sm = start(snakemake)  # noqa: F821  (injected by Snakemake)
 # cost = jamsim's CPU seconds (getrusage of the process, jammap.cost), not the wall time of
 # a job that may have shared its core
 cpu = dict(zip(sm.input.runs, sm.input.costs), **dict(zip(sm.input.packings, sm.input.packing_costs)))
