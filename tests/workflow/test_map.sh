@@ -2,7 +2,8 @@
 # The mapping mode end to end on config/test-map.yaml (3 coarse runs + 2 rounds of 2, 30 tau
 # on a 6 x 6 x 6 D slab): rounds are recorded; an interrupted mapping resumed, and a
 # mapping whose rounds are recomputed from the same finished runs, propose the same
-# points; a second invocation of a finished mapping has nothing to do.
+# points; a second invocation of a finished mapping has nothing to do; a sigma added later
+# starts with its coarse points and every finished run is reused.
 # usage: test_map.sh BUILD_DIR     (exit 77 = skipped: this jamana has no `propose`)
 set -euo pipefail
 REPO=$(cd "$(dirname "$0")/../.." && pwd)
@@ -57,4 +58,23 @@ grep -q "map: finished in round $last" second.log || fail "second invocation did
 if grep -q "^rule \|^localrule " second.log; then fail "second invocation ran jobs: $(grep '^rule \|^localrule ' second.log | sort | uniq -c)"; fi
 /usr/bin/snakemake -s "$REPO/workflow/Snakefile" --configfile "$REPO/config/test-map.yaml" --config build_dir="$BUILD" -n \
   | grep -q "Nothing to be done" || fail "snakemake -n has jobs after a finished mapping"
-echo "ok: $((last + 1)) rounds, resume and recompute propose the same points, second invocation does nothing"
+
+# 5. a sigma added later: its coarse start in the next round, every finished run reused
+sed 's/budget: {runs: 7}/budget: {runs: 10}/; s/^    - {sigma: 0.5, mu: 0.8, phi: \[0.55, 0.65\]}/&\n    - {sigma: 0.3, mu: 0.8, phi: [0.55, 0.65]}/' \
+  "$REPO/config/test-map.yaml" > two.yaml
+grep -q "sigma: 0.3" two.yaml || fail "could not write the two-target config"
+find results/test-map/work/runs -name '*.h5' -printf '%p %T@\n' | sort > runs-before.txt
+/usr/bin/python3 "$REPO/workflow/scripts/map.py" --configfile two.yaml --config build_dir="$BUILD" --cores 2 > two.log 2>&1 \
+  || { cat two.log; fail "adding a sigma"; }
+find results/test-map/work/runs -name '*.h5' -printf '%p %T@\n' | sort > runs-after.txt
+[ -z "$(comm -23 runs-before.txt runs-after.txt)" ] || fail "a finished run was made again or removed after adding a sigma"
+# (round $last only recorded the stop, which the new settings decide again: it becomes the next round)
+python3 - $R/round-$last.json <<'PY' || fail "the added sigma's coarse start is not in the next round"
+import json, sys
+r = json.load(open(sys.argv[1]))
+new = [t for t in r["targets"] if t["sigma"] == 0.3]
+old = [t for t in r["targets"] if t["sigma"] == 0.5]
+assert new and new[0]["reason"] == "coarse start" and new[0]["points"], r
+assert old and old[0]["lines"], r  # the finished sigma was estimated from its finished runs
+PY
+echo "ok: $((last + 1)) rounds, resume and recompute propose the same points, second invocation does nothing, an added sigma reuses every run"
