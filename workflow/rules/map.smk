@@ -62,6 +62,9 @@ MAP_OUTPUTS = ([rules.map_tables.output.rounds_csv, rules.map_tables.output.line
 # before/after table (results/README.md).
 if not MAPPING:
 
+    localrules:
+        uniform_convergence,
+
     rule uniform_convergence:
         input:
             runs=f"{OUT}/tables/runs.csv",

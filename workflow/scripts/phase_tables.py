@@ -26,6 +26,18 @@ for p in sm.input.fits:
     parts = params_of(p)
     fits[(float(parts["sigma"]), float(parts["mu"]), os.path.basename(p)[:-5])] = load_json(p)
 
+def _which_runs(fit, s, m):
+    """Name the runs a refused censored fit could not take (a jammed run with t_jam = 0:
+    arrested from the start)."""
+    if "> 0" not in str(fit.get("failure", "")):
+        return ""
+    bad = runs[(runs.sigma == s) & (runs.mu == m) & runs.jammed & (runs.t_jam <= 0)]
+    if bad.empty:
+        return ""
+    where = ", ".join(f"phi {r.phi:g} seed {r.seed}" for r in bad.itertuples())
+    return f" -- {len(bad)} jammed runs with t_jam = 0 (arrested from the start): {where}"
+
+
 rows = []
 for line in phase["lines"]:
     s, m = line["sigma"], line["mu"]
@@ -49,7 +61,7 @@ for line in phase["lines"]:
         row[f"note_{name[4:]}"] = ((f"jamana fit --law {law}, chi2/dof {f.get('chi2_per_dof', float('nan')):.3g}"
                                     if "censored" not in law else f"{law}: {f.get('events')} jammed and "
                                     f"{f.get('censored')} censored runs, errors from the observed information")
-                                   if ok else f"fit failed ({law}): {f.get('failure')}")
+                                   if ok else f"fit failed ({law}): {f.get('failure')}{_which_runs(f, s, m)}")
     rows.append(row)
 lines = pd.DataFrame(rows).sort_values(["mu", "sigma"])
 
