@@ -13,6 +13,7 @@ import pandas as pd
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(REPO, "workflow", "scripts"))
 from jammap import config as jm_config, experiments, grid, jamsim, paths, provenance, scenes, stats, tables  # noqa: E402
+from jammap import cost, mapping  # noqa: E402
 from snakemake.exceptions import WorkflowError  # noqa: E402
 
 SCHEMA = os.path.join(REPO, "workflow", "schemas", "config.schema.yaml")
@@ -194,8 +195,14 @@ class Tables(unittest.TestCase):
     def test_provenance_lines(self):
         lines = provenance.lines(self.PROV)
         self.assertEqual(lines[0], "config: unit (fidelity draft, sha256 0123456789ab; full config in tables/config.yaml)")
-        self.assertEqual(lines[2], "cpu time: 1.5 s in jamsim (2 runs 1.0 s + 1 packings 0.5 s), single-threaded")
+        # without cost files the seconds are jamsim's own wall clock, and the line says so
+        self.assertEqual(lines[2], "cpu time: 1.5 s in jamsim (2 runs 1.0 s + 1 packings 0.5 s), jamsim's own wall "
+                                   "clock (single-threaded: its CPU time only on a quiet machine)")
         self.assertEqual(len(lines), 3)
+        # with them (jammap.cost), getrusage CPU seconds, and superseded runs are counted
+        cpu = provenance.lines(dict(self.PROV, cpu_measure="getrusage", superseded_runs=1))
+        self.assertEqual(cpu[2], "cpu time: 1.5 s in jamsim (2 runs 1.0 s + 1 packings 0.5 s), user + system seconds "
+                                 "of each jamsim process (getrusage), 1 runs superseded by an extension included")
         noted = provenance.lines(dict(self.PROV, note="small"), provenance.config_in_repository(self.PROV))
         self.assertEqual(noted[-1], "sizing: small")
         self.assertIn("config/unit.yaml with schema defaults", noted[0])
@@ -236,6 +243,69 @@ class RuleParams(unittest.TestCase):
         params = types.SimpleNamespace(config={"name": "unit"}, fidelity="draft", jamana="/bin/echo", repo=REPO)
         prov, cost = provenance.provenance(params, [], [], note="")
         self.assertEqual((prov["runs"], prov["cpu_seconds_total"], prov["note"], cost), (0, 0.0, "", {}))
+
+
+class Mapping(unittest.TestCase):
+    CONFIG = {"name": "m", "fidelity": "draft", "t_max": 100, "batch": {"seeds": 1},
+              "map": {"precision": 0.002, "budget": {"runs": 10}, "batch": 2, "phi_step": 0.0005, "first_seed": 1,
+                      "max_rounds": 30, "coarse": {"phi": [0.56, 0.6, 0.64], "seeds": 1},
+                      "targets": [{"sigma": 0.5, "mu": 0.8, "phi": [0.55, 0.65]}]}}
+
+    def config(self, **m):
+        return dict(self.CONFIG, map=dict(self.CONFIG["map"], **m))
+
+    def test_shape(self):
+        self.assertIn("precision: a mapping key", mapping.check_shape({"grid": {}, "precision": 1}))
+        self.assertIn("grid.budget: a mapping key", mapping.check_shape({"grid": {"budget": 1}}))
+        self.assertIn("expected no grid", mapping.check_shape({"grid": {}, "map": {}}))
+        self.assertIsNone(mapping.check_shape({"map": {}}))
+
+    def test_values(self):
+        self.assertIsNone(mapping.check_values(self.config()))
+        self.assertIn("map.budget.runs: 2 is smaller than the coarse start (3 runs",
+                      mapping.check_values(self.config(budget={"runs": 2})))
+        self.assertIn("an empty range", mapping.check_values(self.config(targets=[{"sigma": 0.5, "mu": 0.8, "phi": [0.6, 0.6]}])))
+        self.assertIn("map.coarse.phi: expected at least one value inside",
+                      mapping.check_values(self.config(targets=[{"sigma": 0.5, "mu": 0.8, "phi": [0.61, 0.63]}])))
+
+    def test_on_step(self):
+        self.assertEqual(mapping.on_step(0.5875000000000001, 0.0005), 0.5875)
+        self.assertEqual(paths.canon(mapping.on_step(0.58749999, 0.0005)), "0.5875")
+
+    def test_round_zero_and_extension_supersedes(self):
+        r0 = mapping.round_zero(self.config())
+        self.assertEqual([(p["phi"], p["seed"]) for p in r0["targets"][0]["points"]], [(0.56, 1), (0.6, 1), (0.64, 1)])
+        r1 = {"targets": [{"sigma": 0.5, "mu": 0.8, "points": [], "extend": [{"phi": 0.6, "seed": 1, "t_max": 200}]}]}
+        everything, effective = mapping.runs_of(self.config(), [r0, r1])
+        self.assertEqual(len(everything), 4)
+        self.assertIn(("draft-t200", "0.6", "0.5", "0.8", "1"), effective)
+        self.assertNotIn(("draft", "0.6", "0.5", "0.8", "1"), effective)
+        self.assertEqual(len(effective), 3)
+
+    def test_budget_cut(self):
+        targets = [{"points": [{"phi": 0.6, "seed": s, "t_max": 100} for s in (1, 2, 3)], "extend": []},
+                   {"points": [{"phi": 0.7, "seed": 1, "t_max": 100}], "extend": [{"phi": 0.6, "seed": 1, "t_max": 200}]}]
+        kept, cut = mapping.cut_to_budget(self.config(budget={"cpu_seconds": 100}), targets, 60.0, 6)
+        # 10 s per run so far, 40 s left; round-robin over the targets, each target's
+        # extensions first: run (10), extension (20, twice the t_max), run (10), then full
+        self.assertEqual((kept, cut), (3, True))
+        self.assertEqual([len(t["points"]) + len(t["extend"]) for t in targets], [2, 1])
+        self.assertEqual(len(targets[1]["extend"]), 1)
+
+
+class Cost(unittest.TestCase):
+    def test_measure_is_the_child_cpu(self):
+        status, c = cost.measure([sys.executable, "-c", "import time\nt = time.process_time()\n"
+                                  "while time.process_time() - t < 0.2: pass\ntime.sleep(0.3)"])
+        self.assertEqual(status, 0)
+        self.assertGreater(c["cpu_seconds"], 0.15)
+        self.assertGreater(c["wall_seconds"], c["cpu_seconds"] + 0.2)
+
+    def test_failure_writes_nothing(self):
+        with tempfile.TemporaryDirectory() as d:
+            out = os.path.join(d, "c.json")
+            self.assertEqual(cost.main(["run", out, "--", sys.executable, "-c", "raise SystemExit(3)"]), 3)
+            self.assertFalse(os.path.exists(out))
 
 
 if __name__ == "__main__":
