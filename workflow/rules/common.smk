@@ -1,16 +1,27 @@
 # Configuration, the grid and the path helpers shared by every stage. The logic lives in
 # the jammap package (workflow/scripts/jammap); this file binds it to the config.
+import json
 import os
 import sys
 
+import pandas as pd
+
 sys.path.insert(0, os.path.join(workflow.basedir, "scripts"))
-from jammap import config as jm_config, grid as jm_grid, jamsim as jm_jamsim, paths as jm_paths  # noqa: E402
+from jammap import config as jm_config, grid as jm_grid, jamsim as jm_jamsim, mapping, paths as jm_paths  # noqa: E402
 from jammap.paths import canon  # noqa: E402
 from jammap.scenes import prepare_scene, run_scene, scene_text  # noqa: E402
 from snakemake.utils import Paramspace  # noqa: E402
 
 REPO = os.path.abspath(os.path.join(workflow.basedir, ".."))
+SCRIPTS = os.path.join(workflow.basedir, "scripts")
+# a mapping config (map:) or a grid config (grid:); the mapping's own checks before and
+# after the schema (jammap.mapping: a map key on a grid config, budget vs coarse start, ...)
+if mapping.check_shape(config):
+    raise WorkflowError("invalid config: " + mapping.check_shape(config))
 jm_config.load(config, os.path.join(workflow.basedir, "schemas", "config.schema.yaml"))
+MAPPING = "map" in config
+if MAPPING and mapping.check_values(config):
+    raise WorkflowError("invalid config: " + mapping.check_values(config))
 OUT = config["results"]
 FID = config["fidelity"]
 LAYOUT = jm_paths.Layout(OUT, jm_grid.NAMES, jm_grid.PACKING_NAMES)
@@ -31,26 +42,76 @@ def _tool(name, sub):
 JAMSIM = _tool("jamsim", "engine")
 JAMANA = _tool("jamana", "analysis")
 
-# The grid: a Paramspace over a table of canonical strings, one row per run.
-SEEDS = jm_grid.seeds(config["grid"]["seeds"])
-GRID = jm_grid.grid_table(config["grid"])
-RUNS = Paramspace(GRID, param_sep="~")
-# One packing per (phi, seed), shared by every sigma and mu of the same fidelity.
-PACKINGS = GRID[jm_grid.PACKING_NAMES].drop_duplicates()
+# The grid: a Paramspace over a table of canonical strings, one row per run. RUN_SETS[i]
+# is the directory level {fid} of row i: the fidelity, or FID-tT for a mapping's run
+# extended to t_max = T (jammap.mapping.run_set).
+if MAPPING:
+    # The points of the recorded rounds (round 0 alone, in memory, before it is recorded):
+    # every run, and the effective ones (an extended run supersedes its shorter self).
+    MAP_ROUNDS = mapping.planned_rounds(config, WORK)
+    ALL_RUNS, _effective = mapping.runs_of(config, MAP_ROUNDS)
+    EFFECTIVE = sorted(_effective, key=lambda r: (float(r[3]), float(r[2]), float(r[1]), int(r[4])))
+    SEEDS = sorted({int(r[4]) for r in ALL_RUNS})
+    GRID = pd.DataFrame([r[1:] for r in EFFECTIVE], columns=jm_grid.NAMES, dtype=str)
+    RUN_SETS = [r[0] for r in EFFECTIVE]
+    # the repro sample is drawn from the runs at the config's t_max
+    RUNS = Paramspace(GRID[[s == FID for s in RUN_SETS]].reset_index(drop=True), param_sep="~")
+    PACKINGS = pd.DataFrame(sorted({(r[1], r[4]) for r in ALL_RUNS}, key=lambda p: (float(p[0]), int(p[1]))),
+                            columns=jm_grid.PACKING_NAMES, dtype=str)
+else:
+    SEEDS = jm_grid.seeds(config["grid"]["seeds"])
+    GRID = jm_grid.grid_table(config["grid"])
+    RUNS = Paramspace(GRID, param_sep="~")
+    RUN_SETS = [FID] * len(GRID)
+    # One packing per (phi, seed), shared by every sigma and mu of the same fidelity.
+    PACKINGS = GRID[jm_grid.PACKING_NAMES].drop_duplicates()
 LINES = GRID[jm_grid.LINE_NAMES].drop_duplicates()
 # batch.seeds = K > 1: K seeds of one (phi, sigma, mu) in one jamsim process.
 BATCH = config["batch"]["seeds"]
 SEED_CHUNKS = jm_grid.seed_chunks(SEEDS, BATCH)
 CHUNK_OF_SEED = {seed: chunk for chunk in SEED_CHUNKS for seed in chunk.split("_")}
+if os.environ.get("JAMMAP_PRINT_CONFIG"):  # the mapping driver reads the effective config
+    print("MAPCONFIG " + json.dumps(dict(config, _jamana=JAMANA)))
 
 NUM = jm_paths.NUM
 workflow.global_wildcard_constraints(**jm_grid.wildcard_constraints())
 wildcard_constraints:
-    seeds=r"[0-9]+(_[0-9]+)*", fid=r"draft|standard|paper", law=r"jam_time|residual_strain"
+    seeds=r"[0-9]+(_[0-9]+)*", fid=r"(draft|standard|paper)(-t[0-9]+(\.[0-9]+)?)?", law=r"jam_time|residual_strain"
 
 
 def run_files(kind, ext):
-    return LAYOUT.run_files(kind, ext, FID, RUNS.instance_patterns)
+    """One file per (effective) run: WORK/KIND/SET/phi~…/seed~….EXT (SET: RUN_SETS)."""
+    return [LAYOUT.per_run(kind, ext).format(fid=run_set, **dict(r._asdict()))
+            for run_set, r in zip(RUN_SETS, GRID.itertuples(index=False))]
+
+
+def base_fid(fid):
+    """The fidelity of a run set (draft-t200 -> draft): its packings are the fidelity's."""
+    return fid.split("-t")[0]
+
+
+def t_max_of(fid):
+    """t_max of a run set: the config's, or T for FID-tT (a mapping's extended run)."""
+    return float(fid.split("-t")[1]) if "-t" in fid else float(config["t_max"])
+
+
+def packing_of_run(w):
+    """The packing a run starts from: its fidelity's, shared by every t_max."""
+    return PACKING.format(**dict(w.items(), fid=base_fid(w.fid)))
+
+
+def check_run_set(fid):
+    """A run set must be the config's fidelity, or FID-tT (canonical T) in a mapping. Any
+    canonical point is accepted: a mapping's points are not on a config grid."""
+    if base_fid(fid) != FID or ("-t" in fid and (not MAPPING or mapping.canon(t_max_of(fid)) != fid.split("-t")[1])):
+        raise WorkflowError(f"{fid}: not a run set of this config (expected {FID}"
+                            f"{' or ' + FID + '-tT, an extended run' if MAPPING else ''})")
+
+
+def extended_run_scene(config, point):
+    """run_scene at the run set's t_max."""
+    check_run_set(point.get("fid", FID))
+    return run_scene(dict(config, t_max=t_max_of(point.get("fid", FID))), point)
 
 
 PACKING_FILES = expand(PACKING, zip, fid=[FID] * len(PACKINGS), **{k: list(PACKINGS[k]) for k in PACKINGS})
@@ -81,9 +142,16 @@ SECONDS_PER_TAU = {"draft": 0.17, "standard": 1.5, "paper": 5.0}
 
 
 def run_minutes(runs=1, t_max=config["t_max"]):
+    """Minutes of a job of `runs` runs of t_max (SLURM's --time)."""
     if "runtime" in config["resources"]:
         return runs * config["resources"]["runtime"]
     return int(3 * SECONDS_PER_TAU[FID] * t_max * runs / 60) + 5
+
+
+# jamsim's CPU seconds (getrusage of the process, workflow/scripts/jammap/cost.py)
+COST = f"PYTHONPATH={SCRIPTS} /usr/bin/python3 -m jammap.cost"
+PACKING_COST = f"{WORK}/cost/packings/{{fid}}/{LAYOUT.packing_levels}.json"
+RUN_COST = LAYOUT.per_run("cost/runs", "json")
 
 
 def flags(section):

@@ -27,7 +27,7 @@ rule repro_run:
     # started from, so a different path would be a (meaningless) difference.
     input:
         scene=rules.run_scene.output[0],
-        packing=PACKING,
+        packing=packing_of_run,
         original=LAYOUT.run,
         packing_check=f"{WORK}/repro/packings/{{fid}}/{LAYOUT.packing_levels}.json",
     output:

@@ -7,7 +7,7 @@ rule run_scene:
     output:
         f"{WORK}/scenes/{{fid}}/{RUN_PATTERN}/run.json",
     params:
-        scene=scene_param(run_scene, jm_grid.NAMES),
+        scene=scene_param(extended_run_scene, jm_grid.NAMES),
     log:
         f"{WORK}/logs/run_scene/{{fid}}/{RUN_PATTERN}.log",
     shell:
@@ -19,9 +19,10 @@ if BATCH == 1:
     rule simulate:
         input:
             scene=rules.run_scene.output[0],
-            packing=PACKING,
+            packing=packing_of_run,
         output:
-            LAYOUT.run,
+            run=LAYOUT.run,
+            cost=RUN_COST,
         log:
             f"{WORK}/logs/simulate/{{fid}}/{RUN_PATTERN}.log",
         benchmark:
@@ -29,13 +30,15 @@ if BATCH == 1:
         threads: 1
         resources:
             mem_mb=config["resources"]["mem_mb"],
-            runtime=run_minutes(),
+            runtime=lambda w: run_minutes(t_max=t_max_of(w.fid)),
         group:
             "simulate"
         # jamsim writes the run file under a temporary name and renames it when it is
-        # complete, so a killed job never leaves a file that looks finished.
+        # complete, so a killed job never leaves a file that looks finished. The cost
+        # file holds jamsim's CPU seconds (getrusage of the process).
         shell:
-            "{JAMSIM:q} run {input.scene} --from {input.packing} -o {output} > {log} 2>&1"
+            "{COST} run {output.cost:q} -- {JAMSIM:q} run {input.scene} --from {input.packing} -o {output.run}"
+            " > {log} 2>&1"
 
 else:
     BATCH_PATTERN = LAYOUT.batch_levels
@@ -72,17 +75,20 @@ else:
         # `jamsim batch --resume` skips them (and resumes any run from its checkpoint).
         shell:
             "mkdir -p {output:q} && printf '%s' {params.listing:q} > {output:q}/batch.txt"
-            " && {JAMSIM:q} batch {output:q}/batch.txt --resume > {log:q} 2>&1"
+            " && {COST} run {output:q}/cost.json -- {JAMSIM:q} batch {output:q}/batch.txt --resume > {log:q} 2>&1"
 
     rule unbatch:
         # A hard link: the run file is not copied, and the batch directory stays intact.
         input:
             lambda w: rules.simulate_batch.output[0].format(**dict(w.items(), seeds=CHUNK_OF_SEED[w.seed])),
         output:
-            LAYOUT.run,
+            run=LAYOUT.run,
+            cost=RUN_COST,
         log:
             f"{WORK}/logs/unbatch/{{fid}}/{RUN_PATTERN}.log",
         group:
             "simulate"
+        # the run's cost: its share of the batch process's CPU seconds, by the runs' own clocks
         shell:
-            "ln -f {input:q}/seed~{wildcards.seed}.h5 {output:q} 2> {log:q} || cp {input:q}/seed~{wildcards.seed}.h5 {output:q} 2>> {log:q}"
+            "( ln -f {input:q}/seed~{wildcards.seed}.h5 {output.run:q} || cp {input:q}/seed~{wildcards.seed}.h5 {output.run:q} )"
+            " 2> {log:q} && {COST} share {input:q} {wildcards.seed} {output.cost:q} 2>> {log:q}"

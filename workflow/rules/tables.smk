@@ -6,6 +6,12 @@ rule runs_table:
         contacts=run_files("contacts", "json"),
         runs=run_files("runs", "h5"),
         packings=PACKING_FILES,
+        # jamsim CPU seconds (getrusage) of every run and packing; a mapping's runs
+        # superseded by an extension cost too
+        costs=run_files("cost/runs", "json"),
+        packing_costs=expand(PACKING_COST, zip, fid=[FID] * len(PACKINGS), **{k: list(PACKINGS[k]) for k in PACKINGS}),
+        superseded=[f"{WORK}/cost/runs/{mapping.run_pattern(r)}.json" for r in (ALL_RUNS if MAPPING else [])
+                    if r not in EFFECTIVE],
     output:
         csv=f"{OUT}/tables/runs.csv",
         provenance=f"{OUT}/tables/provenance.json",

@@ -8,11 +8,20 @@ import pandas as pd
 
 sys.path.insert(0, os.path.dirname(__file__))
 from jammap.rule import start  # noqa: E402
-from jammap import grid, provenance, tables  # noqa: E402
+from jammap import cost as cost_module, grid, provenance, tables  # noqa: E402
 from jammap.paths import params_of  # noqa: E402
 
 sm = start(snakemake)  # noqa: F821  (injected by Snakemake)
-prov, cost = provenance.provenance(sm.params, list(sm.input.runs), list(sm.input.packings))
+# cost = jamsim's CPU seconds (getrusage of the process, jammap.cost), not the wall time of
+# a job that may have shared its core
+cpu = dict(zip(sm.input.runs, sm.input.costs), **dict(zip(sm.input.packings, sm.input.packing_costs)))
+for f, c in cpu.items():
+    assert params_of(f) == params_of(c), (f, c)
+superseded = sum(cost_module.cpu_seconds(p) for p in sm.input.superseded)
+prov, cost = provenance.provenance(sm.params, list(sm.input.runs), list(sm.input.packings), cpu=cpu,
+                                   extra_cpu=superseded)
+prov["superseded_runs"] = len(sm.input.superseded)
+wall = {p: provenance.wall_seconds(p) for p in sm.input.runs}
 
 
 def packing_key(path):
@@ -25,6 +34,7 @@ rows = []
 for cls_path, con_path, run_path in zip(sm.input.classify, sm.input.contacts, sm.input.runs):
     w = params_of(run_path)
     assert params_of(cls_path) == w and params_of(con_path) == w, (cls_path, con_path, run_path)
+    run_set = run_path.split("/runs/")[-1].split("/")[0]  # FID, or FID-tT: a mapping's extended run
     c, z = tables.load_json(cls_path), tables.load_json(con_path)
     rows.append({
         "fidelity": sm.params.fidelity,
@@ -37,7 +47,9 @@ for cls_path, con_path, run_path in zip(sm.input.classify, sm.input.contacts, sm
         "slip_strain": c["slip_strain"], "final_displacement": c["final_displacement"],
         "z": z["z_without_rattlers"], "z_all": z["z_all"], "rattlers": z["rattlers"],
         "grains": z["grains"], "contacts": z["contacts"], "strong_percolates": z["strong_percolates"],
+        "t_max": float(run_set.split("-t")[1]) if "-t" in run_set else float(sm.params.config["t_max"]),
         "cost_run_s": cost[run_path],
+        "wall_run_s": wall[run_path],
         "cost_packing_s": packing_cost[packing_key(run_path)],
         "run_file": os.path.relpath(run_path, os.path.dirname(sm.output.csv)),
     })
@@ -47,7 +59,8 @@ prov["regimes"] = {k: int(v) for k, v in df["regime"].value_counts().items()}
 tables.atomic_write(sm.output.config, "# the effective config of this sweep (schema defaults filled in)\n"
                     + provenance.config_text(sm.params.config))
 tables.atomic_write(sm.output.provenance, json.dumps(prov, indent=1, sort_keys=True) + "\n")
-tables.atomic_write(sm.output.csv, tables.csv_text(df, provenance.lines(prov), "one row per run; cost_* = jamsim wall "
-                                                   "seconds on one core; cost_packing_s is shared by every sigma and mu "
-                                                   "at (phi, seed)"))
+tables.atomic_write(sm.output.csv, tables.csv_text(df, provenance.lines(prov), "one row per run; cost_* = jamsim CPU "
+                                                   "seconds (user + system, getrusage of the process); wall_run_s = "
+                                                   "jamsim's own wall clock; cost_packing_s is shared by every sigma and "
+                                                   "mu at (phi, seed)"))
 print(f"{len(df)} runs; regimes {prov['regimes']}", file=sys.stderr)

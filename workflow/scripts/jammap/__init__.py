@@ -18,4 +18,6 @@ test_jammap_package.py):
   regimes      the regime names and their colours
   early_stop   rows of `jamana early-stop` outputs
   rule         the start of every rule script (stderr to the rule's log)
+  cost         jamsim's CPU seconds per process (getrusage), the cost of runs and packings
+  mapping      the mapping mode: checks of map:, the rounds, the driver (workflow/scripts/map.py)
 """

@@ -76,18 +76,26 @@ def versions(jamsim_files, jamana, repo):
         "matplotlib": matplotlib.__version__, "repository": repository_version(repo)}
 
 
-def provenance(params, runs, packings, note=None):
+def provenance(params, runs, packings, note=None, cpu=None, extra_cpu=0.0):
     """(provenance, {run or packing file: jamsim seconds}) of a table made from these
-    files; params: a rule's params with config, fidelity, jamana and repo."""
+    files; params: a rule's params with config, fidelity, jamana and repo. With cpu
+    ({run or packing file: its cost JSON}, jammap.cost) the seconds are jamsim's CPU
+    seconds (getrusage of the process); without, jamsim's own wall clock. extra_cpu: CPU
+    spent on runs not in the table (a mapping's runs superseded by an extension)."""
+    from . import cost as cost_module
+
     config = params.config
-    run_cost = {p: wall_seconds(p) for p in runs}
-    pack_cost = {p: wall_seconds(p) for p in packings}
+    seconds = (lambda p: cost_module.cpu_seconds(cpu[p])) if cpu else wall_seconds
+    run_cost = {p: seconds(p) for p in runs}
+    pack_cost = {p: seconds(p) for p in packings}
     prov = {
         "config_name": config["name"], "config_sha256": hashlib.sha256(config_text(config).encode()).hexdigest(),
         "fidelity": params.fidelity,
         "versions": versions(list(runs) + list(packings), params.jamana, params.repo),
         "runs": len(runs), "packings": len(packings),
-        "cpu_seconds_runs": float(sum(run_cost.values())), "cpu_seconds_packings": float(sum(pack_cost.values())),
+        "cpu_seconds_runs": float(sum(run_cost.values())) + float(extra_cpu),
+        "cpu_seconds_packings": float(sum(pack_cost.values())),
+        "cpu_measure": "getrusage" if cpu else "wall",
     }
     if note is not None:
         prov["note"] = note
@@ -114,7 +122,10 @@ def lines(prov, where=CONFIG_IN_TABLES):
         f"matplotlib {v['matplotlib']}; repository {v['repository']}",
         f"cpu time: {prov['cpu_seconds_total']:.1f} s in jamsim ({prov['runs']} runs "
         f"{prov['cpu_seconds_runs']:.1f} s + {prov['packings']} packings {prov['cpu_seconds_packings']:.1f} s), "
-        f"single-threaded",
+        + ("user + system seconds of each jamsim process (getrusage)"
+           + (f", {prov['superseded_runs']} runs superseded by an extension included" if prov.get("superseded_runs") else "")
+           if prov.get("cpu_measure") == "getrusage" else
+           "jamsim's own wall clock (single-threaded: its CPU time only on a quiet machine)"),
     ]
     if prov.get("note"):
         out.append(f"sizing: {prov['note']}")
