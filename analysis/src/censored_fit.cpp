@@ -197,8 +197,31 @@ JamTimeFit fit_jam_time_censored(const std::vector<JamTimeRun>& runs) {
   }
   auto at = [&](int i) { return s_lo + (s_hi - s_lo) * i / kScan; };
   const double s = best == 0 ? at(0) : brent(minus_profile_s, &o, at(best - 1), at(best), at(best + 1));
+  if (s <= at(1)) {
+    // The likelihood keeps rising as φ_j1 approaches the lowest event φ from below (within
+    // 1e-6 of the events' span of it): an edge of the parameter space, where the observed
+    // information is no standard error.
+    fit.failure = "phi_j1 runs to the lowest phi with an event (" + join_phis({*event_phis.begin()}) +
+                  "): the data do not place the divergence below it; runs just below it, observed longer "
+                  "than the times above it, are needed";
+    return fit;
+  }
   fit.phi_j1 = p.phi_event_min - std::exp(s);
   fit.nu = std::exp(best_log_nu(p, fit.phi_j1));
+  // A run that did not jam contributes −t (φ − φ_j1)^ν / A above φ_j1 and nothing below
+  // it: with ν < 1 that has an infinite slope at its φ, a cusp. An optimum on that cusp is
+  // a bracket (between that φ and the lowest event), not a smooth maximum, and the
+  // observed information there is no standard error. (With ν > 1 the likelihood is
+  // differentiable through it, and the errors hold: CensoredJamTime tests.)
+  for (const JamTimeRun& r : runs) {
+    if (fit.nu < 1 && !r.jammed && std::abs(r.phi - fit.phi_j1) <= 1e-6 * span) {
+      fit.failure = "phi_j1 sits at the phi of a run that did not jam (" + join_phis({r.phi}) +
+                    "), just below the lowest phi with an event (" + join_phis({*event_phis.begin()}) +
+                    "): the runs bracket phi_j1 between the two but give no standard error; runs between "
+                    "them, or longer runs at " + join_phis({r.phi}) + ", are needed";
+      return fit;
+    }
+  }
   const double a = best_a(p, fit.phi_j1, fit.nu);
   fit.A = std::exp(a);
   fit.log_likelihood = log_likelihood(p, a, fit.phi_j1, fit.nu);

@@ -9,6 +9,18 @@
 
 namespace jammap::analysis {
 
+std::vector<JamTimeRun> flowing_state_lifetimes(const std::vector<const RunOutcome*>& runs) {
+  std::vector<JamTimeRun> out;
+  for (const RunOutcome* r : runs) {
+    if (r->regime == Regime::FlowAndJam && r->jammed && r->t_jam) {
+      out.push_back({r->phi, *r->t_jam, true});
+    } else if (!r->jammed && (r->regime == Regime::Flow || r->regime == Regime::Undecided)) {
+      out.push_back({r->phi, r->observed_until, false});
+    }
+  }
+  return out;
+}
+
 bool regime_above_line(int line, Regime r) {
   switch (line) {
     case 1:
@@ -92,11 +104,10 @@ PhaseDiagram build_phase_diagram(const std::vector<RunOutcome>& runs, double z, 
       (which == 1 ? line.j1 : which == 2 ? line.j2 : line.j3) = posterior_boundary(counts, prior);
     }
     // The paper's φ_j1: where <t_jam> diverges, from every run (censored ones as censored).
-    std::vector<JamTimeRun> times;
+    std::vector<const RunOutcome*> here;
     for (const RunOutcome& r : runs)
-      if (r.sigma == line.sigma && r.mu == line.mu)
-        times.push_back(r.jammed && r.t_jam ? JamTimeRun{r.phi, *r.t_jam, true} : JamTimeRun{r.phi, r.observed_until, false});
-    line.jam_time = fit_jam_time_censored(times);
+      if (r.sigma == line.sigma && r.mu == line.mu) here.push_back(&r);
+    line.jam_time = fit_jam_time_censored(flowing_state_lifetimes(here));
     if (line.j1.found)
       line.j1.note += (line.j1.note.empty() ? "" : "; ") +
                       std::string(

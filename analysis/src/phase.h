@@ -58,6 +58,14 @@ struct PhaseDiagram {
 
 // Lines: the posterior of line_posterior.h, φ_c flat over each (σ, μ)'s scanned φ range
 // (extended by 5 %), w log-uniform on [w_min, w_max] (w_max = 0: a quarter of the range).
+// The runs the ⟨t_jam⟩ law is fitted to: the lifetimes of the steadily flowing state.
+// A Flow & Jam run is an event at its t_jam; a run that has not jammed (Flow, or
+// Undecided and not arrested) is censored at observed_until. Slip & Jam and Jam runs
+// never flowed steadily, so their arrest time is the length of a slip, not the lifetime
+// of a flowing state: they are not data for this law (an arrest at t = 0 would also have
+// no density under any waiting-time model).
+std::vector<JamTimeRun> flowing_state_lifetimes(const std::vector<const RunOutcome*>& runs);
+
 PhaseDiagram build_phase_diagram(const std::vector<RunOutcome>& runs, double z, double w_min = 1e-4,
                                  double w_max = 0);
 

@@ -209,11 +209,7 @@ ProposalResult propose(const std::vector<RunOutcome>& runs, const Plan& plan) {
       }
     // The paper's φ_j1 law, so that a driver sees when its runs (docs: "where runs must
     // go for it") have made it determined.
-    std::vector<JamTimeRun> times;
-    for (const RunOutcome* r : t.all)
-      times.push_back(r->jammed && r->t_jam ? JamTimeRun{r->phi, *r->t_jam, true}
-                                            : JamTimeRun{r->phi, r->observed_until, false});
-    result.laws.push_back({target.sigma, target.mu, fit_jam_time_censored(times)});
+    result.laws.push_back({target.sigma, target.mu, fit_jam_time_censored(flowing_state_lifetimes(t.all))});
     const std::string where = "sigma=" + number_text(target.sigma) + " mu=" + number_text(target.mu);
     const LinePrior prior = prior_for_range(target.phi_lo, target.phi_hi, plan.w_min, plan.w_max);
     std::array<LineState, 3> state;

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "censored_fit.h"
+#include "phase.h"
 
 using namespace jammap::analysis;
 
@@ -48,6 +49,31 @@ TEST(CensoredJamTime, NamesTheMissingDataWhenUndetermined) {
   EXPECT_FALSE(f.ok);
   EXPECT_NE(f.failure.find("fewer than 3 phi above phi_j1 with an event"), std::string::npos) << f.failure;
   EXPECT_NE(f.failure.find("have 2"), std::string::npos) << f.failure;
+}
+
+}  // namespace
+
+namespace {
+
+// The law's data are the flowing state's lifetimes: Flow & Jam arrests are events, runs
+// that have not jammed are censored, and Slip & Jam or Jam runs (which never flowed
+// steadily; a Jam run arrests at t = 0) are not data for it.
+TEST(CensoredJamTime, FitsTheLifetimesOfTheFlowingStateOnly) {
+  std::vector<RunOutcome> runs(5);
+  runs[0].regime = Regime::Flow, runs[0].observed_until = 100;
+  runs[1].regime = Regime::FlowAndJam, runs[1].jammed = true, runs[1].t_jam = 40, runs[1].observed_until = 100;
+  runs[2].regime = Regime::SlipAndJam, runs[2].jammed = true, runs[2].t_jam = 3, runs[2].observed_until = 100;
+  runs[3].regime = Regime::Jam, runs[3].jammed = true, runs[3].t_jam = 0, runs[3].observed_until = 100;
+  runs[4].regime = Regime::Undecided, runs[4].observed_until = 100;
+  std::vector<const RunOutcome*> all;
+  for (const RunOutcome& r : runs) all.push_back(&r);
+  const std::vector<JamTimeRun> data = flowing_state_lifetimes(all);
+  ASSERT_EQ(data.size(), 3u);
+  EXPECT_FALSE(data[0].jammed);
+  EXPECT_TRUE(data[1].jammed);
+  EXPECT_DOUBLE_EQ(data[1].time, 40);
+  EXPECT_FALSE(data[2].jammed);
+  EXPECT_DOUBLE_EQ(data[2].time, 100);
 }
 
 }  // namespace
