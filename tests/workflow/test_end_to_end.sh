@@ -11,7 +11,7 @@ WORK=$(mktemp -d /tmp/jammap-wf.XXXXXX)
 cd "$WORK"
 
 "${SM[@]}" --profile "$REPO/workflow/profiles/local" --cores 2 > run.log 2>&1 || { tail -60 run.log; exit 1; }
-/usr/bin/python3 "$REPO/tests/workflow/check_tables.py" results/test --runs 6
+/usr/bin/python3 "$REPO/tests/workflow/check_tables.py" results/test --config "$REPO/config/test.yaml"
 
 "${SM[@]}" -n > dry.log 2>&1
 grep -q "Nothing to be done" dry.log || { echo "FAIL: second dry run has work to do"; cat dry.log; exit 1; }
