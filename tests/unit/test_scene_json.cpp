@@ -389,6 +389,26 @@ TEST(SceneJson, EffectiveSceneListsEveryProtocolNumber) {
 
 // ---- Time step --------------------------------------------------------------------
 
+// A duration must be a step count the run can hold: beyond 2^53 steps the counter is not
+// exact (and ~9.2e18 overflows it: such a run used to record 0 steps and exit 0), under
+// half a step there is no step at all (issue 19).
+TEST(SceneJsonErrors, DurationsThatAreNoStepCount) {
+  std::string m = error_of({{"stop", {{"t_max", 1e16}, {"early", true}}}});
+  EXPECT_TRUE(message_starts_with(m, "stop.t_max: expected at most 2^53")) << m;
+  EXPECT_TRUE(contains(m, "give a finite t_max with stop.early")) << m;
+  EXPECT_TRUE(message_starts_with(error_of({{"stop", {{"t_max", 1e30}}}}), "stop.t_max: expected at most 2^53"));
+  // A stiffness that makes the step tiny: the default t_max is then too many steps.
+  m = error_of({{"fidelity", "paper"}, {"contact", {{"k_n", 1e300}}}});
+  EXPECT_TRUE(message_starts_with(m, "stop.t_max: expected at most 2^53")) << m;
+  m = error_of({{"stop", {{"t_max", 1e-6}}}});
+  EXPECT_TRUE(message_starts_with(m, "stop.t_max: expected >= half a step")) << m;
+  m = error_of({{"output", {{"series_interval", 1e25}}}});
+  EXPECT_TRUE(message_starts_with(m, "output.series_interval: expected at most 2^53")) << m;
+  // An interval under a step still means every step, as before.
+  EXPECT_NO_THROW(scene_from_json({{"output", {{"series_interval", 1e-9}}}}));
+  EXPECT_NO_THROW(scene_from_json({{"stop", {{"t_max", 9e11}}}}));
+}
+
 // Bound 2/(sqrt(12) omega_0), omega_0 = sqrt(2 k_n) = 632.456 at k_n = 2e5 (docs/physics.md §2).
 TEST(SceneJsonErrors, DtAboveStabilityBound) {
   const std::string message = error_of({{"integration", {{"dt", 0.001}}}});

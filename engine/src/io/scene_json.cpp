@@ -708,6 +708,43 @@ void check_time_step(const Scene& s, const Provenance& provenance) {
   }
 }
 
+// Every duration becomes a whole number of steps (llround of duration/dt). A count beyond
+// 2^53 is no longer exact in a double and beyond ~9.2e18 overflows the step counter (the
+// run would record 0 steps and "stop" at once); a duration under half a step rounds to no
+// step at all. Both are refused here, naming the field, rather than run silently empty.
+constexpr double kMaxSteps = 9007199254740992.0;  // 2^53
+
+// `needs_a_step`: a duration that must be at least one step (t_max); an interval shorter
+// than a step already means "every step" (steps_for rounds it up to 1).
+void check_step_count(double duration, const std::string& path, double dt, const Provenance& provenance,
+                      bool needs_a_step) {
+  const double steps = duration / dt;
+  if (!(steps <= kMaxSteps)) {
+    fail(path,
+         "at most 2^53 = 9.007e15 steps of dt = " + format_bound(dt) + " (<= " + format_bound(kMaxSteps * dt) +
+             " τ" + (needs_a_step ? "; for \"until it jams\" give a finite t_max with stop.early)" : ")"),
+         format_number(duration) + " (" + format_bound(steps) + " steps)" + provenance.note(path));
+  }
+  if (needs_a_step && !(steps >= 0.5)) {
+    fail(path, ">= half a step, dt/2 = " + format_bound(dt / 2) + " (it would round to no step)",
+         format_number(duration) + provenance.note(path));
+  }
+}
+
+void check_step_counts(const Scene& s, const Provenance& provenance) {
+  const double dt =
+      effective_time_step(s.integration.dt, s.integration.dt_over_tc, s.contact.k_n, s.contact.gamma_n);
+  check_step_count(s.stop.t_max, "stop.t_max", dt, provenance, true);
+  check_step_count(s.stop.jam_duration, "stop.jam_duration", dt, provenance, false);
+  check_step_count(s.output.series_interval, "output.series_interval", dt, provenance, false);
+  check_step_count(s.output.snapshot_interval, "output.snapshot_interval", dt, provenance, false);
+  check_step_count(s.output.checkpoint_interval, "output.checkpoint_interval", dt, provenance, false);
+  if (s.system.particles.empty()) {
+    check_step_count(s.prepare.t_grow, "prepare.t_grow", dt, provenance, false);
+    check_step_count(s.prepare.t_relax_max, "prepare.t_relax_max", dt, provenance, false);
+  }
+}
+
 void check_scene(const Scene& s, const Provenance& provenance) {
   check_system(s, provenance);
   check_numbers<ContactSpec>(s.contact, "contact", kContactNumbers, provenance);
@@ -719,6 +756,7 @@ void check_scene(const Scene& s, const Provenance& provenance) {
   check_minimum_image(s, provenance);
   check_numbers<StopSpec>(s.stop, "stop", kStopNumbers, provenance);
   check_numbers<OutputSpec>(s.output, "output", kOutputNumbers, provenance);
+  check_step_counts(s, provenance);
 }
 
 // ---- Writers ----------------------------------------------------------------------
