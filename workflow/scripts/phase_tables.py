@@ -1,8 +1,8 @@
 """tables/phase_lines.{csv,md} (phi_j1, phi_j2, phi_j3 per sigma, mu, with errors) and
 tables/phase_points.{csv,md} (regime probabilities and Kaplan-Meier t_jam per point).
 
-The lines are jamana phase's (P(group | phi) = 1/2: logistic MLE, or a bracket where the
-data are separated), with the estimator jamana names. The fitted lines of jamana fit are
+The lines are jamana phase's (P(group | phi) = 1/2: the posterior mean and standard
+deviation of a logistic, docs/analysis.md), with the estimator jamana names. The fitted lines of jamana fit are
 added: phi_j1 where <t_jam> diverges (the paper's definition) and phi_j3 where the
 residual strain vanishes."""
 import os
@@ -38,6 +38,18 @@ def _which_runs(fit, s, m):
     return f" -- {len(bad)} jammed runs with t_jam = 0 (arrested from the start): {where}"
 
 
+# A least-squares fit whose chi2/dof is far above 1 does not describe its points within
+# their errors: its parameters and their (unrescaled) errors are not a result, whatever
+# the solver says. 10 is far beyond the spread of chi2/dof for the few points of a sweep
+# (its 99.9 % quantile is 10.8 at one degree of freedom and 4.1 at five).
+MAX_CHI2_PER_DOF = 10
+
+
+def _describes_its_data(f):
+    chi2 = f.get("chi2_per_dof")
+    return chi2 is None or missing(chi2) or chi2 <= MAX_CHI2_PER_DOF
+
+
 rows = []
 for line in phase["lines"]:
     s, m = line["sigma"], line["mu"]
@@ -55,6 +67,10 @@ for line in phase["lines"]:
             # dropped or set to t_max): the paper's phi_j1, where <t_jam> diverges
             f, law = dict(line["jam_time_law"], chi2_per_dof=float("nan")), "jam_time_censored (jamana phase)"
         ok = f.get("ok")
+        if ok and not _describes_its_data(f):
+            f = dict(f, ok=False, failure=f"the law does not describe these data: chi2/dof = "
+                     f"{f['chi2_per_dof']:.3g} > {MAX_CHI2_PER_DOF} (the points' errors, not rescaled)")
+            ok = False
         p = f.get("parameters", {}).get(key, {}) if ok else {}
         row[name] = p.get("value") if ok else None
         row[f"err_{name[4:]}"] = p.get("error") if ok else None
@@ -92,7 +108,7 @@ for _, r in lines.iterrows():
            f"{fmt(r.phi_j3, r.err_j3)} | {fmt(r.phi_j1_tjam, r.err_j1_tjam)} | {fmt(r.phi_j3_strain, r.err_j3_strain)} |\n")
 md += "\nφ_j1: {Flow & Jam, Slip & Jam, Jam} vs Flow (depends on the run length: Flow runs are censored); "
 md += "φ_j2: {Slip & Jam, Jam} vs the rest; φ_j3: Jam vs the rest. Errors are one standard error "
-md += "(logistic) or the half gap (bracket). Estimators:\n\n"
+md += "(the logistic posterior's standard deviation; the fits' from their information). Estimators:\n\n"
 for _, r in lines.iterrows():
     md += (f"- σ = {r.sigma:g}, μ = {r.mu:g}: j1 {r.estimator_j1}; j2 {r.estimator_j2}; j3 {r.estimator_j3}; "
            f"t_jam fit: {r.note_j1_tjam}; strain fit: {r.note_j3_strain}\n")
@@ -106,7 +122,7 @@ for _, r in points.iterrows():
             + " | ".join(f"{r[f'P({g})']:.2f}" for g in REGIMES)
             + f" | {fmt(r.t_jam_median)} | {r.t_jam_restricted_mean:.3g}{lb} |\n")
 
-atomic_write(sm.output.lines_csv, csv_text(lines, header, "phase lines per (sigma, mu); err_* = one standard error or half gap"))
+atomic_write(sm.output.lines_csv, csv_text(lines, header, "phase lines per (sigma, mu); err_* = one standard error"))
 atomic_write(sm.output.lines_md, md)
 atomic_write(sm.output.points_csv, csv_text(points, header, "regime probabilities per (sigma, mu, phi)"))
 atomic_write(sm.output.points_md, pmd)
