@@ -1,5 +1,7 @@
 #include "command_line.h"
 
+#include "output_path.h"
+
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -51,6 +53,17 @@ CommandLine::CommandLine(const std::vector<std::string>& args, std::map<std::str
       for (const auto& [key, unused] : numeric_) known += " --" + key;
       for (const auto& [key, unused] : text_) known += " --" + key;
       throw UsageError(arg + ": unknown option (expected one of -o --human" + known + ")");
+    }
+  }
+  // Before any work: an -o that names an input (a run file, a list, a table), a directory
+  // or a device is refused, and so is one in a directory that cannot be written.
+  if (!output_.empty()) {
+    std::vector<std::string> inputs = positional_;
+    for (const auto& [key, value] : text_) inputs.push_back(value);
+    try {
+      check_output_path(output_, inputs);
+    } catch (const std::exception& e) {
+      throw UsageError("-o " + std::string(e.what()));
     }
   }
 }

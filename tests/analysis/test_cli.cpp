@@ -179,3 +179,13 @@ TEST_F(Cli, ThresholdOutOfRangeNamesTheFlag) {
     EXPECT_NE(help.out.find(flag), std::string::npos) << flag;
   }
 }
+
+// -o never replaces an input (the run file, a list) or a directory (issue 19).
+TEST_F(Cli, OutputThatNamesAnInputOrADirectoryIsRefused) {
+  const auto size = fs::file_size(path("run.h5"));
+  expect_one_line_naming(run("classify " + path("run.h5") + " -o " + path("run.h5")), "run.h5");
+  EXPECT_EQ(fs::file_size(path("run.h5")), size);
+  std::ofstream(path("list.txt")) << path("run.h5") << "\n";
+  expect_one_line_naming(run("phase --list " + path("list.txt") + " -o " + path("list.txt")), "list.txt");
+  expect_one_line_naming(run("classify " + path("run.h5") + " -o " + dir_.string()), dir_.filename().string());
+}

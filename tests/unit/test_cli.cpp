@@ -63,6 +63,30 @@ TEST(Cli, RejectsBadScenesWithFieldPathAndNoOutput) {
   expect_rejected(R"({"system": )", "invalid JSON");
 }
 
+// Issue 19: inputs that crashed or ran silently empty are one-line errors, exit 2.
+TEST(Cli, DeepNestingAndStepOverflowAreBadInput) {
+  const std::string deep(70000, '[');
+  expect_rejected(R"({"system": {"box": )" + deep + std::string(70000, ']') + "}}", "system.box");
+  expect_rejected(R"({"stop": {"t_max": 1e16, "early": true}})", "stop.t_max");
+  expect_rejected(R"({"stop": {"t_max": 1e-7}})", "stop.t_max");
+}
+
+// -o never replaces an input, a directory or a device, and a bad -o fails before any work.
+TEST(Cli, OutputThatIsAnInputADirectoryOrADeviceIsRefused) {
+  const fs::path scene = write_scene("o.json", R"({"system": {"box": [4, 4, 4], "phi": 0.3}, "stop": {"t_max": 0.01}})");
+  const std::string before = [&] { std::ifstream in(scene); return std::string(std::istreambuf_iterator<char>(in), {}); }();
+  for (const std::string& out : {scene.string(), scene.parent_path().string(), std::string("/dev/null"),
+                                 (scene.parent_path() / "no_such_dir" / "x.h5").string()}) {
+    const Result r = jamsim("run " + scene.string() + " -o " + out);
+    EXPECT_EQ(r.exit_code, 2) << out << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find(out), std::string::npos) << r.err;
+  }
+  const std::string after = [&] { std::ifstream in(scene); return std::string(std::istreambuf_iterator<char>(in), {}); }();
+  EXPECT_EQ(before, after);
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
+}
+
 TEST(Cli, TimeStepAboveBoundNamesTheBound) {
   const fs::path scene = write_scene("dt.json", R"({"integration": {"dt": 1e-3}})");
   const Result r = jamsim("check " + scene.string());

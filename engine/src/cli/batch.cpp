@@ -1,4 +1,5 @@
 #include "batch.h"
+#include "output_path.h"
 
 #include <cstdio>
 #include <fstream>
@@ -33,6 +34,11 @@ std::vector<BatchEntry> read_batch_list(const std::string& list_path) {
     e.scene_path = words[0];
     e.from = words[1] == "-" ? "" : words[1];
     e.output = words[2];
+    try {
+      check_output_path(e.output, {e.scene_path, e.from, list_path});
+    } catch (const std::exception& error) {
+      throw std::invalid_argument(where + ": " + error.what());
+    }
     try {
       e.scene = load_scene(e.scene_path);
     } catch (const std::exception& error) {

@@ -12,6 +12,7 @@
 
 #include "batch.h"
 #include "commands.h"
+#include "output_path.h"
 #include "run_file.h"
 #include "scene_json.h"
 
@@ -98,6 +99,7 @@ int main(int argc, char** argv) {
   try {
     const Arguments a = parse_arguments(args);
     if (a.command == "batch") return jammap::batch_command(jammap::read_batch_list(a.scene), a.resume, a.threads);
+    if (!a.output.empty()) jammap::check_output_path(a.output, {a.scene, a.from});
     const jammap::Scene scene = jammap::load_scene(a.scene);
     if (a.command == "check") {
       if (a.print)

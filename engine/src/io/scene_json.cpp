@@ -59,10 +59,33 @@ std::string format_parameter(double x) {
   return std::string(buf, result.ptr);
 }
 
+// Appends v's compact text to out, stopping once out holds more than `limit` characters.
+// Each level of nesting writes at least one character, so the recursion is at most
+// `limit` deep however deeply the value nests (json::dump recurses to the full depth: an
+// array nested 70 000 deep overflowed the stack while formatting its error message).
+void append_json_text(std::string& out, const json& v, std::size_t limit) {
+  if (out.size() > limit) return;
+  if (v.is_array() || v.is_object()) {
+    const bool array = v.is_array();
+    out += array ? '[' : '{';
+    bool first = true;
+    for (auto it = v.begin(); it != v.end() && out.size() <= limit; ++it) {
+      if (!first) out += ',';
+      first = false;
+      if (!array) out += json(it.key()).dump(-1, ' ', false, json::error_handler_t::replace) + ':';
+      append_json_text(out, *it, limit);
+    }
+    out += array ? ']' : '}';
+    return;
+  }
+  out += v.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
 // The offending JSON value as one short line (dump() escapes newlines in strings).
 std::string format_json(const json& v) {
   constexpr std::size_t kMaxChars = 60;
-  std::string text = v.dump(-1, ' ', false, json::error_handler_t::replace);
+  std::string text;
+  append_json_text(text, v, kMaxChars);
   if (text.size() > kMaxChars) text = text.substr(0, kMaxChars) + "...";
   return text;
 }
