@@ -14,7 +14,7 @@ grid:
 scene:
   # Jammed runs end 10 tau after arrest instead of at t_max (docs/accuracy.md: judged on
   # the default sweep's 88 full runs, the rule changed no classification and saved half
-  # of the simulated time; results/tables/early_stop.md).
+  # of the simulated time; results/uniform/tables/early_stop.md).
   stop: {early: true}
 repro:
   sample: 10

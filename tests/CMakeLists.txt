@@ -42,7 +42,7 @@ add_test(NAME workflow.bad_config
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_bad_config.sh ${CMAKE_BINARY_DIR})
 add_test(NAME workflow.map
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_map.sh ${CMAKE_BINARY_DIR})
-set_tests_properties(workflow.map PROPERTIES LABELS workflow TIMEOUT 600 SKIP_RETURN_CODE 77)
+set_tests_properties(workflow.map PROPERTIES LABELS workflow TIMEOUT 600)
 add_test(NAME workflow.accuracy_dryrun
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_accuracy_dryrun.sh ${CMAKE_BINARY_DIR})
 # The workflow's Python package (workflow/scripts/jammap): unit tests, no simulation.

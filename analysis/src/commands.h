@@ -1,7 +1,7 @@
 // jamana's subcommands, in one table: name, entry point, synopsis and a one-line summary.
 // main() dispatches from it and builds the usage text and each subcommand's --help from
 // it, so a new command is its own *_command.cpp plus one row here (docs/architecture.md,
-// "Adding a jamana command"). Each entry point returns the exit code and throws
+// "How to add a jamana command"). Each entry point returns the exit code and throws
 // InputError or UsageError for bad input (main turns those into exit 2).
 #pragma once
 

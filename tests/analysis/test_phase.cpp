@@ -111,7 +111,7 @@ TEST(Phase, RecoversThreeKnownLinesFromSyntheticClassifications) {
 }
 
 TEST(Phase, TheDefaultSweepGivesEveryLineAnEstimateWithAnError) {
-  // config/default.yaml's grid (11 φ, σ = 0.3 and 0.5, 4 seeds) with the regimes its
+  // config/uniform.yaml's grid (11 φ, σ = 0.3 and 0.5, 4 seeds) with the regimes its
   // comment places at σ = 0.5: Flow ≤ 0.58, Flow & Jam to 0.60, Slip & Jam to 0.62, Jam
   // above; at σ = 0.3 one φ step later, with a mixed point. Perfectly separated data,
   // where the MLE does not exist: every line must still be an estimate with an error

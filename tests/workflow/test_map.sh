@@ -8,9 +8,6 @@
 set -euo pipefail
 REPO=$(cd "$(dirname "$0")/../.." && pwd)
 BUILD=$(cd "${1:-$REPO/build}" && pwd)
-if "$BUILD/analysis/jamana" propose 2>&1 | grep -q 'unknown command'; then
-  echo "SKIP: $BUILD/analysis/jamana has no propose command (branch map-estimator)"; exit 77
-fi
 WORK=$(mktemp -d /tmp/jammap-map.XXXXXX)
 trap 'rm -rf "$WORK"' EXIT
 cd "$WORK"

@@ -64,7 +64,7 @@ for p in sm.input.fits:
     else:
         row["note"] = f"fit failed: {f.get('failure')}"
     summary.append(row)
-# phi_j3 as a bracket, like jamana phase's estimator for separated data: a run "slips" when
+# phi_j3 as a bracket (the stress cycles' own rule; jamana phase's lines are a posterior): a run "slips" when
 # epsilon_r > SLIP (10x the error floor, >10x the largest strain seen in the runs that
 # stayed elastic); phi_j3 lies in (the largest phi with a slipping run, the next phi].
 SLIP = 10 * C.get("strain_error", 1e-5)

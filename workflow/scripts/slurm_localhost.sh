@@ -107,7 +107,7 @@ run_test() {
   submitted=$(grep -c "Submitted group job\|Submitted job" "$dir/snakemake.log" || true)
   echo "slurm_localhost: $submitted jobs went through sbatch" >&2
   [ "$submitted" -gt 0 ] || { echo "slurm_localhost: FAIL: nothing was submitted" >&2; return 1; }
-  /usr/bin/python3 "$REPO/tests/workflow/check_tables.py" "$work/results/test" || return 1
+  /usr/bin/python3 "$REPO/tests/workflow/check_tables.py" "$work/results/test" --config "$REPO/config/test.yaml" || return 1
   (cd "$work" && "$SNAKEMAKE" -s "$REPO/workflow/Snakefile" --configfile "$REPO/config/test.yaml" \
       --config build_dir="$build" -n 2>&1 | grep -q "Nothing to be done") || {
     echo "slurm_localhost: FAIL: a second dry run has work to do" >&2; return 1; }

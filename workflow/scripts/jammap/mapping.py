@@ -37,7 +37,6 @@ PHI_MAX = 0.74
 # cheapest; docs/workflow.md, "Costs"), used only to refuse a cpu_seconds budget that
 # cannot pay for the coarse start.
 LOW_SECONDS_PER_TAU = {"draft": 0.04, "standard": 0.32, "paper": 0.96}
-LINES = ("phi_j1", "phi_j2", "phi_j3")
 
 
 def on_step(phi, step):
@@ -291,7 +290,8 @@ def next_round(config, work, jamana, rounds):
     if not open_targets:
         stop = {"why": "precision", "message": f"every line's standard error is at or below {m['precision']:g}"}
     elif k > m["max_rounds"]:
-        stop = {"why": "max_rounds", "message": f"map.max_rounds = {m['max_rounds']} rounds recorded"}
+        # rounds 0 (the coarse start) to max_rounds hold points: max_rounds after the start
+        stop = {"why": "max_rounds", "message": f"map.max_rounds = {m['max_rounds']} rounds after the coarse start recorded"}
     else:
         kept, cut = cut_to_budget(config, targets, spent_cpu, spent_runs)
         if kept == 0 and cut:
@@ -314,11 +314,8 @@ def finished(rounds):
 
 
 # --- the driver --------------------------------------------------------------------
-def _snakemake(args, extra, target, dry=False, quiet=False):
-    cmd = ["/usr/bin/snakemake", "-s", args.snakefile, target] + (["-n"] if dry else []) + extra
-    if quiet:
-        return subprocess.run(cmd, text=True, capture_output=True)
-    return subprocess.run(cmd)
+def _snakemake(args, extra, target):
+    return subprocess.run(["/usr/bin/snakemake", "-s", args.snakefile, target] + extra)
 
 
 def _load_config(args, extra):
