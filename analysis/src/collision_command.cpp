@@ -9,7 +9,6 @@
 #include "contact_numbers.h"
 #include "input_error.h"
 #include "run_file_reader.h"
-#include "scene_json.h"
 
 namespace jammap::analysis {
 
@@ -20,12 +19,7 @@ int collision_command(const std::vector<std::string>& args) {
   }
   const std::string& path = cli.positional()[0];
   const RunFileReader in(path);
-  Scene scene;
-  try {
-    scene = scene_from_json(in.effective_scene());
-  } catch (const std::exception& e) {
-    throw InputError(path + ": " + e.what());
-  }
+  const Scene scene = in.scene();
   const RunHistory history = in.history();
   if (history.snapshots.size() < 2) throw InputError(path + ": expected a first and a last snapshot");
   const StateRecord& before = history.snapshots.front();

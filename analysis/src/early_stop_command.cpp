@@ -18,7 +18,6 @@
 #include "input_error.h"
 #include "protocol.h"
 #include "run_file_reader.h"
-#include "scene_json.h"
 
 namespace jammap::analysis {
 namespace {
@@ -62,12 +61,7 @@ int early_stop_command(const std::vector<std::string>& args) {
 
   const std::string& path = cli.positional()[0];
   const RunFileReader in(path);
-  Scene scene;
-  try {
-    scene = scene_from_json(in.effective_scene());
-  } catch (const std::exception& e) {
-    throw InputError(path + ": " + e.what());
-  }
+  const Scene scene = in.scene();
   const std::vector<SeriesRow> series = in.series();
   if (series.size() < 2) throw InputError(path + ": fewer than two series rows");
   const double protocol_end = protocol_duration(scene.protocol);

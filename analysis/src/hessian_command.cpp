@@ -12,7 +12,6 @@
 #include "input_error.h"
 #include "hessian.h"
 #include "parameters_json.h"
-#include "scene_json.h"
 
 namespace jammap::analysis {
 
@@ -56,12 +55,7 @@ int hessian_command(const std::vector<std::string>& args) {
   const std::string& path = cli.positional()[0];
   const RunFileReader in(path);
   const RunParameters p = in.parameters();
-  Scene scene;
-  try {
-    scene = scene_from_json(in.effective_scene());
-  } catch (const SceneError& e) {
-    throw InputError(path + ": /parameters scene: " + e.what());
-  }
+  const Scene scene = in.scene();
   StiffnessLaw law;
   law.k_n = scene.contact.k_n;
   law.mu = scene.contact.mu;

@@ -6,6 +6,8 @@
 // threads at once.
 #include "run_file_reader.h"
 
+#include "scene_json.h"
+
 #include <algorithm>
 #include <optional>
 
@@ -164,6 +166,15 @@ const std::string& RunFileReader::path() const { return impl_->path; }
 
 nlohmann::json RunFileReader::effective_scene() const {
   return impl_->guard([&] { return json_attribute(impl_->in, layout::parameters, "scene"); });
+}
+
+Scene RunFileReader::scene() const {
+  const nlohmann::json stored = effective_scene();
+  try {
+    return scene_from_json(stored);
+  } catch (const std::exception& e) {
+    throw InputError(impl_->path + ": /parameters scene: " + e.what());
+  }
 }
 
 RunParameters RunFileReader::parameters() const {

@@ -15,6 +15,7 @@
 
 #include "input_error.h"
 #include "observables.h"
+#include "scene.h"
 #include "state_record.h"
 
 namespace jammap {
@@ -63,6 +64,8 @@ class RunFileReader {
 
   // The effective scene stored in /parameters (JSON).
   nlohmann::json effective_scene() const;
+  // That scene parsed and validated; InputError naming the file if it is not a valid scene.
+  Scene scene() const;
   // σ, μ, φ, seed, box and protocol type from the effective scene; the achieved φ
   // from the preparation summary.
   RunParameters parameters() const;
