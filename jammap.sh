@@ -10,7 +10,8 @@ cd "$(dirname "$0")"
 # downloaded: no PyPI, no fetch at build time.
 PACKAGES=(build-essential cmake pkg-config libeigen3-dev libhdf5-dev hdf5-tools nlohmann-json3-dev
           libgsl-dev libspectra-dev libgtest-dev libgmock-dev libbenchmark-dev python3 python3-h5py python3-numpy
-          lammps snakemake python3-pandas python3-matplotlib)
+          lammps snakemake python3-pandas python3-matplotlib
+          qemu-user)  # qemu-user: tests/stability/vectorised_clones.sh runs jamsim on other CPU models
 BUILD_DIR=${JAMMAP_BUILD_DIR:-build}
 ASAN_DIR=${JAMMAP_ASAN_DIR:-build-asan}
 JOBS=${JAMMAP_JOBS:-$(nproc)}

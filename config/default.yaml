@@ -1,15 +1,18 @@
 # The main job (./jammap.sh run): the phase diagram at mu = 0.8, sigma = 0.3 and 0.5, mapped
 # to a precision by rounds of runs placed where they shrink the lines' uncertainty most
-# (docs/workflow.md, "Mapping"), within the jamsim CPU that the uniform sweep it replaces
-# (config/uniform.yaml: 88 runs) cost. Draft fidelity (8 x 8 x 8 D slab, k_n = 2e4,
-# dt = t_c/25): NOT paper-grade (docs/scene.md). The before/after table is in results/README.md.
+# (docs/workflow.md, "Mapping"), within the runs of the uniform sweep it replaces
+# (config/uniform.yaml: 88 runs). The budget counts runs, not CPU seconds: a CPU budget
+# would make where the mapping stops depend on the machine's speed, and the published
+# tables must be reproducible (docs/workflow.md, "Reproducing the published tables").
+# Draft fidelity (8 x 8 x 8 D slab, k_n = 2e4, dt = t_c/25): NOT paper-grade (docs/scene.md).
+# The before/after table is in results/README.md.
 name: default
 results: results
 fidelity: draft
 t_max: 100            # tau; a Flow run that has not jammed by then is censored
 map:
   precision: 0.002    # target standard error of every line
-  budget: {cpu_seconds: 600}   # jamsim CPU of runs and packings, coarse start included
+  budget: {runs: 88}  # runs, coarse start included
   batch: 8            # points per (sigma, mu) and round
   phi_step: 0.0005
   coarse: {phi: [0.56, 0.58, 0.6, 0.62, 0.64], seeds: 2}

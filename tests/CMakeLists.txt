@@ -19,6 +19,11 @@ endif()
 add_test(NAME stability.kill_and_resume
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stability/kill_and_resume.sh $<TARGET_FILE:jamsim>)
 set_tests_properties(stability.kill_and_resume PROPERTIES LABELS stability)
+# The AVX2 and baseline clones of the pair kernel agree bitwise (qemu-user forces the
+# baseline); label trust, not stability: not run under the sanitizers.
+add_test(NAME trust.vectorised_clones
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stability/vectorised_clones.sh $<TARGET_FILE:jamsim>)
+set_tests_properties(trust.vectorised_clones PROPERTIES LABELS trust TIMEOUT 400 SKIP_RETURN_CODE 77)
 
 file(GLOB JAMMAP_STABILITY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/stability/*.cpp)
 add_executable(stability_tests ${JAMMAP_STABILITY_TESTS})
@@ -43,6 +48,9 @@ add_test(NAME workflow.bad_config
 add_test(NAME workflow.map
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_map.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(workflow.map PROPERTIES LABELS workflow TIMEOUT 600)
+add_test(NAME workflow.dirty_refusal
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_dirty_refusal.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(workflow.dirty_refusal PROPERTIES LABELS workflow TIMEOUT 240 SKIP_RETURN_CODE 77)
 add_test(NAME workflow.accuracy_dryrun
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_accuracy_dryrun.sh ${CMAKE_BINARY_DIR})
 # The workflow's Python package (workflow/scripts/jammap): unit tests, no simulation.

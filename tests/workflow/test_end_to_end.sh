@@ -1,7 +1,11 @@
 #!/usr/bin/env bash
-# config/test.yaml end to end (6 short runs), then: tables sane, a second dry run has
-# nothing to do, one more seed schedules only the new runs, the repro target passes.
+# config/test.yaml end to end (6 short runs), then: tables sane and equal to the committed
+# expected tables (tests/workflow/expected/test, cost and versions aside: compare_tables.py),
+# a second dry run has nothing to do, one more seed schedules only the new runs, the repro
+# target passes.
 # usage: test_end_to_end.sh BUILD_DIR
+#        JAMMAP_UPDATE_EXPECTED=1 test_end_to_end.sh BUILD_DIR   (after a change that alters
+#        the engine's results: rewrites the expected tables; say why in the commit)
 set -euo pipefail
 REPO=$(cd "$(dirname "$0")/../.." && pwd)
 BUILD=${1:-$REPO/build}
@@ -12,6 +16,17 @@ cd "$WORK"
 
 "${SM[@]}" --profile "$REPO/workflow/profiles/local" --cores 2 > run.log 2>&1 || { tail -60 run.log; exit 1; }
 /usr/bin/python3 "$REPO/tests/workflow/check_tables.py" results/test --config "$REPO/config/test.yaml"
+EXPECTED=$REPO/tests/workflow/expected/test
+if [ -n "${JAMMAP_UPDATE_EXPECTED:-}" ]; then
+  rm -rf "$EXPECTED" && mkdir -p "$EXPECTED" && cp results/test/tables/*.csv results/test/tables/*.md \
+    results/test/tables/*.json results/test/tables/*.yaml "$EXPECTED"/
+  echo "test_end_to_end: expected tables rewritten in $EXPECTED"
+fi
+# The engine is deterministic for a build and thread count: the same regimes, t_jam, lines
+# as committed. A difference here is a change of results (or a CPU on which the engine's
+# vectorised clones round differently: the first differing rows are printed).
+/usr/bin/python3 "$REPO/workflow/scripts/compare_tables.py" --ignore-versions "$EXPECTED" results/test/tables \
+  || { echo "FAIL: config/test.yaml's tables differ from the committed $EXPECTED"; exit 1; }
 
 "${SM[@]}" -n > dry.log 2>&1
 grep -q "Nothing to be done" dry.log || { echo "FAIL: second dry run has work to do"; cat dry.log; exit 1; }

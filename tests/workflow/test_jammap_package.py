@@ -13,7 +13,7 @@ import pandas as pd
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(REPO, "workflow", "scripts"))
 from jammap import config as jm_config, experiments, grid, jamsim, paths, provenance, scenes, stats, tables  # noqa: E402
-from jammap import cost, mapping  # noqa: E402
+from jammap import cost, mapping, verdicts  # noqa: E402
 from snakemake.exceptions import WorkflowError  # noqa: E402
 
 SCHEMA = os.path.join(REPO, "workflow", "schemas", "config.schema.yaml")
@@ -243,6 +243,27 @@ class RuleParams(unittest.TestCase):
         params = types.SimpleNamespace(config={"name": "unit"}, fidelity="draft", jamana="/bin/echo", repo=REPO)
         prov, cost = provenance.provenance(params, [], [], note="")
         self.assertEqual((prov["runs"], prov["cpu_seconds_total"], prov["note"], cost), (0, 0.0, "", {}))
+
+
+class Verdicts(unittest.TestCase):
+    def test_unchanged_agrees_only_when_resolved(self):
+        # G 630 ± 140 vs 621 ± 150: the 2σ band (±410) is 65 % of the value: not resolved
+        self.assertEqual(verdicts.unchanged(630.1, 140, 621.1, 150)[0], "not resolved")
+        self.assertEqual(verdicts.unchanged(28.08, 59, 29.21, 64)[0], "not resolved")
+        self.assertEqual(verdicts.unchanged(-1.7e-6, 1.8e-6, -1.7e-6, 1.7e-6)[0], "not resolved")
+        self.assertEqual(verdicts.unchanged(0.0235, 0.0017, 0.0236, 0.002)[0], "not resolved")  # band 22 %
+        self.assertEqual(verdicts.unchanged(100.0, 2.0, 101.0, 2.0)[0], "agrees")
+        self.assertEqual(verdicts.unchanged(100.0, 2.0, 110.0, 2.0)[0], "disagrees")
+        self.assertEqual(verdicts.worst("agrees", "not resolved"), "not resolved")
+        self.assertEqual(verdicts.worst("not resolved", "disagrees"), "disagrees")
+        self.assertEqual(verdicts.worst("agrees", "agrees"), "agrees")
+
+    def test_resolved_against_a_paper_value(self):
+        self.assertEqual(verdicts.resolved(1.9, 0.14, 1.2, 0.2, 0.4), "disagrees")
+        self.assertEqual(verdicts.resolved(1.3, 0.05, 1.2, 0.2, 0.4), "agrees")
+        self.assertTrue(verdicts.resolved(1.3, 0.5, 1.2, 0.2, 0.4).startswith("not resolved"))
+        self.assertEqual(verdicts.resolved(float("nan"), 0.1, 1.2, 0.2, 0.4), "not measured")
+        self.assertEqual(verdicts.resolved(0.6351, 0.0001, 0.6495, 0.002, 0.005), "disagrees")
 
 
 class Mapping(unittest.TestCase):

@@ -8,6 +8,7 @@ import pandas as pd
 
 sys.path.insert(0, os.path.join(workflow.basedir, "scripts"))
 from jammap import config as jm_config, grid as jm_grid, jamsim as jm_jamsim, mapping, paths as jm_paths  # noqa: E402
+from jammap import provenance as jm_provenance  # noqa: E402
 from jammap.paths import canon  # noqa: E402
 from jammap.scenes import prepare_scene, run_scene, scene_text  # noqa: E402
 from snakemake.utils import Paramspace  # noqa: E402
@@ -23,6 +24,10 @@ MAPPING = "map" in config
 if MAPPING and mapping.check_values(config):
     raise WorkflowError("invalid config: " + mapping.check_values(config))
 OUT = config["results"]
+# committed results come from committed code (jammap.provenance.dirty_refusal)
+_refusal = jm_provenance.dirty_refusal(OUT, REPO, config["allow_dirty"])
+if _refusal:
+    raise WorkflowError(_refusal)
 FID = config["fidelity"]
 LAYOUT = jm_paths.Layout(OUT, jm_grid.NAMES, jm_grid.PACKING_NAMES)
 WORK = LAYOUT.work

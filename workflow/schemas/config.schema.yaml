@@ -16,6 +16,12 @@ properties:
     minLength: 1
     default: results
     description: output directory, relative to the working directory
+  allow_dirty:
+    type: boolean
+    default: false
+    description: >
+      permit writing into the repository's results/ from code with uncommitted changes
+      (private work; refused otherwise, and the tables' versions line then says so)
   build_dir:
     type: string
     minLength: 1

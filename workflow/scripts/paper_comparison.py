@@ -10,6 +10,7 @@ import sys
 sys.path.insert(0, os.path.dirname(__file__))
 from jammap.rule import start  # noqa: E402
 from jammap.tables import atomic_write, missing as nan, read_table  # noqa: E402
+from jammap.verdicts import resolved, unchanged, worst  # noqa: E402
 
 sm = start(snakemake)  # noqa: F821  (injected by Snakemake)
 R, C = sm.params.response, sm.params.cycle
@@ -163,12 +164,13 @@ for tphi in sorted(rsum[rsum.case == "threshold"].phi.unique()):
 
 # 6. rate check (rotate)
 for _, r in rsum[rsum.case == "rate_check"].iterrows():
-    ok = bool(r.G_agrees) and bool(r.xi_agrees)
+    vg, wg = unchanged(r.G, r.G_err, r.G2, r.G2_err)
+    vx, wx = unchanged(r.max_abs_xi, r.max_abs_xi_err, r.max_abs_xi2, r.max_abs_xi2_err)
     row(f"quasi-static: period ×{r.period2 / r.period:g} gives the same G and max|ξ| (φ = {r.phi:g})", "(our check)",
         f"G {r.G:.4g} ± {r.G_err:.2g} vs {r.G2:.4g} ± {r.G2_err:.2g}; max|ξ| {r.max_abs_xi:.3f} ± {r.max_abs_xi_err:.3f} vs "
         f"{r.max_abs_xi2:.3f} ± {r.max_abs_xi2_err:.3f}; closed {int(r.closed)}/{int(r.seeds)} vs {int(r.closed2)}/{int(r.seeds)}",
         cpu(rruns[rruns.roles.str.contains("rate_check") & (rruns.phi == r.phi)]), rel(sm.input.response),
-        "agrees" if ok else "disagrees", "2σ criterion (tables/response_summary.md)")
+        worst(vg, vx), f"G: {vg}, {wg}; max|ξ|: {vx}, {wx}")
 
 # 7. G(phi)
 s = rsum[rsum.case == "paths"].sort_values("phi")
@@ -201,15 +203,13 @@ for _, f in fits[fits.ramp_time == ramp0].iterrows():
     else:
         ours = f.note + (f"; φ_j3 bracket ({pj - pe:g}, {pj + pe:g}]" if how == "bracket" else "")
     if abs(f.sigma_m - 5e-3) < 1e-12:
-        vb = ("agrees" if abs(f.b - 1.2) <= max(2 * f.b_err, 0.2) else "disagrees") if bool(f.fit_ok) \
-            else "not measured (fit failed)"
-        vp = "not measured" if how == "none" else \
-            ("agrees" if abs(pj - 0.6495) <= max(2 * pe, 0.002) else "disagrees")
+        vb = resolved(f.b, f.b_err, 1.2, 0.2, 0.4) if bool(f.fit_ok) else "not measured (fit failed)"
+        vp = "not measured" if how == "none" else resolved(pj, pe, 0.6495, 0.002, 0.005)
         row("Fig. 8: ε_r = a(φ_j3 − φ)^b with b ≈ 1.2 (σ_m = 5·10⁻³)", "b ≈ 1.2", ours, cpu(c), rel(sm.input.cycle), vb,
-            "agreement: within 2 errors or 0.2")
+            "agreement: within 2 errors or 0.2, when 2 errors ≤ 0.4 (else not resolved)")
         row("Fig. 8: φ_j3 ≈ 0.6495 at σ_m = 5·10⁻³", "0.6495",
             f"φ_j3 = {pj:.4f} ± {pe:.4f} ({'jamana fit' if how == 'fit' else 'bracket: midpoint ± half gap'})",
-            cpu(c), rel(sm.input.cycle), vp, "agreement: within 2 errors or 0.002")
+            cpu(c), rel(sm.input.cycle), vp, "agreement: within 2 errors or 0.002, when 2 errors ≤ 0.005 (else not resolved)")
     else:
         row(f"residual-strain fit at σ_m = {f.sigma_m:g}", "–", ours, cpu(c), rel(sm.input.cycle), "(no paper value)")
 
@@ -240,11 +240,11 @@ for big in sorted(sw["sigma_max"] for sw in C["sweeps"] if sw["sigma_max"] > 5e-
 
 # 10. rate check (cycle)
 for _, r in csum[csum.case == "rate_check"].iterrows():
+    v, why = unchanged(r.residual_strain, r.residual_strain_err, r.residual_strain2, r.residual_strain2_err)
     row(f"§4: halving the ramp rate does not change ε_r (σ_m = {r.sigma_m:g}, φ = {r.phi:g})", "unchanged",
         f"{r.residual_strain:.3g} ± {r.residual_strain_err:.2g} (ramp {r.ramp_time:g} τ) vs {r.residual_strain2:.3g} ± "
         f"{r.residual_strain2_err:.2g} (ramp {r.ramp_time2:g} τ)",
-        cpu(cruns[(cruns.sigma_m == r.sigma_m) & (cruns.phi == r.phi)]), rel(sm.input.cycle),
-        "agrees" if bool(r.agrees) else "disagrees", "2σ criterion (tables/cycle_summary.md)")
+        cpu(cruns[(cruns.sigma_m == r.sigma_m) & (cruns.phi == r.phi)]), rel(sm.input.cycle), v, why)
 
 # 11. Hessian (jamana hessian on the final states of the rotate runs)
 if "hessian" in sm.input.keys():
@@ -280,6 +280,7 @@ md += "| claim (paper) | paper | ours | cost (jamsim CPU) | from | verdict | cri
 for r in rows:
     md += "| " + " | ".join(str(x).replace("|", "\\|") for x in r) + " |\n"
 md += ("\nVerdicts: *agrees* / *disagrees* by the criterion in the last column; *partly* when some cases agree; "
+       "*not resolved* where the uncertainty is too large for the check to have failed (the number is given); "
        "*(no paper value)* where the paper gives no number. Draft fidelity has k_n ten times softer than the paper and "
        "a box of 8×8×8 D instead of 16×16×8 D (docs/scene.md), so φ lines and moduli are not expected to match "
        "to the paper's precision.\n")

@@ -61,5 +61,7 @@ def load(config, schema_path):
 
 def shaping(config):
     """The part of the config that shapes the results (not where they go, the repro
-    sample, resources or batching): what the tables' hash and config.yaml record."""
-    return {k: v for k, v in config.items() if k not in ("results", "build_dir", "repro", "resources", "batch")}
+    sample, resources, batching or the permission to write from uncommitted code): what the
+    tables' hash and config.yaml record."""
+    return {k: v for k, v in config.items()
+            if k not in ("results", "build_dir", "repro", "resources", "batch", "allow_dirty")}

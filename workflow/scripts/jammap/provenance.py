@@ -3,6 +3,7 @@ hash, the versions of everything involved, and the jamsim CPU time behind it."""
 import collections
 import hashlib
 import json
+import os
 import platform
 import subprocess
 
@@ -47,13 +48,46 @@ def tool_version(path, name):
     return out.strip().removeprefix(name + " ")
 
 
+# What "the code" of a result is: the sources of the binaries, the workflow and the configs.
+# results/, docs/, tests/ and bench/ are not code: committing regenerated results or a
+# documentation fix does not change the revision a table names, so a fresh clone's rerun
+# of the main job reproduces its headers too (tests/workflow/compare_tables.py).
+CODE_PATHS = ("CMakeLists.txt", "cmake", "engine", "analysis", "workflow", "config", "jammap.sh", "tools")
+
+
+def _git(root, *args):
+    return subprocess.run(["git", "-C", root, *args], text=True, capture_output=True, check=True).stdout.strip()
+
+
 def repository_version(root):
-    """`git describe --always --dirty` of the repository, or "unknown" outside git."""
+    """The last commit that changed the code (CODE_PATHS), "-dirty" when the code has
+    uncommitted changes; "unknown" outside git. A shallow clone names the commit it has."""
     try:
-        return subprocess.run(["git", "-C", root, "describe", "--always", "--dirty"], text=True,
-                              capture_output=True, check=True).stdout.strip()
+        rev = _git(root, "log", "-1", "--format=%h", "--abbrev=7", "--", *CODE_PATHS)
+        changed = _git(root, "status", "--porcelain", "--untracked-files=no", "--", *CODE_PATHS)
     except (OSError, subprocess.CalledProcessError):
         return "unknown"
+    return (rev or "unknown") + ("-dirty" if changed else "")
+
+
+def inside(path, directory):
+    path, directory = os.path.realpath(path), os.path.realpath(directory)
+    return path == directory or path.startswith(directory + os.sep)
+
+
+def dirty_refusal(results, root, allow_dirty):
+    """Why results may not be written to `results`, or None. Writing into the repository's
+    results/ (what is committed and published) from code with uncommitted changes is
+    refused: the header could not name the commit that made them. `allow_dirty: true`
+    permits it for private work; the headers then say so."""
+    if allow_dirty or not inside(results, os.path.join(root, "results")):
+        return None
+    version = repository_version(root)
+    if not version.endswith("-dirty"):
+        return None
+    return (f"results: {results} is inside the repository's results/ and the code has uncommitted "
+            f"changes ({version}); commit them first, write elsewhere (--config results=DIR), or set "
+            f"allow_dirty: true for private work (the tables then say so)")
 
 
 def config_text(config):

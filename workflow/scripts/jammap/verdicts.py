@@ -1,0 +1,39 @@
+"""Verdicts that can fail (docs/workflow.md, "The paper's experiments"): a comparison says
+"agrees" only where its uncertainty was small enough for it to have disagreed; otherwise
+"not resolved", with the number. Used by workflow/scripts/paper_comparison.py."""
+import math
+
+from .tables import missing as nan
+
+# A check of "unchanged" (a rate check) can only agree where it could have disagreed: the
+# 2σ band of the difference must be narrower than RESOLUTION of the value.
+RESOLUTION = 0.2
+
+
+def unchanged(a, ea, b, eb):
+    """(verdict, why) for two measurements that should be equal."""
+    band = 2 * math.hypot(ea, eb)
+    scale = max(abs(a), abs(b))
+    if not scale or band > RESOLUTION * scale:
+        return ("not resolved", f"2σ band of the difference ±{band:.2g} is "
+                + (f"{band / scale:.0%}" if scale else "all") + f" of the value (a check needs ≤ {RESOLUTION:.0%})")
+    verdict = "agrees" if abs(a - b) <= band else "disagrees"
+    return verdict, f"difference {a - b:.2g}, 2σ band ±{band:.2g} ({band / scale:.0%} of the value)"
+
+
+def worst(*verdicts):
+    """The verdict of a row made of several checks: any disagreement, else any unresolved."""
+    for v in ("disagrees", "not resolved"):
+        if v in verdicts:
+            return v
+    return "agrees"
+
+
+def resolved(value, err, paper, tolerance, needed):
+    """Agreement with a paper number by |ours − paper| ≤ max(2 err, tolerance), said only when
+    2 err ≤ needed (the measurement could tell the paper's value from one `needed` away)."""
+    if nan(value) or nan(err):
+        return "not measured"
+    if 2 * err > needed:
+        return f"not resolved (2σ = {2 * err:.2g} > {needed:g})"
+    return "agrees" if abs(value - paper) <= max(2 * err, tolerance) else "disagrees"
