@@ -50,7 +50,7 @@ elif ! grep -q "results: .*uncommitted changes.*allow_dirty: true" "$WORK/dirty.
 else
   echo "ok dirty: $(grep -o 'results: .*uncommitted changes ([^)]*)' "$WORK/dirty.log" | head -1)"
 fi
-expect_ok dirty_allowed results/test allow_dirty=true
+expect_ok dirty_allowed results/test allow_dirty=True
 expect_ok dirty_elsewhere "$WORK/elsewhere"
 (cd "$CLONE" && /usr/bin/python3 -c 'import sys; sys.path.insert(0, "workflow/scripts")
 from jammap import provenance; v = provenance.repository_version("."); print(v); sys.exit(0 if v.endswith("-dirty") else 1)') \
