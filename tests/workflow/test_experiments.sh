@@ -84,7 +84,8 @@ YAML
 for t in force_network response_runs response_summary cycle_runs cycle_summary; do
   for ext in csv md; do
     f=results/tiny/tables/$t.$ext
-    for word in "config: tiny" "versions:" "jamsim" "cpu time:" "sizing:"; do
+    # cost = CPU seconds of each jamsim process (getrusage), not its clock
+    for word in "config: tiny" "versions:" "jamsim" "cpu time:" "(getrusage)" "sizing:"; do
       grep -qF -- "$word" "$f" || { echo "FAIL: $f does not state '$word'"; head -8 "$f"; exit 1; }
     done
   done

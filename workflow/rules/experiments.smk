@@ -97,7 +97,9 @@ else:
             scene=rules.rotate_scene.output[0],
             packing=PACKING,
         output:
-            f"{WORK}/rotate/{{fid}}/{ROT_PATTERN}.h5",
+            run=f"{WORK}/rotate/{{fid}}/{ROT_PATTERN}.h5",
+            # jamsim's CPU seconds (jammap.cost: getrusage), at the path jammap.cost.file_of gives
+            cost=f"{WORK}/cost/rotate/{{fid}}/{ROT_PATTERN}.json",
         log:
             f"{WORK}/logs/rotate/{{fid}}/{ROT_PATTERN}.log",
         benchmark:
@@ -107,7 +109,7 @@ else:
             mem_mb=config["resources"]["mem_mb"],
             runtime=lambda w: run_minutes(1, jm_exp.rotate_t_max(RESP, w.period)),
         shell:
-            "{JAMSIM:q} run {input.scene} --from {input.packing} -o {output} > {log} 2>&1"
+            "{COST} run {output.cost:q} -- {JAMSIM:q} run {input.scene} --from {input.packing} -o {output.run} > {log} 2>&1"
 
     rule response:
         input:
@@ -157,7 +159,8 @@ else:
             scene=rules.cycle_scene.output[0],
             packing=PACKING,
         output:
-            f"{WORK}/cycle/{{fid}}/{CYC_PATTERN}.h5",
+            run=f"{WORK}/cycle/{{fid}}/{CYC_PATTERN}.h5",
+            cost=f"{WORK}/cost/cycle/{{fid}}/{CYC_PATTERN}.json",
         log:
             f"{WORK}/logs/cycle/{{fid}}/{CYC_PATTERN}.log",
         benchmark:
@@ -167,7 +170,7 @@ else:
             mem_mb=config["resources"]["mem_mb"],
             runtime=lambda w: run_minutes(1, jm_exp.cycle_t_max(CYC, w.ramp)),
         shell:
-            "{JAMSIM:q} run {input.scene} --from {input.packing} -o {output} > {log} 2>&1"
+            "{COST} run {output.cost:q} -- {JAMSIM:q} run {input.scene} --from {input.packing} -o {output.run} > {log} 2>&1"
 
     rule cycle_analysis:
         input:
@@ -211,7 +214,7 @@ else:
 
     # --- tables, figures, comparison ------------------------------------------------
     EXP_PARAMS = dict(
-        jamsim=JAMSIM, jamana=JAMANA, repo=REPO, fidelity=FID,
+        jamsim=JAMSIM, jamana=JAMANA, repo=REPO, fidelity=FID, work=WORK,
         config=SHAPING,
     )
     EXP_T = f"{EXP_OUT}/tables"

@@ -51,6 +51,15 @@ def cpu_seconds(path):
     return float(load(path)["cpu_seconds"])
 
 
+def file_of(path, work):
+    """The cost JSON of a run or packing file under the work directory: WORK/X.h5 has its
+    cost at WORK/cost/X.json (the rules write it there: runs, packings, rotate, cycle)."""
+    rel = os.path.relpath(path, work)
+    if rel.startswith(".."):
+        raise ValueError(f"{path}: not under the work directory {work}")
+    return os.path.join(work, "cost", os.path.splitext(rel)[0] + ".json")
+
+
 def _own_clock(run_path):
     import h5py
 

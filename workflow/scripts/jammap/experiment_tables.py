@@ -1,5 +1,6 @@
 """The header of the experiments' tables: the phase sweep's provenance, pointing at the
 config file, and the config's sizing note (experiments.note)."""
+from . import cost as cost_
 from . import provenance as prov_
 from .paths import params_of
 from .tables import atomic_write, csv_text, load_json
@@ -7,8 +8,11 @@ from .tables import md_header as _md_header
 
 
 def provenance(sm, runs, packings):
-    """(provenance, {file: jamsim seconds}) of an experiments table (sm: the snakemake object)."""
-    return prov_.provenance(sm.params, runs, packings, note=sm.params.config.get("experiments", {}).get("note", ""))
+    """(provenance, {file: jamsim CPU seconds}) of an experiments table (sm: the snakemake
+    object): the CPU of each jamsim process (getrusage, its cost file), not its clock."""
+    cpu = {p: cost_.file_of(p, sm.params.work) for p in list(runs) + list(packings)}
+    return prov_.provenance(sm.params, runs, packings, note=sm.params.config.get("experiments", {}).get("note", ""),
+                            cpu=cpu)
 
 
 def per_run(results, runs):
