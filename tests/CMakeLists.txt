@@ -63,6 +63,8 @@ add_test(NAME workflow.experiments
 set_tests_properties(workflow.end_to_end workflow.paper_dryrun workflow.bad_config workflow.accuracy_dryrun workflow.experiments
   workflow.package PROPERTIES LABELS workflow TIMEOUT 240)
 set_tests_properties(workflow.experiments PROPERTIES TIMEOUT 600)
+# ~30 Snakemake loads: minutes on a loaded machine
+set_tests_properties(workflow.bad_config PROPERTIES TIMEOUT 600)
 
 # The config schema's classify keys and bounds against jamana's one list of thresholds.
 add_test(NAME workflow.classify_schema
