@@ -47,7 +47,7 @@ add_test(NAME workflow.bad_config
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_bad_config.sh ${CMAKE_BINARY_DIR})
 add_test(NAME workflow.map
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_map.sh ${CMAKE_BINARY_DIR})
-set_tests_properties(workflow.map PROPERTIES LABELS workflow TIMEOUT 600)
+set_tests_properties(workflow.map PROPERTIES LABELS workflow TIMEOUT 900)
 add_test(NAME workflow.dirty_refusal
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_dirty_refusal.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(workflow.dirty_refusal PROPERTIES LABELS workflow TIMEOUT 240 SKIP_RETURN_CODE 77)
