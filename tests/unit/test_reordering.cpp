@@ -28,7 +28,8 @@ bool is_identity(const std::vector<std::uint32_t>& id) {
 
 TEST(Reordering, SwappedEndsNegateShiftAndSpring) {
   PairList list;
-  list.pairs = {{0, 2, 0.5, -1.0}, {1, 2, 0, 0}, {1, 7, 0, 0}};  // 7: a plate sphere (3 grains)
+  list.pairs = {{0, 2, image_code(1), image_code(-1)}, {1, 2, 0, 0}, {1, 7, 0, 0}};  // 7: a plate sphere (3 grains)
+  list.shifts = ImageShifts(4, 5);
   list.spring = {{1, 2, 3}, {4, 5, 6}, {7, 8, 9}};
   rename_grains(list, {2, 0, 1}, 3);  // grain 0 -> 2, 1 -> 0, 2 -> 1
   ASSERT_EQ(list.pairs.size(), 3u);
@@ -38,8 +39,9 @@ TEST(Reordering, SwappedEndsNegateShiftAndSpring) {
   EXPECT_EQ(list.pairs[1].key(), (std::uint64_t{0} << 32) | 7);  // was (1, 7): plate id kept
   EXPECT_EQ(list.spring[1], (Vec3{7, 8, 9}));
   EXPECT_EQ(list.pairs[2].key(), (std::uint64_t{1} << 32) | 2);
-  EXPECT_EQ(list.pairs[2].shift_x, -0.5);
-  EXPECT_EQ(list.pairs[2].shift_y, 1.0);
+  // Shifts were (-4, +5): now (+4, -5).
+  EXPECT_EQ(list.shifts.x[list.pairs[2].image_x], 4.0);
+  EXPECT_EQ(list.shifts.y[list.pairs[2].image_y], -5.0);
   EXPECT_EQ(list.spring[2], (Vec3{-1, -2, -3}));
 }
 

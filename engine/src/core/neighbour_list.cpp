@@ -31,9 +31,11 @@ void rename_grains(PairList& list, const std::vector<std::uint32_t>& new_index, 
     if (pair.j < n_grains) pair.j = new_index[pair.j];
     if (pair.i > pair.j) {
       // r_ji = -r_ij: the shift and the spring (displacement of i relative to j) flip.
-      std::swap(pair.i, pair.j);
-      pair.shift_x = -pair.shift_x;
-      pair.shift_y = -pair.shift_y;
+      const std::uint32_t i = pair.i;
+      pair.i = pair.j;
+      pair.j = i;
+      pair.image_x = opposite_image(pair.image_x);
+      pair.image_y = opposite_image(pair.image_y);
       if (springs) list.spring[p] = -list.spring[p];
     }
   }
@@ -125,9 +127,10 @@ void NeighbourBuilder::bin_particles(const System& s, double cutoff) {
 
 void NeighbourBuilder::build_list_for(const System& s, double cutoff, NeighbourLists& lists) {
   const double lx = s.box[0], ly = s.box[1], cut2 = cutoff * cutoff;
-  lists.grain_grain.pairs.clear();
-  lists.grain_bottom.pairs.clear();
-  lists.grain_top.pairs.clear();
+  for (PairList* l : {&lists.grain_grain, &lists.grain_bottom, &lists.grain_top}) {
+    l->pairs.clear();
+    l->shifts = ImageShifts(lx, ly);
+  }
   std::vector<std::uint32_t> neighbour_cells;
   neighbour_cells.reserve(27);
   for (std::uint32_t i = 0; i < s.n_grains; ++i) {
@@ -156,9 +159,11 @@ void NeighbourBuilder::build_list_for(const System& s, double cutoff, NeighbourL
         const std::uint32_t j = cell_members_[m];
         if (j <= i) continue;
         const Vec3 raw = pi - s.position[j];
-        const double sx = -lx * std::round(raw.x / lx), sy = -ly * std::round(raw.y / ly);
-        const Vec3 r{raw.x + sx, raw.y + sy, raw.z};
-        if (norm2(r) < cut2) candidates_.push_back({i, j, sx, sy});
+        const double kx = std::round(raw.x / lx), ky = std::round(raw.y / ly);
+        const Vec3 r{raw.x - lx * kx, raw.y - ly * ky, raw.z};
+        if (std::abs(kx) > 1 || std::abs(ky) > 1)
+          throw std::logic_error("neighbour list: particle " + std::to_string(j) + " outside the periodic box");
+        if (norm2(r) < cut2) candidates_.push_back({i, j, image_code(kx), image_code(ky)});
       }
     std::sort(candidates_.begin(), candidates_.end(), [](const Pair& a, const Pair& b) { return a.j < b.j; });
     for (const Pair& p : candidates_) {
@@ -176,6 +181,8 @@ void NeighbourBuilder::build(System& s, NeighbourLists& lists) {
   // Range: the largest contact distance in the system plus the skin.
   const double contact = std::max(s.grain_diameter, 0.5 * (s.grain_diameter + s.plate_diameter));
   const double cutoff = contact + skin_;
+  if (s.n_particles() >= Pair::max_particles)
+    throw std::invalid_argument("system: expected fewer than " + std::to_string(Pair::max_particles) + " particles");
   if (s.box[0] < 2 * cutoff || s.box[1] < 2 * cutoff)
     throw std::invalid_argument("system.box: expected l_x, l_y >= 2 (D + integration.skin) = " +
                                 std::to_string(2 * cutoff) + " for the minimum-image convention");

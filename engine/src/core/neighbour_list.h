@@ -13,6 +13,12 @@
 // new indices (a pair whose ends swap order has its shift and spring negated, which is
 // exact) and re-sorted by key, so springs carry over as without reordering. Whether a
 // build reorders depends only on the build count, which checkpoints keep.
+//
+// A pair is 8 bytes (the pass over all listed pairs each step streams them): its
+// periodic image is two 2-bit codes, not two doubles of shift. Positions are wrapped
+// into the box at every build and the box is at least two cutoffs wide, so the image
+// of a pair along an axis is k = round((x_i - x_j) / l) in {-1, 0, 1}, and its shift
+// -k l is one of three exact doubles, looked up in the list's `ImageShifts`.
 #pragma once
 
 #include <cmath>
@@ -24,15 +30,32 @@
 
 namespace jammap {
 
+// Image codes: 0 no shift, 1 shift -l (k = +1), 2 shift +l (k = -1).
+inline constexpr std::uint32_t image_code(double k) { return k > 0 ? 1u : (k < 0 ? 2u : 0u); }
+// The code of the pair seen from the other end (r_ji = -r_ij).
+inline constexpr std::uint32_t opposite_image(std::uint32_t code) { return code == 0 ? 0u : 3u - code; }
+
 struct Pair {
-  std::uint32_t i, j;
-  double shift_x, shift_y;  // periodic image: r_ij = r_i - r_j + shift, fixed between builds
+  static constexpr std::uint32_t max_particles = 1u << 28;
+  std::uint32_t i;
+  std::uint32_t j : 28;
+  std::uint32_t image_x : 2, image_y : 2;  // periodic image: r_ij = r_i - r_j + shift(image), fixed between builds
   std::uint64_t key() const { return (static_cast<std::uint64_t>(i) << 32) | j; }
+};
+static_assert(sizeof(Pair) == 8);
+
+// The shift of each image code along x and y: exactly -k l (and +0 for k = 0, which
+// gives r_ij bitwise what adding -0 did: x - y is never -0).
+struct ImageShifts {
+  double x[4] = {0, 0, 0, 0}, y[4] = {0, 0, 0, 0};
+  ImageShifts() = default;
+  ImageShifts(double lx, double ly) : x{0.0, -lx, lx, 0.0}, y{0.0, -ly, ly, 0.0} {}
 };
 
 struct PairList {
   std::vector<Pair> pairs;
   std::vector<Vec3> spring;  // tangential spring u_t per pair; empty for frictionless laws
+  ImageShifts shifts;        // of the box the list was built in
 };
 
 struct NeighbourLists {
@@ -107,6 +130,7 @@ void carry_springs_over(const PairList& previous, PairList& next);
 // Renames the grains of `list` (grain k becomes new_index[k]; plate spheres, ids >=
 // n_grains, keep theirs), keeps i < j by swapping ends (negating shift and spring),
 // and re-sorts by key.
+// (A swapped pair's image code becomes the opposite one.)
 void rename_grains(PairList& list, const std::vector<std::uint32_t>& new_index, std::size_t n_grains);
 
 }  // namespace jammap

@@ -126,6 +126,7 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
   const Vec3* __restrict angular_velocity = k.angular_velocity;
   const Vec3 plate_velocity = k.plate_velocity;
   const Pair* __restrict pairs = list.pairs.data();
+  const ImageShifts shifts = list.shifts;
   Vec3* __restrict springs = frictional ? list.spring.data() : nullptr;
   // Pass 1, without branches: which pairs overlap (most listed pairs are within the
   // skin but not touching, in no predictable pattern), and which springs die with their
@@ -137,8 +138,8 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
   for (std::size_t p = begin; p < end; ++p) {
     const Pair pair = pairs[p];
     Vec3 r = position[pair.i] - position[pair.j];
-    r.x += pair.shift_x;
-    r.y += pair.shift_y;
+    r.x += shifts.x[pair.image_x];
+    r.y += shifts.y[pair.image_y];
     const bool touches = !(norm2(r) >= sigma2);
     touch[n_touch] = static_cast<std::uint32_t>(p);
     n_touch += touches;
@@ -168,8 +169,8 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
       const Pair pair = pairs[p];
       const std::uint32_t i = pair.i, j = pair.j;
       Vec3 r = position[i] - position[j];
-      r.x += pair.shift_x;
-      r.y += pair.shift_y;
+      r.x += shifts.x[pair.image_x];
+      r.y += shifts.y[pair.image_y];
       Vec3 v_rel = velocity[i];
       if constexpr (P == Partner::grain) v_rel -= velocity[j];
       if constexpr (P == Partner::moving_plate) v_rel -= plate_velocity;

@@ -80,7 +80,7 @@ void write_pairs(StateWriter& w, const std::string& group, const PairList& list)
   for (const Pair& p : list.pairs) {
     i.push_back(p.i);
     j.push_back(p.j);
-    shift.insert(shift.end(), {p.shift_x, p.shift_y});
+    shift.insert(shift.end(), {list.shifts.x[p.image_x], list.shifts.y[p.image_y]});
   }
   w.values(group + "/i", i);
   w.values(group + "/j", j);
@@ -88,13 +88,25 @@ void write_pairs(StateWriter& w, const std::string& group, const PairList& list)
   w.vectors(group + "/spring", list.spring);
 }
 
-PairList read_pairs(StateReader& r, const std::string& group) {
+// The stored shifts are the doubles -k l (k in {-1, 0, 1}), turned back into image codes.
+std::uint32_t image_of(double shift, double l, const std::string& group) {
+  if (shift == 0) return 0;
+  if (shift == -l) return image_code(1);
+  if (shift == l) return image_code(-1);
+  throw Failure(group + "/shift: expected 0 or +-" + std::to_string(l) + " (a box period), got " + std::to_string(shift));
+}
+
+PairList read_pairs(StateReader& r, const std::string& group, const Triple& box) {
   const auto i = r.values<std::uint32_t>(group + "/i");
   const auto j = r.values<std::uint32_t>(group + "/j");
   const auto shift = r.values<double>(group + "/shift");
   if (j.size() != i.size() || shift.size() != 2 * i.size()) throw Failure(group + ": inconsistent pair arrays");
   PairList list;
-  for (std::size_t k = 0; k < i.size(); ++k) list.pairs.push_back({i[k], j[k], shift[2 * k], shift[2 * k + 1]});
+  list.shifts = ImageShifts(box[0], box[1]);
+  for (std::size_t k = 0; k < i.size(); ++k) {
+    if (j[k] >= Pair::max_particles) throw Failure(group + "/j: particle id out of range");
+    list.pairs.push_back({i[k], j[k], image_of(shift[2 * k], box[0], group), image_of(shift[2 * k + 1], box[1], group)});
+  }
   list.spring = r.vectors(group + "/spring");
   if (!list.spring.empty() && list.spring.size() != i.size()) throw Failure(group + ": springs do not match pairs");
   return list;
@@ -220,9 +232,9 @@ Checkpoint read_checkpoint(const std::string& path) {
     s.top.motion.velocity = {motion[2], motion[3]};
     s.top.force = {motion[4], motion[5]};
     s.top.drift_since_build = drift[0];
-    c.simulation.lists.grain_grain = read_pairs(r, kLists[0]);
-    c.simulation.lists.grain_bottom = read_pairs(r, kLists[1]);
-    c.simulation.lists.grain_top = read_pairs(r, kLists[2]);
+    c.simulation.lists.grain_grain = read_pairs(r, kLists[0], s.box);
+    c.simulation.lists.grain_bottom = read_pairs(r, kLists[1], s.box);
+    c.simulation.lists.grain_top = read_pairs(r, kLists[2], s.box);
     c.simulation.builder.position_at_build = r.vectors("/builder/position_at_build");
     c.simulation.builder.diameter_at_build = r.scalar<double>("/builder/diameter_at_build");
     c.simulation.builder.builds = r.scalar<std::uint64_t>("/builder/builds");
