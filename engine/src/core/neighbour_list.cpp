@@ -11,20 +11,57 @@ namespace {
 
 int cells_along(double length, double cutoff) { return std::max(1, static_cast<int>(std::floor(length / cutoff))); }
 
+// A spring worth carrying over: any bit set (-0 components included, so that carrying
+// only these is bitwise carrying all).
+
+bool any_bit_set(const Vec3& u) {
+  return u.x != 0 || u.y != 0 || u.z != 0 || std::signbit(u.x) || std::signbit(u.y) || std::signbit(u.z);
+}
+
 }  // namespace
 
-void carry_springs_over(const PairList& previous, PairList& next) {
+void mark_live_springs(PairList& list) {
+  list.live.assign(list.spring.size(), 0);
+  for (std::size_t p = 0; p < list.spring.size(); ++p) list.live[p] = any_bit_set(list.spring[p]);
+}
+
+void springs_to_carry(const PairList& list, std::vector<CarriedSpring>& out) {
+  out.clear();
+  for (std::size_t p = 0; p < list.spring.size(); ++p)
+    if (any_bit_set(list.spring[p])) out.push_back({list.pairs[p].key(), list.spring[p]});
+}
+
+void carry_springs_over(const std::vector<CarriedSpring>& previous, PairList& next) {
   next.spring.assign(next.pairs.size(), Vec3{});
+  next.live.assign(next.pairs.size(), 0);
   std::size_t a = 0;
-  for (std::size_t b = 0; b < next.pairs.size() && a < previous.pairs.size(); ++b) {
+  for (std::size_t b = 0; b < next.pairs.size() && a < previous.size(); ++b) {
     const std::uint64_t key = next.pairs[b].key();
-    while (a < previous.pairs.size() && previous.pairs[a].key() < key) ++a;
-    if (a < previous.pairs.size() && previous.pairs[a].key() == key) next.spring[b] = previous.spring[a];
+    while (a < previous.size() && previous[a].key < key) ++a;
+    if (a < previous.size() && previous[a].key == key) {
+      next.spring[b] = previous[a].spring;
+      next.live[b] = 1;
+    }
   }
+}
+
+void rename_grains(std::vector<CarriedSpring>& carried, const std::vector<std::uint32_t>& new_index,
+                   std::size_t n_grains) {
+  for (CarriedSpring& c : carried) {
+    std::uint32_t i = new_index[c.key >> 32], j = static_cast<std::uint32_t>(c.key);
+    if (j < n_grains) j = new_index[j];
+    if (i > j) {
+      std::swap(i, j);
+      c.spring = -c.spring;
+    }
+    c.key = (static_cast<std::uint64_t>(i) << 32) | j;
+  }
+  std::sort(carried.begin(), carried.end(), [](const CarriedSpring& a, const CarriedSpring& b) { return a.key < b.key; });
 }
 
 void rename_grains(PairList& list, const std::vector<std::uint32_t>& new_index, std::size_t n_grains) {
   const bool springs = !list.spring.empty();
+  const bool live = list.live.size() == list.pairs.size();
   for (std::size_t p = 0; p < list.pairs.size(); ++p) {
     Pair& pair = list.pairs[p];
     pair.i = new_index[pair.i];
@@ -51,12 +88,15 @@ void rename_grains(PairList& list, const std::vector<std::uint32_t>& new_index, 
               [&](std::uint32_t a, std::uint32_t b) { return list.pairs[a].j < list.pairs[b].j; });
   std::vector<Pair> pairs(list.pairs.size());
   std::vector<Vec3> spring(list.spring.size());
+  std::vector<std::uint8_t> live_marks(live ? list.live.size() : 0);
   for (std::size_t p = 0; p < order.size(); ++p) {
     pairs[p] = list.pairs[order[p]];
     if (springs) spring[p] = list.spring[order[p]];
+    if (live) live_marks[p] = list.live[order[p]];
   }
   list.pairs.swap(pairs);
   list.spring.swap(spring);
+  list.live.swap(live_marks);
 }
 
 double NeighbourBuilder::max_displacement2(const System& s, std::size_t begin, std::size_t end) const {
@@ -87,11 +127,8 @@ void NeighbourBuilder::reorder(System& s) {
     new_index[k] = to;
   }
   s.permute_grains(order);
-  if (with_springs_) {
-    rename_grains(previous_.grain_grain, new_index, n);
-    rename_grains(previous_.grain_bottom, new_index, n);
-    rename_grains(previous_.grain_top, new_index, n);
-  }
+  if (with_springs_)
+    for (auto& carried : carried_) rename_grains(carried, new_index, n);
 }
 
 void NeighbourBuilder::bin_particles(const System& s, double cutoff) {
@@ -177,6 +214,12 @@ void NeighbourBuilder::build_list_for(const System& s, double cutoff, NeighbourL
   }
 }
 
+void NeighbourBuilder::keep_springs(const NeighbourLists& lists) {
+  springs_to_carry(lists.grain_grain, carried_[0]);
+  springs_to_carry(lists.grain_bottom, carried_[1]);
+  springs_to_carry(lists.grain_top, carried_[2]);
+}
+
 void NeighbourBuilder::build(System& s, NeighbourLists& lists) {
   // Range: the largest contact distance in the system plus the skin.
   const double contact = std::max(s.grain_diameter, 0.5 * (s.grain_diameter + s.plate_diameter));
@@ -187,7 +230,7 @@ void NeighbourBuilder::build(System& s, NeighbourLists& lists) {
     throw std::invalid_argument("system.box: expected l_x, l_y >= 2 (D + integration.skin) = " +
                                 std::to_string(2 * cutoff) + " for the minimum-image convention");
   s.wrap_into_box();
-  if (with_springs_) std::swap(previous_, lists);
+  if (with_springs_) keep_springs(lists);
   bin_particles(s, cutoff);
   if (reorder_every_ > 0 && builds_ % static_cast<std::uint64_t>(reorder_every_) == 0) {
     reorder(s);
@@ -195,9 +238,9 @@ void NeighbourBuilder::build(System& s, NeighbourLists& lists) {
   }
   build_list_for(s, cutoff, lists);
   if (with_springs_) {
-    carry_springs_over(previous_.grain_grain, lists.grain_grain);
-    carry_springs_over(previous_.grain_bottom, lists.grain_bottom);
-    carry_springs_over(previous_.grain_top, lists.grain_top);
+    carry_springs_over(carried_[0], lists.grain_grain);
+    carry_springs_over(carried_[1], lists.grain_bottom);
+    carry_springs_over(carried_[2], lists.grain_top);
   }
   position_at_build_.assign(s.position.begin(), s.position.begin() + static_cast<std::ptrdiff_t>(s.n_grains));
   diameter_at_build_ = s.grain_diameter;

@@ -55,7 +55,28 @@ struct ImageShifts {
 struct PairList {
   std::vector<Pair> pairs;
   std::vector<Vec3> spring;  // tangential spring u_t per pair; empty for frictionless laws
+  // With springs, per pair: 1 if its spring may be non-zero (it touched at the last
+  // force evaluation, or a spring was carried over to it); every non-zero spring is
+  // live. The pair loop's first pass reads this byte instead of each listed pair's
+  // 24-byte spring to find the springs that die with their overlap.
+  std::vector<std::uint8_t> live;
   ImageShifts shifts;        // of the box the list was built in
+};
+
+// Marks live every pair whose spring has any bit set (a list read from a checkpoint,
+// or made by hand); does nothing for a list without springs.
+void mark_live_springs(PairList& list);
+// True if `live` is missing for a list with springs.
+inline bool needs_live_marks(const PairList& list) {
+  return !list.spring.empty() && list.live.size() != list.pairs.size();
+}
+
+// A spring carried from one build to the next: only those with any bit set are
+// carried (the others are zero in the new list anyway), so the previous lists need
+// not be kept whole across a build.
+struct CarriedSpring {
+  std::uint64_t key;
+  Vec3 spring;
 };
 
 struct NeighbourLists {
@@ -106,6 +127,8 @@ class NeighbourBuilder {
   // Moves the grains into cell order (columns in x-y, z fastest) and renames the
   // previous lists' pairs to match.
   void reorder(System& system);
+  // The springs of `lists` worth carrying over, into carried_.
+  void keep_springs(const NeighbourLists& lists);
   void build_list_for(const System& system, double cutoff, NeighbourLists& lists);
 
   double skin_;
@@ -121,11 +144,18 @@ class NeighbourBuilder {
   std::vector<std::uint32_t> cell_start_, cell_members_;
   std::vector<std::uint32_t> particle_cell_;
   std::vector<Pair> candidates_;
-  NeighbourLists previous_;
+  std::vector<CarriedSpring> carried_[3];  // grain-grain, grain-bottom, grain-top
 };
 
-// Copy springs of pairs present in both lists (both sorted by key); others start at zero.
-void carry_springs_over(const PairList& previous, PairList& next);
+// Copy springs of pairs present in both (both sorted by key); others start at zero.
+// Marks the carried ones live.
+void carry_springs_over(const std::vector<CarriedSpring>& previous, PairList& next);
+// The springs of `list` with any bit set, in key order.
+void springs_to_carry(const PairList& list, std::vector<CarriedSpring>& out);
+// Renames carried springs as rename_grains does pairs (a swap negates the spring) and
+// re-sorts them by key.
+void rename_grains(std::vector<CarriedSpring>& carried, const std::vector<std::uint32_t>& new_index,
+                   std::size_t n_grains);
 
 // Renames the grains of `list` (grain k becomes new_index[k]; plate spheres, ids >=
 // n_grains, keep theirs), keeps i < j by swapping ends (negating shift and spring),

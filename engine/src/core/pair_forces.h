@@ -128,9 +128,11 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
   const Pair* __restrict pairs = list.pairs.data();
   const ImageShifts shifts = list.shifts;
   Vec3* __restrict springs = frictional ? list.spring.data() : nullptr;
+  std::uint8_t* __restrict live = frictional ? list.live.data() : nullptr;
   // Pass 1, without branches: which pairs overlap (most listed pairs are within the
-  // skin but not touching, in no predictable pattern), and which springs die with their
-  // overlap. A NaN distance counts as touching, so that it propagates.
+  // skin but not touching, in no predictable pattern), and which live springs may die
+  // with their overlap (the live marks stand in for reading every pair's spring). A NaN
+  // distance counts as touching, so that it propagates.
   const std::size_t n = end - begin;
   if (touching.size() < n) touching.resize(n);
   std::uint32_t* __restrict touch = touching.data();
@@ -144,15 +146,19 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
     touch[n_touch] = static_cast<std::uint32_t>(p);
     n_touch += touches;
     if constexpr (frictional) {
-      const Vec3& u = springs[p];
-      const bool dead = (!touches) & ((u.x != 0) | (u.y != 0) | (u.z != 0));
-      touch[n - 1 - n_dead] = static_cast<std::uint32_t>(p);  // from the top: touching and dead exclude
-      n_dead += dead;
+      const bool dying = (!touches) & (live[p] != 0);
+      touch[n - 1 - n_dead] = static_cast<std::uint32_t>(p);  // from the top: touching and dying exclude
+      n_dead += dying;
+      live[p] = touches;  // pass 2 sets the springs of the touching pairs
     }
   }
-  // The history of a contact dies with the overlap.
+  // The history of a contact dies with the overlap: a non-zero spring of a pair that
+  // no longer touches is zeroed (a zero one is left as it is, bit for bit).
   if constexpr (frictional)
-    for (std::size_t d = 0; d < n_dead; ++d) springs[touch[n - 1 - d]] = Vec3{};
+    for (std::size_t d = 0; d < n_dead; ++d) {
+      Vec3& u = springs[touch[n - 1 - d]];
+      if ((u.x != 0) | (u.y != 0) | (u.z != 0)) u = Vec3{};
+    }
 
   // Pass 2, the touching pairs, in blocks: (a) gather each contact's inputs, (b) the
   // arithmetic on structure-of-arrays, where it vectorises, (c) the sums, serially in

@@ -182,6 +182,10 @@ void Simulation::pair_forces_then(const Law& law, double slip_dt, bool observe, 
   if (static_cast<int>(scratch_.size()) != threads) scratch_.resize(static_cast<std::size_t>(threads));
   const Vec3* pos = s.position.data();
   PairList* lists[3] = {&lists_.grain_grain, &lists_.grain_bottom, &lists_.grain_top};
+  // Lists from the builder have their live marks; others (a checkpoint) get them here.
+  if constexpr (Law::frictional)
+    for (PairList* l : lists)
+      if (needs_live_marks(*l)) mark_live_springs(*l);
   auto work = [&](int t, std::size_t lo, std::size_t hi, auto observe_tag) {
     constexpr bool obs = decltype(observe_tag)::value;
     ThreadScratch& w = scratch_[static_cast<std::size_t>(t)];
