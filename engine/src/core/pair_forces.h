@@ -108,14 +108,27 @@ __attribute__((target_clones("avx2", "default"))) void compute_contacts(const La
   }
 }
 
+// The near pairs of one thread's range of a list: those closer than contact + margin
+// at the last full pass, in increasing order. Until the pairs may have closed that
+// margin (the caller's bound on how far the particles moved since), no other pair of
+// the range can touch, so pass 1 looks at these only.
+struct NearPairs {
+  double margin = 0;                // D; 0: no near list, every pass is full
+  bool full = true;                 // in: scan the whole range (and refill the near list)
+  std::vector<std::uint32_t> index;  // capacity scratch; the first `count` are the near pairs
+  std::size_t count = 0;
+};
+
 // Adds the forces of pairs [begin, end) of `list`. Threads call it on disjoint ranges
 // of pairs whose i they own (grains below `halo_begin`); a partner grain j >= halo_begin
 // belongs to another thread, and its reaction goes to `halo` instead, in pair order.
+// With `near` (margin > 0), pass 1 scans only its pairs unless near->full.
 template <Partner P, bool Observe, class Law>
 void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::size_t end,
                      const Vec3* __restrict position, const Kinematics& k, const PairGeometry& g, double slip_dt,
                      Vec3* __restrict force, Vec3* __restrict torque, Vec3& partner_force, Observation* obs,
-                     std::uint32_t halo_begin, std::vector<HaloForce>* halo, std::vector<std::uint32_t>& touching) {
+                     std::uint32_t halo_begin, std::vector<HaloForce>* halo, std::vector<std::uint32_t>& touching,
+                     NearPairs* near = nullptr) {
   constexpr bool frictional = Law::frictional;
   // Everything loop-invariant in locals: the stores to force[j] could otherwise alias
   // the law and the geometry, and the compiler would reload them every pair.
@@ -133,15 +146,13 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
   // skin but not touching, in no predictable pattern), and which live springs may die
   // with their overlap (the live marks stand in for reading every pair's spring). A NaN
   // distance counts as touching, so that it propagates.
+  // The touching pairs (in increasing order) are the same whichever pairs are scanned,
+  // so the near list changes no result.
   const std::size_t n = end - begin;
   if (touching.size() < n) touching.resize(n);
   std::uint32_t* __restrict touch = touching.data();
   std::size_t n_touch = 0, n_dead = 0;
-  for (std::size_t p = begin; p < end; ++p) {
-    const Pair pair = pairs[p];
-    Vec3 r = position[pair.i] - position[pair.j];
-    r.x += shifts.x[pair.image_x];
-    r.y += shifts.y[pair.image_y];
+  auto visit = [&](std::size_t p, const Vec3& r) {
     const bool touches = !(norm2(r) >= sigma2);
     touch[n_touch] = static_cast<std::uint32_t>(p);
     n_touch += touches;
@@ -151,6 +162,31 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
       n_dead += dying;
       live[p] = touches;  // pass 2 sets the springs of the touching pairs
     }
+  };
+  auto separation = [&](const Pair& pair) {
+    Vec3 r = position[pair.i] - position[pair.j];
+    r.x += shifts.x[pair.image_x];
+    r.y += shifts.y[pair.image_y];
+    return r;
+  };
+  if (near == nullptr || !(near->margin > 0)) {
+    for (std::size_t p = begin; p < end; ++p) visit(p, separation(pairs[p]));
+  } else if (near->full) {
+    // A NaN distance is near too, so that it stays in the scan.
+    const double near2 = (sigma + near->margin) * (sigma + near->margin);
+    if (near->index.size() < n) near->index.resize(n);
+    std::uint32_t* __restrict out = near->index.data();
+    std::size_t n_near = 0;
+    for (std::size_t p = begin; p < end; ++p) {
+      const Vec3 r = separation(pairs[p]);
+      visit(p, r);
+      out[n_near] = static_cast<std::uint32_t>(p);
+      n_near += !(norm2(r) >= near2);
+    }
+    near->count = n_near;
+  } else {
+    const std::uint32_t* __restrict in = near->index.data();
+    for (std::size_t q = 0; q < near->count; ++q) visit(in[q], separation(pairs[in[q]]));
   }
   // The history of a contact dies with the overlap: a non-zero spring of a pair that
   // no longer touches is zeroed (a zero one is left as it is, bit for bit).

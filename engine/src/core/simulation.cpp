@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <variant>
@@ -150,6 +151,7 @@ template <class Law>
 void Simulation::compute_forces(const Law& law, bool observe, std::vector<ContactRecord>* records) {
   // No slip: springs advance only during steps.
   StageProfile::Laps laps(profile_);
+  near_full_ = true;
   pair_forces_then(law, 0.0, observe, records, [](int, std::size_t, std::size_t) {});
   combine_thread_results(observe, records);
   laps.lap(Stage::pair_forces);
@@ -179,7 +181,21 @@ void Simulation::pair_forces_then(const Law& law, double slip_dt, bool observe, 
   // several the summation order, and so the round-off, depends on the thread count
   // (only).
   const int threads = settings_.threads;
-  if (static_cast<int>(scratch_.size()) != threads) scratch_.resize(static_cast<std::size_t>(threads));
+  if (static_cast<int>(scratch_.size()) != threads) {
+    scratch_.resize(static_cast<std::size_t>(threads));
+    near_full_ = true;
+  }
+  const double margin = near_margin_per_skin * settings_.skin;
+  for (ThreadScratch& w : scratch_)
+    for (NearPairs& near : w.near) {
+      near.margin = margin;
+      near.full = near_full_;
+    }
+  if (near_full_) {
+    near_valid_ = true;
+    near_travel_ = 0;
+    near_diameter_ = s.grain_diameter;
+  }
   const Vec3* pos = s.position.data();
   PairList* lists[3] = {&lists_.grain_grain, &lists_.grain_bottom, &lists_.grain_top};
   // Lists from the builder have their live marks; others (a checkpoint) get them here.
@@ -204,13 +220,13 @@ void Simulation::pair_forces_then(const Law& law, double slip_dt, bool observe, 
     const auto halo_begin = static_cast<std::uint32_t>(hi);
     add_pair_forces<Partner::grain, obs>(law, *lists[0], pair_bound_[0][ut], pair_bound_[0][ut + 1], pos, k, gg,
                                          slip_dt, force, torque, w.partner_force[0], &w.observation[0], halo_begin,
-                                         &w.halo, w.touching);
+                                         &w.halo, w.touching, &w.near[0]);
     add_pair_forces<Partner::fixed_plate, obs>(law, *lists[1], pair_bound_[1][ut], pair_bound_[1][ut + 1], pos, k,
                                                gb, slip_dt, force, torque, w.partner_force[1], &w.observation[1],
-                                               halo_begin, nullptr, w.touching);
+                                               halo_begin, nullptr, w.touching, &w.near[1]);
     add_pair_forces<Partner::moving_plate, obs>(law, *lists[2], pair_bound_[2][ut], pair_bound_[2][ut + 1], pos, k,
                                                 gt, slip_dt, force, torque, w.partner_force[2], &w.observation[2],
-                                                halo_begin, nullptr, w.touching);
+                                                halo_begin, nullptr, w.touching, &w.near[2]);
   };
   auto collect_halo = [&](std::size_t lo, std::size_t hi) {
     for (const ThreadScratch& w : scratch_)
@@ -328,26 +344,32 @@ void Simulation::drift_plate() {
 }
 
 template <class Law>
-double Simulation::kick_and_drift_grains(StageProfile::Laps& laps) {
+double Simulation::kick_and_drift_grains(StageProfile::Laps& laps, double& max_speed2) {
   System& s = system_;
   const double dt = settings_.dt, h = 0.5 * dt;
   // The drift also measures how far the grains moved since the last build: the
   // largest of exact per-thread maxima, independent of the thread count.
   const Vec3* at_build = builder_.position_at_build().data();
-  if (static_cast<int>(displacement_.size()) != settings_.threads)
+  if (static_cast<int>(displacement_.size()) != settings_.threads) {
     displacement_.assign(static_cast<std::size_t>(settings_.threads), 0.0);
+    speed2_.assign(static_cast<std::size_t>(settings_.threads), 0.0);
+  }
   for_each_thread([&](int t, std::size_t lo, std::size_t hi) {
     kick_grains<Law>(s, h, lo, hi);
     if (t == 0) laps.lap(Stage::kick);
-    double max2 = 0;
+    double max2 = 0, v2 = 0;
     for (std::size_t i = lo; i < hi; ++i) {
       s.position[i] += dt * s.velocity[i];
       max2 = std::max(max2, norm2(s.position[i] - at_build[i]));
+      v2 = std::max(v2, norm2(s.velocity[i]));
     }
     displacement_[static_cast<std::size_t>(t)] = max2;
+    speed2_[static_cast<std::size_t>(t)] = v2;
   });
   double max_displacement2 = 0;
   for (double d : displacement_) max_displacement2 = std::max(max_displacement2, d);
+  max_speed2 = 0;
+  for (double v2 : speed2_) max_speed2 = std::max(max_speed2, v2);
   return max_displacement2;
 }
 
@@ -357,7 +379,21 @@ void Simulation::update_neighbours(double max_displacement2) {
   if (builder_.needs_rebuild_for(s, max_displacement2)) {
     builder_.build(s, lists_);
     split_among_threads();
+    near_valid_ = false;  // new pair indices and thread ranges
   }
+}
+
+void Simulation::decide_near_pass(double max_speed2) {
+  // Each particle moved at most dt |v| this step (the top plate's spheres V dt), so
+  // near_travel_ bounds every displacement since the full pass; a pair closes by at
+  // most twice that. 10 % of the margin is kept against round-off in the bound.
+  const System& s = system_;
+  const double dt = settings_.dt;
+  const double plate_step = dt * std::hypot(s.top.motion.velocity[0], s.top.motion.velocity[1]);
+  near_travel_ += std::max(dt * std::sqrt(max_speed2), plate_step);
+  const double margin = near_margin_per_skin * settings_.skin;
+  const double growth = std::abs(s.grain_diameter - near_diameter_);
+  near_full_ = !near_valid_ || !(2 * near_travel_ + growth <= 0.9 * margin);
 }
 
 // Velocity Verlet. Each thread kicks and drifts the grains it owns, so that they stay
@@ -368,10 +404,12 @@ template <class Law>
 void Simulation::step_with(const Law& law, bool observe, std::vector<ContactRecord>* records) {
   StageProfile::Laps laps(profile_);
   kick_plate();
-  const double max_displacement2 = kick_and_drift_grains<Law>(laps);  // laps kick
+  double max_speed2 = 0;
+  const double max_displacement2 = kick_and_drift_grains<Law>(laps, max_speed2);  // laps kick
   drift_plate();
   laps.lap(Stage::drift);
   update_neighbours(max_displacement2);
+  decide_near_pass(max_speed2);
   laps.lap(Stage::neighbours);
   pair_forces_then(law, settings_.dt, observe, records, [&](int t, std::size_t lo, std::size_t hi) {
     if (t == 0) laps.lap(Stage::pair_forces);

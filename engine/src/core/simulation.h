@@ -84,6 +84,7 @@ class Simulation {
   // Direct access (memory order) for tests and the fault-injection hook of the run loop.
   System& mutable_system() {
     invalidate_views();
+    near_valid_ = false;
     return system_;
   }
   // Memory index of the grain with original id `id`.
@@ -93,6 +94,9 @@ class Simulation {
     invalidate_views();
     system_.grain_diameter = d;
   }
+  // Near-list margin as a fraction of the skin (pair_forces.h NearPairs): pass 1 scans
+  // only the pairs within contact + margin until the particles may have closed it.
+  static constexpr double near_margin_per_skin = 0.25;
   // For preparation: release (or hold) the top plate between steps.
   void set_top_plate_free(bool free) { settings_.top_plate_free = free; }
   const SimulationSettings& settings() const { return settings_; }
@@ -115,11 +119,16 @@ class Simulation {
   // The stages of a step (step_with), each one named call.
   // First half-kick of the grains, then their drift, on each thread's own grains in
   // one parallel region; returns the largest squared displacement since the build.
+  // Also sets max_speed2 to the largest |v|^2 of the drift.
   template <class Law>
-  double kick_and_drift_grains(StageProfile::Laps& laps);
+  double kick_and_drift_grains(StageProfile::Laps& laps, double& max_speed2);
   void kick_plate();  // half-kick of a free top plate
   void drift_plate();
   void update_neighbours(double max_displacement2);
+  // Whether this step's pass 1 scans every listed pair: when the near lists are not
+  // valid, or the particles may have moved half the margin since the last full pass
+  // (from a bound on their speeds) or the grains grew.
+  void decide_near_pass(double max_speed2);
   // Forces on the top plate beyond the grains': drag (preparation) and the applied
   // stress sigma(t) l_x l_y.
   void add_plate_forces(bool observe);
@@ -147,6 +156,7 @@ class Simulation {
   struct ThreadScratch {
     std::vector<HaloForce> halo;         // reactions on grains of later threads
     std::vector<std::uint32_t> touching;  // pair loop scratch: overlapping pairs
+    NearPairs near[3];                    // of the thread's range of each list
     Observation observation[3];
     std::vector<ContactRecord> records[3];
     Vec3 partner_force[3];
@@ -158,6 +168,12 @@ class Simulation {
   std::vector<std::size_t> grain_bound_;    // thread t owns grains [bound[t], bound[t + 1])
   std::vector<std::size_t> pair_bound_[3];  // and pairs [bound[t], bound[t + 1]) of each list
   std::vector<double> displacement_;        // per-thread largest squared drift since the build
+  std::vector<double> speed2_;              // per-thread largest |v|^2 of the drift
+  // Near lists: valid from a full pass until a build, a change made from outside, or
+  // the particles may have closed the margin (near_travel_ bounds their displacement
+  // since the full pass, near_diameter_ is the grain diameter then).
+  bool near_valid_ = false, near_full_ = true;
+  double near_travel_ = 0, near_diameter_ = 0;
   NeighbourBuilder builder_;
   NeighbourLists lists_;
   StepObservation observation_;
