@@ -96,7 +96,7 @@ class Simulation {
   }
   // Near-list margin as a fraction of the skin (pair_forces.h NearPairs): pass 1 scans
   // only the pairs within contact + margin until the particles may have closed it.
-  static constexpr double near_margin_per_skin = 0.25;
+  static constexpr double near_margin_per_skin = 0.1;
   // For preparation: release (or hold) the top plate between steps.
   void set_top_plate_free(bool free) { settings_.top_plate_free = free; }
   const SimulationSettings& settings() const { return settings_; }
