@@ -235,11 +235,15 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
     progress = checkpoint.progress;
     simulation.emplace(std::move(checkpoint.simulation), settings);
   } else {
-    const StateRecord initial = starting_state(scene, from, origin, threads);
-    origin["threads"] = threads;
-    simulation.emplace(System::from_record(initial), settings);
-    writer.write_parameters(effective_scene, scene.system.seed);
-    writer.write_plates(initial);
+    {
+      // The starting record is needed only until the plates are written: released
+      // before the first measurement, it does not add to the run's peak memory.
+      const StateRecord initial = starting_state(scene, from, origin, threads);
+      origin["threads"] = threads;
+      simulation.emplace(System::from_record(initial), settings);
+      writer.write_parameters(effective_scene, scene.system.seed);
+      writer.write_plates(initial);
+    }
     writer.append_series(series_row(*simulation));
     std::vector<ContactRecord> initial_contacts;
     simulation->measure(&initial_contacts);

@@ -210,10 +210,14 @@ void Simulation::pair_forces_then(const Law& law, double slip_dt, bool observe, 
     std::fill(force + lo, force + hi, Vec3{});
     if constexpr (Law::frictional) std::fill(torque + lo, torque + hi, Vec3{});
     w.halo.clear();
+    // One thread lists its contacts straight into `records` (no second copy at the
+    // peak of a snapshot); several each into their own, combined in thread order.
+    const bool direct = records && threads == 1;
+    if (direct) w.record_begin = records->size();
     for (int l = 0; l < 3; ++l) {
       w.observation[l] = Observation{};
       w.records[l].clear();
-      w.observation[l].records = records ? &w.records[l] : nullptr;
+      w.observation[l].records = records ? (direct ? records : &w.records[l]) : nullptr;
       w.partner_force[l] = Vec3{};
     }
     const auto ut = static_cast<std::size_t>(t);
@@ -221,12 +225,15 @@ void Simulation::pair_forces_then(const Law& law, double slip_dt, bool observe, 
     add_pair_forces<Partner::grain, obs>(law, *lists[0], pair_bound_[0][ut], pair_bound_[0][ut + 1], pos, k, gg,
                                          slip_dt, force, torque, w.partner_force[0], &w.observation[0], halo_begin,
                                          &w.halo, w.touching, &w.near[0]);
+    if (direct) w.record_end[0] = records->size();
     add_pair_forces<Partner::fixed_plate, obs>(law, *lists[1], pair_bound_[1][ut], pair_bound_[1][ut + 1], pos, k,
                                                gb, slip_dt, force, torque, w.partner_force[1], &w.observation[1],
                                                halo_begin, nullptr, w.touching, &w.near[1]);
+    if (direct) w.record_end[1] = records->size();
     add_pair_forces<Partner::moving_plate, obs>(law, *lists[2], pair_bound_[2][ut], pair_bound_[2][ut + 1], pos, k,
                                                 gt, slip_dt, force, torque, w.partner_force[2], &w.observation[2],
                                                 halo_begin, nullptr, w.touching, &w.near[2]);
+    if (direct) w.record_end[2] = records->size();
   };
   auto collect_halo = [&](std::size_t lo, std::size_t hi) {
     for (const ThreadScratch& w : scratch_)
@@ -283,15 +290,27 @@ void Simulation::combine_thread_results(bool observe, std::vector<ContactRecord>
       for (int a = 0; a < 9; ++a) combined[l]->virial[a] += w.observation[l].virial[a];
     }
   }
-  if (records)
+  if (records && threads == 1) {
+    std::size_t first = scratch_[0].record_begin;
+    for (int l = 0; l < 3; ++l) {
+      records_in_original_ids(*records, first, scratch_[0].record_end[l], s);
+      first = scratch_[0].record_end[l];
+    }
+  } else if (records) {
+    std::size_t total = records->size();
+    for (const ThreadScratch& w : scratch_)
+      for (const auto& r : w.records) total += r.size();
+    records->reserve(total);
     for (int l = 0; l < 3; ++l) {
       const std::size_t first = records->size();
       for (int t = 0; t < threads; ++t) {
-        const auto& r = scratch_[static_cast<std::size_t>(t)].records[l];
+        auto& r = scratch_[static_cast<std::size_t>(t)].records[l];
         records->insert(records->end(), r.begin(), r.end());
+        std::vector<ContactRecord>().swap(r);  // no second copy of the records kept between snapshots
       }
       records_in_original_ids(*records, first, records->size(), s);
     }
+  }
 
   if (observe) {
     observation_.contacts_grain_grain = obs_gg.contacts;

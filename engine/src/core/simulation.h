@@ -158,7 +158,8 @@ class Simulation {
     std::vector<std::uint32_t> touching;  // pair loop scratch: overlapping pairs
     NearPairs near[3];                    // of the thread's range of each list
     Observation observation[3];
-    std::vector<ContactRecord> records[3];
+    std::vector<ContactRecord> records[3];  // several threads: each one's contact records
+    std::size_t record_begin = 0, record_end[3] = {0, 0, 0};  // one thread: each list's in the output
     Vec3 partner_force[3];
   };
 
