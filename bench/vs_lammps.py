@@ -66,13 +66,14 @@ LMP_MODES = ("every1", "default")
 TUNE_STEPS = 5000
 LOAD_TIME = 3.0            # tau of shear that loads each scaling packing before it is timed
 
-# targets (issue 4)
-TARGET_RATIO, AIM_RATIO = 2.0, 3.0
-TARGET_THREADS = 1.8
+# targets (issue 15's "must" column; issue 4 asked for 2.0 and 1.8 threads, 20 % flat)
+TARGET_RATIO, AIM_RATIO = 2.5, 3.0
+TARGET_THREADS = 1.6
+TARGET_MEMORY = 500        # bytes per particle at N ~ 1e5
 JAMSIM_SKINS = (0.1, 0.15, 0.2, 0.3)  # the skins of the jamsim skin survey (LAMMPS': 0.1/0.2/0.3)
 THREAD_CHECK_STEPS = 100   # threads vs one thread compared after this many steps ...
 THREAD_TOLERANCE = 1e-12   # ... to within this (D): summation-order round-off only
-TARGET_FLAT = 0.20
+TARGET_FLAT = 0.30
 TARGET_FRICTIONLESS = 0.95   # "measurably cheaper": median paired cost ratio mu=0 / mu=0.8
 
 
@@ -646,7 +647,7 @@ def main():
     nmax = max(n for n, c in costs.values() if 1e3 <= n <= 1.2e5) if inrange else 0
     reach = nmax >= 1e5
     fig("scaling: spread of cost, N = %d .. %d (max/min - 1)" % (nmin, nmax), spread, "", "%.1f %%" % (100 * spread),
-        "<= 20 % over 1e3..1e5", status(spread <= TARGET_FLAT) + ("" if reach else " (largest N < 1e5)"))
+        "<= %g %% over 1e3..1e5" % (100 * TARGET_FLAT), status(spread <= TARGET_FLAT) + ("" if reach else " (largest N < 1e5)"))
     log("  %-70s %-28s %-14s %s" % (figs[-1]["quantity"], figs[-1]["text"], figs[-1]["target"], figs[-1]["status"]))
     fig("scaling: spread over all sizes incl. N < 1e3", max(allc) / min(allc) - 1, "", "%.1f %%" % (100 * (max(allc) / min(allc) - 1)))
     log("  %-70s %s" % (figs[-1]["quantity"], figs[-1]["text"]))
@@ -656,7 +657,7 @@ def main():
     if big.get("max_rss_kb"):
         mem = (big["max_rss_kb"] - base_kb) * 1024.0 / big["n"]
         fig("peak memory per particle (%dx%dx8, N = %d; RSS %d MB - tiny run %d MB)" % (Lmax, Lmax, big["n"], big["max_rss_kb"] // 1024, base_kb // 1024),
-            mem, "bytes", "%.0f bytes" % mem)
+            mem, "bytes", "%.0f bytes" % mem, "<= %d bytes" % TARGET_MEMORY, status(mem <= TARGET_MEMORY))
         log("  %-70s %s" % (figs[-1]["quantity"], figs[-1]["text"]))
         for L in sides:
             r = scale[L][0]
