@@ -96,7 +96,9 @@ class Simulation {
   }
   // Near-list margin as a fraction of the skin (pair_forces.h NearPairs): pass 1 scans
   // only the pairs within contact + margin until the particles may have closed it.
-  static constexpr double near_margin_per_skin = 0.1;
+  // Measured (callgrind, 100 steps, docs/architecture.md): 0.25, 0.1, 0.05 and 0.025
+  // give 115, 108, 104, 101 M instructions jammed and 58, 52, 48, 45 M flowing.
+  static constexpr double near_margin_per_skin = 0.025;
   // For preparation: release (or hold) the top plate between steps.
   void set_top_plate_free(bool free) { settings_.top_plate_free = free; }
   const SimulationSettings& settings() const { return settings_; }
