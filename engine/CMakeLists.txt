@@ -21,6 +21,7 @@ add_custom_target(jammap_build_info
 add_library(jammap_core STATIC
   src/core/contact_law.cpp
   src/core/plates.cpp
+  src/core/packing_plates.cpp
   src/core/neighbour_list.cpp
   src/core/system.cpp
   src/core/simulation.cpp

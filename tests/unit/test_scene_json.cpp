@@ -27,7 +27,9 @@ auto fields(const SystemSpec& s) { return std::tie(s.box, s.phi, s.seed); }
 auto fields(const ContactSpec& c) {
   return std::tie(c.k_n, c.kt_over_kn, c.gamma_n, c.gamma_t, c.mu, c.cap, c.rotation);
 }
-auto fields(const PlateSpec& p) { return std::tie(p.enabled, p.spacing, p.roughness, p.top_mass); }
+auto fields(const PlateSpec& p) {
+  return std::tie(p.enabled, p.construction, p.spacing, p.roughness, p.thickness, p.top_mass);
+}
 auto fields(const PrepareSpec& p) { return std::tie(p.phi_initial, p.t_grow, p.drag, p.ke_tol, p.t_relax_max); }
 // Protocol structs are plain aggregates of doubles: equal bytes are a bitwise round
 // trip, whatever the protocol (no per-protocol list to keep in step here).
@@ -123,7 +125,7 @@ Scene unusual_scene() {
       {{10.4, 11.2, 7.125}, {0, 0, 0}, {-0.1, 1e-17, 3}},
   };
   s.contact = {1.5e5, 0.3, 12.5, 3.25, 0.45, CoulombCap::elastic, SpringRotation::project_rescale};
-  s.plates = {false, 0.95, 0.35, 200};
+  s.plates = {false, PlateConstruction::packing, 0.95, 0.35, 2.25, 200};
   s.prepare = {0.15, 12, 2.5, 1e-10, 75};
   s.protocol = RotatingStress{0.01, 1e-4, 0.5, 1.25, 2.5, 100, 1.5};
   s.unused_protocol_numbers = {{"sigma_max", 0.02}, {"rate", 0.03}};  // echoed, not used
@@ -290,6 +292,23 @@ TEST(SceneJsonErrors, BadEnumString) {
                          "protocol.type: expected one of \"none\", \"constant\", \"ramp\", "
                          "\"cycle\", \"rotate\", got \"shear\""));
   EXPECT_TRUE(fails_with({{"contact", {{"rotation", 1}}}}, "contact.rotation: expected one of"));
+  EXPECT_TRUE(fails_with({{"plates", {{"construction", "lattice"}}}},
+                         "plates.construction: expected one of \"layer\", \"packing\", got \"lattice\""));
+}
+
+TEST(SceneJsonErrors, PlateThickness) {
+  EXPECT_TRUE(fails_with({{"plates", {{"construction", "packing"}, {"thickness", 0}}}},
+                         "plates.thickness: expected a number in (0, 3], got 0"));
+  EXPECT_TRUE(fails_with({{"plates", {{"construction", "packing"}, {"thickness", -1}}}},
+                         "plates.thickness: expected a number in (0, 3], got -1"));
+  EXPECT_TRUE(fails_with({{"plates", {{"construction", "packing"}, {"thickness", 3.5}}}},
+                         "plates.thickness: expected a number in (0, 3], got 3.5"));
+  EXPECT_TRUE(fails_with({{"plates", {{"thickness", "thick"}}}},
+                         "plates.thickness: expected a number in (0, 3], got \"thick\""));
+  const Scene s = scene_from_json({{"plates", {{"construction", "packing"}, {"thickness", 1.5}}}});
+  EXPECT_EQ(s.plates.construction, PlateConstruction::packing);
+  EXPECT_EQ(s.plates.thickness, 1.5);
+  EXPECT_EQ(scene_from_json(json::object()).plates.construction, PlateConstruction::layer);  // today's plate stays the default
 }
 
 // ---- Ranges -----------------------------------------------------------------------

@@ -5,6 +5,7 @@
 
 #include "contact_law.h"
 #include "contact_numbers.h"
+#include "packing_plates.h"
 #include "plates.h"
 #include "random.h"
 #include "observables.h"
@@ -67,12 +68,18 @@ StateRecord plates_and_box(const Scene& scene) {
   StateRecord r;
   r.box = scene.system.box;
   if (!scene.plates.enabled) return r;
-  Random bottom_rng(scene.system.seed, RandomStream::bottom_plate);
-  Random top_rng(scene.system.seed, RandomStream::top_plate);
-  const double lx = r.box[0], ly = r.box[1];
-  for (const Vec3& p : make_rough_plate(scene.plates, lx, ly, -0.5, bottom_rng)) r.bottom_plate.push_back(to_triple(p));
-  for (const Vec3& p : make_rough_plate(scene.plates, lx, ly, r.box[2] + 0.5, top_rng))
-    r.top_plate_reference.push_back(to_triple(p));
+  if (scene.plates.construction == PlateConstruction::packing) {
+    const PlatePair plates = cut_plates_from_packing(scene);
+    for (const Vec3& p : plates.bottom) r.bottom_plate.push_back(to_triple(p));
+    for (const Vec3& p : plates.top) r.top_plate_reference.push_back(to_triple(p));
+  } else {
+    Random bottom_rng(scene.system.seed, RandomStream::bottom_plate);
+    Random top_rng(scene.system.seed, RandomStream::top_plate);
+    const double lx = r.box[0], ly = r.box[1];
+    for (const Vec3& p : make_rough_plate(scene.plates, lx, ly, -0.5, bottom_rng)) r.bottom_plate.push_back(to_triple(p));
+    for (const Vec3& p : make_rough_plate(scene.plates, lx, ly, r.box[2] + 0.5, top_rng))
+      r.top_plate_reference.push_back(to_triple(p));
+  }
   r.top_mass = scene.plates.top_mass > 0 ? scene.plates.top_mass : static_cast<double>(r.top_plate_reference.size());
   return r;
 }
@@ -119,8 +126,10 @@ PreparedState prepare_packing(const Scene& scene, int threads, const Preparation
   StateRecord start = plates_and_box(scene);
   const std::size_t n = grain_count(scene.system);
   const double d0 = std::cbrt(prep.phi_initial / scene.system.phi);
-  // Small grains go between the plates' surfaces (plate sphere tops reach roughness/2 in).
-  const double reach = scene.plates.enabled ? 0.5 * scene.plates.roughness : 0.0;
+  // Small grains go between the plates' surfaces (a layer's sphere tops reach roughness/2
+  // in; a slab cut from a packing has none beyond its surface).
+  const bool layer = scene.plates.construction == PlateConstruction::layer;
+  const double reach = scene.plates.enabled && layer ? 0.5 * scene.plates.roughness : 0.0;
   const double z_lo = reach + 0.5 * d0, z_hi = scene.system.box[2] - reach - 0.5 * d0;
   if (z_hi <= z_lo) throw std::invalid_argument("system.box[2]: expected a gap wider than the plates' roughness");
   Random grain_rng(scene.system.seed, RandomStream::grains);
@@ -182,6 +191,11 @@ PreparedState prepare_packing(const Scene& scene, int threads, const Preparation
   summary.grains = n;
   summary.phi = volume_fraction(out.state);
   summary.phi_bulk = bulk_volume_fraction(out.state);
+  summary.gap_definition =
+      layer ? "l_z between the plates' surfaces: planes through the inner faces of plate spheres "
+                "centred at z = -D/2 and z = l_z + D/2 (+- roughness/2)"
+              : "l_z between the plates' surfaces: planes through the inner faces of the outermost spheres "
+                "of slabs cut from a packing, centres in [-D/2 - thickness, -D/2) and [l_z + D/2, l_z + D/2 + thickness)";
   summary.initial_diameter = d0;
   summary.grow_time = static_cast<double>(grow_steps) * dt;
   summary.relax_time = static_cast<double>(k) * dt;

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <string>
 
 #include "scene.h"
 #include "state_record.h"
@@ -19,6 +20,7 @@ struct PreparationSummary {
   bool prepared = false;
   std::size_t grains = 0;
   double phi = 0, phi_bulk = 0;
+  std::string gap_definition;  // where l_z is measured from, for the scene's plate construction
   double initial_diameter = 0;  // D at the start of the inflation
   double grow_time = 0, relax_time = 0;
   bool relaxed = false;  // kinetic energy per grain below prepare.ke_tol within t_relax_max

@@ -11,6 +11,15 @@ namespace jammap {
 
 enum class RandomStream : std::uint64_t { bottom_plate = 1, top_plate = 2, grains = 3 };
 
+// The seed of a scene derived from a scene (the packing that plates are cut from):
+// splitmix64 of the seed and a purpose tag, so its streams are not the scene's own.
+inline std::uint64_t derived_seed(std::uint64_t seed, std::uint64_t purpose) {
+  std::uint64_t z = seed + purpose * 0x9E3779B97F4A7C15ULL + 0x9E3779B97F4A7C15ULL;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
 class Random {
  public:
   Random(std::uint64_t seed, RandomStream stream)

@@ -56,13 +56,23 @@ struct ContactSpec {
   SpringRotation rotation = SpringRotation::project;
 };
 
+// How the plate spheres are placed (docs/scene.md, "plates"). Either way they move
+// as one rigid body and meet the grains through the same contact code.
+enum class PlateConstruction {
+  layer,    // one layer: random sequential addition in the plane, jittered by `roughness`
+  packing,  // a slab of `thickness` cut from a random dense packing the engine makes (paper)
+};
+
 struct PlateSpec {
   bool enabled = true;
-  // Plate spheres (diameter D) are placed by random sequential addition in the
+  PlateConstruction construction = PlateConstruction::layer;
+  // layer: plate spheres (diameter D) are placed by random sequential addition in the
   // plate plane with this minimum centre distance, in D. Smaller = denser plate.
   double spacing = 0.85;
-  // Centres are jittered normal to the plate uniformly in [-roughness/2, roughness/2].
+  // layer: centres are jittered normal to the plate uniformly in [-roughness/2, roughness/2].
   double roughness = 0.2;
+  // packing: thickness of the slab of sphere centres cut from the packing, in D.
+  double thickness = 1;
   // Mass of the top plate; <= 0 means the sum of its particles' masses (paper).
   double top_mass = 0;
 };

@@ -9,9 +9,7 @@ nlohmann::json preparation_summary_json(const PreparationSummary& s) {
       {"grains", s.grains},
       {"phi", s.phi},
       {"phi_bulk", s.phi_bulk},
-      {"gap_definition",
-       "l_z between the plates' surfaces: planes through the inner faces of plate spheres "
-       "centred at z = -D/2 and z = l_z + D/2 (+- roughness/2)"},
+      {"gap_definition", s.gap_definition},
       {"initial_diameter", s.initial_diameter},
       {"grow_time", s.grow_time},
       {"relax_time", s.relax_time},

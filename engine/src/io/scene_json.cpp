@@ -135,6 +135,11 @@ constexpr Range kPhi{.lo = 0, .hi = 0.74, .lo_open = true, .hi_open = true};
 constexpr Range kPhiInitial{.lo = 0, .hi = 0.3, .lo_open = true};
 constexpr Range kPlateSpacing{.lo = 0, .hi = 2, .lo_open = true};
 constexpr Range kUnitInterval{.lo = 0, .hi = 1};
+// A plate slab cut from a packing: only its spheres within about D + skin of the surface
+// ever meet a grain, so beyond 3 D a slab only adds mass and unused spheres (and the
+// packing it is cut from grows with it). Too thin a slab is refused when it is cut,
+// where its holes are known (packing_plates.h).
+constexpr Range kPlateThickness{.lo = 0, .hi = 3, .lo_open = true};
 // A skin above one diameter only makes neighbour lists longer.
 constexpr Range kSkin{.lo = 0, .hi = 1, .lo_open = true};
 // Rough plates need at least two diameters along every edge of the box.
@@ -279,6 +284,10 @@ constexpr bool names_every_protocol() {
   return true;
 }
 static_assert(names_every_protocol(), "kProtocolNames: one name per ProtocolSpec alternative, in its order");
+constexpr std::array<EnumName<PlateConstruction>, 2> kPlateConstructionNames{{
+    {"layer", PlateConstruction::layer},
+    {"packing", PlateConstruction::packing},
+}};
 constexpr std::array<EnumName<StopRule>, 2> kStopRuleNames{{
     {"displacement", StopRule::displacement},
     {"velocity", StopRule::velocity},
@@ -331,6 +340,7 @@ constexpr NumberField<ContactSpec> kContactNumbers[] = {
 constexpr NumberField<PlateSpec> kPlateNumbers[] = {
     {"spacing", &PlateSpec::spacing, kPlateSpacing},
     {"roughness", &PlateSpec::roughness, kUnitInterval},
+    {"thickness", &PlateSpec::thickness, kPlateThickness},
     {"top_mass", &PlateSpec::top_mass, kNonNegative},
 };
 constexpr NumberField<PrepareSpec> kPrepareNumbers[] = {
@@ -561,6 +571,9 @@ void read_plates(const json& j, Scene& s, Provenance& provenance) {
   ObjectReader reader(j, "plates", &provenance);
   if (const json* v = reader.find("enabled")) {
     s.plates.enabled = read_bool(*v, reader.path_of("enabled"));
+  }
+  if (const json* v = reader.find("construction")) {
+    s.plates.construction = read_choice(*v, reader.path_of("construction"), kPlateConstructionNames);
   }
   read_numbers<PlateSpec>(reader, s.plates, kPlateNumbers);
   reader.finish();
@@ -805,7 +818,7 @@ json contact_json(const ContactSpec& c) {
 }
 
 json plates_json(const PlateSpec& p) {
-  json out = {{"enabled", p.enabled}};
+  json out = {{"enabled", p.enabled}, {"construction", name_of(p.construction, kPlateConstructionNames)}};
   write_numbers<PlateSpec>(out, p, kPlateNumbers);
   return out;
 }
