@@ -81,7 +81,7 @@ TEST(PackingPlates, NotAFunctionOfTheContactParametersOrPreset) {
 
 TEST(PackingPlates, SlabOfTheStatedThicknessAtADisorderedPackingsDensity) {
   for (double t : {1.0, 2.0}) {
-    const Scene scene = packing_plate_scene(7, t, {8, 8, 5});
+    const Scene scene = packing_plate_scene(7, t, {10, 10, 5});
     const PlatePair p = cut_plates_from_packing(scene);
     const double lx = scene.system.box[0], ly = scene.system.box[1], lz = scene.system.box[2];
     double lo = INFINITY, hi = -INFINITY;
@@ -94,14 +94,20 @@ TEST(PackingPlates, SlabOfTheStatedThicknessAtADisorderedPackingsDensity) {
       EXPECT_GE(c.z, lz + 0.5);
       EXPECT_LT(c.z, lz + 0.5 + t);
     }
-    // phi of the slab from its centres: a random dense packing's (frictionless random
-    // close packing 0.64; random loose 0.55), far from FCC's 0.74. The recipe packs at
-    // 0.63 between walls, whose layering leaves the bulk a little denser.
+    // phi of the slab from its centres: a random dense packing's (random loose 0.55,
+    // frictionless random close packing 0.64), far from FCC's 0.74. The recipe packs at
+    // 0.62 between rough walls, which leaves the bulk at 0.63-0.64; a slab 1 D thick of
+    // 10 x 10 D holds ~120 centres, whose count scatters by ~0.02 in phi with where the
+    // window falls on the packing's structure (measured 0.57-0.65 over 8 slabs of 8 x 8).
+    double sum = 0;
     for (const auto* slab : {&p.bottom, &p.top}) {
       const double phi = static_cast<double>(slab->size()) * (M_PI / 6) / (lx * ly * t);
-      EXPECT_GT(phi, 0.58) << "t = " << t;
+      EXPECT_GT(phi, 0.55) << "t = " << t;
       EXPECT_LT(phi, 0.67) << "t = " << t;
+      sum += phi;
     }
+    EXPECT_GT(sum / 2, 0.59) << "t = " << t;
+    EXPECT_LT(sum / 2, 0.655) << "t = " << t;
   }
 }
 
@@ -146,13 +152,14 @@ TEST(PackingPlates, SeamlessAcrossThePeriodicBoundary) {
         (wraps ? closest_across : closest_inside) = std::min(wraps ? closest_across : closest_inside, d);
       }
     // Neighbours across the boundary exist (the slab continues into its image) and
-    // overlap no more than those inside: the relaxed frictionless packing's overlaps
-    // are below 1e-3 D.
+    // overlap no more than those inside: the relaxed frictionless packing (below its
+    // jamming point) has overlaps below 1e-3 D (measured 1e-4 at most).
     EXPECT_GT(across, 20u);
     EXPECT_GT(closest_across, 1 - 1e-3);
     EXPECT_GT(closest_inside, 1 - 1e-3);
-    // No gap either: no vertical channel anywhere, the boundary included.
-    EXPECT_LT(widest_vertical_channel(*slab, lx, ly), 0.9);
+    // No gap either: no vertical channel a grain fits through, the boundary included
+    // (1 D slabs: 0.82-0.96 D measured over 14 slabs).
+    EXPECT_LT(widest_vertical_channel(*slab, lx, ly), 0.98);
   }
 }
 

@@ -72,7 +72,7 @@ PlatePair cut_plates_from_packing(const Scene& scene) {
   }
   // A channel as wide as D lets a grain through; the grid step bounds how much wider
   // the true channel can be than the sampled one.
-  const double step = 0.05, limit = 1 - step / std::sqrt(2.0);
+  const double step = 0.02, limit = 1 - step / std::sqrt(2.0);
   for (const auto* slab : {&plates.bottom, &plates.top}) {
     const double channel = widest_vertical_channel(*slab, scene.system.box[0], scene.system.box[1], step);
     if (channel >= limit)

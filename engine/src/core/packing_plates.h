@@ -16,7 +16,9 @@ namespace jammap {
 // The recipe of the packing the plates are cut from. It depends on the scene only
 // through the seed, l_x, l_y and plates.thickness, so every fidelity preset of a scene
 // gets the same plates.
-inline constexpr double kPlatePackingPhi = 0.63;  // just below frictionless random close packing
+// 0.63 was measured over-compressed (plate spheres overlapping by up to 7e-3 D, slab phi
+// up to 0.67); at 0.62 between rough walls the bulk is 0.63-0.64 with no overlap.
+inline constexpr double kPlatePackingPhi = 0.62;
 inline constexpr double kPlatePackingMargin = 2;  // D between a slab and the packing's own walls (layering)
 inline constexpr double kPlatePackingSeparation = 1;  // D between the two slabs
 inline constexpr std::uint64_t kPlatePackingSeedPurpose = 0x706c61746573;  // "plates"
@@ -41,6 +43,6 @@ PlatePair cut_plates_from_packing(const Scene& scene);
 // The largest distance, in the plane, from a point of the periodic l_x x l_y plane to
 // the nearest plate centre (sampled on a grid of step `step`). At >= D a grain centred
 // there passes the plate without touching it.
-double widest_vertical_channel(const std::vector<Vec3>& plate, double lx, double ly, double step = 0.05);
+double widest_vertical_channel(const std::vector<Vec3>& plate, double lx, double ly, double step = 0.02);
 
 }  // namespace jammap
