@@ -11,9 +11,11 @@ map:
   budget: {cpu_seconds: 300}
   batch: 6
   phi_step: 0.0005
-  coarse: {phi: [0.56, 0.57, 0.58, 0.6, 0.62, 0.64], seeds: 2}
+  # the scene's phi of plates cut from a packing reads ~0.03 above the bulk phi (grains
+  # sink into the plates' hollows: results/plates/README.md), so the lines sit higher
+  coarse: {phi: [0.56, 0.57, 0.58, 0.6, 0.62, 0.64, 0.66, 0.68], seeds: 2}
   targets:
-    - {sigma: 0.5, mu: 0.8, phi: [0.55, 0.65]}
+    - {sigma: 0.5, mu: 0.8, phi: [0.55, 0.7]}
 scene: {plates: {construction: packing, thickness: 1}}
 classify: {}
 repro:

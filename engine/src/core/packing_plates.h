@@ -17,7 +17,7 @@ namespace jammap {
 // through the seed, l_x, l_y and plates.thickness, so every fidelity preset of a scene
 // gets the same plates.
 // 0.63 was measured over-compressed (plate spheres overlapping by up to 7e-3 D, slab phi
-// up to 0.67); at 0.62 between rough walls the bulk is 0.63-0.64 with no overlap.
+// up to 0.67); at 0.62 between rough walls the bulk is 0.63-0.64, overlaps <= 3e-3 D.
 inline constexpr double kPlatePackingPhi = 0.62;
 inline constexpr double kPlatePackingMargin = 2;  // D between a slab and the packing's own walls (layering)
 inline constexpr double kPlatePackingSeparation = 1;  // D between the two slabs
