@@ -4,11 +4,12 @@ for each mapping in results/plates/<construction>/ (config/plates-<construction>
 the lines at sigma = 0.5, mu = 0.8, the plate's flow velocity at phi = 0.56-0.58, and
 the jamsim CPU it cost; with --packings, also the phi scales of every packing (item 2).
 
-    /usr/bin/python3 workflow/scripts/plates_table.py [--root results/plates] [--packings]
+    /usr/bin/python3 workflow/scripts/plates_table.py [--root results/plates] [--collect]
 
-Reads only the mappings' committed tables (tables/map_lines.csv, tables/runs.csv) and,
-with --packings, their packing files under work/ (h5py); writes plates.csv and plates.md
-(and phi_scales.csv, phi_scales.md) under --root, each under a temporary name first."""
+With --collect it first writes each mapping's per-run summary.csv from its run and packing
+files under work/ (h5py; work/ is not committed). Then, from the committed files alone
+(tables/map_lines.csv, tables/runs.csv, summary.csv), it writes plates.{csv,md} and
+phi_scales.{csv,md} under --root, each under a temporary name first."""
 import argparse
 import csv
 import glob
@@ -23,6 +24,7 @@ CONSTRUCTIONS = [  # (directory, label)
     ("packing", "cut from a packing, thickness 1 D"),
 ]
 FLOW_PHI = (0.56, 0.57, 0.58)
+BULK_PHI = (0.56, 0.57, 0.58, 0.59, 0.60)
 
 
 def read_csv(path):
@@ -142,16 +144,22 @@ def write_lines(root, rows, commit):
                 k = "v_%.2f" % p
                 cells.append("%.2f" % (r[k] / base[k]) if base[k] else "")
             md.append("| " + " | ".join(cells) + " |")
-    md += ["", "Versions: " + "; ".join(sorted({r["versions"] for r in rows}))]
+    md += [""] + sorted({r["versions"].replace("versions: ", "Versions: ", 1) for r in rows})
     atomic_write(os.path.join(root, "plates.md"), "\n".join(md) + "\n")
 
 
-# ---- item 2: the phi scales of the same packings ---------------------------------------
+# ---- per-run summaries from the run files (needs work/), committed as summary.csv ----
 
-def phi_scales(path):
-    """phi of one packing file on four scales: the scene's (l_z between the plate
-    surfaces), the paper's container as the plates' centre planes and as their outermost
-    faces, and the bulk phi of the grains' centres 2 D away from both surfaces."""
+SUMMARY_FIELDS = ["phi", "seed", "regime", "velocity", "steady_velocity", "t_jam", "observed_until",
+                  "phi_scene", "phi_bulk", "phi_outer_centres", "phi_mean_centres", "bottom_spheres", "top_spheres",
+                  "grain_z_min", "grain_z_max", "plate_z_min", "plate_z_max", "cost_run_s", "cost_packing_s"]
+
+
+def packing_scales(path):
+    """phi of one packing on four scales: the scene's (l_z between the plate surfaces),
+    the container between the planes through the plates' outermost sphere centres (max z
+    of the bottom plate, min z of the top), the container between the planes of their
+    mean centre heights, and the bulk phi of grain centres >= 2 D from both surfaces."""
     import h5py
     import numpy as np
     with h5py.File(path, "r") as f:
@@ -161,73 +169,170 @@ def phi_scales(path):
         bottom = np.array(f["/particles/bottom_plate/position"][()])
         top = np.array(f["/particles/top_plate/position"][()])
     lx, ly, lz = box
-    n = len(pos)
-    v = n * math.pi / 6
-    # container heights: between the plates' surfaces (the scene's), between the mean
-    # planes of the plate spheres' centres (each surface moved out by 1/2 + the mean
-    # depth of the spheres), between the planes through the outermost centres.
-    mean_centre_gap = float(top[:, 2].mean() - bottom[:, 2].mean())
-    outer_centre_gap = float(top[:, 2].min() - bottom[:, 2].max())
+    v = len(pos) * math.pi / 6
     z = pos[:, 2]
-    inside = (z >= 2) & (z < lz - 2)
-    bulk = inside.sum() * math.pi / 6 / (lx * ly * (lz - 4))
-    return {"phi_scene": v / (lx * ly * lz), "phi_centre_planes": v / (lx * ly * mean_centre_gap),
-            "phi_outer_centres": v / (lx * ly * outer_centre_gap), "phi_bulk": bulk, "grains": n,
-            "plate_spheres": len(bottom) + len(top)}
+    bulk = ((z >= 2) & (z < lz - 2)).sum() * math.pi / 6 / (lx * ly * (lz - 4))
+    return {"phi_scene": v / (lx * ly * lz), "phi_bulk": bulk,
+            "phi_outer_centres": v / (lx * ly * float(top[:, 2].min() - bottom[:, 2].max())),
+            "phi_mean_centres": v / (lx * ly * float(top[:, 2].mean() - bottom[:, 2].mean())),
+            "bottom_spheres": len(bottom), "top_spheres": len(top),
+            "plate_z_min": float(bottom[:, 2].min()), "plate_z_max": float(top[:, 2].max())}
 
 
-def write_phi_scales(root, commit):
-    rows = []
-    for key, label in CONSTRUCTIONS:
-        for path in sorted(glob.glob(os.path.join(root, key, "work", "packings", "*", "phi~*", "seed~*.h5"))):
-            phi = float(path.split("phi~")[1].split("/")[0])
-            seed = int(path.split("seed~")[1].split(".h5")[0])
-            s = phi_scales(path)
-            s.update({"construction": key, "phi": phi, "seed": seed})
-            rows.append(s)
-    if not rows:
-        print("plates_table: no packing files under %s/*/work: run the mappings first" % root, file=sys.stderr)
-        return
-    fields = ["construction", "phi", "seed", "grains", "plate_spheres", "phi_scene", "phi_centre_planes",
-              "phi_outer_centres", "phi_bulk"]
-    out = ["# phi of each packing on four scales (results/plates/README.md, issue 20 item 2)",
-           "# made by workflow/scripts/plates_table.py --packings at commit %s" % commit, ",".join(fields)]
-    out += [",".join(str(r[f]) for f in fields) for r in rows]
-    atomic_write(os.path.join(root, "phi_scales.csv"), "\n".join(out) + "\n")
-    # The conversion scene -> bulk: a straight line through every packing of a
-    # construction, with the residual scatter as its uncertainty.
-    md = ["# φ scales of the same packings", "",
-          "Per construction: bulk φ (grain centres ≥ 2 D from both surfaces) against the scene's φ,",
-          "fitted as φ_bulk = φ + c (c = mean difference, ± its standard deviation over packings), and",
-          "the paper-style container φ with the container between the plates' mean centre planes.",
-          "Made by `workflow/scripts/plates_table.py --packings` at commit %s." % commit, "",
-          "| construction | packings | φ_bulk − φ (mean ± sd) | φ_centre-planes − φ (mean ± sd) | φ_outer-centres − φ (mean ± sd) |",
-          "|---|---|---|---|---|"]
-    for key, label in CONSTRUCTIONS:
-        sel = [r for r in rows if r["construction"] == key]
-        if not sel:
+def grain_z_range(path):
+    import h5py
+    import numpy as np
+    with h5py.File(path, "r") as f:
+        z = np.array(f["/particles/grains/position/value"][()])[-1][:, 2]
+    return float(z.min()), float(z.max())
+
+
+def collect(root, commit):
+    for key, _ in CONSTRUCTIONS:
+        tables = os.path.join(root, key, "tables")
+        if not os.path.exists(os.path.join(tables, "runs.csv")):
             continue
-        cells = [label, str(len(sel))]
-        for name in ("phi_bulk", "phi_centre_planes", "phi_outer_centres"):
-            d = [r[name] - r["phi_scene"] for r in sel]
-            m = sum(d) / len(d)
-            sd = math.sqrt(sum((x - m) ** 2 for x in d) / max(1, len(d) - 1))
+        rows = []
+        for r in read_csv(os.path.join(tables, "runs.csv")):
+            run = os.path.normpath(os.path.join(tables, r["run_file"]))
+            packing = run.replace("/runs/", "/packings/").replace("/sigma~%s/mu~%s" % (r["sigma"], r["mu"]), "")
+            row = {"phi": r["phi"], "seed": r["seed"], "regime": r["regime"],
+                   "velocity": float(r["final_displacement"]) / float(r["observed_until"]),
+                   "steady_velocity": r["steady_velocity"], "t_jam": r["t_jam"], "observed_until": r["observed_until"],
+                   "cost_run_s": r["cost_run_s"], "cost_packing_s": r["cost_packing_s"]}
+            row.update(packing_scales(packing))
+            row["grain_z_min"], row["grain_z_max"] = grain_z_range(run)
+            rows.append(row)
+        rows.sort(key=lambda r: (float(r["phi"]), int(r["seed"])))
+        out = ["# one row per run of the %s mapping (sigma = 0.5, mu = 0.8): its regime, the plate's mean velocity" % key,
+               "# (final displacement / duration, D/tau), the packing's phi on four scales (plates_table.py,",
+               "# packing_scales), the grains' final z range (none leaked through a plate), the jamsim CPU seconds",
+               "# made by workflow/scripts/plates_table.py --collect at commit %s from tables/runs.csv and work/" % commit,
+               ",".join(SUMMARY_FIELDS)]
+        out += [",".join(str(r[f]) for f in SUMMARY_FIELDS) for r in rows]
+        atomic_write(os.path.join(root, key, "summary.csv"), "\n".join(out) + "\n")
+
+
+# ---- the phi scales and the bulk-phi comparison (item 2), from the summaries ---------
+
+def fit_line(xs, ys):
+    """Least squares y = a + b x, with the residual standard deviation."""
+    n = len(xs)
+    mx, my = sum(xs) / n, sum(ys) / n
+    sxx = sum((x - mx) ** 2 for x in xs)
+    b = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sxx if sxx > 0 else 0.0
+    a = my - b * mx
+    res = [y - a - b * x for x, y in zip(xs, ys)]
+    sd = math.sqrt(sum(e * e for e in res) / max(1, n - 2))
+    return a, b, sd
+
+
+def summaries(root):
+    out = {}
+    for key, _ in CONSTRUCTIONS:
+        path = os.path.join(root, key, "summary.csv")
+        if os.path.exists(path):
+            rows = read_csv(path)
+            # one row per packing for the scales (runs share packings only across sigma, mu)
+            out[key] = rows
+    return out
+
+
+def write_phi_scales(root, commit, lines_rows):
+    data = summaries(root)
+    if not data:
+        print("plates_table: no summary.csv yet: run --collect first", file=sys.stderr)
+        return
+    md = ["# φ scales of the same packings, and the lines on the bulk scale", "",
+          "Per construction, over its mapping's packings (draft, 8×8×8 D): each scale minus the scene's φ",
+          "(mean ± sd over packings), the fitted conversion φ_bulk = a + b φ with its residual sd, and the",
+          "lines of plates.md converted to the bulk scale (± the line's se and the conversion's sd in",
+          "quadrature). Scales: scene = N(π/6)/(l_x l_y l_z), l_z between the plate surfaces (docs/scene.md);",
+          "outer centres = container between the planes through the plates' outermost sphere centres; mean",
+          "centres = between the planes of their mean centre heights; bulk = grain centres ≥ 2 D from both",
+          "surfaces (z in [2, 6]). Made by `workflow/scripts/plates_table.py` at commit %s." % commit, "",
+          "| construction | packings | outer centres − φ | mean centres − φ | bulk − φ | φ_bulk = a + b φ (sd) |",
+          "|---|---|---|---|---|---|"]
+    conv = {}
+    csv_out = ["# the phi conversion per construction: phi_bulk = a + b phi_scene (residual sd), from summary.csv",
+               "# made by workflow/scripts/plates_table.py at commit %s" % commit,
+               "construction,packings,a,b,sd,outer_minus_scene,mean_centres_minus_scene,bulk_minus_scene"]
+    for key, label in CONSTRUCTIONS:
+        if key not in data:
+            continue
+        packs = {}
+        for r in data[key]:
+            packs[(r["phi"], r["seed"])] = r
+        rows = list(packs.values())
+        cells = [label, str(len(rows))]
+        diffs = []
+        for name in ("phi_outer_centres", "phi_mean_centres", "phi_bulk"):
+            d = [float(r[name]) - float(r["phi_scene"]) for r in rows]
+            m, sd = sum(d) / len(d), math.sqrt(sum((x - sum(d) / len(d)) ** 2 for x in d) / max(1, len(d) - 1))
             cells.append("%+.4f ± %.4f" % (m, sd))
+            diffs.append(m)
+        a, b, sd = fit_line([float(r["phi_scene"]) for r in rows], [float(r["phi_bulk"]) for r in rows])
+        conv[key] = (a, b, sd)
+        cells.append("%.4f + %.3f φ (%.4f)" % (a, b, sd))
         md.append("| " + " | ".join(cells) + " |")
+        csv_out.append(",".join([key, str(len(rows)), repr(a), repr(b), repr(sd)] + [repr(x) for x in diffs]))
+    atomic_write(os.path.join(root, "phi_scales.csv"), "\n".join(csv_out) + "\n")
+    for scale, title in (("phi_bulk", "bulk"), ("phi_outer_centres", "outer-centres")):
+        convs = {}
+        for key, _ in CONSTRUCTIONS:
+            if key in data:
+                packs = list({(r["phi"], r["seed"]): r for r in data[key]}.values())
+                convs[key] = fit_line([float(r["phi_scene"]) for r in packs], [float(r[scale]) for r in packs])
+        md += ["", "Lines on the %s scale (σ = 0.5, μ = 0.8; conversion φ_%s = a + b φ fitted over the packings):" %
+               (title, title), "", "| construction | a + b φ (sd) | φ_j1 | φ_j2 | φ_j3 |", "|---|---|---|---|---|"]
+        for r in lines_rows:
+            if r["construction"] not in convs:
+                continue
+            a, b, sd = convs[r["construction"]]
+            cells = [r["label"], "%.4f + %.3f φ (%.4f)" % (a, b, sd)]
+            for name in ("phi_j1", "phi_j2", "phi_j3"):
+                cells.append("%.4f ± %.4f" % (a + b * r[name], math.hypot(b * r[name + "_se"], sd)))
+            md.append("| " + " | ".join(cells) + " |")
+        # the flow velocity at equal phi on this scale: ln v = c + d phi fitted to the Flow runs
+        md += ["", "Plate velocity at equal φ on the %s scale: ln v = c + d φ_%s fitted to each construction's" % (title, title),
+               "Flow runs (mean velocity over the run), evaluated only inside the fitted runs' range (± 0.005):", "",
+               "| construction | Flow runs | φ range | " + " | ".join("v(%.2f)" % p for p in BULK_PHI) + " |",
+               "|---|---|---|" + "---|" * len(BULK_PHI)]
+        for key, label in CONSTRUCTIONS:
+            if key not in data:
+                continue
+            flow = [r for r in data[key] if r["regime"] == "Flow" and float(r["velocity"]) > 0]
+            if len(flow) < 3:
+                continue
+            xs = [float(r[scale]) for r in flow]
+            c, d, sd = fit_line(xs, [math.log(float(r["velocity"])) for r in flow])
+            cells = [label, str(len(flow)), "%.3f–%.3f" % (min(xs), max(xs))]
+            for p in BULK_PHI:
+                cells.append("%.3f" % math.exp(c + d * p) if min(xs) - 0.005 <= p <= max(xs) + 0.005 else "—")
+            md.append("| " + " | ".join(cells) + " |")
+    leaks = [(key, r["phi"], r["seed"]) for key in data for r in data[key]
+             if float(r["grain_z_min"]) < float(r["plate_z_min"]) or float(r["grain_z_max"]) > float(r["plate_z_max"])]
+    md += ["", "Deepest grain centre at the end of a run, below z = 0 / above z = l_z: " +
+           "; ".join("%s %.3f / %.3f D" % (key, -min(float(r["grain_z_min"]) for r in data[key]),
+                                           max(float(r["grain_z_max"]) for r in data[key]) - 8) for key in data) +
+           ". Grains beyond a plate's far side (leaked through it): %s." %
+           (", ".join("%s φ=%s seed %s" % l for l in leaks) if leaks else "none, in every run")]
     atomic_write(os.path.join(root, "phi_scales.md"), "\n".join(md) + "\n")
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--root", default="results/plates")
-    ap.add_argument("--packings", action="store_true", help="also the phi scales of the packings (needs work/)")
+    ap.add_argument("--collect", action="store_true",
+                    help="first write each mapping's summary.csv from its run and packing files (needs work/)")
     a = ap.parse_args()
     commit = subprocess.run(["git", "rev-parse", "--short=12", "HEAD"], capture_output=True, text=True).stdout.strip()
+    if a.collect:
+        collect(a.root, commit)
     rows = lines_table(a.root)
     if rows:
         write_lines(a.root, rows, commit)
-    if a.packings:
-        write_phi_scales(a.root, commit)
+    write_phi_scales(a.root, commit, rows)
     return 0
 
 
