@@ -64,6 +64,7 @@ target_compile_definitions(jammap_io PUBLIC ${HDF5_DEFINITIONS})
 add_library(jammap_cli STATIC
   src/cli/commands.cpp
   src/cli/batch.cpp
+  src/cli/interrupt.cpp
 )
 target_include_directories(jammap_cli PUBLIC src/cli)
 target_link_libraries(jammap_cli PUBLIC jammap_io)

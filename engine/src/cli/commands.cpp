@@ -14,6 +14,7 @@
 #include "checkpoint.h"
 #include "contact_law.h"
 #include "contact_numbers.h"
+#include "interrupt.h"
 #include "observables.h"
 #include "prepare.h"
 #include "progress.h"
@@ -32,6 +33,12 @@ using WallClock = std::chrono::steady_clock;
 
 double seconds_since(WallClock::time_point start) {
   return std::chrono::duration<double>(WallClock::now() - start).count();
+}
+
+std::string format_number(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4g", x);
+  return text;
 }
 
 std::int64_t steps_for(double interval, double dt) { return std::max<std::int64_t>(1, std::llround(interval / dt)); }
@@ -63,11 +70,19 @@ void check_finite(const System& s, std::int64_t step) {
 }
 
 // Runs `prepare(progress)` with the preparation's progress line on stderr (when it
-// is a terminal).
+// is a terminal). A signal ends the preparation between two steps: nothing of it is
+// kept (it is not checkpointed; a rerun prepares again, identically).
 template <class Prepare>
 PreparedState with_progress_line(const Scene& scene, Prepare&& prepare) {
   ProgressLine line("prepare", scene.prepare.t_grow + scene.prepare.t_relax_max);
-  return prepare([&](double t, std::int64_t steps) { line.update(t, steps); });
+  PreparedState prepared = prepare([&](double t, std::int64_t steps) {
+    line.update(t, steps);
+    if (const int signal = pending_signal())
+      throw Interrupted(signal, "interrupted by " + signal_name(signal) + " during the preparation at t = " +
+                                    format_number(t) + " tau; nothing written (a rerun prepares again)");
+  });
+  line.finish(prepared.summary.grow_time + prepared.summary.relax_time);
+  return prepared;
 }
 
 double scene_time_step(const Scene& scene) {
@@ -129,6 +144,7 @@ StateRecord starting_state(const Scene& scene, const std::string& from, nlohmann
 
 void prepare_command(const Scene& scene, const std::string& output, int threads) {
   const auto start = WallClock::now();
+  install_interrupt_handlers();
   RunFileWriter writer(output, "packing");
   PreparedState prepared = with_progress_line(
       scene, [&](const PreparationProgress& progress) { return prepare_packing(scene, threads, progress); });
@@ -138,6 +154,14 @@ void prepare_command(const Scene& scene, const std::string& output, int threads)
   writer.write_summary(preparation_summary_json(prepared.summary));
   writer.write_timing({{"wall_seconds", seconds_since(start)}});
   writer.commit();
+  const PreparationSummary& p = prepared.summary;
+  std::printf("jamsim prepare: wrote %s: %zu grains, phi = %s, t = %s tau (grow %s + relax %s), %s s wall; %s\n",
+              output.c_str(), p.grains, format_number(p.phi).c_str(), format_number(p.grow_time + p.relax_time).c_str(),
+              format_number(p.grow_time).c_str(), format_number(p.relax_time).c_str(),
+              format_number(seconds_since(start)).c_str(),
+              p.relaxed ? "relaxed (kinetic energy below prepare.ke_tol)"
+                        : "stopped at prepare.t_relax_max before relaxing (kinetic energy above prepare.ke_tol)");
+  std::fflush(stdout);
 }
 
 namespace {
@@ -197,12 +221,13 @@ void replay(const std::vector<std::uint8_t>& image, const StateRecord& plates, c
 
 void run_command(const Scene& scene, const std::string& from, const std::string& output, bool resume, int threads) {
   const auto start = WallClock::now();
+  install_interrupt_handlers();
   const std::string checkpoint_path = checkpoint_path_for(output);
   remove_stale_temporaries(output);
   remove_stale_temporaries(checkpoint_path);
   const bool have_checkpoint = resume && std::filesystem::exists(checkpoint_path);
   if (resume && !have_checkpoint && std::filesystem::exists(output)) {
-    std::fprintf(stderr, "jamsim: %s is complete; nothing to resume\n", output.c_str());
+    std::printf("jamsim run: %s is complete; nothing to resume\n", output.c_str());
     return;
   }
 
@@ -307,7 +332,22 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
       StageProfile::Scope timer(sim.profile(), Stage::write);
       write_checkpoint(checkpoint_path, {sim.state(), progress, effective_scene, origin, writer.flushed_image()});
     }
+    // A signal ends the run between two whole steps, where a checkpoint is consistent
+    // (the same place as the periodic ones): --resume continues from it bit for bit.
+    if (const int signal = pending_signal(); signal != 0 && !last) {
+      progress_line.finish(sim.time());
+      std::string what = "interrupted by " + signal_name(signal) + " at t = " + format_number(sim.time()) +
+                         " tau (step " + std::to_string(k) + " of " + std::to_string(n_steps) + "); ";
+      if (checkpoint_every > 0) {
+        write_checkpoint(checkpoint_path, {sim.state(), progress, effective_scene, origin, writer.flushed_image()});
+        what += "checkpoint " + checkpoint_path + " written: rerun with --resume to continue";
+      } else {
+        what += "no checkpoint (output.checkpoint_interval is 0): " + output + " not written, a rerun starts afresh";
+      }
+      throw Interrupted(signal, what);
+    }
   }
+  progress_line.finish(sim.time());
   nlohmann::json summary = origin;
   summary.erase("resumed_at_step");  // the physics summary is the same whether or not the run was resumed
   summary["grains"] = sim.stored_system().n_grains;
@@ -322,6 +362,14 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
   writer.write_timing(timing);
   writer.commit();
   std::filesystem::remove(checkpoint_path);  // the complete output supersedes it
+  std::string resumed;
+  if (origin.contains("resumed_at_step"))
+    resumed = " (resumed at step " + std::to_string(origin["resumed_at_step"].get<std::int64_t>()) + ")";
+  std::printf("jamsim run: wrote %s: t = %s tau, %lld steps%s, %s s wall; stopped: %s\n", output.c_str(),
+              format_number(sim.time()).c_str(), static_cast<long long>(sim.step_count()), resumed.c_str(),
+              format_number(seconds_since(start)).c_str(),
+              stop_reason == "t_max" ? "t_max reached" : stop_reason.c_str());
+  std::fflush(stdout);
 }
 
 }  // namespace jammap

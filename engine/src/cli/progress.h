@@ -25,6 +25,15 @@ class ProgressLine {
   ProgressLine(const ProgressLine&) = delete;
   ProgressLine& operator=(const ProgressLine&) = delete;
 
+  // Ends the line where the work ended (no stale ETA), with its elapsed time.
+  void finish(double t) {
+    if (!enabled_ || !printed_) return;
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
+    std::fprintf(stderr, "\r%s: t = %.4g / %.4g tau, done in %.0f s                \n", label_.c_str(), t, t_end_,
+                 elapsed);
+    printed_ = false;
+  }
+
   void update(double t, std::int64_t steps) {
     if (!enabled_) return;
     const auto now = Clock::now();

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -19,6 +20,9 @@
 #include <vector>
 
 #include "hdf5_file.h"
+#include "input_error.h"
+#include "output_error.h"
+#include "superblock.h"
 
 namespace jammap::h5 {
 
@@ -40,6 +44,15 @@ inline std::string hdf5_cause() {
     return 0;
   };
   H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, innermost, &cause);
+  // Low-level I/O failures describe themselves over several lines (time, buffer
+  // address, offsets); keep the system's own reason, and always one line.
+  const std::string marker = "error message = '";
+  if (const auto at = cause.find(marker); at != std::string::npos) {
+    const auto end = cause.find('\'', at + marker.size());
+    cause = cause.substr(at + marker.size(), end == std::string::npos ? std::string::npos : end - at - marker.size());
+  }
+  for (char& c : cause)
+    if (c == '\n' || c == '\r') c = ' ';
   return cause;
 }
 
@@ -255,27 +268,95 @@ class TemporaryFile {
   bool kept_ = false;
 };
 
-inline Handle create_file(const std::string& path) {
+// A file held in memory (HDF5's core driver, no backing store): every HDF5 call works
+// on memory, so a full disk cannot fail inside the library. (It did: a failed
+// H5Fclose on a full disk left the file registered, and H5_term_library crashed at
+// exit.) The bytes reach the disk only through publish(), whose failures are ours to
+// report. Cost: the file's size in memory while it is written (architecture.md).
+inline Handle create_memory_file() {
+  const Handle fapl = checked(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "cannot create a property list");
+  check(H5Pset_fapl_core(fapl.get(), std::size_t{1} << 20, /*backing_store=*/0), "cannot select the core driver");
   // One format version for every object (that of HDF5 1.8, as H5MD advises), so
   // the layout does not depend on which library features happen to be used.
-  const Handle fapl = checked(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "cannot create a property list");
   check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_V18), "cannot set the file format version");
   // Closing the file fails while objects are open: a leaked handle shows up at commit.
   check(H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_SEMI), "cannot set the close degree");
   const Handle fcpl = untimed_creation(H5P_FILE_CREATE);  // the root group's timestamps
-  return checked(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()), H5Fclose,
-                 "cannot create temporary file", path);
+  // The name only labels the image (nothing is created on disk), but HDF5 refuses two
+  // open files of one name: the run file and a checkpoint are open at once.
+  static std::uint64_t files_made = 0;
+  const std::string name = "jammap-memory-file-" + std::to_string(++files_made);
+  return checked(H5Fcreate(name.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()), H5Fclose,
+                 "cannot create an in-memory file");
 }
 
-// Data reach the disk before the rename publishes them.
-inline void sync_to_disk(const std::string& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY);
-  if (fd < 0 || ::fsync(fd) != 0) {
+// The bytes of an open file as the disk would hold them.
+inline std::vector<std::uint8_t> file_image(hid_t file) {
+  // H5Fget_file_image does not update the superblock's end-of-file address; a flush does.
+  check(H5Fflush(file, H5F_SCOPE_GLOBAL), "cannot flush the in-memory file");
+  const ssize_t size = H5Fget_file_image(file, nullptr, 0);
+  if (size < 0) fail("cannot take the image of the file", {});
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
+  if (H5Fget_file_image(file, bytes.data(), bytes.size()) != size) fail("cannot take the image of the file", {});
+  repair_image_superblock(bytes);
+  return bytes;
+}
+
+// Testing hook: JAMMAP_FAULT_WRITE=TEXT makes publishing any path that contains TEXT
+// fail with ENOSPC after half its bytes, as a full disk would: the failure path (one
+// line, no half file, the previous checkpoint intact) is then testable without root.
+inline bool injected_write_fault(const std::string& path) {
+  const char* text = std::getenv("JAMMAP_FAULT_WRITE");
+  return text != nullptr && *text != '\0' && path.find(text) != std::string::npos;
+}
+
+// Writes `bytes` to `path` atomically: `<path>.tmp.<pid>`, fsync, rename. On any
+// failure the temporary is removed and `path` is untouched; throws an OutputError
+// naming the file and the system's reason (e.g. "No space left on device").
+inline void publish(const std::string& path, const std::uint8_t* bytes, std::size_t size) {
+  TemporaryFile temporary(path);
+  auto failed = [&](const std::string& doing) {
     const std::string reason = std::strerror(errno);
-    if (fd >= 0) ::close(fd);
-    throw Failure("cannot sync " + path + ": " + reason);
+    throw OutputError(path + ": cannot " + doing + " " + temporary.path() + ": " + reason);
+  };
+  const int fd = ::open(temporary.path().c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd < 0) failed("create");
+  const bool fault = injected_write_fault(path);
+  const std::size_t limit = fault ? size / 2 : size;
+  std::size_t done = 0;
+  while (done < limit) {
+    const ssize_t n = ::write(fd, bytes + done, limit - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int saved = errno;
+      ::close(fd);
+      errno = saved;
+      failed("write");
+    }
+    done += static_cast<std::size_t>(n);
   }
-  ::close(fd);
+  if (fault) {
+    ::close(fd);
+    errno = ENOSPC;
+    failed("write");
+  }
+  if (::fsync(fd) != 0) {
+    const int saved = errno;
+    ::close(fd);
+    errno = saved;
+    failed("sync");
+  }
+  if (::close(fd) != 0) failed("close");
+  if (std::rename(temporary.path().c_str(), path.c_str()) != 0) failed("rename onto it");
+  temporary.keep();
+}
+
+inline void publish(const std::string& path, const std::vector<std::uint8_t>& bytes) {
+  publish(path, bytes.data(), bytes.size());
+}
+
+inline void publish(const std::string& path, const std::string& text) {
+  publish(path, reinterpret_cast<const std::uint8_t*>(text.data()), text.size());
 }
 
 inline std::string shape_text(const Dims& shape) {

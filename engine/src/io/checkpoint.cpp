@@ -125,9 +125,9 @@ std::string checkpoint_path_for(const std::string& output) {
 void write_checkpoint(const std::string& path, const Checkpoint& c) {
   quiet_hdf5();
   try {
-    TemporaryFile temporary(path);
+    std::vector<std::uint8_t> bytes;
     {
-      Handle file = create_file(temporary.path());
+      Handle file = create_memory_file();
       make_group(file.get(), "/system");
       for (const char* list : kLists) make_group(file.get(), list);
       make_group(file.get(), "/builder");
@@ -168,19 +168,19 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
       w.values("/run/run_file_image", c.run_file_image);
       // Written last: a reader that finds it knows everything before it is there.
       w.scalar<std::int32_t>("/complete", 1);
-      if (!file.close()) throw Failure("cannot close " + temporary.path());
+      bytes = file_image(file.get());
+      if (!file.close()) throw Failure("cannot close the in-memory checkpoint");
     }
-    sync_to_disk(temporary.path());
-    if (std::rename(temporary.path().c_str(), path.c_str()) != 0)
-      throw Failure("cannot rename " + temporary.path() + " onto it: " + std::strerror(errno));
-    temporary.keep();
+    // Temporary, fsync, rename: a failure (a full disk) leaves the previous checkpoint.
+    publish(path, bytes);
   } catch (const Failure& e) {
     throw InputError(path + ": " + e.what());
   }
 }
 
-Checkpoint read_checkpoint(const std::string& path) {
-  quiet_hdf5();
+namespace {
+
+Checkpoint read_checkpoint_file(const std::string& path) {
   try {
     const InputFile in(open_hdf5_file(path));
     if (!in.has("/complete")) throw Failure("incomplete checkpoint");
@@ -257,6 +257,21 @@ Checkpoint read_checkpoint(const std::string& path) {
     throw InputError(path + ": " + e.what());
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path + ": stored JSON is invalid: " + e.what());
+  }
+}
+
+}  // namespace
+
+Checkpoint read_checkpoint(const std::string& path) {
+  quiet_hdf5();
+  try {
+    return read_checkpoint_file(path);
+  } catch (const InputError& e) {
+    // Say that it is the checkpoint, and what to do: the run itself is not lost.
+    std::string what = e.what();
+    if (what.rfind(path + ": ", 0) == 0) what.erase(0, path.size() + 2);
+    throw InputError(path + ": unusable checkpoint (" + what +
+                     "); remove it to start the run afresh, or rerun without --resume");
   }
 }
 

@@ -269,15 +269,16 @@ std::string creator_version() { return std::string(JAMMAP_VERSION) + " (" + JAMM
 
 struct RunFileWriter::Impl {
   Impl(const std::string& final_path, const std::string& kind)
-      : path(final_path), temporary(final_path), file(create_file(temporary.path())) {
+      : path(final_path), file(create_memory_file()) {
     write_header(kind);
   }
 
-  // Declaration order is destruction order reversed: tables close before the file,
-  // and the file before its temporary name is removed.
+  // Declaration order is destruction order reversed: tables close before the file.
+  // The file lives in memory until commit() publishes it, so a writer destroyed
+  // without commit() (an error, a signal) leaves nothing on disk.
   std::string path;
-  TemporaryFile temporary;
   Handle file;
+  std::optional<nlohmann::json> timing;
   bool broken = false;
   bool committed = false;
   bool parameters_written = false;
@@ -448,19 +449,24 @@ struct RunFileWriter::Impl {
   // Physics outcome: part of the reproducible content.
   void write_summary(const nlohmann::json& summary) { replace_json_attribute(layout::jammap, "summary", summary); }
 
-  // Wall-clock content: rewritten on every call, so the last profile wins.
-  void write_timing(const nlohmann::json& timing) { replace_json_attribute(layout::timing, "profile", timing); }
-
   void commit() {
     series.reset();
     snapshots.reset();
-    if (!file.close()) fail("cannot close", temporary.path());
-    sync_to_disk(temporary.path());
-    if (std::rename(temporary.path().c_str(), path.c_str()) != 0) {
-      throw Failure("cannot rename " + temporary.path() + " onto it: " + std::strerror(errno));
-    }
-    temporary.keep();
+    const std::vector<std::uint8_t> image = file_image(file.get());
+    if (!file.close()) fail("cannot close the in-memory file of", path);
+    publish(path, image);
     committed = true;
+    // The wall clock beside the run file, never in it: two runs of the same scene,
+    // build and thread count are then the same bytes (issue 17). The run file is
+    // complete at this point, so a failure here costs only the timing: a warning.
+    if (timing) {
+      const std::string sidecar = timing_path_for(path);
+      try {
+        publish(sidecar, timing->dump(1) + "\n");
+      } catch (const OutputError& e) {
+        std::fprintf(stderr, "jamsim: warning: %s (the run file is complete; only its timing is lost)\n", e.what());
+      }
+    }
   }
 };
 
@@ -500,22 +506,25 @@ void RunFileWriter::write_summary(const nlohmann::json& summary) {
 }
 
 void RunFileWriter::write_timing(const nlohmann::json& timing) {
-  impl_->guard([&] { impl_->write_timing(timing); });
+  impl_->guard([&] { impl_->timing = timing; });
 }
 
 std::vector<std::uint8_t> RunFileWriter::flushed_image() {
   std::vector<std::uint8_t> bytes;
   impl_->guard([&] {
-    check(H5Fflush(impl_->file.get(), H5F_SCOPE_GLOBAL), "cannot flush", impl_->temporary.path());
-    std::ifstream in(impl_->temporary.path(), std::ios::binary);
-    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    if (!in.good() && !in.eof()) throw Failure("cannot read back " + impl_->temporary.path());
+    bytes = file_image(impl_->file.get());
   });
   return bytes;
 }
 
 void RunFileWriter::commit() {
   impl_->guard([&] { impl_->commit(); });
+}
+
+std::string timing_path_for(const std::string& output) {
+  const std::string ext = ".h5";
+  const bool has_ext = output.size() > ext.size() && output.compare(output.size() - ext.size(), ext.size(), ext) == 0;
+  return (has_ext ? output.substr(0, output.size() - ext.size()) : output) + ".timing.json";
 }
 
 std::string jammap_version() { return JAMMAP_VERSION; }

@@ -1,9 +1,10 @@
 // Writing run and packing files: HDF5 laid out along H5MD 1.1, plus a /jammap group
 // (the layout: run_file_layout.h; reading them: run_file_reader.h).
 //
-// Files are written as `<path>.tmp.<pid>` and renamed onto `<path>` by commit();
-// a writer destroyed without commit() removes its temporary file, so a reader never
-// sees a half-written output. Object timestamps are off: same content => same bytes.
+// A file is built in memory and written by commit() as `<path>.tmp.<pid>`, synced and
+// renamed onto `<path>`; a writer destroyed without commit() leaves nothing on disk,
+// so a reader never sees a half-written output. Object timestamps are off and the
+// wall clock goes to a sidecar: same scene, build and thread count => same bytes.
 #pragma once
 
 #include <memory>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "input_error.h"
+#include "output_error.h"
 #include "observables.h"
 #include "state_record.h"
 
@@ -36,17 +38,22 @@ class RunFileWriter {
   // /jammap attribute `summary` (JSON text): physics outcome of preparation or run
   // (grain count, phi, relaxation, stop reason). Part of the reproducible content.
   void write_summary(const nlohmann::json& summary);
-  // /jammap/timing: wall-clock profile and counters; excluded from reproducibility checks.
+  // Wall-clock profile and counters, written by commit() beside the file as
+  // timing_path_for(path) (JSON), not into it; the last call wins.
   void write_timing(const nlohmann::json& timing);
   // The bytes of the file written so far (flushed: a valid HDF5 file), for checkpoints.
   std::vector<std::uint8_t> flushed_image();
-  // Flush, close and rename onto the final path. Throws InputError on failure.
+  // Write the file (temporary, fsync, rename onto the final path), then its timing.
+  // Throws OutputError if the disk refuses the bytes (nothing is left behind).
   void commit();
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// The timing sidecar of output `run.h5`: `run.timing.json`.
+std::string timing_path_for(const std::string& output);
 
 // Version strings baked in at build time.
 std::string jammap_version();
