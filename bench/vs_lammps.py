@@ -15,7 +15,7 @@ One command, one run:
      `neigh_modify every 1 delay 0 check yes` vs LAMMPS' defaults; cached), then runs
      jamsim and lmp alternately (A B A B) for 20000 steps at dt = 1e-4 on each state,
      `taskset -c 0`, minimal output, timed by each program's own loop timer
-     (jamsim: /jammap/timing wall_seconds of the run loop; LAMMPS: "Loop time");
+     (jamsim: RUN.timing.json wall_seconds of the run loop; LAMMPS: "Loop time");
   c. prints particle-steps/s per core for both codes, counting ALL particles (grains +
      plate spheres, in both codes), the median ratio of paired runs and jamsim's
      per-stage profile;
@@ -150,9 +150,19 @@ class Jamsim:
         return r
 
 
-def read_jamsim_run(path):
+def read_jamsim_timing(path):
+    """jamsim's wall clock: RUN.timing.json beside the run file (older files: /jammap/timing)."""
+    sidecar = path[:-3] + ".timing.json" if path.endswith(".h5") else path + ".timing.json"
+    if os.path.exists(sidecar):
+        with open(sidecar) as f:
+            return json.load(f)
     with h5py.File(path, "r") as f:
-        timing = json.loads(f["/jammap/timing"].attrs["profile"])
+        return json.loads(f["/jammap/timing"].attrs["profile"])
+
+
+def read_jamsim_run(path):
+    timing = read_jamsim_timing(path)
+    with h5py.File(path, "r") as f:
         summary = json.loads(f["/jammap"].attrs["summary"])
         ng = f["/particles/grains/position/value"].shape[1]
         nb = f["/particles/bottom_plate/position"].shape[0] if "/particles/bottom_plate/position" in f else 0
@@ -621,7 +631,7 @@ def main():
                 stages.setdefault(k, []).append(v / (r["n"] * r["steps"]) * 1e9)
         tot = sum(statistics.median(v) for v in stages.values())
         wall_ns = statistics.median(r["wall"] / (r["n"] * r["steps"]) * 1e9 for r in h["jamsim"])
-        log("  jamsim profile (/jammap/timing stages, median ns per particle-step; loop total %.1f ns, stages sum %.1f ns):"
+        log("  jamsim profile (RUN.timing.json stages, median ns per particle-step; loop total %.1f ns, stages sum %.1f ns):"
             % (wall_ns, tot))
         log("    " + "  ".join("%s %.2f (%.0f%%)" % (k, statistics.median(v), 100 * statistics.median(v) / tot)
                                for k, v in stages.items()))
@@ -747,7 +757,7 @@ def write_results(figs, meta, tuning, h2h, mach, started, command, js, lmp_versi
              "| LAMMPS | %s (Debian `lmp`) |" % lmp_version, "",
              "Particles counted: **all particles, grains + plate spheres, in both codes** (as the LAMMPS",
              "figures of docs/peers.md). One core each (`taskset -c 0`); each code's own loop timer",
-             "(jamsim `/jammap/timing` `wall_seconds`; LAMMPS `Loop time`). Same law and parameters",
+             "(jamsim `RUN.timing.json` `wall_seconds`; LAMMPS `Loop time`). Same law and parameters",
              "(gran/hooke/history, k_n = %g, k_t = 2/7 k_n, gamma_n = %g, gamma_t = 0, mu = %g, sigma = %g)."
              % (K_N, GAMMA_N, MU, SIGMA), "",
              "States (prepared by jamsim, exported to LAMMPS with positions, images, velocities, angular",

@@ -54,6 +54,7 @@ add_library(jammap_io STATIC
   src/io/run_file_reader.cpp
   src/io/checkpoint.cpp
   src/io/output_path.cpp
+  src/io/overlap_check.cpp
 )
 add_dependencies(jammap_io jammap_build_info)
 target_include_directories(jammap_io PUBLIC src/io PRIVATE src/hdf5 ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -1,10 +1,20 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Print a short summary of a jamsim run file (H5MD 1.1), using h5py only."""
 import json
+import os
 import sys
 
 import h5py
 import numpy as np
+
+
+def read_timing(path, f):
+    """jamsim's wall clock: RUN.timing.json beside the file (older files: /jammap/timing)."""
+    sidecar = (path[:-3] if path.endswith(".h5") else path) + ".timing.json"
+    if os.path.exists(sidecar):
+        with open(sidecar) as s:
+            return json.load(s)
+    return json.loads(f["jammap/timing"].attrs["profile"]) if "jammap/timing" in f else {}
 
 
 def main(path):
@@ -15,7 +25,7 @@ def main(path):
         print(f"{path}: H5MD {tuple(int(x) for x in h5md.attrs['version'])}, "
               f"created by {text(creator['name'])} {text(creator['version'])}")
         summary = json.loads(f["jammap"].attrs["summary"])
-        timing = json.loads(f["jammap/timing"].attrs["profile"])
+        timing = read_timing(path, f)
         obs = f["observables"]
         t = obs["plate_velocity/time"][:]
         x = obs["plate_position/value"][:, 0]
@@ -28,9 +38,10 @@ def main(path):
               f" stop: {summary['stop_reason']}")
         print(f"  top plate: x = {x[-1]:.6g} D, v = {v[-1]:.4g} D/tau "
               f"(max v {np.max(np.abs(v)):.4g}); Z = {z[-1]:.3f}")
-        print(f"  cost: {timing['wall_seconds']:.3g} s, "
-              f"{timing['particle_steps_per_second']:.3g} particle-steps/s "
-              f"({timing['particles_counted']})")
+        if "particle_steps_per_second" in timing:
+            print(f"  cost: {timing['wall_seconds']:.3g} s, "
+                  f"{timing['particle_steps_per_second']:.3g} particle-steps/s "
+                  f"({timing['particles_counted']})")
 
 
 if __name__ == "__main__":

@@ -2,6 +2,8 @@
 // know the answer: a plate trajectory, a scene, and optionally one snapshot.
 #pragma once
 
+#include <hdf5.h>
+
 #include <cmath>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -22,6 +24,9 @@ struct SyntheticRun {
   std::function<double(double)> displacement = [](double) { return 0.0; };
   std::function<double(double)> velocity = [](double) { return 0.0; };
   std::string timing_note = "wall clock";
+  // Also write timing_note inside the file, as /jammap/timing attribute `profile`, as
+  // jamsim did before the timing sidecar (RUN.timing.json): jamana repro skips it.
+  bool legacy_timing = false;
   // Optional: the scene's protocol section (default: constant at sigma), the plate
   // path in x and y (overrides `displacement`) and the applied stress (default (σ, 0)).
   nlohmann::json protocol = nullptr;
@@ -75,6 +80,21 @@ inline void write_synthetic_run(const std::string& path, const SyntheticRun& run
   writer.write_summary({{"phi", run.phi}, {"stop_reason", "t_max"}, {"time", run.t_max}});
   writer.write_timing({{"note", run.timing_note}});
   writer.commit();
+  if (run.legacy_timing) {
+    const std::string text = nlohmann::json{{"note", run.timing_note}}.dump();
+    const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    const hid_t group = H5Gcreate2(file, "/jammap/timing", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    const hid_t type = H5Tcopy(H5T_C_S1);
+    H5Tset_size(type, text.size() + 1);
+    const hid_t space = H5Screate(H5S_SCALAR);
+    const hid_t attribute = H5Acreate2(group, "profile", type, space, H5P_DEFAULT, H5P_DEFAULT);
+    H5Awrite(attribute, type, text.c_str());
+    for (const hid_t id : {attribute}) H5Aclose(id);
+    H5Sclose(space);
+    H5Tclose(type);
+    H5Gclose(group);
+    H5Fclose(file);
+  }
 }
 
 }  // namespace jammap::testing

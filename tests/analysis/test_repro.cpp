@@ -68,7 +68,9 @@ TEST_F(Repro, NegativeZeroDiffersFromZeroBitwise) {
   EXPECT_EQ(result.first_difference->path, "/observables/kinetic_energy/value");
 }
 
+// Files from before the timing sidecar hold the wall clock in /jammap/timing.
 TEST_F(Repro, DifferencesOnlyInTimingCountAsIdentical) {
+  run_.legacy_timing = true;
   write_synthetic_run(path("a.h5"), run_);
   run_.timing_note = "a different and much longer wall-clock profile";
   write_synthetic_run(path("b.h5"), run_);

@@ -28,7 +28,7 @@ fail() { echo "FAIL: $*"; exit 1; }
 
 "$jamsim" run scene.json -o full.h5
 "$jamsim" run scene.json -o again.h5
-h5diff -q --exclude-path /jammap/timing full.h5 again.h5 || fail "two runs differ"
+h5diff -q full.h5 again.h5 || fail "two runs differ"
 [ "$(stat -c %s full.h5)" = "$(stat -c %s again.h5)" ] || fail "two runs differ in size"
 
 # The identity of the checkpoint file: it is replaced by a rename, so a new checkpoint
@@ -51,7 +51,7 @@ for round in 1 2 3; do
   [ -e cut.state.h5 ] || fail "round $round: no checkpoint after the kill"
   if [ -e cut.h5 ]; then
     # Whatever moment the kill hit, a file at the final path is complete.
-    h5diff -q --exclude-path /jammap/timing full.h5 cut.h5 || fail "corrupt output after kill"
+    h5diff -q full.h5 cut.h5 || fail "corrupt output after kill"
     break
   fi
 done
@@ -62,16 +62,15 @@ if [ ! -e cut.h5 ]; then
   # The completing process must have started from a checkpoint, not from scratch.
   /usr/bin/python3 - <<'PY' || fail "the completing --resume did not continue from the checkpoint"
 import json, sys
-import h5py
-with h5py.File("cut.h5", "r") as f:
-    timing = json.loads(f["/jammap/timing"].attrs["profile"])
+with open("cut.timing.json") as f:  # jamsim's wall clock, beside the run file
+    timing = json.load(f)
 resumed, simulated = timing.get("resumed_at_step"), timing["steps"]
-with h5py.File("full.h5", "r") as f:
-    total = json.loads(f["/jammap/timing"].attrs["profile"])["steps"]
+with open("full.timing.json") as f:
+    total = json.load(f)["steps"]
 print(f"resumed at step {resumed}, simulated {simulated} of {total} steps")
 sys.exit(0 if resumed is not None and 0 < resumed < total and simulated < total else 1)
 PY
 fi
-h5diff -q --exclude-path /jammap/timing full.h5 cut.h5 || fail "resumed run differs"
+h5diff -q full.h5 cut.h5 || fail "resumed run differs"
 [ ! -e cut.state.h5 ] || fail "checkpoint left after completion"
 echo "kill_and_resume: $kills kills, each after a new checkpoint; resumed output identical in content"

@@ -16,16 +16,23 @@ namespace fs = std::filesystem;
 struct Result {
   int exit_code;
   std::string err;
+  std::string out;
 };
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
 
 Result jamsim(const std::string& args) {
   const fs::path err = fs::temp_directory_path() / ("jamsim_err_" + std::to_string(::getpid()));
-  const std::string cmd = std::string(JAMSIM_EXE) + " " + args + " 2> " + err.string() + " > /dev/null";
+  const fs::path out = fs::temp_directory_path() / ("jamsim_out_" + std::to_string(::getpid()));
+  const std::string cmd = std::string(JAMSIM_EXE) + " " + args + " 2> " + err.string() + " > " + out.string();
   const int status = std::system(cmd.c_str());
-  std::ifstream in(err);
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  Result r{WEXITSTATUS(status), slurp(err), slurp(out)};
   fs::remove(err);
-  return {WEXITSTATUS(status), text};
+  fs::remove(out);
+  return r;
 }
 
 fs::path scratch(const std::string& name) {
@@ -213,6 +220,111 @@ TEST(Cli, BatchListIsCheckedBeforeAnyRun) {
   }
   EXPECT_EQ(jamsim("batch").exit_code, 2);
   EXPECT_EQ(jamsim("batch " + scratch("list.txt").string() + " -o x.h5").exit_code, 2);
+}
+
+// ---- issue 19: help, parsing, and the weaker bad-input cases ----------------------
+
+const std::string kCollision = std::string(JAMMAP_SOURCE_DIR) + "/examples/collision.json";
+
+TEST(Cli, EveryCommandAnswersHelpWithAnExampleExitCodesAndTheDocs) {
+  for (const std::string command : {"", "check ", "prepare ", "run ", "batch "}) {
+    const Result r = jamsim(command + "--help");
+    EXPECT_EQ(r.exit_code, 0) << command << r.err;
+    EXPECT_NE(r.out.find("example"), std::string::npos) << command << r.out;
+    EXPECT_NE(r.out.find("exit codes"), std::string::npos) << command << r.out;
+    EXPECT_NE(r.out.find("docs/engine.md"), std::string::npos) << command << r.out;
+    EXPECT_NE(r.out.find("128+N"), std::string::npos) << command << r.out;
+  }
+  EXPECT_NE(jamsim("run --help").out.find("--resume"), std::string::npos);
+  EXPECT_EQ(jamsim("run " + kCollision + " -h").exit_code, 0);  // help wins over the rest
+}
+
+TEST(Cli, VersionAfterAnyCommand) {
+  for (const std::string command : {"", "check ", "prepare ", "run ", "batch "}) {
+    const Result r = jamsim(command + "--version");
+    EXPECT_EQ(r.exit_code, 0) << command;
+    EXPECT_EQ(r.out.rfind("jamsim ", 0), 0u) << command << r.out;
+  }
+}
+
+// A repeated option is an error, not a silent choice of the last; so is -o for check.
+TEST(Cli, RepeatedOptionsAndCheckOutputAreRefused) {
+  const fs::path a = scratch("a.h5"), b = scratch("b.h5");
+  const std::pair<std::string, std::string> cases[] = {
+      {"run " + kCollision + " -o " + a.string() + " -o " + b.string(), "-o given twice"},
+      {"run " + kCollision + " --from x.h5 --from y.h5 -o " + a.string(), "--from given twice"},
+      {"run " + kCollision + " --threads 1 --threads 2 -o " + a.string(), "--threads given twice"},
+      {"check " + kCollision + " -o " + a.string(), "-o is not an option of check"},
+      {"run " + kCollision + " " + kCollision + " -o " + a.string(), "unexpected argument"},
+  };
+  for (const auto& [args, message] : cases) {
+    const Result r = jamsim(args);
+    EXPECT_EQ(r.exit_code, 2) << args;
+    EXPECT_NE(r.err.find(message), std::string::npos) << args << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line: " << r.err;
+    EXPECT_FALSE(fs::exists(a) || fs::exists(b));
+  }
+}
+
+TEST(Cli, ThreadsAboveTheCpusWarn) {
+  const Result r = jamsim("run /nonexistent/scene.json --threads 256 -o " + scratch("t.h5").string());
+  EXPECT_NE(r.err.find("warning: --threads 256 is more than the"), std::string::npos) << r.err;
+  EXPECT_EQ(jamsim("run /nonexistent/scene.json --threads 1 -o " + scratch("t.h5").string()).err.find("warning"),
+            std::string::npos);
+}
+
+TEST(Cli, DuplicateKeysCoincidentAndDeeplyOverlappingGrainsAndHugeBoxesAreBadInput) {
+  expect_rejected(R"({"stop": {"t_max": 1, "t_max": 2}})", "\"t_max\" appears twice");
+  expect_rejected(R"({"system": {"box": [4, 4, 4]}, "system": {"box": [5, 5, 5]}})", "\"system\" appears twice");
+  const std::string grains = R"({"system": {"box": [4, 4, 4], "particles": [{"position": [1, 1, 1]}, )";
+  expect_rejected(grains + R"({"position": [1, 1, 1]}]}})", "system.particles[1].position: expected a grain apart");
+  expect_rejected(grains + R"({"position": [1.1, 1, 1]}]}})", "an overlap of 0.9 D");
+  // Across the periodic boundary: x = 0.05 and x = 3.95 are 0.1 apart.
+  expect_rejected(R"({"system": {"box": [4, 4, 4], "particles": [{"position": [0.05, 1, 1]}, {"position": [3.95, 1, 1]}]}})",
+                  "system.particles[1].position");
+  expect_rejected(R"({"system": {"box": [100000, 100000, 10000]}})", "system.box: expected a box of at most 1e+08 grains");
+  // A modest overlap (0.2 D) is a start the contact law handles.
+  const fs::path ok = write_scene("ok.json", grains + R"({"position": [1.8, 1, 1]}]}})");
+  EXPECT_EQ(jamsim("check " + ok.string()).exit_code, 0);
+}
+
+TEST(Cli, DirectoryAsTheSceneIsNamed) {
+  const fs::path dir = scratch("a_directory");
+  fs::create_directories(dir);
+  const Result r = jamsim("check " + dir.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(dir.string() + ": is a directory"), std::string::npos) << r.err;
+}
+
+TEST(Cli, CorruptCheckpointSaysItIsTheCheckpointAndWhatToDo) {
+  const fs::path out = scratch("cp.h5"), checkpoint = scratch("cp.state.h5");
+  fs::remove(out);
+  std::ofstream(checkpoint) << "not a checkpoint";
+  const Result r = jamsim("run " + kCollision + " --resume -o " + out.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(checkpoint.string() + ": unusable checkpoint"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("remove it to start the run afresh"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  fs::remove(checkpoint);
+}
+
+// One summary line at the end: what was written, simulated time, steps, wall time, why.
+TEST(Cli, RunAndBatchEndWithASummaryLine) {
+  const fs::path out = scratch("summary#1.h5");  // a '#' inside a path is not a comment
+  fs::remove(out);
+  const Result run = jamsim("run " + kCollision + " -o '" + out.string() + "'");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find("jamsim run: wrote " + out.string() + ": t = "), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find(" steps, "), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find(" s wall; stopped: t_max reached"), std::string::npos) << run.out;
+  EXPECT_TRUE(fs::exists(scratch("summary#1.timing.json")));
+  fs::remove(out);
+  const fs::path list = write_scene("hash_list.txt", kCollision + " - " + out.string() + "  # a comment\n");
+  const Result batch = jamsim("batch " + list.string());
+  ASSERT_EQ(batch.exit_code, 0) << batch.err;
+  EXPECT_TRUE(fs::exists(out));
+  EXPECT_NE(batch.out.find("jamsim batch: 1 of 1 runs written, 0 failed"), std::string::npos) << batch.out;
 }
 
 }  // namespace

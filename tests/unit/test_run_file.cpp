@@ -12,6 +12,8 @@
 #include <fstream>
 #include <functional>
 #include <iterator>
+#include <map>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -285,6 +287,48 @@ TEST_F(RunFileTest, H5mdHeaderIsInPlace) {
   EXPECT_EQ(version[1], 1);
 }
 
+// Every dataset carries an H5MD unit attribute, in the reduced units docs/scene.md
+// names (D, m, tau and their products; "1" for pure numbers, counts and indices).
+TEST_F(RunFileTest, EveryDatasetHasAUnit) {
+  const std::string file = path("packing.h5");
+  write_packing(file);
+  const hid_t h5 = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(h5, 0);
+  std::map<std::string, std::string> units;  // dataset -> unit ("" if none)
+  auto visit = [](hid_t object, const char* name, const H5O_info_t* info, void* data) -> herr_t {
+    if (info->type != H5O_TYPE_DATASET) return 0;
+    std::string unit;
+    if (H5Aexists_by_name(object, name, "unit", H5P_DEFAULT) > 0) {
+      const hid_t attribute = H5Aopen_by_name(object, name, "unit", H5P_DEFAULT, H5P_DEFAULT);
+      const hid_t type = H5Aget_type(attribute);
+      std::string buffer(H5Tget_size(type), '\0');
+      H5Aread(attribute, type, buffer.data());
+      unit = buffer.c_str();
+      H5Tclose(type);
+      H5Aclose(attribute);
+    }
+    (*static_cast<std::map<std::string, std::string>*>(data))[std::string("/") + name] = unit;
+    return 0;
+  };
+  H5Ovisit(h5, H5_INDEX_NAME, H5_ITER_NATIVE, visit, &units);
+  H5Fclose(h5);
+  ASSERT_GT(units.size(), 30u);
+  const std::set<std::string> allowed = {"1",           "D",          "m",       "tau", "D/tau", "1/tau",
+                                         "m/(D tau^2)", "m D^2/tau^2", "m D/tau^2", "none (JSON text)"};
+  for (const auto& [dataset, unit] : units) {
+    EXPECT_FALSE(unit.empty()) << dataset << " has no unit attribute";
+    EXPECT_TRUE(allowed.count(unit)) << dataset << ": unit '" << unit << "' is not one of docs/scene.md's";
+  }
+  EXPECT_EQ(units["/particles/grains/position/value"], "D");
+  EXPECT_EQ(units["/particles/grains/position/time"], "tau");
+  EXPECT_EQ(units["/particles/grains/position/step"], "1");
+  EXPECT_EQ(units["/particles/grains/angular_velocity/value"], "1/tau");
+  EXPECT_EQ(units["/observables/stress/value"], "m/(D tau^2)");
+  EXPECT_EQ(units["/observables/kinetic_energy/value"], "m D^2/tau^2");
+  EXPECT_EQ(units["/observables/contacts/normal_force/value"], "m D/tau^2");
+  EXPECT_EQ(units["/particles/grains/mass"], "m");
+}
+
 TEST_F(RunFileTest, ContactsArePaddedToTheWidestSnapshot) {
   const std::string file = path("packing.h5");
   write_packing(file);
@@ -374,16 +418,26 @@ TEST_F(RunFileTest, FileWithoutPlatesReadsWithoutPlates) {
   EXPECT_EQ(shape, (std::vector<hsize_t>{1, 0, 2}));
 }
 
-TEST_F(RunFileTest, TimingIsReplacedByTheLastCall) {
-  const std::string file = path("run.h5");
-  {
-    RunFileWriter writer(file, "run");
+// The wall clock goes beside the file (RUN.timing.json), never into it: the file's
+// bytes do not depend on it.
+TEST_F(RunFileTest, TimingIsASidecarReplacedByTheLastCall) {
+  const std::string file = path("run.h5"), other = path("other.h5");
+  for (const auto& [name, seconds] : {std::pair{file, 2.5}, std::pair{other, 7.25}}) {
+    RunFileWriter writer(name, "run");
     writer.write_timing({{"wall_seconds", 1.5}});
-    writer.write_timing({{"wall_seconds", 2.5}});
+    writer.write_timing({{"wall_seconds", seconds}});
     writer.commit();
   }
-  EXPECT_EQ(nlohmann::json::parse(read_string_attribute(file, "/jammap/timing", "profile")),
-            (nlohmann::json{{"wall_seconds", 2.5}}));
+  EXPECT_EQ(timing_path_for(file), path("run.timing.json"));
+  std::ifstream in(timing_path_for(file));
+  EXPECT_EQ(nlohmann::json::parse(in), (nlohmann::json{{"wall_seconds", 2.5}}));
+  const hid_t h5 = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(h5, 0);
+  EXPECT_EQ(H5Lexists(h5, "/jammap/timing", H5P_DEFAULT), 0);
+  H5Fclose(h5);
+  std::ifstream a(file, std::ios::binary), b(other, std::ios::binary);
+  const std::string bytes_a((std::istreambuf_iterator<char>(a)), {}), bytes_b((std::istreambuf_iterator<char>(b)), {});
+  EXPECT_EQ(bytes_a, bytes_b);  // different timing, same bytes
 }
 
 TEST_F(RunFileTest, MisuseFailsAndNothingIsPublished) {

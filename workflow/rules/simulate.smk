@@ -86,9 +86,14 @@ else:
             cost=RUN_COST,
         log:
             f"{WORK}/logs/unbatch/{{fid}}/{RUN_PATTERN}.log",
+        params:
+            # jamsim's wall clock beside the run file (not in it: run files are byte-identical)
+            timing=lambda w, output: output.run[:-3] + ".timing.json",
         group:
             "simulate"
         # the run's cost: its share of the batch process's CPU seconds, by the runs' own clocks
         shell:
             "( ln -f {input:q}/seed~{wildcards.seed}.h5 {output.run:q} || cp {input:q}/seed~{wildcards.seed}.h5 {output.run:q} )"
-            " 2> {log:q} && {COST} share {input:q} {wildcards.seed} {output.cost:q} 2>> {log:q}"
+            " 2> {log:q} && ( ln -f {input:q}/seed~{wildcards.seed}.timing.json {params.timing:q}"
+            " || cp {input:q}/seed~{wildcards.seed}.timing.json {params.timing:q} ) 2>> {log:q}"
+            " && {COST} share {input:q} {wildcards.seed} {output.cost:q} 2>> {log:q}"

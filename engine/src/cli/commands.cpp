@@ -6,6 +6,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -16,6 +17,8 @@
 #include "contact_numbers.h"
 #include "interrupt.h"
 #include "observables.h"
+#include "output_error.h"
+#include "overlap_check.h"
 #include "prepare.h"
 #include "progress.h"
 #include "protocol.h"
@@ -122,6 +125,11 @@ StateRecord starting_state(const Scene& scene, const std::string& from, nlohmann
         if (!std::isfinite(state.position[i][a]) || !std::isfinite(state.velocity[i][a]) ||
             !std::isfinite(state.angular_velocity[i][a]))
           throw InputError(from + ": grain " + std::to_string(i) + " has a non-finite position or velocity");
+    if (const auto pair = find_close_pair(state.position, state.box))
+      throw InputError(from + ": grains " + std::to_string(pair->first) + " and " + std::to_string(pair->second) +
+                       (pair->distance == 0 ? " coincide" : " overlap by " + format_number(1 - pair->distance) + " D") +
+                       " (at most " + format_number(1 - kMinCentreDistance) +
+                       " D allowed); not a packing a run can start from");
   }
   if (scene.plates.top_mass > 0) state.top_mass = scene.plates.top_mass;
   // The run measures the plate from where it starts: its displacement so far (from
@@ -192,7 +200,12 @@ void replay(const std::vector<std::uint8_t>& image, const StateRecord& plates, c
   {
     std::ofstream out(scratch, std::ios::binary);
     out.write(reinterpret_cast<const char*>(image.data()), static_cast<std::streamsize>(image.size()));
-    if (!out) throw InputError(scratch + ": cannot write the checkpointed run file");
+    if (!out) {
+      const std::string reason = std::strerror(errno);
+      out.close();
+      std::filesystem::remove(scratch);
+      throw OutputError(scratch + ": cannot write the checkpointed run file: " + reason);
+    }
   }
   RunHistory history;
   try {

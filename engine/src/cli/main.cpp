@@ -226,7 +226,10 @@ int main(int argc, char** argv) {
     }
     return 0;
   } catch (const UsageError& e) {
-    std::fprintf(stderr, "jamsim: %s\n%s", e.what(), usage);
+    // One line, as every error: the usage is one --help away.
+    const std::string what = e.what();
+    std::fprintf(stderr, "jamsim: %s%s\n", what.c_str(),
+                 what.find("--help") == std::string::npos ? " (see jamsim --help)" : "");
     return 2;
   } catch (const jammap::NumericalError& e) {
     std::fprintf(stderr, "jamsim: numerical failure: %s\n", e.what());

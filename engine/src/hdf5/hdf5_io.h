@@ -224,21 +224,24 @@ inline Handle fixed_layout(std::size_t bytes) {
   return dcpl;
 }
 
-// A time-independent dataset, written whole.
+// A time-independent dataset, written whole; `unit`, if given, as its H5MD unit attribute.
 template <typename T>
-inline void write_fixed(hid_t file, const std::string& name, const Dims& shape, const T* values) {
+inline void write_fixed(hid_t file, const std::string& name, const Dims& shape, const T* values,
+                        const char* unit = nullptr) {
   const hsize_t count = element_count(shape);
   const Handle dcpl = fixed_layout(count * sizeof(T));
   const Handle space = dataspace(shape);
   const Handle dataset =
       checked(H5Dcreate2(file, name.c_str(), Hdf5Type<T>::file(), space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
               H5Dclose, "cannot create dataset", name);
+  if (unit != nullptr) write_string_attribute(dataset.get(), "unit", unit);
   if (count == 0) return;
   check(H5Dwrite(dataset.get(), Hdf5Type<T>::memory(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values), "cannot write dataset",
         name);
 }
 
-inline void write_string_dataset(hid_t file, const std::string& name, const std::string& text) {
+inline void write_string_dataset(hid_t file, const std::string& name, const std::string& text,
+                                 const char* unit = nullptr) {
   std::size_t width = 0;
   const std::string packed = pack_strings({text}, width);
   const Handle type = string_type(width);
@@ -247,6 +250,7 @@ inline void write_string_dataset(hid_t file, const std::string& name, const std:
   const Handle dataset =
       checked(H5Dcreate2(file, name.c_str(), type.get(), space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT), H5Dclose,
               "cannot create dataset", name);
+  if (unit != nullptr) write_string_attribute(dataset.get(), "unit", unit);
   check(H5Dwrite(dataset.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, packed.data()), "cannot write dataset",
         name);
 }

@@ -52,7 +52,10 @@ constexpr const char* kTopPlate = layout::top_plate;
 template <typename T>
 class Table {
  public:
-  Table(hid_t file, std::string name, const Dims& row_shape, hsize_t chunk_rows, T fill, bool ragged = false)
+  // `unit`: the H5MD unit attribute, in the reduced units of docs/scene.md ("1": a
+  // pure number, a count or an index).
+  Table(hid_t file, std::string name, const char* unit, const Dims& row_shape, hsize_t chunk_rows, T fill,
+        bool ragged = false)
       : name_(std::move(name)), ragged_(ragged) {
     Dims max_shape{H5S_UNLIMITED};
     Dims chunk{chunk_rows};
@@ -73,6 +76,7 @@ class Table {
     dataset_ =
         checked(H5Dcreate2(file, name_.c_str(), Hdf5Type<T>::file(), space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
                 H5Dclose, "cannot create dataset", name_);
+    write_string_attribute(dataset_.get(), "unit", unit);
   }
 
   void append(const T* row) { append(row, ragged_ ? extent_[1] : 0); }
@@ -114,8 +118,8 @@ class Clock {
   Clock(hid_t file, const std::string& owner, hsize_t chunk_rows)
       : file_(file),
         owner_(created_group(file, owner)),
-        step_(file, owner + "/step", {}, chunk_rows, std::int64_t{0}),
-        time_(file, owner + "/time", {}, chunk_rows, 0.0) {}
+        step_(file, owner + "/step", "1", {}, chunk_rows, std::int64_t{0}),
+        time_(file, owner + "/time", "tau", {}, chunk_rows, 0.0) {}
 
   void share_with(const std::string& group) const {
     hard_link(file_, owner_ + "/step", group + "/step");
@@ -136,11 +140,12 @@ class Clock {
 
 // An H5MD time-dependent element on an existing clock: group {step, time, value}.
 template <typename T>
-Table<T> element(hid_t file, const std::string& group, const Clock& clock, const Dims& row_shape, hsize_t chunk_rows,
+Table<T> element(hid_t file, const std::string& group, const char* unit, const Clock& clock, const Dims& row_shape,
+                 hsize_t chunk_rows,
                  T fill, bool ragged = false) {
   make_group(file, group);
   clock.share_with(group);
-  return Table<T>(file, group + "/value", row_shape, chunk_rows, fill, ragged);
+  return Table<T>(file, group + "/value", unit, row_shape, chunk_rows, fill, ragged);
 }
 
 // ---- the series ----------------------------------------------------------------
@@ -154,7 +159,7 @@ class SeriesTables {
         make_group(file, group);
         clock_.share_with(group);
       }
-      columns_.emplace_back(file, group + "/value", Dims(field.shape.begin(), field.shape.end()), kSeriesChunkRows,
+      columns_.emplace_back(file, group + "/value", field.unit, Dims(field.shape.begin(), field.shape.end()), kSeriesChunkRows,
                             0.0);
     }
   }
@@ -184,9 +189,9 @@ std::string grains(const char* name) { return std::string(kGrains) + "/" + name;
 class MotionTables {
  public:
   MotionTables(hid_t file, const Clock& clock)
-      : image_(element<std::int64_t>(file, top("motion_image"), clock, {2}, kSmallFrameChunkRows, 0)),
-        fraction_(element<double>(file, top("motion_fraction"), clock, {2}, kSmallFrameChunkRows, 0.0)),
-        velocity_(element<double>(file, top("motion_velocity"), clock, {2}, kSmallFrameChunkRows, 0.0)) {}
+      : image_(element<std::int64_t>(file, top("motion_image"), "1", clock, {2}, kSmallFrameChunkRows, 0)),
+        fraction_(element<double>(file, top("motion_fraction"), "D", clock, {2}, kSmallFrameChunkRows, 0.0)),
+        velocity_(element<double>(file, top("motion_velocity"), "D/tau", clock, {2}, kSmallFrameChunkRows, 0.0)) {}
 
   void append(const PlateMotion& motion) {
     image_.append(motion.image.data());
@@ -204,16 +209,16 @@ class SnapshotTables {
  public:
   SnapshotTables(hid_t file, hsize_t n, bool top_plate)
       : clock_(file, grains("position"), kSmallFrameChunkRows),
-        position_(file, grains("position/value"), {n, 3}, kFrameChunkRows, 0.0),
-        image_(element<std::int32_t>(file, grains("image"), clock_, {n, 3}, kFrameChunkRows, 0)),
-        velocity_(element<double>(file, grains("velocity"), clock_, {n, 3}, kFrameChunkRows, 0.0)),
-        angular_velocity_(element<double>(file, grains("angular_velocity"), clock_, {n, 3}, kFrameChunkRows, 0.0)),
-        pairs_(element<std::int64_t>(file, layout::contacts, clock_, {0, 2}, kFrameChunkRows, -1, true)),
-        normal_force_(element<double>(file, layout::contact_normal_force, clock_, {0, 3}, kFrameChunkRows,
+        position_(file, grains("position/value"), "D", {n, 3}, kFrameChunkRows, 0.0),
+        image_(element<std::int32_t>(file, grains("image"), "1", clock_, {n, 3}, kFrameChunkRows, 0)),
+        velocity_(element<double>(file, grains("velocity"), "D/tau", clock_, {n, 3}, kFrameChunkRows, 0.0)),
+        angular_velocity_(element<double>(file, grains("angular_velocity"), "1/tau", clock_, {n, 3}, kFrameChunkRows, 0.0)),
+        pairs_(element<std::int64_t>(file, layout::contacts, "1", clock_, {0, 2}, kFrameChunkRows, -1, true)),
+        normal_force_(element<double>(file, layout::contact_normal_force, "m D/tau^2", clock_, {0, 3}, kFrameChunkRows,
                                       std::numeric_limits<double>::quiet_NaN(), true)),
-        tangential_force_(element<double>(file, layout::contact_tangential_force, clock_, {0, 3},
+        tangential_force_(element<double>(file, layout::contact_tangential_force, "m D/tau^2", clock_, {0, 3},
                                           kFrameChunkRows, std::numeric_limits<double>::quiet_NaN(), true)),
-        count_(element<std::int64_t>(file, layout::contact_count, clock_, {}, kSmallFrameChunkRows, 0)) {
+        count_(element<std::int64_t>(file, layout::contact_count, "1", clock_, {}, kSmallFrameChunkRows, 0)) {
     if (top_plate) motion_.emplace(file, clock_);
   }
 
@@ -334,7 +339,7 @@ struct RunFileWriter::Impl {
     write_attribute<std::uint64_t>(parameters.get(), "seed", {}, &seed);
     write_string_attribute(parameters.get(), "version", JAMMAP_VERSION);
     write_string_attribute(parameters.get(), "git_sha", JAMMAP_GIT_SHA);
-    write_string_dataset(file.get(), layout::scene_dataset, text);
+    write_string_dataset(file.get(), layout::scene_dataset, text, "none (JSON text)");
     parameters_written = true;
   }
 
@@ -348,7 +353,7 @@ struct RunFileWriter::Impl {
     const std::int32_t dimension = 3;
     write_attribute<std::int32_t>(group.get(), "dimension", {}, &dimension);
     write_strings_attribute(group.get(), "boundary", {"periodic", "periodic", "none"}, false);
-    write_fixed<double>(file.get(), grains("box/edges"), {3}, edges.data());
+    write_fixed<double>(file.get(), grains("box/edges"), {3}, edges.data(), "D");
     box = edges;
   }
 
@@ -381,7 +386,7 @@ struct RunFileWriter::Impl {
   void write_plate(const std::string& group, const std::vector<Triple>& positions, std::int64_t first_id) {
     make_group(file.get(), group);
     hard_link(file.get(), grains("box"), group + "/box");  // H5MD: a box in every particles group
-    write_fixed<double>(file.get(), group + "/position", {positions.size(), 3}, flat(positions));
+    write_fixed<double>(file.get(), group + "/position", {positions.size(), 3}, flat(positions), "D");
     write_particle_constants(group, positions.size(), first_id, 1.0);
   }
 
@@ -389,8 +394,8 @@ struct RunFileWriter::Impl {
     std::vector<std::int64_t> ids(count);
     for (std::size_t i = 0; i < count; ++i) ids[i] = first_id + static_cast<std::int64_t>(i);
     const std::vector<double> masses(count, mass);
-    write_fixed<std::int64_t>(file.get(), group + "/id", {count}, ids.data());
-    write_fixed<double>(file.get(), group + "/mass", {count}, masses.data());
+    write_fixed<std::int64_t>(file.get(), group + "/id", {count}, ids.data(), "1");
+    write_fixed<double>(file.get(), group + "/mass", {count}, masses.data(), "m");
   }
 
   static void require_grain_arrays(const StateRecord& s) {
@@ -411,7 +416,7 @@ struct RunFileWriter::Impl {
     const std::size_t n = s.position.size();
     write_particle_constants(kGrains, n, 0, 1.0);
     const std::vector<double> diameters(n, s.grain_diameter);
-    write_fixed<double>(file.get(), grains("diameter"), {n}, diameters.data());
+    write_fixed<double>(file.get(), grains("diameter"), {n}, diameters.data(), "D");
     snapshots.emplace(file.get(), n, has_top_plate);
   }
 

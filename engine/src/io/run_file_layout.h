@@ -4,7 +4,10 @@
 //
 // Layout (T = snapshots, R = series rows, N grains, Nb/Nt plate particles, M contacts):
 //   /h5md                      version = [1, 1]; author{name}; creator{name, version}
-//   /jammap                    kind = "packing" | "run"; summary (JSON); timing{profile} (wall clock)
+//   /jammap                    kind = "packing" | "run"; summary (JSON). The wall clock is
+//                              beside the file, RUN.timing.json (older files: timing{profile})
+// Every dataset has an H5MD `unit` attribute: D, m, tau and their products as in
+// docs/scene.md ("m/(D tau^2)"), "1" for pure numbers, counts and indices.
 //   /parameters                scene (JSON text), seed, version, git_sha; scene_json dataset
 //   /particles/grains          box{dimension, boundary, edges[3]}; id, mass, diameter [N]
 //       position, image, velocity, angular_velocity      {step, time, value [T, N, 3]}
@@ -55,6 +58,7 @@ struct SeriesField {
   const char* name;
   std::vector<std::size_t> shape;  // of one row's value
   const double* (*values)(const SeriesRow&);
+  const char* unit;  // H5MD unit attribute, reduced units of docs/scene.md
 };
 
 inline std::string series_element(const SeriesField& field) { return path(observables, field.name); }
@@ -63,15 +67,15 @@ inline std::string series_element(const SeriesField& field) { return path(observ
 // (core/observables.h), computed in series_row(), and a line here.
 inline const std::vector<SeriesField>& series_fields() {
   static const std::vector<SeriesField> fields{
-      {"plate_position", {2}, [](const SeriesRow& r) { return r.plate_position.data(); }},
-      {"plate_velocity", {2}, [](const SeriesRow& r) { return r.plate_velocity.data(); }},
-      {"applied_stress", {2}, [](const SeriesRow& r) { return r.applied_stress.data(); }},
-      {"top_wall_stress", {2}, [](const SeriesRow& r) { return r.top_wall_stress.data(); }},
-      {"bottom_wall_stress", {2}, [](const SeriesRow& r) { return r.bottom_wall_stress.data(); }},
-      {"kinetic_energy", {}, [](const SeriesRow& r) { return &r.kinetic_energy; }},
-      {"elastic_energy", {}, [](const SeriesRow& r) { return &r.elastic_energy; }},
-      {"mean_contact_number", {}, [](const SeriesRow& r) { return &r.mean_contact_number; }},
-      {"stress", {3, 3}, [](const SeriesRow& r) { return r.stress.data(); }},
+      {"plate_position", {2}, [](const SeriesRow& r) { return r.plate_position.data(); }, "D"},
+      {"plate_velocity", {2}, [](const SeriesRow& r) { return r.plate_velocity.data(); }, "D/tau"},
+      {"applied_stress", {2}, [](const SeriesRow& r) { return r.applied_stress.data(); }, "m/(D tau^2)"},
+      {"top_wall_stress", {2}, [](const SeriesRow& r) { return r.top_wall_stress.data(); }, "m/(D tau^2)"},
+      {"bottom_wall_stress", {2}, [](const SeriesRow& r) { return r.bottom_wall_stress.data(); }, "m/(D tau^2)"},
+      {"kinetic_energy", {}, [](const SeriesRow& r) { return &r.kinetic_energy; }, "m D^2/tau^2"},
+      {"elastic_energy", {}, [](const SeriesRow& r) { return &r.elastic_energy; }, "m D^2/tau^2"},
+      {"mean_contact_number", {}, [](const SeriesRow& r) { return &r.mean_contact_number; }, "1"},
+      {"stress", {3, 3}, [](const SeriesRow& r) { return r.stress.data(); }, "m/(D tau^2)"},
   };
   return fields;
 }

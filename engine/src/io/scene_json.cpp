@@ -8,14 +8,19 @@
 // the reader, the checker and the writer all walk, so the three cannot drift apart.
 #include "scene_json.h"
 
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <initializer_list>
+#include <iterator>
+#include <map>
+#include <memory>
 #include <limits>
 #include <optional>
 #include <set>
@@ -28,6 +33,7 @@
 #include <vector>
 
 #include "contact_numbers.h"
+#include "overlap_check.h"
 
 namespace jammap {
 namespace {
@@ -130,6 +136,8 @@ constexpr Range kPositive{.lo = 0, .lo_open = true};
 constexpr Range kNonNegative{.lo = 0};
 // Random close packing of monodisperse spheres is ~0.64 and no packing exceeds
 // pi/sqrt(18) = 0.7405; 0.74 is the hard ceiling.
+// More grains than this (~100 GB of state and neighbour lists) is refused by check.
+constexpr double kMaxGrains = 1e8;
 constexpr Range kPhi{.lo = 0, .hi = 0.74, .lo_open = true, .hi_open = true};
 // Small grains must be placeable by random insertion before they are inflated.
 constexpr Range kPhiInitial{.lo = 0, .hi = 0.3, .lo_open = true};
@@ -653,6 +661,27 @@ void check_box(const Scene& s, const Provenance& provenance) {
   }
 }
 
+// Explicit grains deep inside each other, or coincident (overlap_check.h).
+void check_overlaps(const SystemSpec& sys) {
+  std::vector<std::array<double, 3>> positions;
+  positions.reserve(sys.particles.size());
+  for (const ParticleSpec& p : sys.particles) positions.push_back(p.position);
+  const auto pair = find_close_pair(positions, sys.box);
+  if (!pair) return;
+  const std::string path = index_path("system.particles", pair->second) + ".position";
+  const std::string other = "system.particles[" + std::to_string(pair->first) + "]";
+  if (pair->distance == 0) fail(path, "a grain apart from " + other, "the same centre (coincident grains)");
+  auto three_digits = [](double x) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.3g", x);
+    return std::string(text);
+  };
+  fail(path,
+       "a centre at least " + format_number(kMinCentreDistance) + " D from " + other +
+           " (an overlap of at most half a diameter)",
+       three_digits(pair->distance) + " D apart (an overlap of " + three_digits(1 - pair->distance) + " D)");
+}
+
 // Periodic in x and y, so the upper face belongs to the next image; z is bounded by
 // the plate surfaces (or the box) at 0 and l_z.
 void check_particles(const SystemSpec& sys) {
@@ -667,6 +696,7 @@ void check_particles(const SystemSpec& sys) {
       check_range(sys.particles[i].position[a], index_path(path, a), axes[a], "", " (inside system.box)");
     }
   }
+  check_overlaps(sys);
 }
 
 void check_system(const Scene& s, const Provenance& provenance) {
@@ -674,7 +704,18 @@ void check_system(const Scene& s, const Provenance& provenance) {
   // Explicit grains fix N, so phi is not used and not checked.
   if (s.system.particles.empty()) {
     check_range(s.system.phi, "system.phi", kPhi, provenance.note("system.phi"));
+    // Before anything allocates them: a box that needs more grains than any machine
+    // holds would otherwise end in std::bad_alloc.
+    const double grains = s.system.phi * s.system.box[0] * s.system.box[1] * s.system.box[2] / (M_PI / 6);
+    if (!(grains <= kMaxGrains))
+      fail("system.box", "a box of at most " + format_number(kMaxGrains) + " grains at system.phi = " +
+                             format_number(s.system.phi),
+           "one of " + format_number(grains) + " grains" + provenance.note("system.box"));
   }
+  // The plates are a layer of spheres each: their area is bounded the same way.
+  if (s.plates.enabled && !(s.system.box[0] * s.system.box[1] <= kMaxGrains))
+    fail("system.box", "l_x l_y of at most " + format_number(kMaxGrains) + " D^2 with plates enabled",
+         format_number(s.system.box[0] * s.system.box[1]) + " D^2" + provenance.note("system.box"));
   check_particles(s.system);
 }
 
@@ -874,12 +915,58 @@ Scene scene_from_json(const json& j) {
   return s;
 }
 
+namespace {
+
+// JSON allows a key twice in an object and nlohmann keeps the last; in a scene that is
+// almost always a mistake (an edit that meant to replace a value), so it is refused.
+// The parser's callback sees every key as it is read; one set of keys per open object.
+class DuplicateKeyCheck {
+ public:
+  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start:
+        keys_.emplace_back();
+        break;
+      case json::parse_event_t::object_end:
+        if (!keys_.empty()) keys_.pop_back();
+        break;
+      case json::parse_event_t::key:
+        if (!keys_.empty() && !keys_.back().insert(parsed.get<std::string>()).second && duplicate_.empty())
+          duplicate_ = parsed.get<std::string>();
+        break;
+      default:
+        break;
+    }
+    return true;
+  }
+  const std::string& duplicate() const { return duplicate_; }
+
+ private:
+  std::vector<std::set<std::string>> keys_;
+  std::string duplicate_;
+};
+
+}  // namespace
+
 Scene load_scene(const std::string& path) {
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error))
+    throw SceneError(path + ": is a directory (expected a scene file, JSON)");
   std::ifstream in(path);
   if (!in) throw SceneError(path + ": cannot open");
-  json j;
+  std::string text;
   try {
-    j = json::parse(in);
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  } catch (const std::exception&) {
+    in.setstate(std::ios::badbit);
+  }
+  if (in.bad()) throw SceneError(path + ": cannot read");
+  json j;
+  auto check = std::make_shared<DuplicateKeyCheck>();
+  try {
+    j = json::parse(text, [check](int depth, json::parse_event_t event, json& parsed) {
+      return (*check)(depth, event, parsed);
+    });
   } catch (const json::exception& e) {  // parse_error, and out_of_range for 1e999
     // Keep the parser's own words but drop its "[json.exception.parse_error.101] " tag.
     std::string message = e.what();
@@ -889,6 +976,9 @@ Scene load_scene(const std::string& path) {
     }
     throw SceneError(path + ": invalid JSON: " + message);
   }
+  if (!check->duplicate().empty())
+    throw SceneError(path + ": key \"" + check->duplicate() +
+                     "\" appears twice in one object (JSON would keep only the last; give it once)");
   return scene_from_json(j);
 }
 

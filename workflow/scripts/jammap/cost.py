@@ -7,7 +7,7 @@ getrusage (os.wait4), not the wall time of a job that may have shared its core.
         atomically, only if the command succeeded; exits with the command's status.
     python3 -m jammap.cost share BATCH_DIR SEED COST.json
         one run's share of a `jamsim batch` process: the batch's CPU seconds split over its
-        runs in proportion to each run's own clock (/jammap/timing total_wall_seconds;
+        runs in proportion to each run's own clock (RUN.timing.json total_wall_seconds;
         the runs of a batch run one after the other in one single-threaded process).
 """
 import json
@@ -61,10 +61,9 @@ def file_of(path, work):
 
 
 def _own_clock(run_path):
-    import h5py
+    from .provenance import read_timing
 
-    with h5py.File(run_path, "r") as f:
-        profile = json.loads(f["/jammap/timing"].attrs["profile"])
+    profile = read_timing(run_path)
     return float(profile.get("total_wall_seconds", profile["wall_seconds"]))
 
 

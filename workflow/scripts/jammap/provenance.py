@@ -10,13 +10,28 @@ import subprocess
 import yaml
 
 
-def jamsim_timing(path):
-    """jamsim's own clock of one run or packing file (/jammap/timing): wall seconds of the
-    whole command (single-threaded: its CPU time on a quiet machine) and particle-steps."""
-    import h5py  # only what reads run files needs it
+def timing_path(path):
+    """Where jamsim writes the wall clock of run or packing file RUN.h5: RUN.timing.json,
+    beside it (not in it, so that two runs of a scene are the same bytes)."""
+    return (path[:-3] if path.endswith(".h5") else path) + ".timing.json"
+
+
+def read_timing(path):
+    """jamsim's timing profile of a run or packing file: its sidecar RUN.timing.json, or,
+    for files written before the sidecar, the /jammap/timing attribute inside."""
+    if os.path.exists(timing_path(path)):
+        with open(timing_path(path)) as f:
+            return json.load(f)
+    import h5py  # only older files need it
 
     with h5py.File(path, "r") as f:
-        profile = json.loads(f["/jammap/timing"].attrs["profile"])
+        return json.loads(f["/jammap/timing"].attrs["profile"])
+
+
+def jamsim_timing(path):
+    """jamsim's own clock of one run or packing file (read_timing): wall seconds of the
+    whole command (single-threaded: its CPU time on a quiet machine) and particle-steps."""
+    profile = read_timing(path)
     seconds = float(profile.get("total_wall_seconds", profile["wall_seconds"]))
     steps = float(profile.get("particle_steps_per_second", 0)) * float(profile["wall_seconds"])
     return seconds, steps
