@@ -24,6 +24,18 @@ set_tests_properties(stability.kill_and_resume PROPERTIES LABELS stability)
 add_test(NAME trust.vectorised_clones
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stability/vectorised_clones.sh $<TARGET_FILE:jamsim>)
 set_tests_properties(trust.vectorised_clones PROPERTIES LABELS trust TIMEOUT 400 SKIP_RETURN_CODE 77)
+# A full disk (issue 19): the write failure injected (any user), and a real one on a
+# 1 MB tmpfs (root only; otherwise a SKIP).
+add_test(NAME stability.disk_full
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stability/disk_full.sh $<TARGET_FILE:jamsim> inject)
+add_test(NAME stability.disk_full_tmpfs
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stability/disk_full.sh $<TARGET_FILE:jamsim> tmpfs)
+add_test(NAME stability.signals
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stability/signals.sh $<TARGET_FILE:jamsim>)
+add_test(NAME stability.byte_identical
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stability/byte_identical.sh $<TARGET_FILE:jamsim>)
+set_tests_properties(stability.disk_full stability.disk_full_tmpfs stability.signals stability.byte_identical
+  PROPERTIES LABELS stability TIMEOUT 300 SKIP_RETURN_CODE 77)
 
 file(GLOB JAMMAP_STABILITY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/stability/*.cpp)
 add_executable(stability_tests ${JAMMAP_STABILITY_TESTS})

@@ -239,8 +239,10 @@ TEST_F(RunFileTest, CommitPublishesOnlyTheFinalFile) {
   {
     RunFileWriter writer(file, "run");
     writer.append_series(make_row(0));
+    // The file is built in memory: nothing is on disk before commit (a kill leaves nothing).
     EXPECT_FALSE(fs::exists(file));
-    EXPECT_TRUE(fs::exists(temporary));
+    EXPECT_FALSE(fs::exists(temporary));
+    EXPECT_TRUE(directory_listing(dir_).empty());
     writer.commit();
   }
   EXPECT_EQ(directory_listing(dir_), std::vector<std::string>{"run.h5"});
