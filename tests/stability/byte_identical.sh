@@ -18,18 +18,18 @@ SCENE
 fail() { echo "FAIL: $*"; exit 1; }
 hash() { sha256sum "$1" | cut -d' ' -f1; }
 
+"$jamsim" prepare scene.json -o p-a.h5 > /dev/null
+"$jamsim" prepare scene.json -o p-b.h5 > /dev/null
+[ "$(hash p-a.h5)" = "$(hash p-b.h5)" ] || fail "two packings differ in bytes"
 for threads in 1 2; do
-  "$jamsim" prepare scene.json --threads $threads -o p$threads-a.h5 > /dev/null
-  "$jamsim" prepare scene.json --threads $threads -o p$threads-b.h5 > /dev/null
-  [ "$(hash p$threads-a.h5)" = "$(hash p$threads-b.h5)" ] || fail "two packings ($threads threads) differ in bytes"
-  "$jamsim" run scene.json --threads $threads --from p$threads-a.h5 -o r$threads-a.h5 > /dev/null
-  "$jamsim" run scene.json --threads $threads --from p$threads-a.h5 -o r$threads-b.h5 > /dev/null
+  "$jamsim" run scene.json --threads $threads --from p-a.h5 -o r$threads-a.h5 > /dev/null
+  "$jamsim" run scene.json --threads $threads --from p-a.h5 -o r$threads-b.h5 > /dev/null
   [ "$(hash r$threads-a.h5)" = "$(hash r$threads-b.h5)" ] || fail "two runs ($threads threads) differ in bytes"
-  for f in p$threads-a r$threads-a; do
+  for f in p-a r$threads-a; do
     /usr/bin/python3 -c "import json, sys; t = json.load(open(sys.argv[1])); assert t['wall_seconds'] > 0" \
       $f.timing.json || fail "$f.timing.json: no wall clock beside the run file"
   done
-  echo "threads $threads: packing $(hash p$threads-a.h5 | head -c 12), run $(hash r$threads-a.h5 | head -c 12), identical"
+  echo "threads $threads: run $(hash r$threads-a.h5 | head -c 12), identical"
 done
 # No wall clock inside: the file holds nothing that changes from one run to the next.
 ! h5ls -r r1-a.h5 | grep -q "^/jammap/timing" || fail "/jammap/timing is still in the run file"

@@ -270,6 +270,8 @@ Checkpoint read_checkpoint(const std::string& path) {
     // Say that it is the checkpoint, and what to do: the run itself is not lost.
     std::string what = e.what();
     if (what.rfind(path + ": ", 0) == 0) what.erase(0, path.size() + 2);
+    if (const auto run_file = what.find(" (expected an HDF5 run file)"); run_file != std::string::npos)
+      what.erase(run_file);  // it is a checkpoint, not a run file
     throw InputError(path + ": unusable checkpoint (" + what +
                      "); remove it to start the run afresh, or rerun without --resume");
   }

@@ -710,7 +710,7 @@ void check_system(const Scene& s, const Provenance& provenance) {
     if (!(grains <= kMaxGrains))
       fail("system.box", "a box of at most " + format_number(kMaxGrains) + " grains at system.phi = " +
                              format_number(s.system.phi),
-           "one of " + format_number(grains) + " grains" + provenance.note("system.box"));
+           "one of " + format_bound(grains) + " grains" + provenance.note("system.box"));
   }
   // The plates are a layer of spheres each: their area is bounded the same way.
   if (s.plates.enabled && !(s.system.box[0] * s.system.box[1] <= kMaxGrains))
