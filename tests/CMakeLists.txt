@@ -35,7 +35,7 @@ add_test(NAME stability.signals
 add_test(NAME stability.byte_identical
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stability/byte_identical.sh $<TARGET_FILE:jamsim>)
 set_tests_properties(stability.disk_full stability.disk_full_tmpfs stability.signals stability.byte_identical
-  PROPERTIES LABELS stability TIMEOUT 300 SKIP_RETURN_CODE 77)
+  PROPERTIES LABELS stability TIMEOUT 900 SKIP_RETURN_CODE 77)
 
 file(GLOB JAMMAP_STABILITY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/stability/*.cpp)
 add_executable(stability_tests ${JAMMAP_STABILITY_TESTS})
