@@ -21,6 +21,20 @@ cat > scene.json <<'SCENE'
 SCENE
 sed 's/, "checkpoint_interval": 0.25//' scene.json > no_checkpoints.json
 fail() { echo "FAIL: $*"; exit 1; }
+# Job control on: a non-interactive shell starts background jobs with SIGINT ignored,
+# and jamsim (rightly) leaves an ignored signal ignored.
+set -m
+# Waits until process $1 catches signal number $2 (its handler is installed): a signal
+# sent earlier would meet the default action, and the test would depend on the speed.
+wait_for_handler() {
+  local mask
+  while kill -0 "$1" 2>/dev/null; do
+    mask=$(sed -n 's/^SigCgt:[[:space:]]*//p' /proc/"$1"/status 2>/dev/null || echo 0)
+    (( (16#${mask:-0} >> ($2 - 1)) & 1 )) && return 0
+    sleep 0.01
+  done
+  return 1
+}
 no_temporaries() { ! ls ./*.tmp.* >/dev/null 2>&1 || fail "$1: temporary file left: $(ls ./*.tmp.*)"; }
 
 "$jamsim" prepare scene.json -o pack.h5 > /dev/null
@@ -47,7 +61,8 @@ h5diff -q reference.h5 cut.h5 || fail "the resumed run differs from the uninterr
 
 # SIGINT (Ctrl-C) without checkpoints: nothing is left, and the message says so.
 "$jamsim" run no_checkpoints.json --from pack.h5 -o plain.h5 > progress.txt 2> err & pid=$!
-sleep 0.5
+wait_for_handler $pid 2 || fail "SIGINT: jamsim ended before catching SIGINT"
+sleep 0.2
 kill -INT $pid
 rc=0; wait $pid || rc=$?
 [ "$rc" -eq 130 ] || { cat err; fail "SIGINT: exit $rc, expected 130"; }
@@ -57,11 +72,17 @@ no_temporaries SIGINT
 
 # SIGHUP during a preparation.
 "$jamsim" prepare scene.json -o packing.h5 > /dev/null 2> err & pid=$!
-sleep 0.3
+wait_for_handler $pid 1 || fail "SIGHUP: jamsim ended before catching SIGHUP"
 kill -HUP $pid
 rc=0; wait $pid || rc=$?
 [ "$rc" -eq 129 ] || { cat err; fail "SIGHUP: exit $rc, expected 129"; }
 grep -q "interrupted by SIGHUP during the preparation" err || { cat err; fail "SIGHUP: the message does not say what happened"; }
 [ ! -e packing.h5 ] || fail "SIGHUP: a packing was left"
 no_temporaries SIGHUP
+# A signal ignored at start stays ignored (nohup): the run completes.
+nohup "$jamsim" run no_checkpoints.json --from pack.h5 -o nohup.h5 > /dev/null 2>&1 & pid=$!
+sleep 0.5
+kill -HUP $pid 2>/dev/null || true
+rc=0; wait $pid || rc=$?
+[ "$rc" -eq 0 ] && [ -e nohup.h5 ] || fail "under nohup, SIGHUP ended the run (exit $rc)"
 echo "signals: TERM 143 (checkpoint, resumed at step $step, identical), INT 130, HUP 129; nothing left behind"

@@ -18,7 +18,13 @@ void install_interrupt_handlers() {
   sigemptyset(&action.sa_mask);
   // SA_RESTART: a write in progress finishes rather than failing with EINTR.
   action.sa_flags = SA_RESETHAND | SA_RESTART;
-  for (int s : {SIGTERM, SIGINT, SIGHUP}) sigaction(s, &action, nullptr);
+  for (int s : {SIGTERM, SIGINT, SIGHUP}) {
+    // A signal ignored at start stays ignored: `nohup jamsim ...` must survive a hang-up,
+    // and a shell's background job its terminal's Ctrl-C.
+    struct sigaction current {};
+    if (sigaction(s, nullptr, &current) == 0 && current.sa_handler == SIG_IGN) continue;
+    sigaction(s, &action, nullptr);
+  }
 }
 
 int pending_signal() { return received; }

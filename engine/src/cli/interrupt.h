@@ -3,7 +3,9 @@
 // polls it between steps, writes a final checkpoint when checkpoints are on, and
 // throws Interrupted, so destructors remove what is half done and main() exits with
 // 128 + the signal's number (docs/engine.md, "Exit codes"). The handler is installed
-// with SA_RESETHAND: a second signal of the same kind kills at once, as usual.
+// with SA_RESETHAND: a second signal of the same kind kills at once, as usual. A signal
+// ignored when jamsim starts (nohup, a non-interactive shell's background job) stays
+// ignored.
 #pragma once
 
 #include <stdexcept>
