@@ -11,7 +11,8 @@ cd "$(dirname "$0")"
 PACKAGES=(build-essential cmake pkg-config libeigen3-dev libhdf5-dev hdf5-tools nlohmann-json3-dev
           libgsl-dev libspectra-dev libgtest-dev libgmock-dev libbenchmark-dev python3 python3-h5py python3-numpy
           lammps snakemake python3-pandas python3-matplotlib
-          qemu-user)  # qemu-user: tests/stability/vectorised_clones.sh runs jamsim on other CPU models
+          qemu-user  # tests/stability/vectorised_clones.sh runs jamsim on other CPU models
+          slurm-wlm munge)  # the one-node SLURM test (ctest workflow.slurm)
 BUILD_DIR=${JAMMAP_BUILD_DIR:-build}
 ASAN_DIR=${JAMMAP_ASAN_DIR:-build-asan}
 JOBS=${JAMMAP_JOBS:-$(nproc)}
@@ -49,11 +50,12 @@ case "${1:-}" in
     install_packages
     build
     ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS"
-    # The unit and stability tests again under AddressSanitizer + UBSan.
+    # The unit and stability tests again under AddressSanitizer + UBSan, and the fuzz test
+    # (tests/fuzz: mutated scenes and run files; it sets its own ASAN/UBSAN options).
     cmake -S . -B "$ASAN_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DJAMMAP_SANITIZE=ON >/dev/null
-    cmake --build "$ASAN_DIR" -j "$JOBS" --target unit_tests stability_tests jamsim
+    cmake --build "$ASAN_DIR" -j "$JOBS" --target unit_tests stability_tests jamsim jamana
     ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-      ctest --test-dir "$ASAN_DIR" --output-on-failure -j "$JOBS" -L 'unit|stability'
+      ctest --test-dir "$ASAN_DIR" --output-on-failure -j "$JOBS" -L 'unit|stability|fuzz'
     ;;
   *) echo "usage: $0 run|test|setup" >&2; exit 2 ;;
 esac

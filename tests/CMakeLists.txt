@@ -71,3 +71,21 @@ add_test(NAME workflow.classify_schema
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_classify_schema.py $<TARGET_FILE:jamana>
           ${CMAKE_SOURCE_DIR}/workflow/schemas/config.schema.yaml)
 set_tests_properties(workflow.classify_schema PROPERTIES LABELS workflow)
+
+# The SLURM path (docs/workflow.md, "A one-node SLURM cluster"): a one-node cluster on this
+# machine runs config/test.yaml through workflow/profiles/slurm, and a job no node can run
+# is refused or cancelled with a message. Skipped (77) without slurm-wlm/munge or root,
+# except under CI=true, where that is a failure.
+add_test(NAME workflow.slurm
+  COMMAND bash ${CMAKE_SOURCE_DIR}/workflow/scripts/slurm_localhost.sh test ${CMAKE_BINARY_DIR})
+set_tests_properties(workflow.slurm PROPERTIES LABELS workflow TIMEOUT 900 SKIP_RETURN_CODE 77)
+
+# Fuzz test (tests/fuzz, docs/validation.md): mutated scenes for jamsim check/run, mutated
+# run files and tables for jamana; no crash, sanitizer report or hang. Only in the
+# sanitizer build, where a memory error is caught where it happens.
+if(JAMMAP_SANITIZE)
+  add_test(NAME fuzz.inputs
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_inputs.py --jamsim $<TARGET_FILE:jamsim>
+            --jamana $<TARGET_FILE:jamana> --work ${CMAKE_CURRENT_BINARY_DIR}/fuzz --seed 1 --jobs 2)
+  set_tests_properties(fuzz.inputs PROPERTIES LABELS fuzz TIMEOUT 600 PROCESSORS 2)
+endif()
