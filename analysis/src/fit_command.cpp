@@ -40,8 +40,7 @@ std::vector<std::string> split(const std::string& line) {
 
 // Rows grouped by φ (one group per row without seeds).
 std::vector<std::vector<Row>> read_table(const std::string& path, bool& per_seed) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open (expected a CSV table with columns phi,value,error)");
+  std::ifstream in = open_text_input(path, "a CSV table with columns phi,value,error");
   std::string line;
   std::vector<std::string> header;
   while (header.empty() && std::getline(in, line)) {
@@ -75,6 +74,9 @@ std::vector<std::vector<Row>> read_table(const std::string& path, bool& per_seed
     r.phi = number_at(phi);
     r.value = number_at(value);
     if (error >= 0) r.error = number_at(error), r.has_error = true;
+    // A point without a positive error cannot be weighted: the table is bad, not the fit.
+    if (r.has_error && !(r.error > 0) && !per_seed)
+      throw InputError(path + ": line " + std::to_string(number) + ": expected error > 0, got " + cells[error]);
     if (per_seed)
       by_phi[r.phi].push_back(r);
     else
@@ -111,8 +113,7 @@ std::vector<FitPoint> points_of(const std::vector<std::vector<Row>>& groups, boo
 // Per-run table → censored <t_jam> law (censored_fit.h).
 int censored_fit_command(const CommandLine& cli) {
   const std::string& path = cli.positional()[0];
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open (expected a CSV with columns phi, t_jam, observed_until)");
+  std::ifstream in = open_text_input(path, "a CSV with columns phi, t_jam, observed_until");
   std::string line;
   std::vector<std::string> header;
   while (header.empty() && std::getline(in, line))
@@ -138,8 +139,13 @@ int censored_fit_command(const CommandLine& cli) {
       throw InputError(path + ": line " + std::to_string(number) + ": expected a number in column " + header[k]);
     };
     const bool jammed = t_jam < cells.size() && !cells[t_jam].empty();
-    runs.push_back({value(phi), jammed ? value(t_jam) : value(until), jammed});
+    const double time = jammed ? value(t_jam) : value(until);
+    if (!(time > 0))
+      throw InputError(path + ": line " + std::to_string(number) + ": expected " + (jammed ? "t_jam" : "observed_until") +
+                       " > 0, got " + cells[jammed ? t_jam : until]);
+    runs.push_back({value(phi), time, jammed});
   }
+  if (runs.empty()) throw InputError(path + ": no data rows (expected one row per run)");
   const JamTimeFit fit = fit_jam_time_censored(runs);
   nlohmann::json out = fit.to_json();
   out["file"] = path;
@@ -170,6 +176,18 @@ int fit_command(const std::vector<std::string>& args) {
   bool per_seed = false;
   const auto groups = read_table(path, per_seed);
   const std::vector<FitPoint> points = points_of(groups, per_seed);
+  // Tables that cannot be fitted at all are bad input (exit 2, one line); a fit that finds
+  // no power law in good data is a negative answer (exit 1, the JSON says why).
+  if (points.size() <= 3)
+    throw InputError(path + ": " + std::to_string(points.size()) +
+                     (per_seed ? " phi values" : " rows") + " (expected at least 4 points for the 3 parameters)");
+  for (const FitPoint& pt : points)
+    if (!(pt.error > 0)) {
+      std::ostringstream phi;
+      phi << pt.phi;
+      throw InputError(path + ": phi " + phi.str() +
+                       " has no error estimate (expected two or more seeds with different values, or an error column > 0)");
+    }
   const FitResult best = fit_law(*law, points);
 
   nlohmann::json out = best.to_json();

@@ -26,10 +26,20 @@ std::string usage() {
   return out;
 }
 
+// Exit 1 is a negative answer, for the commands that have one (docs/analysis.md).
+std::string_view negative_answer(std::string_view name) {
+  if (name == "repro") return "1 the files differ, ";
+  if (name == "fit") return "1 no fit in these data (the JSON says why), ";
+  return "";
+}
+
 std::string command_help(const Command& c) {
   std::string out = "usage: jamana " + std::string(c.name) + " " + std::string(c.synopsis) +
                     " [-o FILE] [--human]\n  " + std::string(c.summary) + "\n";
   if (c.options_help) out += c.options_help();
+  out += "example:\n  " + std::string(c.example) + "\n";
+  out += "exit codes: 0 ok, " + std::string(negative_answer(c.name)) +
+         "2 bad input (one line on stderr naming the file or flag)\n";
   return out + "every option and output: docs/analysis.md, section `" + std::string(c.name) + "`\n";
 }
 

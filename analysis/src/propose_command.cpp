@@ -18,8 +18,7 @@ int propose_command(const std::vector<std::string>& args) {
   const CommandLine cli(args, classify_option_defaults(), {{"plan", ""}, {"list", ""}, {"outcomes", ""}});
   const std::string& plan_path = cli.text("plan");
   if (plan_path.empty()) throw UsageError("propose: --plan FILE is required (expected a plan JSON)");
-  std::ifstream in(plan_path);
-  if (!in) throw InputError(plan_path + ": cannot open (expected a plan JSON)");
+  std::ifstream in = open_text_input(plan_path, "a plan JSON");
   nlohmann::json plan_json;
   try {
     plan_json = nlohmann::json::parse(in);

@@ -1,7 +1,10 @@
 #include "run_inputs.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -27,9 +30,22 @@ std::vector<std::string> split(const std::string& line) {
 
 }  // namespace
 
-std::vector<std::string> read_list(const std::string& path) {
+std::ifstream open_text_input(const std::string& path, const std::string& expected) {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  const auto type = fs::status(path, error).type();
+  if (type == fs::file_type::not_found) throw InputError(path + ": no such file (expected " + expected + ")");
+  if (type == fs::file_type::directory) throw InputError(path + ": is a directory (expected " + expected + ")");
+  if (type == fs::file_type::none)
+    throw InputError(path + ": cannot open: " + error.message() + " (expected " + expected + ")");
+  // A FIFO or character device is allowed (a process substitution <(...) is one).
   std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open (expected a list of run files, one per line)");
+  if (!in) throw InputError(path + ": cannot open: " + std::strerror(errno) + " (expected " + expected + ")");
+  return in;
+}
+
+std::vector<std::string> read_list(const std::string& path) {
+  std::ifstream in = open_text_input(path, "a list of run files, one per line");
   std::vector<std::string> files;
   for (std::string line; std::getline(in, line);) {
     line = trim(line);
@@ -40,8 +56,7 @@ std::vector<std::string> read_list(const std::string& path) {
 }
 
 RunOutcome from_classification_json(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open (expected a jamana classify JSON output)");
+  std::ifstream in = open_text_input(path, "a jamana classify JSON output");
   try {
     const nlohmann::json j = nlohmann::json::parse(in);
     RunOutcome r;
@@ -62,9 +77,8 @@ RunOutcome from_classification_json(const std::string& path) {
 }
 
 std::vector<RunOutcome> read_outcomes_csv(const std::string& path) {
-  std::ifstream in(path);
   const std::string expected = "a CSV with header sigma,mu,phi,seed,regime,t_jam,observed_until";
-  if (!in) throw InputError(path + ": cannot open (expected " + expected + ")");
+  std::ifstream in = open_text_input(path, expected);
   std::string line;
   std::vector<std::string> header;
   while (header.empty() && std::getline(in, line))

@@ -50,6 +50,44 @@ TEST_F(Cli, NotAnHdf5File) {
   EXPECT_NE(r.err.find("not an HDF5 file"), std::string::npos);
 }
 
+// A directory or a device given as the run file is called what it is, not "no such file"
+// (issue 19, Messages), and a missing file is still "no such file".
+TEST_F(Cli, DirectoryOrDeviceAsTheRunFileSaysSo) {
+  fs::create_directories(path("runs.h5"));
+  const Result directory = run("classify " + path("runs.h5"));
+  expect_one_line_naming(directory, "runs.h5");
+  EXPECT_NE(directory.err.find("is a directory"), std::string::npos) << directory.err;
+  const Result device = run("contacts /dev/null");
+  expect_one_line_naming(device, "/dev/null");
+  EXPECT_NE(device.err.find("not a regular file"), std::string::npos) << device.err;
+  const Result missing = run("repro " + path("run.h5") + " " + path("missing.h5"));
+  expect_one_line_naming(missing, "missing.h5");
+  EXPECT_NE(missing.err.find("no such file"), std::string::npos) << missing.err;
+}
+
+// A table fit cannot use is bad input (exit 2, one line naming the file), not a failed fit
+// (exit 1), and so is a directory given as the table (issue 19, Messages).
+TEST_F(Cli, FitOnATableItCannotUseIsBadInput) {
+  std::ofstream(path("short.csv")) << "phi,value,error\n0.6,1,0.1\n0.62,2,0.1\n";
+  const Result too_short = run("fit " + path("short.csv") + " --law jam_time");
+  expect_one_line_naming(too_short, "short.csv");
+  EXPECT_NE(too_short.err.find("expected at least 4 points"), std::string::npos) << too_short.err;
+  std::ofstream(path("zero.csv")) << "phi,value,error\n0.6,1,0.1\n0.62,2,0\n0.64,3,0.1\n0.66,4,0.1\n";
+  const Result zero_error = run("fit " + path("zero.csv") + " --law jam_time");
+  expect_one_line_naming(zero_error, "zero.csv");
+  EXPECT_NE(zero_error.err.find("line 3: expected error > 0, got 0"), std::string::npos) << zero_error.err;
+  std::ofstream(path("times.csv")) << "phi,t_jam,observed_until\n0.6,,100\n0.62,-5,100\n";
+  const Result negative_time = run("fit " + path("times.csv") + " --law jam_time_censored");
+  expect_one_line_naming(negative_time, "times.csv");
+  EXPECT_NE(negative_time.err.find("line 3: expected t_jam > 0, got -5"), std::string::npos) << negative_time.err;
+  fs::create_directories(path("table.csv"));
+  const Result directory = run("fit " + path("table.csv") + " --law jam_time");
+  expect_one_line_naming(directory, "table.csv");
+  EXPECT_NE(directory.err.find("is a directory"), std::string::npos) << directory.err;
+  const Result list_directory = run("phase --list " + dir_.string());
+  EXPECT_NE(list_directory.err.find("is a directory"), std::string::npos) << list_directory.err;
+}
+
 TEST_F(Cli, TruncatedFile) {
   const auto size = fs::file_size(path("run.h5"));
   fs::copy_file(path("run.h5"), path("cut.h5"));
@@ -145,7 +183,8 @@ TEST(CliRealRuns, DenseJamsAndDiluteFlows) {
 
 }  // namespace
 
-// Every command of the table answers --help (exit 0, its own usage line) and --version.
+// Every command of the table answers --help (exit 0, its own usage line, an example, the exit
+// codes, the doc page) and --version.
 TEST(CliTable, EveryCommandAnswersHelpAndVersion) {
   const Result all = run("--help");
   ASSERT_EQ(all.code, 0);
@@ -156,6 +195,11 @@ TEST(CliTable, EveryCommandAnswersHelpAndVersion) {
     const Result help = run(std::string(name) + " --help");
     EXPECT_EQ(help.code, 0) << name << ": " << help.err;
     EXPECT_EQ(help.out.rfind(std::string("usage: jamana ") + name + " ", 0), 0u) << help.out;
+    // An example of this command, the exit codes and the doc page (issue 19, Help).
+    EXPECT_NE(help.out.find(std::string("example:\n  jamana ") + name + " "), std::string::npos) << help.out;
+    EXPECT_NE(help.out.find("exit codes: 0 ok, "), std::string::npos) << help.out;
+    EXPECT_NE(help.out.find("2 bad input"), std::string::npos) << help.out;
+    EXPECT_NE(help.out.find(std::string("docs/analysis.md, section `") + name + "`"), std::string::npos) << help.out;
     const Result version = run(std::string(name) + " --version");
     EXPECT_EQ(version.code, 0) << name;
     EXPECT_EQ(version.out.rfind("jamana ", 0), 0u) << version.out;

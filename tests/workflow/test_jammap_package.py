@@ -184,6 +184,13 @@ class Jamsim(unittest.TestCase):
     def test_batch_list(self):
         self.assertEqual(jamsim.batch_list(["a.json", "b.json"], ["p1.h5", "p2.h5"], ["1", "2"], "out"),
                          "a.json p1.h5 out/seed~1.h5\nb.json p2.h5 out/seed~2.h5\n")
+        # A '#' inside a word is part of the path (jamsim batch reads it so); white space,
+        # or a word that starts with '#', would split or end the line: refused by name.
+        self.assertEqual(jamsim.batch_list(["run#2/a.json"], ["p.h5"], ["1"], "out#3"),
+                         "run#2/a.json p.h5 out#3/seed~1.h5\n")
+        for scenes, out in ((["my runs/a.json"], "out"), (["a.json"], "#out"), (["a.json"], "o\tut")):
+            with self.assertRaisesRegex(ValueError, "white space or starts with '#'"):
+                jamsim.batch_list(scenes, ["p.h5"], ["1"], out)
 
 
 class Tables(unittest.TestCase):

@@ -10,9 +10,15 @@ namespace jammap::h5 {
 Handle open_hdf5_file(const std::string& path) {
   quiet_hdf5();
   std::error_code error;
-  if (!std::filesystem::is_regular_file(path, error)) {
+  const auto status = std::filesystem::status(path, error);
+  if (status.type() == std::filesystem::file_type::directory)
+    throw InputError(path + ": is a directory (expected an HDF5 run file)");
+  if (status.type() == std::filesystem::file_type::not_found)
     throw InputError(path + ": no such file (expected an HDF5 run file)");
-  }
+  if (status.type() == std::filesystem::file_type::none)
+    throw InputError(path + ": cannot open: " + error.message() + " (expected an HDF5 run file)");
+  if (status.type() != std::filesystem::file_type::regular)
+    throw InputError(path + ": not a regular file (expected an HDF5 run file)");
   if (!std::ifstream(path).good()) throw InputError(path + ": cannot open for reading");
   const htri_t is_hdf5 = H5Fis_hdf5(path.c_str());
   if (is_hdf5 <= 0) throw InputError(path + ": not an HDF5 file (expected an HDF5 run file)");

@@ -49,8 +49,9 @@ class Handle {
   Closer closer_ = nullptr;
 };
 
-// Opens `path` read-only, distinguishing the ways a file can be unusable (no such file,
-// not HDF5, truncated): throws an InputError naming the file, on one line.
+// Opens `path` read-only, distinguishing the ways a file can be unusable (no such file, a
+// directory, not a regular file, not HDF5, truncated): throws an InputError naming the
+// file, on one line.
 Handle open_hdf5_file(const std::string& path);
 
 }  // namespace jammap::h5

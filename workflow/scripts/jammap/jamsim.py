@@ -28,8 +28,18 @@ def check(jamsim, scene, effective=False):
 
 def batch_list(scenes, packings, seeds, out_dir):
     """The `jamsim batch` list of one chunk: a SCENE FROM OUTPUT line per seed, the run
-    files inside the batch directory."""
-    return "".join(f"{scene} {packing} {out_dir}/seed~{seed}.h5\n" for scene, packing, seed in zip(scenes, packings, seeds))
+    files inside the batch directory. The list's words are split at white space and a
+    word starting with `#` starts a comment, so a path with either cannot be written into
+    it: refused here, naming the path, before any job runs (issue 19)."""
+    lines = []
+    for scene, packing, seed in zip(scenes, packings, seeds):
+        words = [str(scene), str(packing), f"{out_dir}/seed~{seed}.h5"]
+        for word in words:
+            if any(c.isspace() for c in word) or word.startswith("#"):
+                raise ValueError(f"batch: the path {word!r} has white space or starts with '#', which a "
+                                 f"jamsim batch list cannot hold (move the work directory, or set batch.seeds: 1)")
+        lines.append(" ".join(words) + "\n")
+    return "".join(lines)
 
 
 def collision_time(k_n, gamma_n, mass=1.0):
