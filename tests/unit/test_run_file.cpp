@@ -421,6 +421,36 @@ TEST_F(RunFileTest, MissingFileIsRejected) {
   expect_one_line_error([&] { RunFileReader(file).effective_scene(); }, file, "no such file");
 }
 
+// A damaged object header (here: /parameters' signature overwritten) is said as such, on
+// one line naming the file, without the HDF5 library's internals (issue 19, Messages).
+TEST_F(RunFileTest, DamagedFileIsSaidPlainly) {
+  const std::string file = path("damaged.h5");
+  write_packing(file);
+  haddr_t address = 0;
+  {
+    const hid_t h5 = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    H5O_info_t info;
+    ASSERT_GE(H5Oget_info_by_name1(h5, "/parameters", &info, H5P_DEFAULT), 0);
+    address = info.addr;
+    H5Fclose(h5);
+  }
+  {
+    std::fstream f(file, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(static_cast<std::streamoff>(address));
+    f.write("XXXX", 4);
+  }
+  try {
+    RunFileReader(file).effective_scene();
+    ADD_FAILURE() << "a damaged file was read";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find(file), std::string::npos) << message;
+    EXPECT_NE(message.find("the file is damaged or cut short"), std::string::npos) << message;
+    EXPECT_EQ(message.find("signature"), std::string::npos) << message;
+    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+  }
+}
+
 TEST_F(RunFileTest, FileLackingADatasetIsRejected) {
   const std::string file = path("packing.h5");
   write_packing(file);

@@ -140,6 +140,17 @@ T scene_value(const nlohmann::json& scene, const char* section, const char* key)
   }
 }
 
+// A read that failed inside the HDF5 library carries the library's own words for the
+// damage ("cannot open group /parameters (incorrect metadata checksum after all read
+// attempts)"), which tell a user nothing they can act on: say it is damaged instead.
+// h5::fail() is the only source of such messages: "cannot <what> <object> (<cause>)".
+std::string plain_reason(const std::string& what) {
+  if (what.rfind("cannot ", 0) == 0 && what.back() == ')')
+    if (const auto cause = what.find(" ("); cause != std::string::npos)
+      return what.substr(0, cause) + ": the file is damaged or cut short";
+  return what;
+}
+
 }  // namespace
 
 struct RunFileReader::Impl {
@@ -151,7 +162,7 @@ struct RunFileReader::Impl {
     try {
       return read();
     } catch (const Failure& e) {
-      throw InputError(path + ": " + e.what() + " (expected a jamsim run file)");
+      throw InputError(path + ": " + plain_reason(e.what()) + " (expected a jamsim run file)");
     }
   }
 
