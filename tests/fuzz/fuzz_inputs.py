@@ -46,7 +46,7 @@ class Case:
     def __init__(self, name, argv, data, suffix, how, timeout, extra_files=None):
         self.name, self.argv, self.data, self.suffix, self.how, self.timeout = name, argv, data, suffix, how, timeout
         self.extra_files = extra_files or {}
-        tool = os.path.basename(argv[0])
+        tool = "jamsim" if argv[1] in ("check", "run") else "jamana"  # by subcommand: any executable name
         self.allowed = ALLOWED_EXITS.get(f"{tool} {argv[1]}", ALLOWED_EXITS[tool])
 
 
