@@ -17,7 +17,6 @@ Run under the ASan/UBSan build (ctest -L fuzz in build-asan, tests/CMakeLists.tx
 import argparse
 import concurrent.futures
 import json
-import math
 import os
 import random
 import shutil
@@ -63,7 +62,8 @@ def sanitizer_env():
 
 
 def run_case(case, work, env):
-    """Runs one case; returns None when it behaved, else a description of what went wrong."""
+    """Runs one case: (None, argv, (seconds, exit code, stderr)) when it behaved, else
+    (what went wrong, argv, stderr)."""
     directory = os.path.join(work, "cases", case.name)
     os.makedirs(directory, exist_ok=True)
     path = os.path.join(directory, "input" + case.suffix)
@@ -74,27 +74,22 @@ def run_case(case, work, env):
             f.write(data)
     argv = [a.format(input=path, dir=directory) for a in case.argv]
     start = time.monotonic()
+    # Its own session, so that a hung case is killed with everything it started (and only that).
+    p = subprocess.Popen(argv, cwd=directory, env=env, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, start_new_session=True)
     try:
-        p = subprocess.run(argv, cwd=directory, env=env, stdin=subprocess.DEVNULL, capture_output=True,
-                           timeout=case.timeout, start_new_session=True)
-    except subprocess.TimeoutExpired as e:
-        kill_group(e)
+        _, err = p.communicate(timeout=case.timeout)
+    except subprocess.TimeoutExpired:
+        os.killpg(p.pid, signal.SIGKILL)
+        p.communicate()
         return f"hung: no exit after {case.timeout} s", argv, ""
-    stderr = p.stderr.decode("utf-8", "replace")
+    stderr = err.decode("utf-8", "replace")
     seconds = time.monotonic() - start
     problem = judge(p.returncode, stderr, case.allowed)
     if problem is None:
         shutil.rmtree(directory, ignore_errors=True)
         return None, argv, (seconds, p.returncode, stderr.strip())
     return problem, argv, stderr
-
-
-def kill_group(error):
-    # subprocess.run killed the child; kill what it started in its session too.
-    try:
-        os.killpg(error.pid if hasattr(error, "pid") else 0, signal.SIGKILL)
-    except (ProcessLookupError, PermissionError, TypeError):
-        pass
 
 
 def judge(returncode, stderr, allowed):
