@@ -10,7 +10,7 @@ cd "$(dirname "$0")"
 # downloaded: no PyPI, no fetch at build time.
 PACKAGES=(build-essential cmake pkg-config libeigen3-dev libhdf5-dev hdf5-tools nlohmann-json3-dev
           libgsl-dev libspectra-dev libgtest-dev libgmock-dev libbenchmark-dev python3 python3-h5py python3-numpy
-          lammps snakemake python3-pandas python3-matplotlib
+          lammps snakemake python3-pandas python3-matplotlib python3-ase
           qemu-user  # tests/stability/vectorised_clones.sh runs jamsim on other CPU models
           slurm-wlm munge)  # the one-node SLURM test (ctest workflow.slurm)
 BUILD_DIR=${JAMMAP_BUILD_DIR:-build}

@@ -101,3 +101,10 @@ if(JAMMAP_SANITIZE)
             --jamana $<TARGET_FILE:jamana> --work ${CMAKE_CURRENT_BINARY_DIR}/fuzz --seed 1 --jobs 2)
   set_tests_properties(fuzz.inputs PROPERTIES LABELS fuzz TIMEOUT 600 PROCESSORS 2)
 endif()
+
+# LAMMPS' own unit test of gran/hooke/history (atomic-pair-gran_hooke_history.yaml's set-up,
+# regenerated with lmp) run through jamsim as a scene: a box periodic in z, limit_damping,
+# gamma_t = 25 and LAMMPS' first-contact rule (docs/validation.md). Skips only without lmp.
+add_test(NAME validation.lammps_unit_test
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/lammps/lammps_unit_test.py --jamsim $<TARGET_FILE:jamsim>)
+set_tests_properties(validation.lammps_unit_test PROPERTIES TIMEOUT 170 SKIP_RETURN_CODE 77)

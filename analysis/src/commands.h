@@ -25,6 +25,7 @@ int cycle_command(const CommandArgs& args);
 int early_stop_command(const CommandArgs& args);
 int collision_command(const CommandArgs& args);
 int hessian_command(const CommandArgs& args);
+int export_command(const CommandArgs& args);
 
 std::string classify_thresholds_help();  // classify_command.cpp
 
@@ -63,6 +64,8 @@ inline constexpr std::array kCommands{
             "restitution and energy of binary collisions (accuracy study)", "jamana collision collision.h5 --human"},
     Command{"hessian", hessian_command, "RUN.h5 [--snapshot K] [--modes N] [--coulomb keep|drop|both]",
             "stiffness spectrum", "jamana hessian run.h5 --modes 10 --coulomb both -o hessian.json"},
+    Command{"export", export_command, "RUN.h5 -o OUT.xyz [--snapshot K]",
+            "snapshots as extended XYZ (OVITO, VMD, ASE): radii, velocities, forces", "jamana export run.h5 -o run.xyz"},
 };
 
 }  // namespace jammap::analysis

@@ -10,7 +10,7 @@
 namespace jammap::analysis {
 namespace {
 
-// Particle ids follow the run-file convention: grains, bottom plate, top plate.
+// Particle ids follow the run-file convention: grains, bottom plate, top plate, fixed grains.
 struct Particles {
   const StateRecord& s;
   std::size_t n, nb;
@@ -20,6 +20,7 @@ struct Particles {
     const auto k = static_cast<std::size_t>(id);
     if (k < n) return s.position[k];
     if (k < n + nb) return s.bottom_plate[k - n];
+    if (const std::size_t nt = s.top_plate_reference.size(); k >= n + nb + nt) return s.fixed_grains[k - n - nb - nt];
     Triple p = s.top_plate_reference[k - n - nb];
     p[0] += s.top.unwrapped(0, s.box);
     p[1] += s.top.unwrapped(1, s.box);
@@ -209,8 +210,12 @@ ContactAnalysis analyse_contacts(const StateRecord& state, const std::vector<Con
   const auto strong_count =
       static_cast<std::size_t>(std::ceil(settings.strong_fraction * static_cast<double>(contacts.size()) - 1e-9));
   std::vector<Triple> strong_directions;
-  DisjointSets clusters(n + 2);  // grains, then the bottom and top plates as one node each
+  // Grains, then the bottom and top plates as one node each, then the fixed grains as a
+  // third (they are not a plate: a path through them does not span the gap).
+  DisjointSets clusters(n + 3);
+  const std::size_t fixed_begin = n + p.nb + p.s.top_plate_reference.size();
   auto node = [&](std::int64_t id) {
+    if (static_cast<std::size_t>(id) >= fixed_begin) return n + 2;
     return p.is_grain(id) ? static_cast<std::size_t>(id) : p.is_bottom(id) ? n : n + 1;
   };
   for (std::size_t k = 0; k < strong_count && k < order.size(); ++k) {
@@ -221,7 +226,7 @@ ContactAnalysis analyse_contacts(const StateRecord& state, const std::vector<Con
   }
   out.fabric_strong = fabric_of(strong_directions);
   out.strong_percolates = clusters.find(n) == clusters.find(n + 1);
-  std::vector<std::size_t> size(n + 2, 0);
+  std::vector<std::size_t> size(n + 3, 0);
   for (std::size_t i = 0; i < n; ++i) ++size[clusters.find(i)];
   if (n)
     out.largest_strong_cluster =

@@ -62,6 +62,8 @@ int hessian_command(const std::vector<std::string>& args) {
   law.k_t = law.mu > 0 ? scene.contact.kt_over_kn * scene.contact.k_n : 0.0;  // μ = 0: no springs at all
   law.cap_on_total = scene.contact.cap == CoulombCap::total;
   const ContactNetwork net = in.contact_network(static_cast<long>(snapshot));
+  if (!net.state.fixed_grains.empty())
+    throw InputError(path + ": has fixed grains (/particles/fixed_grains), which hessian does not handle yet");
   law.grain_radius = 0.5 * net.state.grain_diameter;
 
   const auto start = std::chrono::steady_clock::now();

@@ -190,7 +190,7 @@ TEST(CliTable, EveryCommandAnswersHelpAndVersion) {
   ASSERT_EQ(all.code, 0);
   int commands = 0;
   for (const char* name : {"repro", "classify", "contacts", "fit", "phase", "propose", "response", "cycle", "early-stop",
-                           "collision", "hessian"}) {
+                           "collision", "hessian", "export"}) {
     EXPECT_NE(all.out.find(std::string("  ") + name + " "), std::string::npos) << name << " missing from usage";
     const Result help = run(std::string(name) + " --help");
     EXPECT_EQ(help.code, 0) << name << ": " << help.err;
@@ -205,7 +205,7 @@ TEST(CliTable, EveryCommandAnswersHelpAndVersion) {
     EXPECT_EQ(version.out.rfind("jamana ", 0), 0u) << version.out;
     ++commands;
   }
-  EXPECT_EQ(commands, 11);
+  EXPECT_EQ(commands, 12);
 }
 
 // A threshold out of its range is bad input naming the flag and the bound, from the one

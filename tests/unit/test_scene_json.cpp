@@ -226,7 +226,7 @@ TEST(SceneJsonErrors, UnknownTopLevelKey) {
 TEST(SceneJsonErrors, UnknownNestedKey) {
   EXPECT_TRUE(fails_with({{"contact", {{"k_nn", 1}}}},
                          "contact.k_nn: unknown key (expected one of k_n, kt_over_kn, gamma_n, "
-                         "gamma_t, mu, cap, rotation)"));
+                         "gamma_t, mu, cap, rotation, limit_damping, first_contact)"));
   EXPECT_TRUE(
       fails_with({{"protocol", {{"kind", "cycle"}}}}, "protocol.kind: unknown key (expected one of type, sigma,"));
 }
@@ -235,7 +235,7 @@ TEST(SceneJsonErrors, UnknownParticleKey) {
   const json particle = {{"position", {1, 1, 1}}, {"mass", 2}};
   EXPECT_TRUE(fails_with({{"system", {{"particles", {particle}}}}},
                          "system.particles[0].mass: unknown key (expected one of position, "
-                         "velocity, angular_velocity)"));
+                         "velocity, angular_velocity, fixed)"));
 }
 
 // ---- Wrong JSON types -------------------------------------------------------------

@@ -115,6 +115,9 @@ StateRecord starting_state(const Scene& scene, const std::string& from, nlohmann
   } else {
     state = RunFileReader(from).final_state();
     origin = {{"source", from}, {"source_step", state.step}, {"source_time", state.time}};
+    state.periodic_z = scene.system.periodic_z;
+    if (state.periodic_z && !(state.bottom_plate.empty() && state.top_plate_reference.empty()))
+      throw InputError(from + ": has plates, but the scene's box is periodic in z (system.periodic_z)");
     for (int a = 0; a < 3; ++a)
       if (state.box[a] != scene.system.box[a])
         throw InputError(from + ": box differs from the scene's system.box[" + std::to_string(a) + "] (" +
@@ -250,6 +253,7 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
   settings.skin = scene.integration.skin;
   settings.applied_stress = make_stress_protocol(scene.protocol);
   settings.top_plate_free = true;
+  settings.rotation_frozen = scene.integration.grain_rotation == GrainRotation::frozen;
   settings.threads = threads;
 
   RunFileWriter writer(output, "run");

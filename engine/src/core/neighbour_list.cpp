@@ -62,6 +62,7 @@ void rename_grains(std::vector<CarriedSpring>& carried, const std::vector<std::u
 void rename_grains(PairList& list, const std::vector<std::uint32_t>& new_index, std::size_t n_grains) {
   const bool springs = !list.spring.empty();
   const bool live = list.live.size() == list.pairs.size();
+  const bool images_z = !list.image_z.empty();
   for (std::size_t p = 0; p < list.pairs.size(); ++p) {
     Pair& pair = list.pairs[p];
     pair.i = new_index[pair.i];
@@ -73,6 +74,7 @@ void rename_grains(PairList& list, const std::vector<std::uint32_t>& new_index, 
       pair.j = i;
       pair.image_x = opposite_image(pair.image_x);
       pair.image_y = opposite_image(pair.image_y);
+      if (images_z) list.image_z[p] = static_cast<std::uint8_t>(opposite_image(list.image_z[p]));
       if (springs) list.spring[p] = -list.spring[p];
     }
   }
@@ -89,14 +91,17 @@ void rename_grains(PairList& list, const std::vector<std::uint32_t>& new_index, 
   std::vector<Pair> pairs(list.pairs.size());
   std::vector<Vec3> spring(list.spring.size());
   std::vector<std::uint8_t> live_marks(live ? list.live.size() : 0);
+  std::vector<std::uint8_t> image_z(list.image_z.size());
   for (std::size_t p = 0; p < order.size(); ++p) {
     pairs[p] = list.pairs[order[p]];
     if (springs) spring[p] = list.spring[order[p]];
     if (live) live_marks[p] = list.live[order[p]];
+    if (images_z) image_z[p] = list.image_z[order[p]];
   }
   list.pairs.swap(pairs);
   list.spring.swap(spring);
   list.live.swap(live_marks);
+  list.image_z.swap(image_z);
 }
 
 double NeighbourBuilder::max_displacement2(const System& s, std::size_t begin, std::size_t end) const {
@@ -140,9 +145,15 @@ void NeighbourBuilder::bin_particles(const System& s, double cutoff) {
   }
   nx_ = cells_along(s.box[0], cutoff);
   ny_ = cells_along(s.box[1], cutoff);
-  nz_ = std::min(cells_along(zhi - zlo + 1e-9, cutoff), 1 << 16);
-  z_min_ = zlo;
-  cell_z_ = std::max(cutoff, (zhi - zlo + 1e-9) / nz_);
+  if (s.periodic_z) {  // grains are wrapped into [0, l_z): cells tile the period
+    nz_ = cells_along(s.box[2], cutoff);
+    z_min_ = 0;
+    cell_z_ = s.box[2] / nz_;
+  } else {
+    nz_ = std::min(cells_along(zhi - zlo + 1e-9, cutoff), 1 << 16);
+    z_min_ = zlo;
+    cell_z_ = std::max(cutoff, (zhi - zlo + 1e-9) / nz_);
+  }
   const std::size_t n_cells = static_cast<std::size_t>(nx_) * ny_ * nz_;
 
   // Counting sort by cell: members of a cell stay in increasing id order.
@@ -163,10 +174,12 @@ void NeighbourBuilder::bin_particles(const System& s, double cutoff) {
 }
 
 void NeighbourBuilder::build_list_for(const System& s, double cutoff, NeighbourLists& lists) {
-  const double lx = s.box[0], ly = s.box[1], cut2 = cutoff * cutoff;
+  const double lx = s.box[0], ly = s.box[1], lz = s.box[2], cut2 = cutoff * cutoff;
+  const bool periodic_z = s.periodic_z;
   for (PairList* l : {&lists.grain_grain, &lists.grain_bottom, &lists.grain_top}) {
     l->pairs.clear();
-    l->shifts = ImageShifts(lx, ly);
+    l->image_z.clear();
+    l->shifts = periodic_z ? ImageShifts(lx, ly, lz) : ImageShifts(lx, ly);
   }
   std::vector<std::uint32_t> neighbour_cells;
   neighbour_cells.reserve(27);
@@ -178,7 +191,7 @@ void NeighbourBuilder::build_list_for(const System& s, double cutoff, NeighbourL
     // same cell would otherwise be visited twice.
     neighbour_cells.clear();
     for (int dz = -1; dz <= 1; ++dz) {
-      const int z = cz + dz;
+      const int z = periodic_z ? (cz + dz + nz_) % nz_ : cz + dz;
       if (z < 0 || z >= nz_) continue;
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
@@ -197,19 +210,23 @@ void NeighbourBuilder::build_list_for(const System& s, double cutoff, NeighbourL
         if (j <= i) continue;
         const Vec3 raw = pi - s.position[j];
         const double kx = std::round(raw.x / lx), ky = std::round(raw.y / ly);
-        const Vec3 r{raw.x - lx * kx, raw.y - ly * ky, raw.z};
-        if (std::abs(kx) > 1 || std::abs(ky) > 1)
+        const double kz = periodic_z ? std::round(raw.z / lz) : 0.0;
+        const Vec3 r{raw.x - lx * kx, raw.y - ly * ky, raw.z - lz * kz};
+        if (std::abs(kx) > 1 || std::abs(ky) > 1 || std::abs(kz) > 1)
           throw std::logic_error("neighbour list: particle " + std::to_string(j) + " outside the periodic box");
-        if (norm2(r) < cut2) candidates_.push_back({i, j, image_code(kx), image_code(ky)});
+        if (norm2(r) < cut2)
+          candidates_.push_back({{i, j, image_code(kx), image_code(ky)}, static_cast<std::uint8_t>(image_code(kz))});
       }
-    std::sort(candidates_.begin(), candidates_.end(), [](const Pair& a, const Pair& b) { return a.j < b.j; });
-    for (const Pair& p : candidates_) {
-      if (p.j < s.n_grains)
-        lists.grain_grain.pairs.push_back(p);
-      else if (p.j < s.top_begin())
-        lists.grain_bottom.pairs.push_back(p);
-      else
-        lists.grain_top.pairs.push_back(p);
+    std::sort(candidates_.begin(), candidates_.end(),
+              [](const Candidate& a, const Candidate& b) { return a.pair.j < b.pair.j; });
+    for (const Candidate& c : candidates_) {
+      const Pair& p = c.pair;
+      // Fixed grains (ids after the top plate's) are fixed spheres: the bottom list.
+      PairList& list = p.j < s.n_grains                                   ? lists.grain_grain
+                       : p.j < s.top_begin() || p.j >= s.fixed_begin() ? lists.grain_bottom
+                                                                          : lists.grain_top;
+      list.pairs.push_back(p);
+      if (periodic_z) list.image_z.push_back(c.image_z);
     }
   }
 }
@@ -226,9 +243,10 @@ void NeighbourBuilder::build(System& s, NeighbourLists& lists) {
   const double cutoff = contact + skin_;
   if (s.n_particles() >= Pair::max_particles)
     throw std::invalid_argument("system: expected fewer than " + std::to_string(Pair::max_particles) + " particles");
-  if (s.box[0] < 2 * cutoff || s.box[1] < 2 * cutoff)
-    throw std::invalid_argument("system.box: expected l_x, l_y >= 2 (D + integration.skin) = " +
-                                std::to_string(2 * cutoff) + " for the minimum-image convention");
+  if (s.box[0] < 2 * cutoff || s.box[1] < 2 * cutoff || (s.periodic_z && s.box[2] < 2 * cutoff))
+    throw std::invalid_argument(std::string("system.box: expected l_x, l_y") + (s.periodic_z ? ", l_z" : "") +
+                                " >= 2 (D + integration.skin) = " + std::to_string(2 * cutoff) +
+                                " for the minimum-image convention");
   s.wrap_into_box();
   if (with_springs_) keep_springs(lists);
   bin_particles(s, cutoff);

@@ -48,8 +48,9 @@ static_assert(sizeof(Pair) == 8);
 // gives r_ij bitwise what adding -0 did: x - y is never -0).
 struct ImageShifts {
   double x[4] = {0, 0, 0, 0}, y[4] = {0, 0, 0, 0};
+  double z[4] = {0, 0, 0, 0};  // used only in a box periodic in z (PairList::image_z)
   ImageShifts() = default;
-  ImageShifts(double lx, double ly) : x{0.0, -lx, lx, 0.0}, y{0.0, -ly, ly, 0.0} {}
+  ImageShifts(double lx, double ly, double lz = 0) : x{0.0, -lx, lx, 0.0}, y{0.0, -ly, ly, 0.0}, z{0.0, -lz, lz, 0.0} {}
 };
 
 struct PairList {
@@ -61,6 +62,9 @@ struct PairList {
   // 24-byte spring to find the springs that die with their overlap.
   std::vector<std::uint8_t> live;
   ImageShifts shifts;        // of the box the list was built in
+  // Image code in z per pair, only in a box periodic in z (the pair record has no bits
+  // left); empty otherwise, so that the usual slab neither stores nor loads it.
+  std::vector<std::uint8_t> image_z;
 };
 
 // Marks live every pair whose spring has any bit set (a list read from a checkpoint,
@@ -143,7 +147,11 @@ class NeighbourBuilder {
   double z_min_ = 0, cell_z_ = 1;
   std::vector<std::uint32_t> cell_start_, cell_members_;
   std::vector<std::uint32_t> particle_cell_;
-  std::vector<Pair> candidates_;
+  struct Candidate {
+    Pair pair;
+    std::uint8_t image_z;
+  };
+  std::vector<Candidate> candidates_;
   std::vector<CarriedSpring> carried_[3];  // grain-grain, grain-bottom, grain-top
 };
 

@@ -77,7 +77,7 @@ template <bool Observe, class Law>
 __attribute__((target_clones("avx2", "default"))) void compute_contacts(const Law& law, double sigma, double m_eff,
                                                                         double slip_dt, ContactBlock& b,
                                                                         std::size_t m) {
-  const NormalSpringDashpot normal = law.normal;
+  const auto normal = law.normal;
   [[maybe_unused]] const auto tan = law.tangential;
   for (std::size_t c = 0; c < m; ++c) {
     const Vec3 r{b.rx[c], b.ry[c], b.rz[c]};
@@ -123,7 +123,8 @@ struct NearPairs {
 // of pairs whose i they own (grains below `halo_begin`); a partner grain j >= halo_begin
 // belongs to another thread, and its reaction goes to `halo` instead, in pair order.
 // With `near` (margin > 0), pass 1 scans only its pairs unless near->full.
-template <Partner P, bool Observe, class Law>
+// `PeriodicZ`: the box is periodic in z, and the list carries each pair's z image.
+template <Partner P, bool Observe, class Law, bool PeriodicZ = false>
 void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::size_t end,
                      const Vec3* __restrict position, const Kinematics& k, const PairGeometry& g, double slip_dt,
                      Vec3* __restrict force, Vec3* __restrict torque, Vec3& partner_force, Observation* obs,
@@ -132,7 +133,7 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
   constexpr bool frictional = Law::frictional;
   // Everything loop-invariant in locals: the stores to force[j] could otherwise alias
   // the law and the geometry, and the compiler would reload them every pair.
-  const NormalSpringDashpot normal = law.normal;
+  const auto normal = law.normal;
   const double sigma = g.contact_distance, sigma2 = sigma * sigma;
   const double m_eff = g.m_eff, radius_i = g.radius_i, radius_j = g.radius_j;
   const Vec3* __restrict velocity = k.velocity;
@@ -142,6 +143,7 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
   const ImageShifts shifts = list.shifts;
   Vec3* __restrict springs = frictional ? list.spring.data() : nullptr;
   std::uint8_t* __restrict live = frictional ? list.live.data() : nullptr;
+  [[maybe_unused]] const std::uint8_t* __restrict image_z = PeriodicZ ? list.image_z.data() : nullptr;
   // Pass 1, without branches: which pairs overlap (most listed pairs are within the
   // skin but not touching, in no predictable pattern), and which live springs may die
   // with their overlap (the live marks stand in for reading every pair's spring). A NaN
@@ -163,14 +165,16 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
       live[p] = touches;  // pass 2 sets the springs of the touching pairs
     }
   };
-  auto separation = [&](const Pair& pair) {
+  auto separation = [&](std::size_t p) {
+    const Pair pair = pairs[p];
     Vec3 r = position[pair.i] - position[pair.j];
     r.x += shifts.x[pair.image_x];
     r.y += shifts.y[pair.image_y];
+    if constexpr (PeriodicZ) r.z += shifts.z[image_z[p]];
     return r;
   };
   if (near == nullptr || !(near->margin > 0)) {
-    for (std::size_t p = begin; p < end; ++p) visit(p, separation(pairs[p]));
+    for (std::size_t p = begin; p < end; ++p) visit(p, separation(p));
   } else if (near->full) {
     // A NaN distance is near too, so that it stays in the scan.
     const double near2 = (sigma + near->margin) * (sigma + near->margin);
@@ -178,7 +182,7 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
     std::uint32_t* __restrict out = near->index.data();
     std::size_t n_near = 0;
     for (std::size_t p = begin; p < end; ++p) {
-      const Vec3 r = separation(pairs[p]);
+      const Vec3 r = separation(p);
       visit(p, r);
       out[n_near] = static_cast<std::uint32_t>(p);
       n_near += !(norm2(r) >= near2);
@@ -186,7 +190,7 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
     near->count = n_near;
   } else {
     const std::uint32_t* __restrict in = near->index.data();
-    for (std::size_t q = 0; q < near->count; ++q) visit(in[q], separation(pairs[in[q]]));
+    for (std::size_t q = 0; q < near->count; ++q) visit(in[q], separation(in[q]));
   }
   // The history of a contact dies with the overlap: a non-zero spring of a pair that
   // no longer touches is zeroed (a zero one is left as it is, bit for bit).
@@ -213,6 +217,7 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
       Vec3 r = position[i] - position[j];
       r.x += shifts.x[pair.image_x];
       r.y += shifts.y[pair.image_y];
+      if constexpr (PeriodicZ) r.z += shifts.z[image_z[p]];
       Vec3 v_rel = velocity[i];
       if constexpr (P == Partner::grain) v_rel -= velocity[j];
       if constexpr (P == Partner::moving_plate) v_rel -= plate_velocity;

@@ -67,6 +67,7 @@ std::vector<Vec3> place_small_grains(std::size_t n, double d, const Triple& box,
 StateRecord plates_and_box(const Scene& scene) {
   StateRecord r;
   r.box = scene.system.box;
+  r.periodic_z = scene.system.periodic_z;
   if (!scene.plates.enabled) return r;
   if (scene.plates.construction == PlateConstruction::packing) {
     const PlatePair plates = cut_plates_from_packing(scene);
@@ -109,13 +110,19 @@ PreparedState initial_state(const Scene& scene, int threads, const PreparationPr
   if (scene.system.particles.empty()) return prepare_packing(scene, threads, progress);
   PreparedState out;
   out.state = plates_and_box(scene);
+  // Fixed grains leave the grains' numbering: mobile grains keep the order given, the
+  // fixed ones follow the plates (state_record.h).
   for (const ParticleSpec& p : scene.system.particles) {
+    if (p.fixed) {
+      out.state.fixed_grains.push_back(p.position);
+      continue;
+    }
     out.state.position.push_back(p.position);
     out.state.image.push_back({0, 0, 0});
     out.state.velocity.push_back(p.velocity);
     out.state.angular_velocity.push_back(p.angular_velocity);
   }
-  out.summary.grains = scene.system.particles.size();
+  out.summary.grains = out.state.position.size();
   return out;
 }
 

@@ -27,11 +27,21 @@ enum class SpringRotation {
   project_rescale,  // project, then restore the length |u_t| had before
 };
 
+// What a Coulomb-capped contact does when its dashpot alone exceeds the cap while its
+// spring is still zero (only at the initial force evaluation, and only with gamma_t > 0).
+enum class FirstContact {
+  cap,   // cap the dashpot force at mu |F_n| and store the spring that produces it
+  zero,  // no tangential force, the spring stays zero (LAMMPS gran/hooke/history)
+};
+
 // One explicitly placed grain (examples, tests). Positions in D, velocities in D/tau.
 struct ParticleSpec {
   std::array<double, 3> position{0, 0, 0};
   std::array<double, 3> velocity{0, 0, 0};
   std::array<double, 3> angular_velocity{0, 0, 0};
+  // A fixed grain has infinite mass and never moves (LAMMPS' fix freeze): its moving
+  // partners' reduced mass is their own mass. Velocities must then be zero.
+  bool fixed = false;
 };
 
 struct SystemSpec {
@@ -42,6 +52,8 @@ struct SystemSpec {
   // `particles` is given.
   double phi = 0.62;
   std::uint64_t seed = 1;
+  // Periodic in z as well (no plates; explicit particles only): LAMMPS' `boundary p p p`.
+  bool periodic_z = false;
   // Explicit grains instead of a prepared packing (no preparation is done then).
   std::vector<ParticleSpec> particles;
 };
@@ -54,6 +66,9 @@ struct ContactSpec {
   double mu = 0.8;      // Coulomb friction coefficient; 0 = frictionless law
   CoulombCap cap = CoulombCap::total;
   SpringRotation rotation = SpringRotation::project;
+  // LAMMPS' limit_damping: the normal force is never attractive, max(0, k_n delta - gamma_n m_eff vn).
+  bool limit_damping = false;
+  FirstContact first_contact = FirstContact::cap;
 };
 
 // How the plate spheres are placed (docs/scene.md, "plates"). Either way they move
@@ -110,11 +125,16 @@ struct RotatingStress {  // "rotate": sigma x + delta_sigma (cos theta, sin thet
 };
 using ProtocolSpec = std::variant<NoStress, ConstantStress, StressRamp, StressCycle, RotatingStress>;
 
+// Whether grains turn: `frozen` holds every angular velocity at zero (torques are
+// computed but not integrated), as LAMMPS' fix nve does for spheres at rest.
+enum class GrainRotation { free, frozen };
+
 struct IntegrationSpec {
   // Time step, tau. If dt_over_tc > 0 it wins: dt = dt_over_tc * t_c.
   double dt = 1e-4;
   double dt_over_tc = 0;
   double skin = 0.2;  // Verlet skin, D
+  GrainRotation grain_rotation = GrainRotation::free;
 };
 
 // How the early stop decides that the plate is arrested (early_stop.h).

@@ -55,6 +55,8 @@ Simulation::Simulation(System system, SimulationSettings settings)
     throw std::invalid_argument("plates.top_mass: expected a top plate of positive mass");
   system_.force.assign(system_.n_grains, Vec3{});
   system_.torque.assign(system_.n_grains, Vec3{});
+  // Frozen rotation holds every angular velocity at zero (LAMMPS: fix nve, not nve/sphere).
+  if (settings_.rotation_frozen) system_.angular_velocity.assign(system_.n_grains, Vec3{});
   builder_.build(system_, lists_);
   split_among_threads();
   // Forces of the initial state, with no slip: springs advance only during steps.
@@ -222,14 +224,23 @@ void Simulation::pair_forces_then(const Law& law, double slip_dt, bool observe, 
     }
     const auto ut = static_cast<std::size_t>(t);
     const auto halo_begin = static_cast<std::uint32_t>(hi);
-    add_pair_forces<Partner::grain, obs>(law, *lists[0], pair_bound_[0][ut], pair_bound_[0][ut + 1], pos, k, gg,
-                                         slip_dt, force, torque, w.partner_force[0], &w.observation[0], halo_begin,
-                                         &w.halo, w.touching, &w.near[0]);
-    if (direct) w.record_end[0] = records->size();
-    add_pair_forces<Partner::fixed_plate, obs>(law, *lists[1], pair_bound_[1][ut], pair_bound_[1][ut + 1], pos, k,
-                                               gb, slip_dt, force, torque, w.partner_force[1], &w.observation[1],
-                                               halo_begin, nullptr, w.touching, &w.near[1]);
-    if (direct) w.record_end[1] = records->size();
+    // A box periodic in z (no plates) is chosen once per call, not per pair.
+    auto grains_and_fixed = [&](auto periodic_tag) {
+      constexpr bool pz = decltype(periodic_tag)::value;
+      add_pair_forces<Partner::grain, obs, Law, pz>(law, *lists[0], pair_bound_[0][ut], pair_bound_[0][ut + 1], pos,
+                                                    k, gg, slip_dt, force, torque, w.partner_force[0],
+                                                    &w.observation[0], halo_begin, &w.halo, w.touching, &w.near[0]);
+      if (direct) w.record_end[0] = records->size();
+      add_pair_forces<Partner::fixed_plate, obs, Law, pz>(law, *lists[1], pair_bound_[1][ut], pair_bound_[1][ut + 1],
+                                                          pos, k, gb, slip_dt, force, torque, w.partner_force[1],
+                                                          &w.observation[1], halo_begin, nullptr, w.touching,
+                                                          &w.near[1]);
+      if (direct) w.record_end[1] = records->size();
+    };
+    if (s.periodic_z)
+      grains_and_fixed(std::true_type{});
+    else
+      grains_and_fixed(std::false_type{});
     add_pair_forces<Partner::moving_plate, obs>(law, *lists[2], pair_bound_[2][ut], pair_bound_[2][ut + 1], pos, k,
                                                 gt, slip_dt, force, torque, w.partner_force[2], &w.observation[2],
                                                 halo_begin, nullptr, w.touching, &w.near[2]);
@@ -342,11 +353,12 @@ namespace {
 
 // v += dt/2 F/m and, for frictional laws, w += dt/2 tau/I on grains [lo, hi).
 template <class Law>
-void kick_grains(System& s, double h, std::size_t lo, std::size_t hi) {
+void kick_grains(System& s, double h, std::size_t lo, std::size_t hi, bool rotate) {
   const double inv_m = 1.0 / s.grain_mass, inv_i = 1.0 / s.grain_inertia();
   for (std::size_t i = lo; i < hi; ++i) s.velocity[i] += (h * inv_m) * s.force[i];
   if constexpr (Law::frictional)
-    for (std::size_t i = lo; i < hi; ++i) s.angular_velocity[i] += (h * inv_i) * s.torque[i];
+    if (rotate)  // frozen rotation: decided once per kick, not per grain
+      for (std::size_t i = lo; i < hi; ++i) s.angular_velocity[i] += (h * inv_i) * s.torque[i];
 }
 
 }  // namespace
@@ -374,7 +386,7 @@ double Simulation::kick_and_drift_grains(StageProfile::Laps& laps, double& max_s
     speed2_.assign(static_cast<std::size_t>(settings_.threads), 0.0);
   }
   for_each_thread([&](int t, std::size_t lo, std::size_t hi) {
-    kick_grains<Law>(s, h, lo, hi);
+    kick_grains<Law>(s, h, lo, hi, !settings_.rotation_frozen);
     if (t == 0) laps.lap(Stage::kick);
     double max2 = 0, v2 = 0;
     for (std::size_t i = lo; i < hi; ++i) {
@@ -432,7 +444,7 @@ void Simulation::step_with(const Law& law, bool observe, std::vector<ContactReco
   laps.lap(Stage::neighbours);
   pair_forces_then(law, settings_.dt, observe, records, [&](int t, std::size_t lo, std::size_t hi) {
     if (t == 0) laps.lap(Stage::pair_forces);
-    kick_grains<Law>(system_, 0.5 * settings_.dt, lo, hi);
+    kick_grains<Law>(system_, 0.5 * settings_.dt, lo, hi, !settings_.rotation_frozen);
     if (t == 0) laps.lap(Stage::kick);
   });
   combine_thread_results(observe, records);

@@ -34,6 +34,9 @@ struct SimulationSettings {
   // summation order, and so the round-off, depends on it (only).
   int reorder_every = 4;
   bool top_plate_free = true;  // integrate the top plate; false holds it fixed (infinite mass)
+  // Grains do not turn: angular velocities stay zero, torques are not integrated
+  // (scene integration.grain_rotation "frozen").
+  bool rotation_frozen = false;
   // Applied shear stress (sigma_zx, sigma_zy) on the top plate at time t; empty = none.
   std::function<std::array<double, 2>(double)> applied_stress;
 };

@@ -27,11 +27,13 @@ struct PlateMotion {
 
 struct StateRecord {
   Triple box{16, 16, 8};
+  bool periodic_z = false;    // the box is periodic in z too (then it has no plates)
   double grain_diameter = 1;  // D; < 1 only during preparation
   std::int64_t step = 0;
   double time = 0;
 
-  // Mobile grains, positions wrapped into [0, l_x) x [0, l_y); image counts the wraps.
+  // Mobile grains, positions wrapped into [0, l_x) x [0, l_y) (and [0, l_z) when
+  // periodic in z); image counts the wraps.
   std::vector<Triple> position;
   std::vector<std::array<std::int32_t, 3>> image;
   std::vector<Triple> velocity;
@@ -43,10 +45,14 @@ struct StateRecord {
   std::vector<Triple> top_plate_reference;
   double top_mass = 0;
   PlateMotion top;
+
+  // Fixed grains (infinite mass, never move; LAMMPS' fix freeze), diameter D. Their
+  // ids follow the top plate's: grains, bottom plate, top plate, fixed grains.
+  std::vector<Triple> fixed_grains;
 };
 
 // One contact at a snapshot. Ids: grains 0..N-1, then bottom-plate particles,
-// then top-plate particles. Forces act on particle `i`.
+// then top-plate particles, then fixed grains. Forces act on particle `i`.
 struct ContactRecord {
   std::array<std::int64_t, 2> pair{0, 0};
   Triple normal_force{0, 0, 0};

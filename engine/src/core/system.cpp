@@ -29,8 +29,9 @@ double wrap(double x, double l, std::int32_t& image) {
 
 // A position that is not finite, or further than a few boxes away, means the
 // integration has broken down (or the input is corrupt): stop before wrapping it.
-void check_in_reach(const Vec3& p, const Triple& box, std::size_t i) {
-  const bool ok = std::isfinite(p.z) && std::abs(p.x) < 4 * box[0] && std::abs(p.y) < 4 * box[1];
+void check_in_reach(const Vec3& p, const Triple& box, bool periodic_z, std::size_t i) {
+  const bool ok = std::isfinite(p.z) && std::abs(p.x) < 4 * box[0] && std::abs(p.y) < 4 * box[1] &&
+                  (!periodic_z || std::abs(p.z) < 4 * box[2]);
   if (!ok)
     throw NumericalError("particle " + std::to_string(i) + ": position is not finite or ran away (" +
                          std::to_string(p.x) + ", " + std::to_string(p.y) + ", " + std::to_string(p.z) + ")");
@@ -50,11 +51,14 @@ void System::place_top_plate() {
 }
 
 void System::wrap_into_box() {
-  for (std::size_t i = 0; i < n_grains; ++i) check_in_reach(position[i], box, grain_id.empty() ? i : grain_id[i]);
+  for (std::size_t i = 0; i < n_grains; ++i)
+    check_in_reach(position[i], box, periodic_z, grain_id.empty() ? i : grain_id[i]);
   for (std::size_t i = 0; i < n_grains; ++i) {
     position[i].x = wrap(position[i].x, box[0], image[i][0]);
     position[i].y = wrap(position[i].y, box[1], image[i][1]);
   }
+  if (periodic_z)
+    for (std::size_t i = 0; i < n_grains; ++i) position[i].z = wrap(position[i].z, box[2], image[i][2]);
   place_top_plate();
 }
 
@@ -112,10 +116,12 @@ System System::in_original_order() const {
 System System::from_record(const StateRecord& r) {
   System s;
   s.box = r.box;
+  s.periodic_z = r.periodic_z;
   s.grain_diameter = r.grain_diameter;
   s.n_grains = r.position.size();
   s.n_bottom = r.bottom_plate.size();
   s.n_top = r.top_plate_reference.size();
+  s.n_fixed = r.fixed_grains.size();
   s.position.resize(s.n_particles());
   s.image = r.image;
   s.image.resize(s.n_grains, {0, 0, 0});
@@ -132,6 +138,7 @@ System System::from_record(const StateRecord& r) {
   }
   for (std::size_t k = 0; k < s.n_bottom; ++k) s.position[s.bottom_begin() + k] = to_vec(r.bottom_plate[k]);
   for (const auto& t : r.top_plate_reference) s.top_reference.push_back(to_vec(t));
+  for (std::size_t k = 0; k < s.n_fixed; ++k) s.position[s.fixed_begin() + k] = to_vec(r.fixed_grains[k]);
   s.top.mass = r.top_mass;
   s.top.motion = r.top;
   s.wrap_into_box();
@@ -141,6 +148,7 @@ System System::from_record(const StateRecord& r) {
 StateRecord System::to_record(std::int64_t step, double time) const {
   StateRecord r;
   r.box = box;
+  r.periodic_z = periodic_z;
   r.grain_diameter = grain_diameter;
   r.step = step;
   r.time = time;
@@ -156,6 +164,7 @@ StateRecord System::to_record(std::int64_t step, double time) const {
     Vec3 p = position[k];
     p.x = wrap(p.x, box[0], img[0]);
     p.y = wrap(p.y, box[1], img[1]);
+    if (periodic_z) p.z = wrap(p.z, box[2], img[2]);
     r.position[i] = to_triple(p);
     r.image[i] = img;
     r.velocity[i] = to_triple(velocity[k]);
@@ -163,6 +172,7 @@ StateRecord System::to_record(std::int64_t step, double time) const {
   }
   for (std::size_t k = 0; k < n_bottom; ++k) r.bottom_plate.push_back(to_triple(position[bottom_begin() + k]));
   for (const auto& t : top_reference) r.top_plate_reference.push_back(to_triple(t));
+  for (std::size_t k = 0; k < n_fixed; ++k) r.fixed_grains.push_back(to_triple(position[fixed_begin() + k]));
   r.top_mass = top.mass;
   r.top = top.motion;
   return r;

@@ -1,7 +1,9 @@
 // The dynamic state of a slab: grains, the two rough plates, the box.
 //
 // Particle ids are global: grains [0, n_grains), bottom-plate spheres next, then
-// top-plate spheres. All positions live in one array so a pair kernel reads its
+// top-plate spheres, then fixed grains. A fixed grain is a fixed sphere like the bottom
+// plate's: its contacts go to the grain-bottom list, whose kernel takes the moving
+// grain's mass as the reduced mass and reads no partner velocity. All positions live in one array so a pair kernel reads its
 // partner's position the same way whatever the partner is; velocities, forces and
 // torques exist for grains only (plate spheres move with their plate).
 //
@@ -28,11 +30,12 @@ struct TopPlate {
 
 struct System {
   Triple box{16, 16, 8};
+  bool periodic_z = false;  // periodic in z too (no plates): wrapped and imaged like x, y
   double grain_diameter = 1;
   double grain_mass = 1;
   double plate_diameter = 1;
 
-  std::size_t n_grains = 0, n_bottom = 0, n_top = 0;
+  std::size_t n_grains = 0, n_bottom = 0, n_top = 0, n_fixed = 0;
 
   std::vector<Vec3> position;                                   // all particles (grains, bottom, top)
   std::vector<std::array<std::int32_t, 3>> image;               // grains: box periods wrapped away
@@ -44,14 +47,16 @@ struct System {
   TopPlate top;
 
   double grain_inertia() const { return 0.1 * grain_mass * grain_diameter * grain_diameter; }
-  std::size_t n_particles() const { return n_grains + n_bottom + n_top; }
+  std::size_t n_particles() const { return n_grains + n_bottom + n_top + n_fixed; }
   std::size_t bottom_begin() const { return n_grains; }
   std::size_t top_begin() const { return n_grains + n_bottom; }
+  std::size_t fixed_begin() const { return n_grains + n_bottom + n_top; }
   bool has_plates() const { return n_bottom + n_top > 0; }
 
   // Top-plate sphere positions from the reference and the wrapped displacement.
   void place_top_plate();
-  // Wrap grains into [0, l_x) x [0, l_y), counting images, and re-place the top plate.
+  // Wrap grains into [0, l_x) x [0, l_y) (x [0, l_z) when periodic in z), counting
+  // images, and re-place the top plate.
   void wrap_into_box();
   // Advance the top plate's displacement by v dt, keeping the fraction in [0, l).
   void move_top_plate(double dt);

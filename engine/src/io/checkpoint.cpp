@@ -49,6 +49,7 @@ class StateWriter {
 class StateReader {
  public:
   explicit StateReader(const InputFile& in) : in_(in) {}
+  bool has(const std::string& name) const { return in_.has(name); }
 
   std::vector<Vec3> vectors(const std::string& name) { return unflatten(InputDataset(in_, name, {}).all<double>()); }
   template <typename T>
@@ -86,6 +87,11 @@ void write_pairs(StateWriter& w, const std::string& group, const PairList& list)
   w.values(group + "/j", j);
   w.values(group + "/shift", shift);
   w.vectors(group + "/spring", list.spring);
+  if (!list.image_z.empty()) {  // a box periodic in z only: its z shifts, as doubles like the others
+    std::vector<double> shift_z;
+    for (std::uint8_t code : list.image_z) shift_z.push_back(list.shifts.z[code]);
+    w.values(group + "/shift_z", shift_z);
+  }
 }
 
 // The stored shifts are the doubles -k l (k in {-1, 0, 1}), turned back into image codes.
@@ -109,6 +115,12 @@ PairList read_pairs(StateReader& r, const std::string& group, const Triple& box)
   }
   list.spring = r.vectors(group + "/spring");
   if (!list.spring.empty() && list.spring.size() != i.size()) throw Failure(group + ": springs do not match pairs");
+  if (r.has(group + "/shift_z")) {
+    const auto shift_z = r.values<double>(group + "/shift_z");
+    if (shift_z.size() != i.size()) throw Failure(group + ": z shifts do not match pairs");
+    list.shifts = ImageShifts(box[0], box[1], box[2]);
+    for (double z : shift_z) list.image_z.push_back(static_cast<std::uint8_t>(image_of(z, box[2], group)));
+  }
   return list;
 }
 
@@ -138,6 +150,8 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
       w.values<double>("/system/diameters", {s.grain_diameter, s.plate_diameter});
       w.scalar<double>("/system/grain_mass", s.grain_mass);
       w.values<std::uint64_t>("/system/counts", {s.n_grains, s.n_bottom, s.n_top});
+      if (s.periodic_z) w.scalar<std::int32_t>("/system/periodic_z", 1);
+      if (s.n_fixed > 0) w.scalar<std::uint64_t>("/system/fixed_count", s.n_fixed);
       w.vectors("/system/position", s.position);
       std::vector<std::int32_t> image;
       for (const auto& im : s.image) image.insert(image.end(), im.begin(), im.end());
@@ -198,6 +212,8 @@ Checkpoint read_checkpoint_file(const std::string& path) {
     s.n_grains = counts[0];
     s.n_bottom = counts[1];
     s.n_top = counts[2];
+    s.periodic_z = in.has("/system/periodic_z");
+    s.n_fixed = in.has("/system/fixed_count") ? r.scalar<std::uint64_t>("/system/fixed_count") : 0;
     s.position = r.vectors("/system/position");
     const auto image = r.values<std::int32_t>("/system/image");
     for (std::size_t k = 0; k + 2 < image.size(); k += 3) s.image.push_back({image[k], image[k + 1], image[k + 2]});

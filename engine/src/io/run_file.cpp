@@ -344,7 +344,7 @@ struct RunFileWriter::Impl {
   }
 
   // The box is time-independent: written once, and every later state must agree.
-  void use_box(const Triple& edges) {
+  void use_box(const Triple& edges, bool periodic_z) {
     if (box) {
       if (*box != edges) throw Failure("box edges changed; a file holds one box");
       return;
@@ -352,7 +352,7 @@ struct RunFileWriter::Impl {
     const Handle group = make_group(file.get(), grains("box"));
     const std::int32_t dimension = 3;
     write_attribute<std::int32_t>(group.get(), "dimension", {}, &dimension);
-    write_strings_attribute(group.get(), "boundary", {"periodic", "periodic", "none"}, false);
+    write_strings_attribute(group.get(), "boundary", {"periodic", "periodic", periodic_z ? "periodic" : "none"}, false);
     write_fixed<double>(file.get(), grains("box/edges"), {3}, edges.data(), "D");
     box = edges;
   }
@@ -369,7 +369,7 @@ struct RunFileWriter::Impl {
     if (plates_written || snapshots) {
       throw Failure("plates must be written once, before the first snapshot");
     }
-    use_box(state.box);
+    use_box(state.box, state.periodic_z);
     use_grain_count(state.position.size());
     const auto n = static_cast<std::int64_t>(state.position.size());
     const auto nb = static_cast<std::int64_t>(state.bottom_plate.size());
@@ -380,6 +380,8 @@ struct RunFileWriter::Impl {
       write_attribute<double>(group.get(), "top_mass", {}, &state.top_mass);
       has_top_plate = true;
     }
+    const auto nt = static_cast<std::int64_t>(state.top_plate_reference.size());
+    if (!state.fixed_grains.empty()) write_plate(layout::fixed_grains, state.fixed_grains, n + nb + nt);
     plates_written = true;
   }
 
@@ -422,7 +424,7 @@ struct RunFileWriter::Impl {
 
   void append_snapshot(const StateRecord& s, const std::vector<ContactRecord>& contacts) {
     require_grain_arrays(s);
-    use_box(s.box);
+    use_box(s.box, s.periodic_z);
     if (!snapshots) {
       start_snapshots(s);
     } else {

@@ -15,6 +15,8 @@
 //   /particles/top_plate       box (hard link), position [Nt, 3] (reference), mass, id,
 //                              top_mass; motion_image, motion_fraction, motion_velocity
 //                              {step, time, value [T, 2]}
+//   /particles/fixed_grains    box (hard link), position [Nf, 3], mass, id (after the top plate's);
+//                              only when the scene has fixed grains
 //   /connectivity/contacts     {step, time, value int64 [T, M, 2], padded with -1}
 //   /observables/<series field>              {step, time, value [R, ...]}
 //   /observables/contacts/normal_force, tangential_force {..., value [T, M, 3], NaN padding}
@@ -42,6 +44,7 @@ inline constexpr const char* scene_dataset = "/parameters/scene_json";
 inline constexpr const char* grains = "/particles/grains";
 inline constexpr const char* bottom_plate = "/particles/bottom_plate";
 inline constexpr const char* top_plate = "/particles/top_plate";
+inline constexpr const char* fixed_grains = "/particles/fixed_grains";
 inline constexpr const char* contacts = "/connectivity/contacts";
 inline constexpr const char* contact_normal_force = "/observables/contacts/normal_force";
 inline constexpr const char* contact_tangential_force = "/observables/contacts/tangential_force";

@@ -62,7 +62,7 @@ std::vector<T> read_rows(const InputFile& in, const std::string& name, const Dim
 }
 
 // Number of snapshots in the file (checks the grains' position table's shape).
-hsize_t snapshot_count(const InputFile& in) {
+hsize_t snapshot_count_of(const InputFile& in) {
   const InputDataset position(in, grains("position/value"), {});
   const Dims& shape = position.shape;
   if (shape.size() != 3 || shape[2] != 3) {
@@ -110,6 +110,7 @@ PlateMotion read_motion(const InputFile& in, hsize_t frame, hsize_t frames) {
 
 void read_plates(const InputFile& in, hsize_t frame, hsize_t frames, StateRecord& s) {
   if (in.has(layout::bottom_plate)) s.bottom_plate = read_positions(in, layout::bottom_plate);
+  if (in.has(layout::fixed_grains)) s.fixed_grains = read_positions(in, layout::fixed_grains);
   if (!in.has(layout::top_plate)) return;
   s.top_plate_reference = read_positions(in, layout::top_plate);
   const Handle group = in.group(layout::top_plate);
@@ -259,28 +260,68 @@ StateRecord RunFileReader::final_state() const {
   return impl_->guard([&] {
     const InputFile& in = impl_->in;
     StateRecord state;
-    const hsize_t frames = snapshot_count(in);
+    const hsize_t frames = snapshot_count_of(in);
     read_grains(in, frames - 1, frames, state);
     read_plates(in, frames - 1, frames, state);
     return state;
   });
 }
 
+namespace {
+
+// Snapshot index counted from 0, negative from the end (-1 = last), checked.
+hsize_t snapshot_row(const InputFile& in, long index, std::size_t* snapshots) {
+  Dims shape;
+  read_rows<double>(in, grains("position/time"), {}, &shape);
+  *snapshots = shape.at(0);
+  if (*snapshots == 0) throw Failure("no snapshot in /particles/grains/position");
+  const long count = static_cast<long>(*snapshots);
+  const long k = index < 0 ? count + index : index;
+  if (k < 0 || k >= count) {
+    throw Failure("no snapshot " + std::to_string(index) + " (the file has " + std::to_string(count) + ")");
+  }
+  return static_cast<hsize_t>(k);
+}
+
+// The contacts of snapshot `row`, their ids checked against the particle count.
+std::vector<ContactRecord> read_contacts(const InputFile& in, hsize_t row, std::size_t particle_count) {
+  Dims contact_shape;
+  const auto ids = read_rows<std::int64_t>(in, value_of(layout::contacts), {0, 2}, &contact_shape, row);
+  const auto normal = read_rows<double>(in, value_of(layout::contact_normal_force), {0, 3}, nullptr, row);
+  const auto tangential = read_rows<double>(in, value_of(layout::contact_tangential_force), {0, 3}, nullptr, row);
+  const auto listed = read_rows<std::int64_t>(in, value_of(layout::contact_count), {}, nullptr, row).at(0);
+  const std::size_t width = contact_shape.at(1);
+  if (listed < 0 || static_cast<std::size_t>(listed) > width || normal.size() != 3 * width ||
+      tangential.size() != 3 * width) {
+    throw Failure("contact count and contact arrays disagree at snapshot " + std::to_string(row));
+  }
+  const auto particles = static_cast<std::int64_t>(particle_count);
+  std::vector<ContactRecord> contacts;
+  for (std::size_t c = 0; c < static_cast<std::size_t>(listed); ++c) {
+    ContactRecord r;
+    r.pair = {ids[2 * c], ids[2 * c + 1]};
+    if (r.pair[0] < 0 || r.pair[1] < 0 || r.pair[0] >= particles || r.pair[1] >= particles) {
+      throw Failure("contact " + std::to_string(c) + " at snapshot " + std::to_string(row) + " names no particle");
+    }
+    r.normal_force = {normal[3 * c], normal[3 * c + 1], normal[3 * c + 2]};
+    r.tangential_force = {tangential[3 * c], tangential[3 * c + 1], tangential[3 * c + 2]};
+    contacts.push_back(r);
+  }
+  return contacts;
+}
+
+std::size_t particle_count(const StateRecord& s) {
+  return s.position.size() + s.bottom_plate.size() + s.top_plate_reference.size() + s.fixed_grains.size();
+}
+
+}  // namespace
+
 ContactNetwork RunFileReader::contact_network(long index) const {
   return impl_->guard([&] {
     const InputFile& in = impl_->in;
     ContactNetwork net;
-    Dims shape;
-    read_rows<double>(in, grains("position/time"), {}, &shape);
-    net.snapshots = shape.at(0);
-    if (net.snapshots == 0) throw Failure("no snapshot in /particles/grains/position");
-    const long count = static_cast<long>(net.snapshots);
-    const long k = index < 0 ? count + index : index;
-    if (k < 0 || k >= count) {
-      throw Failure("no snapshot " + std::to_string(index) + " (the file has " + std::to_string(count) + ")");
-    }
-    net.snapshot = static_cast<std::size_t>(k);
-    const auto row = static_cast<hsize_t>(k);
+    const hsize_t row = snapshot_row(in, index, &net.snapshots);
+    net.snapshot = static_cast<std::size_t>(row);
     StateRecord& s = net.state;
     s.position = to_triples(read_rows<double>(in, grains("position/value"), {0, 3}, nullptr, row));
     s.time = read_rows<double>(in, grains("position/time"), {}, nullptr, row).at(0);
@@ -297,29 +338,31 @@ ContactNetwork RunFileReader::contact_network(long index) const {
       s.top.image = {image[0], image[1]};
       s.top.frac = {frac[0], frac[1]};
     }
-    Dims contact_shape;
-    const auto ids = read_rows<std::int64_t>(in, value_of(layout::contacts), {0, 2}, &contact_shape, row);
-    const auto normal = read_rows<double>(in, value_of(layout::contact_normal_force), {0, 3}, nullptr, row);
-    const auto tangential = read_rows<double>(in, value_of(layout::contact_tangential_force), {0, 3}, nullptr, row);
-    const auto listed = read_rows<std::int64_t>(in, value_of(layout::contact_count), {}, nullptr, row).at(0);
-    const std::size_t width = contact_shape.at(1);
-    if (listed < 0 || static_cast<std::size_t>(listed) > width || normal.size() != 3 * width ||
-        tangential.size() != 3 * width) {
-      throw Failure("contact count and contact arrays disagree at snapshot " + std::to_string(k));
-    }
-    const auto particles =
-        static_cast<std::int64_t>(s.position.size() + s.bottom_plate.size() + s.top_plate_reference.size());
-    for (std::size_t c = 0; c < static_cast<std::size_t>(listed); ++c) {
-      ContactRecord r;
-      r.pair = {ids[2 * c], ids[2 * c + 1]};
-      if (r.pair[0] < 0 || r.pair[1] < 0 || r.pair[0] >= particles || r.pair[1] >= particles) {
-        throw Failure("contact " + std::to_string(c) + " at snapshot " + std::to_string(k) + " names no particle");
-      }
-      r.normal_force = {normal[3 * c], normal[3 * c + 1], normal[3 * c + 2]};
-      r.tangential_force = {tangential[3 * c], tangential[3 * c + 1], tangential[3 * c + 2]};
-      net.contacts.push_back(r);
-    }
+    if (in.has(layout::fixed_grains)) s.fixed_grains = read_positions(in, layout::fixed_grains);
+    net.contacts = read_contacts(in, row, particle_count(s));
     return net;
+  });
+}
+
+std::size_t RunFileReader::snapshot_count() const {
+  return impl_->guard([&]() -> std::size_t {
+    const InputFile& in = impl_->in;
+    return in.has(grains("position/value")) ? snapshot_count_of(in) : 0;
+  });
+}
+
+Snapshot RunFileReader::snapshot(long index) const {
+  return impl_->guard([&] {
+    const InputFile& in = impl_->in;
+    Snapshot snap;
+    ContactNetwork& net = snap.network;
+    const hsize_t row = snapshot_row(in, index, &net.snapshots);
+    net.snapshot = static_cast<std::size_t>(row);
+    read_grains(in, row, net.snapshots, net.state);
+    read_plates(in, row, net.snapshots, net.state);
+    snap.grain_diameters = InputDataset(in, grains("diameter"), {net.state.position.size()}).all<double>();
+    net.contacts = read_contacts(in, row, particle_count(net.state));
+    return snap;
   });
 }
 
@@ -328,7 +371,7 @@ RunHistory RunFileReader::history() const {
     const InputFile& in = impl_->in;
     RunHistory history;
     // A run checkpointed before its first snapshot has series rows only.
-    const hsize_t frames = in.has(grains("position/value")) ? snapshot_count(in) : 0;
+    const hsize_t frames = in.has(grains("position/value")) ? snapshot_count_of(in) : 0;
     for (hsize_t f = 0; f < frames; ++f) {
       const InputDataset pairs(in, value_of(layout::contacts), {});
       const InputDataset normal(in, value_of(layout::contact_normal_force), {});

@@ -45,6 +45,13 @@ struct ContactNetwork {
   std::size_t snapshot = 0, snapshots = 0;
 };
 
+// One snapshot complete, for looking at it (jamana export): grains with velocities and
+// their diameters as stored, the plates where they were, and the contacts.
+struct Snapshot {
+  ContactNetwork network;               // state: grains, plates, top-plate motion with velocity
+  std::vector<double> grain_diameters;  // /particles/grains/diameter, one per grain
+};
+
 // Everything a run file holds over time, for replaying it into a new writer
 // (resuming from a checkpoint). A file without snapshots has series rows only.
 struct RunHistory {
@@ -78,6 +85,10 @@ class RunFileReader {
   // Snapshot `index` (counted from 0; negative counts from the end, -1 = last) with
   // its contacts.
   ContactNetwork contact_network(long index) const;
+  // Number of snapshots (0 for a file with series rows only).
+  std::size_t snapshot_count() const;
+  // Snapshot `index` (as contact_network) with everything it holds.
+  Snapshot snapshot(long index) const;
   // Every snapshot with its contacts, and every series row.
   RunHistory history() const;
 

@@ -296,6 +296,14 @@ constexpr std::array<EnumName<PlateConstruction>, 2> kPlateConstructionNames{{
     {"layer", PlateConstruction::layer},
     {"packing", PlateConstruction::packing},
 }};
+constexpr std::array<EnumName<FirstContact>, 2> kFirstContactNames{{
+    {"cap", FirstContact::cap},
+    {"zero", FirstContact::zero},
+}};
+constexpr std::array<EnumName<GrainRotation>, 2> kGrainRotationNames{{
+    {"free", GrainRotation::free},
+    {"frozen", GrainRotation::frozen},
+}};
 constexpr std::array<EnumName<StopRule>, 2> kStopRuleNames{{
     {"displacement", StopRule::displacement},
     {"velocity", StopRule::velocity},
@@ -530,6 +538,7 @@ ParticleSpec read_particle(const json& v, const std::string& path) {
   if (const json* w = reader.find("angular_velocity")) {
     particle.angular_velocity = read_vec3(*w, reader.path_of("angular_velocity"), kAnyNumber);
   }
+  if (const json* w = reader.find("fixed")) particle.fixed = read_bool(*w, reader.path_of("fixed"));
   reader.finish();
   return particle;
 }
@@ -550,6 +559,7 @@ void read_system(const json& j, Scene& s, Provenance& provenance) {
   if (const json* v = reader.find("box")) sys.box = read_vec3(*v, reader.path_of("box"), kPositive);
   if (const json* v = reader.find("phi")) sys.phi = read_number(*v, reader.path_of("phi"), kPhi);
   if (const json* v = reader.find("seed")) sys.seed = read_seed(*v, reader.path_of("seed"));
+  if (const json* v = reader.find("periodic_z")) sys.periodic_z = read_bool(*v, reader.path_of("periodic_z"));
   if (const json* v = reader.find("particles")) {
     sys.particles = read_particles(*v, reader.path_of("particles"));
   }
@@ -564,6 +574,12 @@ void read_contact(const json& j, Scene& s, Provenance& provenance) {
   }
   if (const json* v = reader.find("rotation")) {
     s.contact.rotation = read_choice(*v, reader.path_of("rotation"), kRotationNames);
+  }
+  if (const json* v = reader.find("limit_damping")) {
+    s.contact.limit_damping = read_bool(*v, reader.path_of("limit_damping"));
+  }
+  if (const json* v = reader.find("first_contact")) {
+    s.contact.first_contact = read_choice(*v, reader.path_of("first_contact"), kFirstContactNames);
   }
   reader.finish();
 }
@@ -621,6 +637,9 @@ void read_protocol(const json& j, Scene& s, Provenance& provenance) {
 void read_integration(const json& j, Scene& s, Provenance& provenance) {
   ObjectReader reader(j, "integration", &provenance);
   read_numbers<IntegrationSpec>(reader, s.integration, kIntegrationNumbers);
+  if (const json* v = reader.find("grain_rotation")) {
+    s.integration.grain_rotation = read_choice(*v, reader.path_of("grain_rotation"), kGrainRotationNames);
+  }
   reader.finish();
 }
 
@@ -649,6 +668,22 @@ constexpr SectionReader kSections[] = {
 };
 
 // ---- Checks on the effective scene ----------------------------------------------
+
+json vec3_json(const std::array<double, 3>& v);
+
+// LAMMPS' options exist on LAMMPS' law (and the frictionless one) only.
+void check_contact_options(const Scene& s, const Provenance& provenance) {
+  const ContactSpec& c = s.contact;
+  if (c.mu == 0) return;
+  const char* other = c.cap != CoulombCap::total ? "contact.cap \"elastic\""
+                      : c.rotation != SpringRotation::project ? "contact.rotation \"project_rescale\""
+                                                              : nullptr;
+  if (!other) return;
+  const std::string why = " with " + std::string(other) + " (LAMMPS' options come with LAMMPS' law: cap \"total\", rotation \"project\")";
+  if (c.limit_damping) fail("contact.limit_damping", "false" + why, "true" + provenance.note("contact.limit_damping"));
+  if (c.first_contact != FirstContact::cap)
+    fail("contact.first_contact", "\"cap\"" + why, "\"zero\"" + provenance.note("contact.first_contact"));
+}
 
 void check_box(const Scene& s, const Provenance& provenance) {
   const std::string note = provenance.note("system.box");
@@ -684,17 +719,35 @@ void check_overlaps(const SystemSpec& sys) {
 
 // Periodic in x and y, so the upper face belongs to the next image; z is bounded by
 // the plate surfaces (or the box) at 0 and l_z.
-void check_particles(const SystemSpec& sys) {
+void check_particles(const Scene& s) {
+  const SystemSpec& sys = s.system;
   const Range axes[3] = {
       {.lo = 0, .hi = sys.box[0], .hi_open = true},
       {.lo = 0, .hi = sys.box[1], .hi_open = true},
-      {.lo = 0, .hi = sys.box[2]},
+      {.lo = 0, .hi = sys.box[2], .hi_open = sys.periodic_z},
   };
+  const bool frozen = s.integration.grain_rotation == GrainRotation::frozen;
   for (std::size_t i = 0; i < sys.particles.size(); ++i) {
+    const ParticleSpec& p = sys.particles[i];
     const std::string path = index_path("system.particles", i) + ".position";
     for (std::size_t a = 0; a < 3; ++a) {
-      check_range(sys.particles[i].position[a], index_path(path, a), axes[a], "", " (inside system.box)");
+      check_range(p.position[a], index_path(path, a), axes[a], "", " (inside system.box)");
     }
+    const auto nonzero = [](const std::array<double, 3>& v) { return v[0] != 0 || v[1] != 0 || v[2] != 0; };
+    const std::string particle = index_path("system.particles", i);
+    if (frozen && nonzero(p.angular_velocity)) {
+      fail(particle + ".angular_velocity", "[0, 0, 0] with integration.grain_rotation \"frozen\"",
+           format_json(vec3_json(p.angular_velocity)));
+    }
+    if (!p.fixed) continue;
+    if (nonzero(p.velocity)) fail(particle + ".velocity", "[0, 0, 0] for a fixed grain", format_json(vec3_json(p.velocity)));
+    if (nonzero(p.angular_velocity)) {
+      fail(particle + ".angular_velocity", "[0, 0, 0] for a fixed grain", format_json(vec3_json(p.angular_velocity)));
+    }
+    // A fixed grain inside a plate would press on a fixed plate forever: it must clear
+    // both plate surfaces by a radius.
+    const Range clear{.lo = 0.5, .hi = sys.box[2] - 0.5};
+    if (s.plates.enabled) check_range(p.position[2], index_path(path, 2), clear, "", " (a fixed grain clear of the plates)");
   }
   check_overlaps(sys);
 }
@@ -716,14 +769,23 @@ void check_system(const Scene& s, const Provenance& provenance) {
   if (s.plates.enabled && !(s.system.box[0] * s.system.box[1] <= kMaxGrains))
     fail("system.box", "l_x l_y of at most " + format_number(kMaxGrains) + " D^2 with plates enabled",
          format_number(s.system.box[0] * s.system.box[1]) + " D^2" + provenance.note("system.box"));
-  check_particles(s.system);
+  check_particles(s);
+  // A box periodic in z has no plates, and only explicit grains (the preparation fills
+  // a slab between plates or open space).
+  if (s.system.periodic_z && s.plates.enabled) {
+    fail("system.periodic_z", "false with plates enabled (a box periodic in z has no plates: set plates.enabled false)",
+         "true");
+  }
+  if (s.system.periodic_z && s.system.particles.empty()) {
+    fail("system.periodic_z", "false without system.particles (only explicit grains fill a box periodic in z)", "true");
+  }
 }
 
 // Neighbour search uses the minimum-image convention in the periodic plane, so an edge
 // must span two interaction ranges (contact distance D plus the Verlet skin).
 void check_minimum_image(const Scene& s, const Provenance& provenance) {
   const Range wide_enough{.lo = 2 * (1 + s.integration.skin)};
-  for (std::size_t i = 0; i < 2; ++i) {
+  for (std::size_t i = 0; i < (s.system.periodic_z ? 3u : 2u); ++i) {
     check_range(s.system.box[i], index_path("system.box", i), wide_enough, provenance.note("system.box"),
                 " (2 (D + integration.skin), minimum image)");
   }
@@ -825,6 +887,7 @@ void check_step_counts(const Scene& s, const Provenance& provenance) {
 void check_scene(const Scene& s, const Provenance& provenance) {
   check_system(s, provenance);
   check_numbers<ContactSpec>(s.contact, "contact", kContactNumbers, provenance);
+  check_contact_options(s, provenance);
   check_numbers<PlateSpec>(s.plates, "plates", kPlateNumbers, provenance);
   check_prepare(s, provenance);
   check_protocol(s, provenance);
@@ -843,11 +906,15 @@ json vec3_json(const std::array<double, 3>& v) { return json::array({v[0], v[1],
 json system_json(const SystemSpec& sys) {
   json particles = json::array();
   for (const auto& p : sys.particles) {
-    particles.push_back({{"position", vec3_json(p.position)},
-                         {"velocity", vec3_json(p.velocity)},
-                         {"angular_velocity", vec3_json(p.angular_velocity)}});
+    json particle = {{"position", vec3_json(p.position)},
+                     {"velocity", vec3_json(p.velocity)},
+                     {"angular_velocity", vec3_json(p.angular_velocity)}};
+    if (p.fixed) particle["fixed"] = true;  // written only when set: mobile grains' entries are as before
+    particles.push_back(particle);
   }
-  return {{"box", vec3_json(sys.box)}, {"phi", sys.phi}, {"seed", sys.seed}, {"particles", particles}};
+  json out = {{"box", vec3_json(sys.box)}, {"phi", sys.phi}, {"seed", sys.seed}, {"particles", particles}};
+  if (sys.periodic_z) out["periodic_z"] = true;  // LAMMPS' options are written only when used (below)
+  return out;
 }
 
 json contact_json(const ContactSpec& c) {
@@ -855,6 +922,11 @@ json contact_json(const ContactSpec& c) {
   write_numbers<ContactSpec>(out, c, kContactNumbers);
   out["cap"] = name_of(c.cap, kCapNames);
   out["rotation"] = name_of(c.rotation, kRotationNames);
+  // The options a LAMMPS input carries over appear only when they differ from their
+  // defaults, so that a scene without them stores the very bytes it did before they
+  // existed (and older readers still read it).
+  if (c.limit_damping) out["limit_damping"] = true;
+  if (c.first_contact != FirstContact::cap) out["first_contact"] = name_of(c.first_contact, kFirstContactNames);
   return out;
 }
 
@@ -991,6 +1063,8 @@ json scene_to_json(const Scene& s) {
   out["prepare"] = numbers_json<PrepareSpec>(s.prepare, kPrepareNumbers);
   out["protocol"] = protocol_json(s);
   out["integration"] = numbers_json<IntegrationSpec>(s.integration, kIntegrationNumbers);
+  if (s.integration.grain_rotation != GrainRotation::free)
+    out["integration"]["grain_rotation"] = name_of(s.integration.grain_rotation, kGrainRotationNames);
   out["stop"] = stop_json(s.stop);
   out["output"] = numbers_json<OutputSpec>(s.output, kOutputNumbers);
   return out;
