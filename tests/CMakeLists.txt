@@ -94,11 +94,14 @@ set_tests_properties(workflow.slurm PROPERTIES LABELS workflow TIMEOUT 900 SKIP_
 
 # Fuzz test (tests/fuzz, docs/validation.md): mutated scenes for jamsim check/run, mutated
 # run files and tables for jamana; no crash, sanitizer report or hang. Only in the
-# sanitizer build, where a memory error is caught where it happens.
+# sanitizer build, where a memory error is caught where it happens. CI's share: 2000
+# scenes, 40 bounded runs, 250 run files x 9 commands, 100 tables (160 s with the script's
+# defaults of 80 runs and 500 run files kept CI too close to its 30 minutes).
 if(JAMMAP_SANITIZE)
   add_test(NAME fuzz.inputs
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_inputs.py --jamsim $<TARGET_FILE:jamsim>
-            --jamana $<TARGET_FILE:jamana> --work ${CMAKE_CURRENT_BINARY_DIR}/fuzz --seed 1 --jobs 2)
+            --jamana $<TARGET_FILE:jamana> --work ${CMAKE_CURRENT_BINARY_DIR}/fuzz --seed 1 --jobs 2
+            --scenes 2000 --runs 40 --run-files 250 --tables 100)
   set_tests_properties(fuzz.inputs PROPERTIES LABELS fuzz TIMEOUT 600 PROCESSORS 2)
 endif()
 
