@@ -8,7 +8,7 @@ fit:
 map:
   batch: 8
   budget:
-    cpu_seconds: 600
+    runs: 88
   coarse:
     phi:
     - 0.56
