@@ -63,6 +63,9 @@ set_tests_properties(workflow.map PROPERTIES LABELS workflow TIMEOUT 900)
 add_test(NAME workflow.dirty_refusal
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_dirty_refusal.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(workflow.dirty_refusal PROPERTIES LABELS workflow TIMEOUT 240 SKIP_RETURN_CODE 77)
+add_test(NAME workflow.accuracy_lines
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_accuracy_lines.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(workflow.accuracy_lines PROPERTIES LABELS workflow TIMEOUT 900)
 add_test(NAME workflow.accuracy_dryrun
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_accuracy_dryrun.sh ${CMAKE_BINARY_DIR})
 # The workflow's Python package (workflow/scripts/jammap): unit tests, no simulation.

@@ -70,7 +70,7 @@ def main(argv=None):
         return 0
     from jammap import accuracy_lines_tables as tables
     summarise(study, args.jamana)
-    return tables.write(study, args.jamana, ROOT)
+    return tables.write(study, args.study, args.jamana, ROOT)
 
 
 if __name__ == "__main__":

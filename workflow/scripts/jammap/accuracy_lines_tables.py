@@ -89,7 +89,7 @@ def figure(df, path):
     atomic_savefig(fig, path)
 
 
-def write(study, jamana, root):
+def write(study, study_path, jamana, root):
     df = all_rows(study, jamana)
     if df.empty:
         print("accuracy_lines: no finished runs yet; nothing to tabulate")
@@ -97,12 +97,12 @@ def write(study, jamana, root):
     reference = study["reference"]
     df = with_shifts(df, reference)
     os.makedirs(study["tables"], exist_ok=True)
-    with open(os.path.join(root, "config", "accuracy-lines.yaml"), "rb") as f:
+    with open(study_path, "rb") as f:
         sha = hashlib.sha256(f.read()).hexdigest()[:12]
     builds = sorted({b for s in df.jamsim for b in s.split(", ")})
     cpu = df.drop_duplicates("setting")
     measured = cpu[~cpu.setting.str.contains(r"-t\d")]
-    header = [f"config: {study['name']} (sha256 {sha}; per-setting mapping configs in "
+    header = [f"config: {os.path.relpath(study_path, root)} ({study['name']}, sha256 {sha}; per-setting mapping configs in "
               f"{study['results']}/configs/)",
               f"versions: jamsim {', '.join(builds)} (as the run ledger records it); jamana "
               f"{provenance.tool_version(jamana, 'jamana')}; repository {provenance.repository_version(root)}",

@@ -1,0 +1,95 @@
+#!/usr/bin/env bash
+# The line-level accuracy study's driver (workflow/scripts/accuracy_lines.py) end to end on a
+# tiny study: two settings (a draft reference on a 6 x 6 x 6 D slab and the same with k_n/10)
+# mapped with a budget of 5 runs each, the reference replayed at a shorter t_max. Checks: bad
+# study configs fail with one line naming the key; the table has every setting x line, the
+# reference's own shift is 0 and its cost ratio 1; every run has a ledger entry; a second
+# `run` runs no job; the tables are made again from the summaries alone (run files deleted).
+# usage: test_accuracy_lines.sh BUILD_DIR
+set -euo pipefail
+REPO=$(cd "$(dirname "$0")/../.." && pwd)
+BUILD=$(cd "${1:-$REPO/build}" && pwd)
+WORK=$(mktemp -d /tmp/jammap-accuracy-lines.XXXXXX)
+trap 'rm -rf "$WORK"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+AL=(/usr/bin/python3 "$REPO/workflow/scripts/accuracy_lines.py")
+
+study() {  # the study config with an optional extra line
+  cat <<EOF
+name: test-lines
+build_dir: $BUILD
+results: $WORK/study
+tables: $WORK/study/tables
+reference: ref
+t_max: 30
+t_max_replay: [15]
+map:
+  precision: 0.002
+  budget: {runs: 5}
+  batch: 2
+  phi_step: 0.0005
+  coarse: {phi: [0.56, 0.6, 0.64], seeds: 1}
+  targets:
+    - {sigma: 0.5, mu: 0.8, phi: [0.55, 0.65]}
+scene:
+  system: {box: [6, 6, 6]}
+  stop: {early: true}
+settings:
+  ref: {fidelity: draft}
+  soft: {fidelity: draft, k_n: 2000}
+${1:-}
+EOF
+}
+
+# 1. bad study configs: exit 2, one line naming the key
+expect_error() {  # expect_error CONFIG_TEXT PATTERN
+  printf '%s\n' "$1" > "$WORK/bad.yaml"
+  set +e; out=$("${AL[@]}" configs --study "$WORK/bad.yaml" 2>&1); rc=$?; set -e
+  [ "$rc" -eq 2 ] || fail "expected exit 2 for '$2', got $rc: $out"
+  [ "$(printf '%s\n' "$out" | wc -l)" -eq 1 ] || fail "expected one line for '$2', got: $out"
+  printf '%s\n' "$out" | grep -q -- "$2" || fail "expected '$2' in: $out"
+}
+expect_error "$(study '  bad: {fidelity: draft, skin: 0.1}')" "settings.bad.skin: unknown knob"
+expect_error "$(study '  bad: {fidelity: best}')" "settings.bad.fidelity: expected one of"
+expect_error "$(study '  bad: {fidelity: draft, k_n: -1}')" "settings.bad.k_n: expected a number > 0"
+expect_error "$(study | sed 's/^reference: ref/reference: nope/')" "reference: expected one of the settings"
+expect_error "$(study | sed 's/^t_max_replay: \[15\]/t_max_replay: [30]/')" "t_max_replay\[0\]: expected a value below t_max"
+set +e; out=$("${AL[@]}" run nope --study <(study) 2>&1); rc=$?; set -e
+[ "$rc" -eq 2 ] && printf '%s' "$out" | grep -q "setting 'nope': not in" || fail "unknown setting: rc $rc: $out"
+
+# 2. the study runs and tabulates
+study > "$WORK/study.yaml"
+"${AL[@]}" run --study "$WORK/study.yaml" --cores 2 > "$WORK/run.log" 2>&1 || { tail -30 "$WORK/run.log"; fail "run"; }
+"${AL[@]}" tables --study "$WORK/study.yaml" > "$WORK/tables.log" 2>&1 || { cat "$WORK/tables.log"; fail "tables"; }
+T=$WORK/study/tables
+for f in lines.csv lines.md lines.png; do [ -s "$T/$f" ] || fail "$f missing"; done
+/usr/bin/python3 - "$T/lines.csv" "$WORK/study" <<'PY' || fail "lines.csv content"
+import glob, sys
+import pandas as pd
+df = pd.read_csv(sys.argv[1], comment="#")
+settings = set(df.setting)
+assert settings == {"ref", "soft", "ref-t15"}, settings
+for s in settings:
+    assert set(df[df.setting == s].line) == {"phi_j1", "phi_j2", "phi_j3"}, (s, list(df[df.setting == s].line))
+ref = df[df.setting == "ref"]
+assert (ref["shift"] == 0).all() and (ref.cost_ratio == 1).all(), ref
+assert (df.se > 0).all() and (df.cpu_core_seconds > 0).all() and (df.particle_steps > 0).all(), df
+replay = df[df.setting == "ref-t15"]
+assert (replay.particle_steps < ref.particle_steps.values).all(), "a replay at t_max 15 costs less than at 30"
+for s in ("ref", "soft"):
+    n = df[df.setting == s].runs.iloc[0]
+    ledger = glob.glob(f"{sys.argv[2]}/{s}/work/ledger/**/*.json", recursive=True)
+    assert n == 5 and len(ledger) == n, (s, n, len(ledger))
+PY
+grep -q "cpu time: .* getrusage" "$T/lines.csv" || fail "lines.csv names no CPU measure"
+
+# 3. a second run has nothing to do
+"${AL[@]}" run --study "$WORK/study.yaml" --cores 2 > "$WORK/again.log" 2>&1 || { tail -30 "$WORK/again.log"; fail "second run"; }
+if grep -q "^rule simulate\|^rule prepare" "$WORK/again.log"; then fail "a second run ran jamsim again"; fi
+
+# 4. the tables from the summaries alone
+cp "$T/lines.csv" "$WORK/first.csv"
+find "$WORK/study" -name '*.h5' -delete
+"${AL[@]}" tables --study "$WORK/study.yaml" > "$WORK/tables2.log" 2>&1 || { cat "$WORK/tables2.log"; fail "tables from summaries"; }
+diff <(grep -v '^#' "$WORK/first.csv") <(grep -v '^#' "$T/lines.csv") || fail "tables from the summaries differ"
+echo "ok: accuracy_lines driver"
