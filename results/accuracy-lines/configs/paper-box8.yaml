@@ -35,3 +35,4 @@ scene:
 repro:
   sample: 1
   seed: 0
+build_dir: build-campaign
