@@ -37,7 +37,7 @@ def main(argv=None):
     ap.add_argument("--study", default=os.path.join(ROOT, "config", "accuracy-lines.yaml"))
     ap.add_argument("--cores", type=int, default=os.cpu_count())
     ap.add_argument("--profile", default=os.path.join(ROOT, "workflow", "profiles", "local"))
-    ap.add_argument("--jamana", default=os.path.join(ROOT, "build", "analysis", "jamana"))
+    ap.add_argument("--jamana", default=None, help="default: the study's build_dir (or build/)/analysis/jamana")
     args = ap.parse_args(argv)
     try:
         study = al.load(args.study)
@@ -48,6 +48,9 @@ def main(argv=None):
     except al.StudyError as e:
         print(f"accuracy_lines: {e}", file=sys.stderr)
         return 2
+    if args.jamana is None:
+        build = study.get("build_dir", "build")
+        args.jamana = os.path.join(build if os.path.isabs(build) else os.path.join(ROOT, build), "analysis", "jamana")
     paths = al.write_configs(study)
     if args.command == "configs":
         for name, path in paths.items():
