@@ -122,7 +122,7 @@ def write(study, study_path, jamana, root):
                f"{r.shift_se:.4f} | {r.cpu_core_seconds:.0f} | {r.particle_steps:.3g} | {r.cost_ratio:.3f} | "
                f"{int(r.runs)} | {'yes' if r.pareto else ''} |\n")
     md += (f"\n## The goal: every line within {GOAL_SHIFT} of the reference's at ≤ {GOAL_COST:g} of its cost\n\n"
-           "| setting | cost ratio | all lines within | resolved (|shift| + 2 se ≤ goal) | meets the goal | "
+           "| setting | cost ratio | all lines within | resolved (abs(shift) + 2 se ≤ goal) | meets the goal | "
            "worst line | its shift |\n|---|---|---|---|---|---|---|\n")
     for v in goal(df, reference):
         md += (f"| {v['setting']} | {v['cost_ratio']:.3f} | {'yes' if v['within'] else 'no'} | "
