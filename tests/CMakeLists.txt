@@ -60,6 +60,11 @@ add_test(NAME workflow.bad_config
 add_test(NAME workflow.map
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_map.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(workflow.map PROPERTIES LABELS workflow TIMEOUT 900)
+# A mapping resumed on a fresh machine from its committed compact summaries alone
+# (docs/workflow.md, "Resuming a mapping on another machine").
+add_test(NAME workflow.map_resume
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_map_resume.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(workflow.map_resume PROPERTIES LABELS workflow TIMEOUT 900)
 add_test(NAME workflow.dirty_refusal
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_dirty_refusal.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(workflow.dirty_refusal PROPERTIES LABELS workflow TIMEOUT 240 SKIP_RETURN_CODE 77)

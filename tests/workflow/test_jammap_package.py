@@ -13,7 +13,7 @@ import pandas as pd
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(REPO, "workflow", "scripts"))
 from jammap import config as jm_config, experiments, grid, jamsim, paths, provenance, scenes, stats, tables  # noqa: E402
-from jammap import cost, mapping, verdicts  # noqa: E402
+from jammap import cost, mapping, summaries, verdicts  # noqa: E402
 from snakemake.exceptions import WorkflowError  # noqa: E402
 
 SCHEMA = os.path.join(REPO, "workflow", "schemas", "config.schema.yaml")
@@ -319,6 +319,87 @@ class Mapping(unittest.TestCase):
         self.assertEqual((kept, cut), (3, True))
         self.assertEqual([len(t["points"]) + len(t["extend"]) for t in targets], [2, 1])
         self.assertEqual(len(targets[1]["extend"]), 1)
+
+
+class Summaries(unittest.TestCase):
+    """The compact set of a mapping: save, restore, and which runs count as summarised."""
+    RUN = ("draft", "0.6", "0.5", "0.8", "1")
+    UNFINISHED = ("draft", "0.64", "0.5", "0.8", "1")
+
+    def make_work(self, root):
+        import h5py
+
+        work = os.path.join(root, "results", "work")
+        tables.atomic_write(os.path.join(work, "map", "round-0.json"), "{}\n")
+        for run in (self.RUN, self.UNFINISHED):
+            for kind in ("classify", "contacts") if run == self.RUN else ("classify",):
+                tables.atomic_write(os.path.join(work, kind, summaries.run_rel(run) + ".json"), '{"kind": "%s"}\n' % kind)
+        cost.atomic_json(summaries.run_summaries(work, self.RUN)["cost/runs"], {"cpu_seconds": 1.5})
+        cost.atomic_json(summaries.packing_summaries(work, "draft", "0.6", "1")["cost/packings"], {"cpu_seconds": 0.5})
+        for path in (summaries.run_file(work, self.RUN), summaries.packing_file(work, "draft", "0.6", "1")):
+            os.makedirs(os.path.dirname(path), exist_ok=True)
+            with h5py.File(path, "w") as f:
+                f.create_group("/h5md/creator").attrs["version"] = "0.1.0 (abc1234)"
+            cost.atomic_json(provenance.timing_path(path), {"wall_seconds": 2.0, "total_wall_seconds": 2.5})
+        return work
+
+    def test_save_restore_and_summarised(self):
+        with tempfile.TemporaryDirectory() as d:
+            work = self.make_work(d)
+            self.assertFalse(summaries.summarised_run(work, self.RUN))  # its run file is there
+            saved = os.path.join(d, "saved")
+            m = summaries.save(work, "draft", [self.RUN, self.UNFINISHED], saved, "m")
+            self.assertEqual((m["runs"], m["packings"]), (1, 1))
+            self.assertEqual(m["unfinished_runs"], [summaries.run_rel(self.UNFINISHED)])
+            found = sorted(os.path.relpath(os.path.join(p, f), saved) for p, _, fs in os.walk(saved) for f in fs)
+            self.assertFalse([f for f in found if not f.endswith(".json")], found)  # no run file, packing or timing
+            self.assertEqual(len(found), 1 + 1 + 4 + 2)  # manifest, the round, 4 per run, 2 per packing
+            s = summaries.load(os.path.join(saved, "summary/runs", summaries.run_rel(self.RUN) + ".json"))
+            self.assertEqual(s["creator_version"], "0.1.0 (abc1234)")
+            self.assertEqual(summaries.wall_seconds(s), 2.5)
+            self.assertEqual(len(s["sha256"]), 64)
+            self.assertEqual(m["bytes_per_run"], sum(os.path.getsize(os.path.join(saved, k, summaries.run_rel(self.RUN) + ".json"))
+                                                     for k in summaries.RUN_KINDS))
+
+            fresh = os.path.join(d, "fresh", "work")
+            self.assertEqual(summaries.restore(saved, fresh, "m"), len(found) - 1)
+            self.assertTrue(summaries.summarised_run(fresh, self.RUN))  # its file is gone, its summaries there
+            self.assertFalse(summaries.summarised_run(fresh, self.UNFINISHED))  # nothing of it was saved
+            self.assertTrue(summaries.summarised_packing(fresh, "draft", "0.6", "1"))
+            self.assertEqual(summaries.restore(saved, fresh, "m"), 0)  # the same files: nothing to do
+            with self.assertRaisesRegex(summaries.RestoreError, "saved from config 'm', expected .* 'other'"):
+                summaries.restore(saved, fresh, "other")
+            # a summarised run's recorded version and clock stand in for its file
+            recorded = {summaries.run_file(fresh, self.RUN): s}
+            self.assertEqual(provenance.creator_versions([summaries.run_file(fresh, self.RUN)], recorded), "0.1.0 (abc1234)")
+
+            # a save of a restored (summarised) work dir copies the summaries it has
+            again = os.path.join(d, "again")
+            self.assertEqual(summaries.save(fresh, "draft", [self.RUN], again, "m")["runs"], 1)
+            self.assertEqual(summaries.load(os.path.join(again, "summary/runs", summaries.run_rel(self.RUN) + ".json")), s)
+
+    def test_refusals(self):
+        with tempfile.TemporaryDirectory() as d:
+            work = self.make_work(d)
+            other = os.path.join(d, "other")
+            tables.atomic_write(os.path.join(other, "notes.txt"), "mine\n")
+            with self.assertRaisesRegex(summaries.SaveError, "not a saved summary set"):
+                summaries.save(work, "draft", [self.RUN], other, "m")
+            self.assertEqual(os.listdir(other), ["notes.txt"])
+            saved = os.path.join(d, "saved")
+            summaries.save(work, "draft", [self.RUN], saved, "m")
+            # a later save replaces the earlier one: a file the work dir no longer has goes
+            tables.atomic_write(os.path.join(saved, "map", "round-9.json"), "{}\n")
+            summaries.save(work, "draft", [self.RUN], saved, "m")
+            self.assertFalse(os.path.exists(os.path.join(saved, "map", "round-9.json")))
+            with self.assertRaisesRegex(summaries.RestoreError, "not a saved summary set"):
+                summaries.restore(other, os.path.join(d, "w2"), "m")
+            # a restore over a work dir whose files differ copies nothing
+            target = os.path.join(d, "w3")
+            tables.atomic_write(os.path.join(target, "map", "round-0.json"), '{"other": 1}\n')
+            with self.assertRaisesRegex(summaries.RestoreError, "round-0.json: exists and differs"):
+                summaries.restore(saved, target, "m")
+            self.assertEqual(os.listdir(target), ["map"])
 
 
 class Cost(unittest.TestCase):

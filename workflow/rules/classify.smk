@@ -2,7 +2,7 @@
 
 rule classify:
     input:
-        LAYOUT.run,
+        run_file_unless_summarised,  # a summarised run keeps its JSON (common.smk)
     output:
         f"{WORK}/classify/{{fid}}/{RUN_PATTERN}.json",
     params:
@@ -17,7 +17,7 @@ rule classify:
 
 rule contacts:
     input:
-        LAYOUT.run,
+        run_file_unless_summarised,  # a summarised run keeps its JSON (common.smk)
     output:
         f"{WORK}/contacts/{{fid}}/{RUN_PATTERN}.json",
     params:

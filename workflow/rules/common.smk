@@ -8,7 +8,7 @@ import pandas as pd
 
 sys.path.insert(0, os.path.join(workflow.basedir, "scripts"))
 from jammap import config as jm_config, grid as jm_grid, jamsim as jm_jamsim, mapping, paths as jm_paths  # noqa: E402
-from jammap import provenance as jm_provenance  # noqa: E402
+from jammap import provenance as jm_provenance, summaries as jm_summaries  # noqa: E402
 from jammap.paths import canon  # noqa: E402
 from jammap.scenes import prepare_scene, run_scene, scene_text  # noqa: E402
 from snakemake.utils import Paramspace  # noqa: E402
@@ -59,10 +59,20 @@ if MAPPING:
     SEEDS = sorted({int(r[4]) for r in ALL_RUNS})
     GRID = pd.DataFrame([r[1:] for r in EFFECTIVE], columns=jm_grid.NAMES, dtype=str)
     RUN_SETS = [r[0] for r in EFFECTIVE]
-    # the repro sample is drawn from the runs at the config's t_max
-    RUNS = Paramspace(GRID[[s == FID for s in RUN_SETS]].reset_index(drop=True), param_sep="~")
     PACKINGS = pd.DataFrame(sorted({(r[1], r[4]) for r in ALL_RUNS}, key=lambda p: (float(p[0]), int(p[1]))),
                             columns=jm_grid.PACKING_NAMES, dtype=str)
+    # Summarised runs: the run file is gone but its compact summaries are there (a mapping
+    # restored on another machine, jammap.summaries). They are not made again: no rule
+    # asks for their run file or for an output of `simulate`; the tables read the
+    # summaries. Their packings likewise, unless a run still to be made needs one.
+    SUMMARISED_RUNS = {r for r in ALL_RUNS if jm_summaries.summarised_run(WORK, r)}
+    _to_make = {(r[1], r[4]) for r in ALL_RUNS
+                if r not in SUMMARISED_RUNS and not os.path.exists(jm_summaries.run_file(WORK, r))}
+    SUMMARISED_PACKINGS = {p for p in zip(PACKINGS["phi"], PACKINGS["seed"])
+                           if p not in _to_make and jm_summaries.summarised_packing(WORK, FID, *p)}
+    # the repro sample is drawn from the runs at the config's t_max that have their run file
+    RUNS = Paramspace(GRID[[s == FID and r not in SUMMARISED_RUNS for s, r in zip(RUN_SETS, EFFECTIVE)]]
+                      .reset_index(drop=True), param_sep="~")
 else:
     SEEDS = jm_grid.seeds(config["grid"]["seeds"])
     GRID = jm_grid.grid_table(config["grid"])
@@ -70,7 +80,10 @@ else:
     RUN_SETS = [FID] * len(GRID)
     # One packing per (phi, seed), shared by every sigma and mu of the same fidelity.
     PACKINGS = GRID[jm_grid.PACKING_NAMES].drop_duplicates()
+    SUMMARISED_RUNS, SUMMARISED_PACKINGS = set(), set()  # a grid sweep makes every run
 LINES = GRID[jm_grid.LINE_NAMES].drop_duplicates()
+# (set, phi, sigma, mu, seed) of every row of GRID, in run_files order
+EFFECTIVE_KEYS = [(s,) + tuple(r) for s, r in zip(RUN_SETS, GRID[jm_grid.NAMES].itertuples(index=False))]
 # batch.seeds = K > 1: K seeds of one (phi, sigma, mu) in one jamsim process.
 BATCH = config["batch"]["seeds"]
 SEED_CHUNKS = jm_grid.seed_chunks(SEEDS, BATCH)
@@ -88,6 +101,22 @@ def run_files(kind, ext):
     """One file per (effective) run: WORK/KIND/SET/phi~…/seed~….EXT (SET: RUN_SETS)."""
     return [LAYOUT.per_run(kind, ext).format(fid=run_set, **dict(r._asdict()))
             for run_set, r in zip(RUN_SETS, GRID.itertuples(index=False))]
+
+
+def run_key(w):
+    """(set, phi, sigma, mu, seed) of a run's wildcards, as in ALL_RUNS."""
+    return (w.fid, w.phi, w.sigma, w.mu, w.seed)
+
+
+def run_file_unless_summarised(w):
+    """A per-run rule's input: the run file, or nothing for a summarised run (its output
+    is there and stays; asking for the run file would make the run again)."""
+    return [] if run_key(w) in SUMMARISED_RUNS else LAYOUT.run.format(**dict(w.items()))
+
+
+def present_runs(kind, ext):
+    """run_files of the runs that are not summarised: a rule's inputs (for the DAG)."""
+    return [f for f, r in zip(run_files(kind, ext), EFFECTIVE_KEYS) if r not in SUMMARISED_RUNS]
 
 
 def base_fid(fid):
@@ -120,6 +149,7 @@ def extended_run_scene(config, point):
 
 
 PACKING_FILES = expand(PACKING, zip, fid=[FID] * len(PACKINGS), **{k: list(PACKINGS[k]) for k in PACKINGS})
+PACKING_KEYS = list(zip(PACKINGS["phi"], PACKINGS["seed"]))  # (phi, seed) of each of PACKING_FILES
 
 
 def scene_param(build, names):
@@ -156,6 +186,9 @@ def run_minutes(runs=1, t_max=config["t_max"]):
 # jamsim's CPU seconds (getrusage of the process, workflow/scripts/jammap/cost.py)
 COST = f"PYTHONPATH={SCRIPTS} /usr/bin/python3 -m jammap.cost"
 PACKING_COST = f"{WORK}/cost/packings/{{fid}}/{LAYOUT.packing_levels}.json"
+PACKING_COST_FILES = expand(PACKING_COST, zip, fid=[FID] * len(PACKINGS), **{k: list(PACKINGS[k]) for k in PACKINGS})
+# a mapping's runs superseded by an extension (their CPU stays in the totals)
+SUPERSEDED = [r for r in ALL_RUNS if r not in EFFECTIVE] if MAPPING else []
 RUN_COST = LAYOUT.per_run("cost/runs", "json")
 
 

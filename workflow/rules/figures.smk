@@ -15,7 +15,8 @@ rule figure_phase_diagram:
 rule figure_velocity:
     input:
         runs=f"{OUT}/tables/runs.csv",
-        files=run_files("runs", "h5"),
+        # (a summarised run's file is gone: the figure draws the runs that have theirs)
+        files=present_runs("runs", "h5"),
     output:
         f"{OUT}/figures/velocity_by_regime.png",
     log:

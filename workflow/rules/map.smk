@@ -4,8 +4,12 @@
 # target of a round and the mapping's own tables and figure.
 
 if MAPPING:
+    # (a summarised run is finished: its JSONs are there, and classify and contacts ask
+    # nothing for it; its cost is not asked for: an output of `simulate` beside the
+    # missing run file, it would make the run again)
     MAP_RUN_FILES = [f"{WORK}/{kind}/{mapping.run_pattern(r)}.json" for r in ALL_RUNS
-                     for kind in ("classify", "contacts", "cost/runs")]
+                     for kind in ("classify", "contacts", "cost/runs")
+                     if not (r in SUMMARISED_RUNS and kind == "cost/runs")]
     MAP_ROUND_FILES = [mapping.round_path(WORK, k) for k in range(len(mapping.read_rounds(WORK)))]
 else:
     MAP_RUN_FILES = run_files("classify", "json")

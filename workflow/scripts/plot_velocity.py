@@ -23,11 +23,17 @@ sizes = runs.groupby(["sigma", "mu"]).size()
 # the paper's Fig. 2 point (sigma = 0.5, mu = 0.8) when it is among the best-covered
 target = min(sizes[sizes == sizes.max()].index, key=lambda k: (abs(k[0] - 0.5) + abs(k[1] - 0.8), k))
 d = runs[(runs.sigma == target[0]) & (runs.mu == target[1])]
+# A summarised run (a mapping resumed from its summaries, docs/workflow.md) has no run
+# file here: the panels draw the runs that have one, and say how many were left out.
+has_file = d.run_file.map(lambda p: os.path.exists(os.path.join(base, p)))
+summarised = int((~has_file).sum())
+d = d[has_file]
 fig, axes = plt.subplots(len(REGIMES), 1, figsize=(7, 2.1 * len(REGIMES)), sharex=True)
 for ax, reg in zip(axes, REGIMES):
     r = d[d.regime == reg].sort_values(["phi", "seed"])
     if not len(r):
-        ax.text(0.5, 0.5, f"no {reg} run", transform=ax.transAxes, ha="center")
+        ax.text(0.5, 0.5, f"no {reg} run" + (" with a run file here" if summarised else ""),
+                transform=ax.transAxes, ha="center")
         ax.set_ylabel("v_x [D/τ]")
         continue
     row = r.iloc[len(r) // 2]
@@ -47,6 +53,9 @@ for ax, reg in zip(axes, REGIMES):
     ax.axhline(0, color="grey", lw=0.5)
 axes[0].legend(fontsize=7, loc="upper right")
 axes[-1].set_xlabel("t [τ]")
-fig.suptitle(f"Top-plate velocity, σ = {target[0]:g}, μ = {target[1]:g}")
+fig.suptitle(f"Top-plate velocity, σ = {target[0]:g}, μ = {target[1]:g}"
+             + (f"\n({summarised} summarised runs without a run file left out)" if summarised else ""))
+if summarised:
+    print(f"{summarised} summarised runs without a run file left out", file=sys.stderr)
 fig.tight_layout()
 fig.savefig(sm.output[0], dpi=120)

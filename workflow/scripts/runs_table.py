@@ -8,20 +8,24 @@ import pandas as pd
 
 sys.path.insert(0, os.path.dirname(__file__))
 from jammap.rule import start  # noqa: E402
-from jammap import cost as cost_module, grid, provenance, tables  # noqa: E402
+from jammap import cost as cost_module, grid, provenance, summaries, tables  # noqa: E402
 from jammap.paths import params_of  # noqa: E402
 
 sm = start(snakemake)  # noqa: F821  (injected by Snakemake)
+# every run and packing, in table order (params.every); a summarised one (its file gone,
+# docs/workflow.md "Resuming a mapping on another machine") is read from its summary
+every = sm.params.every
+recorded = {f: summaries.load(s) for f, s in sm.params.summaries.items()}
 # cost = jamsim's CPU seconds (getrusage of the process, jammap.cost), not the wall time of
 # a job that may have shared its core
-cpu = dict(zip(sm.input.runs, sm.input.costs), **dict(zip(sm.input.packings, sm.input.packing_costs)))
+cpu = dict(zip(every["runs"], every["costs"]), **dict(zip(every["packings"], every["packing_costs"])))
 for f, c in cpu.items():
     assert params_of(f) == params_of(c), (f, c)
-superseded = sum(cost_module.cpu_seconds(p) for p in sm.input.superseded)
-prov, cost = provenance.provenance(sm.params, list(sm.input.runs), list(sm.input.packings), cpu=cpu,
-                                   extra_cpu=superseded)
-prov["superseded_runs"] = len(sm.input.superseded)
-wall = {p: provenance.wall_seconds(p) for p in sm.input.runs}
+superseded = sum(cost_module.cpu_seconds(p) for p in every["superseded"])
+prov, cost = provenance.provenance(sm.params, list(every["runs"]), list(every["packings"]), cpu=cpu,
+                                   extra_cpu=superseded, recorded=recorded)
+prov["superseded_runs"] = len(every["superseded"])
+wall = {p: summaries.wall_seconds(recorded[p]) if p in recorded else provenance.wall_seconds(p) for p in every["runs"]}
 
 
 def packing_key(path):
@@ -29,9 +33,9 @@ def packing_key(path):
     return tuple(w[n] for n in grid.PACKING_NAMES)
 
 
-packing_cost = {packing_key(p): cost[p] for p in sm.input.packings}
+packing_cost = {packing_key(p): cost[p] for p in every["packings"]}
 rows = []
-for cls_path, con_path, run_path in zip(sm.input.classify, sm.input.contacts, sm.input.runs):
+for cls_path, con_path, run_path in zip(sm.input.classify, sm.input.contacts, every["runs"]):
     w = params_of(run_path)
     assert params_of(cls_path) == w and params_of(con_path) == w, (cls_path, con_path, run_path)
     run_set = run_path.split("/runs/")[-1].split("/")[0]  # FID, or FID-tT: a mapping's extended run

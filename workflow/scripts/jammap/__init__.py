@@ -20,4 +20,5 @@ test_jammap_package.py):
   rule         the start of every rule script (stderr to the rule's log)
   cost         jamsim's CPU seconds per process (getrusage), the cost of runs and packings
   mapping      the mapping mode: checks of map:, the rounds, the driver (workflow/scripts/map.py)
+  summaries    a mapping's compact per-run summaries: save, restore, which runs are summarised
 """

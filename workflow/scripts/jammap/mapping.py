@@ -27,7 +27,7 @@ import os
 import subprocess
 import sys
 
-from jammap import cost as cost_module
+from jammap import cost as cost_module, summaries
 from jammap.paths import canon
 
 # Keys that only belong under map: (a grid config that has one is refused by name).
@@ -339,12 +339,57 @@ def _first_error(p):
     return "\n".join(tail[-15:])
 
 
+def save_summaries(config, work, dest):
+    """map.py --save-summaries DIR (jammap.summaries.save)."""
+    runs = runs_of(config, read_rounds(work))[0]
+    try:
+        m = summaries.save(work, config["fidelity"], runs, dest, config["name"])
+    except summaries.SaveError as e:
+        print(f"map: --save-summaries: {e}", file=sys.stderr)
+        return 2
+    print(f"map: saved {m['runs']} runs and {m['packings']} packings to {dest}: {m['files']} files, {m['bytes']} bytes "
+          f"({m['bytes_per_run']} bytes of JSON per run; their run files were {m['run_file_bytes']} bytes)"
+          + (f"; {len(m['unfinished_runs'])} runs not finished, made on resume" if m["unfinished_runs"] else ""),
+          file=sys.stderr)
+    return 0
+
+
+def restore_summaries(config, work, src, args, extra):
+    """map.py --restore-summaries DIR (jammap.summaries.restore). Then Snakemake forgets what
+    it recorded for the summarised runs' classify and contacts outputs (a work dir
+    restored where it once ran: their recorded input, the run file, is no longer theirs,
+    and Snakemake would run them again for "Set of input files has changed")."""
+    try:
+        n = summaries.restore(src, work, config["name"])
+    except summaries.RestoreError as e:
+        print(f"map: --restore-summaries: {e}", file=sys.stderr)
+        return 2
+    runs = [r for r in runs_of(config, read_rounds(work))[0] if summaries.summarised_run(work, r)]
+    outputs = [summaries.run_summaries(work, r)[k] for r in runs for k in ("classify", "contacts")]
+    if outputs:
+        p = subprocess.run(["/usr/bin/snakemake", "-s", args.snakefile] + extra + ["--cleanup-metadata"] + outputs,
+                           text=True, capture_output=True)
+        if p.returncode != 0:
+            print(f"map: --restore-summaries: snakemake --cleanup-metadata failed: {_first_error(p)}", file=sys.stderr)
+            return 1
+    print(f"map: restored {n} files from {src} into {work}; run the mapping as before to resume it", file=sys.stderr)
+    return 0
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="workflow/scripts/map.py", description=(
         "Run a mapping config in rounds (docs/workflow.md, Mapping). Every other argument "
         "(--configfile, --profile, --cores, --config ...) goes to each Snakemake invocation."))
     ap.add_argument("--stop-after", type=int, default=None, metavar="K",
                     help="stop once round K has run (for tests: an interrupted mapping)")
+    once = ap.add_mutually_exclusive_group()
+    once.add_argument("--save-summaries", metavar="DIR", default=None,
+                      help="write the compact set of the finished runs (rounds, classify, contacts, cost and "
+                           "run-file summaries: docs/workflow.md, Resuming a mapping on another machine) into DIR, "
+                           "replacing an earlier save there, and exit")
+    once.add_argument("--restore-summaries", metavar="DIR", default=None,
+                      help="copy a set saved by --save-summaries into the work directory (a fresh one, or one "
+                           "holding the same files) and exit; the next invocation resumes the mapping")
     ap.add_argument("--snakefile", default=os.path.join(os.path.dirname(__file__), "..", "..", "Snakefile"))
     args, extra = ap.parse_known_args(argv)
     args.snakefile = os.path.abspath(args.snakefile)
@@ -358,6 +403,10 @@ def main(argv=None):
         return 2
     work = os.path.join(config["results"], "work")
     jamana = config["_jamana"]
+    if args.save_summaries is not None:
+        return save_summaries(config, work, args.save_summaries)
+    if args.restore_summaries is not None:
+        return restore_summaries(config, work, args.restore_summaries, args, extra)
 
     rounds = read_rounds(work)
     # A terminal round is a decision, not history: recompute it if the settings changed.

@@ -31,7 +31,11 @@ def read_timing(path):
 def jamsim_timing(path):
     """jamsim's own clock of one run or packing file (read_timing): wall seconds of the
     whole command (single-threaded: its CPU time on a quiet machine) and particle-steps."""
-    profile = read_timing(path)
+    return profile_timing(read_timing(path))
+
+
+def profile_timing(profile):
+    """(wall seconds of the whole command, particle-steps) of a timing profile."""
     seconds = float(profile.get("total_wall_seconds", profile["wall_seconds"]))
     steps = float(profile.get("particle_steps_per_second", 0)) * float(profile["wall_seconds"])
     return seconds, steps
@@ -41,17 +45,24 @@ def wall_seconds(path):
     return jamsim_timing(path)[0]
 
 
-def creator_versions(paths):
-    """The jamsim that made these run or packing files, as they record it
-    (/h5md/creator version): "0.1.0 (rev)", or "0.1.0 (a) for 40 files, 0.1.0 (b) for 6"
-    when they were made by several builds. The binary at table time may be another one."""
+def creator_version(path):
+    """/h5md/creator version of a run or packing file."""
     import h5py
 
+    with h5py.File(path, "r") as f:
+        v = f["/h5md/creator"].attrs["version"]
+    return v.decode() if isinstance(v, bytes) else str(v)
+
+
+def creator_versions(paths, recorded=None):
+    """The jamsim that made these run or packing files, as they record it
+    (/h5md/creator version): "0.1.0 (rev)", or "0.1.0 (a) for 40 files, 0.1.0 (b) for 6"
+    when they were made by several builds. The binary at table time may be another one.
+    recorded: {path: summary} for files that are gone (jammap.summaries)."""
+    recorded = recorded or {}
     counts = collections.Counter()
     for path in paths:
-        with h5py.File(path, "r") as f:
-            v = f["/h5md/creator"].attrs["version"]
-        counts[v.decode() if isinstance(v, bytes) else str(v)] += 1
+        counts[recorded[path]["creator_version"] if path in recorded else creator_version(path)] += 1
     if len(counts) == 1:
         return next(iter(counts))
     return ", ".join(f"{v} for {n} files" for v, n in counts.most_common())
@@ -109,7 +120,7 @@ def config_text(config):
     return yaml.safe_dump(config, sort_keys=True)
 
 
-def versions(jamsim_files, jamana, repo):
+def versions(jamsim_files, jamana, repo, recorded=None):
     import h5py
     import matplotlib
     import numpy
@@ -118,29 +129,32 @@ def versions(jamsim_files, jamana, repo):
 
     return {
         # jamsim: as the run files record it; jamana: the build that made the table
-        "jamsim": creator_versions(jamsim_files),
+        "jamsim": creator_versions(jamsim_files, recorded),
         "jamana": tool_version(jamana, "jamana"),
         "snakemake": snakemake.__version__, "python": platform.python_version(),
         "numpy": numpy.__version__, "pandas": pandas.__version__, "h5py": h5py.__version__,
         "matplotlib": matplotlib.__version__, "repository": repository_version(repo)}
 
 
-def provenance(params, runs, packings, note=None, cpu=None, extra_cpu=0.0):
+def provenance(params, runs, packings, note=None, cpu=None, extra_cpu=0.0, recorded=None):
     """(provenance, {run or packing file: jamsim seconds}) of a table made from these
     files; params: a rule's params with config, fidelity, jamana and repo. With cpu
     ({run or packing file: its cost JSON}, jammap.cost) the seconds are jamsim's CPU
     seconds (getrusage of the process); without, jamsim's own wall clock. extra_cpu: CPU
-    spent on runs not in the table (a mapping's runs superseded by an extension)."""
+    spent on runs not in the table (a mapping's runs superseded by an extension).
+    recorded: {file: summary} for summarised files (jammap.summaries), whose file is gone."""
     from . import cost as cost_module
 
     config = params.config
-    seconds = (lambda p: cost_module.cpu_seconds(cpu[p])) if cpu else wall_seconds
+    recorded = recorded or {}
+    seconds = ((lambda p: cost_module.cpu_seconds(cpu[p])) if cpu else
+               (lambda p: profile_timing(recorded[p]["timing"])[0] if p in recorded else wall_seconds(p)))
     run_cost = {p: seconds(p) for p in runs}
     pack_cost = {p: seconds(p) for p in packings}
     prov = {
         "config_name": config["name"], "config_sha256": hashlib.sha256(config_text(config).encode()).hexdigest(),
         "fidelity": params.fidelity,
-        "versions": versions(list(runs) + list(packings), params.jamana, params.repo),
+        "versions": versions(list(runs) + list(packings), params.jamana, params.repo, recorded),
         "runs": len(runs), "packings": len(packings),
         "cpu_seconds_runs": float(sum(run_cost.values())) + float(extra_cpu),
         "cpu_seconds_packings": float(sum(pack_cost.values())),
