@@ -6,11 +6,14 @@ keeps the per-run ledger and the reference's t_max replays, and makes the tables
     /usr/bin/python3 workflow/scripts/accuracy_lines.py run [SETTING ...] [--cores N]
     /usr/bin/python3 workflow/scripts/accuracy_lines.py summarise     (ledger + replays of finished runs)
     /usr/bin/python3 workflow/scripts/accuracy_lines.py tables        (results/accuracy/lines.{csv,md,png})
+    /usr/bin/python3 workflow/scripts/accuracy_lines.py save          (the compact set to commit: <results>/summaries/)
+    /usr/bin/python3 workflow/scripts/accuracy_lines.py restore       (on a fresh clone, before `run`)
 
 --study defaults to config/accuracy-lines.yaml. The logic is in jammap/accuracy_lines.py
 (the study) and jammap/accuracy_lines_tables.py (the tables)."""
 import argparse
 import os
+import shutil
 import subprocess
 import sys
 
@@ -30,9 +33,48 @@ def summarise(study, jamana):
         print(f"accuracy_lines: {n} reference runs classified at shorter t_max", file=sys.stderr)
 
 
+def map_py(paths, name, *extra):
+    return subprocess.run([sys.executable, os.path.join(ROOT, "workflow", "scripts", "map.py"),
+                           "--configfile", paths[name], *extra], cwd=ROOT).returncode
+
+
+def save(study, paths, names):
+    """Per setting: the mapping's compact set (map.py --save-summaries) and the study's own
+    ledger and replays, under <results>/summaries/SETTING/."""
+    for name in names:
+        work = al.work_of(study, name)
+        if not os.path.isdir(os.path.join(work, "map")):
+            continue
+        dest = os.path.join(al.summaries_dir(study), name)
+        if map_py(paths, name, "--save-summaries", os.path.join(dest, "mapping")) != 0:
+            return 1
+        for extra in ("ledger", "replay"):
+            src, dst = os.path.join(work, extra), os.path.join(dest, extra)
+            if os.path.isdir(src):
+                shutil.rmtree(dst, ignore_errors=True)
+                shutil.copytree(src, dst)
+        print(f"accuracy_lines: {name}: summaries in {dest}", file=sys.stderr)
+    return 0
+
+
+def restore(study, paths, names):
+    for name in names:
+        src = os.path.join(al.summaries_dir(study), name)
+        if not os.path.isdir(src):
+            continue
+        if map_py(paths, name, "--restore-summaries", os.path.join(src, "mapping")) != 0:
+            return 1
+        work = al.work_of(study, name)
+        for extra in ("ledger", "replay"):
+            if os.path.isdir(os.path.join(src, extra)):
+                shutil.copytree(os.path.join(src, extra), os.path.join(work, extra), dirs_exist_ok=True)
+        print(f"accuracy_lines: {name}: restored from {src}", file=sys.stderr)
+    return 0
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="workflow/scripts/accuracy_lines.py", description=__doc__.split("\n\n")[0])
-    ap.add_argument("command", choices=("configs", "run", "summarise", "tables"))
+    ap.add_argument("command", choices=("configs", "run", "summarise", "tables", "save", "restore"))
     ap.add_argument("settings", nargs="*", help="settings to run (default: all, in the config's order)")
     ap.add_argument("--study", default=os.path.join(ROOT, "config", "accuracy-lines.yaml"))
     ap.add_argument("--cores", type=int, default=os.cpu_count())
@@ -56,14 +98,18 @@ def main(argv=None):
         for name, path in paths.items():
             print(path)
         return 0
+    names = args.settings or list(study["settings"])
+    if args.command == "save":
+        summarise(study, args.jamana)
+        return save(study, paths, names)
+    if args.command == "restore":
+        return restore(study, paths, names)
     if args.command == "run":
-        for name in args.settings or list(study["settings"]):
+        for name in names:
             print(f"accuracy_lines: setting {name}", file=sys.stderr)
-            p = subprocess.run([sys.executable, os.path.join(ROOT, "workflow", "scripts", "map.py"),
-                                "--configfile", paths[name], "--profile", args.profile, "--cores", str(args.cores)],
-                               cwd=ROOT)
+            rc = map_py(paths, name, "--profile", args.profile, "--cores", str(args.cores))
             summarise(study, args.jamana)
-            if p.returncode != 0:
+            if rc != 0:
                 print(f"accuracy_lines: setting {name}: the mapping failed; rerun the same command to resume",
                       file=sys.stderr)
                 return 1

@@ -107,6 +107,11 @@ def setting_dir(study, name):
     return os.path.join(study["results"], name)
 
 
+def summaries_dir(study):
+    """Where `save` puts the compact set to commit (the work directories are not committed)."""
+    return os.path.join(study["results"], "summaries")
+
+
 def config_path(study, name):
     return os.path.join(study["results"], "configs", f"{name}.yaml")
 
