@@ -1,44 +1,96 @@
-# The paper's experiments at paper fidelity (16 x 16 x 8 D, k_n = 2e5, dt = t_c/50) with
-# the paper's full lists and 5 seeds: a cluster job (docs/workflow.md, "The paper's
-# experiments"; about 5 s of one core per tau, ~0.3 core-hours per rotate run).
-#   snakemake -s workflow/Snakefile --configfile config/experiments-paper.yaml --profile workflow/profiles/slurm experiments
+# The paper's experiments at PAPER fidelity (16 x 16 x 8 D, k_n = 2e5, dt = t_c/50) on THIS
+# 2-core machine, in the background and resumably (issue 20, item 1; docs/workflow.md,
+# "The paper's experiments at paper fidelity"). Four stages, each settling verdicts of its
+# own: 1 = config/experiments-paper-stage1.yaml `cycles` (Fig. 8, its rate check), then this
+# file's 2 `cycles` (Figs. 7, 9), 3 `fragility` (Figs. 4-6, delta_sigma_c), 4 `experiments`
+# (Fig. 3, the Hessian, the tables and the page). The stage-1 file shares this one's results
+# directory and protocol numbers, so its run files are this one's.
+#   nohup nice -n 5 /usr/bin/snakemake -s workflow/Snakefile --configfile config/experiments-paper-stage1.yaml \
+#       --profile workflow/profiles/local --cores 2 cycles > stage1.log 2>&1 &
+#   then this file: stage 2 `cycles`, stage 3 `fragility`, stage 4 `experiments`
+# Interrupted? Run the same command again: every run is its own job with its own output
+# files (run .h5, cost .json, analysis .json), written atomically, so only the runs in
+# progress are lost (docs/workflow.md says what to commit to continue on another machine).
+#
+# CPU (jamsim, single-threaded, getrusage): measured at this fidelity with plates cut from a
+# packing, on this loaded machine: 0.55 CPU-s per tau (8 tau, rotate, phi 0.69, 2699 grains),
+# 0.90 (66 tau of the same state, settle until arrested), 0.28 (8 tau, phi 0.65, 2542 grains);
+# commands in docs/workflow.md. Budget at 0.90 s/tau (0.55) from
+# workflow/scripts/campaign_budget.py, packings not counted (~5 CPU-s each):
+#   stage 1  80 cycle runs   5.35 CPU-h (3.27)
+#   stage 2  70 cycle runs   4.03 (2.46)
+#   stage 3  45 rotate runs  7.12 (4.35); 11.62 (7.10) if every settle runs to max
+#   stage 4   2 grid runs    0.10 (0.06)
+#   total 16.6-21.1 CPU-h (10.1-12.9): 8-11 h (5-6.5 h) on 2 free cores, i.e. 3-4 sessions.
+# Plates: cut from a packing, 1 D thick (the paper's construction; results/plates/README.md).
+# phi: the scene's phi (l_z between the plates' surfaces), converted from the paper's values
+# on the BULK scale measured for these plates (results/plates/phi_scales.md, draft):
+#   phi_bulk = 0.1886 + 0.636 phi_scene (sd 0.008)  ->  phi_scene = (phi_paper - 0.1886) / 0.636
+# The paper's value is in the comment of each list. The outer-centres scale (the other
+# reading, phi_outer = -0.0029 + 0.889 phi_scene) would put the paper's 0.655 at 0.740, the
+# engine's limit: the comparison page shows every phi on both scales. The conversion's sd
+# (0.008 on the paper's scale, 0.013 on the scene's) is larger than the paper's spacing of
+# Fig. 7 (2e-4), so those sweeps are kept as the paper's values converted, and the Fig. 8
+# sweep is widened below (0.680, 0.687) where the draft puts phi_j3 on this scale.
+#
+# Seeds (why, docs/workflow.md): cycles 5 - workflow/scripts/seed_power.py from the draft
+# runs' seed-to-seed spreads gives a 2-sigma band of b of 0.25 with 5 seeds if the spreads
+# halve in the paper box (4x the grains), < |1.9 - 1.2|/2 = 0.35, so the b verdict can fail;
+# with the draft's own spreads 5 seeds give 0.75-0.89 and the page says "not resolved"
+# (then stage 5 = more seeds, ~16). Rotate 3: each seed is its own test (closed or open,
+# delta_sigma_c bracket), judged per seed, so the verdict fails with one open jammed state.
 name: experiments-paper
 results: results/experiments-paper
 fidelity: paper
 t_max: 200
-grid:
-  phi: [0.617]
+grid:                                    # the force network (Fig. 3): constant sigma
+  phi: [0.6736]                          # paper 0.617
   sigma: [0.01, 0.5]
   mu: [0.8]
-  seeds: {first: 1, count: 5}
+  seeds: [1]
+scene:
+  plates: {construction: packing, thickness: 1}
 experiments:
   mu: 0.8
-  note: "paper config: paper fidelity (16x16x8 D, k_n = 2e5), 5 seeds, 2 turns of 200 tau, cycle ramps of 100 tau"
+  note: "paper fidelity (16x16x8 D, k_n = 2e5), packing-cut plates, phi converted on the bulk scale; cycles 5 seeds, rotate 3 seeds; 1 settle >= 100 tau until arrested (1e-4 D for 20 tau, at most 500 tau), 2 turns of 200 tau, cycle ramps of 100 tau"
+  comparison: results/experiments-paper/paper-comparison.md
+  phi_scale:               # results/plates/phi_scales.md, plates cut from a packing (draft boxes)
+    source: "results/plates/phi_scales.md, packing 1 D"
+    bulk: [0.1886, 0.636]
+    outer_centres: [-0.0029, 0.889]
   hessian:
-    phi: [0.655, 0.63, 0.617]
+    phi: [0.7333, 0.694, 0.6736]         # paper 0.655, 0.63, 0.617
     rattler_min_contacts: [2, 3]
   response:
     sigma: 0.01
-    seeds: {first: 1, count: 5}
-    t_settle: 300
+    seeds: {first: 1, count: 3}
+    t_settle: 100
+    # item 4: delta_sigma only once the plate has stayed within 1e-4 D for 20 tau (jamsim
+    # protocol.settle), 100x stricter than stop.early's test; at most 500 tau under sigma
+    settle: {until: arrested, max: 500, displacement: 1.0e-4, duration: 20}
     t_ramp: 20
-    t_hold: 340         # 20 tau at constant stress on both sides of the turns (--smooth x 2)
+    t_hold: 160         # 40 tau at sigma + delta_sigma before theta turns (>= smooth x 2 at period 400)
     period: 200
     turns: 2
     t_after: 20
     smooth: 10
-    paths: {phi: [0.655, 0.63, 0.617, 0.613, 0.61], delta_sigma: 1.0e-4}
-    threshold: {phi: [0.617], delta_sigma: [1.0e-3, 5.0e-3, 1.0e-2, 2.5e-2, 5.0e-2, 7.5e-2, 1.0e-1]}
-    open: {phi: [0.606], delta_sigma: 1.0e-4}
-    rate_check: {phi: [0.617, 0.655], delta_sigma: 1.0e-4, period_factor: 2}
+    paths: {phi: [0.7333, 0.694, 0.6736, 0.6673, 0.6626], delta_sigma: 1.0e-4}   # paper 0.655 0.63 0.617 0.613 0.61
+    threshold: {phi: [0.6736], delta_sigma: [1.0e-3, 5.0e-3, 1.0e-2, 2.5e-2, 5.0e-2, 7.5e-2, 1.0e-1]}  # paper 0.617
+    open: {phi: [0.6563], delta_sigma: 1.0e-4}                                    # paper 0.606
+    rate_check: {phi: [0.6736, 0.7333], delta_sigma: 1.0e-4, period_factor: 2}    # paper 0.617, 0.655
   cycle:
     seeds: {first: 1, count: 5}
     t_ramp: 100
     t_after: 30
     sweeps:
-      - {sigma_max: 5.0e-4, phi: [0.6475, 0.6477, 0.648, 0.6482, 0.6488]}
-      - {sigma_max: 5.0e-3, phi: [0.63, 0.635, 0.64, 0.643, 0.645, 0.647, 0.648, 0.649, 0.65, 0.652, 0.655]}
-      - {sigma_max: 5.0e-2, phi: [0.63, 0.64, 0.645, 0.65, 0.655, 0.66]}
-    rate_check: {sigma_max: 5.0e-3, phi: [0.64, 0.645, 0.648], factor: 2}
+      # Fig. 8: paper 0.63 0.635 0.64 0.643 0.645 0.647 0.648 0.649 0.65 0.652 0.655, and 0.680, 0.687 below
+      - {sigma_max: 5.0e-3, phi: [0.68, 0.687, 0.694, 0.7019, 0.7097, 0.7145, 0.7176, 0.7208, 0.7223, 0.7239, 0.7255, 0.7286, 0.7333]}
+      # Fig. 7: paper 0.6475 0.6477 0.648 0.6482 0.6488
+      - {sigma_max: 5.0e-4, phi: [0.7215, 0.7219, 0.7223, 0.7226, 0.7236]}
+      # Fig. 9: paper 0.63 0.64 0.645 0.65 0.655 (0.66 would be 0.741, beyond the engine's phi < 0.74)
+      - {sigma_max: 5.0e-2, phi: [0.694, 0.7097, 0.7176, 0.7255, 0.7333]}
+      # our extra sigma_m (at draft fidelity no crossover up to 5e-2: results/experiments/discussion.md)
+      - {sigma_max: 0.5, phi: [0.694, 0.7097, 0.7255, 0.7333]}
+    rate_check: {sigma_max: 5.0e-3, phi: [0.7097, 0.7176, 0.7223], factor: 2}     # paper 0.64 0.645 0.648
 resources:
   mem_mb: 1000

@@ -51,6 +51,16 @@ AnalysedRun analyse_file(const std::string& path, const ResponseOptions& options
     return scene.contains("protocol") && scene["protocol"].contains(key) ? protocol_number(path, scene, key) : 0.0;
   };
   p.t_on = optional("t_settle") + optional("t_ramp");
+  // A settle until arrested (jamsim protocol.settle) moved the whole schedule after it
+  // by settle_end - t_settle: the ramp, the hold and the turns.
+  if (a.parameters.settle_end) {
+    const double delay = *a.parameters.settle_end - optional("t_settle");
+    if (!(delay >= 0) || !std::isfinite(delay))
+      throw InputError(path + ": summary settle_end = " + std::to_string(*a.parameters.settle_end) +
+                       " is before protocol.t_settle (expected a jamsim run file)");
+    p.t_hold += delay;
+    p.t_on += delay;
+  }
   if (!(p.delta_sigma > 0) || !(p.period > 0) || !(p.turns > 0) || !(p.t_on >= 0) || !(p.t_hold >= p.t_on)) {
     throw InputError(path + ": protocol.delta_sigma, period, turns must be > 0 and t_hold >= t_settle + t_ramp >= 0 "
                      "for \"rotate\"");

@@ -32,6 +32,8 @@ struct SyntheticRun {
   nlohmann::json protocol = nullptr;
   std::function<std::array<double, 2>(double)> position;
   std::function<std::array<double, 2>(double)> stress;
+  // Optional: more keys of the run's /jammap summary (jamsim's settle_end, for instance).
+  nlohmann::json summary_extra = nlohmann::json::object();
 };
 
 inline nlohmann::json synthetic_scene(const SyntheticRun& run) {
@@ -77,7 +79,9 @@ inline void write_synthetic_run(const std::string& path, const SyntheticRun& run
     writer.append_series(row);
   }
   writer.append_snapshot(state, {});
-  writer.write_summary({{"phi", run.phi}, {"stop_reason", "t_max"}, {"time", run.t_max}});
+  nlohmann::json summary = {{"phi", run.phi}, {"stop_reason", "t_max"}, {"time", run.t_max}};
+  summary.update(run.summary_extra);
+  writer.write_summary(summary);
   writer.write_timing({{"note", run.timing_note}});
   writer.commit();
   if (run.legacy_timing) {

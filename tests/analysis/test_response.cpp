@@ -300,6 +300,50 @@ TEST_F(ResponseFiles, ReadsTheProtocolFromTheRunFile) {
   EXPECT_EQ(j["path"]["theta"].size(), 257u);
 }
 
+// A settle until arrested (jamsim protocol.settle) that ended `delay` tau after t_settle
+// moved the turn by that much; the run's summary says when (settle_end), and jamana reads
+// the path from there. Without the summary the same file is read at the scene's t_hold.
+TEST_F(ResponseFiles, SettleEndMovesTheSchedule) {
+  const double delay = 7, t_settle = 2;
+  auto write = [&](const std::string& name, const nlohmann::json& summary) {
+    jammap::testing::SyntheticRun spec;
+    spec.sigma = 0.01;
+    spec.t_max = 30 + delay;
+    const RotateProtocol p = protocol(1e-3);  // t_hold 5, period 20, as the scene says
+    RotateProtocol moved = p;
+    moved.t_hold += delay;
+    spec.protocol = {{"type", "rotate"}, {"sigma", p.sigma}, {"delta_sigma", 1e-3}, {"t_settle", t_settle},
+                     {"t_hold", p.t_hold}, {"period", p.period}, {"turns", p.turns}};
+    const double radius = 1e-3 * kGap / 40.0;
+    spec.position = [=](double t) {
+      if (t < t_settle + delay) return kCenter;
+      const double th = theta_at(moved, t);
+      return std::array<double, 2>{kCenter[0] + radius * std::cos(th), kCenter[1] + radius * std::sin(th)};
+    };
+    spec.stress = [=](double t) {
+      const double th = theta_at(moved, t), d = t < t_settle + delay ? 0.0 : 1e-3;
+      return std::array<double, 2>{p.sigma + d * std::cos(th), d * std::sin(th)};
+    };
+    spec.summary_extra = summary;
+    jammap::testing::write_synthetic_run(path(name), spec);
+    return path(name);
+  };
+  const Result moved = jamana("response " + write("moved.h5", {{"settle_end", t_settle + delay}}));
+  ASSERT_EQ(moved.code, 0) << moved.err;
+  const auto j = nlohmann::json::parse(moved.out);
+  EXPECT_TRUE(j["closed"].get<bool>());
+  EXPECT_NEAR(j["modulus"].get<double>(), 40, 40 * 1e-6);
+  EXPECT_DOUBLE_EQ(j["protocol"]["t_hold"].get<double>(), 5 + delay);
+  // the same plate path read at the scene's own t_hold is not the circle
+  const Result fixed = jamana("response " + write("fixed.h5", nlohmann::json::object()));
+  ASSERT_EQ(fixed.code, 0) << fixed.err;
+  EXPECT_GT(std::abs(nlohmann::json::parse(fixed.out)["modulus"].get<double>() - 40), 1);
+  // a settle that ended before t_settle is not a jamsim run file
+  const Result bad = jamana("response " + write("bad.h5", {{"settle_end", 1.0}}));
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("settle_end"), std::string::npos) << bad.err;
+}
+
 TEST_F(ResponseFiles, SeveralRunsBracketTheThreshold) {
   const std::string a = write_rotate("a.h5", 1e-3, 0), b = write_rotate("b.h5", 4e-3, 0.5),
                     c = write_rotate("c.h5", 2e-3, 0.01);

@@ -38,7 +38,7 @@ TEST(Checkpoint, ResumedRunIsBitwiseTheUninterruptedOne) {
   Simulation first(System::from_record(start), settings);
   for (int k = 0; k < 1700; ++k) first.step();
   const std::string path = (std::filesystem::temp_directory_path() / "jammap_checkpoint_test.state.h5").string();
-  const RunProgress progress{ArrestWatch{0.25, {1, 2}, {3, 4}, true}};
+  const RunProgress progress{ArrestWatch{0.25, {1, 2}, {3, 4}, true}, ArrestWatch{7.5, {5, 6}, {7, 8}, true}, 42.5, true};
   Checkpoint c{first.state(), progress, {{"scene", 1}}, {{"source", "test"}}, {1, 2, 3}};
   write_checkpoint(path, c);
   Checkpoint back = read_checkpoint(path);
@@ -47,6 +47,12 @@ TEST(Checkpoint, ResumedRunIsBitwiseTheUninterruptedOne) {
   EXPECT_EQ(back.progress.arrest.low, progress.arrest.low);
   EXPECT_EQ(back.progress.arrest.high, progress.arrest.high);
   EXPECT_TRUE(back.progress.arrest.started);
+  // the settle's arrest window and end (protocol.settle until arrested)
+  EXPECT_EQ(back.progress.settle.quiet_since, 7.5);
+  EXPECT_EQ(back.progress.settle.low, progress.settle.low);
+  EXPECT_EQ(back.progress.settle.high, progress.settle.high);
+  EXPECT_EQ(back.progress.settle_end, 42.5);
+  EXPECT_TRUE(back.progress.settle_arrested);
   EXPECT_EQ(back.scene, c.scene);
   EXPECT_EQ(back.run_file_image, c.run_file_image);
   Simulation resumed(std::move(back.simulation), settings);

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <optional>
 
 #include "commands.h"
 #include "early_stop.h"
@@ -73,6 +74,69 @@ TEST(EarlyStop, StoppedRunIsThePrefixOfTheFullRun) {
     ASSERT_EQ(early.series[k].plate_position, full.series[k].plate_position) << k;
     ASSERT_EQ(early.series[k].kinetic_energy, full.series[k].kinetic_energy) << k;
   }
+}
+
+// protocol.settle until arrested (issue 20, item 4): delta_sigma comes in only once the
+// plate has stayed within the settle's band for its duration (the arrest test above),
+// the whole schedule moving with it; a test that never holds ends the settle at max.
+TEST(EarlyStop, SettleUntilArrestedStartsThePerturbationOnlyAfterArrest) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("jammap_settle_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  Scene scene = testing::small_slab(0.66, 3);
+  scene.contact.k_n = 2e4;
+  scene.contact.gamma_n = 50 * std::sqrt(0.1);
+  scene.contact.mu = 0.8;
+  const std::string packing = (dir / "packing.h5").string();
+  prepare_command(scene, packing);
+  RotatingStress rotate;
+  rotate.sigma = 0.01;
+  rotate.delta_sigma = 1e-3;
+  rotate.t_settle = 1;
+  rotate.t_ramp = 1;
+  rotate.t_hold = 2;
+  rotate.period = 2;
+  const double band = 2e-4, window = 2;
+  rotate.settle = {SettleUntil::arrested, 30, band, window};
+  scene.protocol = rotate;
+  scene.stop.t_max = 5;
+  run_command(scene, packing, (dir / "arrested.h5").string());
+  rotate.settle.displacement = 1e-14;  // never quiet enough: the settle lasts until max
+  rotate.settle.max = 4;
+  scene.protocol = rotate;
+  run_command(scene, packing, (dir / "max.h5").string());
+  const RunFileReader arrested((dir / "arrested.h5").string()), at_max((dir / "max.h5").string());
+  const PlateSeries s = arrested.plate_series(), m = at_max.plate_series();
+  const std::optional<double> end = arrested.parameters().settle_end, end_max = at_max.parameters().settle_end;
+  fs::remove_all(dir);
+
+  ASSERT_TRUE(end.has_value());
+  EXPECT_GT(*end, rotate.t_settle + 0.5) << "the slab still moves at t_settle: the test would not see the wait";
+  EXPECT_LT(*end, 30) << "the phi = 0.66 slab arrests under sigma = 0.01";
+  bool perturbed_after = false;
+  std::array<double, 2> low{1e9, 1e9}, high{-1e9, -1e9};
+  for (std::size_t k = 0; k < s.time.size(); ++k) {
+    if (s.time[k] <= *end) {
+      ASSERT_EQ(s.applied_stress[k][0], rotate.sigma) << s.time[k];  // sigma alone until the arrest
+      ASSERT_EQ(s.applied_stress[k][1], 0) << s.time[k];
+    } else {
+      perturbed_after = perturbed_after || s.applied_stress[k][1] != 0;
+    }
+    if (s.time[k] >= *end - window && s.time[k] <= *end)
+      for (int a = 0; a < 2; ++a) {
+        low[a] = std::min(low[a], s.displacement[k][a]);
+        high[a] = std::max(high[a], s.displacement[k][a]);
+      }
+  }
+  EXPECT_TRUE(perturbed_after);
+  for (int a = 0; a < 2; ++a) EXPECT_LE(high[a] - low[a], band) << a;
+  // The run's end moved with the settle's: t_max + (settle_end - t_settle).
+  EXPECT_NEAR(s.time.back(), scene.stop.t_max + *end - rotate.t_settle, 1e-9);
+
+  ASSERT_TRUE(end_max.has_value());
+  EXPECT_NEAR(*end_max, 4, 1e-9);
+  EXPECT_NEAR(m.time.back(), scene.stop.t_max + 3, 1e-9);
+  for (std::size_t k = 0; k < m.time.size() && m.time[k] <= 4; ++k) ASSERT_EQ(m.applied_stress[k][1], 0) << m.time[k];
 }
 
 }  // namespace

@@ -84,5 +84,38 @@ TEST(Protocol, RotateSettlesUnderSigmaThenRampsThePerturbationInSmoothly) {
   EXPECT_DOUBLE_EQ(protocol_duration(p), 140);
 }
 
+// protocol.settle until arrested: the settle's end moves the ramp and the turns by the
+// same delay; before it (and while it is undecided, +inf) sigma acts alone.
+TEST(Protocol, RotateScheduleMovesWithTheSettlesEnd) {
+  RotatingStress rotate;
+  rotate.sigma = 1e-2;
+  rotate.delta_sigma = 1e-4;
+  rotate.t_settle = 20;
+  rotate.t_ramp = 10;
+  rotate.t_hold = 40;
+  rotate.period = 100;
+  const ProtocolSpec p = rotate;
+  for (double t : {0.0, 19.0, 25.0, 65.0, 1e4})
+    EXPECT_EQ(rotate_stress(rotate, t, INFINITY), (std::array<double, 2>{1e-2, 0})) << t;
+  // Ended at t_settle: the fixed schedule, bit for bit.
+  for (double t = 0; t < 200; t += 0.37) EXPECT_EQ(rotate_stress(rotate, t, 20), applied_stress(p, t)) << t;
+  // Ended 33.5 tau later: every time after the settle is 33.5 tau later.
+  EXPECT_EQ(rotate_stress(rotate, 53.4, 53.5), (std::array<double, 2>{1e-2, 0}));
+  for (double t = 20; t < 200; t += 0.37) {
+    const auto late = rotate_stress(rotate, t + 33.5, 53.5), fixed = applied_stress(p, t);
+    EXPECT_NEAR(late[0], fixed[0], 1e-17) << t;
+    EXPECT_NEAR(late[1], fixed[1], 1e-17) << t;
+  }
+  rotate.settle.until = SettleUntil::arrested;
+  EXPECT_TRUE(settles_until_arrested(rotate));
+  EXPECT_FALSE(settles_until_arrested(ProtocolSpec(RotatingStress{})));
+  double end = INFINITY;
+  const auto gated = make_stress_protocol(rotate, &end);
+  EXPECT_EQ(gated(65), (std::array<double, 2>{1e-2, 0}));
+  end = 30;  // the run loop records the end: read at the next evaluation
+  EXPECT_NEAR(gated(35)[0], 1e-2 + 0.5e-4, 1e-18);
+  EXPECT_THROW(make_stress_protocol(rotate), std::invalid_argument);  // a gated settle needs its end
+}
+
 }  // namespace
 }  // namespace jammap

@@ -111,7 +111,7 @@ TEST(Reordering, ResumeAcrossReorderingsIsBitwise) {
   Simulation first(System::from_record(start), settings);
   for (int k = 0; k < 900; ++k) first.step();
   const std::string path = (std::filesystem::temp_directory_path() / "jammap_reorder_test.state.h5").string();
-  write_checkpoint(path, {first.state(), {0}, {{"scene", 1}}, {{"source", "test"}}, {}});
+  write_checkpoint(path, {first.state(), RunProgress{}, {{"scene", 1}}, {{"source", "test"}}, {}});
   Checkpoint back = read_checkpoint(path);
   std::filesystem::remove(path);
   EXPECT_EQ(back.simulation.system.grain_id, first.stored_system().grain_id);

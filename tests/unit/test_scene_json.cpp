@@ -127,7 +127,7 @@ Scene unusual_scene() {
   s.contact = {1.5e5, 0.3, 12.5, 3.25, 0.45, CoulombCap::elastic, SpringRotation::project_rescale};
   s.plates = {false, PlateConstruction::packing, 0.95, 0.35, 2.25, 200};
   s.prepare = {0.15, 12, 2.5, 1e-10, 75};
-  s.protocol = RotatingStress{0.01, 1e-4, 0.5, 1.25, 2.5, 100, 1.5};
+  s.protocol = RotatingStress{0.01, 1e-4, 0.5, 1.25, 2.5, 100, 1.5, {SettleUntil::arrested, 60, 2e-3, 4}};
   s.unused_protocol_numbers = {{"sigma_max", 0.02}, {"rate", 0.03}};  // echoed, not used
   s.integration = {5e-5, 0.015, 0.3};
   s.stop = {40, true, StopRule::velocity, 0.02, 2e-5, 7};
@@ -378,6 +378,41 @@ TEST(SceneJsonErrors, RotateNeedsAmplitudeAndPeriod) {
   EXPECT_TRUE(fails_with({{"protocol", {{"type", "rotate"}, {"delta_sigma", 1e-4}, {"period", 10}, {"t_settle", 5},
                                         {"t_ramp", 2}, {"t_hold", 6}}}},
                          "protocol.t_hold: expected a number >= protocol.t_settle + protocol.t_ramp = 7"));
+}
+
+// protocol.settle: rotate only, `until` one of its names, the latest end not before
+// t_settle, and a run long enough for the settle (the loop moves its end with it).
+TEST(SceneJsonErrors, SettleIsCheckedByField) {
+  const json rotate = {{"type", "rotate"}, {"delta_sigma", 1e-4}, {"period", 10}, {"t_settle", 5}, {"t_hold", 5}};
+  auto with = [&](const json& settle) {
+    json p = rotate;
+    p["settle"] = settle;
+    return json{{"protocol", p}, {"stop", {{"t_max", 20}}}};
+  };
+  EXPECT_TRUE(fails_with(with({{"until", "jammed"}}),
+                         "protocol.settle.until: expected one of \"time\", \"arrested\", got \"jammed\""));
+  EXPECT_TRUE(fails_with(with({{"until", "arrested"}}),
+                         "protocol.settle.max: expected a number >= protocol.t_settle = 5 (the latest end of the settle), got 0"));
+  EXPECT_TRUE(fails_with(with({{"until", "arrested"}, {"max", 50}, {"displacement", 0}}),
+                         "protocol.settle.displacement: expected a number > 0, got 0"));
+  EXPECT_TRUE(fails_with(with({{"until", "arrested"}, {"max", 50}, {"wait", 1}}),
+                         "protocol.settle.wait: unknown key (expected one of until, max, displacement, duration)"));
+  EXPECT_TRUE(fails_with(with("arrested"), "protocol.settle: expected an object, got \"arrested\""));
+  json short_run = with({{"until", "arrested"}, {"max", 50}});
+  short_run["stop"]["t_max"] = 4;
+  EXPECT_TRUE(fails_with(short_run, "stop.t_max: expected a number >= protocol.t_settle = 5"));
+  EXPECT_TRUE(fails_with({{"protocol", {{"type", "constant"}, {"settle", {{"until", "arrested"}}}}}},
+                         "protocol.settle: expected no settle for protocol.type \"constant\" (only \"rotate\" settles)"));
+  // A good one reads, and the effective scene lists the settle of every rotate scene.
+  const Scene good = scene_from_json(with({{"until", "arrested"}, {"max", 50}, {"displacement", 1e-4}, {"duration", 20}}));
+  const SettleSpec& st = std::get<RotatingStress>(good.protocol).settle;
+  EXPECT_EQ(st.until, SettleUntil::arrested);
+  EXPECT_EQ(st.max, 50);
+  EXPECT_EQ(st.displacement, 1e-4);
+  EXPECT_EQ(st.duration, 20);
+  EXPECT_EQ(scene_to_json(good)["protocol"]["settle"]["until"], "arrested");
+  EXPECT_EQ(scene_to_json(scene_from_json({{"protocol", rotate}}))["protocol"]["settle"],
+            (json{{"until", "time"}, {"max", 0.0}, {"displacement", 1e-2}, {"duration", 10.0}}));
 }
 
 TEST(SceneJsonErrors, RampNeedsPositiveStress) {

@@ -39,7 +39,7 @@ pack = lambda keys: len({(k[0], k[-1]) for k in keys})  # noqa: E731
 grid_keys = [(canon(phi), s) for phi in g["phi"] for s in seeds(g["seeds"])]
 jobs = {}
 if target in ("experiments", "fragility"):
-    jobs.update(rotate_scene=len(rot), rotate=len(rot), response=len(rot), response_threshold=len(R["threshold"]["phi"]) * len(seeds(R["seeds"])),
+    jobs.update(rotate_scene=len(rot), rotate=len(rot), response=len(rot), rotate_settle=len(rot), response_threshold=len(R["threshold"]["phi"]) * len(seeds(R["seeds"])),
                 response_tables=1, response_figures=1)
 if target in ("experiments", "cycles"):
     jobs.update(cycle_scene=len(cyc), cycle=len(cyc), cycle_analysis=len(cyc), cycle_fit_table=len(fits),

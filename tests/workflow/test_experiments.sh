@@ -17,8 +17,12 @@ cd "$WORK"
 SM=(/usr/bin/snakemake -s "$REPO/workflow/Snakefile" --config build_dir="$BUILD")
 
 # 1. job counts of the dry runs
-for cfg in experiments experiments-paper experiments-probe; do
-  for target in experiments fragility cycles force_network; do
+# (the stage-1 and cluster variants of experiments-paper: only the target each is run with)
+for cfg_targets in "experiments:experiments fragility cycles force_network" \
+    "experiments-paper:experiments fragility cycles force_network" "experiments-paper-stage1:cycles" \
+    "experiments-paper-cluster:experiments" "experiments-probe:experiments fragility cycles force_network"; do
+  cfg=${cfg_targets%%:*}
+  for target in ${cfg_targets#*:}; do
     "${SM[@]}" --configfile "$REPO/config/$cfg.yaml" -n "$target" --quiet > "dry-$cfg-$target.log" 2>&1 \
       || { cat "dry-$cfg-$target.log"; exit 1; }
     /usr/bin/python3 "$REPO/tests/workflow/experiment_jobs.py" "$REPO/config/$cfg.yaml" "$target" > "want-$cfg-$target.txt"
@@ -62,6 +66,8 @@ experiments:
     sigma: 0.01
     seeds: [1]
     t_settle: 4
+    # jamsim protocol.settle: delta_sigma once the plate is quiet, at most at 8 tau
+    settle: {until: arrested, max: 8, displacement: 1.0e-2, duration: 2}
     t_ramp: 1
     t_hold: 7
     period: 8
@@ -100,6 +106,10 @@ grep -q "tables/hessian.csv" results/tiny/paper-comparison.md || { echo "FAIL: c
 import pandas as pd
 r = pd.read_csv("results/tiny/tables/response_runs.csv", comment="#")
 assert len(r) == 4 and set(r.period) == {8.0, 16.0}, r
+# the settle waited for the arrest test: each run's delta_sigma came in at the first series
+# row at or after t_settle = 4 once the plate was quiet, or at max = 8 (the flowing phi = 0.6)
+assert r.settle_end.between(4, 8.05).all(), r.settle_end
+assert (r.settle_end < 8).any(), r.settle_end
 assert (r.G > 0).all() and r.max_abs_xi.between(0, 10).all(), r
 c = pd.read_csv("results/tiny/tables/cycle_runs.csv", comment="#")
 assert len(c) == 5 and set(c.ramp_time) == {3.0, 6.0}, c
@@ -108,4 +118,47 @@ assert {"point", "fit", "bracket", "rate_check"} <= set(s.case), s.case
 PY
 "${SM[@]}" --configfile tiny.yaml -n experiments > again.log 2>&1
 grep -q "Nothing to be done" again.log || { echo "FAIL: second dry run has work to do"; cat again.log; exit 1; }
+
+# 4. the comparison side by side (issue 20, item 5): the committed draft tables beside the
+# tiny run's, and beside a fake "paper" copy of the draft tables whose b agrees with the
+# paper's: the same criterion says disagrees at one fidelity and agrees at the other.
+mkdir -p fake/tables
+cp "$REPO"/results/experiments/tables/*.csv fake/tables/
+/usr/bin/python3 - "$REPO" <<'PY'
+import sys, yaml
+import pandas as pd
+repo = sys.argv[1]
+cfg = yaml.safe_load(open(f"{repo}/config/experiments.yaml"))
+import os
+cfg.update(name="fake-paper", fidelity="paper", results=os.path.abspath("fake"))
+yaml.safe_dump(cfg, open("fake.yaml", "w"))
+tiny = yaml.safe_load(open("tiny.yaml"))
+tiny["results"] = os.path.abspath(tiny["results"])  # relative results are the repository's
+yaml.safe_dump(tiny, open("tiny-abs.yaml", "w"))
+path = "fake/tables/cycle_summary.csv"
+head = [l for l in open(path) if l.startswith("#")]
+t = pd.read_csv(path, comment="#")
+fit = (t.case == "fit") & (t.sigma_m == 0.005) & (t.ramp_time == 20)
+assert fit.sum() == 1 and t.loc[fit, "fit_ok"].all(), t[fit]
+t.loc[fit, ["b", "b_err"]] = [1.25, 0.1]
+open(path, "w").write("".join(head) + t.to_csv(index=False))
+PY
+/usr/bin/python3 "$REPO/workflow/scripts/paper_comparison.py" --config "$REPO/config/experiments.yaml" \
+  --config fake.yaml --config tiny-abs.yaml -o sbs.md --discussion "$REPO/results/experiments/discussion.md" > sbs.log 2>&1 \
+  || { cat sbs.log; exit 1; }
+/usr/bin/python3 - <<'PY'
+md = open("sbs.md").read()
+rows = [l for l in md.splitlines() if l.startswith("| Fig. 8: ε_r")]
+assert len(rows) == 1, rows
+cells = [c.strip() for c in rows[0].split(" | ")]
+# claim, paper, then (ours, cost, verdict) per config: draft, fake paper, tiny
+assert cells[4] == "disagrees" and cells[7] == "agrees", cells
+assert cells[10].startswith(("not measured", "not resolved")), cells
+assert " s (26 runs)" in cells[3], cells  # the CPU of the row, from the cost files
+# both phi scales of each config that states them; the tiny config has none
+assert "| scene φ | bulk | outer centres |" in md and "config `tiny`: the scene's φ only" in md
+assert "| 0.617 | 0.6206 | 0.5604 |" in md, "layer-0.2 conversion of the draft's 0.617"
+assert "experiments (draft): verdict" in md and "fake-paper (paper): verdict" in md and "## Where we disagree" in md
+print("ok side by side:", len([l for l in md.splitlines() if l.startswith("| ") and "---" not in l]), "rows")
+PY
 echo "test_experiments: ok"

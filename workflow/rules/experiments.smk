@@ -77,7 +77,7 @@ else:
     # Scene files, the analyses of a finished run and the aggregation are cheap: they run
     # on the submitting host. The jamsim runs (rotate, cycle) are the cluster jobs.
     localrules:
-        rotate_scene, response, response_threshold, cycle_scene, cycle_analysis, cycle_fit_table,
+        rotate_scene, response, rotate_settle, response_threshold, cycle_scene, cycle_analysis, cycle_fit_table,
         cycle_fit, force_network_tables, response_tables, response_figures, cycle_tables,
         cycle_figures, paper_comparison, force_network, fragility, cycles, experiments, hessian_tables,
 
@@ -107,7 +107,7 @@ else:
         threads: 1
         resources:
             mem_mb=config["resources"]["mem_mb"],
-            runtime=lambda w: run_minutes(1, jm_exp.rotate_t_max(RESP, w.period)),
+            runtime=lambda w: run_minutes(1, jm_exp.rotate_t_max(RESP, w.period) + jm_exp.settle_delay_max(RESP)),
         shell:
             "{COST} run {output.cost:q} -- {JAMSIM:q} run {input.scene} --from {input.packing} -o {output.run} > {log} 2>&1"
 
@@ -122,6 +122,21 @@ else:
             f"{WORK}/logs/response/{{fid}}/{ROT_PATTERN}.log",
         shell:
             "{JAMANA:q} response {input} --smooth {params.smooth} -o {output} > {log} 2>&1"
+
+    rule rotate_settle:
+        # the run's settle under sigma alone (creep, slip, noise, its end): one small JSON per
+        # run, so the tables read no run file for it
+        input:
+            rules.rotate.output.run,
+        output:
+            f"{WORK}/settle/{{fid}}/{ROT_PATTERN}.json",
+        params:
+            t_settle=RESP["t_settle"],
+            smooth=lambda w: jm_exp.smooth_for(RESP, w.period),
+        log:
+            f"{WORK}/logs/rotate_settle/{{fid}}/{ROT_PATTERN}.log",
+        script:
+            "../scripts/exp_rotate_settle.py"
 
     def _threshold_runs(w):
         """Every rotate run of the threshold state (phi, sigma, period, mu, seed), all delta_sigma."""
@@ -239,6 +254,7 @@ else:
     rule response_tables:
         input:
             response=rot_files("response", "json"),
+            settle=rot_files("settle", "json"),
             runs=rot_files("rotate", "h5"),
             threshold=THRESHOLD_FILES,
             packings=exp_packings(ROT_RUNS),

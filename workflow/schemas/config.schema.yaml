@@ -294,6 +294,14 @@ properties:
         type: string
         minLength: 1
         description: a hand-written Markdown file appended to the comparison page (why we disagree); it holds no numbers of its own. Relative paths are taken from the repository root
+      phi_scale:
+        type: object
+        additionalProperties: false
+        description: the scene's phi on other scales, phi_scale = a + b phi_scene (results/plates/phi_scales.md), shown by the comparison page
+        properties:
+          source: {type: string}
+          bulk: {type: array, minItems: 2, maxItems: 2, items: {type: number}}
+          outer_centres: {type: array, minItems: 2, maxItems: 2, items: {type: number}}
       response:
         type: object
         additionalProperties: false
@@ -303,6 +311,16 @@ properties:
           sigma: {type: number, exclusiveMinimum: 0}
           seeds: {$ref: "#/definitions/seeds"}
           t_settle: {type: number, minimum: 0, default: 20, description: tau under sigma alone (the state jams)}
+          settle:
+            type: object
+            additionalProperties: false
+            description: jamsim protocol.settle (docs/scene.md) - with until arrested, sigma alone for at least t_settle and then until the plate stays within displacement (D) for duration (tau), at most until max (tau); the rest of the schedule moves with it
+            required: [until]
+            properties:
+              until: {enum: [time, arrested]}
+              max: {type: number, minimum: 0}
+              displacement: {type: number, exclusiveMinimum: 0}
+              duration: {type: number, exclusiveMinimum: 0}
           t_ramp: {type: number, minimum: 0, default: 5, description: tau over which delta_sigma rises}
           t_hold: {type: number, minimum: 0, default: 45, description: tau at which theta starts turning; t_hold - t_settle - t_ramp >= smooth x rate_check.period_factor}
           period: {type: number, exclusiveMinimum: 0, default: 50}

@@ -3,7 +3,7 @@ response --smooth T` of every rotate run and its multi-run threshold block:
 
 tables/response_runs.{csv,md}: one row per run (closed/open, gaps, max|xi|, G, ellipse,
   phase lag) and whether the plate had stopped under sigma alone before delta_sigma came in
-  (creep over the last 5 tau of t_settle, from the run file's plate position).
+  (creep over the last 5 tau of the settle: the per-run files of rule rotate_settle).
 tables/response_summary.{csv,md}: G(phi) and max|xi| over seeds for the paths case;
   the delta_sigma_c bracket per seed; the open-path case; the rate check (period x2).
 
@@ -15,7 +15,6 @@ import math
 import os
 import sys
 
-import h5py
 import numpy as np
 import pandas as pd
 
@@ -33,35 +32,6 @@ prov, cost = provenance(sm, list(sm.input.runs), list(sm.input.packings))
 period0, period2 = periods(R)
 
 
-def settle_creep(path, t_settle, smooth):
-    """Under sigma alone, before delta_sigma: plate displacement over [t_settle - 5, t_settle]
-    (creep), slip over [0, t_settle], and the peak-to-peak of the plate position low-passed
-    like jamana's --smooth (two moving averages `smooth` long) over the last 40 tau of
-    t_settle (the ringing and creep that the filtered path still carries)."""
-    with h5py.File(path, "r") as f:
-        t = f["/observables/plate_position/time"][()]
-        x = f["/observables/plate_position/value"][()]
-    x = x.reshape(len(t), -1)
-    at = lambda s: x[min(np.searchsorted(t, s), len(t) - 1)]  # noqa: E731
-    slip = float(np.linalg.norm(at(t_settle) - at(0.0)))
-    m = (t >= max(0.0, t_settle - 40)) & (t <= t_settle)
-    dt = float(np.median(np.diff(t))) if len(t) > 1 else 1.0
-    n = max(1, int(round(smooth / dt)))
-    creep = noise = float("nan")
-    if m.sum() > 2 * n + 2:
-        k = np.ones(n) / n
-        lp = np.array([np.convolve(np.convolve(x[m, i], k, "valid"), k, "valid") for i in range(2)])
-        # creep: the net drift of the low-passed position over the last 5 tau of the window
-        # (ringing of period < smooth/2 removed); noise: its peak-to-peak over the window
-        # about the straight line from start to end (what the filter leaves that is not drift)
-        tl = np.linspace(0.0, 1.0, lp.shape[1])
-        last = max(1, int(round(5.0 / dt)))
-        creep = float(np.linalg.norm(lp[:, -1] - lp[:, -1 - min(last, lp.shape[1] - 1)]))
-        resid = lp - (lp[:, :1] + np.outer(lp[:, -1] - lp[:, 0], tl))
-        noise = float(np.hypot(*[np.ptp(c) for c in resid]))
-    return creep, slip, noise
-
-
 def roles(phi, ds, period):
     out = []
     if period == period0 and ds == R["paths"]["delta_sigma"] and phi in R["paths"]["phi"]:
@@ -76,9 +46,10 @@ def roles(phi, ds, period):
 
 
 rows = []
-for w, r, res_path, run_path in per_run(sm.input.response, sm.input.runs):
+for (w, r, res_path, run_path), settle_path in zip(per_run(sm.input.response, sm.input.runs), sm.input.settle):
     phi, ds, period = float(w["phi"]), float(w["dsigma"]), float(w["period"])
-    creep, slip, noise = settle_creep(run_path, float(R["t_settle"]), float(R["smooth"]) * period / period0)
+    st = load_json(settle_path)  # rule rotate_settle: the run's settle, from its plate series
+    creep, slip, noise, settle_end = st["creep_5tau"], st["slip"], st["noise"], st["settle_end"]
     ell = r["ellipse"]
     rows.append({
         "phi": phi, "sigma": float(w["sigma"]), "delta_sigma": ds, "period": period, "seed": int(w["seed"]),
@@ -89,7 +60,7 @@ for w, r, res_path, run_path in per_run(sm.input.response, sm.input.runs):
         "G_spread": r["modulus_spread"] if r["modulus_spread"] is not None else float("nan"),
         "axis_ratio": ell["axis_ratio"], "phase_lag": r["phase_lag"], "residual_rms": r["residual_rms"],
         "drift_per_turn": float(np.linalg.norm(r["drift_per_turn"])) if r.get("drift_per_turn") is not None else float("nan"),
-        "settle_slip": slip, "settle_creep_5tau": creep,
+        "settle_end": settle_end, "settle_slip": slip, "settle_creep_5tau": creep,
         "creep_over_dr": creep / r["mean_displacement"] if r["mean_displacement"] > 0 else float("nan"),
         "noise_over_dr": noise / r["mean_displacement"] if r["mean_displacement"] > 0 else float("nan"),
         "smooth": float(R["smooth"]) * period / period0,

@@ -1,290 +1,432 @@
 """results/paper-comparison.md: each claim of the paper (docs/physics.md §6) beside our number,
 the fidelity and CPU time that produced it, and whether it agrees. Every number is read
 from a table this workflow wrote (the path is given in each row); nothing is typed in.
-The Hessian rows come from tables/hessian.csv (jamana hessian)."""
+The Hessian rows come from tables/hessian.csv (jamana hessian).
+
+Two ways to run it:
+  * rule `paper_comparison` (one config, one fidelity: the page of that config);
+  * side by side (issue 20, item 5): draft as the cheap preview, paper as the verdict,
+        /usr/bin/python3 workflow/scripts/paper_comparison.py --config config/experiments.yaml \
+            --config config/experiments-paper.yaml -o results/paper-comparison.md [--discussion FILE]
+    each config's tables are read from its `results`/tables; rows are matched by claim
+    (the claim with its φ taken out, and its order among the rows of that claim, since the
+    configs list their φ in the paper's order), and each config's φ are given on the
+    scales of its `experiments.phi_scale` (results/plates/phi_scales.md)."""
+import argparse
 import math
 import os
+import re
 import sys
+from types import SimpleNamespace
 
 
 sys.path.insert(0, os.path.dirname(__file__))
-from jammap.rule import start  # noqa: E402
 from jammap.tables import atomic_write, missing as nan, read_table  # noqa: E402
 from jammap.verdicts import resolved, unchanged, worst  # noqa: E402
 
-sm = start(snakemake)  # noqa: F821  (injected by Snakemake)
-R, C = sm.params.response, sm.params.cycle
-fid = sm.params.fidelity
-cfg = sm.params.config
-force = read_table(sm.input.force)
-rruns = read_table(sm.input.response_runs)
-rsum = read_table(sm.input.response)
-cruns = read_table(sm.input.cycle_runs)
-csum = read_table(sm.input.cycle)
-out_dir = os.path.dirname(os.path.abspath(sm.output[0]))
-rel = lambda p: os.path.relpath(os.path.abspath(p), out_dir)  # noqa: E731
-ramp0 = float(C["t_ramp"])
-
-
-def cpu(df):
-    return f"{df.cost_run_s.sum():.0f} s ({len(df)} runs)"
-
-
-rows = []
+TABLES = ("force", "force_network"), ("response_runs", "response_runs"), ("response", "response_summary"), \
+    ("cycle_runs", "cycle_runs"), ("cycle", "cycle_summary"), ("hessian", "hessian")
 
 
 def sinc2(x):
     return (math.sin(x) / x) ** 2 if x else 1.0
 
 
+def comparison_rows(inp, R, C, rel):
+    """[(claim, paper, ours, cost, source, verdict, why)] from the tables named in `inp`
+    (attributes force, response_runs, response, cycle_runs, cycle, hessian: paths or None)."""
+    force = read_table(inp.force)
+    rruns = read_table(inp.response_runs)
+    rsum = read_table(inp.response)
+    cruns = read_table(inp.cycle_runs)
+    csum = read_table(inp.cycle)
+    ramp0 = float(C["t_ramp"])
+    rows = []
 
-def row(claim, paper, ours, cost, source, verdict, why=""):
-    rows.append((claim, paper, ours, cost, source, verdict, why))
+    def row(claim, paper, ours, cost, source, verdict, why=""):
+        rows.append((claim, paper, ours, cost, source, verdict, why))
 
-
-# 1. Force network
-for _, r in force.iterrows():
-    ratio = r.anisotropy_strong / r.anisotropy_all if r.anisotropy_all > 0 else float("inf")
-    row(f"Fig. 3: all contacts isotropic, strongest 10 % anisotropic along the principal stress (φ = {r.phi:g}, σ = {r.sigma:g})",
-        "qualitative (pictures)",
-        f"fabric anisotropy all {r.anisotropy_all:.3f}, strong {r.anisotropy_strong:.3f} (×{ratio:.1f}); strong principal "
-        f"direction ({r.principal_strong}), {r.angle_strong_to_compression_deg:.0f}° from the compressive axis (1, 0, −1)/√2; "
-        f"strong network spans the plates: {r.strong_percolates}",
-        f"{r.cost_run_s:.0f} s (1 run)", rel(sm.input.force),
-        "agrees" if ratio >= 2 and r.angle_strong_to_compression_deg < 25 else "partly",
-        "criterion: strong anisotropy ≥ 2× that of all contacts, and the strong principal direction within 25° of the compressive axis")
-
-# 2. |xi| < 4 %, judged per phi: "agrees" if every run of every phi is below, "partly"
-# if every run of some phi is.
-def per_phi(df, values):
-    """'φ = a: x, y; φ = b: z' and the verdict over phi."""
-    parts, good = [], []
-    for phi, g in df.assign(v=values).groupby("phi"):
-        parts.append(f"φ = {phi:g}: " + ", ".join(f"{v:.3f}" for v in g.v))
-        good.append(bool((g.v < 0.04).all()))
-    verdict = "agrees" if all(good) else "partly" if any(good) else "disagrees"
-    return "; ".join(parts), verdict
+    def cpu(df):
+        return f"{df.cost_run_s.sum():.0f} s ({len(df)} runs)"
 
 
-paths = rruns[rruns.roles.str.contains("paths")]
-closed_paths = paths[paths.closed & (paths.noise_over_dr <= 0.1)]
-if len(closed_paths):
-    text, verdict = per_phi(closed_paths, closed_paths.max_abs_xi)
-    row("Fig. 5: |ξ(θ)| < 4 % for small δσ", "< 0.04",
-        f"max|ξ| of the {len(closed_paths)} closed, resolved (noise/δr ≤ 0.1) runs at δσ = {R['paths']['delta_sigma']:g}, "
-        f"per seed: {text}", cpu(paths), rel(sm.input.response_runs), verdict,
-        f"--smooth {R['smooth']:g} τ at period {R['period']:g} τ: the fitted ellipse is not filtered; the path's "
-        f"harmonics k ≥ 2 in θ are kept to sinc²(kπ·{R['smooth']:g}/{R['period']:g}) (k = 2: "
-        f"{sinc2(2 * math.pi * R['smooth'] / R['period']):.2f}). Verdict per φ: agrees if every run of every φ is below")
-else:
-    row("Fig. 5: |ξ(θ)| < 4 % for small δσ", "< 0.04", "no closed path to measure ξ on", cpu(paths),
-        rel(sm.input.response_runs), "not measured")
-
-# 2b. the same from the fitted ellipse (robust to ringing: the fit is over the whole turn),
-# for the states that had stopped under sigma: an ellipse of axis ratio q has
-# max|xi| = (1 - q)/(1 + q) about its mean radius, to first order.
-still = paths[paths.creep_over_dr <= 0.01]
-if len(still):
-    text, verdict = per_phi(still, (1 - still.axis_ratio) / (1 + still.axis_ratio))
-    row("Fig. 5: |ξ(θ)| < 4 %, from the fitted ellipse (jammed states only)", "< 0.04",
-        f"(1 − q)/(1 + q) of the fitted ellipse over the {len(still)} runs that had stopped under σ, per seed: {text}",
-        cpu(still), rel(sm.input.response_runs), verdict,
-        "q = axis_ratio of jamana's least-squares ellipse (not filtered); first-order max|ξ| of an ellipse")
-
-# 3. closed paths at the listed phi. An open run is classed by what the settle window shows:
-# "creeping" (the state had not stopped under sigma: creep/dr > 0.1), "ringing" (the filtered
-# plate motion under sigma alone is > 0.1 <|dr|>: the gap test is not resolved), or "open".
-def why_open(r):
-    if r.closed:
-        return "closed"
-    if r.creep_over_dr > 0.01:
-        return "creeping"
-    if r.noise_over_dr > 0.1:
-        return "ringing"
-    return "open"
 
 
-parts, bad = [], []
-for phi, g in paths.groupby("phi", sort=False):
-    kinds = [why_open(r) for _, r in g.iterrows()]
-    parts.append(f"φ = {phi:g}: " + ", ".join(kinds))
-    if any(k != "closed" for k in kinds):
-        bad.append(phi)
-paths_sorted = paths.sort_values("phi", ascending=False)
-parts = []
-for phi in sorted(paths.phi.unique(), reverse=True):
-    g = paths[paths.phi == phi]
-    parts.append(f"φ = {phi:g}: " + ", ".join(why_open(r) for _, r in g.iterrows()))
-allclosed = not bad
-row("Fig. 4a: closed paths at σ = 10⁻², δσ = 10⁻⁴, φ ∈ {0.655, 0.630, 0.617, 0.613, 0.610}", "all closed",
-    "per seed: " + "; ".join(parts), cpu(paths), rel(sm.input.response_runs),
-    "agrees" if allclosed else ("partly" if len(bad) < paths.phi.nunique() else "disagrees"),
-    "open runs classed: creeping = the state had not stopped under σ before δσ (low-passed drift over 5 τ > 0.01 ⟨|δr|⟩, i.e. > 0.1 ⟨|δr|⟩ per turn); ringing = the "
-    "filtered plate motion under σ alone exceeds 0.1 ⟨|δr|⟩ (not resolved); open = neither (see the discussion)")
+    # 1. Force network
+    for _, r in force.iterrows():
+        ratio = r.anisotropy_strong / r.anisotropy_all if r.anisotropy_all > 0 else float("inf")
+        row(f"Fig. 3: all contacts isotropic, strongest 10 % anisotropic along the principal stress (φ = {r.phi:g}, σ = {r.sigma:g})",
+            "qualitative (pictures)",
+            f"fabric anisotropy all {r.anisotropy_all:.3f}, strong {r.anisotropy_strong:.3f} (×{ratio:.1f}); strong principal "
+            f"direction ({r.principal_strong}), {r.angle_strong_to_compression_deg:.0f}° from the compressive axis (1, 0, −1)/√2; "
+            f"strong network spans the plates: {r.strong_percolates}",
+            f"{r.cost_run_s:.0f} s (1 run)", rel(inp.force),
+            "agrees" if ratio >= 2 and r.angle_strong_to_compression_deg < 25 else "partly",
+            "criterion: strong anisotropy ≥ 2× that of all contacts, and the strong principal direction within 25° of the compressive axis")
 
-# 4. open path at 0.606
-o = rsum[rsum.case == "open"].sort_values("phi", ascending=False)
-for _, r in o.iterrows():
-    expect_open = abs(r.phi - 0.606) < 1e-9
-    g = rruns[rruns.roles.str.contains("open") & (rruns.phi == r.phi)]
-    kinds = [why_open(x) for _, x in g.iterrows()]
-    if expect_open:
-        verdict = "disagrees" if r.closed else (
-            "agrees only trivially: the state had not stopped under σ" if all(k == "creeping" for k in kinds) else "agrees")
+    # 2. |xi| < 4 %, judged per phi: "agrees" if every run of every phi is below, "partly"
+    # if every run of some phi is.
+    def per_phi(df, values):
+        """'φ = a: x, y; φ = b: z' and the verdict over phi."""
+        parts, good = [], []
+        for phi, g in df.assign(v=values).groupby("phi"):
+            parts.append(f"φ = {phi:g}: " + ", ".join(f"{v:.3f}" for v in g.v))
+            good.append(bool((g.v < 0.04).all()))
+        verdict = "agrees" if all(good) else "partly" if any(good) else "disagrees"
+        return "; ".join(parts), verdict
+
+
+    paths = rruns[rruns.roles.str.contains("paths")]
+    closed_paths = paths[paths.closed & (paths.noise_over_dr <= 0.1)]
+    if len(closed_paths):
+        text, verdict = per_phi(closed_paths, closed_paths.max_abs_xi)
+        row("Fig. 5: |ξ(θ)| < 4 % for small δσ", "< 0.04",
+            f"max|ξ| of the {len(closed_paths)} closed, resolved (noise/δr ≤ 0.1) runs at δσ = {R['paths']['delta_sigma']:g}, "
+            f"per seed: {text}", cpu(paths), rel(inp.response_runs), verdict,
+            f"--smooth {R['smooth']:g} τ at period {R['period']:g} τ: the fitted ellipse is not filtered; the path's "
+            f"harmonics k ≥ 2 in θ are kept to sinc²(kπ·{R['smooth']:g}/{R['period']:g}) (k = 2: "
+            f"{sinc2(2 * math.pi * R['smooth'] / R['period']):.2f}). Verdict per φ: agrees if every run of every φ is below")
     else:
-        verdict = "(our extra point)"
-    row(f"Fig. 6: open path (restored flow) at φ = {r.phi:g}, δσ = 10⁻⁴" if expect_open else
-        f"extra: where does the path open at this fidelity? φ = {r.phi:g}",
-        "open" if expect_open else "–", f"{int(r.closed)}/{int(r.seeds)} closed, worst gap {r.max_gap_worst:.3g} ⟨|δr|⟩; "
-        f"per seed: {', '.join(kinds)}",
-        cpu(rruns[rruns.roles.str.contains("open") & (rruns.phi == r.phi)]), rel(sm.input.response), verdict)
+        row("Fig. 5: |ξ(θ)| < 4 % for small δσ", "< 0.04", "no closed path to measure ξ on", cpu(paths),
+            rel(inp.response_runs), "not measured")
 
-# 5. delta_sigma_c / sigma >= 1e-3, per threshold state
-for tphi in sorted(rsum[rsum.case == "threshold"].phi.unique()):
-    t = rsum[(rsum.case == "threshold") & (rsum.phi == tphi)]
-    truns = rruns[rruns.roles.str.contains("threshold") & (rruns.phi == tphi)]
-    small = truns[truns.delta_sigma == truns.delta_sigma.min()]
-    lows = [v for v in t.dsc_lower_over_sigma if not nan(v)]
-    txt = "; ".join(f"seed {int(r.seed)}: δσ_c/σ ∈ ({'–' if nan(r.dsc_lower_over_sigma) else f'{r.dsc_lower_over_sigma:.3g}'}, "
-                    f"{'–' if nan(r.dsc_upper_over_sigma) else f'{r.dsc_upper_over_sigma:.3g}'}]"
-                    + ("" if r.monotonic else " (not monotonic)") for _, r in t.iterrows())
-    creep = small.creep_over_dr.max()
-    txt += f"; creep before δσ at the smallest δσ: up to {creep:.3g} ⟨|δr|⟩"
-    if len(t) and all(not nan(v) for v in t.dsc_lower_over_sigma):
-        verdict = "agrees" if min(lows) >= 1e-3 else "disagrees"
-    elif len(t) and all(nan(v) for v in t.dsc_lower_over_sigma):
-        verdict = ("not measured: the state was still creeping under σ" if creep > 0.01 else
-                   "disagrees (open at every δσ)")
+    # 2b. the same from the fitted ellipse (robust to ringing: the fit is over the whole turn),
+    # for the states that had stopped under sigma: an ellipse of axis ratio q has
+    # max|xi| = (1 - q)/(1 + q) about its mean radius, to first order.
+    still = paths[paths.creep_over_dr <= 0.01]
+    if len(still):
+        text, verdict = per_phi(still, (1 - still.axis_ratio) / (1 + still.axis_ratio))
+        row("Fig. 5: |ξ(θ)| < 4 %, from the fitted ellipse (jammed states only)", "< 0.04",
+            f"(1 − q)/(1 + q) of the fitted ellipse over the {len(still)} runs that had stopped under σ, per seed: {text}",
+            cpu(still), rel(inp.response_runs), verdict,
+            "q = axis_ratio of jamana's least-squares ellipse (not filtered); first-order max|ξ| of an ellipse")
+
+    # 3. closed paths at the listed phi. An open run is classed by what the settle window shows:
+    # "creeping" (the state had not stopped under sigma: creep/dr > 0.1), "ringing" (the filtered
+    # plate motion under sigma alone is > 0.1 <|dr|>: the gap test is not resolved), or "open".
+    def why_open(r):
+        if r.closed:
+            return "closed"
+        if r.creep_over_dr > 0.01:
+            return "creeping"
+        if r.noise_over_dr > 0.1:
+            return "ringing"
+        return "open"
+
+
+    parts, bad = [], []
+    for phi, g in paths.groupby("phi", sort=False):
+        kinds = [why_open(r) for _, r in g.iterrows()]
+        parts.append(f"φ = {phi:g}: " + ", ".join(kinds))
+        if any(k != "closed" for k in kinds):
+            bad.append(phi)
+    parts = []
+    for phi in sorted(paths.phi.unique(), reverse=True):
+        g = paths[paths.phi == phi]
+        parts.append(f"φ = {phi:g}: " + ", ".join(why_open(r) for _, r in g.iterrows()))
+    allclosed = not bad
+    row("Fig. 4a: closed paths at σ = 10⁻², δσ = 10⁻⁴, φ ∈ {0.655, 0.630, 0.617, 0.613, 0.610}", "all closed",
+        "per seed: " + "; ".join(parts), cpu(paths), rel(inp.response_runs),
+        "agrees" if allclosed else ("partly" if len(bad) < paths.phi.nunique() else "disagrees"),
+        "open runs classed: creeping = the state had not stopped under σ before δσ (low-passed drift over 5 τ > 0.01 ⟨|δr|⟩, i.e. > 0.1 ⟨|δr|⟩ per turn); ringing = the "
+        "filtered plate motion under σ alone exceeds 0.1 ⟨|δr|⟩ (not resolved); open = neither (see the discussion)")
+
+    # 4. open path at 0.606
+    o = rsum[rsum.case == "open"].sort_values("phi", ascending=False)
+    for _, r in o.iterrows():
+        expect_open = abs(r.phi - 0.606) < 1e-9
+        g = rruns[rruns.roles.str.contains("open") & (rruns.phi == r.phi)]
+        kinds = [why_open(x) for _, x in g.iterrows()]
+        if expect_open:
+            verdict = "disagrees" if r.closed else (
+                "agrees only trivially: the state had not stopped under σ" if all(k == "creeping" for k in kinds) else "agrees")
+        else:
+            verdict = "(our extra point)"
+        row(f"Fig. 6: open path (restored flow) at φ = {r.phi:g}, δσ = 10⁻⁴" if expect_open else
+            f"extra: where does the path open at this fidelity? φ = {r.phi:g}",
+            "open" if expect_open else "–", f"{int(r.closed)}/{int(r.seeds)} closed, worst gap {r.max_gap_worst:.3g} ⟨|δr|⟩; "
+            f"per seed: {', '.join(kinds)}",
+            cpu(rruns[rruns.roles.str.contains("open") & (rruns.phi == r.phi)]), rel(inp.response), verdict)
+
+    # 5. delta_sigma_c / sigma >= 1e-3, per threshold state
+    for tphi in sorted(rsum[rsum.case == "threshold"].phi.unique()):
+        t = rsum[(rsum.case == "threshold") & (rsum.phi == tphi)]
+        truns = rruns[rruns.roles.str.contains("threshold") & (rruns.phi == tphi)]
+        small = truns[truns.delta_sigma == truns.delta_sigma.min()]
+        lows = [v for v in t.dsc_lower_over_sigma if not nan(v)]
+        txt = "; ".join(f"seed {int(r.seed)}: δσ_c/σ ∈ ({'–' if nan(r.dsc_lower_over_sigma) else f'{r.dsc_lower_over_sigma:.3g}'}, "
+                        f"{'–' if nan(r.dsc_upper_over_sigma) else f'{r.dsc_upper_over_sigma:.3g}'}]"
+                        + ("" if r.monotonic else " (not monotonic)") for _, r in t.iterrows())
+        creep = small.creep_over_dr.max()
+        txt += f"; creep before δσ at the smallest δσ: up to {creep:.3g} ⟨|δr|⟩"
+        if len(t) and all(not nan(v) for v in t.dsc_lower_over_sigma):
+            verdict = "agrees" if min(lows) >= 1e-3 else "disagrees"
+        elif len(t) and all(nan(v) for v in t.dsc_lower_over_sigma):
+            verdict = ("not measured: the state was still creeping under σ" if creep > 0.01 else
+                       "disagrees (open at every δσ)")
+        else:
+            verdict = "partly"
+        paper_phi = abs(tphi - 0.617) < 1e-9
+        row(f"§3: no fragility for δσ/σ < 10⁻³ (δσ_c/σ ≥ 10⁻³), φ = {tphi:g}" + ("" if paper_phi else " (our extra state)"),
+            "≥ 10⁻³ (at φ = 0.617)", txt, cpu(truns), rel(inp.response), verdict,
+            "δσ_c lies in (largest closed, smallest open]")
+
+    # 6. rate check (rotate)
+    for _, r in rsum[rsum.case == "rate_check"].iterrows():
+        vg, wg = unchanged(r.G, r.G_err, r.G2, r.G2_err)
+        vx, wx = unchanged(r.max_abs_xi, r.max_abs_xi_err, r.max_abs_xi2, r.max_abs_xi2_err)
+        row(f"quasi-static: period ×{r.period2 / r.period:g} gives the same G and max|ξ| (φ = {r.phi:g})", "(our check)",
+            f"G {r.G:.4g} ± {r.G_err:.2g} vs {r.G2:.4g} ± {r.G2_err:.2g}; max|ξ| {r.max_abs_xi:.3f} ± {r.max_abs_xi_err:.3f} vs "
+            f"{r.max_abs_xi2:.3f} ± {r.max_abs_xi2_err:.3f}; closed {int(r.closed)}/{int(r.seeds)} vs {int(r.closed2)}/{int(r.seeds)}",
+            cpu(rruns[rruns.roles.str.contains("rate_check") & (rruns.phi == r.phi)]), rel(inp.response),
+            worst(vg, vx), f"G: {vg}, {wg}; max|ξ|: {vx}, {wx}")
+
+    # 7. G(phi)
+    s = rsum[rsum.case == "paths"].sort_values("phi")
+    row("§3: a well defined shear modulus G = δσ/ε", "no number given",
+        "; ".join(f"φ = {r.phi:g}: {r.G:.4g} ± {r.G_err:.2g}" for _, r in s.iterrows()),
+        cpu(paths), rel(inp.response), "(no paper value)", "units m/(D τ²); draft stiffness k_n = 2·10⁴ (paper 2·10⁵)")
+
+    # 8. fits; phi_j3 from the bracket where the fit fails
+    fits = csum[csum.case == "fit"]
+    brackets = csum[csum.case == "bracket"]
+
+
+    def phi_j3_of(sig_m):
+        """(value, error, how) at sigma_m and the base ramp: the fit if it worked, else the bracket."""
+        f = fits[(abs(fits.sigma_m - sig_m) < 1e-12) & (fits.ramp_time == ramp0)]
+        if len(f) and bool(f.fit_ok.iloc[0]):
+            return f.phi_j3.iloc[0], f.phi_j3_err.iloc[0], "fit"
+        b = brackets[(abs(brackets.sigma_m - sig_m) < 1e-12) & (brackets.ramp_time == ramp0)]
+        if len(b) and not nan(b.phi_j3.iloc[0]):
+            return b.phi_j3.iloc[0], b.phi_j3_err.iloc[0], "bracket"
+        return float("nan"), float("nan"), "none"
+
+
+    for _, f in fits[fits.ramp_time == ramp0].iterrows():
+        c = cruns[(cruns.sigma_m == f.sigma_m) & (cruns.ramp_time == ramp0)]
+        pj, pe, how = phi_j3_of(f.sigma_m)
+        if bool(f.fit_ok):
+            ours = (f"b = {f.b:.3g} ± {f.b_err:.2g}, φ_j3 = {f.phi_j3:.4f} ± {f.phi_j3_err:.4f}, a = {f.a:.3g}, "
+                    f"χ²/dof {f.chi2_per_dof:.3g}")
+        else:
+            ours = f.note + (f"; φ_j3 bracket ({pj - pe:g}, {pj + pe:g}]" if how == "bracket" else "")
+        if abs(f.sigma_m - 5e-3) < 1e-12:
+            vb = resolved(f.b, f.b_err, 1.2, 0.2, 0.4) if bool(f.fit_ok) else "not measured (fit failed)"
+            vp = "not measured" if how == "none" else resolved(pj, pe, 0.6495, 0.002, 0.005)
+            row("Fig. 8: ε_r = a(φ_j3 − φ)^b with b ≈ 1.2 (σ_m = 5·10⁻³)", "b ≈ 1.2", ours, cpu(c), rel(inp.cycle), vb,
+                "agreement: within 2 errors or 0.2, when 2 errors ≤ 0.4 (else not resolved)")
+            row("Fig. 8: φ_j3 ≈ 0.6495 at σ_m = 5·10⁻³", "0.6495",
+                f"φ_j3 = {pj:.4f} ± {pe:.4f} ({'jamana fit' if how == 'fit' else 'bracket: midpoint ± half gap'})",
+                cpu(c), rel(inp.cycle), vp, "agreement: within 2 errors or 0.002, when 2 errors ≤ 0.005 (else not resolved)")
+        else:
+            row(f"residual-strain fit at σ_m = {f.sigma_m:g}", "–", ours, cpu(c), rel(inp.cycle), "(no paper value)")
+
+    # 9. larger sigma_m: eps_r > 0 above phi_j3 (of sigma_m = 5e-3)
+    pj3, pe3, how3 = phi_j3_of(5e-3)
+    for big in sorted(sw["sigma_max"] for sw in C["sweeps"] if sw["sigma_max"] > 5e-3):
+        if how3 == "none":
+            row(f"Fig. 9: at larger σ_m, ε_r > 0 also above φ_j3 (σ_m = {big:g})", "ε_r > 0", "φ_j3 at σ_m = 5·10⁻³ not found",
+                cpu(cruns[cruns.sigma_m == big]), rel(inp.cycle), "not measured")
+            continue
+        above = pj3 + pe3  # above the whole bracket / one error
+        pts = csum[(csum.case == "point") & (abs(csum.sigma_m - big) < 1e-12) & (csum.ramp_time == ramp0) & (csum.phi >= above)]
+        small = csum[(csum.case == "point") & (abs(csum.sigma_m - 5e-3) < 1e-12) & (csum.ramp_time == ramp0)].set_index("phi")
+        texts, crossover = [], 0
+        for _, r in pts.iterrows():
+            plastic = r.residual_strain > 2 * r.residual_strain_err
+            elastic_small = r.phi in small.index and \
+                abs(small.loc[r.phi, "residual_strain"]) <= 2 * small.loc[r.phi, "residual_strain_err"]
+            crossover += bool(plastic and elastic_small)
+            texts.append(f"φ = {r.phi:g}: {r.residual_strain:.2g} ± {r.residual_strain_err:.1g} "
+                         f"(ε_r/peak {r.residual_strain / r.peak_strain:.2f}; at σ_m = 5·10⁻³ "
+                         f"{'elastic' if elastic_small else 'already > 0'})")
+        row(f"Fig. 9: at larger σ_m, ε_r > 0 also above φ_j3 (σ_m = {big:g}, φ ≥ {above:.4f})", "ε_r > 0",
+            f"{crossover}/{len(pts)} φ elastic at σ_m = 5·10⁻³ with ε_r > 2u here: " + "; ".join(texts),
+            cpu(cruns[cruns.sigma_m == big]), rel(inp.cycle),
+            ("agrees" if crossover else "disagrees") if len(pts) else "not measured (no φ above φ_j3)",
+            "a crossover needs a φ where ε_r is zero (≤ 2u) at σ_m = 5·10⁻³ and > 2u at this σ_m; u as in tables/cycle_summary.md")
+
+    # 10. rate check (cycle)
+    for _, r in csum[csum.case == "rate_check"].iterrows():
+        v, why = unchanged(r.residual_strain, r.residual_strain_err, r.residual_strain2, r.residual_strain2_err)
+        row(f"§4: halving the ramp rate does not change ε_r (σ_m = {r.sigma_m:g}, φ = {r.phi:g})", "unchanged",
+            f"{r.residual_strain:.3g} ± {r.residual_strain_err:.2g} (ramp {r.ramp_time:g} τ) vs {r.residual_strain2:.3g} ± "
+            f"{r.residual_strain2_err:.2g} (ramp {r.ramp_time2:g} τ)",
+            cpu(cruns[(cruns.sigma_m == r.sigma_m) & (cruns.phi == r.phi)]), rel(inp.cycle), v, why)
+
+    # 11. Hessian (jamana hessian on the final states of the rotate runs)
+    if inp.hessian:
+        hess = read_table(inp.hessian)
+        for n, g in hess.groupby("rattler_min_contacts"):
+            states = g.groupby(["phi", "seed"])
+            unstable = g[g.negative > 0]
+            text = "; ".join(f"φ = {phi:g} seed {seed}: " + ", ".join(
+                f"{r.coulomb} {int(r.negative)} negative / {int(r.zero)} zero / {int(r.positive)} positive"
+                for r in s_.itertuples()) for (phi, seed), s_ in states)
+            rule_text = f"rattlers = grains with < {n} contacts"
+            row(f"§3: the Hessian of the jammed states has no unstable modes ({rule_text})",
+                "no unstable modes", text, f"{len(states)} states", rel(inp.hessian),
+                "agrees" if unstable.empty else "disagrees",
+                "negative = unstable. With the frictional default (< 2 contacts) a grain held by exactly two "
+                "contacts can roll on both without straining a spring, and the prestress term −(f_n/r)|PΔu|² makes "
+                "that mode negative (docs/analysis.md, hessian); counting such grains as rattlers (< 3) is the "
+                "other reading of the paper's 'rattlers removed'" if n < 3 else
+                "rattlers removed iteratively as in jamana contacts, with the stricter rule")
     else:
-        verdict = "partly"
-    paper_phi = abs(tphi - 0.617) < 1e-9
-    row(f"§3: no fragility for δσ/σ < 10⁻³ (δσ_c/σ ≥ 10⁻³), φ = {tphi:g}" + ("" if paper_phi else " (our extra state)"),
-        "≥ 10⁻³ (at φ = 0.617)", txt, cpu(truns), rel(sm.input.response), verdict,
-        "δσ_c lies in (largest closed, smallest open]")
+        row("§3: the Hessian of the jammed states has no unstable modes", "no unstable modes",
+            "not run (the config has no experiments.hessian section)", "–", "–", "not measured", "")
 
-# 6. rate check (rotate)
-for _, r in rsum[rsum.case == "rate_check"].iterrows():
-    vg, wg = unchanged(r.G, r.G_err, r.G2, r.G2_err)
-    vx, wx = unchanged(r.max_abs_xi, r.max_abs_xi_err, r.max_abs_xi2, r.max_abs_xi2_err)
-    row(f"quasi-static: period ×{r.period2 / r.period:g} gives the same G and max|ξ| (φ = {r.phi:g})", "(our check)",
-        f"G {r.G:.4g} ± {r.G_err:.2g} vs {r.G2:.4g} ± {r.G2_err:.2g}; max|ξ| {r.max_abs_xi:.3f} ± {r.max_abs_xi_err:.3f} vs "
-        f"{r.max_abs_xi2:.3f} ± {r.max_abs_xi2_err:.3f}; closed {int(r.closed)}/{int(r.seeds)} vs {int(r.closed2)}/{int(r.seeds)}",
-        cpu(rruns[rruns.roles.str.contains("rate_check") & (rruns.phi == r.phi)]), rel(sm.input.response),
-        worst(vg, vx), f"G: {vg}, {wg}; max|ξ|: {vx}, {wx}")
-
-# 7. G(phi)
-s = rsum[rsum.case == "paths"].sort_values("phi")
-row("§3: a well defined shear modulus G = δσ/ε", "no number given",
-    "; ".join(f"φ = {r.phi:g}: {r.G:.4g} ± {r.G_err:.2g}" for _, r in s.iterrows()),
-    cpu(paths), rel(sm.input.response), "(no paper value)", "units m/(D τ²); draft stiffness k_n = 2·10⁴ (paper 2·10⁵)")
-
-# 8. fits; phi_j3 from the bracket where the fit fails
-fits = csum[csum.case == "fit"]
-brackets = csum[csum.case == "bracket"]
+    total = rruns.cost_run_s.sum() + cruns.cost_run_s.sum() + force.cost_run_s.sum()
+    return rows, total
 
 
-def phi_j3_of(sig_m):
-    """(value, error, how) at sigma_m and the base ramp: the fit if it worked, else the bracket."""
-    f = fits[(abs(fits.sigma_m - sig_m) < 1e-12) & (fits.ramp_time == ramp0)]
-    if len(f) and bool(f.fit_ok.iloc[0]):
-        return f.phi_j3.iloc[0], f.phi_j3_err.iloc[0], "fit"
-    b = brackets[(abs(brackets.sigma_m - sig_m) < 1e-12) & (brackets.ramp_time == ramp0)]
-    if len(b) and not nan(b.phi_j3.iloc[0]):
-        return b.phi_j3.iloc[0], b.phi_j3_err.iloc[0], "bracket"
-    return float("nan"), float("nan"), "none"
+def row_keys(rows):
+    """A key per row that matches the same claim at another fidelity: the claim with its φ
+    values taken out, and the row's order among the rows of that claim."""
+    seen, keys = {}, []
+    for r in rows:
+        base = re.sub(r"φ [=≥] [0-9.]+", "φ", r[0])
+        base = base.replace(" (our extra state)", "")
+        keys.append((base, seen.get(base, 0)))
+        seen[base] = seen.get(base, 0) + 1
+    return keys
 
 
-for _, f in fits[fits.ramp_time == ramp0].iterrows():
-    c = cruns[(cruns.sigma_m == f.sigma_m) & (cruns.ramp_time == ramp0)]
-    pj, pe, how = phi_j3_of(f.sigma_m)
-    if bool(f.fit_ok):
-        ours = (f"b = {f.b:.3g} ± {f.b_err:.2g}, φ_j3 = {f.phi_j3:.4f} ± {f.phi_j3_err:.4f}, a = {f.a:.3g}, "
-                f"χ²/dof {f.chi2_per_dof:.3g}")
-    else:
-        ours = f.note + (f"; φ_j3 bracket ({pj - pe:g}, {pj + pe:g}]" if how == "bracket" else "")
-    if abs(f.sigma_m - 5e-3) < 1e-12:
-        vb = resolved(f.b, f.b_err, 1.2, 0.2, 0.4) if bool(f.fit_ok) else "not measured (fit failed)"
-        vp = "not measured" if how == "none" else resolved(pj, pe, 0.6495, 0.002, 0.005)
-        row("Fig. 8: ε_r = a(φ_j3 − φ)^b with b ≈ 1.2 (σ_m = 5·10⁻³)", "b ≈ 1.2", ours, cpu(c), rel(sm.input.cycle), vb,
-            "agreement: within 2 errors or 0.2, when 2 errors ≤ 0.4 (else not resolved)")
-        row("Fig. 8: φ_j3 ≈ 0.6495 at σ_m = 5·10⁻³", "0.6495",
-            f"φ_j3 = {pj:.4f} ± {pe:.4f} ({'jamana fit' if how == 'fit' else 'bracket: midpoint ± half gap'})",
-            cpu(c), rel(sm.input.cycle), vp, "agreement: within 2 errors or 0.002, when 2 errors ≤ 0.005 (else not resolved)")
-    else:
-        row(f"residual-strain fit at σ_m = {f.sigma_m:g}", "–", ours, cpu(c), rel(sm.input.cycle), "(no paper value)")
+def phi_scale_lines(cfg, tables):
+    """The config's φ on each scale of experiments.phi_scale (scene φ = the grid's axis)."""
+    scale = cfg.get("experiments", {}).get("phi_scale")
+    phis = set()
+    for name in ("response_runs", "cycle_runs"):
+        phis.update(float(p) for p in read_table(tables[name]).phi.unique())
+    phis.update(float(p) for p in read_table(tables["force"]).phi.unique())
+    phis = sorted(phis)
+    if not scale:
+        return [f"φ of config `{cfg['name']}`: the scene's φ only (no experiments.phi_scale): "
+                + ", ".join(f"{p:g}" for p in phis)]
+    names = [k for k in ("bulk", "outer_centres") if k in scale]
+    out = [f"φ of config `{cfg['name']}` on the scales of its experiments.phi_scale ({scale.get('source', '')}): "
+           + "; ".join(f"{n} = {scale[n][0]:+.4f} + {scale[n][1]:.3f} φ" for n in names), "",
+           "| scene φ | " + " | ".join(n.replace("_", " ") for n in names) + " |",
+           "|---|" + "---|" * len(names)]
+    for p in phis:
+        out.append(f"| {p:g} | " + " | ".join(f"{scale[n][0] + scale[n][1] * p:.4f}" for n in names) + " |")
+    return out
 
-# 9. larger sigma_m: eps_r > 0 above phi_j3 (of sigma_m = 5e-3)
-pj3, pe3, how3 = phi_j3_of(5e-3)
-for big in sorted(sw["sigma_max"] for sw in C["sweeps"] if sw["sigma_max"] > 5e-3):
-    if how3 == "none":
-        row(f"Fig. 9: at larger σ_m, ε_r > 0 also above φ_j3 (σ_m = {big:g})", "ε_r > 0", "φ_j3 at σ_m = 5·10⁻³ not found",
-            cpu(cruns[cruns.sigma_m == big]), rel(sm.input.cycle), "not measured")
-        continue
-    above = pj3 + pe3  # above the whole bracket / one error
-    pts = csum[(csum.case == "point") & (abs(csum.sigma_m - big) < 1e-12) & (csum.ramp_time == ramp0) & (csum.phi >= above)]
-    small = csum[(csum.case == "point") & (abs(csum.sigma_m - 5e-3) < 1e-12) & (csum.ramp_time == ramp0)].set_index("phi")
-    texts, crossover = [], 0
-    for _, r in pts.iterrows():
-        plastic = r.residual_strain > 2 * r.residual_strain_err
-        elastic_small = r.phi in small.index and \
-            abs(small.loc[r.phi, "residual_strain"]) <= 2 * small.loc[r.phi, "residual_strain_err"]
-        crossover += bool(plastic and elastic_small)
-        texts.append(f"φ = {r.phi:g}: {r.residual_strain:.2g} ± {r.residual_strain_err:.1g} "
-                     f"(ε_r/peak {r.residual_strain / r.peak_strain:.2f}; at σ_m = 5·10⁻³ "
-                     f"{'elastic' if elastic_small else 'already > 0'})")
-    row(f"Fig. 9: at larger σ_m, ε_r > 0 also above φ_j3 (σ_m = {big:g}, φ ≥ {above:.4f})", "ε_r > 0",
-        f"{crossover}/{len(pts)} φ elastic at σ_m = 5·10⁻³ with ε_r > 2u here: " + "; ".join(texts),
-        cpu(cruns[cruns.sigma_m == big]), rel(sm.input.cycle),
-        ("agrees" if crossover else "disagrees") if len(pts) else "not measured (no φ above φ_j3)",
-        "a crossover needs a φ where ε_r is zero (≤ 2u) at σ_m = 5·10⁻³ and > 2u at this σ_m; u as in tables/cycle_summary.md")
 
-# 10. rate check (cycle)
-for _, r in csum[csum.case == "rate_check"].iterrows():
-    v, why = unchanged(r.residual_strain, r.residual_strain_err, r.residual_strain2, r.residual_strain2_err)
-    row(f"§4: halving the ramp rate does not change ε_r (σ_m = {r.sigma_m:g}, φ = {r.phi:g})", "unchanged",
-        f"{r.residual_strain:.3g} ± {r.residual_strain_err:.2g} (ramp {r.ramp_time:g} τ) vs {r.residual_strain2:.3g} ± "
-        f"{r.residual_strain2_err:.2g} (ramp {r.ramp_time2:g} τ)",
-        cpu(cruns[(cruns.sigma_m == r.sigma_m) & (cruns.phi == r.phi)]), rel(sm.input.cycle), v, why)
+def header(cfg, fid, total):
+    md = (f"config `{cfg['name']}`: fidelity **{fid}**")
+    if cfg.get("experiments", {}).get("note"):
+        md += f" ({cfg['experiments']['note']})"
+    return md + f"; jamsim CPU time of its runs: {total:.0f} s"
 
-# 11. Hessian (jamana hessian on the final states of the rotate runs)
-if "hessian" in sm.input.keys():
-    hess = read_table(sm.input.hessian)
-    for n, g in hess.groupby("rattler_min_contacts"):
-        states = g.groupby(["phi", "seed"])
-        unstable = g[g.negative > 0]
-        text = "; ".join(f"φ = {phi:g} seed {seed}: " + ", ".join(
-            f"{r.coulomb} {int(r.negative)} negative / {int(r.zero)} zero / {int(r.positive)} positive"
-            for r in s_.itertuples()) for (phi, seed), s_ in states)
-        rule_text = f"rattlers = grains with < {n} contacts"
-        row(f"§3: the Hessian of the jammed states has no unstable modes ({rule_text})",
-            "no unstable modes", text, f"{len(states)} states", rel(sm.input.hessian),
-            "agrees" if unstable.empty else "disagrees",
-            "negative = unstable. With the frictional default (< 2 contacts) a grain held by exactly two "
-            "contacts can roll on both without straining a spring, and the prestress term −(f_n/r)|PΔu|² makes "
-            "that mode negative (docs/analysis.md, hessian); counting such grains as rattlers (< 3) is the "
-            "other reading of the paper's 'rattlers removed'" if n < 3 else
-            "rattlers removed iteratively as in jamana contacts, with the stricter rule")
-else:
-    row("§3: the Hessian of the jammed states has no unstable modes", "no unstable modes",
-        "not run (the config has no experiments.hessian section)", "–", "–", "not measured", "")
 
-total = rruns.cost_run_s.sum() + cruns.cost_run_s.sum() + force.cost_run_s.sum()
-md = "# The paper's claims beside our numbers\n\n"
-md += (f"Generated by `workflow/scripts/paper_comparison.py` (rule `paper_comparison`) from the tables of config "
-       f"`{cfg['name']}`: fidelity **{fid}**")
-if cfg.get("experiments", {}).get("note"):
-    md += f" ({cfg['experiments']['note']})"
-md += (f". jamsim CPU time of the runs behind this page: {total:.0f} s (single-threaded runs; packings not included; "
-       f"the tables state the totals with packings). Every number below is read from the file named in its row.\n\n")
-md += "| claim (paper) | paper | ours | cost (jamsim CPU) | from | verdict | criterion / note |\n|---|---|---|---|---|---|---|\n"
-for r in rows:
-    md += "| " + " | ".join(str(x).replace("|", "\\|") for x in r) + " |\n"
-md += ("\nVerdicts: *agrees* / *disagrees* by the criterion in the last column; *partly* when some cases agree; "
-       "*not resolved* where the uncertainty is too large for the check to have failed (the number is given); "
-       "*(no paper value)* where the paper gives no number. Draft fidelity has k_n ten times softer than the paper and "
-       "a box of 8×8×8 D instead of 16×16×8 D (docs/scene.md), so φ lines and moduli are not expected to match "
-       "to the paper's precision.\n")
-if sm.input.get("discussion"):
-    with open(sm.input.discussion) as f:
-        md += "\n" + f.read()
-atomic_write(sm.output[0], md)
+VERDICT_NOTE = ("\nVerdicts: *agrees* / *disagrees* by the criterion in the last column; *partly* when some cases agree; "
+                "*not resolved* where the uncertainty is too large for the check to have failed (the number is given); "
+                "*(no paper value)* where the paper gives no number. Draft fidelity has k_n ten times softer than the paper and "
+                "a box of 8×8×8 D instead of 16×16×8 D (docs/scene.md), so φ lines and moduli are not expected to match "
+                "to the paper's precision.\n")
+
+
+def single_page(inp, R, C, fid, cfg, out_path, discussion=None):
+    out_dir = os.path.dirname(os.path.abspath(out_path))
+    rel = lambda p: os.path.relpath(os.path.abspath(p), out_dir)  # noqa: E731
+    rows, total = comparison_rows(inp, R, C, rel)
+    md = "# The paper's claims beside our numbers\n\n"
+    md += (f"Generated by `workflow/scripts/paper_comparison.py` (rule `paper_comparison`) from the tables of config "
+           f"`{cfg['name']}`: fidelity **{fid}**")
+    if cfg.get("experiments", {}).get("note"):
+        md += f" ({cfg['experiments']['note']})"
+    md += (f". jamsim CPU time of the runs behind this page: {total:.0f} s (single-threaded runs; packings not included; "
+           f"the tables state the totals with packings). Every number below is read from the file named in its row.\n\n")
+    if cfg.get("experiments", {}).get("phi_scale"):
+        md += "\n".join(phi_scale_lines(cfg, vars(inp))) + "\n\n"
+    md += "| claim (paper) | paper | ours | cost (jamsim CPU) | from | verdict | criterion / note |\n|---|---|---|---|---|---|---|\n"
+    for r in rows:
+        md += "| " + " | ".join(str(x).replace("|", "\\|") for x in r) + " |\n"
+    md += VERDICT_NOTE
+    if discussion:
+        with open(discussion) as f:
+            md += "\n" + f.read()
+    atomic_write(out_path, md)
+
+
+def tables_of(cfg, repo):
+    """The paths of a config's tables (its `results`/tables; hessian only if present)."""
+    results = cfg["results"] if os.path.isabs(cfg["results"]) else os.path.join(repo, cfg["results"])
+    t = {key: os.path.join(results, "tables", f"{name}.csv") for key, name in TABLES}
+    if not os.path.exists(t["hessian"]):
+        t["hessian"] = None
+    for key, path in t.items():
+        if path is not None and not os.path.exists(path):
+            raise SystemExit(f"paper_comparison: {path}: no such table (run the config's experiments target first)")
+    return t
+
+
+def side_by_side(configs, out_path, discussion=None, repo=None):
+    """One page, one column group per config (draft first: the preview; paper: the verdict)."""
+    import yaml
+
+    repo = repo or os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+    out_dir = os.path.dirname(os.path.abspath(out_path))
+    rel = lambda p: os.path.relpath(os.path.abspath(p), out_dir)  # noqa: E731
+    pages = []
+    for path in configs:
+        with open(path) as f:
+            cfg = yaml.safe_load(f)
+        if "experiments" not in cfg:
+            raise SystemExit(f"paper_comparison: {path}: no experiments section")
+        t = tables_of(cfg, repo)
+        rows, total = comparison_rows(SimpleNamespace(**t), cfg["experiments"]["response"], cfg["experiments"]["cycle"], rel)
+        pages.append((cfg, t, dict(zip(row_keys(rows), rows)), total))
+    keys = []
+    for _, _, by_key, _ in pages:
+        keys += [k for k in by_key if k not in keys]
+    md = "# The paper's claims beside our numbers, at each fidelity\n\n"
+    md += ("Generated by `workflow/scripts/paper_comparison.py --config …` from the tables of "
+           + "; ".join(header(c, c["fidelity"], tot) for c, _, _, tot in pages)
+           + ". Rows are matched by claim and by the order of their φ in each config (the paper's order); "
+           "each fidelity's φ are its scene's, listed on both scales below. Every number is read from the file named.\n\n")
+    for cfg, t, _, _ in pages:
+        md += "\n".join(phi_scale_lines(cfg, t)) + "\n\n"
+    cols = ["claim (paper)", "paper"]
+    for cfg, _, _, _ in pages:
+        f = f"{cfg['name']} ({cfg['fidelity']})"
+        cols += [f"{f}: ours", f"{f}: cost (jamsim CPU)", f"{f}: verdict"]
+    cols += ["criterion / note", "from"]
+    md += "| " + " | ".join(cols) + " |\n|" + "---|" * len(cols) + "\n"
+    for k in keys:
+        present = [p[2].get(k) for p in pages]
+        first = next(r for r in reversed(present) if r)  # the claim as the last (paper) config states it
+        cells = [first[0], first[1]]
+        for r in present:
+            cells += [r[2], r[3], r[5]] if r else ["not run", "–", "not measured"]
+        cells += [first[6], ", ".join(sorted({r[4] for r in present if r}))]
+        md += "| " + " | ".join(str(x).replace("|", "\\|") for x in cells) + " |\n"
+    md += VERDICT_NOTE
+    if discussion:
+        with open(discussion) as f:
+            md += "\n" + f.read()
+    atomic_write(out_path, md)
+
+
+def main(argv):
+    ap = argparse.ArgumentParser(description="the paper comparison, fidelities side by side")
+    ap.add_argument("--config", action="append", required=True, help="an experiments config (draft first, then paper)")
+    ap.add_argument("-o", "--output", required=True)
+    ap.add_argument("--discussion")
+    ap.add_argument("--repo", help="where a config's relative `results` starts (default: this repository)")
+    a = ap.parse_args(argv)
+    side_by_side(a.config, a.output, a.discussion, a.repo)
+    return 0
+
+
+if "snakemake" in globals():
+    from jammap.rule import start  # noqa: E402
+
+    sm = start(snakemake)  # noqa: F821  (injected by Snakemake)
+    inputs = {key: sm.input.get(key) for key, _ in TABLES}
+    single_page(SimpleNamespace(**inputs), sm.params.response, sm.params.cycle, sm.params.fidelity, sm.params.config,
+                sm.output[0], sm.input.get("discussion"))
+elif __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

@@ -247,11 +247,18 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
     return;
   }
 
+  // A rotate settle `until: arrested` ends when the loop below says so: the stress
+  // function reads progress.settle_end (+inf until then), which a checkpoint restores.
+  RunProgress progress;
+  const RotatingStress* rotate = std::get_if<RotatingStress>(&scene.protocol);
+  const bool gated_settle = settles_until_arrested(scene.protocol);
+  progress.settle_end = gated_settle ? INFINITY : rotate ? rotate->t_settle : 0.0;
+
   SimulationSettings settings;
   settings.law = make_contact_law(scene.contact);
   settings.dt = scene_time_step(scene);
   settings.skin = scene.integration.skin;
-  settings.applied_stress = make_stress_protocol(scene.protocol);
+  settings.applied_stress = make_stress_protocol(scene.protocol, &progress.settle_end);
   settings.top_plate_free = true;
   settings.rotation_frozen = scene.integration.grain_rotation == GrainRotation::frozen;
   settings.threads = threads;
@@ -259,7 +266,6 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
   RunFileWriter writer(output, "run");
   const nlohmann::json effective_scene = scene_to_json(scene);
   nlohmann::json origin;
-  RunProgress progress;
   std::optional<Simulation> simulation;
   if (have_checkpoint) {
     Checkpoint checkpoint = read_checkpoint(checkpoint_path);
@@ -275,6 +281,7 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
     origin = std::move(checkpoint.origin);
     origin["resumed_at_step"] = checkpoint.simulation.step;
     progress = checkpoint.progress;
+    if (!gated_settle) progress.settle_end = rotate ? rotate->t_settle : 0.0;  // older checkpoints have none
     simulation.emplace(std::move(checkpoint.simulation), settings);
   } else {
     {
@@ -294,7 +301,22 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
   Simulation& sim = *simulation;
 
   const double dt = settings.dt;
-  const std::int64_t n_steps = std::llround(scene.stop.t_max / dt);
+  // Everything after a gated settle moves later by its extra time, the run's end too
+  // (so the rows after the turns keep their length); until the settle ends, the run
+  // may last as long as the latest end allows.
+  auto settle_delay = [&] {
+    if (!gated_settle) return 0.0;
+    return std::isfinite(progress.settle_end) ? progress.settle_end - rotate->t_settle
+                                              : std::max(rotate->settle.max, rotate->t_settle) - rotate->t_settle;
+  };
+  auto end_step = [&] { return std::llround((scene.stop.t_max + settle_delay()) / dt); };
+  std::int64_t n_steps = end_step();
+  StopSpec settle_test;  // the arrest test of stop.rule "displacement" with the settle's band
+  if (gated_settle) {
+    settle_test.rule = StopRule::displacement;
+    settle_test.jam_displacement = rotate->settle.displacement;
+    settle_test.jam_duration = rotate->settle.duration;
+  }
   const std::int64_t series_every = steps_for(scene.output.series_interval, dt);
   const std::int64_t snapshot_every =
       scene.output.snapshot_interval > 0 ? steps_for(scene.output.snapshot_interval, dt) : 0;
@@ -328,9 +350,21 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
       StageProfile::Scope timer(sim.profile(), Stage::write);
       const SeriesRow row = series_row(sim);
       writer.append_series(row);
+      if (gated_settle && !std::isfinite(progress.settle_end)) {
+        // Fed from the first row on (a plate arrested before t_settle counts), decided
+        // at t_settle or later: the stress of the next step already has delta_sigma's ramp.
+        const bool quiet = progress.settle.update(settle_test, sim.time(), row.plate_position, row.plate_velocity);
+        const double latest = std::max(rotate->settle.max, rotate->t_settle);
+        if ((quiet && sim.time() >= rotate->t_settle) || sim.time() >= latest) {
+          progress.settle_end = sim.time();
+          progress.settle_arrested = quiet;
+          n_steps = end_step();
+        }
+      }
       // The window only opens once the protocol has finished: arrest under a stress
       // that is still changing does not count.
-      const bool protocol_done = sim.time() >= protocol_duration(scene.protocol);
+      const bool protocol_done = sim.time() >= protocol_duration(scene.protocol) + settle_delay() &&
+                                 std::isfinite(progress.settle_end);
       const bool jammed = scene.stop.early && protocol_done &&
                           progress.arrest.update(scene.stop, sim.time(), row.plate_position, row.plate_velocity);
       if (jammed && !snapshot) {
@@ -372,6 +406,11 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
   summary["time"] = sim.time();
   summary["dt"] = dt;
   summary["stop_reason"] = stop_reason;
+  if (gated_settle) {
+    // When delta_sigma came in (jamana response moves the schedule by settle_end - t_settle).
+    summary["settle_end"] = progress.settle_end;
+    summary["settle_arrested"] = progress.settle_arrested;
+  }
   writer.write_summary(summary);
   nlohmann::json timing = timing_json(sim, seconds_since(run_start), sim.step_count() - first_step + 1);
   timing["total_wall_seconds"] = seconds_since(start);

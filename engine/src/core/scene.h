@@ -114,6 +114,19 @@ struct StressCycle {  // "cycle": 0 -> sigma_max at `rate`, back to 0 at the sam
   double sigma_max = 0;
   double rate = 0;
 };
+// How long a rotate run stays under sigma alone (protocol.settle, docs/scene.md):
+// `time` exactly t_settle; `arrested` at least t_settle and then until the plate has
+// stayed within `displacement` (x and y each) for `duration` (the arrest test of
+// stop.rule "displacement", early_stop.h), at most until `max`. The rest of the
+// schedule (ramp, hold, turns, the run's end) moves later by the extra settling time.
+// 8 bytes: the protocol structs hold no padding (tests compare them byte for byte).
+enum class SettleUntil : std::int64_t { time, arrested };
+struct SettleSpec {
+  SettleUntil until = SettleUntil::time;
+  double max = 0;              // tau: latest end of the settle (0: t_settle); used by `arrested`
+  double displacement = 1e-2;  // D: the band the plate must stay in
+  double duration = 10;        // tau: for this long
+};
 struct RotatingStress {  // "rotate": sigma x + delta_sigma (cos theta, sin theta)
   double sigma = 0.5;
   double delta_sigma = 0;  // perturbation amplitude
@@ -122,6 +135,7 @@ struct RotatingStress {  // "rotate": sigma x + delta_sigma (cos theta, sin thet
   double t_hold = 0;       // time (from t = 0) at which theta starts turning, tau
   double period = 0;       // time for one turn of theta, tau
   double turns = 1;        // number of turns
+  SettleSpec settle;       // how the settle under sigma alone ends
 };
 using ProtocolSpec = std::variant<NoStress, ConstantStress, StressRamp, StressCycle, RotatingStress>;
 

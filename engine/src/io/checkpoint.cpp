@@ -177,6 +177,9 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
       w.scalar<std::int64_t>("/run/step", c.simulation.step);
       const ArrestWatch& a = c.progress.arrest;
       w.values<double>("/run/arrest_window", {a.started ? 1.0 : 0.0, a.quiet_since, a.low[0], a.low[1], a.high[0], a.high[1]});
+      const ArrestWatch& st = c.progress.settle;
+      w.values<double>("/run/settle_window", {st.started ? 1.0 : 0.0, st.quiet_since, st.low[0], st.low[1], st.high[0],
+                                              st.high[1], c.progress.settle_end, c.progress.settle_arrested ? 1.0 : 0.0});
       w.text("/run/scene", c.scene.dump());
       w.text("/run/origin", c.origin.dump());
       w.values("/run/run_file_image", c.run_file_image);
@@ -264,6 +267,18 @@ Checkpoint read_checkpoint_file(const std::string& path) {
       c.progress.arrest.quiet_since = window[1];
       c.progress.arrest.low = {window[2], window[3]};
       c.progress.arrest.high = {window[4], window[5]};
+    }
+    // Checkpoints from before protocol.settle have none; run_command sets settle_end
+    // from the scene when the scene's settle is a fixed time.
+    if (in.has("/run/settle_window")) {
+      const std::vector<double> window = r.values<double>("/run/settle_window");
+      if (window.size() != 8) throw Failure("/run/settle_window: expected 8 values");
+      c.progress.settle.started = window[0] != 0;
+      c.progress.settle.quiet_since = window[1];
+      c.progress.settle.low = {window[2], window[3]};
+      c.progress.settle.high = {window[4], window[5]};
+      c.progress.settle_end = window[6];
+      c.progress.settle_arrested = window[7] != 0;
     }
     c.scene = nlohmann::json::parse(r.text("/run/scene"));
     c.origin = nlohmann::json::parse(r.text("/run/origin"));

@@ -23,6 +23,11 @@ namespace jammap {
 
 struct RunProgress {
   ArrestWatch arrest;  // the early stop's window
+  // A rotate settle `until: arrested` (protocol.settle): the arrest test's window and
+  // the time the settle ended (+inf while it has not; t_settle for other settles).
+  ArrestWatch settle;
+  double settle_end = 0;
+  bool settle_arrested = false;  // ended by the arrest test (false: at settle.max)
 };
 
 struct Checkpoint {

@@ -209,6 +209,8 @@ RunParameters RunFileReader::parameters() const {
       } else if (summary.contains("phi") && summary["phi"].is_number()) {
         p.phi_achieved = summary["phi"].get<double>();
       }
+      if (summary.contains("settle_end") && summary["settle_end"].is_number())
+        p.settle_end = summary["settle_end"].get<double>();
     }
     return p;
   });

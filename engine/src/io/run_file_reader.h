@@ -29,6 +29,9 @@ struct RunParameters {
   std::uint64_t seed = 0;
   std::array<double, 3> box{16, 16, 8};  // l_x, l_y, l_z (gap between plates), D
   std::string protocol;                  // protocol.type
+  // A rotate run whose settle waited for the arrest test (protocol.settle.until
+  // "arrested"): when delta_sigma came in, from the run's summary.
+  std::optional<double> settle_end;
 };
 
 // The /observables series needed to classify the plate's motion.

@@ -304,6 +304,10 @@ constexpr std::array<EnumName<GrainRotation>, 2> kGrainRotationNames{{
     {"free", GrainRotation::free},
     {"frozen", GrainRotation::frozen},
 }};
+constexpr std::array<EnumName<SettleUntil>, 2> kSettleUntilNames{{
+    {"time", SettleUntil::time},
+    {"arrested", SettleUntil::arrested},
+}};
 constexpr std::array<EnumName<StopRule>, 2> kStopRuleNames{{
     {"displacement", StopRule::displacement},
     {"velocity", StopRule::velocity},
@@ -401,6 +405,13 @@ constexpr NumberField<RotatingStress> kRotateNumbers[] = {
     {"period", &RotatingStress::period, kPositive},  {"t_hold", &RotatingStress::t_hold, kNonNegative},
     {"turns", &RotatingStress::turns, kPositive},    {"t_settle", &RotatingStress::t_settle, kNonNegative},
     {"t_ramp", &RotatingStress::t_ramp, kNonNegative},
+};
+
+// protocol.settle (rotate only): its numbers; `until` is read beside them.
+constexpr NumberField<SettleSpec> kSettleNumbers[] = {
+    {"max", &SettleSpec::max, kNonNegative},
+    {"displacement", &SettleSpec::displacement, kPositive},
+    {"duration", &SettleSpec::duration, kPositive},
 };
 
 NumberTable<NoStress> protocol_numbers(const NoStress&) { return {}; }
@@ -631,6 +642,15 @@ void read_protocol(const json& j, Scene& s, Provenance& provenance) {
         }
       },
       s.protocol);
+  if (const json* v = reader.find("settle")) {
+    const std::string path = reader.path_of("settle");
+    auto* rotate = std::get_if<RotatingStress>(&s.protocol);
+    if (!rotate) fail(path, "no settle for protocol.type \"" + name_of(s.protocol.index(), kProtocolNames) + "\" (only \"rotate\" settles)", format_json(*v));
+    ObjectReader settle(*v, path, &provenance);
+    if (const json* u = settle.find("until")) rotate->settle.until = read_choice(*u, settle.path_of("until"), kSettleUntilNames);
+    read_numbers<SettleSpec>(settle, rotate->settle, kSettleNumbers);
+    settle.finish();
+  }
   reader.finish();
 }
 
@@ -813,6 +833,21 @@ void check_protocol(const Scene& s, const Provenance& provenance) {
                    format_number(rotate->t_settle + rotate->t_ramp) + " (theta turns once delta_sigma is on)",
          format_number(rotate->t_hold) + provenance.note(path));
   }
+  if (rotate) check_numbers<SettleSpec>(rotate->settle, "protocol.settle", kSettleNumbers, provenance);
+  if (rotate && rotate->settle.until == SettleUntil::arrested) {
+    // The settle ends at settle.max at the latest; before t_settle it never ends.
+    if (!(rotate->settle.max >= rotate->t_settle)) {
+      const std::string path = "protocol.settle.max";
+      fail(path, "a number >= protocol.t_settle = " + format_number(rotate->t_settle) + " (the latest end of the settle)",
+           format_number(rotate->settle.max) + provenance.note(path));
+    }
+    if (!(s.stop.t_max >= rotate->t_settle)) {
+      const std::string path = "stop.t_max";
+      fail(path, "a number >= protocol.t_settle = " + format_number(rotate->t_settle) +
+                     " (with protocol.settle.until \"arrested\" the run's end moves with the settle's)",
+           format_number(s.stop.t_max) + provenance.note(path));
+    }
+  }
 }
 
 // The effective step must respect the velocity-Verlet stability bound of the stiffest
@@ -953,6 +988,11 @@ json protocol_json(const Scene& s) {
           }
         },
         s.protocol);
+  }
+  if (const auto* rotate = std::get_if<RotatingStress>(&s.protocol)) {
+    json settle = {{"until", name_of(rotate->settle.until, kSettleUntilNames)}};
+    write_numbers<SettleSpec>(settle, rotate->settle, kSettleNumbers);
+    out["settle"] = settle;
   }
   return out;
 }

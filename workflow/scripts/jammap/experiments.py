@@ -134,8 +134,21 @@ def rotate_scene(config, run):
                          "t_settle": float(resp["t_settle"]), "t_ramp": float(resp["t_ramp"]),
                          "t_hold": float(resp["t_hold"]), "period": float(run["period"]),
                          "turns": float(resp["turns"])}
+    if resp.get("settle"):
+        # jamsim protocol.settle (docs/scene.md): sigma alone until the arrest test holds,
+        # at most until settle.max; jamsim moves the rest of the schedule and the run's end
+        scene["protocol"]["settle"] = {k: (v if k == "until" else float(v)) for k, v in resp["settle"].items()}
     scene["stop"] = {"t_max": rotate_t_max(resp, run["period"])}
     return scene
+
+
+def settle_delay_max(resp):
+    """The longest a settle `until: arrested` can add to a rotate run (tau): for the job's
+    runtime and the CPU budget."""
+    settle = resp.get("settle") or {}
+    if settle.get("until") != "arrested":
+        return 0.0
+    return max(0.0, float(settle.get("max", 0)) - float(resp["t_settle"]))
 
 
 def cycle_scene(config, run):

@@ -1,0 +1,63 @@
+# config/experiments-paper.yaml on a cluster (same protocol, plates, phi and phi scales; its
+# header says why each choice): more seeds, as the draft runs' spreads ask for if the paper
+# box does not halve them (workflow/scripts/seed_power.py: 16 seeds put the 2-sigma band of b
+# at 0.33-0.48 with the draft's spreads, 0.13 if they halve), 5 seeds per rotate state.
+#   snakemake -s workflow/Snakefile --configfile config/experiments-paper-cluster.yaml --profile workflow/profiles/slurm experiments
+# CPU (workflow/scripts/campaign_budget.py, at the 0.90 (0.55) CPU-s per tau measured here):
+# 557 runs (2 grid, 75 rotate, 480 cycle), 42.0 CPU-h (25.7), 49.5 (30.2) if every settle
+# runs to max; packings not counted.
+name: experiments-paper-cluster
+results: results/experiments-paper-cluster
+fidelity: paper
+t_max: 200
+grid:                                    # the force network (Fig. 3): constant sigma
+  phi: [0.6736]                          # paper 0.617
+  sigma: [0.01, 0.5]
+  mu: [0.8]
+  seeds: [1]
+scene:
+  plates: {construction: packing, thickness: 1}
+experiments:
+  mu: 0.8
+  note: "paper fidelity (16x16x8 D, k_n = 2e5), packing-cut plates, phi converted on the bulk scale; cycles 16 seeds, rotate 5 seeds; 1 settle >= 100 tau until arrested (1e-4 D for 20 tau, at most 500 tau), 2 turns of 200 tau, cycle ramps of 100 tau"
+  comparison: results/experiments-paper-cluster/paper-comparison.md
+  phi_scale:               # results/plates/phi_scales.md, plates cut from a packing (draft boxes)
+    source: "results/plates/phi_scales.md, packing 1 D"
+    bulk: [0.1886, 0.636]
+    outer_centres: [-0.0029, 0.889]
+  hessian:
+    phi: [0.7333, 0.694, 0.6736]         # paper 0.655, 0.63, 0.617
+    rattler_min_contacts: [2, 3]
+  response:
+    sigma: 0.01
+    seeds: {first: 1, count: 5}
+    t_settle: 100
+    # item 4: delta_sigma only once the plate has stayed within 1e-4 D for 20 tau (jamsim
+    # protocol.settle), 100x stricter than stop.early's test; at most 500 tau under sigma
+    settle: {until: arrested, max: 500, displacement: 1.0e-4, duration: 20}
+    t_ramp: 20
+    t_hold: 160         # 40 tau at sigma + delta_sigma before theta turns (>= smooth x 2 at period 400)
+    period: 200
+    turns: 2
+    t_after: 20
+    smooth: 10
+    paths: {phi: [0.7333, 0.694, 0.6736, 0.6673, 0.6626], delta_sigma: 1.0e-4}   # paper 0.655 0.63 0.617 0.613 0.61
+    threshold: {phi: [0.6736], delta_sigma: [1.0e-3, 5.0e-3, 1.0e-2, 2.5e-2, 5.0e-2, 7.5e-2, 1.0e-1]}  # paper 0.617
+    open: {phi: [0.6563], delta_sigma: 1.0e-4}                                    # paper 0.606
+    rate_check: {phi: [0.6736, 0.7333], delta_sigma: 1.0e-4, period_factor: 2}    # paper 0.617, 0.655
+  cycle:
+    seeds: {first: 1, count: 16}
+    t_ramp: 100
+    t_after: 30
+    sweeps:
+      # Fig. 8: paper 0.63 0.635 0.64 0.643 0.645 0.647 0.648 0.649 0.65 0.652 0.655, and 0.680, 0.687 below
+      - {sigma_max: 5.0e-3, phi: [0.68, 0.687, 0.694, 0.7019, 0.7097, 0.7145, 0.7176, 0.7208, 0.7223, 0.7239, 0.7255, 0.7286, 0.7333]}
+      # Fig. 7: paper 0.6475 0.6477 0.648 0.6482 0.6488
+      - {sigma_max: 5.0e-4, phi: [0.7215, 0.7219, 0.7223, 0.7226, 0.7236]}
+      # Fig. 9: paper 0.63 0.64 0.645 0.65 0.655 (0.66 would be 0.741, beyond the engine's phi < 0.74)
+      - {sigma_max: 5.0e-2, phi: [0.694, 0.7097, 0.7176, 0.7255, 0.7333]}
+      # our extra sigma_m (at draft fidelity no crossover up to 5e-2: results/experiments/discussion.md)
+      - {sigma_max: 0.5, phi: [0.694, 0.7097, 0.7255, 0.7333]}
+    rate_check: {sigma_max: 5.0e-3, phi: [0.7097, 0.7176, 0.7223], factor: 2}     # paper 0.64 0.645 0.648
+resources:
+  mem_mb: 1000

@@ -1,0 +1,55 @@
+# Stage 1 of config/experiments-paper.yaml (its header says why and how): the Fig. 8 sweep
+# (sigma_m = 5e-3, 5 seeds) and its rate check, the disagreement the draft found largest
+# (b = 1.9 vs 1.2, phi_j3). Same results directory and protocol numbers as the full config,
+# so its run files are the full config's; only cycle.sweeps is shorter. Run its `cycles` target:
+#   nohup nice -n 5 /usr/bin/snakemake -s workflow/Snakefile --configfile config/experiments-paper-stage1.yaml \
+#       --profile workflow/profiles/local --cores 2 cycles > stage1.log 2>&1 &
+name: experiments-paper-stage1
+results: results/experiments-paper
+fidelity: paper
+t_max: 200
+grid:                                    # the force network (Fig. 3): constant sigma
+  phi: [0.6736]                          # paper 0.617
+  sigma: [0.01, 0.5]
+  mu: [0.8]
+  seeds: [1]
+scene:
+  plates: {construction: packing, thickness: 1}
+experiments:
+  mu: 0.8
+  note: "paper fidelity (16x16x8 D, k_n = 2e5), packing-cut plates, phi converted on the bulk scale; cycles 5 seeds, rotate 3 seeds; 1 settle >= 100 tau until arrested (1e-4 D for 20 tau, at most 500 tau), 2 turns of 200 tau, cycle ramps of 100 tau"
+  comparison: results/experiments-paper/paper-comparison.md
+  phi_scale:               # results/plates/phi_scales.md, plates cut from a packing (draft boxes)
+    source: "results/plates/phi_scales.md, packing 1 D"
+    bulk: [0.1886, 0.636]
+    outer_centres: [-0.0029, 0.889]
+  hessian:
+    phi: [0.7333, 0.694, 0.6736]         # paper 0.655, 0.63, 0.617
+    rattler_min_contacts: [2, 3]
+  response:
+    sigma: 0.01
+    seeds: {first: 1, count: 3}
+    t_settle: 100
+    # item 4: delta_sigma only once the plate has stayed within 1e-4 D for 20 tau (jamsim
+    # protocol.settle), 100x stricter than stop.early's test; at most 500 tau under sigma
+    settle: {until: arrested, max: 500, displacement: 1.0e-4, duration: 20}
+    t_ramp: 20
+    t_hold: 160         # 40 tau at sigma + delta_sigma before theta turns (>= smooth x 2 at period 400)
+    period: 200
+    turns: 2
+    t_after: 20
+    smooth: 10
+    paths: {phi: [0.7333, 0.694, 0.6736, 0.6673, 0.6626], delta_sigma: 1.0e-4}   # paper 0.655 0.63 0.617 0.613 0.61
+    threshold: {phi: [0.6736], delta_sigma: [1.0e-3, 5.0e-3, 1.0e-2, 2.5e-2, 5.0e-2, 7.5e-2, 1.0e-1]}  # paper 0.617
+    open: {phi: [0.6563], delta_sigma: 1.0e-4}                                    # paper 0.606
+    rate_check: {phi: [0.6736, 0.7333], delta_sigma: 1.0e-4, period_factor: 2}    # paper 0.617, 0.655
+  cycle:
+    seeds: {first: 1, count: 5}
+    t_ramp: 100
+    t_after: 30
+    sweeps:
+      # Fig. 8: paper 0.63 0.635 0.64 0.643 0.645 0.647 0.648 0.649 0.65 0.652 0.655, and 0.680, 0.687 below
+      - {sigma_max: 5.0e-3, phi: [0.68, 0.687, 0.694, 0.7019, 0.7097, 0.7145, 0.7176, 0.7208, 0.7223, 0.7239, 0.7255, 0.7286, 0.7333]}
+    rate_check: {sigma_max: 5.0e-3, phi: [0.7097, 0.7176, 0.7223], factor: 2}     # paper 0.64 0.645 0.648
+resources:
+  mem_mb: 1000
