@@ -71,6 +71,10 @@ add_test(NAME workflow.accuracy_dryrun
 # The workflow's Python package (workflow/scripts/jammap): unit tests, no simulation.
 add_test(NAME workflow.package
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_jammap_package.py)
+# The paper-fidelity campaign's configs: stages share their runs, the budget counts them.
+add_test(NAME workflow.paper_campaign
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_paper_campaign.py)
+set_tests_properties(workflow.paper_campaign PROPERTIES LABELS workflow TIMEOUT 120)
 # The paper's experiments: dry-run job counts of both experiment configs, a bad key, and a
 # tiny config end to end (tests/workflow/test_experiments.sh).
 add_test(NAME workflow.experiments
