@@ -56,8 +56,8 @@ experiments:
   comparison: results/experiments-paper/paper-comparison.md
   phi_scale:               # results/plates/phi_scales.md, plates cut from a packing (draft boxes)
     source: "results/plates/phi_scales.md, packing 1 D"
-    bulk: [0.1886, 0.636]
-    outer_centres: [-0.0029, 0.889]
+    bulk: [0.1886, 0.636, 0.0081]
+    outer_centres: [-0.0029, 0.889, 0.0007]
   hessian:
     phi: [0.7333, 0.694, 0.6736]         # paper 0.655, 0.63, 0.617
     rattler_min_contacts: [2, 3]

@@ -31,8 +31,8 @@ experiments:
   note: "machine config: draft fidelity (8x8x8 D), 2 seeds, 100 tau under sigma then 1 turn of 50 tau between 20 tau holds, cycle ramps of 20 tau; not paper-grade"
   phi_scale:               # results/plates/phi_scales.md, layer plates of roughness 0.2 (this config's)
     source: "results/plates/phi_scales.md, layer 0.2"
-    bulk: [0.2529, 0.596]
-    outer_centres: [0.0002, 0.908]
+    bulk: [0.2529, 0.596, 0.0076]
+    outer_centres: [0.0002, 0.908, 0.0001]
   hessian:             # the final states of the rotate paths at these phi (paper Sec. 3)
     phi: [0.655, 0.63]
     rattler_min_contacts: [2, 3]

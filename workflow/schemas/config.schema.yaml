@@ -297,11 +297,11 @@ properties:
       phi_scale:
         type: object
         additionalProperties: false
-        description: the scene's phi on other scales, phi_scale = a + b phi_scene (results/plates/phi_scales.md), shown by the comparison page
+        description: the scene's phi on other scales, phi_scale = a + b phi_scene, [a, b] or [a, b, sd of the conversion] (results/plates/phi_scales.md); the comparison page lists every phi on them and judges phi_j3 on each
         properties:
           source: {type: string}
-          bulk: {type: array, minItems: 2, maxItems: 2, items: {type: number}}
-          outer_centres: {type: array, minItems: 2, maxItems: 2, items: {type: number}}
+          bulk: {type: array, minItems: 2, maxItems: 3, items: {type: number}}
+          outer_centres: {type: array, minItems: 2, maxItems: 3, items: {type: number}}
       response:
         type: object
         additionalProperties: false
