@@ -7,9 +7,13 @@
 # run by workflow/scripts/map.py into <results>/<setting>/. config/accuracy-lines-cluster.yaml
 # is the same study for a cluster (more targets, tighter precision).
 name: accuracy-lines
-# A campaign takes sessions: its runs must come from one engine, so it uses its own copy of
-# the binaries (cp build/engine/jamsim build/analysis/jamana into build-campaign/{engine,analysis}/
-# from a clean commit; the ledger records the build of every run).
+# A campaign takes sessions: its runs must come from one engine, so it uses its own build
+# of the commit named by `engine` (`run` refuses another), made once per machine:
+#   git worktree add --detach /tmp/jammap-engine e7c478e
+#   cmake -S /tmp/jammap-engine -B build-campaign -DCMAKE_BUILD_TYPE=Release
+#   cmake --build build-campaign -j 2 --target jamsim jamana
+# The ledger records the build of every run.
+engine: e7c478e
 build_dir: build-campaign
 results: results/accuracy-lines
 tables: results/accuracy

@@ -57,6 +57,8 @@ expect_error "$(study | sed 's/^reference: ref/reference: nope/')" "reference: e
 expect_error "$(study | sed 's/^t_max_replay: \[15\]/t_max_replay: [30]/')" "t_max_replay\[0\]: expected a value below t_max"
 set +e; out=$("${AL[@]}" run nope --study <(study) 2>&1); rc=$?; set -e
 [ "$rc" -eq 2 ] && printf '%s' "$out" | grep -q "setting 'nope': not in" || fail "unknown setting: rc $rc: $out"
+set +e; out=$("${AL[@]}" run --study <(study | sed 's/^name: test-lines/&\nengine: "0000000"/') 2>&1); rc=$?; set -e
+[ "$rc" -eq 2 ] && printf '%s' "$out" | grep -q "engine: expected jamsim built from 0000000" || fail "wrong engine: rc $rc: $out"
 
 # 2. the study runs and tabulates
 study > "$WORK/study.yaml"

@@ -105,6 +105,11 @@ def main(argv=None):
     if args.command == "restore":
         return restore(study, paths, names)
     if args.command == "run":
+        try:
+            al.check_engine(study, os.path.join(os.path.dirname(os.path.dirname(args.jamana)), "engine", "jamsim"))
+        except al.StudyError as e:
+            print(f"accuracy_lines: {e}", file=sys.stderr)
+            return 2
         for name in names:
             print(f"accuracy_lines: setting {name}", file=sys.stderr)
             rc = map_py(paths, name, "--profile", args.profile, "--cores", str(args.cores))

@@ -51,10 +51,12 @@ def load(path):
     for key in ("name", "results", "tables", "reference", "t_max", "map", "settings"):
         if key not in study:
             raise StudyError(f"{key}: required key missing in {path}")
-    allowed = {"name", "build_dir", "results", "tables", "reference", "t_max", "t_max_replay", "map", "scene", "settings"}
+    allowed = {"name", "engine", "build_dir", "results", "tables", "reference", "t_max", "t_max_replay", "map", "scene", "settings"}
     for key in study:
         if key not in allowed:
             raise StudyError(f"{key}: unknown key (expected one of {', '.join(sorted(allowed))})")
+    if "engine" in study and not isinstance(study["engine"], str):
+        raise StudyError(f"engine: expected a git revision as a string (quote it), got {study['engine']!r}")
     _number(study["t_max"], "t_max")
     for i, t in enumerate(study.get("t_max_replay", [])):
         if _number(t, f"t_max_replay[{i}]") >= float(study["t_max"]):
@@ -80,6 +82,23 @@ def load(path):
         raise StudyError(f"reference: expected one of the settings ({', '.join(study['settings'])}), "
                          f"got {study['reference']!r}")
     return study
+
+
+def check_engine(study, jamsim):
+    """A study's runs come from one engine: the `engine` revision, if the study names one,
+    must be the build's (jamsim --version: "jamsim 0.1.0 (REVISION)")."""
+    want = study.get("engine")
+    if not want:
+        return
+    try:
+        version = subprocess.run([jamsim, "--version"], text=True, capture_output=True, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        raise StudyError(f"engine: expected a jamsim built from {want} at {jamsim}, found none "
+                         f"(build it from that commit, docs/accuracy.md)")
+    rev = version.rsplit("(", 1)[-1].rstrip(")")
+    if not (rev.startswith(str(want)) or str(want).startswith(rev)) or rev.endswith("-dirty"):
+        raise StudyError(f"engine: expected jamsim built from {want}, got {version} at {jamsim} "
+                         f"(build it from that commit, docs/accuracy.md)")
 
 
 def _merge(base, extra):
