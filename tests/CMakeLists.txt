@@ -48,6 +48,11 @@ gtest_discover_tests(stability_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS stab
 # Validation against LAMMPS gran/hooke/history (tests/lammps, docs/validation.md).
 add_test(NAME validation.lammps COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/lammps/compare_lammps.py --jamsim $<TARGET_FILE:jamsim>)
 set_tests_properties(validation.lammps PROPERTIES TIMEOUT 170 SKIP_RETURN_CODE 77)
+# A bidisperse slab (50:50 at ratio 1.4) against LAMMPS: per-grain forces and torques,
+# radii and masses, positions after 200 steps (docs/validation.md). Skips only without lmp.
+add_test(NAME validation.lammps_bidisperse
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/lammps/compare_bidisperse.py --jamsim $<TARGET_FILE:jamsim>)
+set_tests_properties(validation.lammps_bidisperse PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
 
 # Workflow tests (tests/workflow, docs/workflow.md): the Snakemake sweep on config/test.yaml
 # end to end, the paper grid's job count, and bad configs failing with the key's name.

@@ -84,7 +84,10 @@ void write_frame(std::ostringstream& out, const Snapshot& snap, bool periodic_z)
     }
     line(n + nb + k, p, 0.5, plate_velocity, zero, "top");
   }
-  for (std::size_t k = 0; k < nf; ++k) line(n + nb + nt + k, s.fixed_grains[k], 0.5, zero, zero, "fixed");
+  // Fixed grains: their own diameters when the file has them (sized scenes), else D.
+  for (std::size_t k = 0; k < nf; ++k)
+    line(n + nb + nt + k, s.fixed_grains[k], s.fixed_diameter.empty() ? 0.5 : 0.5 * s.fixed_diameter[k], zero, zero,
+         "fixed");
 }
 
 }  // namespace

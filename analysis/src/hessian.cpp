@@ -131,8 +131,13 @@ StiffnessNetwork stiffness_network(const StateRecord& state, const std::vector<C
     c.distance = d.norm();
     const Vector3 nrm = d / c.distance;
     c.n = {nrm.x(), nrm.y(), nrm.z()};
-    c.radius_i = law.grain_radius;
-    c.radius_j = plate ? law.plate_radius : law.grain_radius;
+    // Sized grains (state.diameter): each grain's own radius, the engine's lever arm.
+    const bool sized = !state.diameter.empty();
+    const auto grain_radius = [&](std::int64_t id) {
+      return sized ? 0.5 * state.diameter[static_cast<std::size_t>(id)] : law.grain_radius;
+    };
+    c.radius_i = grain_radius(a);
+    c.radius_j = plate ? law.plate_radius : grain_radius(b);
     c.fn = law.k_n * (c.radius_i + c.radius_j - c.distance);
     for (int x = 0; x < 3; ++x) c.ft[x] = sign * r.tangential_force[x];
     const double fn_cap = law.cap_on_total ? vec(r.normal_force).norm() : c.fn;

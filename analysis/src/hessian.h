@@ -30,7 +30,7 @@ struct StiffnessLaw {
   double k_t = 2e5 * 2.0 / 7.0;
   double mu = 0.8;
   bool cap_on_total = true;  // the engine's Coulomb cap: total |F_n| (true) or k_n δ
-  double grain_radius = 0.5, plate_radius = 0.5;
+  double grain_radius = 0.5, plate_radius = 0.5;  // grain_radius: monodisperse states only (else state.diameter)
 };
 
 // Contacts at the Coulomb limit either keep their tangential spring or lose it.

@@ -22,8 +22,10 @@ using nlohmann::json;
 
 // ---- Exact comparison of scenes (scene.h defines no operator==) ---------------------
 
-auto fields(const ParticleSpec& p) { return std::tie(p.position, p.velocity, p.angular_velocity); }
-auto fields(const SystemSpec& s) { return std::tie(s.box, s.phi, s.seed); }
+auto fields(const ParticleSpec& p) { return std::tie(p.position, p.velocity, p.angular_velocity, p.diameter); }
+auto fields(const SystemSpec& s) {
+  return std::tie(s.box, s.phi, s.seed, s.size_distribution, s.small_fraction, s.size_ratio);
+}
 auto fields(const ContactSpec& c) {
   return std::tie(c.k_n, c.kt_over_kn, c.gamma_n, c.gamma_t, c.mu, c.cap, c.rotation);
 }
@@ -235,7 +237,7 @@ TEST(SceneJsonErrors, UnknownParticleKey) {
   const json particle = {{"position", {1, 1, 1}}, {"mass", 2}};
   EXPECT_TRUE(fails_with({{"system", {{"particles", {particle}}}}},
                          "system.particles[0].mass: unknown key (expected one of position, "
-                         "velocity, angular_velocity, fixed)"));
+                         "velocity, angular_velocity, fixed, diameter)"));
 }
 
 // ---- Wrong JSON types -------------------------------------------------------------

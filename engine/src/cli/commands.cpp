@@ -128,7 +128,8 @@ StateRecord starting_state(const Scene& scene, const std::string& from, nlohmann
         if (!std::isfinite(state.position[i][a]) || !std::isfinite(state.velocity[i][a]) ||
             !std::isfinite(state.angular_velocity[i][a]))
           throw InputError(from + ": grain " + std::to_string(i) + " has a non-finite position or velocity");
-    if (const auto pair = find_close_pair(state.position, state.box))
+    if (const auto pair = find_close_pair(state.position, state.box, kMinCentreDistance,
+                                          state.diameter.empty() ? nullptr : &state.diameter))
       throw InputError(from + ": grains " + std::to_string(pair->first) + " and " + std::to_string(pair->second) +
                        (pair->distance == 0 ? " coincide" : " overlap by " + format_number(1 - pair->distance) + " D") +
                        " (at most " + format_number(1 - kMinCentreDistance) +

@@ -204,6 +204,10 @@ void NeighbourBuilder::build_list_for(const System& s, double cutoff, NeighbourL
 
     candidates_.clear();
     const Vec3 pi = s.position[i];
+    // Sized grains: each pair's own range, R_i + R_j + skin (as LAMMPS' bins), so that
+    // the small grains do not list their neighbours out to the large ones' reach.
+    const bool sized = s.sized();
+    const double half_scale = 0.5 * s.grain_diameter, r_i = sized ? half_scale * s.size[i] : 0.0;
     for (std::uint32_t cell : neighbour_cells)
       for (std::uint32_t m = cell_start_[cell]; m < cell_start_[cell + 1]; ++m) {
         const std::uint32_t j = cell_members_[m];
@@ -214,7 +218,12 @@ void NeighbourBuilder::build_list_for(const System& s, double cutoff, NeighbourL
         const Vec3 r{raw.x - lx * kx, raw.y - ly * ky, raw.z - lz * kz};
         if (std::abs(kx) > 1 || std::abs(ky) > 1 || std::abs(kz) > 1)
           throw std::logic_error("neighbour list: particle " + std::to_string(j) + " outside the periodic box");
-        if (norm2(r) < cut2)
+        double pair_cut2 = cut2;
+        if (sized) {
+          const double reach = r_i + (j < s.n_grains ? half_scale : 0.5) * s.size[j] + skin_;
+          pair_cut2 = reach * reach;
+        }
+        if (norm2(r) < pair_cut2)
           candidates_.push_back({{i, j, image_code(kx), image_code(ky)}, static_cast<std::uint8_t>(image_code(kz))});
       }
     std::sort(candidates_.begin(), candidates_.end(),
@@ -238,14 +247,17 @@ void NeighbourBuilder::keep_springs(const NeighbourLists& lists) {
 }
 
 void NeighbourBuilder::build(System& s, NeighbourLists& lists) {
-  // Range: the largest contact distance in the system plus the skin.
-  const double contact = std::max(s.grain_diameter, 0.5 * (s.grain_diameter + s.plate_diameter));
+  // Range: the largest contact distance in the system plus the skin (the largest grain
+  // against the largest grain, plate sphere or fixed grain).
+  const double d = s.largest_grain_diameter();
+  const double partner = s.sized() ? s.largest_partner_size : s.plate_diameter;
+  const double contact = std::max(d, 0.5 * (d + partner));
   const double cutoff = contact + skin_;
   if (s.n_particles() >= Pair::max_particles)
     throw std::invalid_argument("system: expected fewer than " + std::to_string(Pair::max_particles) + " particles");
   if (s.box[0] < 2 * cutoff || s.box[1] < 2 * cutoff || (s.periodic_z && s.box[2] < 2 * cutoff))
     throw std::invalid_argument(std::string("system.box: expected l_x, l_y") + (s.periodic_z ? ", l_z" : "") +
-                                " >= 2 (D + integration.skin) = " + std::to_string(2 * cutoff) +
+ " >= 2 (D + integration.skin) = " + std::to_string(2 * cutoff) +
                                 " for the minimum-image convention");
   s.wrap_into_box();
   if (with_springs_) keep_springs(lists);
@@ -261,7 +273,7 @@ void NeighbourBuilder::build(System& s, NeighbourLists& lists) {
     carry_springs_over(carried_[2], lists.grain_top);
   }
   position_at_build_.assign(s.position.begin(), s.position.begin() + static_cast<std::ptrdiff_t>(s.n_grains));
-  diameter_at_build_ = s.grain_diameter;
+  diameter_at_build_ = s.largest_grain_diameter();
   ++builds_;
 }
 

@@ -109,7 +109,7 @@ class NeighbourBuilder {
   // the top plate's drift (for threads that check their own grains).
   double max_displacement2(const System& system, std::size_t begin, std::size_t end) const;
   bool needs_rebuild_for(const System& system, double max_displacement2) const {
-    return 2.0 * std::sqrt(max_displacement2) + (system.grain_diameter - diameter_at_build_) > skin_;
+    return 2.0 * std::sqrt(max_displacement2) + (system.largest_grain_diameter() - diameter_at_build_) > skin_;
   }
   // True once some pair might have come within contact range without being listed:
   // twice the largest displacement since the build, plus any growth of the grains,

@@ -31,7 +31,7 @@ SeriesRow series_row(const Simulation& sim) {
     const Vec3& v = s.velocity[i];
     const double va[3] = {v.x, v.y, v.z};
     for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) row.stress[3 * a + b] += s.grain_mass * va[a] * va[b];
+      for (int b = 0; b < 3; ++b) row.stress[3 * a + b] += s.mass_of(i) * va[a] * va[b];
   }
   for (double& x : row.stress) x /= volume;
   return row;

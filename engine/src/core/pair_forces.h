@@ -35,6 +35,14 @@ struct PairGeometry {
   double contact_distance = 1;  // (d_i + d_j) / 2
   double m_eff = 0.5;
   double radius_i = 0.5, radius_j = 0.5;  // lever arms
+  // Sized systems (the `Sized` kernels; the scalars above are then unused): each pair's
+  // radii R_i = scale_i size[i], R_j = scale_j size[j], contact distance R_i + R_j, and
+  // reduced mass from mass[i] and the partner's: mass[j] for a grain, infinite for a
+  // fixed sphere, partner_mass for the moving plate (0: held, infinite).
+  const double* size = nullptr;  // per particle (System::size)
+  const double* mass = nullptr;  // per grain
+  double scale_i = 0.5, scale_j = 0.5;
+  double partner_mass = 0;
 };
 
 struct Observation {
@@ -66,6 +74,8 @@ struct ContactBlock {
   double nx[size], ny[size], nz[size];
   double fn[size], delta[size];
   double ftx[size], fty[size], ftz[size];
+  // Sized systems only: each contact's distance R_i + R_j, reduced mass and radii.
+  double sig[size], meff[size], ri[size], rj[size];
 };
 
 // The contact law on contacts [0, m) of a block: every expression as in a one-loop
@@ -73,13 +83,16 @@ struct ContactBlock {
 // 2-double vectors (SSE2); an AVX2 clone with 4, picked at load time on CPUs that have
 // it, is the same arithmetic (AVX2 alone has no fused multiply-add to contract into).
 // What only the observables need is stored only when they are observed.
-template <bool Observe, class Law>
+// `Sized`: each contact's distance and reduced mass come from the block (sig, meff),
+// not from the scalars sigma and m_eff.
+template <bool Observe, class Law, bool Sized = false>
 __attribute__((target_clones("avx2", "default"))) void compute_contacts(const Law& law, double sigma, double m_eff,
                                                                         double slip_dt, ContactBlock& b,
                                                                         std::size_t m) {
   const auto normal = law.normal;
   [[maybe_unused]] const auto tan = law.tangential;
   for (std::size_t c = 0; c < m; ++c) {
+    if constexpr (Sized) sigma = b.sig[c], m_eff = b.meff[c];
     const Vec3 r{b.rx[c], b.ry[c], b.rz[c]};
     const double dist = std::sqrt(norm2(r));
     const Vec3 nrm = (1.0 / dist) * r;
@@ -124,7 +137,9 @@ struct NearPairs {
 // belongs to another thread, and its reaction goes to `halo` instead, in pair order.
 // With `near` (margin > 0), pass 1 scans only its pairs unless near->full.
 // `PeriodicZ`: the box is periodic in z, and the list carries each pair's z image.
-template <Partner P, bool Observe, class Law, bool PeriodicZ = false>
+// `Sized`: per-grain radii and masses (PairGeometry's size, mass, scales); chosen once
+// per run, so that a monodisperse system runs the code it ran before sizes existed.
+template <Partner P, bool Observe, class Law, bool PeriodicZ = false, bool Sized = false>
 void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::size_t end,
                      const Vec3* __restrict position, const Kinematics& k, const PairGeometry& g, double slip_dt,
                      Vec3* __restrict force, Vec3* __restrict torque, Vec3& partner_force, Observation* obs,
@@ -136,6 +151,11 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
   const auto normal = law.normal;
   const double sigma = g.contact_distance, sigma2 = sigma * sigma;
   const double m_eff = g.m_eff, radius_i = g.radius_i, radius_j = g.radius_j;
+  [[maybe_unused]] const double* __restrict size = g.size;
+  [[maybe_unused]] const double* __restrict mass = g.mass;
+  [[maybe_unused]] const double scale_i = g.scale_i, scale_j = g.scale_j, partner_mass = g.partner_mass;
+  // A sized pair's contact distance R_i + R_j.
+  [[maybe_unused]] auto pair_sigma = [&](const Pair& pair) { return scale_i * size[pair.i] + scale_j * size[pair.j]; };
   const Vec3* __restrict velocity = k.velocity;
   const Vec3* __restrict angular_velocity = k.angular_velocity;
   const Vec3 plate_velocity = k.plate_velocity;
@@ -155,7 +175,12 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
   std::uint32_t* __restrict touch = touching.data();
   std::size_t n_touch = 0, n_dead = 0;
   auto visit = [&](std::size_t p, const Vec3& r) {
-    const bool touches = !(norm2(r) >= sigma2);
+    double contact2 = sigma2;
+    if constexpr (Sized) {
+      const double sp = pair_sigma(pairs[p]);
+      contact2 = sp * sp;
+    }
+    const bool touches = !(norm2(r) >= contact2);
     touch[n_touch] = static_cast<std::uint32_t>(p);
     n_touch += touches;
     if constexpr (frictional) {
@@ -185,7 +210,12 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
       const Vec3 r = separation(p);
       visit(p, r);
       out[n_near] = static_cast<std::uint32_t>(p);
-      n_near += !(norm2(r) >= near2);
+      if constexpr (Sized) {
+        const double reach = pair_sigma(pairs[p]) + near->margin;
+        n_near += !(norm2(r) >= reach * reach);
+      } else {
+        n_near += !(norm2(r) >= near2);
+      }
     }
     near->count = n_near;
   } else {
@@ -223,15 +253,27 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
       if constexpr (P == Partner::moving_plate) v_rel -= plate_velocity;
       b.rx[c] = r.x, b.ry[c] = r.y, b.rz[c] = r.z;
       b.vx[c] = v_rel.x, b.vy[c] = v_rel.y, b.vz[c] = v_rel.z;
+      [[maybe_unused]] double r_i = radius_i, r_j = radius_j;
+      if constexpr (Sized) {
+        // LAMMPS' gran/hooke/history: m_eff = m_i m_j / (m_i + m_j), the moving grain's
+        // own mass against a frozen (fixed) partner.
+        r_i = scale_i * size[i], r_j = scale_j * size[j];
+        const double m_i = mass[i];
+        double me = m_i;
+        if constexpr (P == Partner::grain) me = m_i * mass[j] / (m_i + mass[j]);
+        if constexpr (P == Partner::moving_plate)
+          if (partner_mass > 0) me = m_i * partner_mass / (m_i + partner_mass);
+        b.sig[c] = r_i + r_j, b.meff[c] = me, b.ri[c] = r_i, b.rj[c] = r_j;
+      }
       if constexpr (frictional) {
-        Vec3 w_sum = radius_i * angular_velocity[i];
-        if constexpr (P == Partner::grain) w_sum += radius_j * angular_velocity[j];
+        Vec3 w_sum = r_i * angular_velocity[i];
+        if constexpr (P == Partner::grain) w_sum += r_j * angular_velocity[j];
         const Vec3& u = springs[p];
         b.wx[c] = w_sum.x, b.wy[c] = w_sum.y, b.wz[c] = w_sum.z;
         b.ux[c] = u.x, b.uy[c] = u.y, b.uz[c] = u.z;
       }
     }
-    compute_contacts<Observe>(law, sigma, m_eff, slip_dt, b, m);
+    compute_contacts<Observe, Law, Sized>(law, sigma, m_eff, slip_dt, b, m);
     for (std::size_t c = 0; c < m; ++c) {
       const std::size_t p = touch[c0 + c];
       const std::uint32_t i = pairs[p].i, j = pairs[p].j;
@@ -245,12 +287,14 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
       if constexpr (frictional) {
         springs[p] = {b.ux[c], b.uy[c], b.uz[c]};
         const Vec3 n_x_ft{b.tx[c], b.ty[c], b.tz[c]};
-        torque_i -= radius_i * n_x_ft;
+        double r_i = radius_i, r_j = radius_j;
+        if constexpr (Sized) r_i = b.ri[c], r_j = b.rj[c];
+        torque_i -= r_i * n_x_ft;
         if constexpr (P == Partner::grain) {
           if (j < halo_begin)
-            torque[j] -= radius_j * n_x_ft;
+            torque[j] -= r_j * n_x_ft;
           else
-            halo->push_back({j, -f, -(radius_j * n_x_ft)});
+            halo->push_back({j, -f, -(r_j * n_x_ft)});
         }
       } else if constexpr (P == Partner::grain) {
         if (j >= halo_begin) halo->push_back({j, -f, Vec3{}});

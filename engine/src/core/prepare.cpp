@@ -1,5 +1,6 @@
 #include "prepare.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -19,8 +20,11 @@ Triple to_triple(const Vec3& v) { return {v.x, v.y, v.z}; }
 
 // Random non-overlapping spheres of diameter d in the gap, by random sequential
 // addition on a cell grid (cells of edge >= d: check the 27 around a candidate).
+// With `sizes` (one per grain), grain k has diameter d sizes[k], d the largest: two
+// grains may not be closer than d (sizes[k] + sizes[l]) / 2. Placed in index order.
 std::vector<Vec3> place_small_grains(std::size_t n, double d, const Triple& box, double z_lo, double z_hi,
-                                     Random& random) {
+                                     Random& random, const std::vector<double>* sizes = nullptr,
+                                     double size_scale = 1) {
   const int nx = std::max(1, static_cast<int>(box[0] / d)), ny = std::max(1, static_cast<int>(box[1] / d)),
             nz = std::max(1, static_cast<int>((z_hi - z_lo) / d));
   std::vector<std::vector<std::size_t>> cells(static_cast<std::size_t>(nx * ny * nz));
@@ -50,7 +54,9 @@ std::vector<Vec3> place_small_grains(std::size_t n, double d, const Triple& box,
             Vec3 r = p - points[k];
             r.x -= box[0] * std::round(r.x / box[0]);
             r.y -= box[1] * std::round(r.y / box[1]);
-            if (norm2(r) < d * d) {
+            double dmin = d;
+            if (sizes) dmin = size_scale * 0.5 * ((*sizes)[points.size()] + (*sizes)[k]);
+            if (norm2(r) < dmin * dmin) {
               free = false;
               break;
             }
@@ -92,18 +98,48 @@ StateRecord plates_and_box(const Scene& scene) {
 double bulk_volume_fraction(const StateRecord& s) {
   const double z_lo = 2, z_hi = s.box[2] - 2;
   if (z_hi <= z_lo) return NAN;
+  if (!s.diameter.empty()) {  // each grain's volume (its centre decides where it counts)
+    double volume = 0;
+    for (std::size_t i = 0; i < s.position.size(); ++i)
+      if (s.position[i][2] >= z_lo && s.position[i][2] < z_hi) volume += s.diameter[i] * s.diameter[i] * s.diameter[i];
+    return volume * (M_PI / 6) / (s.box[0] * s.box[1] * (z_hi - z_lo));
+  }
   std::size_t inside = 0;
   for (const Triple& p : s.position) inside += (p[2] >= z_lo && p[2] < z_hi);
   return static_cast<double>(inside) * (M_PI / 6) / (s.box[0] * s.box[1] * (z_hi - z_lo));
 }
 
 double volume_fraction(const StateRecord& s) {
+  if (!s.diameter.empty()) {
+    double volume = 0;
+    for (double d : s.diameter) volume += d * d * d;
+    return volume * (M_PI / 6) / (s.box[0] * s.box[1] * s.box[2]);
+  }
   return static_cast<double>(s.position.size()) * (M_PI / 6) / (s.box[0] * s.box[1] * s.box[2]);
 }
 
+namespace {
+bool is_bidisperse(const SystemSpec& system) {
+  return system.size_distribution == SizeDistribution::bidisperse && system.size_ratio != 1 &&
+         system.small_fraction < 1;
+}
+}  // namespace
+
 std::size_t grain_count(const SystemSpec& system) {
   const auto& b = system.box;
+  if (is_bidisperse(system)) {
+    const double f = system.small_fraction, r = system.size_ratio;
+    return static_cast<std::size_t>(std::llround(system.phi * b[0] * b[1] * b[2] / ((M_PI / 6) * (f + (1 - f) * r * r * r))));
+  }
   return static_cast<std::size_t>(std::llround(system.phi * b[0] * b[1] * b[2] / (M_PI / 6)));
+}
+
+std::vector<double> grain_diameters(const SystemSpec& system, std::size_t n) {
+  if (!is_bidisperse(system)) return {};
+  const auto n_small = static_cast<std::size_t>(std::llround(system.small_fraction * static_cast<double>(n)));
+  std::vector<double> d(n, system.size_ratio);
+  for (std::size_t k = 0; k < std::min(n_small, n); ++k) d[k] = 1.0;
+  return d;
 }
 
 PreparedState initial_state(const Scene& scene, int threads, const PreparationProgress& progress) {
@@ -112,11 +148,15 @@ PreparedState initial_state(const Scene& scene, int threads, const PreparationPr
   out.state = plates_and_box(scene);
   // Fixed grains leave the grains' numbering: mobile grains keep the order given, the
   // fixed ones follow the plates (state_record.h).
+  bool sized = false;
+  for (const ParticleSpec& p : scene.system.particles) sized |= p.diameter != 1;
   for (const ParticleSpec& p : scene.system.particles) {
     if (p.fixed) {
       out.state.fixed_grains.push_back(p.position);
+      if (sized) out.state.fixed_diameter.push_back(p.diameter);
       continue;
     }
+    if (sized) out.state.diameter.push_back(p.diameter);
     out.state.position.push_back(p.position);
     out.state.image.push_back({0, 0, 0});
     out.state.velocity.push_back(p.velocity);
@@ -132,21 +172,29 @@ PreparedState prepare_packing(const Scene& scene, int threads, const Preparation
   const PrepareSpec& prep = scene.prepare;
   StateRecord start = plates_and_box(scene);
   const std::size_t n = grain_count(scene.system);
+  const std::vector<double> sizes = grain_diameters(scene.system, n);
   const double d0 = std::cbrt(prep.phi_initial / scene.system.phi);
+  // The largest grain's initial diameter: grains are placed clear of the plates by its radius.
+  double d0_max = d0;
+  if (!sizes.empty()) d0_max = d0 * *std::max_element(sizes.begin(), sizes.end());
   // Small grains go between the plates' surfaces (a layer's sphere tops reach roughness/2
   // in; a slab cut from a packing has none beyond its surface).
   const bool layer = scene.plates.construction == PlateConstruction::layer;
   const double reach = scene.plates.enabled && layer ? 0.5 * scene.plates.roughness : 0.0;
-  const double z_lo = reach + 0.5 * d0, z_hi = scene.system.box[2] - reach - 0.5 * d0;
+  const double z_lo = reach + 0.5 * d0_max, z_hi = scene.system.box[2] - reach - 0.5 * d0_max;
   if (z_hi <= z_lo) throw std::invalid_argument("system.box[2]: expected a gap wider than the plates' roughness");
   Random grain_rng(scene.system.seed, RandomStream::grains);
-  for (const Vec3& p : place_small_grains(n, d0, start.box, z_lo, z_hi, grain_rng)) {
+  const std::vector<Vec3> placed = sizes.empty() ? place_small_grains(n, d0, start.box, z_lo, z_hi, grain_rng)
+                                                 : place_small_grains(n, d0_max, start.box, z_lo, z_hi, grain_rng,
+                                                                      &sizes, d0);
+  for (const Vec3& p : placed) {
     start.position.push_back(to_triple(p));
     start.image.push_back({0, 0, 0});
     start.velocity.push_back({0, 0, 0});
     start.angular_velocity.push_back({0, 0, 0});
   }
   start.grain_diameter = d0;
+  start.diameter = sizes;
 
   ContactSpec frictionless = scene.contact;
   frictionless.mu = 0;

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "scene.h"
 #include "state_record.h"
@@ -43,14 +44,19 @@ struct PreparedState {
 // (the CLI's progress line).
 using PreparationProgress = std::function<void(double time, std::int64_t steps)>;
 
-// phi = N (pi/6) / (l_x l_y l_z), the scene's definition (docs/scene.md).
+// phi = sum_i (pi/6) d_i^3 / (l_x l_y l_z), the scene's definition (docs/scene.md):
+// N (pi/6) / (l_x l_y l_z) when monodisperse.
 double volume_fraction(const StateRecord& s);
 // Volume fraction of grain centres in the slab at least 2 D away from both plates:
 // a measure of phi that does not depend on where the gap is measured from.
 double bulk_volume_fraction(const StateRecord& s);
 
-// Number of grains for the target phi: N = round(phi l_x l_y l_z / (pi/6)).
+// Number of grains for the target phi: N = round(phi l_x l_y l_z / (pi/6)), and for a
+// bidisperse packing N = round(phi l_x l_y l_z / ((pi/6) (f + (1 - f) r^3))).
 std::size_t grain_count(const SystemSpec& system);
+// The full-size diameters of a prepared packing's N grains: empty when monodisperse;
+// bidisperse: the first round(f N) grains D = 1, the others D = size_ratio.
+std::vector<double> grain_diameters(const SystemSpec& system, std::size_t n);
 
 // The state a run starts from when no file is given: the scene's explicit particles
 // (no preparation), or a freshly prepared packing.

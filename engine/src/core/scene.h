@@ -5,6 +5,7 @@
 // k_n = 2e5 m/tau^2 in the paper's parameter set (docs/physics.md §1).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <map>
@@ -42,6 +43,15 @@ struct ParticleSpec {
   // A fixed grain has infinite mass and never moves (LAMMPS' fix freeze): its moving
   // partners' reduced mass is their own mass. Velocities must then be zero.
   bool fixed = false;
+  // Diameter in D (> 0). The mass is d^3 (the density that gives the D = 1 grain m = 1),
+  // the moment of inertia m d^2 / 10.
+  double diameter = 1;
+};
+
+// The diameters of a prepared packing (docs/scene.md, "Grain sizes").
+enum class SizeDistribution {
+  monodisperse,  // every grain D = 1 (the paper; the engine's fast path)
+  bidisperse,    // small grains D = 1 and large ones D = size_ratio
 };
 
 struct SystemSpec {
@@ -54,9 +64,33 @@ struct SystemSpec {
   std::uint64_t seed = 1;
   // Periodic in z as well (no plates; explicit particles only): LAMMPS' `boundary p p p`.
   bool periodic_z = false;
+  // Grain sizes of a prepared packing. Bidisperse: a number fraction `small_fraction`
+  // of grains has D = 1 (the unit of length stays the small grain, as in LAMMPS
+  // inputs), the others D = size_ratio. Explicit particles give their own diameters.
+  SizeDistribution size_distribution = SizeDistribution::monodisperse;
+  double small_fraction = 0.5;  // number fraction of small grains, [0, 1]
+  double size_ratio = 1.4;      // large / small diameter, >= 1
   // Explicit grains instead of a prepared packing (no preparation is done then).
   std::vector<ParticleSpec> particles;
 };
+
+// The largest and the smallest grain diameter of a scene, D (1 and 1 when monodisperse).
+inline double largest_diameter(const SystemSpec& s) {
+  if (!s.particles.empty()) {
+    double d = 0;
+    for (const ParticleSpec& p : s.particles) d = std::max(d, p.diameter);
+    return d;
+  }
+  return s.size_distribution == SizeDistribution::bidisperse && s.small_fraction < 1 ? s.size_ratio : 1.0;
+}
+inline double smallest_diameter(const SystemSpec& s) {
+  if (!s.particles.empty()) {
+    double d = s.particles.front().diameter;
+    for (const ParticleSpec& p : s.particles) d = std::min(d, p.diameter);
+    return d;
+  }
+  return s.size_distribution == SizeDistribution::bidisperse && s.small_fraction == 0 ? s.size_ratio : 1.0;
+}
 
 struct ContactSpec {
   double k_n = 2e5;  // normal stiffness, m/tau^2

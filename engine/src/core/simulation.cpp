@@ -14,6 +14,15 @@ namespace jammap {
 
 namespace {
 
+// Calls f(std::true_type) for a sized system, f(std::false_type) for a monodisperse one.
+template <class F>
+void with_size_handling(const System& s, F&& f) {
+  if (s.sized())
+    f(std::true_type{});
+  else
+    f(std::false_type{});
+}
+
 bool law_is_frictional(const AnyContactLaw& law) {
   return std::visit([](const auto& l) { return std::decay_t<decltype(l)>::frictional; }, law);
 }
@@ -60,7 +69,14 @@ Simulation::Simulation(System system, SimulationSettings settings)
   builder_.build(system_, lists_);
   split_among_threads();
   // Forces of the initial state, with no slip: springs advance only during steps.
-  std::visit([&](const auto& law) { compute_forces(law, true, nullptr); }, settings_.law);
+  measure_initial_forces();
+}
+
+void Simulation::measure_initial_forces() {
+  with_size_handling(system_, [&](auto sized) {
+    std::visit([&](const auto& law) { compute_forces<std::decay_t<decltype(law)>, decltype(sized)::value>(law, true, nullptr); },
+               settings_.law);
+  });
 }
 
 Simulation::Simulation(SimulationState state, SimulationSettings settings)
@@ -100,13 +116,22 @@ const NeighbourLists& Simulation::neighbour_lists() const {
 
 void Simulation::measure(std::vector<ContactRecord>* records) {
   invalidate_views();
-  std::visit([&](const auto& law) { compute_forces(law, true, records); }, settings_.law);
+  with_size_handling(system_, [&](auto sized) {
+    std::visit([&](const auto& law) { compute_forces<std::decay_t<decltype(law)>, decltype(sized)::value>(law, true, records); },
+               settings_.law);
+  });
 }
 
 void Simulation::step(bool observe, std::vector<ContactRecord>* records) {
   invalidate_views();
   try {
-    std::visit([&](const auto& law) { step_with(law, observe || records, records); }, settings_.law);
+    with_size_handling(system_, [&](auto sized) {
+      std::visit(
+          [&](const auto& law) {
+            step_with<std::decay_t<decltype(law)>, decltype(sized)::value>(law, observe || records, records);
+          },
+          settings_.law);
+    });
   } catch (const NumericalError& e) {
     throw NumericalError("step " + std::to_string(step_ + 1) + ": " + e.what());
   }
@@ -149,19 +174,19 @@ void Simulation::for_each_thread(F&& f) {
   }
 }
 
-template <class Law>
+template <class Law, bool Sized>
 void Simulation::compute_forces(const Law& law, bool observe, std::vector<ContactRecord>* records) {
   // No slip: springs advance only during steps.
   StageProfile::Laps laps(profile_);
   near_full_ = true;
-  pair_forces_then(law, 0.0, observe, records, [](int, std::size_t, std::size_t) {});
+  pair_forces_then<Law, Sized>(law, 0.0, observe, records, [](int, std::size_t, std::size_t) {});
   combine_thread_results(observe, records);
   laps.lap(Stage::pair_forces);
   add_plate_forces(observe);
   laps.lap(Stage::plate);
 }
 
-template <class Law, class Finish>
+template <class Law, bool Sized, class Finish>
 void Simulation::pair_forces_then(const Law& law, double slip_dt, bool observe, std::vector<ContactRecord>* records,
                                   Finish&& finish) {
   System& s = system_;
@@ -172,10 +197,21 @@ void Simulation::pair_forces_then(const Law& law, double slip_dt, bool observe, 
 
   const double rg = 0.5 * s.grain_diameter, rp = 0.5 * s.plate_diameter;
   const double m = s.grain_mass;
-  const PairGeometry gg{s.grain_diameter, 0.5 * m, rg, rg};
-  const PairGeometry gb{rg + rp, m, rg, rp};
+  PairGeometry gg{s.grain_diameter, 0.5 * m, rg, rg};
+  PairGeometry gb{rg + rp, m, rg, rp};
   const double m_top = settings_.top_plate_free ? m * s.top.mass / (m + s.top.mass) : m;
-  const PairGeometry gt{rg + rp, m_top, rg, rp};
+  PairGeometry gt{rg + rp, m_top, rg, rp};
+  if constexpr (Sized) {
+    // Radii R = scale * size: grains at the current inflation, the others at full size.
+    for (PairGeometry* g : {&gg, &gb, &gt}) {
+      g->size = s.size.data();
+      g->mass = s.mass.data();
+      g->scale_i = 0.5 * s.grain_diameter;
+      g->scale_j = 0.5;
+    }
+    gg.scale_j = 0.5 * s.grain_diameter;
+    gt.partner_mass = settings_.top_plate_free ? s.top.mass : 0.0;
+  }
 
   // Each thread zeroes and sums the forces of its own grains; a reaction on a grain
   // of a later thread goes to the thread's halo list and is added by the owner after
@@ -196,7 +232,7 @@ void Simulation::pair_forces_then(const Law& law, double slip_dt, bool observe, 
   if (near_full_) {
     near_valid_ = true;
     near_travel_ = 0;
-    near_diameter_ = s.grain_diameter;
+    near_diameter_ = s.largest_grain_diameter();
   }
   const Vec3* pos = s.position.data();
   PairList* lists[3] = {&lists_.grain_grain, &lists_.grain_bottom, &lists_.grain_top};
@@ -227,11 +263,11 @@ void Simulation::pair_forces_then(const Law& law, double slip_dt, bool observe, 
     // A box periodic in z (no plates) is chosen once per call, not per pair.
     auto grains_and_fixed = [&](auto periodic_tag) {
       constexpr bool pz = decltype(periodic_tag)::value;
-      add_pair_forces<Partner::grain, obs, Law, pz>(law, *lists[0], pair_bound_[0][ut], pair_bound_[0][ut + 1], pos,
+      add_pair_forces<Partner::grain, obs, Law, pz, Sized>(law, *lists[0], pair_bound_[0][ut], pair_bound_[0][ut + 1], pos,
                                                     k, gg, slip_dt, force, torque, w.partner_force[0],
                                                     &w.observation[0], halo_begin, &w.halo, w.touching, &w.near[0]);
       if (direct) w.record_end[0] = records->size();
-      add_pair_forces<Partner::fixed_plate, obs, Law, pz>(law, *lists[1], pair_bound_[1][ut], pair_bound_[1][ut + 1],
+      add_pair_forces<Partner::fixed_plate, obs, Law, pz, Sized>(law, *lists[1], pair_bound_[1][ut], pair_bound_[1][ut + 1],
                                                           pos, k, gb, slip_dt, force, torque, w.partner_force[1],
                                                           &w.observation[1], halo_begin, nullptr, w.touching,
                                                           &w.near[1]);
@@ -241,7 +277,7 @@ void Simulation::pair_forces_then(const Law& law, double slip_dt, bool observe, 
       grains_and_fixed(std::true_type{});
     else
       grains_and_fixed(std::false_type{});
-    add_pair_forces<Partner::moving_plate, obs>(law, *lists[2], pair_bound_[2][ut], pair_bound_[2][ut + 1], pos, k,
+    add_pair_forces<Partner::moving_plate, obs, Law, false, Sized>(law, *lists[2], pair_bound_[2][ut], pair_bound_[2][ut + 1], pos, k,
                                                 gt, slip_dt, force, torque, w.partner_force[2], &w.observation[2],
                                                 halo_begin, nullptr, w.touching, &w.near[2]);
     if (direct) w.record_end[2] = records->size();
@@ -256,8 +292,12 @@ void Simulation::pair_forces_then(const Law& law, double slip_dt, bool observe, 
   };
   auto drag = [&](std::size_t lo, std::size_t hi) {
     if (settings_.drag > 0) {
-      const double c = settings_.drag * s.grain_mass;
-      for (std::size_t i = lo; i < hi; ++i) s.force[i] -= c * s.velocity[i];
+      if constexpr (Sized) {
+        for (std::size_t i = lo; i < hi; ++i) s.force[i] -= (settings_.drag * s.mass[i]) * s.velocity[i];
+      } else {
+        const double c = settings_.drag * s.grain_mass;
+        for (std::size_t i = lo; i < hi; ++i) s.force[i] -= c * s.velocity[i];
+      }
     }
   };
   if (threads == 1) {
@@ -352,8 +392,15 @@ void Simulation::add_plate_forces(bool observe) {
 namespace {
 
 // v += dt/2 F/m and, for frictional laws, w += dt/2 tau/I on grains [lo, hi).
-template <class Law>
+template <class Law, bool Sized>
 void kick_grains(System& s, double h, std::size_t lo, std::size_t hi, bool rotate) {
+  if constexpr (Sized) {  // each grain's mass and moment of inertia (at its current diameter)
+    for (std::size_t i = lo; i < hi; ++i) s.velocity[i] += (h / s.mass[i]) * s.force[i];
+    if constexpr (Law::frictional)
+      if (rotate)
+        for (std::size_t i = lo; i < hi; ++i) s.angular_velocity[i] += (h / s.inertia_of(i)) * s.torque[i];
+    return;
+  }
   const double inv_m = 1.0 / s.grain_mass, inv_i = 1.0 / s.grain_inertia();
   for (std::size_t i = lo; i < hi; ++i) s.velocity[i] += (h * inv_m) * s.force[i];
   if constexpr (Law::frictional)
@@ -374,7 +421,7 @@ void Simulation::drift_plate() {
   if (settings_.top_plate_free && system_.n_top > 0) system_.move_top_plate(settings_.dt);
 }
 
-template <class Law>
+template <class Law, bool Sized>
 double Simulation::kick_and_drift_grains(StageProfile::Laps& laps, double& max_speed2) {
   System& s = system_;
   const double dt = settings_.dt, h = 0.5 * dt;
@@ -386,7 +433,7 @@ double Simulation::kick_and_drift_grains(StageProfile::Laps& laps, double& max_s
     speed2_.assign(static_cast<std::size_t>(settings_.threads), 0.0);
   }
   for_each_thread([&](int t, std::size_t lo, std::size_t hi) {
-    kick_grains<Law>(s, h, lo, hi, !settings_.rotation_frozen);
+    kick_grains<Law, Sized>(s, h, lo, hi, !settings_.rotation_frozen);
     if (t == 0) laps.lap(Stage::kick);
     double max2 = 0, v2 = 0;
     for (std::size_t i = lo; i < hi; ++i) {
@@ -423,7 +470,7 @@ void Simulation::decide_near_pass(double max_speed2) {
   const double plate_step = dt * std::hypot(s.top.motion.velocity[0], s.top.motion.velocity[1]);
   near_travel_ += std::max(dt * std::sqrt(max_speed2), plate_step);
   const double margin = near_margin_per_skin * settings_.skin;
-  const double growth = std::abs(s.grain_diameter - near_diameter_);
+  const double growth = std::abs(s.largest_grain_diameter() - near_diameter_);
   near_full_ = !near_valid_ || !(2 * near_travel_ + growth <= 0.9 * margin);
 }
 
@@ -431,20 +478,20 @@ void Simulation::decide_near_pass(double max_speed2) {
 // in its cache: the kick and the drift share one parallel region, and so do the pair
 // loop and the second half-kick (docs/architecture.md, "Threads and performance").
 // Stage times inside a region are thread 0's.
-template <class Law>
+template <class Law, bool Sized>
 void Simulation::step_with(const Law& law, bool observe, std::vector<ContactRecord>* records) {
   StageProfile::Laps laps(profile_);
   kick_plate();
   double max_speed2 = 0;
-  const double max_displacement2 = kick_and_drift_grains<Law>(laps, max_speed2);  // laps kick
+  const double max_displacement2 = kick_and_drift_grains<Law, Sized>(laps, max_speed2);  // laps kick
   drift_plate();
   laps.lap(Stage::drift);
   update_neighbours(max_displacement2);
   decide_near_pass(max_speed2);
   laps.lap(Stage::neighbours);
-  pair_forces_then(law, settings_.dt, observe, records, [&](int t, std::size_t lo, std::size_t hi) {
+  pair_forces_then<Law, Sized>(law, settings_.dt, observe, records, [&](int t, std::size_t lo, std::size_t hi) {
     if (t == 0) laps.lap(Stage::pair_forces);
-    kick_grains<Law>(system_, 0.5 * settings_.dt, lo, hi, !settings_.rotation_frozen);
+    kick_grains<Law, Sized>(system_, 0.5 * settings_.dt, lo, hi, !settings_.rotation_frozen);
     if (t == 0) laps.lap(Stage::kick);
   });
   combine_thread_results(observe, records);
@@ -459,6 +506,12 @@ void Simulation::step_with(const Law& law, bool observe, std::vector<ContactReco
 
 double Simulation::kinetic_energy() const {
   double ke = 0;
+  if (system_.sized()) {
+    for (std::size_t i = 0; i < system_.n_grains; ++i)
+      ke += 0.5 * system_.mass[i] * norm2(system_.velocity[i]) +
+            0.5 * system_.inertia_of(i) * norm2(system_.angular_velocity[i]);
+    return ke;
+  }
   const double inertia = system_.grain_inertia();
   for (std::size_t i = 0; i < system_.n_grains; ++i)
     ke += 0.5 * system_.grain_mass * norm2(system_.velocity[i]) + 0.5 * inertia * norm2(system_.angular_velocity[i]);

@@ -118,14 +118,17 @@ class Simulation {
     original_system_.reset();
     original_lists_.reset();
   }
-  template <class Law>
+  // `Sized`: per-grain radii and masses (System::size); chosen once per call from the
+  // system, as the law is, so that a monodisperse system runs the code it ran before.
+  void measure_initial_forces();
+  template <class Law, bool Sized>
   void step_with(const Law& law, bool observe, std::vector<ContactRecord>* records);
 
   // The stages of a step (step_with), each one named call.
   // First half-kick of the grains, then their drift, on each thread's own grains in
   // one parallel region; returns the largest squared displacement since the build.
   // Also sets max_speed2 to the largest |v|^2 of the drift.
-  template <class Law>
+  template <class Law, bool Sized>
   double kick_and_drift_grains(StageProfile::Laps& laps, double& max_speed2);
   void kick_plate();  // half-kick of a free top plate
   void drift_plate();
@@ -139,12 +142,12 @@ class Simulation {
   void add_plate_forces(bool observe);
 
   // Forces of the current state without a step (constructor, measure).
-  template <class Law>
+  template <class Law, bool Sized>
   void compute_forces(const Law& law, bool observe, std::vector<ContactRecord>* records);
   // The pair loop on every thread's own grains, then `finish(thread, first, end)` on
   // them once their forces are complete (the step's second half-kick), inside the
   // same parallel region.
-  template <class Law, class Finish>
+  template <class Law, bool Sized, class Finish>
   void pair_forces_then(const Law& law, double slip_dt, bool observe, std::vector<ContactRecord>* records,
                         Finish&& finish);
   // The threads' observations, plate forces and contact records, combined in thread

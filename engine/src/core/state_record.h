@@ -38,6 +38,10 @@ struct StateRecord {
   std::vector<std::array<std::int32_t, 3>> image;
   std::vector<Triple> velocity;
   std::vector<Triple> angular_velocity;
+  // Per-grain diameters at full size (D), when the grains are not all D = 1; empty for
+  // a monodisperse system (the fast path). Masses follow as d^3 (docs/scene.md).
+  // During preparation the actual diameter is grain_diameter * diameter[i].
+  std::vector<double> diameter;
 
   // Plates (empty when the scene has none). Bottom: fixed positions. Top: positions
   // at zero displacement; the actual position is reference + motion.
@@ -46,9 +50,12 @@ struct StateRecord {
   double top_mass = 0;
   PlateMotion top;
 
-  // Fixed grains (infinite mass, never move; LAMMPS' fix freeze), diameter D. Their
+  // Fixed grains (infinite mass, never move; LAMMPS' fix freeze), diameter D (or their
+  // fixed_diameter). Their
   // ids follow the top plate's: grains, bottom plate, top plate, fixed grains.
   std::vector<Triple> fixed_grains;
+  // Their diameters when `diameter` is given (one per fixed grain); empty otherwise (D = 1).
+  std::vector<double> fixed_diameter;
 };
 
 // One contact at a snapshot. Ids: grains 0..N-1, then bottom-plate particles,

@@ -1,5 +1,6 @@
 #include "system.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -94,6 +95,31 @@ void gather(std::vector<T>& v, const std::vector<std::uint32_t>& order) {
 
 }  // namespace
 
+void System::set_sizes(const std::vector<double>& grain_sizes, const std::vector<double>& fixed_sizes) {
+  size.clear();
+  mass.clear();
+  largest_size = largest_partner_size = 1;
+  bool any = false;
+  for (double d : grain_sizes) any |= d != 1;
+  for (double d : fixed_sizes) any |= d != 1;
+  if (!any) return;
+  size.assign(n_particles(), plate_diameter);
+  for (std::size_t k = 0; k < n_grains; ++k) size[k] = k < grain_sizes.size() ? grain_sizes[k] : 1.0;
+  for (std::size_t k = 0; k < n_fixed; ++k) size[fixed_begin() + k] = k < fixed_sizes.size() ? fixed_sizes[k] : 1.0;
+  mass.resize(n_grains);
+  for (std::size_t k = 0; k < n_grains; ++k) mass[k] = size[k] * size[k] * size[k];
+  update_largest_sizes();
+}
+
+void System::update_largest_sizes() {
+  largest_size = largest_partner_size = 1;
+  if (!sized()) return;
+  largest_size = n_grains > 0 ? 0 : 1;
+  largest_partner_size = plate_diameter;
+  for (std::size_t k = 0; k < n_grains; ++k) largest_size = std::max(largest_size, size[k]);
+  for (std::size_t k = n_grains; k < size.size(); ++k) largest_partner_size = std::max(largest_partner_size, size[k]);
+}
+
 void System::permute_grains(const std::vector<std::uint32_t>& order) {
   gather(position, order);  // grains first; plate spheres are copied unchanged
   gather(image, order);
@@ -102,6 +128,8 @@ void System::permute_grains(const std::vector<std::uint32_t>& order) {
   gather(force, order);
   gather(torque, order);
   gather(grain_id, order);
+  gather(size, order);  // plate spheres' and fixed grains' sizes stay in place
+  gather(mass, order);
 }
 
 System System::in_original_order() const {
@@ -141,6 +169,7 @@ System System::from_record(const StateRecord& r) {
   for (std::size_t k = 0; k < s.n_fixed; ++k) s.position[s.fixed_begin() + k] = to_vec(r.fixed_grains[k]);
   s.top.mass = r.top_mass;
   s.top.motion = r.top;
+  s.set_sizes(r.diameter, r.fixed_diameter);
   s.wrap_into_box();
   return s;
 }
@@ -169,7 +198,13 @@ StateRecord System::to_record(std::int64_t step, double time) const {
     r.image[i] = img;
     r.velocity[i] = to_triple(velocity[k]);
     r.angular_velocity[i] = to_triple(angular_velocity[k]);
+    if (sized()) {
+      r.diameter.resize(n_grains);
+      r.diameter[i] = size[k];
+    }
   }
+  if (sized())
+    for (std::size_t k = 0; k < n_fixed; ++k) r.fixed_diameter.push_back(size[fixed_begin() + k]);
   for (std::size_t k = 0; k < n_bottom; ++k) r.bottom_plate.push_back(to_triple(position[bottom_begin() + k]));
   for (const auto& t : top_reference) r.top_plate_reference.push_back(to_triple(t));
   for (std::size_t k = 0; k < n_fixed; ++k) r.fixed_grains.push_back(to_triple(position[fixed_begin() + k]));

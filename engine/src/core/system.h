@@ -43,10 +43,42 @@ struct System {
 
   std::vector<std::uint32_t> grain_id;                          // grains: original id of the grain stored here
 
+  // Sizes, only when the particles are not all D = 1 (empty: monodisperse, the fast
+  // path, which reads grain_diameter and grain_mass instead). size[k] for every particle
+  // k: a grain's diameter at full size, a plate sphere's plate_diameter, a fixed grain's
+  // diameter; a grain's actual diameter is grain_diameter * size[k] (grain_diameter < 1
+  // only while the preparation inflates). mass[k] = size[k]^3 for grains (the density
+  // that gives the D = 1 grain m = 1), I = m d^2 / 10.
+  std::vector<double> size;
+  std::vector<double> mass;
+  double largest_size = 1;          // of the grains
+  double largest_partner_size = 1;  // of plate spheres and fixed grains
+
   std::vector<Vec3> top_reference;  // top-plate sphere positions at zero displacement
   TopPlate top;
 
   double grain_inertia() const { return 0.1 * grain_mass * grain_diameter * grain_diameter; }
+  bool sized() const { return !size.empty(); }
+  // Mass and moment of inertia of the grain stored at k, whatever the size handling.
+  double mass_of(std::size_t k) const { return sized() ? mass[k] : grain_mass; }
+  double inertia_of(std::size_t k) const {
+    if (!sized()) return grain_inertia();
+    const double d = grain_diameter * size[k];
+    return 0.1 * mass[k] * d * d;
+  }
+  // Actual diameter of particle k (grain or not).
+  double diameter_of(std::size_t k) const {
+    if (k < n_grains) return sized() ? grain_diameter * size[k] : grain_diameter;
+    return sized() ? size[k] : plate_diameter;
+  }
+  // The largest grain diameter now (grain_diameter itself when monodisperse).
+  double largest_grain_diameter() const { return grain_diameter * largest_size; }
+  // Gives the grains (and fixed grains) diameters at full size: size, mass and the
+  // largest sizes from them; plate spheres get plate_diameter. Empty vectors (or all
+  // D = 1) leave the system monodisperse.
+  void set_sizes(const std::vector<double>& grain_sizes, const std::vector<double>& fixed_sizes);
+  // largest_size and largest_partner_size from `size` (after size was restored as stored).
+  void update_largest_sizes();
   std::size_t n_particles() const { return n_grains + n_bottom + n_top + n_fixed; }
   std::size_t bottom_begin() const { return n_grains; }
   std::size_t top_begin() const { return n_grains + n_bottom; }

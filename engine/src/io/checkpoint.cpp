@@ -152,6 +152,10 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
       w.values<std::uint64_t>("/system/counts", {s.n_grains, s.n_bottom, s.n_top});
       if (s.periodic_z) w.scalar<std::int32_t>("/system/periodic_z", 1);
       if (s.n_fixed > 0) w.scalar<std::uint64_t>("/system/fixed_count", s.n_fixed);
+      if (s.sized()) {  // sized particles only: a monodisperse checkpoint is as before
+        w.values("/system/size", s.size);
+        w.values("/system/mass", s.mass);
+      }
       w.vectors("/system/position", s.position);
       std::vector<std::int32_t> image;
       for (const auto& im : s.image) image.insert(image.end(), im.begin(), im.end());
@@ -238,6 +242,12 @@ Checkpoint read_checkpoint_file(const std::string& path) {
         s.angular_velocity.size() != n || s.force.size() != n || s.torque.size() != n ||
         s.top_reference.size() != s.n_top || s.grain_id.size() != n)
       throw Failure("particle arrays do not match /system/counts");
+    if (in.has("/system/size")) {
+      s.size = r.values<double>("/system/size");
+      s.mass = r.values<double>("/system/mass");
+      if (s.size.size() != s.n_particles() || s.mass.size() != n) throw Failure("/system/size, /system/mass do not match /system/counts");
+      s.update_largest_sizes();
+    }
     s.top.mass = r.scalar<double>("/system/top_mass");
     const auto top_image = r.values<std::int64_t>("/system/top_image");
     const auto motion = r.values<double>("/system/top_motion");

@@ -7,12 +7,16 @@
 namespace jammap {
 
 std::optional<ClosePair> find_close_pair(const std::vector<std::array<double, 3>>& p,
-                                         const std::array<double, 3>& box, double min_distance) {
+                                         const std::array<double, 3>& box, double min_distance,
+                                         const std::vector<double>* diameters) {
   if (p.size() < 2) return std::nullopt;
-  // Cells at least one D (>= min_distance) wide; z is not periodic, so its cells are
-  // counted from the lowest grain.
+  // Cells at least one D (>= min_distance) wide, wider for grains above D = 1 (as wide as
+  // the largest pair's bound); z is not periodic, so its cells are counted from the lowest grain.
+  double width = 1;
+  if (diameters)
+    for (double d : *diameters) width = std::max(width, min_distance * d);
   std::array<long, 3> cells{};
-  for (int a = 0; a < 2; ++a) cells[a] = std::max(1L, static_cast<long>(std::floor(box[a])));
+  for (int a = 0; a < 2; ++a) cells[a] = std::max(1L, static_cast<long>(std::floor(box[a] / width)));
   double z_lo = p[0][2];
   for (const auto& x : p) z_lo = std::min(z_lo, x[2]);
   auto cell_of = [&](const std::array<double, 3>& x) {
@@ -21,7 +25,7 @@ std::optional<ClosePair> find_close_pair(const std::vector<std::array<double, 3>
       const double f = x[a] / box[a] - std::floor(x[a] / box[a]);
       c[a] = std::clamp(static_cast<long>(f * static_cast<double>(cells[a])), 0L, cells[a] - 1);
     }
-    c[2] = static_cast<long>(std::floor(x[2] - z_lo));
+    c[2] = static_cast<long>(std::floor((x[2] - z_lo) / width));
     return c;
   };
   std::map<std::array<long, 3>, std::vector<std::size_t>> grid;
@@ -48,7 +52,8 @@ std::optional<ClosePair> find_close_pair(const std::vector<std::array<double, 3>
               d2 += d * d;
             }
             const double d = std::sqrt(d2);
-            if (d < min_distance && (!found || i < found->first)) found = ClosePair{i, j, d};
+            const double bound = diameters ? min_distance * 0.5 * ((*diameters)[i] + (*diameters)[j]) : min_distance;
+            if (d < bound && (!found || i < found->first)) found = ClosePair{i, j, d};
           }
         }
     if (found) return found;

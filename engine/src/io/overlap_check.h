@@ -21,7 +21,10 @@ struct ClosePair {
 
 // The first pair (in index order of `second`) closer than `min_distance`, found on a grid
 // of cells at least one D wide (O(N)); x and y periodic with the box's edges, z not.
+// With `diameters` (one per position), a pair's bound is min_distance (d_i + d_j) / 2:
+// the same "overlap of at most half a (mean) diameter".
 std::optional<ClosePair> find_close_pair(const std::vector<std::array<double, 3>>& positions,
-                                         const std::array<double, 3>& box, double min_distance = kMinCentreDistance);
+                                         const std::array<double, 3>& box, double min_distance = kMinCentreDistance,
+                                         const std::vector<double>* diameters = nullptr);
 
 }  // namespace jammap

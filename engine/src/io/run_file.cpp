@@ -381,7 +381,13 @@ struct RunFileWriter::Impl {
       has_top_plate = true;
     }
     const auto nt = static_cast<std::int64_t>(state.top_plate_reference.size());
-    if (!state.fixed_grains.empty()) write_plate(layout::fixed_grains, state.fixed_grains, n + nb + nt);
+    if (!state.fixed_grains.empty()) {
+      write_plate(layout::fixed_grains, state.fixed_grains, n + nb + nt);
+      // Their diameters, only when they are not all D = 1 (older files have none).
+      if (!state.fixed_diameter.empty())
+        write_fixed<double>(file.get(), layout::path(layout::fixed_grains, "diameter"), {state.fixed_diameter.size()},
+                            state.fixed_diameter.data(), "D");
+    }
     plates_written = true;
   }
 
@@ -392,10 +398,11 @@ struct RunFileWriter::Impl {
     write_particle_constants(group, positions.size(), first_id, 1.0);
   }
 
-  void write_particle_constants(const std::string& group, std::size_t count, std::int64_t first_id, double mass) {
+  void write_particle_constants(const std::string& group, std::size_t count, std::int64_t first_id, double mass,
+                                const std::vector<double>* per_particle_mass = nullptr) {
     std::vector<std::int64_t> ids(count);
     for (std::size_t i = 0; i < count; ++i) ids[i] = first_id + static_cast<std::int64_t>(i);
-    const std::vector<double> masses(count, mass);
+    const std::vector<double> masses = per_particle_mass ? *per_particle_mass : std::vector<double>(count, mass);
     write_fixed<std::int64_t>(file.get(), group + "/id", {count}, ids.data(), "1");
     write_fixed<double>(file.get(), group + "/mass", {count}, masses.data(), "m");
   }
@@ -416,8 +423,17 @@ struct RunFileWriter::Impl {
     use_grain_count(s.position.size());
     grain_diameter = s.grain_diameter;
     const std::size_t n = s.position.size();
-    write_particle_constants(kGrains, n, 0, 1.0);
-    const std::vector<double> diameters(n, s.grain_diameter);
+    // Sized grains: each one's diameter and mass m = d^3 (docs/scene.md); otherwise D, m = 1.
+    std::vector<double> diameters(n, s.grain_diameter), masses;
+    if (!s.diameter.empty()) {
+      if (s.diameter.size() != n) throw Failure("state has " + std::to_string(n) + " grains but " +
+                                                std::to_string(s.diameter.size()) + " diameters");
+      for (std::size_t i = 0; i < n; ++i) {
+        diameters[i] = s.grain_diameter * s.diameter[i];
+        masses.push_back(s.diameter[i] * s.diameter[i] * s.diameter[i]);
+      }
+    }
+    write_particle_constants(kGrains, n, 0, 1.0, s.diameter.empty() ? nullptr : &masses);
     write_fixed<double>(file.get(), grains("diameter"), {n}, diameters.data(), "D");
     snapshots.emplace(file.get(), n, has_top_plate);
   }

@@ -6,6 +6,8 @@
 // threads at once.
 #include "run_file_reader.h"
 
+#include <cmath>
+
 #include "scene_json.h"
 
 #include <algorithm>
@@ -72,6 +74,23 @@ hsize_t snapshot_count_of(const InputFile& in) {
   return shape[0];
 }
 
+// The grains' diameters: grain_diameter for a monodisperse file, per-grain diameters
+// (and grain_diameter 1) for a sized one: diameters that differ, or masses other than 1
+// (a monodisperse file has m = 1 at every diameter, also while its grains inflated).
+void read_sizes(const InputFile& in, hsize_t n, StateRecord& s) {
+  const auto diameters = InputDataset(in, grains("diameter"), {n}).all<double>();
+  if (!diameters.empty()) s.grain_diameter = diameters[0];
+  bool sized = false;
+  for (double d : diameters) sized |= d != diameters[0];
+  if (!sized && in.has(grains("mass")))
+    for (double m : InputDataset(in, grains("mass"), {n}).all<double>()) sized |= m != 1;
+  if (!sized) return;
+  for (double d : diameters)
+    if (!(d > 0 && std::isfinite(d))) throw Failure(grains("diameter") + ": a diameter is not a number > 0");
+  s.diameter = diameters;
+  s.grain_diameter = 1;
+}
+
 // The grains of snapshot `frame` (of `frames`).
 void read_grains(const InputFile& in, hsize_t frame, hsize_t frames, StateRecord& s) {
   const InputDataset position(in, grains("position/value"), {});
@@ -85,8 +104,7 @@ void read_grains(const InputFile& in, hsize_t frame, hsize_t frames, StateRecord
   s.time = InputDataset(in, grains("position/time"), {frames}).row<double>(frame).at(0);
   const auto edges = InputDataset(in, grains("box/edges"), {3}).all<double>();
   s.box = {edges[0], edges[1], edges[2]};
-  const auto diameters = InputDataset(in, grains("diameter"), {n}).all<double>();
-  if (!diameters.empty()) s.grain_diameter = diameters[0];
+  read_sizes(in, n, s);
 }
 
 std::vector<Triple> read_positions(const InputFile& in, const char* group) {
@@ -95,6 +113,14 @@ std::vector<Triple> read_positions(const InputFile& in, const char* group) {
     throw Failure(positions.name + " has shape " + shape_text(positions.shape) + ", expected [n, 3]");
   }
   return to_triples(positions.all<double>());
+}
+
+// Fixed grains, with their diameters when the file has them.
+void read_fixed_grains(const InputFile& in, StateRecord& s) {
+  if (!in.has(layout::fixed_grains)) return;
+  s.fixed_grains = read_positions(in, layout::fixed_grains);
+  const std::string diameter = layout::path(layout::fixed_grains, "diameter");
+  if (in.has(diameter)) s.fixed_diameter = InputDataset(in, diameter, {s.fixed_grains.size()}).all<double>();
 }
 
 PlateMotion read_motion(const InputFile& in, hsize_t frame, hsize_t frames) {
@@ -110,7 +136,7 @@ PlateMotion read_motion(const InputFile& in, hsize_t frame, hsize_t frames) {
 
 void read_plates(const InputFile& in, hsize_t frame, hsize_t frames, StateRecord& s) {
   if (in.has(layout::bottom_plate)) s.bottom_plate = read_positions(in, layout::bottom_plate);
-  if (in.has(layout::fixed_grains)) s.fixed_grains = read_positions(in, layout::fixed_grains);
+  read_fixed_grains(in, s);
   if (!in.has(layout::top_plate)) return;
   s.top_plate_reference = read_positions(in, layout::top_plate);
   const Handle group = in.group(layout::top_plate);
@@ -338,7 +364,8 @@ ContactNetwork RunFileReader::contact_network(long index) const {
       s.top.image = {image[0], image[1]};
       s.top.frac = {frac[0], frac[1]};
     }
-    if (in.has(layout::fixed_grains)) s.fixed_grains = read_positions(in, layout::fixed_grains);
+    read_fixed_grains(in, s);
+    read_sizes(in, s.position.size(), s);
     net.contacts = read_contacts(in, row, particle_count(s));
     return net;
   });

@@ -148,6 +148,9 @@ constexpr Range kUnitInterval{.lo = 0, .hi = 1};
 // packing it is cut from grows with it). Too thin a slab is refused when it is cut,
 // where its holes are known (packing_plates.h).
 constexpr Range kPlateThickness{.lo = 0, .hi = 3, .lo_open = true};
+// Large over small diameter of a bidisperse packing; above 10 the cell list is mostly
+// empty space for the small grains (and the grain count per box tiny).
+constexpr Range kSizeRatio{.lo = 1, .hi = 10};
 // A skin above one diameter only makes neighbour lists longer.
 constexpr Range kSkin{.lo = 0, .hi = 1, .lo_open = true};
 // Rough plates need at least two diameters along every edge of the box.
@@ -299,6 +302,10 @@ constexpr std::array<EnumName<PlateConstruction>, 2> kPlateConstructionNames{{
 constexpr std::array<EnumName<FirstContact>, 2> kFirstContactNames{{
     {"cap", FirstContact::cap},
     {"zero", FirstContact::zero},
+}};
+constexpr std::array<EnumName<SizeDistribution>, 2> kSizeDistributionNames{{
+    {"monodisperse", SizeDistribution::monodisperse},
+    {"bidisperse", SizeDistribution::bidisperse},
 }};
 constexpr std::array<EnumName<GrainRotation>, 2> kGrainRotationNames{{
     {"free", GrainRotation::free},
@@ -539,6 +546,10 @@ ParticleSpec read_particle(const json& v, const std::string& path) {
     particle.angular_velocity = read_vec3(*w, reader.path_of("angular_velocity"), kAnyNumber);
   }
   if (const json* w = reader.find("fixed")) particle.fixed = read_bool(*w, reader.path_of("fixed"));
+  if (const json* w = reader.find("diameter")) {
+    particle.diameter = read_number(*w, reader.path_of("diameter"), kPositive);
+    check_range(particle.diameter, reader.path_of("diameter"), kPositive, "");
+  }
   reader.finish();
   return particle;
 }
@@ -560,6 +571,13 @@ void read_system(const json& j, Scene& s, Provenance& provenance) {
   if (const json* v = reader.find("phi")) sys.phi = read_number(*v, reader.path_of("phi"), kPhi);
   if (const json* v = reader.find("seed")) sys.seed = read_seed(*v, reader.path_of("seed"));
   if (const json* v = reader.find("periodic_z")) sys.periodic_z = read_bool(*v, reader.path_of("periodic_z"));
+  if (const json* v = reader.find("size_distribution")) {
+    sys.size_distribution = read_choice(*v, reader.path_of("size_distribution"), kSizeDistributionNames);
+  }
+  if (const json* v = reader.find("small_fraction")) {
+    sys.small_fraction = read_number(*v, reader.path_of("small_fraction"), kUnitInterval);
+  }
+  if (const json* v = reader.find("size_ratio")) sys.size_ratio = read_number(*v, reader.path_of("size_ratio"), kSizeRatio);
   if (const json* v = reader.find("particles")) {
     sys.particles = read_particles(*v, reader.path_of("particles"));
   }
@@ -700,8 +718,14 @@ void check_box(const Scene& s, const Provenance& provenance) {
 void check_overlaps(const SystemSpec& sys) {
   std::vector<std::array<double, 3>> positions;
   positions.reserve(sys.particles.size());
-  for (const ParticleSpec& p : sys.particles) positions.push_back(p.position);
-  const auto pair = find_close_pair(positions, sys.box);
+  std::vector<double> diameters;
+  bool sized = false;
+  for (const ParticleSpec& p : sys.particles) {
+    positions.push_back(p.position);
+    diameters.push_back(p.diameter);
+    sized |= p.diameter != 1;
+  }
+  const auto pair = find_close_pair(positions, sys.box, kMinCentreDistance, sized ? &diameters : nullptr);
   if (!pair) return;
   const std::string path = index_path("system.particles", pair->second) + ".position";
   const std::string other = "system.particles[" + std::to_string(pair->first) + "]";
@@ -752,6 +776,18 @@ void check_particles(const Scene& s) {
   check_overlaps(sys);
 }
 
+// The size distribution: its numbers always checked (a typo should not wait for the day
+// the distribution is switched on), the distribution only with a prepared packing.
+void check_sizes(const Scene& s, const Provenance& provenance) {
+  const SystemSpec& sys = s.system;
+  check_range(sys.small_fraction, "system.small_fraction", kUnitInterval, provenance.note("system.small_fraction"));
+  check_range(sys.size_ratio, "system.size_ratio", kSizeRatio, provenance.note("system.size_ratio"));
+  if (sys.size_distribution != SizeDistribution::monodisperse && !sys.particles.empty())
+    fail("system.size_distribution",
+         "\"monodisperse\" with system.particles (explicit grains give their own diameter)",
+         "\"" + name_of(sys.size_distribution, kSizeDistributionNames) + "\"");
+}
+
 void check_system(const Scene& s, const Provenance& provenance) {
   check_box(s, provenance);
   // Explicit grains fix N, so phi is not used and not checked.
@@ -770,6 +806,7 @@ void check_system(const Scene& s, const Provenance& provenance) {
     fail("system.box", "l_x l_y of at most " + format_number(kMaxGrains) + " D^2 with plates enabled",
          format_number(s.system.box[0] * s.system.box[1]) + " D^2" + provenance.note("system.box"));
   check_particles(s);
+  check_sizes(s, provenance);
   // A box periodic in z has no plates, and only explicit grains (the preparation fills
   // a slab between plates or open space).
   if (s.system.periodic_z && s.plates.enabled) {
@@ -784,10 +821,10 @@ void check_system(const Scene& s, const Provenance& provenance) {
 // Neighbour search uses the minimum-image convention in the periodic plane, so an edge
 // must span two interaction ranges (contact distance D plus the Verlet skin).
 void check_minimum_image(const Scene& s, const Provenance& provenance) {
-  const Range wide_enough{.lo = 2 * (1 + s.integration.skin)};
+  const Range wide_enough{.lo = 2 * (largest_diameter(s.system) + s.integration.skin)};
   for (std::size_t i = 0; i < (s.system.periodic_z ? 3u : 2u); ++i) {
     check_range(s.system.box[i], index_path("system.box", i), wide_enough, provenance.note("system.box"),
-                " (2 (D + integration.skin), minimum image)");
+                " (2 (D + integration.skin), minimum image; D the largest diameter)");
   }
 }
 
@@ -819,7 +856,9 @@ void check_protocol(const Scene& s, const Provenance& provenance) {
 // plausible grain (12 contacts); above it the integration blows up.
 void check_time_step(const Scene& s, const Provenance& provenance) {
   const double k_n = s.contact.k_n;
-  const double bound = stable_time_step(k_n);
+  // The lightest grain sets the bound (m = d^3; grains of D >= 1 leave it as it was).
+  const double d_min = std::min(1.0, smallest_diameter(s.system));
+  const double bound = stable_time_step(k_n, d_min * d_min * d_min);
   const std::string stability =
       "velocity-Verlet stability bound 2/(sqrt(12) omega_0) for contact.k_n = " + format_parameter(k_n);
   const double ratio = s.integration.dt_over_tc;
@@ -910,9 +949,17 @@ json system_json(const SystemSpec& sys) {
                      {"velocity", vec3_json(p.velocity)},
                      {"angular_velocity", vec3_json(p.angular_velocity)}};
     if (p.fixed) particle["fixed"] = true;  // written only when set: mobile grains' entries are as before
+    if (p.diameter != 1) particle["diameter"] = p.diameter;  // likewise
     particles.push_back(particle);
   }
   json out = {{"box", vec3_json(sys.box)}, {"phi", sys.phi}, {"seed", sys.seed}, {"particles", particles}};
+  // The size distribution is written only when it is not the default, so that a
+  // monodisperse scene stores the bytes it did before sizes existed.
+  const SystemSpec defaults;
+  const bool sized = sys.size_distribution != SizeDistribution::monodisperse;
+  if (sized) out["size_distribution"] = name_of(sys.size_distribution, kSizeDistributionNames);
+  if (sized || !same_bits(sys.small_fraction, defaults.small_fraction)) out["small_fraction"] = sys.small_fraction;
+  if (sized || !same_bits(sys.size_ratio, defaults.size_ratio)) out["size_ratio"] = sys.size_ratio;
   if (sys.periodic_z) out["periodic_z"] = true;  // LAMMPS' options are written only when used (below)
   return out;
 }
