@@ -5,8 +5,8 @@
 
   a. NEW prepares a monodisperse packing and a bidisperse one (50:50 at ratio 1.4), both
      16x16x8 at phi = 0.62 with the `paper` contact law;
-  b. monodisperse, flowing (sigma = 0.5) and jammed (sigma = 0.002) from that packing:
-     instruction counts of OLD and NEW inside Simulation::step over --steps steps
+  b. NEW shears each packing for --pre-steps steps at sigma = 0.5 (flowing) and 0.002
+     (jammed); from those states, monodisperse: instruction counts of OLD and NEW inside Simulation::step over --steps steps
      (callgrind, one thread: deterministic, the primary figure on a shared machine), and
      their ratio NEW/OLD; then --reps paired wall-clock repetitions (OLD NEW OLD NEW ...,
      loop time from RUN.timing.json) and the median of the paired ratios with its range;
@@ -61,6 +61,7 @@ def main():
     ap.add_argument("--steps", type=int, default=100, help="steps under callgrind")
     ap.add_argument("--reps", type=int, default=5, help="paired wall-clock repetitions")
     ap.add_argument("--wall-steps", type=int, default=2000)
+    ap.add_argument("--pre-steps", type=int, default=3000)
     args = ap.parse_args()
     old, new = os.path.abspath(args.old), os.path.abspath(args.new)
     pin = ["taskset", "-c", "0"] if shutil.which("taskset") else []
@@ -73,7 +74,7 @@ def main():
         return path
 
     def run(exe, scene_path, packing, out, prefix=()):
-        subprocess.run(list(prefix) + pin + [exe, "run", scene_path, "--from", packing, "-o", out, "--threads", "1"],
+        subprocess.run(pin + list(prefix) + [exe, "run", scene_path, "--from", packing, "-o", out, "--threads", "1"],
                        cwd=wd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         return os.path.join(wd, out)
 
@@ -92,13 +93,16 @@ def main():
                        check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     print(f"16x16x8, phi = 0.62, paper law, one thread{' pinned to core 0' if pin else ''}")
     for regime, sigma in STRESSES.items():
+        mono_state, bi_state = f"pre_{regime}.h5", f"pre_bi_{regime}.h5"
+        run(new, write(f"pre_{regime}", scene(args.pre_steps, sigma)), "mono.h5", mono_state)
+        run(new, write(f"pre_bi_{regime}", scene(args.pre_steps, sigma, True)), "bi.h5", bi_state)
         cg = write(f"cg_{regime}", scene(args.steps, sigma))
         cg_bi = write(f"cg_bi_{regime}", scene(args.steps, sigma, True))
-        i_old, particles = instructions(old, cg, "mono.h5", "old_" + regime)
-        i_new, _ = instructions(new, cg, "mono.h5", "new_" + regime)
-        i_bi, particles_bi = instructions(new, cg_bi, "bi.h5", "bi_" + regime)
-        print(f"{regime} (sigma = {sigma}): callgrind, {args.steps} steps in Simulation::step")
-        print(f"  monodisperse: old {i_old / 1e6:.2f} M, new {i_new / 1e6:.2f} M instructions; new/old {i_new / i_old:.4f}")
+        i_old, particles = instructions(old, cg, mono_state, "old_" + regime)
+        i_new, _ = instructions(new, cg, mono_state, "new_" + regime)
+        i_bi, particles_bi = instructions(new, cg_bi, bi_state, "bi_" + regime)
+        print(f"{regime} (sigma = {sigma}, after {args.pre_steps} steps): callgrind, {args.steps} steps in Simulation::step")
+        print(f"  monodisperse: old {i_old} , new {i_new} instructions; new/old {i_new / i_old:.6f}")
         per_mono, per_bi = i_new / (args.steps * particles), i_bi / (args.steps * particles_bi)
         print(f"  bidisperse: {i_bi / 1e6:.2f} M for {particles_bi:.0f} particles (mono: {particles:.0f}); "
               f"per particle-step {per_bi:.0f} vs {per_mono:.0f} instructions, ratio {per_bi / per_mono:.3f}")
@@ -106,9 +110,9 @@ def main():
         wall_bi = write(f"wall_bi_{regime}", scene(args.wall_steps, sigma, True))
         ratios, bi_ratios = [], []
         for r in range(args.reps):
-            w_old = timing(run(old, wall_scene, "mono.h5", "w_old.h5"))[0]
-            w_new, p_new = timing(run(new, wall_scene, "mono.h5", "w_new.h5"))
-            w_bi, p_bi = timing(run(new, wall_bi, "bi.h5", "w_bi.h5"))
+            w_old = timing(run(old, wall_scene, mono_state, "w_old.h5"))[0]
+            w_new, p_new = timing(run(new, wall_scene, mono_state, "w_new.h5"))
+            w_bi, p_bi = timing(run(new, wall_bi, bi_state, "w_bi.h5"))
             ratios.append(w_new / w_old)
             bi_ratios.append((w_bi / p_bi) / (w_new / p_new))
         print(f"  wall, {args.wall_steps} steps, {args.reps} paired repetitions: monodisperse new/old median "

@@ -73,6 +73,10 @@ add_test(NAME workflow.accuracy_dryrun
 # The workflow's Python package (workflow/scripts/jammap): unit tests, no simulation.
 add_test(NAME workflow.package
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_jammap_package.py)
+# A bidisperse size distribution as a config `scene:` value: dry run, generated scenes, a bad ratio.
+add_test(NAME workflow.sizes_dryrun
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_sizes_dryrun.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(workflow.sizes_dryrun PROPERTIES LABELS workflow TIMEOUT 240)
 # The paper's experiments: dry-run job counts of both experiment configs, a bad key, and a
 # tiny config end to end (tests/workflow/test_experiments.sh).
 add_test(NAME workflow.experiments

@@ -157,12 +157,17 @@ struct FrictionalPacking {
   double kinetic_energy = 0;
 };
 
-const FrictionalPacking& frictional_packing() {
-  static const FrictionalPacking p = [] {
+FrictionalPacking make_frictional_packing(bool bidisperse) {
+  {
     FrictionalPacking f;
     f.spec = jammap::testing::paper_contact(0.05);  // low μ: some contacts slide
     f.scene.system.box = {4, 4, 3};
     f.scene.system.phi = 0.64;
+    if (bidisperse) {  // 50:50 at ratio 1.4 (docs/scene.md, "Grain sizes")
+      f.scene.system.box = {5, 5, 3.5};
+      f.scene.system.size_distribution = SizeDistribution::bidisperse;
+      f.scene.system.phi = 0.66;
+    }
     f.scene.prepare.t_grow = 1;
     f.scene.prepare.t_relax_max = 1;
     f.scene.contact = f.spec;
@@ -178,8 +183,14 @@ const FrictionalPacking& frictional_packing() {
     f.sim = sim.state();
     f.record = sim.system().to_record(sim.step_count(), sim.time());
     return f;
-  }();
-  return p;
+  }
+}
+
+const FrictionalPacking& frictional_packing(bool bidisperse = false) {
+  static const FrictionalPacking mono = make_frictional_packing(false);
+  if (!bidisperse) return mono;
+  static const FrictionalPacking bi = make_frictional_packing(true);
+  return bi;
 }
 
 // Generalised forces (force and torque per grain of the network, then the force on
@@ -207,21 +218,38 @@ Eigen::VectorXd engine_forces(const Law& law, const FrictionalPacking& p, const 
   }
   NeighbourLists lists = p.sim.lists;  // the springs of the packing, fresh for each increment
   const double rg = 0.5 * s.grain_diameter, rp = 0.5 * s.plate_diameter;
-  const PairGeometry gg{s.grain_diameter, 0.5, rg, rg}, gp{rg + rp, 1, rg, rp};
+  PairGeometry gg{s.grain_diameter, 0.5, rg, rg}, gp{rg + rp, 1, rg, rp};
   std::vector<Vec3> force(s.n_grains), torque(s.n_grains);
   Vec3 on_partner[3];
   // One "thread" that owns every grain: no halo.
   const auto all = std::numeric_limits<std::uint32_t>::max();
   std::vector<std::uint32_t> touching;
-  add_pair_forces<Partner::grain, false>(law, lists.grain_grain, 0, lists.grain_grain.pairs.size(), position.data(), k,
-                                         gg, 1.0, force.data(), torque.data(), on_partner[0], nullptr, all, nullptr,
-                                         touching);
-  add_pair_forces<Partner::fixed_plate, false>(law, lists.grain_bottom, 0, lists.grain_bottom.pairs.size(),
-                                               position.data(), k, gp, 1.0, force.data(), torque.data(), on_partner[1],
-                                               nullptr, all, nullptr, touching);
-  add_pair_forces<Partner::moving_plate, false>(law, lists.grain_top, 0, lists.grain_top.pairs.size(), position.data(),
-                                                k, gp, 1.0, force.data(), torque.data(), on_partner[2], nullptr, all,
-                                                nullptr, touching);
+  auto add = [&](auto sized) {
+    constexpr bool z = decltype(sized)::value;
+    add_pair_forces<Partner::grain, false, Law, false, z>(law, lists.grain_grain, 0, lists.grain_grain.pairs.size(),
+                                                          position.data(), k, gg, 1.0, force.data(), torque.data(),
+                                                          on_partner[0], nullptr, all, nullptr, touching);
+    add_pair_forces<Partner::fixed_plate, false, Law, false, z>(law, lists.grain_bottom, 0,
+                                                                lists.grain_bottom.pairs.size(), position.data(), k, gp,
+                                                                1.0, force.data(), torque.data(), on_partner[1],
+                                                                nullptr, all, nullptr, touching);
+    add_pair_forces<Partner::moving_plate, false, Law, false, z>(law, lists.grain_top, 0, lists.grain_top.pairs.size(),
+                                                                 position.data(), k, gp, 1.0, force.data(),
+                                                                 torque.data(), on_partner[2], nullptr, all, nullptr,
+                                                                 touching);
+  };
+  if (s.sized()) {  // each pair's radii (the dashpots are off: the masses do not matter)
+    for (PairGeometry* g : {&gg, &gp}) {
+      g->size = s.size.data();
+      g->mass = s.mass.data();
+      g->scale_i = 0.5 * s.grain_diameter;
+      g->scale_j = 0.5;
+    }
+    gg.scale_j = 0.5 * s.grain_diameter;
+    add(std::true_type{});
+  } else {
+    add(std::false_type{});
+  }
   Eigen::VectorXd out = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(net.dof));
   for (std::size_t g = 0; g < s.n_grains; ++g) {
     const std::int64_t f = net.first_dof[g];
@@ -261,8 +289,7 @@ ContactLaw<CoulombSpring<CoulombCap::total, Rotation>> static_law(const ContactS
 
 double max_abs(const Eigen::MatrixXd& m) { return m.cwiseAbs().maxCoeff(); }
 
-TEST(Hessian, MatchesFiniteDifferencesOfTheEngineForces) {
-  const FrictionalPacking& p = frictional_packing();
+void check_against_finite_differences(const FrictionalPacking& p) {
   const StiffnessLaw law = law_of(p.spec);
   HessianSettings settings;
   settings.rattler_min_contacts = 1;  // keep every contact the engine sees (isolated grains have none)
@@ -302,6 +329,31 @@ TEST(Hessian, MatchesFiniteDifferencesOfTheEngineForces) {
   }
   // The symmetric part: K itself is symmetric, the engine's response is not.
   EXPECT_LT(max_abs(energy - energy.transpose()), 1e-12 * scale);
+}
+
+TEST(Hessian, MatchesFiniteDifferencesOfTheEngineForces) { check_against_finite_differences(frictional_packing()); }
+
+// Bidisperse: each grain's radius in the overlap and the lever arms (state.diameter).
+TEST(Hessian, MatchesFiniteDifferencesOfTheEngineForcesBidisperse) {
+  const FrictionalPacking& p = frictional_packing(true);
+  ASSERT_FALSE(p.record.diameter.empty());
+  std::size_t mixed = 0;
+  for (const ContactRecord& c : p.contacts)
+    mixed += c.pair[1] < static_cast<std::int64_t>(p.record.diameter.size()) &&
+             p.record.diameter[static_cast<std::size_t>(c.pair[0])] != p.record.diameter[static_cast<std::size_t>(c.pair[1])];
+  ASSERT_GT(mixed, 10u);
+  check_against_finite_differences(p);
+  // With the monodisperse radii the same network is far off the engine.
+  StateRecord mono = p.record;
+  mono.diameter.clear();
+  const StiffnessLaw law = law_of(p.spec);
+  HessianSettings settings;
+  settings.rattler_min_contacts = 1;
+  const StiffnessNetwork wrong = stiffness_network(mono, p.contacts, law, settings);
+  const StiffnessNetwork right = stiffness_network(p.record, p.contacts, law, settings);
+  const Eigen::MatrixXd a(stiffness_matrix(right, law, CoulombTreatment::keep));
+  const Eigen::MatrixXd b(stiffness_matrix(wrong, law, CoulombTreatment::keep));
+  EXPECT_GT(max_abs(a - b), 1e-2 * max_abs(a));
 }
 
 TEST(Hessian, JammedPackingSpectraAgreesWithDenseAndKeepHasNoUnstableMode) {

@@ -40,6 +40,13 @@ PROTOCOL_SCENES = {
                "prepare": {"phi_initial": 0.2, "t_grow": 5, "drag": 2, "ke_tol": 1e-10, "t_relax_max": 20}},
     "none": {"plates": None, "protocol": {"type": "none"}, "system": {"box": [5, 5, 5], "phi": 0.3, "seed": 0},
              "integration": {"dt_over_tc": 0.02, "skin": 0.3}},
+    # Grain sizes: a bidisperse packing, and explicit diameters (one on a fixed grain).
+    "bidisperse": {"fidelity": "draft", "system": {"size_distribution": "bidisperse", "small_fraction": 0.3,
+                                                   "size_ratio": 1.4}},
+    "sized_particles": {"system": {"box": [6, 6, 6], "particles": [
+        {"position": [2.5, 3, 3], "velocity": [0.5, 0, 0], "diameter": 1.4},
+        {"position": [3.8, 3, 3], "diameter": 0.8, "fixed": True}]},
+        "plates": {"enabled": False}, "protocol": {"type": "none"}, "integration": {"dt": 5e-5}},
 }
 
 # The tiny scene `jamsim run` is fuzzed on: 200 steps of two grains.

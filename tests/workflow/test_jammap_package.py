@@ -116,6 +116,14 @@ class Scenes(unittest.TestCase):
         self.assertEqual(a["contact"]["k_n"], 1e4)
         self.assertEqual(a["stop"], {})
 
+    def test_size_distribution_reaches_packing_and_run(self):
+        sizes = {"size_distribution": "bidisperse", "small_fraction": 0.5, "size_ratio": 1.4}
+        config = small_config(scene={"system": dict(box=[6, 6, 6], **sizes)})
+        p = point(config, phi="0.6", sigma="0.5", mu="0.8", seed="3")
+        for s in (scenes.run_scene(config, p), scenes.prepare_scene(config, p)):
+            self.assertEqual({k: s["system"][k] for k in sizes}, sizes)
+            self.assertEqual(s["system"]["phi"], 0.6)
+
     def test_scene_text_is_canonical(self):
         self.assertEqual(scenes.scene_text({"b": 1, "a": {"y": 2, "x": 1}}), '{"a":{"x":1,"y":2},"b":1}')
 
