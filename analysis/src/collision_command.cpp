@@ -24,6 +24,10 @@ int collision_command(const std::vector<std::string>& args) {
   if (history.snapshots.size() < 2) throw InputError(path + ": expected a first and a last snapshot");
   const StateRecord& before = history.snapshots.front();
   const StateRecord& after = history.snapshots.back();
+  // Equal grains only: the pairs' energies and the analytic numbers below take m = 1.
+  if (!after.diameter.empty())
+    throw InputError(path + ": has grains of different sizes (/particles/grains/diameter), which collision does not "
+                            "handle yet (equal grains, m = 1)");
   const double inertia = 0.1 * after.grain_diameter * after.grain_diameter;  // m = 1: solid spheres
   CollisionResult r;
   try {

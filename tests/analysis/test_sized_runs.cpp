@@ -2,6 +2,7 @@
 // grain's diameter and mass, and contacts, classify, phase, hessian and export read it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -75,6 +76,14 @@ TEST(SizedRuns, HessianUsesEachGrainsRadius) {
   ASSERT_EQ(h.code, 0) << h.err;
   const nlohmann::json j = nlohmann::json::parse(h.out);
   EXPECT_GT(j["dof"].get<int>(), 0);
+}
+
+// collision's pair energies and analytic numbers take equal grains: it says so.
+TEST(SizedRuns, CollisionRefusesSizedFiles) {
+  const auto r = run_jamana("collision " + bidisperse_run());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("/particles/grains/diameter"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
 }
 
 TEST(SizedRuns, ExportWritesTheRealRadii) {

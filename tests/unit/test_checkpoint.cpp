@@ -56,6 +56,30 @@ TEST(Checkpoint, ResumedRunIsBitwiseTheUninterruptedOne) {
   EXPECT_EQ(straight.neighbour_builds(), resumed.neighbour_builds());
 }
 
+// A bidisperse packing: the checkpoint keeps each grain's size and mass (in memory order).
+TEST(Checkpoint, ResumedBidisperseRunIsBitwiseTheUninterruptedOne) {
+  Scene scene = testing::small_slab(0.6, 5);
+  scene.system.size_distribution = SizeDistribution::bidisperse;
+  const StateRecord start = prepare_packing(scene).state;
+  ASSERT_FALSE(start.diameter.empty());
+  const SimulationSettings settings = sheared_settings(0.8);
+  Simulation straight(System::from_record(start), settings);
+  for (int k = 0; k < 3000; ++k) straight.step();
+  Simulation first(System::from_record(start), settings);
+  for (int k = 0; k < 1700; ++k) first.step();
+  const std::string path = (std::filesystem::temp_directory_path() / "jammap_checkpoint_sized.state.h5").string();
+  write_checkpoint(path, Checkpoint{first.state(), {}, {{"scene", 1}}, {{"source", "test"}}, {}});
+  Checkpoint back = read_checkpoint(path);
+  std::filesystem::remove(path);
+  EXPECT_EQ(back.simulation.system.size, first.stored_system().size);
+  EXPECT_EQ(back.simulation.system.mass, first.stored_system().mass);
+  EXPECT_EQ(back.simulation.system.largest_size, 1.4);
+  Simulation resumed(std::move(back.simulation), settings);
+  for (int k = 0; k < 1300; ++k) resumed.step();
+  expect_bitwise_equal(straight.system(), resumed.system());
+  EXPECT_EQ(straight.system().to_record(0, 0).diameter, start.diameter);  // sizes follow the grains' ids
+}
+
 TEST(Checkpoint, MissingOrIncompleteFileIsRejected) {
   EXPECT_THROW(read_checkpoint("/nonexistent/run.state.h5"), InputError);
   const std::string junk = (std::filesystem::temp_directory_path() / "jammap_junk.state.h5").string();
