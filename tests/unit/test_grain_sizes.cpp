@@ -266,6 +266,13 @@ TEST(GrainSizes, BadSizesNameTheirField) {
   deep["system"]["particles"][1]["diameter"] = 2;
   deep["system"]["particles"][1]["position"] = {2.9, 3, 3};
   EXPECT_EQ(error_of(deep).rfind("system.particles[1].position: expected a centre at least", 0), 0u) << error_of(deep);
+  // A large fixed grain must clear the plates by its own radius.
+  const json fixed_big = {{"system", {{"box", {8, 8, 8}},
+                                      {"particles", json::array({{{"position", {2, 3, 0.8}}, {"fixed", true},
+                                                                  {"diameter", 2}}})}}},
+                          {"protocol", {{"type", "none"}}}};
+  EXPECT_EQ(error_of(fixed_big).rfind("system.particles[0].position[2]: expected a number in [1, 7] (a fixed grain clear of the plates)", 0), 0u)
+      << error_of(fixed_big);
   // A valid sized scene round-trips through the effective scene.
   json good = bad_diameter;
   good["system"]["particles"][1]["diameter"] = 1.4;

@@ -769,8 +769,9 @@ void check_particles(const Scene& s) {
       fail(particle + ".angular_velocity", "[0, 0, 0] for a fixed grain", format_json(vec3_json(p.angular_velocity)));
     }
     // A fixed grain inside a plate would press on a fixed plate forever: it must clear
-    // both plate surfaces by a radius.
-    const Range clear{.lo = 0.5, .hi = sys.box[2] - 0.5};
+    // both plate surfaces by its radius.
+    const double radius = 0.5 * p.diameter;
+    const Range clear{.lo = radius, .hi = sys.box[2] - radius};
     if (s.plates.enabled) check_range(p.position[2], index_path(path, 2), clear, "", " (a fixed grain clear of the plates)");
   }
   check_overlaps(sys);
