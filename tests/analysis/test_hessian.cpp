@@ -212,7 +212,7 @@ Eigen::VectorXd engine_forces(const Law& law, const FrictionalPacking& p, const 
   Vec3 on_partner[3];
   // One "thread" that owns every grain: no halo.
   const auto all = std::numeric_limits<std::uint32_t>::max();
-  std::vector<std::uint32_t> touching;
+  IndexScratch touching;
   add_pair_forces<Partner::grain, false>(law, lists.grain_grain, 0, lists.grain_grain.pairs.size(), position.data(), k,
                                          gg, 1.0, force.data(), torque.data(), on_partner[0], nullptr, all, nullptr,
                                          touching);

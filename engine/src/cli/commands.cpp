@@ -377,13 +377,20 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
   timing["total_wall_seconds"] = seconds_since(start);
   if (origin.contains("resumed_at_step")) timing["resumed_at_step"] = origin["resumed_at_step"];
   writer.write_timing(timing);
+  // The commit copies the in-memory file into an image: the simulation (lists, springs,
+  // scratch, the last contact records) is released first, so that the two never add
+  // up at the run's peak memory (docs/architecture.md, "Speed, third round").
+  const double end_time = sim.time();
+  const std::int64_t end_step = sim.step_count();
+  simulation.reset();
+  std::vector<ContactRecord>().swap(contacts);
   writer.commit();
   std::filesystem::remove(checkpoint_path);  // the complete output supersedes it
   std::string resumed;
   if (origin.contains("resumed_at_step"))
     resumed = " (resumed at step " + std::to_string(origin["resumed_at_step"].get<std::int64_t>()) + ")";
   std::printf("jamsim run: wrote %s: t = %s tau, %lld steps%s, %s s wall; stopped: %s\n", output.c_str(),
-              format_number(sim.time()).c_str(), static_cast<long long>(sim.step_count()), resumed.c_str(),
+              format_number(end_time).c_str(), static_cast<long long>(end_step), resumed.c_str(),
               format_number(seconds_since(start)).c_str(),
               stop_reason == "t_max" ? "t_max reached" : stop_reason.c_str());
   std::fflush(stdout);

@@ -259,6 +259,9 @@ void NeighbourBuilder::build(System& s, NeighbourLists& lists) {
     carry_springs_over(carried_[0], lists.grain_grain);
     carry_springs_over(carried_[1], lists.grain_bottom);
     carry_springs_over(carried_[2], lists.grain_top);
+    // Released, not kept for the next build: 32 B per live spring would otherwise sit
+    // beside the lists through every snapshot (the run's peak memory).
+    for (auto& carried : carried_) std::vector<CarriedSpring>().swap(carried);
   }
   position_at_build_.assign(s.position.begin(), s.position.begin() + static_cast<std::ptrdiff_t>(s.n_grains));
   diameter_at_build_ = s.grain_diameter;

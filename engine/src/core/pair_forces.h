@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <memory>
+#include <utility>
 #include <vector>
 
 #include "contact_law.h"
@@ -108,6 +110,29 @@ __attribute__((target_clones("avx2", "default"))) void compute_contacts(const La
   }
 }
 
+// Index scratch of the pair passes, sized to a thread's pairs but written only in part
+// (touching pairs from the bottom, dying springs from the top, the near pairs): its
+// elements are not zeroed, so the pages never written are never resident.
+template <class T>
+struct UninitialisedAllocator : std::allocator<T> {
+  template <class U>
+  struct rebind {
+    using other = UninitialisedAllocator<U>;
+  };
+  UninitialisedAllocator() = default;
+  template <class U>
+  UninitialisedAllocator(const UninitialisedAllocator<U>&) {}
+  template <class U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;  // default-initialised: no store
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+using IndexScratch = std::vector<std::uint32_t, UninitialisedAllocator<std::uint32_t>>;
+
 // The near pairs of one thread's range of a list: those closer than contact + margin
 // at the last full pass, in increasing order. Until the pairs may have closed that
 // margin (the caller's bound on how far the particles moved since), no other pair of
@@ -115,7 +140,7 @@ __attribute__((target_clones("avx2", "default"))) void compute_contacts(const La
 struct NearPairs {
   double margin = 0;                // D; 0: no near list, every pass is full
   bool full = true;                 // in: scan the whole range (and refill the near list)
-  std::vector<std::uint32_t> index;  // capacity scratch; the first `count` are the near pairs
+  IndexScratch index;                // capacity scratch; the first `count` are the near pairs
   std::size_t count = 0;
 };
 
@@ -128,7 +153,7 @@ template <Partner P, bool Observe, class Law, bool PeriodicZ = false>
 void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::size_t end,
                      const Vec3* __restrict position, const Kinematics& k, const PairGeometry& g, double slip_dt,
                      Vec3* __restrict force, Vec3* __restrict torque, Vec3& partner_force, Observation* obs,
-                     std::uint32_t halo_begin, std::vector<HaloForce>* halo, std::vector<std::uint32_t>& touching,
+                     std::uint32_t halo_begin, std::vector<HaloForce>* halo, IndexScratch& touching,
                      NearPairs* near = nullptr) {
   constexpr bool frictional = Law::frictional;
   // Everything loop-invariant in locals: the stores to force[j] could otherwise alias

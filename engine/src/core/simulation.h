@@ -160,7 +160,7 @@ class Simulation {
   // Per-thread results of the pair loop (forces go straight to the system's arrays).
   struct ThreadScratch {
     std::vector<HaloForce> halo;         // reactions on grains of later threads
-    std::vector<std::uint32_t> touching;  // pair loop scratch: overlapping pairs
+    IndexScratch touching;                // pair loop scratch: overlapping pairs
     NearPairs near[3];                    // of the thread's range of each list
     Observation observation[3];
     std::vector<ContactRecord> records[3];  // several threads: each one's contact records

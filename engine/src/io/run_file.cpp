@@ -73,8 +73,16 @@ class Table {
     // Fill whole chunks when they are allocated, so no byte of a chunk is left to chance.
     check(H5Pset_fill_time(dcpl.get(), H5D_FILL_TIME_ALLOC), "cannot set fill time for", name_);
     const Handle space = dataspace(extent_, max_shape);
+    // A table of one row per chunk (per-particle frames, contacts) writes each chunk
+    // once, whole, and never reads it back: HDF5's chunk cache (1 MB per dataset) would
+    // only hold the last frame of every such dataset until the file closes, ~225 B per
+    // particle at 4e4 grains at the run's peak. Without it the chunks go straight to the
+    // (in-memory) file: the same content, at other addresses.
+    const Handle dapl = checked(H5Pcreate(H5P_DATASET_ACCESS), H5Pclose, "cannot create a property list");
+    if (chunk_rows == 1)
+      check(H5Pset_chunk_cache(dapl.get(), 0, 0, H5D_CHUNK_CACHE_W0_DEFAULT), "cannot set the chunk cache of", name_);
     dataset_ =
-        checked(H5Dcreate2(file, name_.c_str(), Hdf5Type<T>::file(), space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+        checked(H5Dcreate2(file, name_.c_str(), Hdf5Type<T>::file(), space.get(), H5P_DEFAULT, dcpl.get(), dapl.get()),
                 H5Dclose, "cannot create dataset", name_);
     write_string_attribute(dataset_.get(), "unit", unit);
   }
