@@ -93,15 +93,16 @@ double scene_time_step(const Scene& scene) {
                              scene.contact.gamma_n);
 }
 
-nlohmann::json timing_json(Simulation& sim, double wall, std::int64_t steps) {
-  const double particles = static_cast<double>(sim.stored_system().n_particles());
+nlohmann::json timing_json(const StageProfile& profile, std::size_t n_particles, std::uint64_t neighbour_builds,
+                           double wall, std::int64_t steps) {
+  const double particles = static_cast<double>(n_particles);
   return {{"wall_seconds", wall},
           {"steps", steps},
           {"steps_per_second", static_cast<double>(steps) / wall},
           {"particle_steps_per_second", particles * static_cast<double>(steps) / wall},
           {"particles_counted", "grains + plate spheres"},
-          {"stages", stage_profile_json(sim.profile())},
-          {"neighbour_builds", sim.neighbour_builds()}};
+          {"stages", stage_profile_json(profile)},
+          {"neighbour_builds", neighbour_builds}};
 }
 
 // The state the run starts from, with the scene's view of the plate mass applied.
@@ -310,6 +311,7 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
   const std::int64_t first_step = sim.step_count() + 1;
   ProgressLine progress_line("run", scene.stop.t_max);
   std::vector<ContactRecord> contacts;
+  std::optional<StateRecord> final_snapshot;  // with `contacts`, written once the simulation is released
   std::string stop_reason = "t_max";
   for (std::int64_t k = first_step; k <= n_steps; ++k) {
     const bool last = k == n_steps;
@@ -337,7 +339,12 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
         contacts.clear();
         sim.step(true, &contacts);
       }
-      if (snapshot || jammed) writer.append_snapshot(sim.stored_system().to_record(sim.step_count(), sim.time()), contacts);
+      // The last snapshot is written after the simulation is released (below), so that
+      // the engine's memory and the file's last frame never add up at the peak.
+      if ((snapshot || jammed) && !(last || jammed))
+        writer.append_snapshot(sim.stored_system().to_record(sim.step_count(), sim.time()), contacts);
+      else if (snapshot || jammed)
+        final_snapshot.emplace(sim.stored_system().to_record(sim.step_count(), sim.time()));
       if (jammed) {
         stop_reason = scene.stop.rule == StopRule::velocity
                           ? "early: plate below stop.jam_velocity for stop.jam_duration"
@@ -365,24 +372,34 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
     }
   }
   progress_line.finish(sim.time());
+  // The simulation (lists, springs, scratch) is released before the last snapshot is
+  // written and before the commit copies the in-memory file into an image, so that
+  // neither adds to the engine's memory at the run's peak (docs/architecture.md,
+  // "Speed, third round"). What the summary and the timing need is kept.
+  const double end_time = sim.time();
+  const std::int64_t end_step = sim.step_count();
+  const std::size_t end_grains = sim.stored_system().n_grains, end_particles = sim.stored_system().n_particles();
+  const std::uint64_t end_builds = sim.neighbour_builds();
+  StageProfile profile = sim.profile();
+  simulation.reset();
+  if (final_snapshot) {
+    StageProfile::Scope timer(profile, Stage::write);
+    writer.append_snapshot(*final_snapshot, contacts);
+    final_snapshot.reset();
+    std::vector<ContactRecord>().swap(contacts);
+  }
   nlohmann::json summary = origin;
   summary.erase("resumed_at_step");  // the physics summary is the same whether or not the run was resumed
-  summary["grains"] = sim.stored_system().n_grains;
-  summary["steps"] = sim.step_count();
-  summary["time"] = sim.time();
+  summary["grains"] = end_grains;
+  summary["steps"] = end_step;
+  summary["time"] = end_time;
   summary["dt"] = dt;
   summary["stop_reason"] = stop_reason;
   writer.write_summary(summary);
-  nlohmann::json timing = timing_json(sim, seconds_since(run_start), sim.step_count() - first_step + 1);
+  nlohmann::json timing = timing_json(profile, end_particles, end_builds, seconds_since(run_start), end_step - first_step + 1);
   timing["total_wall_seconds"] = seconds_since(start);
   if (origin.contains("resumed_at_step")) timing["resumed_at_step"] = origin["resumed_at_step"];
   writer.write_timing(timing);
-  // The commit copies the in-memory file into an image: the simulation (lists, springs,
-  // scratch, the last contact records) is released first, so that the two never add
-  // up at the run's peak memory (docs/architecture.md, "Speed, third round").
-  const double end_time = sim.time();
-  const std::int64_t end_step = sim.step_count();
-  simulation.reset();
   std::vector<ContactRecord>().swap(contacts);
   writer.commit();
   std::filesystem::remove(checkpoint_path);  // the complete output supersedes it
