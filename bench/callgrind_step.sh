@@ -25,8 +25,9 @@ else
 fi
 (cd "$work" && valgrind "${opts[@]}" "$jamsim" run "$scene" --threads "$threads" --from "$state" -o out.h5 > log 2>&1) ||
   { cat "$work/log" >&2; exit 1; }
+# With --separate-threads: cg.out-01 (thread 1), cg.out-02, ...; cg.out itself is empty.
 for f in "$work"/cg.out*; do
-  printf '%s: ' "$(basename "$f")"
-  callgrind_annotate "$f" 2>/dev/null | grep -m1 "PROGRAM TOTALS" | sed 's/ *PROGRAM TOTALS//'
+  totals=$(callgrind_annotate "$f" 2>/dev/null | grep -m1 "PROGRAM TOTALS" | sed 's/ *PROGRAM TOTALS.*//' || true)
+  case "$totals" in *[0-9]*) echo "$(basename "$f"): $totals" ;; esac
 done
-echo "(events: $(callgrind_annotate "$work"/cg.out* 2>/dev/null | grep -m1 '^Events shown' | sed 's/Events shown: *//'))"
+echo "(events: $(callgrind_annotate "$(ls "$work"/cg.out* | tail -1)" 2>/dev/null | grep -m1 '^Events shown' | sed 's/Events shown: *//' || true))"
