@@ -223,7 +223,7 @@ Eigen::VectorXd engine_forces(const Law& law, const FrictionalPacking& p, const 
   Vec3 on_partner[3];
   // One "thread" that owns every grain: no halo.
   const auto all = std::numeric_limits<std::uint32_t>::max();
-  std::vector<std::uint32_t> touching;
+  IndexScratch touching;
   auto add = [&](auto sized) {
     constexpr bool z = decltype(sized)::value;
     add_pair_forces<Partner::grain, false, Law, false, z>(law, lists.grain_grain, 0, lists.grain_grain.pairs.size(),

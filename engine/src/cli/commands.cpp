@@ -93,15 +93,16 @@ double scene_time_step(const Scene& scene) {
                              scene.contact.gamma_n);
 }
 
-nlohmann::json timing_json(Simulation& sim, double wall, std::int64_t steps) {
-  const double particles = static_cast<double>(sim.stored_system().n_particles());
+nlohmann::json timing_json(const StageProfile& profile, std::size_t n_particles, std::uint64_t neighbour_builds,
+                           double wall, std::int64_t steps) {
+  const double particles = static_cast<double>(n_particles);
   return {{"wall_seconds", wall},
           {"steps", steps},
           {"steps_per_second", static_cast<double>(steps) / wall},
           {"particle_steps_per_second", particles * static_cast<double>(steps) / wall},
           {"particles_counted", "grains + plate spheres"},
-          {"stages", stage_profile_json(sim.profile())},
-          {"neighbour_builds", sim.neighbour_builds()}};
+          {"stages", stage_profile_json(profile)},
+          {"neighbour_builds", neighbour_builds}};
 }
 
 // The state the run starts from, with the scene's view of the plate mass applied.
@@ -333,6 +334,7 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
   const std::int64_t first_step = sim.step_count() + 1;
   ProgressLine progress_line("run", scene.stop.t_max);
   std::vector<ContactRecord> contacts;
+  std::optional<StateRecord> final_snapshot;  // with `contacts`, written once the simulation is released
   std::string stop_reason = "t_max";
   for (std::int64_t k = first_step; k <= n_steps; ++k) {
     const bool last = k == n_steps;
@@ -372,7 +374,12 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
         contacts.clear();
         sim.step(true, &contacts);
       }
-      if (snapshot || jammed) writer.append_snapshot(sim.stored_system().to_record(sim.step_count(), sim.time()), contacts);
+      // The last snapshot is written after the simulation is released (below), so that
+      // the engine's memory and the file's last frame never add up at the peak.
+      if ((snapshot || jammed) && !(last || jammed))
+        writer.append_snapshot(sim.stored_system().to_record(sim.step_count(), sim.time()), contacts);
+      else if (snapshot || jammed)
+        final_snapshot.emplace(sim.stored_system().to_record(sim.step_count(), sim.time()));
       if (jammed) {
         stop_reason = scene.stop.rule == StopRule::velocity
                           ? "early: plate below stop.jam_velocity for stop.jam_duration"
@@ -400,11 +407,27 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
     }
   }
   progress_line.finish(sim.time());
+  // The simulation (lists, springs, scratch) is released before the last snapshot is
+  // written and before the commit copies the in-memory file into an image, so that
+  // neither adds to the engine's memory at the run's peak (docs/architecture.md,
+  // "Speed, third round"). What the summary and the timing need is kept.
+  const double end_time = sim.time();
+  const std::int64_t end_step = sim.step_count();
+  const std::size_t end_grains = sim.stored_system().n_grains, end_particles = sim.stored_system().n_particles();
+  const std::uint64_t end_builds = sim.neighbour_builds();
+  StageProfile profile = sim.profile();
+  simulation.reset();
+  if (final_snapshot) {
+    StageProfile::Scope timer(profile, Stage::write);
+    writer.append_snapshot(*final_snapshot, contacts);
+    final_snapshot.reset();
+    std::vector<ContactRecord>().swap(contacts);
+  }
   nlohmann::json summary = origin;
   summary.erase("resumed_at_step");  // the physics summary is the same whether or not the run was resumed
-  summary["grains"] = sim.stored_system().n_grains;
-  summary["steps"] = sim.step_count();
-  summary["time"] = sim.time();
+  summary["grains"] = end_grains;
+  summary["steps"] = end_step;
+  summary["time"] = end_time;
   summary["dt"] = dt;
   summary["stop_reason"] = stop_reason;
   if (gated_settle) {
@@ -413,17 +436,18 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
     summary["settle_arrested"] = progress.settle_arrested;
   }
   writer.write_summary(summary);
-  nlohmann::json timing = timing_json(sim, seconds_since(run_start), sim.step_count() - first_step + 1);
+  nlohmann::json timing = timing_json(profile, end_particles, end_builds, seconds_since(run_start), end_step - first_step + 1);
   timing["total_wall_seconds"] = seconds_since(start);
   if (origin.contains("resumed_at_step")) timing["resumed_at_step"] = origin["resumed_at_step"];
   writer.write_timing(timing);
+  std::vector<ContactRecord>().swap(contacts);
   writer.commit();
   std::filesystem::remove(checkpoint_path);  // the complete output supersedes it
   std::string resumed;
   if (origin.contains("resumed_at_step"))
     resumed = " (resumed at step " + std::to_string(origin["resumed_at_step"].get<std::int64_t>()) + ")";
   std::printf("jamsim run: wrote %s: t = %s tau, %lld steps%s, %s s wall; stopped: %s\n", output.c_str(),
-              format_number(sim.time()).c_str(), static_cast<long long>(sim.step_count()), resumed.c_str(),
+              format_number(end_time).c_str(), static_cast<long long>(end_step), resumed.c_str(),
               format_number(seconds_since(start)).c_str(),
               stop_reason == "t_max" ? "t_max reached" : stop_reason.c_str());
   std::fflush(stdout);
