@@ -311,8 +311,8 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
     return std::isfinite(progress.settle_end) ? progress.settle_end - rotate->t_settle
                                               : std::max(rotate->settle.max, rotate->t_settle) - rotate->t_settle;
   };
-  auto end_step = [&] { return std::llround((scene.stop.t_max + settle_delay()) / dt); };
-  std::int64_t n_steps = end_step();
+  auto planned_end_step = [&] { return std::llround((scene.stop.t_max + settle_delay()) / dt); };
+  std::int64_t n_steps = planned_end_step();
   StopSpec settle_test;  // the arrest test of stop.rule "displacement" with the settle's band
   if (gated_settle) {
     settle_test.rule = StopRule::displacement;
@@ -361,7 +361,7 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
         if ((quiet && sim.time() >= rotate->t_settle) || sim.time() >= latest) {
           progress.settle_end = sim.time();
           progress.settle_arrested = quiet;
-          n_steps = end_step();
+          n_steps = planned_end_step();
         }
       }
       // The window only opens once the protocol has finished: arrest under a stress
