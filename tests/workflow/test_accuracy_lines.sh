@@ -3,9 +3,9 @@
 # tiny study: two settings (a draft reference on a 6 x 6 x 6 D slab and the same with k_n/10)
 # mapped with a budget of 5 runs each, the reference replayed at a shorter t_max. Checks: bad
 # study configs fail with one line naming the key; the table has every setting x line, the
-# reference's own shift is 0 and its cost ratio 1; every run has a ledger entry; a second
-# `run` runs no job; the tables are made again from the summaries alone (run files deleted), and
-# after save, deleting every work directory and restore (a fresh machine).
+# reference's own shift is 0 and its cost ratio 1; every run has a ledger entry; the tables
+# are made again from the summaries alone (run files deleted); after save, deleting every
+# work directory and restore (a fresh machine), `run` runs no simulation again.
 # usage: test_accuracy_lines.sh BUILD_DIR
 set -euo pipefail
 REPO=$(cd "$(dirname "$0")/../.." && pwd)
@@ -86,11 +86,7 @@ for s in ("ref", "soft"):
 PY
 grep -q "cpu time: .* getrusage" "$T/lines.csv" || fail "lines.csv names no CPU measure"
 
-# 3. a second run has nothing to do
-"${AL[@]}" run --study "$WORK/study.yaml" --cores 2 > "$WORK/again.log" 2>&1 || { tail -30 "$WORK/again.log"; fail "second run"; }
-if grep -q "^rule simulate\|^rule prepare" "$WORK/again.log"; then fail "a second run ran jamsim again"; fi
-
-# 4. the compact set saved (while the run files exist); the tables from the summaries alone
+# 3. the compact set saved (while the run files exist); the tables from the summaries alone
 cp "$T/lines.csv" "$WORK/first.csv"
 "${AL[@]}" save --study "$WORK/study.yaml" > "$WORK/save.log" 2>&1 || { cat "$WORK/save.log"; fail "save"; }
 [ -d "$WORK/study/summaries/ref/mapping" ] && [ -d "$WORK/study/summaries/ref/ledger" ] \
@@ -100,7 +96,7 @@ find "$WORK/study" -name '*.h5' -delete
 "${AL[@]}" tables --study "$WORK/study.yaml" > "$WORK/tables2.log" 2>&1 || { cat "$WORK/tables2.log"; fail "tables from summaries"; }
 diff <(grep -v '^#' "$WORK/first.csv") <(grep -v '^#' "$T/lines.csv") || fail "tables from the summaries differ"
 
-# 5. a fresh machine: every work directory dropped, the compact set restored, the study goes on
+# 4. a fresh machine: every work directory dropped, the compact set restored, the study goes on
 rm -rf "$WORK"/study/*/work
 "${AL[@]}" restore --study "$WORK/study.yaml" > "$WORK/restore.log" 2>&1 || { cat "$WORK/restore.log"; fail "restore"; }
 "${AL[@]}" run --study "$WORK/study.yaml" --cores 2 > "$WORK/resumed.log" 2>&1 || { tail -30 "$WORK/resumed.log"; fail "resumed run"; }
