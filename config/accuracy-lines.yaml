@@ -41,3 +41,6 @@ settings:
   paper-dt25: {fidelity: paper, dt_over_tc: 0.04}
   paper-box12: {fidelity: paper, box: [12, 12, 8]}
   paper-box8: {fidelity: paper, box: [8, 8, 8]}
+  # a retuned candidate for the goal (every line within 0.005 at <= 1/5 of the cost):
+  # the two knobs that moved no line by more than 0.004 alone, together
+  standard-dt25: {fidelity: standard, dt_over_tc: 0.04}

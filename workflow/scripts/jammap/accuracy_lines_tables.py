@@ -32,7 +32,9 @@ def with_shifts(df, reference):
         R = ref.loc[key]
         out.append(dict(r, shift=r.phi - R.phi, shift_se=math.hypot(r.se, R.se),
                         cost_ratio=r.cpu_core_seconds / R.cpu_core_seconds if R.cpu_core_seconds else float("nan"),
-                        steps_ratio=r.particle_steps / R.particle_steps if R.particle_steps else float("nan")))
+                        steps_ratio=r.particle_steps / R.particle_steps if R.particle_steps else float("nan"),
+                        run_cost_ratio=(r.cpu_core_seconds / r.runs) / (R.cpu_core_seconds / R.runs)
+                        if R.cpu_core_seconds and r.runs else float("nan")))
     df = pd.DataFrame(out)
     df["pareto"] = False
     for (sigma, mu, line), g in df.groupby(["sigma", "mu", "line"]):
@@ -112,14 +114,15 @@ def write(study, study_path, jamana, root):
               f"reference: {reference}; shift = phi - phi(reference), shift_se = sqrt(se^2 + se_ref^2); "
               f"cost_ratio = CPU / CPU(reference) of the whole mapping (runs and packings)"]
     columns = ["setting", "sigma", "mu", "line", "phi", "se", "shift", "shift_se", "cpu_core_seconds",
-               "particle_steps", "cost_ratio", "steps_ratio", "runs", "t_max", "pareto"]
+               "particle_steps", "cost_ratio", "steps_ratio", "run_cost_ratio", "runs", "t_max", "pareto"]
     atomic_write(os.path.join(study["tables"], "lines.csv"), csv_text(df[columns], header, "line-level accuracy study"))
     md = md_header("What accuracy costs at the level of the lines", header)
-    md += ("| setting | σ | line | φ | se | shift | ± | CPU s | particle-steps | cost ratio | runs | Pareto |\n"
-           "|---|---|---|---|---|---|---|---|---|---|---|---|\n")
+    md += ("| setting | σ | line | φ | se | shift | ± | CPU s | particle-steps | cost ratio | per-run cost ratio | runs | Pareto |\n"
+           "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n")
     for _, r in df.iterrows():
         md += (f"| {r.setting} | {r.sigma:g} | {r.line} | {r.phi:.4f} | {r.se:.4f} | {r['shift']:+.4f} | "
                f"{r.shift_se:.4f} | {r.cpu_core_seconds:.0f} | {r.particle_steps:.3g} | {r.cost_ratio:.3f} | "
+               f"{r.run_cost_ratio:.3f} | "
                f"{int(r.runs)} | {'yes' if r.pareto else ''} |\n")
     md += (f"\n## The goal: every line within {GOAL_SHIFT} of the reference's at ≤ {GOAL_COST:g} of its cost\n\n"
            "| setting | cost ratio | all lines within | resolved (abs(shift) + 2 se ≤ goal) | meets the goal | "
