@@ -44,3 +44,4 @@ settings:
   # a retuned candidate for the goal (every line within 0.005 at <= 1/5 of the cost):
   # the two knobs that moved no line by more than 0.004 alone, together
   standard-dt25: {fidelity: standard, dt_over_tc: 0.04}
+  standard-box12: {fidelity: standard, box: [12, 12, 8]}
