@@ -21,8 +21,8 @@ reference: paper
 t_max: 200            # tau, every setting; shorter t_max are the reference's runs classified with --until
 t_max_replay: [50, 100]
 map:                  # shared by every setting (docs/workflow.md, "Mapping")
-  precision: 0.003
-  budget: {runs: 64}
+  precision: 0.002     # 0.003 reached by every setting on 2026-12-23; 0.002 so shifts of 0.005 can be resolved
+  budget: {runs: 120}
   batch: 8
   phi_step: 0.0005
   coarse: {phi: [0.56, 0.585, 0.61, 0.635, 0.66], seeds: 2}
