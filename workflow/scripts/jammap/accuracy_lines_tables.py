@@ -125,7 +125,7 @@ def write(study, study_path, jamana, root):
                f"{r.run_cost_ratio:.3f} | "
                f"{int(r.runs)} | {'yes' if r.pareto else ''} |\n")
     md += (f"\n## The goal: every line within {GOAL_SHIFT} of the reference's at ≤ {GOAL_COST:g} of its cost\n\n"
-           "| setting | cost ratio | all lines within | resolved (abs(shift) + 2 se ≤ goal) | meets the goal | "
+           "| setting | cost ratio | all lines within | resolved (abs(shift) + 2 se ≤ goal) | meets the goal (point estimates) | "
            "worst line | its shift |\n|---|---|---|---|---|---|---|\n")
     for v in goal(df, reference):
         md += (f"| {v['setting']} | {v['cost_ratio']:.3f} | {'yes' if v['within'] else 'no'} | "
