@@ -5,9 +5,9 @@ results: results/accuracy-lines/paper-kn10
 fidelity: paper
 t_max: 200
 map:
-  precision: 0.003
+  precision: 0.002
   budget:
-    runs: 64
+    runs: 120
   batch: 8
   phi_step: 0.0005
   coarse:
