@@ -18,17 +18,7 @@ using testing::settings_for;
 // Grains of the given diameters (masses d^3) in a periodic box without plates.
 System sized_grains(const Triple& box, const std::vector<Vec3>& pos, const std::vector<Vec3>& vel,
                     const std::vector<double>& diameters, const std::vector<Vec3>& omega = {}) {
-  StateRecord r;
-  r.box = box;
-  for (std::size_t i = 0; i < pos.size(); ++i) {
-    r.position.push_back({pos[i].x, pos[i].y, pos[i].z});
-    r.image.push_back({0, 0, 0});
-    r.velocity.push_back({vel[i].x, vel[i].y, vel[i].z});
-    const Vec3 w = i < omega.size() ? omega[i] : Vec3{};
-    r.angular_velocity.push_back({w.x, w.y, w.z});
-  }
-  r.diameter = diameters;
-  return System::from_record(r);
+  return testing::free_grains(box, pos, vel, omega, diameters);
 }
 
 // The collision integrated by hand in one dimension under the engine's scheme (velocity

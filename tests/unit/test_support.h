@@ -12,9 +12,10 @@
 
 namespace jammap::testing {
 
-// Grains (no plates) in a periodic box; positions/velocities as given.
+// Grains (no plates) in a periodic box; positions/velocities as given; diameters (masses
+// d^3) when given, else all D = 1.
 inline System free_grains(const Triple& box, const std::vector<Vec3>& pos, const std::vector<Vec3>& vel,
-                          const std::vector<Vec3>& omega = {}) {
+                          const std::vector<Vec3>& omega = {}, const std::vector<double>& diameters = {}) {
   StateRecord r;
   r.box = box;
   for (std::size_t i = 0; i < pos.size(); ++i) {
@@ -24,6 +25,7 @@ inline System free_grains(const Triple& box, const std::vector<Vec3>& pos, const
     const Vec3 w = i < omega.size() ? omega[i] : Vec3{};
     r.angular_velocity.push_back({w.x, w.y, w.z});
   }
+  if (!diameters.empty()) r.diameter = diameters;
   return System::from_record(r);
 }
 

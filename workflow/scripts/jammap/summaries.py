@@ -198,7 +198,7 @@ def restore(src, work, config_name):
     saved_by = load(os.path.join(src, MANIFEST)).get("config_name")
     if saved_by != config_name:
         raise RestoreError(f"{src}: saved from config {saved_by!r}, expected this config's name {config_name!r}")
-    todo = []
+    to_copy = []  # every file checked first, then copied: a refusal copies nothing
     for f in sorted(_tree_files(src)):
         rel = os.path.relpath(f, src)
         if rel == MANIFEST:
@@ -209,14 +209,14 @@ def restore(src, work, config_name):
                 raise RestoreError(f"{dst}: exists and differs from {f}; expected a fresh work directory "
                                    "or the same files (nothing was copied)")
             continue
-        todo.append((f, dst))
-    for f, dst in todo:
+        to_copy.append((f, dst))
+    for f, dst in to_copy:
         os.makedirs(os.path.dirname(dst), exist_ok=True)
         fd, tmp = tempfile.mkstemp(dir=os.path.dirname(dst), prefix=os.path.basename(dst) + ".tmp.")
         os.close(fd)
         shutil.copyfile(f, tmp)
         os.replace(tmp, dst)
-    return len(todo)
+    return len(to_copy)
 
 
 class RestoreError(Exception):
