@@ -52,10 +52,15 @@ case "${1:-}" in
     ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS"
     # The unit and stability tests again under AddressSanitizer + UBSan, and the fuzz test
     # (tests/fuzz: mutated scenes and run files; it sets its own ASAN/UBSAN options).
-    cmake -S . -B "$ASAN_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DJAMMAP_SANITIZE=ON >/dev/null
+    # -g1: line tables only (ASan's reports still name file:line), a faster build.
+    cmake -S . -B "$ASAN_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" \
+      -DJAMMAP_SANITIZE=ON >/dev/null
     cmake --build "$ASAN_DIR" -j "$JOBS" --target unit_tests stability_tests jamsim jamana
+    # Four long runs are left to the Release pass: they step the same code as the shorter
+    # runs ASan does check, 10x slower under it (~440 s of CI's CPU); see docs/fuzz.md.
     ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-      ctest --test-dir "$ASAN_DIR" --output-on-failure -j "$JOBS" -L 'unit|stability|fuzz'
+      ctest --test-dir "$ASAN_DIR" --output-on-failure -j "$JOBS" -L 'unit|stability|fuzz' \
+        -E '^(EarlyStop[.](StoppedRunIsThePrefixOfTheFullRun|SettleUntilArrestedStartsThePerturbationOnlyAfterArrest)|HardCases[.]StepNearStabilityLimitFrictional|HardCases[.]StepNearStabilityLimitFrictionless)$'
     ;;
   *) echo "usage: $0 run|test|setup" >&2; exit 2 ;;
 esac

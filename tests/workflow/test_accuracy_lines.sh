@@ -67,7 +67,7 @@ study > "$WORK/study.yaml"
 T=$WORK/study/tables
 for f in lines.csv lines.md lines.png; do [ -s "$T/$f" ] || fail "$f missing"; done
 /usr/bin/python3 - "$T/lines.csv" "$WORK/study" <<'PY' || fail "lines.csv content"
-import glob, sys
+import glob, json, sys
 import pandas as pd
 df = pd.read_csv(sys.argv[1], comment="#")
 settings = set(df.setting)
@@ -81,10 +81,45 @@ replay = df[df.setting == "ref-t15"]
 assert (replay.particle_steps < ref.particle_steps.values).all(), "a replay at t_max 15 costs less than at 30"
 for s in ("ref", "soft"):
     n = df[df.setting == s].runs.iloc[0]
-    ledger = glob.glob(f"{sys.argv[2]}/{s}/work/ledger/**/*.json", recursive=True)
+    ledger = [p for p in glob.glob(f"{sys.argv[2]}/{s}/work/ledger/**/*.json", recursive=True) if "/packings/" not in p]
     assert n == 5 and len(ledger) == n, (s, n, len(ledger))
+    packings = glob.glob(f"{sys.argv[2]}/{s}/work/ledger/packings/**/*.json", recursive=True)
+    assert packings and all(json.load(open(p))["particle_steps"] > 0 for p in packings), (s, packings)
 PY
 grep -q "cpu time: .* getrusage" "$T/lines.csv" || fail "lines.csv names no CPU measure"
+grep -q "cpu_core_seconds: the loaded getrusage CPU" "$T/lines.csv" || fail "uncalibrated lines.csv does not say its CPU is the loaded one"
+
+# 2b. the quiet-machine calibration: bad flags fail; the tables' CPU becomes particle-steps x
+# the calibrated rates, recomputed here from the ledger and the calibration alone
+set +e; out=$("${AL[@]}" calibrate --study "$WORK/study.yaml" --calibrate-reps 0 2>&1); rc=$?; set -e
+[ "$rc" -eq 2 ] && printf '%s' "$out" | grep -q -- "--calibrate-reps: expected a number > 0" || fail "calibrate --calibrate-reps 0: rc $rc: $out"
+"${AL[@]}" calibrate --study "$WORK/study.yaml" --calibrate-t 0.5 --calibrate-reps 1 --calibrate-states 2 \
+  > "$WORK/calibrate.log" 2>&1 || { cat "$WORK/calibrate.log"; fail "calibrate"; }
+"${AL[@]}" tables --study "$WORK/study.yaml" > "$WORK/tables.log" 2>&1 || { cat "$WORK/tables.log"; fail "tables"; }
+grep -q "cpu_core_seconds: the quiet-machine CPU" "$T/lines.csv" || fail "calibrated lines.csv does not use the quiet CPU"
+/usr/bin/python3 - "$T/lines.csv" "$WORK/study" <<'PY' || fail "quiet CPU"
+import glob, json, sys
+import pandas as pd
+df = pd.read_csv(sys.argv[1], comment="#")
+cal = json.load(open(f"{sys.argv[2]}/calibration/calibration.json"))["settings"]
+for s in ("ref", "soft"):
+    c = cal[s]
+    assert len(c["runs"]) == 2 and len(c["prepares"]) == 1, c
+    pts = sorted((m["phi"], m["ns_per_particle_step"]) for m in c["runs"])
+    def rate(phi):
+        (x0, y0), (x1, y1) = pts
+        return y0 if phi <= x0 else y1 if phi >= x1 else y0 + (y1 - y0) * (phi - x0) / (x1 - x0)
+    want = 0.0
+    for p in glob.glob(f"{sys.argv[2]}/{s}/work/ledger/*/phi~*/sigma~*/mu~*/seed~*.json"):
+        phi = float(p.split("phi~")[1].split("/")[0])
+        want += 1e-9 * json.load(open(p))["particle_steps"] * rate(phi)
+    packings = glob.glob(f"{sys.argv[2]}/{s}/work/ledger/packings/*/phi~*/seed~*.json")
+    assert packings, "no packing in the ledger"
+    want += sum(1e-9 * json.load(open(p))["particle_steps"] * c["prepares"][0]["ns_per_particle_step"] for p in packings)
+    got = df[df.setting == s].cpu_core_seconds.iloc[0]
+    assert abs(got - want) <= 1e-6 * want, (s, got, want)
+    assert (df[df.setting == s].cpu_loaded_seconds > 0).all()
+PY
 
 # 3. the compact set saved (while the run files exist); the tables from the summaries alone
 cp "$T/lines.csv" "$WORK/first.csv"

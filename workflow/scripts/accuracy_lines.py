@@ -8,6 +8,8 @@ keeps the per-run ledger and the reference's t_max replays, and makes the tables
     /usr/bin/python3 workflow/scripts/accuracy_lines.py tables        (results/accuracy/lines.{csv,md,png})
     /usr/bin/python3 workflow/scripts/accuracy_lines.py save          (the compact set to commit: <results>/summaries/)
     /usr/bin/python3 workflow/scripts/accuracy_lines.py restore       (on a fresh clone, before `run`)
+    /usr/bin/python3 workflow/scripts/accuracy_lines.py calibrate [SETTING ...]
+        (on a quiet machine: CPU per particle-step of each setting, for the tables' cost)
 
 --study defaults to config/accuracy-lines.yaml. The logic is in jammap/accuracy_lines.py
 (the study) and jammap/accuracy_lines_tables.py (the tables)."""
@@ -72,13 +74,40 @@ def restore(study, paths, names):
     return 0
 
 
+def calibrate(study, args, names):
+    from jammap import accuracy_lines_calibrate as calibration
+
+    jamsim = os.path.join(os.path.dirname(os.path.dirname(args.jamana)), "engine", "jamsim")
+    try:
+        al.check_engine(study, jamsim)
+        for what, v in (("--calibrate-t", args.calibrate_t), ("--calibrate-reps", args.calibrate_reps),
+                        ("--calibrate-states", args.calibrate_states)):
+            if not v > 0:
+                raise al.StudyError(f"{what}: expected a number > 0, got {v:g}")
+    except al.StudyError as e:
+        print(f"accuracy_lines: {e}", file=sys.stderr)
+        return 2
+    summarise(study, args.jamana)
+    load = os.getloadavg()[0]
+    if load > calibration.QUIET_LOAD:
+        print(f"accuracy_lines: calibrate: the 1-minute load average is {load:.2f} (> {calibration.QUIET_LOAD:g}): "
+              f"the machine is not quiet; the calibration records it", file=sys.stderr)
+    calibration.calibrate(study, jamsim, names, args.calibrate_t, args.calibrate_reps, args.calibrate_states,
+                          lambda m: print(f"accuracy_lines: calibrate: {m}", file=sys.stderr))
+    print(f"accuracy_lines: wrote {calibration.path_of(study)}", file=sys.stderr)
+    return 0
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="workflow/scripts/accuracy_lines.py", description=__doc__.split("\n\n")[0])
-    ap.add_argument("command", choices=("configs", "run", "summarise", "tables", "save", "restore"))
+    ap.add_argument("command", choices=("configs", "run", "summarise", "tables", "save", "restore", "calibrate"))
     ap.add_argument("settings", nargs="*", help="settings to run (default: all, in the config's order)")
     ap.add_argument("--study", default=os.path.join(ROOT, "config", "accuracy-lines.yaml"))
     ap.add_argument("--cores", type=int, default=os.cpu_count())
     ap.add_argument("--profile", default=os.path.join(ROOT, "workflow", "profiles", "local"))
+    ap.add_argument("--calibrate-t", type=float, default=20.0, help="calibrate: tau of each short run")
+    ap.add_argument("--calibrate-reps", type=int, default=2, help="calibrate: repetitions of each measurement")
+    ap.add_argument("--calibrate-states", type=int, default=5, help="calibrate: phi states per setting (spread over its runs)")
     ap.add_argument("--jamana", default=None, help="default: the study's build_dir (or build/)/analysis/jamana")
     args = ap.parse_args(argv)
     try:
@@ -104,6 +133,8 @@ def main(argv=None):
         return save(study, paths, names)
     if args.command == "restore":
         return restore(study, paths, names)
+    if args.command == "calibrate":
+        return calibrate(study, args, names)
     if args.command == "run":
         try:
             al.check_engine(study, os.path.join(os.path.dirname(os.path.dirname(args.jamana)), "engine", "jamsim"))

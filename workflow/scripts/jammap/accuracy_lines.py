@@ -204,6 +204,30 @@ def write_ledger(study, name):
             "counted": "grains + plate spheres, as jamsim's particle_steps_per_second",
             "jamsim": creator.decode() if isinstance(creator, bytes) else str(creator)})
         new += 1
+    return new + write_packing_ledger(study, name)
+
+
+def write_packing_ledger(study, name):
+    """One JSON per packing of a finished run: its CPU seconds and particle-steps (grow +
+    relax time / dt), so the quiet-machine CPU can be estimated without the packing file."""
+    from jammap import accuracy_lines_calibrate as calibration
+
+    work = work_of(study, name)
+    fid = study["settings"][name]["fidelity"]
+    runs = finished_runs(study, name)
+    dts = [cost_module.load(ledger_path(work, r))["dt"] for r in runs if os.path.exists(ledger_path(work, r))]
+    new = 0
+    for phi, seed in sorted({(r[1], r[4]) for r in runs}):
+        path = calibration.packing_ledger_path(work, fid, phi, seed)
+        h5 = os.path.join(work, "packings", fid, f"phi~{phi}", f"seed~{seed}.h5")
+        cost = os.path.join(work, "cost", "packings", fid, f"phi~{phi}", f"seed~{seed}.json")
+        if os.path.exists(path) or not dts or not (os.path.exists(h5) and os.path.exists(cost)):
+            continue
+        ps, steps, particles = calibration.packing_steps(h5, float(dts[0]))
+        cost_module.atomic_json(path, {"cpu_seconds": cost_module.cpu_seconds(cost), "particle_steps": ps,
+                                       "steps": steps, "particles": particles,
+                                       "counted": "(grow + relax time) / dt steps of grains + plate spheres"})
+        new += 1
     return new
 
 
@@ -273,8 +297,11 @@ def _mine(runs, sigma, mu):
 
 def setting_rows(study, jamana, name, t_max=None):
     """Rows (one per target and line) of one setting, or of the reference replayed at t_max."""
+    from jammap import accuracy_lines_calibrate as calibration
+
     work = work_of(study, name)
     runs = finished_runs(study, name)
+    cal = ((calibration.load(study) or {}).get("settings", {})).get(name)
     if t_max is None:
         files = {r: os.path.join(work, "classify", mapping.run_pattern(r) + ".json") for r in runs}
         label, t = name, float(study["t_max"])
@@ -292,6 +319,7 @@ def setting_rows(study, jamana, name, t_max=None):
         scratch = os.path.join(study["results"], "lines", label, f"sigma~{canon(sigma)}", f"mu~{canon(mu)}")
         by_line = lines_of(study, jamana, target, [os.path.abspath(files[r]) for r in mine], t, scratch)
         cpu, steps, known, builds = 0.0, 0, 0, set()
+        quiet = 0.0 if cal is not None else float("nan")
         for r in mine:
             lp = ledger_path(work, r)
             if not os.path.exists(lp):
@@ -299,16 +327,31 @@ def setting_rows(study, jamana, name, t_max=None):
             L = cost_module.load(lp)
             fraction = 1.0 if t_max is None else min(1.0, float(t_max) / L["time"])
             cpu += L["cpu_seconds"] * fraction
-            steps += int(round(L["steps"] * fraction)) * L["particles"]
+            ps = int(round(L["steps"] * fraction)) * L["particles"]
+            steps += ps
+            if cal is not None:
+                quiet += 1e-9 * ps * calibration.run_rate(cal, float(r[1]))
             known += 1
             builds.add(L.get("jamsim", "unknown"))
         cpu += packing_cpu(study, name, mine)
+        fid = study["settings"][name]["fidelity"]
+        for phi, seed in sorted({(r[1], r[4]) for r in mine}):
+            pl = calibration.packing_ledger_path(work, fid, phi, seed)
+            if os.path.exists(pl):
+                P = cost_module.load(pl)
+                steps += int(P["particle_steps"])
+                if cal is not None:
+                    quiet += 1e-9 * P["particle_steps"] * calibration.prepare_rate(cal)
+            elif cal is not None:
+                quiet = float("nan")  # a packing without its particle-steps: no quiet estimate
         for line in LINES:
             if line not in by_line:
                 continue
             phi, se = by_line[line]
             rows.append({"setting": label, "sigma": sigma, "mu": mu, "line": line, "phi": phi, "se": se,
-                         "runs": len(mine), "runs_costed": known, "cpu_core_seconds": cpu,
+                         "runs": len(mine), "runs_costed": known, "cpu_loaded_seconds": cpu,
+                         "cpu_quiet_seconds": quiet,
+                         "quiet_rate_spread": calibration.spread(cal) if cal is not None else float("nan"),
                          "particle_steps": steps, "t_max": t, "jamsim": ", ".join(sorted(builds)),
                          "cpu_measure": "getrusage" if t_max is None else "getrusage x simulated-time fraction"})
     return rows

@@ -14,12 +14,18 @@ GOAL_SHIFT, GOAL_COST = 0.005, 0.2  # issue "What accuracy costs": every line wi
 
 
 def all_rows(study, jamana):
+    """Every setting's rows; cpu_core_seconds is the quiet-machine estimate when every
+    setting is calibrated (jammap/accuracy_lines_calibrate.py), else the loaded getrusage
+    CPU (never a mix: a ratio of the two would mean nothing). Returns (rows, which)."""
     rows = []
     for name in study["settings"]:
         rows += al.setting_rows(study, jamana, name)
     for t in study.get("t_max_replay", []):
         rows += al.setting_rows(study, jamana, study["reference"], t_max=t)
-    return pd.DataFrame(rows)
+    df = pd.DataFrame(rows)
+    quiet = not df.empty and df.cpu_quiet_seconds.notna().all()
+    df["cpu_core_seconds"] = df.cpu_quiet_seconds if quiet else df.cpu_loaded_seconds
+    return df, ("quiet" if quiet else "loaded")
 
 
 def with_shifts(df, reference):
@@ -60,6 +66,36 @@ def goal(df, reference):
     return verdicts
 
 
+def calibration_line(study):
+    from jammap import accuracy_lines_calibrate as calibration
+
+    cal = calibration.load(study)
+    sample = next(iter(cal["settings"].values()))
+    loads = [x for s in cal["settings"].values() for k in ("runs", "prepares") for m in s[k] for x in m["load_average"]]
+    return (f"{os.path.relpath(calibration.path_of(study), study['results'])} under {study['results']}: "
+            f"{sample['jamsim']}, {sample['cpu']}, 1-minute load average {min(loads):.2f}-{max(loads):.2f} "
+            f"during the measurements")
+
+
+def calibration_table(study):
+    from jammap import accuracy_lines_calibrate as calibration
+
+    cal = calibration.load(study)
+    md = ("\n## CPU per particle-step on a quiet machine (the calibration)\n\n"
+          "Short runs (stop.t_max below, no early stop) from the packings of each setting's own finished runs, "
+          "and full prepares, each repeated; the median. A run's quiet CPU is its particle-steps x the rate "
+          "interpolated at its phi; the spread says how much that weighting can matter.\n\n"
+          "| setting | runs: phi → ns/particle-step | prepare ns/particle-step | spread over phi |\n|---|---|---|---|\n")
+    for name in study["settings"]:
+        c = cal["settings"].get(name)
+        if c is None:
+            continue
+        runs = ", ".join(f"{m['phi']:g} → {m['ns_per_particle_step']:.1f}" for m in sorted(c["runs"], key=lambda m: m["phi"]))
+        md += (f"| {name} | {runs} (t_max {c['runs'][0]['t_max']:g} τ) | {calibration.prepare_rate(c):.1f} | "
+               f"{100 * calibration.spread(c):.0f} % |\n")
+    return md
+
+
 def figure(df, path):
     import matplotlib
 
@@ -92,7 +128,7 @@ def figure(df, path):
 
 
 def write(study, study_path, jamana, root):
-    df = all_rows(study, jamana)
+    df, which = all_rows(study, jamana)
     if df.empty:
         print("accuracy_lines: no finished runs yet; nothing to tabulate")
         return 1
@@ -108,20 +144,29 @@ def write(study, study_path, jamana, root):
               f"{study['results']}/configs/)",
               f"versions: jamsim {', '.join(builds)} (as the run ledger records it); jamana "
               f"{provenance.tool_version(jamana, 'jamana')}; repository {provenance.repository_version(root)}",
-              f"cpu time: {measured.cpu_core_seconds.sum():.1f} s in jamsim over {int(measured.runs.sum())} runs "
-              f"and their packings (user + system seconds of each jamsim process, getrusage); the t_max replays "
-              f"are the reference's runs, their cost its CPU x the simulated-time fraction",
+              f"cpu time: {measured.cpu_loaded_seconds.sum():.1f} s in jamsim over {int(measured.runs.sum())} runs "
+              f"and their packings (user + system seconds of each jamsim process, getrusage, on cores shared with "
+              f"other work: cpu_loaded_seconds); the t_max replays are the reference's runs, their cost its CPU x "
+              f"the simulated-time fraction",
+              (f"cpu_core_seconds: the quiet-machine CPU, sum of each run's and packing's exact particle-steps x "
+               f"the setting's CPU per particle-step measured on a quiet machine ({calibration_line(study)}); "
+               f"cost_ratio uses it"
+               if which == "quiet" else
+               "cpu_core_seconds: the loaded getrusage CPU (no quiet-machine calibration for every setting: "
+               "run `accuracy_lines.py calibrate` on a quiet machine); cost_ratio uses it"),
               f"reference: {reference}; shift = phi - phi(reference), shift_se = sqrt(se^2 + se_ref^2); "
               f"cost_ratio = CPU / CPU(reference) of the whole mapping (runs and packings)"]
     columns = ["setting", "sigma", "mu", "line", "phi", "se", "shift", "shift_se", "cpu_core_seconds",
-               "particle_steps", "cost_ratio", "steps_ratio", "run_cost_ratio", "runs", "t_max", "pareto"]
+               "cpu_loaded_seconds", "particle_steps", "cost_ratio", "steps_ratio", "run_cost_ratio", "runs", "t_max", "pareto"]
     atomic_write(os.path.join(study["tables"], "lines.csv"), csv_text(df[columns], header, "line-level accuracy study"))
     md = md_header("What accuracy costs at the level of the lines", header)
-    md += ("| setting | σ | line | φ | se | shift | ± | CPU s | particle-steps | cost ratio | per-run cost ratio | runs | Pareto |\n"
-           "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n")
+    md += ("| setting | σ | line | φ | se | shift | ± | CPU s | loaded CPU s | particle-steps | cost ratio | "
+           "per-run cost ratio | runs | Pareto |\n"
+           "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n")
     for _, r in df.iterrows():
         md += (f"| {r.setting} | {r.sigma:g} | {r.line} | {r.phi:.4f} | {r.se:.4f} | {r['shift']:+.4f} | "
-               f"{r.shift_se:.4f} | {r.cpu_core_seconds:.0f} | {r.particle_steps:.3g} | {r.cost_ratio:.3f} | "
+               f"{r.shift_se:.4f} | {r.cpu_core_seconds:.0f} | {r.cpu_loaded_seconds:.0f} | "
+               f"{r.particle_steps:.3g} | {r.cost_ratio:.3f} | "
                f"{r.run_cost_ratio:.3f} | "
                f"{int(r.runs)} | {'yes' if r.pareto else ''} |\n")
     md += (f"\n## The goal: every line within {GOAL_SHIFT} of the reference's at ≤ {GOAL_COST:g} of its cost\n\n"
@@ -131,6 +176,8 @@ def write(study, study_path, jamana, root):
         md += (f"| {v['setting']} | {v['cost_ratio']:.3f} | {'yes' if v['within'] else 'no'} | "
                f"{'yes' if v['resolved'] else 'no'} | {'yes' if v['meets'] else 'no'} | {v['worst_line']} | "
                f"{v['worst_shift']:+.4f} ± {v['worst_shift_se']:.4f} |\n")
+    if which == "quiet":
+        md += calibration_table(study)
     atomic_write(os.path.join(study["tables"], "lines.md"), md)
     figure(df, os.path.join(study["tables"], "lines.png"))
     print(f"accuracy_lines: wrote {study['tables']}/lines.csv, lines.md, lines.png ({len(df)} rows)")
