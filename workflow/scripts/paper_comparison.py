@@ -24,6 +24,8 @@ sys.path.insert(0, os.path.dirname(__file__))
 from jammap.tables import atomic_write, missing as nan, read_table  # noqa: E402
 from jammap.verdicts import resolved, unchanged, worst  # noqa: E402
 
+B_NEEDED = 0.35  # Fig. 8: 2 errors on b that tell b = 1.2 (paper) from 1.9 (draft): |1.9 - 1.2| / 2
+
 TABLES = ("force", "force_network"), ("response_runs", "response_runs"), ("response", "response_summary"), \
     ("cycle_runs", "cycle_runs"), ("cycle", "cycle_summary"), ("hessian", "hessian")
 
@@ -213,10 +215,11 @@ def comparison_rows(inp, R, C, rel, scale=None):
         else:
             ours = f.note + (f"; φ_j3 bracket ({pj - pe:g}, {pj + pe:g}]" if how == "bracket" else "")
         if abs(f.sigma_m - 5e-3) < 1e-12:
-            vb = resolved(f.b, f.b_err, 1.2, 0.2, 0.4) if bool(f.fit_ok) else "not measured (fit failed)"
+            # B_NEEDED is the band workflow/scripts/seed_power.py sized the seeds for
+            vb = resolved(f.b, f.b_err, 1.2, 0.2, B_NEEDED) if bool(f.fit_ok) else "not measured (fit failed)"
             vp = "not measured" if how == "none" else resolved(pj, pe, 0.6495, 0.002, 0.005)
             row("Fig. 8: ε_r = a(φ_j3 − φ)^b with b ≈ 1.2 (σ_m = 5·10⁻³)", "b ≈ 1.2", ours, cpu(c), rel(inp.cycle), vb,
-                "agreement: within 2 errors or 0.2, when 2 errors ≤ 0.4 (else not resolved)")
+                f"agreement: within 2 errors or 0.2, when 2 errors ≤ {B_NEEDED:g} (else not resolved)")
             ours_pj = f"φ_j3 = {pj:.4f} ± {pe:.4f} ({'jamana fit' if how == 'fit' else 'bracket: midpoint ± half gap'})"
             why_pj = "agreement: within 2 errors or 0.002, when 2 errors ≤ 0.005 (else not resolved)"
             # On the paper's scale: each scale of experiments.phi_scale, its conversion's sd
