@@ -4,6 +4,8 @@
 # so its run files are the full config's; only cycle.sweeps is shorter. Run its `cycles` target:
 #   nohup nice -n 5 /usr/bin/snakemake -s workflow/Snakefile --configfile config/experiments-paper-stage1.yaml \
 #       --profile workflow/profiles/local --cores 2 cycles > stage1.log 2>&1 &
+# Save and resume across sessions with config/experiments-paper.yaml (its header): its runs
+# include these, so one saved set, results/experiments-paper/summaries, serves every stage.
 name: experiments-paper-stage1
 results: results/experiments-paper
 fidelity: paper

@@ -10,7 +10,15 @@
 #   then this file: stage 2 `cycles`, stage 3 `fragility`, stage 4 `experiments`
 # Interrupted? Run the same command again: every run is its own job with its own output
 # files (run .h5, cost .json, analysis .json), written atomically, so only the runs in
-# progress are lost (docs/workflow.md says what to commit to continue on another machine).
+# progress are lost.
+# A new session on a fresh clone: run files are not committed, their compact summaries are
+# (docs/workflow.md, "Resuming the experiments on another machine"). At the end of a session,
+# once Snakemake has stopped (with THIS file at every stage: its runs include stage 1's):
+#   /usr/bin/python3 workflow/scripts/experiments_summaries.py save --configfile config/experiments-paper.yaml --cores 2
+#   git add results/experiments-paper/summaries && git commit -m "experiments-paper: summaries after stage K"
+# and on the fresh clone, built, before the next stage's command:
+#   /usr/bin/python3 workflow/scripts/experiments_summaries.py restore --configfile config/experiments-paper.yaml
+# No finished run or packing is made again; a run whose scene this file no longer makes is.
 #
 # CPU (jamsim, single-threaded, getrusage): measured at this fidelity with plates cut from a
 # packing, on this loaded machine: 0.55 CPU-s per tau (8 tau, rotate, phi 0.69, 2699 grains),

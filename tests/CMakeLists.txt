@@ -96,6 +96,11 @@ add_test(NAME workflow.experiments
 set_tests_properties(workflow.end_to_end workflow.paper_dryrun workflow.bad_config workflow.accuracy_dryrun workflow.experiments
   workflow.package PROPERTIES LABELS workflow TIMEOUT 240)
 set_tests_properties(workflow.experiments PROPERTIES TIMEOUT 600)
+# The experiments resumed from their committed compact summaries alone (docs/workflow.md,
+# "Resuming the experiments on another machine").
+add_test(NAME workflow.experiments_resume
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_experiments_resume.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(workflow.experiments_resume PROPERTIES LABELS workflow TIMEOUT 600)
 # ~30 Snakemake loads: minutes on a loaded machine
 set_tests_properties(workflow.bad_config PROPERTIES TIMEOUT 600)
 

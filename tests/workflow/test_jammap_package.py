@@ -13,7 +13,7 @@ import pandas as pd
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(REPO, "workflow", "scripts"))
 from jammap import config as jm_config, experiments, grid, jamsim, paths, provenance, scenes, stats, tables  # noqa: E402
-from jammap import cost, mapping, summaries, verdicts  # noqa: E402
+from jammap import cost, experiment_summaries, mapping, summaries, verdicts  # noqa: E402
 from snakemake.exceptions import WorkflowError  # noqa: E402
 
 SCHEMA = os.path.join(REPO, "workflow", "schemas", "config.schema.yaml")
@@ -408,6 +408,109 @@ class Summaries(unittest.TestCase):
             with self.assertRaisesRegex(summaries.RestoreError, "round-0.json: exists and differs"):
                 summaries.restore(saved, target, "m")
             self.assertEqual(os.listdir(target), ["map"])
+
+
+    def test_digest(self):
+        with tempfile.TemporaryDirectory() as d:
+            work = self.make_work(d)
+            saved = os.path.join(d, "saved")
+            summaries.save(work, "draft", [self.RUN], saved, "m")
+            manifest = os.path.join(saved, summaries.MANIFEST)
+            # a saved file changed: refused, nothing copied
+            tables.atomic_write(os.path.join(saved, "contacts", summaries.run_rel(self.RUN) + ".json"), "{}\n")
+            with self.assertRaisesRegex(summaries.RestoreError, "not the ones saved"):
+                summaries.restore(saved, os.path.join(d, "w"), "m")
+            self.assertFalse(os.path.exists(os.path.join(d, "w")))
+            tables.atomic_write(manifest, "not json\n")
+            with self.assertRaisesRegex(summaries.RestoreError, "not a readable manifest"):
+                summaries.restore(saved, os.path.join(d, "w"), "m")
+
+
+class ExperimentSummaries(unittest.TestCase):
+    """The compact set of an experiments config: which runs are summarised, save, restore."""
+
+    def make_work(self, root, config):
+        """Every run and packing of the config finished, with fake files."""
+        import h5py
+
+        work = os.path.join(root, "results", "work")
+        plan = experiment_summaries.Plan(config, work)
+        for u in plan.runs + list(plan.packings.values()):
+            os.makedirs(os.path.dirname(u.h5), exist_ok=True)
+            with h5py.File(u.h5, "w") as f:
+                f.create_group("/h5md/creator").attrs["version"] = "0.1.0 (abc1234)"
+            cost.atomic_json(provenance.timing_path(u.h5), {"wall_seconds": 2.0})
+            tables.atomic_write(u.scene_file, u.scene_text + "\n")  # as the scene rules write it
+            for m in u.measured:
+                if not os.path.exists(m):
+                    cost.atomic_json(m, {"cpu_seconds": 1.0} if "/cost/" in m else {"of": os.path.basename(m)})
+        return work, plan
+
+    def remove_files(self, plan):
+        for u in plan.runs + list(plan.packings.values()):
+            os.remove(u.h5)
+
+    def test_save_restore_and_status(self):
+        config = small_config(experiments=EXPERIMENTS)
+        with tempfile.TemporaryDirectory() as d:
+            work, plan = self.make_work(d, config)
+            self.assertEqual(plan.status(), (set(), set(), set()))  # every file is here
+            saved = os.path.join(d, "saved")
+            m = experiment_summaries.save(config, work, saved)
+            self.assertEqual(m["runs"], {"rotate": 8, "cycle": 3, "runs": 8})
+            # packings: the grid's (0.6, 0.64) x seeds 3, 4 and the experiments' x seeds 1, 2
+            self.assertEqual((m["packings"], m["thresholds"], m["unfinished_runs"]), (8, 2, []))
+            fresh = os.path.join(d, "fresh", "work")
+            n, other_scene = experiment_summaries.restore(config, fresh, saved)
+            self.assertEqual((n, other_scene), (m["files"] - 1, []))
+            done, packings, thresholds = experiment_summaries.Plan(config, fresh).status()
+            self.assertEqual(len(done), 8 + 3 + 8)
+            self.assertEqual(len(packings), 8)
+            self.assertEqual(len(thresholds), 2)
+            # the tables' provenance reads a summarised run's version from its summary
+            s = summaries.load(summaries.file_of(plan.runs[0].h5.replace(work, fresh), fresh))
+            self.assertEqual(s["creator_version"], "0.1.0 (abc1234)")
+            self.assertEqual(s["scene_sha256"], experiment_summaries.scene_sha256(plan.runs[0].scene_text))
+
+            # another cycle protocol: its runs are restored but not summarised (they are made
+            # again, and need their packings)
+            other = small_config(experiments=dict(EXPERIMENTS, cycle=dict(EXPERIMENTS["cycle"], t_after=12)))
+            n, other_scene = experiment_summaries.restore(other, os.path.join(d, "w2"), saved)
+            self.assertEqual(len(other_scene), 3)
+            done2, packings2, _ = experiment_summaries.Plan(other, os.path.join(d, "w2")).status()
+            self.assertEqual({k for k, _ in done2}, {"rotate", "runs"})
+            self.assertEqual(len(packings2), 8 - 2)  # the cycle runs' (0.6, 1) and (0.64, 1) are needed
+            # another box: no run of the set is this config's; refused, nothing copied
+            box = small_config(experiments=EXPERIMENTS, scene={"system": {"box": [5, 5, 5]}, "contact": {"k_n": 1e4}})
+            with self.assertRaisesRegex(summaries.RestoreError, "none of its runs is a run of config"):
+                experiment_summaries.restore(box, os.path.join(d, "w3"), saved)
+            self.assertFalse(os.path.exists(os.path.join(d, "w3")))
+
+    def test_threshold_states_go_together(self):
+        config = small_config(experiments=EXPERIMENTS)
+        with tempfile.TemporaryDirectory() as d:
+            work, plan = self.make_work(d, config)
+            # in place: saved, the files deleted, restored (the files alone deleted are no summaries)
+            saved = os.path.join(d, "saved")
+            experiment_summaries.save(config, work, saved)
+            self.remove_files(plan)
+            self.assertEqual(plan.status(), (set(), set(), set()))
+            experiment_summaries.restore(config, work, saved)
+            done, _, thresholds = plan.status()
+            self.assertEqual(len(thresholds), 2)
+            # one run of a threshold state (0.64, seed 1: delta_sigma 1e-3 and 1e-4) has no
+            # summary: both are made again, and the state's JSON with them
+            lone = next(u for u in plan.runs if u.kind == "rotate" and "dsigma~0.001/" in u.key and "seed~1" in u.key)
+            os.remove(lone.summary)
+            done, packings, thresholds = plan.status()
+            members = plan.thresholds[plan.threshold_of[lone.key]]
+            self.assertEqual(len(members), 2)
+            self.assertFalse({("rotate", k) for k in members} & done)
+            self.assertEqual(len(thresholds), 1)
+            self.assertNotIn(("0.64", "1"), packings)  # needed by the runs to be made
+            m = experiment_summaries.save(config, work, os.path.join(d, "again"))
+            self.assertEqual(m["runs"]["rotate"], 8 - 2)
+            self.assertEqual(len(m["unfinished_runs"]), 2, m["unfinished_runs"])
 
 
 class Cost(unittest.TestCase):

@@ -81,6 +81,16 @@ else:
     # One packing per (phi, seed), shared by every sigma and mu of the same fidelity.
     PACKINGS = GRID[jm_grid.PACKING_NAMES].drop_duplicates()
     SUMMARISED_RUNS, SUMMARISED_PACKINGS = set(), set()  # a grid sweep makes every run
+    if config.get("experiments"):
+        # ... but an experiments config's runs may be summarised (restored on another
+        # machine, jammap.experiment_summaries): its constant-sigma runs (the force network)
+        # and packings here, its rotate and cycle runs in experiments.smk
+        from jammap import experiment_summaries as jm_expsum
+
+        EXP_PLAN = jm_expsum.Plan(config, WORK)
+        EXP_SUMMARISED, SUMMARISED_PACKINGS, EXP_SUMMARISED_THRESHOLDS = EXP_PLAN.status()
+        SUMMARISED_RUNS = {(FID,) + tuple(jm_paths.params_of(key)[n] for n in jm_grid.NAMES)
+                           for kind, key in EXP_SUMMARISED if kind == "runs"}
 LINES = GRID[jm_grid.LINE_NAMES].drop_duplicates()
 # (set, phi, sigma, mu, seed) of every row of GRID, in run_files order
 EFFECTIVE_KEYS = [(s,) + tuple(r) for s, r in zip(RUN_SETS, GRID[jm_grid.NAMES].itertuples(index=False))]

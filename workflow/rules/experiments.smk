@@ -61,9 +61,30 @@ else:
     def cyc_files(kind, ext, runs=CYC_RUNS):
         return [f"{WORK}/{kind}/{FID}/" + CYC_PATTERN.format(**r) + f".{ext}" for r in runs]
 
-    def exp_packings(runs):
+    def exp_packings(runs, present=False):
+        """The packings of these runs; present=True: those that are not summarised."""
         keys = sorted({tuple(r[n] for n in jm_grid.PACKING_NAMES) for r in runs})
-        return [PACKING.format(fid=FID, **dict(zip(jm_grid.PACKING_NAMES, k))) for k in keys]
+        return [PACKING.format(fid=FID, **dict(zip(jm_grid.PACKING_NAMES, k))) for k in keys
+                if not (present and k in SUMMARISED_PACKINGS)]
+
+    # Summarised runs (restored on another machine, jammap.experiment_summaries, decided in
+    # common.smk): no rule asks for their run file; their analyses keep the restored JSONs
+    # (the rule has no input for them), and the tables read their summaries.
+    def summarised(kind, pattern):
+        return lambda r: (kind, f"{FID}/" + pattern.format(**r)) in EXP_SUMMARISED
+
+    ROT_SUMMARISED = summarised("rotate", ROT_PATTERN)
+    CYC_SUMMARISED = summarised("cycle", CYC_PATTERN)
+    SUMMARISED_FILES = ({u.h5 for u in EXP_PLAN.runs if (u.kind, u.key) in EXP_SUMMARISED}
+                        | {u.h5 for p, u in EXP_PLAN.packings.items() if p in SUMMARISED_PACKINGS})
+
+    def unless_summarised(pattern, is_summarised):
+        """A per-run rule's input: the run file, or nothing for a summarised run."""
+        return lambda w: [] if is_summarised(w) else pattern.format(**dict(w.items()))
+
+    def recorded(files):
+        """{file: its summary JSON} of the summarised ones among these run and packing files."""
+        return {f: jm_summaries.file_of(f, WORK) for f in files if f in SUMMARISED_FILES}
 
     # One rotate and one cycle scene through `jamsim check` at load time.
     if jm_jamsim.built(JAMSIM):
@@ -80,6 +101,7 @@ else:
         rotate_scene, response, rotate_settle, response_threshold, cycle_scene, cycle_analysis, cycle_fit_table,
         cycle_fit, force_network_tables, response_tables, response_figures, cycle_tables,
         cycle_figures, paper_comparison, force_network, fragility, cycles, experiments, hessian_tables,
+        experiment_analyses,
 
     # --- rotate --------------------------------------------------------------------
     rule rotate_scene:
@@ -113,7 +135,7 @@ else:
 
     rule response:
         input:
-            rules.rotate.output[0],
+            unless_summarised(rules.rotate.output[0], ROT_SUMMARISED),
         output:
             f"{WORK}/response/{{fid}}/{ROT_PATTERN}.json",
         params:
@@ -127,7 +149,7 @@ else:
         # the run's settle under sigma alone (creep, slip, noise, its end): one small JSON per
         # run, so the tables read no run file for it
         input:
-            rules.rotate.output.run,
+            unless_summarised(rules.rotate.output.run, ROT_SUMMARISED),
         output:
             f"{WORK}/settle/{{fid}}/{ROT_PATTERN}.json",
         params:
@@ -139,8 +161,11 @@ else:
             "../scripts/exp_rotate_settle.py"
 
     def _threshold_runs(w):
-        """Every rotate run of the threshold state (phi, sigma, period, mu, seed), all delta_sigma."""
+        """Every rotate run of the threshold state (phi, sigma, period, mu, seed), all delta_sigma;
+        none when the state's runs are summarised (its JSON is kept)."""
         state = jm_exp.THRESHOLD
+        if f"{WORK}/response/{w.fid}/threshold/" + jm_exp.THRESHOLD_LEVELS.format(**w) + ".json" in EXP_SUMMARISED_THRESHOLDS:
+            return []
         return rot_files("rotate", "h5", [r for r in ROT_RUNS if all(r[k] == w[k] for k in state)])
 
     rule response_threshold:
@@ -189,7 +214,7 @@ else:
 
     rule cycle_analysis:
         input:
-            rules.cycle.output[0],
+            unless_summarised(rules.cycle.output[0], CYC_SUMMARISED),
         output:
             f"{WORK}/cycle_analysis/{{fid}}/{CYC_PATTERN}.json",
         log:
@@ -238,14 +263,18 @@ else:
     rule force_network_tables:
         input:
             contacts=run_files("contacts", "json"),
-            runs=run_files("runs", "h5"),
-            packings=PACKING_FILES,
+            runs=present_runs("runs", "h5"),
+            packings=[p for p, k in zip(PACKING_FILES, PACKING_KEYS) if k not in SUMMARISED_PACKINGS],
         output:
             csv=f"{EXP_T}/force_network.csv",
             md=f"{EXP_T}/force_network.md",
             png=f"{EXP_F}/force_network.png",
         params:
             **EXP_PARAMS,
+            # every run and packing (the inputs: those with files), and the summaries of the rest
+            runs=run_files("runs", "h5"),
+            packings=PACKING_FILES,
+            summaries=recorded(run_files("runs", "h5") + PACKING_FILES),
         log:
             f"{WORK}/logs/experiments/force_network.log",
         script:
@@ -255,9 +284,9 @@ else:
         input:
             response=rot_files("response", "json"),
             settle=rot_files("settle", "json"),
-            runs=rot_files("rotate", "h5"),
+            runs=rot_files("rotate", "h5", [r for r in ROT_RUNS if not ROT_SUMMARISED(r)]),
             threshold=THRESHOLD_FILES,
-            packings=exp_packings(ROT_RUNS),
+            packings=exp_packings(ROT_RUNS, present=True),
         output:
             runs_csv=f"{EXP_T}/response_runs.csv",
             runs_md=f"{EXP_T}/response_runs.md",
@@ -265,6 +294,9 @@ else:
             summary_md=f"{EXP_T}/response_summary.md",
         params:
             **EXP_PARAMS,
+            runs=rot_files("rotate", "h5"),
+            packings=exp_packings(ROT_RUNS),
+            summaries=recorded(rot_files("rotate", "h5") + exp_packings(ROT_RUNS)),
             response=RESP,
         log:
             f"{WORK}/logs/experiments/response_tables.log",
@@ -291,9 +323,9 @@ else:
     rule cycle_tables:
         input:
             cycle=cyc_files("cycle_analysis", "json"),
-            runs=cyc_files("cycle", "h5"),
+            runs=cyc_files("cycle", "h5", [r for r in CYC_RUNS if not CYC_SUMMARISED(r)]),
             fits=CYC_FIT_FILES,
-            packings=exp_packings(CYC_RUNS),
+            packings=exp_packings(CYC_RUNS, present=True),
         output:
             runs_csv=f"{EXP_T}/cycle_runs.csv",
             runs_md=f"{EXP_T}/cycle_runs.md",
@@ -301,6 +333,9 @@ else:
             summary_md=f"{EXP_T}/cycle_summary.md",
         params:
             **EXP_PARAMS,
+            runs=cyc_files("cycle", "h5"),
+            packings=exp_packings(CYC_RUNS),
+            summaries=recorded(cyc_files("cycle", "h5") + exp_packings(CYC_RUNS)),
             cycle=CYC,
         log:
             f"{WORK}/logs/experiments/cycle_tables.log",
@@ -333,7 +368,7 @@ else:
 
     rule hessian:
         input:
-            f"{WORK}/rotate/{{fid}}/{ROT_PATTERN}.h5",
+            unless_summarised(f"{WORK}/rotate/{{fid}}/{ROT_PATTERN}.h5", ROT_SUMMARISED),
         output:
             f"{WORK}/hessian/{{fid}}/{ROT_PATTERN}/rattler~{{rattler}}.json",
         log:
@@ -348,13 +383,16 @@ else:
         input:
             hessian=[f"{WORK}/hessian/{FID}/" + ROT_PATTERN.format(**r) + f"/rattler~{n}.json"
                      for r in HESS_RUNS for n in HESS_RULES],
-            runs=rot_files("rotate", "h5", HESS_RUNS),
-            packings=exp_packings(HESS_RUNS),
+            runs=rot_files("rotate", "h5", [r for r in HESS_RUNS if not ROT_SUMMARISED(r)]),
+            packings=exp_packings(HESS_RUNS, present=True),
         output:
             csv=f"{EXP_T}/hessian.csv",
             md=f"{EXP_T}/hessian.md",
         params:
             **EXP_PARAMS,
+            runs=rot_files("rotate", "h5", HESS_RUNS),
+            packings=exp_packings(HESS_RUNS),
+            summaries=recorded(rot_files("rotate", "h5", HESS_RUNS) + exp_packings(HESS_RUNS)),
         log:
             f"{WORK}/logs/experiments/hessian_tables.log",
         script:
@@ -398,6 +436,12 @@ else:
     rule hessian_modes:
         input:
             rules.hessian_tables.output if HESS_RUNS else [],
+
+    rule experiment_analyses:
+        # the analyses of every run whose run file is here (jamana only): what a save needs
+        # before the run files go (workflow/scripts/experiments_summaries.py save makes it)
+        input:
+            jm_expsum.present(config, WORK),
 
     rule experiments:
         input:

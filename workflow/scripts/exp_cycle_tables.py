@@ -25,11 +25,11 @@ from jammap.tables import atomic_write, load_json, md_rows, md_table, plus_minus
 
 sm = start(snakemake)  # noqa: F821  (injected by Snakemake)
 C = sm.params.cycle
-prov, cost = provenance(sm, list(sm.input.runs), list(sm.input.packings))
+prov, cost = provenance(sm)
 ramp0, ramp2 = ramps(C)
 
 rows = []
-for w, c, res_path, run_path in per_run(sm.input.cycle, sm.input.runs):
+for w, c, res_path, run_path in per_run(sm.input.cycle, sm.params.runs):
     sig_m, ramp, phi = float(w["sigma_m"]), float(w["ramp"]), float(w["phi"])
     roles = [f"sweep σ_m={sig_m:g}" for sw in C["sweeps"] if sw["sigma_max"] == sig_m and phi in sw["phi"] and ramp == ramp0]
     if sig_m == C["rate_check"]["sigma_max"] and phi in C["rate_check"]["phi"]:

@@ -22,7 +22,7 @@ from jammap.experiment_tables import md_header, per_run, provenance, write_csv  
 from jammap.tables import atomic_write, md_table  # noqa: E402
 
 sm = start(snakemake)  # noqa: F821  (injected by Snakemake)
-prov, cost = provenance(sm, list(sm.input.runs), list(sm.input.packings))
+prov, cost = provenance(sm)
 
 def angle(v):
     c = abs(v[0] - v[2]) / (np.sqrt(2) * np.linalg.norm(v))
@@ -30,7 +30,7 @@ def angle(v):
 
 
 rows = []
-for w, c, _, run_path in per_run(sm.input.contacts, sm.input.runs):
+for w, c, _, run_path in per_run(sm.input.contacts, sm.params.runs):
     fa, fs = c["fabric_all"], c["fabric_strong"]
     rows.append({
         "phi": float(w["phi"]), "sigma": float(w["sigma"]), "mu": float(w["mu"]), "seed": int(w["seed"]),
@@ -86,7 +86,17 @@ def bonds(path):
 
 
 fig, axes = plt.subplots(len(df), 2, figsize=(11, 3.6 * len(df)), squeeze=False)
+# A summarised run (restored from its compact summaries, docs/workflow.md) has no run file
+# here: its row of the table is there, its bonds are not drawn.
+summarised = 0
 for k, r in df.iterrows():
+    if not os.path.exists(r["_path"]):
+        summarised += 1
+        for ax in axes[k]:
+            ax.text(0.5, 0.5, f"φ = {r.phi:g}, σ = {r.sigma:g}: a summarised run, no run file here",
+                    ha="center", va="center", transform=ax.transAxes, fontsize=8)
+            ax.set_axis_off()
+        continue
     seg, fn, box = bonds(r["_path"])
     order = np.argsort(fn)
     strong = fn >= r.strong_threshold
@@ -107,7 +117,10 @@ for k, r in df.iterrows():
         ax.set_title(f"φ = {r.phi:g}, σ = {r.sigma:g}: {title} ({int(sel.sum())}); "
                      f"fabric anisotropy {an:.3f}\nprincipal direction ({pr})", fontsize=8)
         fig.colorbar(lc, ax=ax, shrink=0.8, label="|F_n|")
-fig.suptitle(f"Force network, projection on the shear plane ({prov['fidelity']} fidelity; paper Fig. 3)", fontsize=10)
+fig.suptitle(f"Force network, projection on the shear plane ({prov['fidelity']} fidelity; paper Fig. 3)"
+             + (f"\n({summarised} summarised runs without a run file not drawn)" if summarised else ""), fontsize=10)
+if summarised:
+    print(f"{summarised} summarised runs without a run file not drawn", file=sys.stderr)
 fig.tight_layout()
 tmp = sm.output.png + ".tmp.png"
 fig.savefig(tmp, dpi=130)

@@ -14,7 +14,7 @@ from jammap.paths import params_of  # noqa: E402
 from jammap.tables import atomic_write, load_json, md_table  # noqa: E402
 
 sm = start(snakemake)  # noqa: F821  (injected by Snakemake)
-prov, cost = provenance(sm, list(sm.input.runs), list(sm.input.packings))
+prov, cost = provenance(sm)
 
 rows = []
 for path in sm.input.hessian:

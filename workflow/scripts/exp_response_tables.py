@@ -28,7 +28,7 @@ from jammap.tables import atomic_write, load_json, md_rows, md_table, plus_minus
 
 sm = start(snakemake)  # noqa: F821  (injected by Snakemake)
 R = sm.params.response
-prov, cost = provenance(sm, list(sm.input.runs), list(sm.input.packings))
+prov, cost = provenance(sm)
 period0, period2 = periods(R)
 
 
@@ -46,7 +46,7 @@ def roles(phi, ds, period):
 
 
 rows = []
-for (w, r, res_path, run_path), settle_path in zip(per_run(sm.input.response, sm.input.runs), sm.input.settle):
+for (w, r, res_path, run_path), settle_path in zip(per_run(sm.input.response, sm.params.runs), sm.input.settle):
     phi, ds, period = float(w["phi"]), float(w["dsigma"]), float(w["period"])
     st = load_json(settle_path)  # rule rotate_settle: the run's settle, from its plate series
     creep, slip, noise, settle_end = st["creep_5tau"], st["slip"], st["noise"], st["settle_end"]

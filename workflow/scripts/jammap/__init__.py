@@ -21,4 +21,5 @@ test_jammap_package.py):
   cost         jamsim's CPU seconds per process (getrusage), the cost of runs and packings
   mapping      the mapping mode: checks of map:, the rounds, the driver (workflow/scripts/map.py)
   summaries    a mapping's compact per-run summaries: save, restore, which runs are summarised
+  experiment_summaries  the experiments' compact set: save, restore, which runs are summarised
 """

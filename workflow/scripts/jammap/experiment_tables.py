@@ -7,12 +7,16 @@ from .tables import atomic_write, csv_text, load_json
 from .tables import md_header as _md_header
 
 
-def provenance(sm, runs, packings):
+def provenance(sm):
     """(provenance, {file: jamsim CPU seconds}) of an experiments table (sm: the snakemake
-    object): the CPU of each jamsim process (getrusage, its cost file), not its clock."""
-    cpu = {p: cost_.file_of(p, sm.params.work) for p in list(runs) + list(packings)}
+    object) from every run and packing of the table (params runs, packings): the CPU of each
+    jamsim process (getrusage, its cost file), not its clock. A summarised file, gone
+    (jammap.experiment_summaries), is read from its summary (params summaries)."""
+    runs, packings = list(sm.params.runs), list(sm.params.packings)
+    cpu = {p: cost_.file_of(p, sm.params.work) for p in runs + packings}
+    recorded = {f: load_json(s) for f, s in sm.params.summaries.items()}
     return prov_.provenance(sm.params, runs, packings, note=sm.params.config.get("experiments", {}).get("note", ""),
-                            cpu=cpu)
+                            cpu=cpu, recorded=recorded)
 
 
 def per_run(results, runs):

@@ -318,11 +318,12 @@ def _snakemake(args, extra, target):
     return subprocess.run(["/usr/bin/snakemake", "-s", args.snakefile, target] + extra)
 
 
-def _load_config(args, extra):
+def _load_config(args, extra, target="map_runs"):
     """The effective config as the Snakefile sees it (validated, schema defaults filled in):
-    a dry run of map_runs, which also refuses a bad config before anything runs."""
+    a dry run of the target, which also refuses a bad config before anything runs (also the
+    experiments' driver's, jammap.experiment_summaries)."""
     env = dict(os.environ, JAMMAP_PRINT_CONFIG="1")
-    p = subprocess.run(["/usr/bin/snakemake", "-s", args.snakefile, "map_runs", "-n"] + extra,
+    p = subprocess.run(["/usr/bin/snakemake", "-s", args.snakefile, target, "-n"] + extra,
                        text=True, capture_output=True, env=env)
     for line in p.stdout.splitlines():
         if line.startswith("MAPCONFIG "):
@@ -366,14 +367,23 @@ def restore_summaries(config, work, src, args, extra):
         return 2
     runs = [r for r in runs_of(config, read_rounds(work))[0] if summaries.summarised_run(work, r)]
     outputs = [summaries.run_summaries(work, r)[k] for r in runs for k in ("classify", "contacts")]
-    if outputs:
-        p = subprocess.run(["/usr/bin/snakemake", "-s", args.snakefile] + extra + ["--cleanup-metadata"] + outputs,
-                           text=True, capture_output=True)
-        if p.returncode != 0:
-            print(f"map: --restore-summaries: snakemake --cleanup-metadata failed: {_first_error(p)}", file=sys.stderr)
-            return 1
+    failed = forget_inputs(args, extra, outputs)
+    if failed:
+        print(f"map: --restore-summaries: {failed}", file=sys.stderr)
+        return 1
     print(f"map: restored {n} files from {src} into {work}; run the mapping as before to resume it", file=sys.stderr)
     return 0
+
+
+def forget_inputs(args, extra, outputs):
+    """Have Snakemake forget what it recorded for these restored outputs (`--cleanup-metadata`):
+    restored where their runs once ran, their recorded input is the run file, and Snakemake
+    would make them again for "set of input files has changed". Why it failed, or None."""
+    if not outputs:
+        return None
+    p = subprocess.run(["/usr/bin/snakemake", "-s", args.snakefile] + extra + ["--cleanup-metadata"] + outputs,
+                       text=True, capture_output=True)
+    return f"snakemake --cleanup-metadata failed: {_first_error(p)}" if p.returncode != 0 else None
 
 
 def main(argv=None):

@@ -63,6 +63,15 @@ def packing_summaries(work, fid, phi, seed):
     return {k: os.path.join(work, k, packing_rel(fid, phi, seed) + ".json") for k in PACKING_KINDS}
 
 
+def file_of(path, work):
+    """The summary JSON of a run or packing file under WORK: WORK/X.h5 has it at
+    WORK/summary/X.json (beside its cost at WORK/cost/X.json, jammap.cost.file_of)."""
+    rel = os.path.relpath(path, work)
+    if rel.startswith(".."):
+        raise ValueError(f"{path}: not under the work directory {work}")
+    return os.path.join(work, "summary", os.path.splitext(rel)[0] + ".json")
+
+
 def summarised_run(work, run):
     """The run file is missing and every summary of the run is there."""
     return not os.path.exists(run_file(work, run)) and all(map(os.path.exists, run_summaries(work, run).values()))
@@ -107,7 +116,7 @@ class SaveError(Exception):
     pass
 
 
-def _tree_files(root):
+def tree_files(root):
     for d, _, files in os.walk(root):
         for name in files:
             yield os.path.join(d, name)
@@ -118,6 +127,14 @@ def save(work, fid, runs, dest, config_name):
     rounds) into dest, replacing a previous save there. Returns the manifest."""
     if not os.path.exists(os.path.join(work, "map", "round-0.json")):
         raise SaveError(f"{work}: no recorded round (map/round-0.json); nothing to save")
+    return write_set(dest, lambda out: dict(_fill(work, fid, runs, out), config_name=config_name, fidelity=fid))
+
+
+def write_set(dest, fill):
+    """The saving of every compact set (a mapping's, the experiments'): fill(out) writes the
+    files into a new directory beside dest and returns the manifest, which is written with
+    the set's digest; the directory then replaces dest (a previous save), so a failed save
+    leaves the old one. Refuses a dest that holds anything but a saved set."""
     if os.path.exists(dest) and os.listdir(dest) and not os.path.exists(os.path.join(dest, MANIFEST)):
         raise SaveError(f"{dest}: exists and is not a saved summary set (no {MANIFEST}); expected a new or a "
                         "previously saved directory")
@@ -125,7 +142,7 @@ def save(work, fid, runs, dest, config_name):
     os.makedirs(parent, exist_ok=True)
     tmp = tempfile.mkdtemp(dir=parent, prefix=os.path.basename(dest) + ".tmp.")
     try:
-        manifest = dict(_fill(work, fid, runs, tmp), config_name=config_name, fidelity=fid)
+        manifest = dict(fill(tmp), digest=digest(tmp))
         cost_module.atomic_json(os.path.join(tmp, MANIFEST), manifest)
         old = None
         if os.path.exists(dest):
@@ -140,13 +157,46 @@ def save(work, fid, runs, dest, config_name):
     return manifest
 
 
+def digest(root):
+    """sha256 over every file of a set but the manifest (names and bytes, in name order):
+    restore refuses a set whose files are not the ones saved (one missing, truncated or
+    added)."""
+    h = hashlib.sha256()
+    for f in sorted(os.path.relpath(f, root) for f in tree_files(root)):
+        if f == MANIFEST:
+            continue
+        h.update(f.encode() + b"\0")
+        with open(os.path.join(root, f), "rb") as fh:
+            h.update(hashlib.sha256(fh.read()).digest())
+    return h.hexdigest()
+
+
 def _copy(src, dst):
     os.makedirs(os.path.dirname(dst), exist_ok=True)
     shutil.copyfile(src, dst)
 
 
+def finished(h5, measured, summary):
+    """A run or packing can be saved: its measured JSONs are there, and its file or (when
+    summarised already) its summary."""
+    return all(map(os.path.exists, measured)) and (os.path.exists(h5) or os.path.exists(summary))
+
+
+def put(work, out, h5, measured, summary, extra=None):
+    """Copy a finished run's or packing's compact files from work into out: the measured
+    JSONs as they are; its summary from its file when the file is there (the file is the
+    truth; `extra` is added to it), else (a summarised one) the summary already there."""
+    for p in measured:
+        _copy(p, os.path.join(out, os.path.relpath(p, work)))
+    target = os.path.join(out, os.path.relpath(summary, work))
+    if os.path.exists(h5):
+        cost_module.atomic_json(target, dict(summary_of_file(h5), **(extra or {})))
+    else:
+        _copy(summary, target)
+
+
 def _fill(work, fid, runs, out):
-    for f in _tree_files(os.path.join(work, "map")):
+    for f in tree_files(os.path.join(work, "map")):
         if ".tmp." not in os.path.basename(f):
             _copy(f, os.path.join(out, os.path.relpath(f, work)))
     saved, unfinished = [], []
@@ -154,32 +204,21 @@ def _fill(work, fid, runs, out):
         paths = run_summaries(work, run)
         h5 = run_file(work, run)
         measured = [paths[k] for k in ("classify", "contacts", "cost/runs")]
-        if not all(map(os.path.exists, measured)) or not (os.path.exists(h5) or os.path.exists(paths["summary/runs"])):
+        if not finished(h5, measured, paths["summary/runs"]):
             unfinished.append(run_rel(run))
             continue
-        for p in measured:
-            _copy(p, os.path.join(out, os.path.relpath(p, work)))
-        target = os.path.join(out, os.path.relpath(paths["summary/runs"], work))
-        if os.path.exists(h5):  # the file is the truth; a summary of a summarised run is copied
-            cost_module.atomic_json(target, summary_of_file(h5))
-        else:
-            _copy(paths["summary/runs"], target)
+        put(work, out, h5, measured, paths["summary/runs"])
         saved.append(run)
     packings = 0
     for phi, seed in packings_of(saved):
         paths = packing_summaries(work, fid, phi, seed)
         h5 = packing_file(work, fid, phi, seed)
-        if not os.path.exists(paths["cost/packings"]) or not (os.path.exists(h5) or os.path.exists(paths["summary/packings"])):
+        if not finished(h5, [paths["cost/packings"]], paths["summary/packings"]):
             raise SaveError(f"{paths['cost/packings']}: the packing of a finished run has no cost or no file; "
                             "expected both (run the mapping once more to remake it)")
-        _copy(paths["cost/packings"], os.path.join(out, os.path.relpath(paths["cost/packings"], work)))
-        target = os.path.join(out, os.path.relpath(paths["summary/packings"], work))
-        if os.path.exists(h5):
-            cost_module.atomic_json(target, summary_of_file(h5))
-        else:
-            _copy(paths["summary/packings"], target)
+        put(work, out, h5, [paths["cost/packings"]], paths["summary/packings"])
         packings += 1
-    files = [f for f in _tree_files(out)]
+    files = [f for f in tree_files(out)]
     size = sum(os.path.getsize(f) for f in files)
     per_run = sum(os.path.getsize(os.path.join(out, k, run_rel(r) + ".json")) for r in saved for k in RUN_KINDS)
     return {"what": "the compact set of a mapping (docs/workflow.md, Resuming a mapping on another machine)",
@@ -192,14 +231,41 @@ def _fill(work, fid, runs, out):
 def restore(src, work, config_name):
     """Copy a saved set into WORK. A file already there is left alone when it has the same
     bytes; a different one is refused (RestoreError, nothing copied). Returns the count."""
-    if not os.path.exists(os.path.join(src, MANIFEST)):
+    def same_config(manifest):
+        saved_by = manifest.get("config_name")
+        if saved_by != config_name:
+            return f"saved from config {saved_by!r}, expected this config's name {config_name!r}"
+        return None
+    return restore_set(src, work, same_config, "map.py --save-summaries")
+
+
+def read_manifest(src, written_by):
+    """The manifest of a saved set, after checking that the files are the ones saved (its
+    digest; sets saved before the digest have none)."""
+    path = os.path.join(src, MANIFEST)
+    if not os.path.exists(path):
         raise RestoreError(f"{src}: not a saved summary set (no {MANIFEST}); expected the directory written by "
-                           "map.py --save-summaries")
-    saved_by = load(os.path.join(src, MANIFEST)).get("config_name")
-    if saved_by != config_name:
-        raise RestoreError(f"{src}: saved from config {saved_by!r}, expected this config's name {config_name!r}")
-    to_copy = []  # every file checked first, then copied: a refusal copies nothing
-    for f in sorted(_tree_files(src)):
+                           f"{written_by}")
+    try:
+        manifest = load(path)
+    except (OSError, ValueError) as e:
+        raise RestoreError(f"{path}: not a readable manifest ({e}); expected the JSON written by {written_by}")
+    if not isinstance(manifest, dict):
+        raise RestoreError(f"{path}: not a manifest (a JSON object); expected the JSON written by {written_by}")
+    if "digest" in manifest and manifest["digest"] != digest(src):
+        raise RestoreError(f"{src}: its files are not the ones saved (the digest in {MANIFEST} differs: a file "
+                           "missing, changed or added); expected the set as saved (git checkout it)")
+    return manifest
+
+
+def restore_set(src, work, check, written_by):
+    """restore() for any compact set: check(manifest) names why the set is not this
+    config's, or None. Every file is checked first, then copied: a refusal copies nothing."""
+    why = check(read_manifest(src, written_by))
+    if why:
+        raise RestoreError(f"{src}: {why}")
+    to_copy = []
+    for f in sorted(tree_files(src)):
         rel = os.path.relpath(f, src)
         if rel == MANIFEST:
             continue
