@@ -3,6 +3,11 @@
 # box does not halve them (workflow/scripts/seed_power.py: 16 seeds put the 2-sigma band of b
 # at 0.33-0.48 with the draft's spreads, 0.13 if they halve), 5 seeds per rotate state.
 #   snakemake -s workflow/Snakefile --configfile config/experiments-paper-cluster.yaml --profile workflow/profiles/slurm experiments
+# Saving and resuming across sessions as in config/experiments-paper.yaml's header (the set goes
+# to results/experiments-paper-cluster/summaries); its runs include that config's, so
+#   /usr/bin/python3 workflow/scripts/experiments_summaries.py restore --configfile config/experiments-paper-cluster.yaml \
+#       --dir results/experiments-paper/summaries
+# starts it from the runs this machine finished (docs/workflow.md, "Resuming the experiments").
 # CPU (workflow/scripts/campaign_budget.py, at the 0.90 (0.55) CPU-s per tau measured here):
 # 557 runs (2 grid, 75 rotate, 480 cycle), 42.0 CPU-h (25.7), 49.5 (30.2) if every settle
 # runs to max; packings not counted.
