@@ -23,7 +23,7 @@ One command, one run:
      particle, frictionless vs frictional cost, and the 2-thread speed-up if jamsim
      accepts --threads;
   e. prints every target beside its figure with PASS/FAIL;
-  f. writes bench/RESULTS.md and bench/results.csv.
+  f. writes bench/results.csv and its own block of bench/RESULTS.md (the rest of the page kept).
 
 --quick: 1 repetition, 2000 steps (and shorter scaling runs). Nothing here is a timed
 test: the figures are printed, never asserted.
@@ -47,6 +47,9 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, os.path.join(ROOT, "tools"))
 import lammps_bridge as lb  # noqa: E402  (the parameters, run files as arrays, the export to LAMMPS)
+import marked_block  # noqa: E402  (bench/RESULTS.md: this script's block; the hand-written sections kept)
+sys.path.insert(0, os.path.join(ROOT, "workflow", "scripts"))
+from jammap import provenance  # noqa: E402  (the code revision the page names)
 
 fmt = lb.fmt
 K_N, GAMMA_N, DT = lb.K_N, lb.GAMMA_N, lb.DT
@@ -741,8 +744,7 @@ def write_results(figs, meta, tuning, h2h, mach, started, command, js, lmp_versi
                 f.write('%s,%s,"run %d %s jamsim particle-steps/s",%.6g,1/s,,\n' % (started.isoformat(timespec="seconds"), "quick" if quick else "full", k + 1, name, a["pss"]))
                 f.write('%s,%s,"run %d %s LAMMPS particle-steps/s",%.6g,1/s,,\n' % (started.isoformat(timespec="seconds"), "quick" if quick else "full", k + 1, name, b["pss"]))
     st_j, st_f = meta["states"]["jammed"], meta["states"]["flowing"]
-    lines = ["# jamsim vs LAMMPS: benchmark figures (issue 4)", "",
-             "Written by `bench/vs_lammps.py`; rerun it to update (it overwrites this file).", ""]
+    lines = []
     if quick:
         lines += ["**Quick mode (1 repetition, 2000 steps): a development check, not the authoritative figures.**", ""]
     lines += [
@@ -754,6 +756,7 @@ def write_results(figs, meta, tuning, h2h, mach, started, command, js, lmp_versi
                  mach.get("Model name"), mach.get("CPU(s)"), mach.get("Thread(s) per core"), mach.get("Core(s) per socket")),
              "| load | start: `%s`; end: `%s` |" % (mach["uptime"], mach["uptime_end"]),
              "| jamsim | %s |" % js.version,
+             "| repository | %s (the code revision, as the results tables name it) |" % provenance.repository_version(ROOT),
              "| LAMMPS | %s (Debian `lmp`) |" % lmp_version, "",
              "Particles counted: **all particles, grains + plate spheres, in both codes** (as the LAMMPS",
              "figures of docs/peers.md). One core each (`taskset -c 0`); each code's own loop timer",
@@ -781,9 +784,19 @@ def write_results(figs, meta, tuning, h2h, mach, started, command, js, lmp_versi
     lines += ["", "## Figures", "", "| quantity | figure | target | status |", "|---|---|---|---|"]
     for r in figs:
         lines.append("| %s | %s | %s | %s |" % (r["quantity"], r["text"], r["target"], r["status"]))
-    lines.append("")
-    with open(os.path.join(HERE, "RESULTS.md"), "w") as f:
-        f.write("\n".join(lines))
+    # Only the block this script owns is rewritten: the hand-written sections of the page
+    # (partial rounds measured by hand) are kept (tools/marked_block.py).
+    page = os.path.join(HERE, "RESULTS.md")
+    if not os.path.exists(page):
+        with open(page, "w") as f:
+            f.write("# jamsim vs LAMMPS: benchmark figures (issue 4)\n\n" + RESULTS_BLOCK_BEGIN + "\n"
+                    + "<!-- end %s -->\n" % RESULTS_BLOCK)
+    marked_block.replace_block(page, RESULTS_BLOCK, "\n".join(lines) + "\n")
+
+
+RESULTS_BLOCK = "vs_lammps"
+RESULTS_BLOCK_BEGIN = ("<!-- begin vs_lammps: written by bench/vs_lammps.py (the rest of this page is kept; "
+                       "workflow/scripts/regenerate_results.py, stage bench) -->")
 
 
 if __name__ == "__main__":

@@ -85,6 +85,12 @@ add_test(NAME workflow.package
 add_test(NAME workflow.paper_campaign
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_paper_campaign.py)
 set_tests_properties(workflow.paper_campaign PROPERTIES LABELS workflow TIMEOUT 120)
+# The driver that regenerates every published result from one clean commit (issue 17):
+# --list names every stage, an unknown stage and a dirty tree are refused, every committed
+# result's header belongs to a stage (tests/workflow/test_regenerate.py). No simulation.
+add_test(NAME workflow.regenerate_list
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_regenerate.py)
+set_tests_properties(workflow.regenerate_list PROPERTIES LABELS workflow TIMEOUT 60)
 # A bidisperse size distribution as a config `scene:` value: dry run, generated scenes, a bad ratio.
 add_test(NAME workflow.sizes_dryrun
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_sizes_dryrun.sh ${CMAKE_BINARY_DIR})

@@ -28,6 +28,9 @@ import h5py
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import agreement_table  # noqa: E402  (docs/validation.md's "Measured agreement", from this run)
+import marked_block  # noqa: E402
 # the parameters both codes get, run files as arrays, the export to LAMMPS (tools/)
 from lammps_bridge import (DT, GAMMA_N, GAMMA_T, K_N, SKIN, Failure, JamsimRun, contact_json,  # noqa: E402
                            fmt, lammps_preamble, packing_data, run, sheared_slab)
@@ -345,7 +348,16 @@ def main():
     ap.add_argument("--sigma", type=float, default=0.5)
     ap.add_argument("--pre-shear", type=int, default=5000, help="steps jamsim shears the packing before the comparison")
     ap.add_argument("--seed", type=int, default=3)
+    ap.add_argument("--table", metavar="PAGE",
+                    help="on success, write the agreement table into PAGE's block 'agreement' (docs/validation.md)")
     args = ap.parse_args()
+    started = time.time()
+    if args.table:
+        try:
+            marked_block.read_block(args.table, agreement_table.BLOCK)
+        except (OSError, marked_block.BlockError) as e:
+            print("--table: %s" % e)
+            return 2
 
     lmp = shutil.which(args.lmp)
     if lmp is None:
@@ -444,6 +456,11 @@ def main():
         return 1
     if not args.workdir:
         shutil.rmtree(wd, ignore_errors=True)
+    if args.table:
+        # the page's table is this run's numbers, written only when every check passed
+        marked_block.replace_block(args.table, agreement_table.BLOCK, agreement_table.markdown(
+            a, b, c, args, lammps=version, total_seconds=time.time() - started, thresholds=THRESHOLDS))
+        print("wrote the agreement table into %s" % args.table)
     print("PASS")
     return 0
 
