@@ -47,10 +47,12 @@ def markdown(a, b, c, args, lammps, total_seconds, thresholds):
     st, dx, dv, pr, disp = c["final"]
     out = [
         "Command: `/usr/bin/python3 tests/lammps/compare_lammps.py --jamsim build/engine/jamsim --table docs/validation.md`",
-        "(%s, Debian; %s; repository %s; %s UTC). Total %.0f s, of which LAMMPS took %.1f s and jamsim %.1f s"
+        "(%s, Debian; %s; repository %s; %s UTC)."
         % (lammps, jamsim_version, provenance.repository_version(ROOT),
-           datetime.datetime.utcnow().strftime("%Y-%m-%d %H:%M"), total_seconds, t_lammps, t_jamsim),
-        "(wall clock). Written by that command; do not edit by hand.",
+           datetime.datetime.utcnow().strftime("%Y-%m-%d %H:%M")),
+        "Total %.0f s of wall clock, of which LAMMPS took %.1f s and jamsim %.1f s. Written by that"
+        % (total_seconds, t_lammps, t_jamsim),
+        "command; do not edit by hand.",
         "",
         "| quantity | jamsim vs LAMMPS |",
         "|---|---|",

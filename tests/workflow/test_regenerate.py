@@ -84,11 +84,20 @@ try:
     with open(table, "w") as f:
         f.write("# t\n\n- versions: jamsim 0.1.0 (abc); repository 3333333-dirty\n")
     check(regen.stamped_revisions(table) == ["3333333-dirty"], "a table's versions line is its stamp")
+    with open(table, "w") as f:
+        f.write("# t\n\n- versions: jamsim 0.1.0 (aaa111) for 40 files, 0.1.0 (bbb222) for 6; "
+                "jamana 0.1.0 (ccc333); repository 3333333\n")
+    check(regen.stamped_jamsim(table) == ["0.1.0 (aaa111)", "0.1.0 (bbb222)"],
+          "a table made by two jamsim builds names both (so it is not current for either)")
+    stage = {"name": "t", "stamps": [table]}
+    check(regen.is_current(stage, "3333333", "0.1.0 (aaa111)") is False
+          and regen.is_current({**stage, "pinned_engine": True}, "3333333", "0.1.0 (aaa111)") is True,
+          "a stale build makes a stage not current, unless it is pinned to its own engine")
     try:
         marked_block.replace_block(table, "b", "x\n")
         check(False, "a page without the block is refused")
     except marked_block.BlockError:
-        check(open(table).read().endswith("3333333-dirty\n"), "a page without the block is refused, unchanged")
+        check(open(table).read().endswith("repository 3333333\n"), "a page without the block is refused, unchanged")
 
     # --- a dirty tree is refused; the stages' own outputs are not ----------------------
     repo = os.path.join(tmp, "repo")

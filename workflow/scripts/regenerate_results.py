@@ -60,6 +60,7 @@ def map_dry_run(config):
 #   stamps    files whose versions line must name the current revision for a skip
 #   retires   committed files it supersedes (deleted after the stage succeeds)
 #   jamsim    False if it runs no simulation (its tables' "cpu time" is not spent again)
+#   pinned_engine  its runs come from the engine its config names, not build/ (no build check)
 #   source    where the command is documented
 STAGES = [
     dict(name="validation", source="docs/validation.md (Measured agreement)",
@@ -99,8 +100,9 @@ STAGES = [
     dict(name="accuracy_lines", source="docs/accuracy.md (What accuracy costs at the level of the lines)",
          commands=[[PY, "workflow/scripts/accuracy_lines.py", "restore"],
                    [PY, "workflow/scripts/accuracy_lines.py", "tables"]],
-         dry=None, jamsim=False, needs="build-campaign/analysis/jamana",
-         outputs=["results/accuracy/lines.csv", "results/accuracy/lines.md", "results/accuracy/lines.png"],
+         dry=None, jamsim=False, pinned_engine=True, needs="build-campaign/analysis/jamana",
+         outputs=["results/accuracy/lines.csv", "results/accuracy/lines.md", "results/accuracy/lines.png",
+                  "results/accuracy-lines/configs"],
          stamps=["results/accuracy/lines.md"],
          note="NOT re-run: pinned to its own engine (config/accuracy-lines.yaml `engine:`, build-campaign/), "
               "the tables made from the committed summaries (restore + tables); `run` is a campaign"),
@@ -159,12 +161,46 @@ def stamped_revisions(path):
     return [r for line in text.splitlines()[:12] if "versions:" in line for r in REPOSITORY.findall(line)]
 
 
-def is_current(stage, revision):
-    """True if every stamp names `revision` (so the stage is already done)."""
+JAMSIM_VERSION = re.compile(r"\b(\d+\.\d+\.\d+ \([0-9a-f]+(?:-dirty)?\))")
+
+
+def stamped_jamsim(path):
+    """The jamsim builds a result names ("0.1.0 (rev)"): in a table's versions line the
+    builds that made its run files, in a page's block the build that was measured."""
+    if not os.path.exists(path):
+        return []
+    with open(path, errors="replace") as f:
+        text = f.read()
+    if path.endswith(".md") and "<!-- begin " in text:
+        blocks = re.findall(r"<!-- begin [^\n]*-->\n(.*?)<!-- end ", text, re.S)
+        return [m for b in blocks for m in re.findall(r"jamsim " + JAMSIM_VERSION.pattern, b)]
+    return [v for line in text.splitlines()[:12] if "versions: jamsim " in line
+            for v in JAMSIM_VERSION.findall(line.split("versions: jamsim ", 1)[1].split("; jamana", 1)[0])]
+
+
+def current_jamsim():
+    """build/engine/jamsim's "0.1.0 (rev)", or None without a build."""
+    try:
+        out = subprocess.run([os.path.join(ROOT, "build", "engine", "jamsim"), "--version"], text=True,
+                             capture_output=True).stdout
+    except OSError:
+        return None
+    m = JAMSIM_VERSION.search(out)
+    return m.group(1) if m else None
+
+
+def is_current(stage, revision, jamsim):
+    """True if every stamp names `revision` and (unless the stage is pinned to its own
+    engine) only the jamsim build `jamsim`: the stage is done. A table that names another
+    build was made from stale run files (a work directory left from an older engine)."""
     for path in stage["stamps"]:
         revs = stamped_revisions(os.path.join(ROOT, path))
         if not revs or any(r != revision for r in revs):
             return False
+        if not stage.get("pinned_engine"):
+            builds = stamped_jamsim(os.path.join(ROOT, path))
+            if jamsim is None or not builds or any(b != jamsim for b in builds):
+                return False
     return True
 
 
@@ -189,32 +225,43 @@ def recorded_cpu(stage):
     return seconds, measure
 
 
-def estimate_text(stage):
+# getrusage CPU / jamsim's own clock, measured on 6 runs of the uniform sweep re-run under
+# getrusage (results/README.md): turns the older tables' clock figures into a CPU estimate
+# (an extrapolation for the experiments, whose runs are longer and were not re-measured).
+CPU_PER_CLOCK = 0.55
+
+
+def estimate(stage):
+    """(text, upper bound s, estimate s) of the stage's jamsim CPU, from its tables' headers."""
     seconds, measure = recorded_cpu(stage)
     if not stage.get("jamsim", True):
-        return "no jamsim run", 0.0
+        return "no jamsim run", 0.0, 0.0
     if seconds is None:
-        return "jamsim CPU not recorded", 0.0
-    return ("%.0f s jamsim CPU" % seconds if measure == "getrusage" else
-            "<= %.0f s (jamsim clock on a shared machine)" % seconds), seconds
+        return "jamsim CPU not recorded", 0.0, 0.0
+    if measure == "getrusage":
+        return "%.0f s jamsim CPU" % seconds, seconds, seconds
+    return ("<= %.0f s clock, ~%.0f s CPU" % (seconds, CPU_PER_CLOCK * seconds), seconds,
+            CPU_PER_CLOCK * seconds)
 
 
 def list_stages():
-    total = 0.0
-    revision = provenance.repository_version(ROOT)
-    print(f"code revision: {revision}")
+    upper = total = 0.0
+    revision, jamsim = provenance.repository_version(ROOT), current_jamsim()
+    print(f"code revision: {revision}; build/engine/jamsim: {jamsim or 'not built'}")
     for s in STAGES:
-        text, seconds = estimate_text(s)
-        total += seconds
-        done = "current" if is_current(s, revision) else "to run"
-        print(f"{s['name']:15s} {text:45s} [{done}]  {s['note']}")
+        text, bound, seconds = estimate(s)
+        upper, total = upper + bound, total + seconds
+        done = "current" if is_current(s, revision, jamsim) else "to run"
+        print(f"{s['name']:15s} {text:32s} [{done}]  {s['note']}")
         print(f"{'':15s} made as: {s['source']}")
         for c in s["commands"]:
             print(f"{'':15s}   {' '.join(c)}")
         print(f"{'':15s} writes: {', '.join(s['outputs'])}"
               + (f"; retires: {', '.join(s['retires'])}" if s.get("retires") else ""))
-    print(f"total estimate: {total:.0f} s of jamsim ({total / 3600:.2f} CPU-h) as the committed tables record it "
-          "(clock figures are upper bounds); bench and validation not counted")
+    print(f"total estimate: ~{total:.0f} s of jamsim CPU ({total / 3600:.2f} CPU-h), at most {upper:.0f} s "
+          f"({upper / 3600:.2f} h), from the committed tables' cpu time lines (clock = jamsim's own wall clock "
+          f"on a shared machine, an upper bound; ~ = x {CPU_PER_CLOCK} CPU per clock, results/README.md); "
+          "bench and validation not counted")
 
 
 def dirty_files(stages):
@@ -232,12 +279,20 @@ def dirty_files(stages):
 
 
 def run(cmd, cores, dry):
+    """Run one command; a dry run prints only Snakemake's job counts (or its error)."""
     argv = [c.replace("{cores}", str(cores)) for c in cmd]
     print("regenerate: " + ("(dry run) " if dry else "") + " ".join(argv), file=sys.stderr, flush=True)
-    return subprocess.run(argv, cwd=ROOT).returncode
+    if not dry:
+        return subprocess.run(argv, cwd=ROOT).returncode
+    p = subprocess.run(argv, cwd=ROOT, text=True, capture_output=True)
+    text = p.stdout + p.stderr
+    stats = re.search(r"Job stats:\n(.*?)\n\n", text, re.S)
+    print(stats.group(1) if p.returncode == 0 and stats else
+          "nothing to be done" if p.returncode == 0 else "\n".join(text.strip().splitlines()[-15:]), file=sys.stderr)
+    return p.returncode
 
 
-def run_stage(stage, cores, revision):
+def run_stage(stage, cores, revision, jamsim):
     """Run a stage; its record (wall, CPU of every process it waited for, jamsim CPU as its
     tables record it) goes to results/work/regenerate/STAGE.json."""
     need = stage.get("needs")
@@ -266,8 +321,9 @@ def run_stage(stage, cores, revision):
     os.makedirs(os.path.join(ROOT, LOG_DIR), exist_ok=True)
     with open(os.path.join(ROOT, LOG_DIR, stage["name"] + ".json"), "w") as f:
         json.dump(record, f, indent=1)
-    if not is_current(stage, revision):
-        print(f"regenerate: {stage['name']}: ran, but its outputs do not all name {revision}", file=sys.stderr)
+    if not is_current(stage, revision, jamsim):
+        print(f"regenerate: {stage['name']}: ran, but its outputs do not all name repository {revision} and "
+              f"jamsim {jamsim} (run files left from another build? regenerate in a fresh clone)", file=sys.stderr)
         return 1
     return 0
 
@@ -336,11 +392,11 @@ def main(argv=None):
     if not args.no_build and build() != 0:
         return 1
     for s in stages:
-        if not args.force and is_current(s, revision):
+        if not args.force and is_current(s, revision, current_jamsim()):
             print(f"regenerate: {s['name']}: its outputs name {revision}; skipped", file=sys.stderr)
             continue
         print(f"regenerate: stage {s['name']} ({s['note']})", file=sys.stderr, flush=True)
-        rc = run_stage(s, args.cores, revision)
+        rc = run_stage(s, args.cores, revision, current_jamsim())
         if rc != 0:
             summary([t["name"] for t in stages])
             return rc
