@@ -148,6 +148,15 @@ def stage_files(stage):
     return sorted(set(tracked_under(stage["outputs"])) | set(stage.get("retires", [])))
 
 
+VERSIONS = re.compile(r"^(?:- |# )?[Vv]ersions: ")
+
+
+def versions_lines(text):
+    """A table's versions lines: in its header ("- versions: ...", "# versions: ..."), or
+    for results/plates/plates.md one "Versions: ..." line per build, below its table."""
+    return [line for line in text.splitlines() if VERSIONS.match(line)]
+
+
 def stamped_revisions(path):
     """The revisions named by the versions lines of a result (or the generated block of a
     page: docs/validation.md, bench/RESULTS.md)."""
@@ -158,7 +167,7 @@ def stamped_revisions(path):
     if path.endswith(".md") and "<!-- begin " in text:
         blocks = re.findall(r"<!-- begin [^\n]*-->\n(.*?)<!-- end ", text, re.S)
         return [m for b in blocks for m in REPOSITORY.findall(b)]
-    return [r for line in text.splitlines()[:12] if "versions:" in line for r in REPOSITORY.findall(line)]
+    return [r for line in versions_lines(text) for r in REPOSITORY.findall(line)]
 
 
 JAMSIM_VERSION = re.compile(r"\b(\d+\.\d+\.\d+ \([0-9a-f]+(?:-dirty)?\))")
@@ -174,8 +183,8 @@ def stamped_jamsim(path):
     if path.endswith(".md") and "<!-- begin " in text:
         blocks = re.findall(r"<!-- begin [^\n]*-->\n(.*?)<!-- end ", text, re.S)
         return [m for b in blocks for m in re.findall(r"jamsim " + JAMSIM_VERSION.pattern, b)]
-    return [v for line in text.splitlines()[:12] if "versions: jamsim " in line
-            for v in JAMSIM_VERSION.findall(line.split("versions: jamsim ", 1)[1].split("; jamana", 1)[0])]
+    return [v for line in versions_lines(text) if "ersions: jamsim " in line
+            for v in JAMSIM_VERSION.findall(line.split("ersions: jamsim ", 1)[1].split("; jamana", 1)[0])]
 
 
 def current_jamsim():
