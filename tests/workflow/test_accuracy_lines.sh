@@ -117,7 +117,8 @@ for s in ("ref", "soft"):
     assert packings, "no packing in the ledger"
     want += sum(1e-9 * json.load(open(p))["particle_steps"] * c["prepares"][0]["ns_per_particle_step"] for p in packings)
     got = df[df.setting == s].cpu_core_seconds.iloc[0]
-    assert abs(got - want) <= 1e-6 * want, (s, got, want)
+    # lines.csv prints 6 significant digits: its rounding alone is up to 5e-6 of the value
+    assert abs(got - want) <= 1e-5 * want, (s, got, want)
     assert (df[df.setting == s].cpu_loaded_seconds > 0).all()
 PY
 
