@@ -332,6 +332,28 @@ def phi_scale_lines(cfg, tables):
     return out
 
 
+def versions_of(tables):
+    """The distinct `versions:` header lines of the tables a page is read from (the builds and
+    the repository that made them), so the page names what made its numbers."""
+    seen = []
+    for path in tables:
+        if not path:
+            continue
+        with open(path) as f:
+            for line in f:
+                if not line.startswith("#"):
+                    break
+                if line.startswith("# versions:") and line[2:].strip() not in seen:
+                    seen.append(line[2:].strip())
+    return seen
+
+
+def versions_block(tables):
+    lines = versions_of(tables)
+    return ("Versions of the tables read (their own header lines):\n\n" + "".join(f"- {v}\n" for v in lines) + "\n"
+            if lines else "")
+
+
 def header(cfg, fid, total):
     md = (f"config `{cfg['name']}`: fidelity **{fid}**")
     if cfg.get("experiments", {}).get("note"):
@@ -357,6 +379,7 @@ def single_page(inp, R, C, fid, cfg, out_path, discussion=None):
         md += f" ({cfg['experiments']['note']})"
     md += (f". jamsim CPU time of the runs behind this page: {total:.0f} s (single-threaded runs; packings not included; "
            f"the tables state the totals with packings). Every number below is read from the file named in its row.\n\n")
+    md += versions_block(vars(inp).values())
     if cfg.get("experiments", {}).get("phi_scale"):
         md += "\n".join(phi_scale_lines(cfg, vars(inp))) + "\n\n"
     md += "| claim (paper) | paper | ours | cost (jamsim CPU) | from | verdict | criterion / note |\n|---|---|---|---|---|---|---|\n"
@@ -406,6 +429,7 @@ def side_by_side(configs, out_path, discussion=None, repo=None):
            + "; ".join(header(c, c["fidelity"], tot) for c, _, _, tot in pages)
            + ". Rows are matched by claim and by the order of their φ in each config (the paper's order); "
            "each fidelity's φ are its scene's, listed on both scales below. Every number is read from the file named.\n\n")
+    md += versions_block([p for _, t, _, _ in pages for p in t.values()])
     for cfg, t, _, _ in pages:
         md += "\n".join(phi_scale_lines(cfg, t)) + "\n\n"
     cols = ["claim (paper)", "paper"]
