@@ -1,11 +1,10 @@
 #include "simulation.h"
 
-#include <omp.h>
-
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <variant>
 
 #include "numerical_error.h"
@@ -68,6 +67,7 @@ Simulation::Simulation(System system, SimulationSettings settings)
   if (settings_.rotation_frozen) system_.angular_velocity.assign(system_.n_grains, Vec3{});
   builder_.build(system_, lists_);
   split_among_threads();
+  start_threads();
   // Forces of the initial state, with no slip: springs advance only during steps.
   measure_initial_forces();
 }
@@ -89,6 +89,11 @@ Simulation::Simulation(SimulationState state, SimulationSettings settings)
   ensure_grain_ids(system_);
   builder_.restore(state.builder);
   split_among_threads();
+  start_threads();
+}
+
+void Simulation::start_threads() {
+  if (settings_.threads > 1) team_ = std::make_unique<ThreadTeam>(settings_.threads);
 }
 
 const System& Simulation::system() const {
@@ -122,20 +127,7 @@ void Simulation::measure(std::vector<ContactRecord>* records) {
   });
 }
 
-void Simulation::step(bool observe, std::vector<ContactRecord>* records) {
-  invalidate_views();
-  try {
-    with_size_handling(system_, [&](auto sized) {
-      std::visit(
-          [&](const auto& law) {
-            step_with<std::decay_t<decltype(law)>, decltype(sized)::value>(law, observe || records, records);
-          },
-          settings_.law);
-    });
-  } catch (const NumericalError& e) {
-    throw NumericalError("step " + std::to_string(step_ + 1) + ": " + e.what());
-  }
-}
+void Simulation::step(bool observe, std::vector<ContactRecord>* records) { steps(1, observe, records); }
 
 void Simulation::split_among_threads() {
   // Threads own contiguous ranges of grains (in memory order: slabs of x-y columns),
@@ -160,168 +152,162 @@ void Simulation::split_among_threads() {
   }
 }
 
-template <class F>
-void Simulation::for_each_thread(F&& f) {
-  const int threads = settings_.threads;
-  if (threads == 1) {
-    f(0, std::size_t{0}, system_.n_grains);
-    return;
-  }
-#pragma omp parallel num_threads(threads)
-  {
-    const int t = omp_get_thread_num();
-    f(t, grain_bound_[static_cast<std::size_t>(t)], grain_bound_[static_cast<std::size_t>(t) + 1]);
-  }
-}
-
 template <class Law, bool Sized>
 void Simulation::compute_forces(const Law& law, bool observe, std::vector<ContactRecord>* records) {
   // No slip: springs advance only during steps.
   StageProfile::Laps laps(profile_);
-  near_full_ = true;
-  pair_forces_then<Law, Sized>(law, 0.0, observe, records, [](int, std::size_t, std::size_t) {});
+  prepare_pair_passes<Law>();
+  commit_near_pass({true, 0.0});  // a full pass, which refills the near lists
+  const PairSetup g = pair_setup<Sized>();
+  const int threads = settings_.threads;
+  if (threads == 1) {
+    pair_forces_on_thread<Law, Sized>(law, 0, 0, system_.n_grains, g, 0.0, observe, records, true);
+    add_drag<Sized>(0, system_.n_grains);
+  } else {
+    auto job = [&](int t) {
+      const std::size_t lo = grain_bound_[static_cast<std::size_t>(t)], hi = grain_bound_[static_cast<std::size_t>(t) + 1];
+      pair_forces_on_thread<Law, Sized>(law, t, lo, hi, g, 0.0, observe, records, true);
+      team_->barrier().wait();
+      collect_halo<Law>(lo, hi);
+      add_drag<Sized>(lo, hi);
+    };
+    team_->run(job);
+  }
   combine_thread_results(observe, records);
   laps.lap(Stage::pair_forces);
   add_plate_forces(observe);
   laps.lap(Stage::plate);
 }
 
-template <class Law, bool Sized, class Finish>
-void Simulation::pair_forces_then(const Law& law, double slip_dt, bool observe, std::vector<ContactRecord>* records,
-                                  Finish&& finish) {
+template <bool Sized>
+Simulation::PairSetup Simulation::pair_setup() const {
+  const System& s = system_;
+  const double rg = 0.5 * s.grain_diameter, rp = 0.5 * s.plate_diameter;
+  const double m = s.grain_mass;
+  const double m_top = settings_.top_plate_free ? m * s.top.mass / (m + s.top.mass) : m;
+  PairSetup g{{s.grain_diameter, 0.5 * m, rg, rg}, {rg + rp, m, rg, rp}, {rg + rp, m_top, rg, rp}};
+  if constexpr (Sized) {
+    // Radii R = scale * size: grains at the current inflation, the others at full size.
+    for (PairGeometry* p : {&g.grain, &g.bottom, &g.top}) {
+      p->size = s.size.data();
+      p->mass = s.mass.data();
+      p->scale_i = 0.5 * s.grain_diameter;
+      p->scale_j = 0.5;
+    }
+    g.grain.scale_j = 0.5 * s.grain_diameter;
+    g.top.partner_mass = settings_.top_plate_free ? s.top.mass : 0.0;
+  }
+  return g;
+}
+
+template <class Law>
+void Simulation::prepare_pair_passes() {
+  const auto threads = static_cast<std::size_t>(settings_.threads);
+  if (scratch_.size() != threads) {
+    scratch_.resize(threads);
+    near_valid_ = false;  // new scratch has no near lists
+  }
+  if (displacement_.size() != threads) {
+    displacement_.assign(threads, 0.0);
+    speed2_.assign(threads, 0.0);
+  }
+  // Lists from the builder have their live marks; others (a checkpoint) get them here.
+  if constexpr (Law::frictional)
+    for (PairList* l : {&lists_.grain_grain, &lists_.grain_bottom, &lists_.grain_top})
+      if (needs_live_marks(*l)) mark_live_springs(*l);
+}
+
+// Each thread zeroes and sums the forces of its own grains; a reaction on a grain
+// of a later thread goes to the thread's halo list and is added by the owner after
+// the loop (collect_halo), in thread order. For one thread this is exactly the serial
+// loop; for several the summation order, and so the round-off, depends on the thread
+// count (only).
+template <class Law, bool Sized>
+void Simulation::pair_forces_on_thread(const Law& law, int t, std::size_t lo, std::size_t hi, const PairSetup& g,
+                                       double slip_dt, bool observe, std::vector<ContactRecord>* records,
+                                       bool full_pass) {
+  if (observe)
+    pair_forces_on_thread<Law, Sized, true>(law, t, lo, hi, g, slip_dt, records, full_pass);
+  else
+    pair_forces_on_thread<Law, Sized, false>(law, t, lo, hi, g, slip_dt, records, full_pass);
+}
+
+template <class Law, bool Sized, bool Observe>
+void Simulation::pair_forces_on_thread(const Law& law, int t, std::size_t lo, std::size_t hi, const PairSetup& g,
+                                       double slip_dt, std::vector<ContactRecord>* records, bool full_pass) {
   System& s = system_;
+  ThreadScratch& w = scratch_[static_cast<std::size_t>(t)];
+  const double margin = near_margin_per_skin * settings_.skin;
+  for (NearPairs& near : w.near) {
+    near.margin = margin;
+    near.full = full_pass;
+  }
   Kinematics k;
   k.velocity = s.velocity.data();
   k.angular_velocity = s.angular_velocity.data();
   k.plate_velocity = {s.top.motion.velocity[0], s.top.motion.velocity[1], 0};
-
-  const double rg = 0.5 * s.grain_diameter, rp = 0.5 * s.plate_diameter;
-  const double m = s.grain_mass;
-  PairGeometry gg{s.grain_diameter, 0.5 * m, rg, rg};
-  PairGeometry gb{rg + rp, m, rg, rp};
-  const double m_top = settings_.top_plate_free ? m * s.top.mass / (m + s.top.mass) : m;
-  PairGeometry gt{rg + rp, m_top, rg, rp};
-  if constexpr (Sized) {
-    // Radii R = scale * size: grains at the current inflation, the others at full size.
-    for (PairGeometry* g : {&gg, &gb, &gt}) {
-      g->size = s.size.data();
-      g->mass = s.mass.data();
-      g->scale_i = 0.5 * s.grain_diameter;
-      g->scale_j = 0.5;
-    }
-    gg.scale_j = 0.5 * s.grain_diameter;
-    gt.partner_mass = settings_.top_plate_free ? s.top.mass : 0.0;
-  }
-
-  // Each thread zeroes and sums the forces of its own grains; a reaction on a grain
-  // of a later thread goes to the thread's halo list and is added by the owner after
-  // the loop, in thread order. For one thread this is exactly the serial loop; for
-  // several the summation order, and so the round-off, depends on the thread count
-  // (only).
-  const int threads = settings_.threads;
-  if (static_cast<int>(scratch_.size()) != threads) {
-    scratch_.resize(static_cast<std::size_t>(threads));
-    near_full_ = true;
-  }
-  const double margin = near_margin_per_skin * settings_.skin;
-  for (ThreadScratch& w : scratch_)
-    for (NearPairs& near : w.near) {
-      near.margin = margin;
-      near.full = near_full_;
-    }
-  if (near_full_) {
-    near_valid_ = true;
-    near_travel_ = 0;
-    near_diameter_ = s.largest_grain_diameter();
-  }
   const Vec3* pos = s.position.data();
   PairList* lists[3] = {&lists_.grain_grain, &lists_.grain_bottom, &lists_.grain_top};
-  // Lists from the builder have their live marks; others (a checkpoint) get them here.
-  if constexpr (Law::frictional)
-    for (PairList* l : lists)
-      if (needs_live_marks(*l)) mark_live_springs(*l);
-  auto work = [&](int t, std::size_t lo, std::size_t hi, auto observe_tag) {
-    constexpr bool obs = decltype(observe_tag)::value;
-    ThreadScratch& w = scratch_[static_cast<std::size_t>(t)];
-    Vec3* force = s.force.data();
-    Vec3* torque = s.torque.data();
-    std::fill(force + lo, force + hi, Vec3{});
-    if constexpr (Law::frictional) std::fill(torque + lo, torque + hi, Vec3{});
-    w.halo.clear();
-    // One thread lists its contacts straight into `records` (no second copy at the
-    // peak of a snapshot); several each into their own, combined in thread order.
-    const bool direct = records && threads == 1;
-    if (direct) w.record_begin = records->size();
-    for (int l = 0; l < 3; ++l) {
-      w.observation[l] = Observation{};
-      w.records[l].clear();
-      w.observation[l].records = records ? (direct ? records : &w.records[l]) : nullptr;
-      w.partner_force[l] = Vec3{};
-    }
-    const auto ut = static_cast<std::size_t>(t);
-    const auto halo_begin = static_cast<std::uint32_t>(hi);
-    // A box periodic in z (no plates) is chosen once per call, not per pair.
-    auto grains_and_fixed = [&](auto periodic_tag) {
-      constexpr bool pz = decltype(periodic_tag)::value;
-      add_pair_forces<Partner::grain, obs, Law, pz, Sized>(law, *lists[0], pair_bound_[0][ut], pair_bound_[0][ut + 1], pos,
-                                                    k, gg, slip_dt, force, torque, w.partner_force[0],
-                                                    &w.observation[0], halo_begin, &w.halo, w.touching, &w.near[0]);
-      if (direct) w.record_end[0] = records->size();
-      add_pair_forces<Partner::fixed_plate, obs, Law, pz, Sized>(law, *lists[1], pair_bound_[1][ut], pair_bound_[1][ut + 1],
-                                                          pos, k, gb, slip_dt, force, torque, w.partner_force[1],
-                                                          &w.observation[1], halo_begin, nullptr, w.touching,
-                                                          &w.near[1]);
-      if (direct) w.record_end[1] = records->size();
-    };
-    if (s.periodic_z)
-      grains_and_fixed(std::true_type{});
-    else
-      grains_and_fixed(std::false_type{});
-    add_pair_forces<Partner::moving_plate, obs, Law, false, Sized>(law, *lists[2], pair_bound_[2][ut], pair_bound_[2][ut + 1], pos, k,
-                                                gt, slip_dt, force, torque, w.partner_force[2], &w.observation[2],
-                                                halo_begin, nullptr, w.touching, &w.near[2]);
-    if (direct) w.record_end[2] = records->size();
+  Vec3* force = s.force.data();
+  Vec3* torque = s.torque.data();
+  std::fill(force + lo, force + hi, Vec3{});
+  if constexpr (Law::frictional) std::fill(torque + lo, torque + hi, Vec3{});
+  w.halo.clear();
+  // One thread lists its contacts straight into `records` (no second copy at the
+  // peak of a snapshot); several each into their own, combined in thread order.
+  const bool direct = records && settings_.threads == 1;
+  if (direct) w.record_begin = records->size();
+  for (int l = 0; l < 3; ++l) {
+    w.observation[l] = Observation{};
+    w.records[l].clear();
+    w.observation[l].records = records ? (direct ? records : &w.records[l]) : nullptr;
+    w.partner_force[l] = Vec3{};
+  }
+  const auto ut = static_cast<std::size_t>(t);
+  const auto halo_begin = static_cast<std::uint32_t>(hi);
+  // A box periodic in z (no plates) is chosen once per call, not per pair.
+  auto grains_and_fixed = [&](auto periodic_tag) {
+    constexpr bool pz = decltype(periodic_tag)::value;
+    add_pair_forces<Partner::grain, Observe, Law, pz, Sized>(law, *lists[0], pair_bound_[0][ut], pair_bound_[0][ut + 1],
+                                                             pos, k, g.grain, slip_dt, force, torque,
+                                                             w.partner_force[0], &w.observation[0], halo_begin,
+                                                             &w.halo, w.touching, &w.near[0]);
+    if (direct) w.record_end[0] = records->size();
+    add_pair_forces<Partner::fixed_plate, Observe, Law, pz, Sized>(
+        law, *lists[1], pair_bound_[1][ut], pair_bound_[1][ut + 1], pos, k, g.bottom, slip_dt, force, torque,
+        w.partner_force[1], &w.observation[1], halo_begin, nullptr, w.touching, &w.near[1]);
+    if (direct) w.record_end[1] = records->size();
   };
-  auto collect_halo = [&](std::size_t lo, std::size_t hi) {
-    for (const ThreadScratch& w : scratch_)
-      for (const HaloForce& h : w.halo)
-        if (h.j >= lo && h.j < hi) {
-          s.force[h.j] += h.force;
-          if constexpr (Law::frictional) s.torque[h.j] += h.torque;
-        }
-  };
-  auto drag = [&](std::size_t lo, std::size_t hi) {
-    if (settings_.drag > 0) {
-      if constexpr (Sized) {
-        for (std::size_t i = lo; i < hi; ++i) s.force[i] -= (settings_.drag * s.mass[i]) * s.velocity[i];
-      } else {
-        const double c = settings_.drag * s.grain_mass;
-        for (std::size_t i = lo; i < hi; ++i) s.force[i] -= c * s.velocity[i];
+  if (s.periodic_z)
+    grains_and_fixed(std::true_type{});
+  else
+    grains_and_fixed(std::false_type{});
+  add_pair_forces<Partner::moving_plate, Observe, Law, false, Sized>(
+      law, *lists[2], pair_bound_[2][ut], pair_bound_[2][ut + 1], pos, k, g.top, slip_dt, force, torque,
+      w.partner_force[2], &w.observation[2], halo_begin, nullptr, w.touching, &w.near[2]);
+  if (direct) w.record_end[2] = records->size();
+}
+
+template <class Law>
+void Simulation::collect_halo(std::size_t lo, std::size_t hi) {
+  System& s = system_;
+  for (const ThreadScratch& w : scratch_)
+    for (const HaloForce& h : w.halo)
+      if (h.j >= lo && h.j < hi) {
+        s.force[h.j] += h.force;
+        if constexpr (Law::frictional) s.torque[h.j] += h.torque;
       }
-    }
-  };
-  if (threads == 1) {
-    if (observe)
-      work(0, 0, s.n_grains, std::true_type{});
-    else
-      work(0, 0, s.n_grains, std::false_type{});
-    drag(0, s.n_grains);
-    finish(0, std::size_t{0}, s.n_grains);
+}
+
+template <bool Sized>
+void Simulation::add_drag(std::size_t lo, std::size_t hi) {
+  System& s = system_;
+  if (!(settings_.drag > 0)) return;
+  if constexpr (Sized) {
+    for (std::size_t i = lo; i < hi; ++i) s.force[i] -= (settings_.drag * s.mass[i]) * s.velocity[i];
   } else {
-#pragma omp parallel num_threads(threads)
-    {
-      const int t = omp_get_thread_num();
-      const std::size_t lo = grain_bound_[static_cast<std::size_t>(t)],
-                        hi = grain_bound_[static_cast<std::size_t>(t) + 1];
-      if (observe)
-        work(t, lo, hi, std::true_type{});
-      else
-        work(t, lo, hi, std::false_type{});
-#pragma omp barrier
-      collect_halo(lo, hi);
-      drag(lo, hi);
-      finish(t, lo, hi);
-    }
+    const double c = settings_.drag * s.grain_mass;
+    for (std::size_t i = lo; i < hi; ++i) s.force[i] -= c * s.velocity[i];
   }
 }
 
@@ -421,87 +407,152 @@ void Simulation::drift_plate() {
   if (settings_.top_plate_free && system_.n_top > 0) system_.move_top_plate(settings_.dt);
 }
 
-template <class Law, bool Sized>
-double Simulation::kick_and_drift_grains(StageProfile::Laps& laps, double& max_speed2) {
-  System& s = system_;
-  const double dt = settings_.dt, h = 0.5 * dt;
-  // The drift also measures how far the grains moved since the last build: the
-  // largest of exact per-thread maxima, independent of the thread count.
-  const Vec3* at_build = builder_.position_at_build().data();
-  if (static_cast<int>(displacement_.size()) != settings_.threads) {
-    displacement_.assign(static_cast<std::size_t>(settings_.threads), 0.0);
-    speed2_.assign(static_cast<std::size_t>(settings_.threads), 0.0);
-  }
-  for_each_thread([&](int t, std::size_t lo, std::size_t hi) {
-    kick_grains<Law, Sized>(s, h, lo, hi, !settings_.rotation_frozen);
-    if (t == 0) laps.lap(Stage::kick);
-    double max2 = 0, v2 = 0;
-    for (std::size_t i = lo; i < hi; ++i) {
-      s.position[i] += dt * s.velocity[i];
-      max2 = std::max(max2, norm2(s.position[i] - at_build[i]));
-      v2 = std::max(v2, norm2(s.velocity[i]));
-    }
-    displacement_[static_cast<std::size_t>(t)] = max2;
-    speed2_[static_cast<std::size_t>(t)] = v2;
-  });
-  double max_displacement2 = 0;
-  for (double d : displacement_) max_displacement2 = std::max(max_displacement2, d);
-  max_speed2 = 0;
-  for (double v2 : speed2_) max_speed2 = std::max(max_speed2, v2);
-  return max_displacement2;
-}
-
-void Simulation::update_neighbours(double max_displacement2) {
-  System& s = system_;
-  max_displacement2 = std::max(max_displacement2, norm2(s.top.drift_since_build));
-  if (builder_.needs_rebuild_for(s, max_displacement2)) {
-    builder_.build(s, lists_);
-    split_among_threads();
-    near_valid_ = false;  // new pair indices and thread ranges
-  }
-}
-
-void Simulation::decide_near_pass(double max_speed2) {
+Simulation::NearPass Simulation::next_near_pass(double max_speed2) const {
   // Each particle moved at most dt |v| this step (the top plate's spheres V dt), so
   // near_travel_ bounds every displacement since the full pass; a pair closes by at
   // most twice that. 10 % of the margin is kept against round-off in the bound.
   const System& s = system_;
   const double dt = settings_.dt;
   const double plate_step = dt * std::hypot(s.top.motion.velocity[0], s.top.motion.velocity[1]);
-  near_travel_ += std::max(dt * std::sqrt(max_speed2), plate_step);
+  const double travel = near_travel_ + std::max(dt * std::sqrt(max_speed2), plate_step);
   const double margin = near_margin_per_skin * settings_.skin;
   const double growth = std::abs(s.largest_grain_diameter() - near_diameter_);
-  near_full_ = !near_valid_ || !(2 * near_travel_ + growth <= 0.9 * margin);
+  return {!near_valid_ || !(2 * travel + growth <= 0.9 * margin), travel};
 }
 
-// Velocity Verlet. Each thread kicks and drifts the grains it owns, so that they stay
-// in its cache: the kick and the drift share one parallel region, and so do the pair
-// loop and the second half-kick (docs/architecture.md, "Threads and performance").
-// Stage times inside a region are thread 0's.
+void Simulation::commit_near_pass(NearPass pass) {
+  if (pass.full) {
+    near_valid_ = true;
+    near_travel_ = 0;
+    near_diameter_ = system_.largest_grain_diameter();
+  } else {
+    near_travel_ = pass.travel;
+  }
+}
+
+void Simulation::steps(std::int64_t count, bool observe, std::vector<ContactRecord>* records) {
+  if (count <= 0) return;
+  invalidate_views();
+  try {
+    with_size_handling(system_, [&](auto sized) {
+      std::visit(
+          [&](const auto& law) {
+            steps_with<std::decay_t<decltype(law)>, decltype(sized)::value>(law, count, observe || records, records);
+          },
+          settings_.law);
+    });
+  } catch (const NumericalError& e) {
+    throw NumericalError("step " + std::to_string(step_ + 1) + ": " + e.what());
+  }
+}
+
+// `count` steps in one call of the thread team (threads > 1), the last one observed if
+// asked: the threads meet at two barriers per step, where they met at two OpenMP
+// fork/joins and a barrier (docs/architecture.md, "Threads, fourth round").
 template <class Law, bool Sized>
-void Simulation::step_with(const Law& law, bool observe, std::vector<ContactRecord>* records) {
+void Simulation::steps_with(const Law& law, std::int64_t count, bool observe, std::vector<ContactRecord>* records) {
   StageProfile::Laps laps(profile_);
-  kick_plate();
-  double max_speed2 = 0;
-  const double max_displacement2 = kick_and_drift_grains<Law, Sized>(laps, max_speed2);  // laps kick
-  drift_plate();
-  laps.lap(Stage::drift);
-  update_neighbours(max_displacement2);
-  decide_near_pass(max_speed2);
-  laps.lap(Stage::neighbours);
-  pair_forces_then<Law, Sized>(law, settings_.dt, observe, records, [&](int t, std::size_t lo, std::size_t hi) {
-    if (t == 0) laps.lap(Stage::pair_forces);
-    kick_grains<Law, Sized>(system_, 0.5 * settings_.dt, lo, hi, !settings_.rotation_frozen);
-    if (t == 0) laps.lap(Stage::kick);
-  });
-  combine_thread_results(observe, records);
-  laps.lap(Stage::pair_forces);
-  add_plate_forces(observe);
-  laps.lap(Stage::plate);
-  kick_plate();
-  laps.lap(Stage::kick);
-  ++step_;
-  time_ = static_cast<double>(step_) * settings_.dt;
+  prepare_pair_passes<Law>();
+  failure_ = nullptr;
+  const int threads = settings_.threads;
+  auto job = [&](int t) {
+    const ThreadRole role{t, threads == 1 ? nullptr : &team_->barrier()};
+    for (std::int64_t k = 0; k < count; ++k) {
+      const bool last = k + 1 == count;
+      if (!step_on_thread<Law, Sized>(law, role, observe && last, last ? records : nullptr, laps)) break;
+    }
+  };
+  if (threads == 1)
+    job(0);
+  else
+    team_->run(job);
+  if (failure_) std::rethrow_exception(std::exchange(failure_, nullptr));
+}
+
+// One velocity-Verlet step on thread team.t (docs/architecture.md, "The step"). Each
+// thread kicks, drifts and sums the forces of the grains it owns, so that they stay in
+// its cache; thread 0 also moves the plate, decides nothing the others do not decide
+// identically, and does the serial sums. Two barriers a step (two more when the lists
+// are rebuilt):
+//   A  after the drift: every position is final, and every thread's largest
+//      displacement and speed is there to be read;
+//   C  after the pair loop: every force (and halo reaction) is complete.
+// Nothing is written between two barriers that another thread reads between the same
+// two. Stage times are thread 0's, so they include its waits. Returns false if the
+// build failed (failure_ holds why), on every thread.
+template <class Law, bool Sized>
+bool Simulation::step_on_thread(const Law& law, const ThreadRole& team, bool observe,
+                                std::vector<ContactRecord>* records, StageProfile::Laps& laps) {
+  System& s = system_;
+  const auto t = static_cast<std::size_t>(team.t);
+  const bool lead = t == 0;
+  const double dt = settings_.dt, h = 0.5 * dt;
+  const bool rotate = !settings_.rotation_frozen;
+  std::size_t lo = grain_bound_[t], hi = grain_bound_[t + 1];
+
+  // First half-kick and drift. The drift also measures how far the grains moved since
+  // the last build: the largest of exact per-thread maxima, independent of the count.
+  if (lead) kick_plate();
+  kick_grains<Law, Sized>(s, h, lo, hi, rotate);
+  if (lead) laps.lap(Stage::kick);
+  {
+    const Vec3* at_build = builder_.position_at_build().data();
+    double max2 = 0, v2 = 0;
+    for (std::size_t i = lo; i < hi; ++i) {
+      s.position[i] += dt * s.velocity[i];
+      max2 = std::max(max2, norm2(s.position[i] - at_build[i]));
+      v2 = std::max(v2, norm2(s.velocity[i]));
+    }
+    displacement_[t] = max2;
+    speed2_[t] = v2;
+  }
+  if (lead) drift_plate();
+  team.sync();  // A
+  if (lead) laps.lap(Stage::drift);
+
+  // Every thread reads the same maxima, so all take the same decisions.
+  double max_displacement2 = 0, max_speed2 = 0;
+  for (double d : displacement_) max_displacement2 = std::max(max_displacement2, d);
+  for (double v2 : speed2_) max_speed2 = std::max(max_speed2, v2);
+  max_displacement2 = std::max(max_displacement2, norm2(s.top.drift_since_build));
+  if (builder_.needs_rebuild_for(s, max_displacement2)) {
+    team.sync();  // everyone has read what the build changes
+    if (lead) {
+      try {
+        builder_.build(s, lists_);
+        split_among_threads();
+        near_valid_ = false;  // new pair indices and thread ranges
+      } catch (...) {
+        failure_ = std::current_exception();
+      }
+    }
+    team.sync();
+    if (failure_) return false;
+    lo = grain_bound_[t], hi = grain_bound_[t + 1];
+  }
+  const NearPass near = next_near_pass(max_speed2);
+  const PairSetup g = pair_setup<Sized>();  // after a build: it points into the grain arrays
+  if (lead) laps.lap(Stage::neighbours);
+
+  pair_forces_on_thread<Law, Sized>(law, team.t, lo, hi, g, dt, observe, records, near.full);
+  team.sync();  // C
+  collect_halo<Law>(lo, hi);
+  add_drag<Sized>(lo, hi);
+  if (lead) laps.lap(Stage::pair_forces);
+  kick_grains<Law, Sized>(s, h, lo, hi, rotate);  // second half, forces complete
+  if (lead) {
+    laps.lap(Stage::kick);
+    commit_near_pass(near);
+    combine_thread_results(observe, records);
+    laps.lap(Stage::pair_forces);
+    add_plate_forces(observe);
+    laps.lap(Stage::plate);
+    kick_plate();
+    laps.lap(Stage::kick);
+    ++step_;
+    time_ = static_cast<double>(step_) * dt;
+  }
+  return true;
 }
 
 double Simulation::kinetic_energy() const {

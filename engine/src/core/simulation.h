@@ -12,7 +12,9 @@
 
 #include <array>
 #include <cstdint>
+#include <exception>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -21,6 +23,7 @@
 #include "pair_forces.h"
 #include "stage_profile.h"
 #include "system.h"
+#include "thread_team.h"
 
 namespace jammap {
 
@@ -70,6 +73,10 @@ class Simulation {
   // One step. `observe`: measure contacts, energies and virial on this step.
   // `records`: also list every contact with its forces (implies observe).
   void step(bool observe = false, std::vector<ContactRecord>* records = nullptr);
+  // `count` steps, the same bit for bit as `count` calls of step() with only the last
+  // observing (and listing the contacts if asked); with several threads they share one
+  // parallel region, so that the threads meet at barriers, not at fork/joins.
+  void steps(std::int64_t count, bool observe_last = false, std::vector<ContactRecord>* records = nullptr);
 
   // Re-evaluates the forces of the current state without advancing anything (no
   // slip added to the springs), observing, and listing the contacts if asked.
@@ -122,21 +129,33 @@ class Simulation {
   // system, as the law is, so that a monodisperse system runs the code it ran before.
   void measure_initial_forces();
   template <class Law, bool Sized>
-  void step_with(const Law& law, bool observe, std::vector<ContactRecord>* records);
+  void steps_with(const Law& law, std::int64_t count, bool observe, std::vector<ContactRecord>* records);
 
-  // The stages of a step (step_with), each one named call.
-  // First half-kick of the grains, then their drift, on each thread's own grains in
-  // one parallel region; returns the largest squared displacement since the build.
-  // Also sets max_speed2 to the largest |v|^2 of the drift.
+  // Thread t of the step's threads, meeting the others at `barrier` (none for one thread).
+  struct ThreadRole {
+    int t = 0;
+    ThreadBarrier* barrier = nullptr;
+    void sync() const {
+      if (barrier) barrier->wait();
+    }
+  };
+  // One step on thread team.t (the stages of docs/architecture.md, "The step"); false
+  // if the neighbour build failed (failure_), on every thread.
   template <class Law, bool Sized>
-  double kick_and_drift_grains(StageProfile::Laps& laps, double& max_speed2);
+  bool step_on_thread(const Law& law, const ThreadRole& team, bool observe, std::vector<ContactRecord>* records,
+                      StageProfile::Laps& laps);
   void kick_plate();  // half-kick of a free top plate
   void drift_plate();
-  void update_neighbours(double max_displacement2);
-  // Whether this step's pass 1 scans every listed pair: when the near lists are not
-  // valid, or the particles may have moved half the margin since the last full pass
-  // (from a bound on their speeds) or the grains grew.
-  void decide_near_pass(double max_speed2);
+  // Whether this step's pass 1 scans every listed pair (when the near lists are not
+  // valid, or the particles may have moved half the margin since the last full pass,
+  // from a bound on their speeds, or the grains grew), and the bound on their travel.
+  // Computed alike by every thread; committed by thread 0 once the pass is done.
+  struct NearPass {
+    bool full = true;
+    double travel = 0;
+  };
+  NearPass next_near_pass(double max_speed2) const;
+  void commit_near_pass(NearPass pass);
   // Forces on the top plate beyond the grains': drag (preparation) and the applied
   // stress sigma(t) l_x l_y.
   void add_plate_forces(bool observe);
@@ -144,21 +163,36 @@ class Simulation {
   // Forces of the current state without a step (constructor, measure).
   template <class Law, bool Sized>
   void compute_forces(const Law& law, bool observe, std::vector<ContactRecord>* records);
-  // The pair loop on every thread's own grains, then `finish(thread, first, end)` on
-  // them once their forces are complete (the step's second half-kick), inside the
-  // same parallel region.
-  template <class Law, bool Sized, class Finish>
-  void pair_forces_then(const Law& law, double slip_dt, bool observe, std::vector<ContactRecord>* records,
-                        Finish&& finish);
+  // The geometry of each list's pairs (for a sized system, pointers into the grain
+  // arrays: made again after every build).
+  struct PairSetup {
+    PairGeometry grain, bottom, top;
+  };
+  template <bool Sized>
+  PairSetup pair_setup() const;
+  // Per-thread scratch, the per-thread maxima and the live marks, before the threads start.
+  template <class Law>
+  void prepare_pair_passes();
+  // The pair loop on thread t's grains [lo, hi): their forces zeroed and summed, the
+  // reactions on later threads' grains into its halo list.
+  template <class Law, bool Sized>
+  void pair_forces_on_thread(const Law& law, int t, std::size_t lo, std::size_t hi, const PairSetup& g, double slip_dt,
+                             bool observe, std::vector<ContactRecord>* records, bool full_pass);
+  template <class Law, bool Sized, bool Observe>
+  void pair_forces_on_thread(const Law& law, int t, std::size_t lo, std::size_t hi, const PairSetup& g, double slip_dt,
+                             std::vector<ContactRecord>* records, bool full_pass);
+  // After every thread's pair loop: the halo reactions on grains [lo, hi), in thread order.
+  template <class Law>
+  void collect_halo(std::size_t lo, std::size_t hi);
+  template <bool Sized>
+  void add_drag(std::size_t lo, std::size_t hi);  // preparation only
   // The threads' observations, plate forces and contact records, combined in thread
   // order; sets the grains' force on the top plate.
   void combine_thread_results(bool observe, std::vector<ContactRecord>* records);
 
   // Grain ranges of the threads (and the pair ranges of each list) from the lists.
   void split_among_threads();
-  // Runs f(thread, first grain, end grain) on every thread's own range.
-  template <class F>
-  void for_each_thread(F&& f);
+  void start_threads();  // the team's workers, for more than one thread
 
   // Per-thread results of the pair loop (forces go straight to the system's arrays).
   struct ThreadScratch {
@@ -181,7 +215,7 @@ class Simulation {
   // Near lists: valid from a full pass until a build, a change made from outside, or
   // the particles may have closed the margin (near_travel_ bounds their displacement
   // since the full pass, near_diameter_ is the grain diameter then).
-  bool near_valid_ = false, near_full_ = true;
+  bool near_valid_ = false;
   double near_travel_ = 0, near_diameter_ = 0;
   NeighbourBuilder builder_;
   NeighbourLists lists_;
@@ -189,6 +223,8 @@ class Simulation {
   StageProfile profile_;
   std::int64_t step_ = 0;
   double time_ = 0;
+  std::unique_ptr<ThreadTeam> team_;  // several threads: the workers, for the simulation's lifetime
+  std::exception_ptr failure_;        // a build that failed on thread 0 inside a step
   mutable std::optional<System> original_system_;
   mutable std::optional<NeighbourLists> original_lists_;
 };
