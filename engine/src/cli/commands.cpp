@@ -1,5 +1,6 @@
 #include "commands.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -9,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -336,13 +338,26 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
   std::vector<ContactRecord> contacts;
   std::optional<StateRecord> final_snapshot;  // with `contacts`, written once the simulation is released
   std::string stop_reason = "t_max";
+  // The steps up to the next one that does anything else (a series row, a snapshot, a
+  // checkpoint, the fault hook, the end) are one call, so that with several threads
+  // they share a parallel region (docs/architecture.md, "Threads, fourth round"); at
+  // most max_steps_per_call of them, so that a signal still ends the run promptly.
+  constexpr std::int64_t max_steps_per_call = 100;
+  auto next_multiple = [](std::int64_t k, std::int64_t every) {
+    return every > 0 ? (k + every - 1) / every * every : std::numeric_limits<std::int64_t>::max();
+  };
   for (std::int64_t k = first_step; k <= n_steps; ++k) {
+    const std::int64_t first = k;
+    k = std::min({n_steps, first + max_steps_per_call - 1, next_multiple(first, series_every),
+                  next_multiple(first, snapshot_every), next_multiple(first, checkpoint_every)});
+    if (fault_step > first && fault_step <= k) k = fault_step - 1;  // the hook acts before its step
     const bool last = k == n_steps;
     const bool series = k % series_every == 0 || last;
     const bool snapshot = (snapshot_every > 0 && k % snapshot_every == 0) || last;
     contacts.clear();
-    if (k == fault_step && sim.stored_system().n_grains > 0) sim.mutable_system().velocity[sim.memory_index(0)].x = NAN;
-    sim.step(series, snapshot ? &contacts : nullptr);
+    if (first == fault_step && sim.stored_system().n_grains > 0)
+      sim.mutable_system().velocity[sim.memory_index(0)].x = NAN;
+    sim.steps(k - first + 1, series, snapshot ? &contacts : nullptr);
     progress_line.update(sim.time(), k - first_step + 1);
     if (series || snapshot) {
       {
