@@ -38,6 +38,7 @@ import shutil
 import statistics
 import subprocess
 import sys
+import threading
 import time
 
 import h5py
@@ -499,6 +500,20 @@ def threads(js, st, steps, reps, work):
     ceiling = 2 * min(core_speed.values()) / core_speed["0"]
     log("  one thread alone on cpu 0: %.3g, on cpu 1: %.3g particle-steps/s: an even split can reach %.2f"
         % (core_speed["0"], core_speed["1"], ceiling))
+    # The cores alone, in turn, are not the cores busy together: two single-thread runs
+    # at once, one on each, show what they cost each other (caches, power, and on a VM
+    # whatever shares the host's core), which no threading can win back.
+    both = {}
+    def alone_on(cpu):
+        both[cpu] = js.run(work, "both" + cpu, bench_scene(st, MU, steps), st["start"], cpus=cpu, threads=1)["pss"]
+    pair = [threading.Thread(target=alone_on, args=(cpu,)) for cpu in ("0", "1")]
+    for p in pair:
+        p.start()
+    for p in pair:
+        p.join()
+    ceiling_both = 2 * min(both.values()) / core_speed["0"] if len(both) == 2 else float("nan")
+    log("  one thread on each cpu at once: cpu 0 %.3g, cpu 1 %.3g particle-steps/s: an even split can reach %.2f"
+        % (both.get("0", float("nan")), both.get("1", float("nan")), ceiling_both))
     # Threads sum the forces on a grain in another order (the halo), so the two runs
     # differ by round-off from the first step, and a sheared packing amplifies that over
     # 20000 steps. The tolerance is stated on a short run, where only round-off shows.
@@ -506,7 +521,7 @@ def threads(js, st, steps, reps, work):
     b = js.run(work, "thr2s", bench_scene(st, MU, THREAD_CHECK_STEPS), st["start"], cpus="0,1", threads=2)
     short_dx = float(np.max(np.abs(a["final_pos"] - b["final_pos"])))
     log("  after %d steps final positions differ by %.3g D" % (THREAD_CHECK_STEPS, short_dx))
-    return rows, short_dx, (core_speed, ceiling)
+    return rows, short_dx, (core_speed, ceiling, both, ceiling_both)
 
 
 # ---- report ------------------------------------------------------------------------------
@@ -706,9 +721,11 @@ def main():
         dx = max(dx for a, b, dx in thr)
         fig("2-thread speed-up (jammed state, taskset -c 0,1), median of paired runs", sp, "", "%.2f" % sp,
             ">= %g" % TARGET_THREADS, status(sp >= TARGET_THREADS))
-        cores, ceiling = thr_cores
+        cores, ceiling, both, ceiling_both = thr_cores
         fig("2-thread ceiling of this machine: 2 x (slower core / cpu 0), single-thread speeds %.3g and %.3g"
             % (cores["0"], cores["1"]), ceiling, "", "%.2f" % ceiling, "", "")
+        fig("2-thread ceiling with both cores busy: 2 x (slower of two runs at once / cpu 0 alone), %.3g and %.3g"
+            % (both.get("0", float("nan")), both.get("1", float("nan"))), ceiling_both, "", "%.2f" % ceiling_both, "", "")
         fig("2 threads vs 1: max |dx| of final grain positions after %d steps" % THREAD_CHECK_STEPS, thr_short_dx, "D",
             "%.3g D" % thr_short_dx, "<= %g D (round-off)" % THREAD_TOLERANCE,
             status(thr_short_dx <= THREAD_TOLERANCE))
@@ -716,7 +733,7 @@ def main():
             "", "bitwise identical" if dx == 0 else "differs (round-off, amplified by the shear)")
     else:
         fig("2-thread speed-up", float("nan"), "", "threads: not supported by this jamsim", ">= %g" % TARGET_THREADS, "n/a")
-    for f in figs[-(4 if thr else 1):]:
+    for f in figs[-(5 if thr else 1):]:
         log("  %-70s %-28s %-14s %s" % (f["quantity"], f["text"], f["target"], f["status"]))
     if file_hash(js.path) != js_hash:
         log("WARNING: %s changed during this run (rebuilt?): the figures may mix two builds; run again" % js.path)
