@@ -296,9 +296,17 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
       writer.write_plates(initial);
     }
     writer.append_series(series_row(*simulation));
+    // The first frame in two parts, so that its state record (a copy of the grain
+    // arrays) is released before the contacts are listed beside the whole simulation
+    // (the run's peak memory was here, docs/architecture.md "Speed, fourth round").
+    // Measuring changes no state the record holds.
+    writer.append_snapshot_state(simulation->stored_system().to_record(0, 0.0));
     std::vector<ContactRecord> initial_contacts;
+    // The constructor observed this very state: exactly its contact count, no slack.
+    const StepObservation& seen = simulation->last_observation();
+    initial_contacts.reserve(seen.contacts_grain_grain + seen.contacts_bottom + seen.contacts_top);
     simulation->measure(&initial_contacts);
-    writer.append_snapshot(simulation->stored_system().to_record(0, 0.0), initial_contacts);
+    writer.append_snapshot_contacts(initial_contacts);
   }
   Simulation& sim = *simulation;
 
@@ -334,7 +342,7 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
   const std::int64_t first_step = sim.step_count() + 1;
   ProgressLine progress_line("run", scene.stop.t_max);
   std::vector<ContactRecord> contacts;
-  std::optional<StateRecord> final_snapshot;  // with `contacts`, written once the simulation is released
+  bool final_snapshot = false;  // the end state with `contacts`, written once the simulation is released
   std::string stop_reason = "t_max";
   for (std::int64_t k = first_step; k <= n_steps; ++k) {
     const bool last = k == n_steps;
@@ -379,7 +387,7 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
       if ((snapshot || jammed) && !(last || jammed))
         writer.append_snapshot(sim.stored_system().to_record(sim.step_count(), sim.time()), contacts);
       else if (snapshot || jammed)
-        final_snapshot.emplace(sim.stored_system().to_record(sim.step_count(), sim.time()));
+        final_snapshot = true;
       if (jammed) {
         stop_reason = scene.stop.rule == StopRule::velocity
                           ? "early: plate below stop.jam_velocity for stop.jam_duration"
@@ -416,11 +424,19 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
   const std::size_t end_grains = sim.stored_system().n_grains, end_particles = sim.stored_system().n_particles();
   const std::uint64_t end_builds = sim.neighbour_builds();
   StageProfile profile = sim.profile();
-  simulation.reset();
+  std::optional<System> end_system;  // the grains' arrays only: not the forces, lists or scratch
   if (final_snapshot) {
+    end_system.emplace(simulation->release_system());
+    std::vector<Vec3>().swap(end_system->force);
+    std::vector<Vec3>().swap(end_system->torque);
+  }
+  simulation.reset();
+  if (end_system) {
     StageProfile::Scope timer(profile, Stage::write);
-    writer.append_snapshot(*final_snapshot, contacts);
-    final_snapshot.reset();
+    // The record of the state, then the system released before the contacts go in.
+    writer.append_snapshot_state(end_system->to_record(end_step, end_time));
+    end_system.reset();
+    writer.append_snapshot_contacts(contacts);
     std::vector<ContactRecord>().swap(contacts);
   }
   nlohmann::json summary = origin;

@@ -84,6 +84,12 @@ class Simulation {
   const System& system() const;
   // The system as stored: grains in memory order, system.grain_id their original ids.
   const System& stored_system() const { return system_; }
+  // Moves the system out (the run's end): the simulation is then fit only to be
+  // destroyed, which releases its lists, springs and scratch while the system lives on.
+  System release_system() {
+    invalidate_views();
+    return std::move(system_);
+  }
   // Direct access (memory order) for tests and the fault-injection hook of the run loop.
   System& mutable_system() {
     invalidate_views();

@@ -272,14 +272,59 @@ class TemporaryFile {
   bool kept_ = false;
 };
 
+// The buffer HDF5's core driver keeps a file in, allocated through the file-image
+// callbacks (H5Pset_file_image_callbacks) so that it is ours to read: commit writes
+// the file out from it (publish_memory_file) instead of first copying it into an image
+// as big as the file (docs/architecture.md, "Speed, fourth round"). The driver still
+// owns it: it grows it (realloc) and frees it when the file closes.
+struct MemoryImage {
+  unsigned char* data = nullptr;
+  std::size_t size = 0;  // bytes allocated: the driver's end of file
+};
+
+inline H5FD_file_image_callbacks_t memory_image_callbacks(MemoryImage* image) {
+  H5FD_file_image_callbacks_t cb{};
+  cb.image_malloc = [](size_t size, H5FD_file_image_op_t, void* udata) -> void* {
+    auto* m = static_cast<MemoryImage*>(udata);
+    void* p = std::malloc(size);
+    if (p != nullptr) m->data = static_cast<unsigned char*>(p), m->size = size;
+    return p;
+  };
+  cb.image_memcpy = [](void* dest, const void* src, size_t size, H5FD_file_image_op_t, void*) -> void* {
+    return std::memcpy(dest, src, size);
+  };
+  cb.image_realloc = [](void* ptr, size_t size, H5FD_file_image_op_t, void* udata) -> void* {
+    auto* m = static_cast<MemoryImage*>(udata);
+    void* p = std::realloc(ptr, size);
+    if (p != nullptr) m->data = static_cast<unsigned char*>(p), m->size = size;
+    return p;
+  };
+  cb.image_free = [](void* ptr, H5FD_file_image_op_t, void* udata) -> herr_t {
+    auto* m = static_cast<MemoryImage*>(udata);
+    std::free(ptr);
+    if (ptr == m->data) m->data = nullptr, m->size = 0;
+    return 0;
+  };
+  // The property lists HDF5 copies share the one MemoryImage (which outlives the file).
+  cb.udata_copy = [](void* udata) -> void* { return udata; };
+  cb.udata_free = [](void*) -> herr_t { return 0; };
+  cb.udata = image;
+  return cb;
+}
+
 // A file held in memory (HDF5's core driver, no backing store): every HDF5 call works
 // on memory, so a full disk cannot fail inside the library. (It did: a failed
 // H5Fclose on a full disk left the file registered, and H5_term_library crashed at
 // exit.) The bytes reach the disk only through publish(), whose failures are ours to
 // report. Cost: the file's size in memory while it is written (architecture.md).
-inline Handle create_memory_file() {
+// With `image`, the driver's buffer is allocated through it (see MemoryImage).
+inline Handle create_memory_file(MemoryImage* image = nullptr) {
   const Handle fapl = checked(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "cannot create a property list");
   check(H5Pset_fapl_core(fapl.get(), std::size_t{1} << 20, /*backing_store=*/0), "cannot select the core driver");
+  if (image != nullptr) {
+    H5FD_file_image_callbacks_t callbacks = memory_image_callbacks(image);
+    check(H5Pset_file_image_callbacks(fapl.get(), &callbacks), "cannot set the file image callbacks");
+  }
   // One format version for every object (that of HDF5 1.8, as H5MD advises), so
   // the layout does not depend on which library features happen to be used.
   check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_V18), "cannot set the file format version");
@@ -314,10 +359,16 @@ inline bool injected_write_fault(const std::string& path) {
   return text != nullptr && *text != '\0' && path.find(text) != std::string::npos;
 }
 
-// Writes `bytes` to `path` atomically: `<path>.tmp.<pid>`, fsync, rename. On any
-// failure the temporary is removed and `path` is untouched; throws an OutputError
-// naming the file and the system's reason (e.g. "No space left on device").
-inline void publish(const std::string& path, const std::uint8_t* bytes, std::size_t size) {
+// Bytes to write, in order.
+struct ByteSpan {
+  const std::uint8_t* data;
+  std::size_t size;
+};
+
+// Writes `pieces` one after the other to `path` atomically: `<path>.tmp.<pid>`, fsync,
+// rename. On any failure the temporary is removed and `path` is untouched; throws an
+// OutputError naming the file and the system's reason (e.g. "No space left on device").
+inline void publish(const std::string& path, const std::vector<ByteSpan>& pieces) {
   TemporaryFile temporary(path);
   auto failed = [&](const std::string& doing) {
     const std::string reason = std::strerror(errno);
@@ -325,19 +376,25 @@ inline void publish(const std::string& path, const std::uint8_t* bytes, std::siz
   };
   const int fd = ::open(temporary.path().c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
   if (fd < 0) failed("create");
+  std::size_t size = 0;
+  for (const ByteSpan& piece : pieces) size += piece.size;
   const bool fault = injected_write_fault(path);
-  const std::size_t limit = fault ? size / 2 : size;
-  std::size_t done = 0;
-  while (done < limit) {
-    const ssize_t n = ::write(fd, bytes + done, limit - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) {
-      const int saved = errno;
-      ::close(fd);
-      errno = saved;
-      failed("write");
+  std::size_t budget = fault ? size / 2 : size;
+  for (const ByteSpan& piece : pieces) {
+    const std::size_t limit = std::min(piece.size, budget);
+    std::size_t done = 0;
+    while (done < limit) {
+      const ssize_t n = ::write(fd, piece.data + done, limit - done);
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) {
+        const int saved = errno;
+        ::close(fd);
+        errno = saved;
+        failed("write");
+      }
+      done += static_cast<std::size_t>(n);
     }
-    done += static_cast<std::size_t>(n);
+    budget -= limit;
   }
   if (fault) {
     ::close(fd);
@@ -355,12 +412,39 @@ inline void publish(const std::string& path, const std::uint8_t* bytes, std::siz
   temporary.keep();
 }
 
+inline void publish(const std::string& path, const std::uint8_t* bytes, std::size_t size) {
+  publish(path, std::vector<ByteSpan>{{bytes, size}});
+}
+
 inline void publish(const std::string& path, const std::vector<std::uint8_t>& bytes) {
   publish(path, bytes.data(), bytes.size());
 }
 
 inline void publish(const std::string& path, const std::string& text) {
   publish(path, reinterpret_cast<const std::uint8_t*>(text.data()), text.size());
+}
+
+// Publishes an open in-memory file made with `image` as file_image() would give its
+// bytes (flushed; the superblock marked closed and its checksum redone), but written
+// from the driver's own buffer: only the superblock is copied. A file with an object
+// still open (a leaked handle) is refused before anything is written, as closing it
+// would fail.
+inline void publish_memory_file(const std::string& path, hid_t file, const MemoryImage& image) {
+  const ssize_t open_objects = H5Fget_obj_count(
+      file, H5F_OBJ_DATASET | H5F_OBJ_GROUP | H5F_OBJ_DATATYPE | H5F_OBJ_ATTR | H5F_OBJ_LOCAL);
+  if (open_objects != 0) fail("cannot close the in-memory file of", path);
+  check(H5Fflush(file, H5F_SCOPE_GLOBAL), "cannot flush the in-memory file");
+  const ssize_t end = H5Fget_file_image(file, nullptr, 0);  // the end of allocated space, as file_image()
+  if (end < 0) fail("cannot take the image of the file", {});
+  const std::size_t size = static_cast<std::size_t>(end);
+  // The driver reads zeros past its end of file; its buffer normally covers the file.
+  const std::size_t in_buffer = std::min(size, image.data ? image.size : 0);
+  std::vector<std::uint8_t> head(image.data, image.data + std::min<std::size_t>(in_buffer, 64));
+  repair_image_superblock(head);
+  std::vector<ByteSpan> pieces{{head.data(), head.size()}, {image.data + head.size(), in_buffer - head.size()}};
+  const std::vector<std::uint8_t> zeros(size - in_buffer, 0);
+  if (!zeros.empty()) pieces.push_back({zeros.data(), zeros.size()});
+  publish(path, pieces);
 }
 
 inline std::string shape_text(const Dims& shape) {

@@ -89,6 +89,35 @@ class Table {
 
   void append(const T* row) { append(row, ragged_ ? extent_[1] : 0); }
 
+  // A row of a ragged table, `width` entries of `columns` values each, written one
+  // chunk (kContactChunkWidth entries) at a time: fill(first, count, out) puts entries
+  // [first, first + count) into `out`. The row is never whole in memory beside its
+  // source (a frame's contact records, 64 B each). The chunks are allocated in the
+  // order one whole-row write allocates them.
+  template <class Fill>
+  void append_in_chunks(hsize_t width, hsize_t columns, Fill&& fill) {
+    Dims grown = extent_;
+    grown[0] += 1;
+    grown[1] = std::max(grown[1], width);
+    check(H5Dset_extent(dataset_.get(), grown.data()), "cannot extend", name_);
+    const hsize_t row = extent_[0];
+    extent_ = grown;
+    std::vector<T> buffer;
+    for (hsize_t first = 0; first < width; first += kContactChunkWidth) {
+      const hsize_t count = std::min(kContactChunkWidth, width - first);
+      buffer.resize(count * columns);
+      fill(first, count, buffer.data());
+      const Dims start{row, first, 0}, shape{1, count, columns};
+      const Handle file_space = checked(H5Dget_space(dataset_.get()), H5Sclose, "no dataspace for", name_);
+      check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, shape.data(), nullptr),
+            "cannot select a row of", name_);
+      const Handle memory_space = dataspace(shape);
+      check(H5Dwrite(dataset_.get(), Hdf5Type<T>::memory(), memory_space.get(), file_space.get(), H5P_DEFAULT,
+                     buffer.data()),
+            "cannot write", name_);
+    }
+  }
+
   // `width`: entries of the ragged axis in this row (ignored for regular tables).
   void append(const T* row, hsize_t width) {
     Dims grown = extent_;
@@ -230,36 +259,34 @@ class SnapshotTables {
     if (top_plate) motion_.emplace(file, clock_);
   }
 
-  void append(const StateRecord& state, const std::vector<ContactRecord>& contacts) {
+  // A snapshot in two parts: the state (which ticks the clock), then its contacts.
+  void append_state(const StateRecord& state) {
     clock_.tick(state.step, state.time);
     position_.append(flat(state.position));
     image_.append(flat(state.image));
     velocity_.append(flat(state.velocity));
     angular_velocity_.append(flat(state.angular_velocity));
     if (motion_) motion_->append(state.top);
-    append_contacts(contacts);
   }
 
- private:
+  // Straight from the records, a chunk at a time (no flat copy of the whole list).
   void append_contacts(const std::vector<ContactRecord>& contacts) {
-    std::vector<std::int64_t> pairs;
-    std::vector<double> normal, tangential;
-    pairs.reserve(2 * contacts.size());
-    normal.reserve(3 * contacts.size());
-    tangential.reserve(3 * contacts.size());
-    for (const ContactRecord& c : contacts) {
-      pairs.insert(pairs.end(), c.pair.begin(), c.pair.end());
-      normal.insert(normal.end(), c.normal_force.begin(), c.normal_force.end());
-      tangential.insert(tangential.end(), c.tangential_force.begin(), c.tangential_force.end());
-    }
     const hsize_t m = contacts.size();
-    pairs_.append(pairs.data(), m);
-    normal_force_.append(normal.data(), m);
-    tangential_force_.append(tangential.data(), m);
+    const ContactRecord* c = contacts.data();
+    pairs_.append_in_chunks(m, 2, [&](hsize_t first, hsize_t count, std::int64_t* out) {
+      for (hsize_t k = 0; k < count; ++k, out += 2) std::copy_n(c[first + k].pair.data(), 2, out);
+    });
+    normal_force_.append_in_chunks(m, 3, [&](hsize_t first, hsize_t count, double* out) {
+      for (hsize_t k = 0; k < count; ++k, out += 3) std::copy_n(c[first + k].normal_force.data(), 3, out);
+    });
+    tangential_force_.append_in_chunks(m, 3, [&](hsize_t first, hsize_t count, double* out) {
+      for (hsize_t k = 0; k < count; ++k, out += 3) std::copy_n(c[first + k].tangential_force.data(), 3, out);
+    });
     const auto count = static_cast<std::int64_t>(m);
     count_.append(&count);
   }
 
+ private:
   Clock clock_;
   Table<double> position_;
   Table<std::int32_t> image_;
@@ -282,7 +309,7 @@ std::string creator_version() { return std::string(JAMMAP_VERSION) + " (" + JAMM
 
 struct RunFileWriter::Impl {
   Impl(const std::string& final_path, const std::string& kind)
-      : path(final_path), file(create_memory_file()) {
+      : path(final_path), file(create_memory_file(&image)) {
     write_header(kind);
   }
 
@@ -290,10 +317,12 @@ struct RunFileWriter::Impl {
   // The file lives in memory until commit() publishes it, so a writer destroyed
   // without commit() (an error, a signal) leaves nothing on disk.
   std::string path;
+  MemoryImage image;  // the file's bytes (the driver's buffer); outlives `file`
   Handle file;
   std::optional<nlohmann::json> timing;
   bool broken = false;
   bool committed = false;
+  bool contacts_due = false;  // a snapshot's state is written, its contacts not yet
   bool parameters_written = false;
   bool plates_written = false;
   bool has_top_plate = false;
@@ -447,6 +476,22 @@ struct RunFileWriter::Impl {
   }
 
   void append_snapshot(const StateRecord& s, const std::vector<ContactRecord>& contacts) {
+    append_snapshot_state(s);
+    append_snapshot_contacts(contacts);
+  }
+
+  void append_snapshot_contacts(const std::vector<ContactRecord>& contacts) {
+    if (!contacts_due) throw Failure("contacts of a snapshot whose state was not written first");
+    snapshots->append_contacts(contacts);
+    contacts_due = false;
+  }
+
+  void require_no_contacts_due() const {
+    if (contacts_due) throw Failure("the last snapshot's contacts were not written");
+  }
+
+  void append_snapshot_state(const StateRecord& s) {
+    require_no_contacts_due();
     require_grain_arrays(s);
     use_box(s.box, s.periodic_z);
     if (!snapshots) {
@@ -459,10 +504,12 @@ struct RunFileWriter::Impl {
             "time-independent");
       }
     }
-    snapshots->append(s, contacts);
+    snapshots->append_state(s);
+    contacts_due = true;
   }
 
   void append_series(const SeriesRow& row) {
+    require_no_contacts_due();
     if (!series) series.emplace(file.get());
     series->append(row);
   }
@@ -481,12 +528,14 @@ struct RunFileWriter::Impl {
   void write_summary(const nlohmann::json& summary) { replace_json_attribute(layout::jammap, "summary", summary); }
 
   void commit() {
+    require_no_contacts_due();
     series.reset();
     snapshots.reset();
-    const std::vector<std::uint8_t> image = file_image(file.get());
-    if (!file.close()) fail("cannot close the in-memory file of", path);
-    publish(path, image);
+    // Written from the in-memory file's own buffer, then closed: no second copy of
+    // the file at the run's end (docs/architecture.md, "Speed, fourth round").
+    publish_memory_file(path, file.get(), image);
     committed = true;
+    if (!file.close()) fail("cannot close the in-memory file of", path);
     // The wall clock beside the run file, never in it: two runs of the same scene,
     // build and thread count are then the same bytes (issue 17). The run file is
     // complete at this point, so a failure here costs only the timing: a warning.
@@ -530,6 +579,14 @@ void RunFileWriter::append_series(const SeriesRow& row) {
 
 void RunFileWriter::append_snapshot(const StateRecord& state, const std::vector<ContactRecord>& contacts) {
   impl_->guard([&] { impl_->append_snapshot(state, contacts); });
+}
+
+void RunFileWriter::append_snapshot_state(const StateRecord& state) {
+  impl_->guard([&] { impl_->append_snapshot_state(state); });
+}
+
+void RunFileWriter::append_snapshot_contacts(const std::vector<ContactRecord>& contacts) {
+  impl_->guard([&] { impl_->append_snapshot_contacts(contacts); });
 }
 
 void RunFileWriter::write_summary(const nlohmann::json& summary) {

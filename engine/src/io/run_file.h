@@ -1,8 +1,8 @@
 // Writing run and packing files: HDF5 laid out along H5MD 1.1, plus a /jammap group
 // (the layout: run_file_layout.h; reading them: run_file_reader.h).
 //
-// A file is built in memory and written by commit() as `<path>.tmp.<pid>`, synced and
-// renamed onto `<path>`; a writer destroyed without commit() leaves nothing on disk,
+// A file is built in memory and written by commit() (from the in-memory file's own
+// buffer, no copy) as `<path>.tmp.<pid>`, synced and renamed onto `<path>`; a writer destroyed without commit() leaves nothing on disk,
 // so a reader never sees a half-written output. Object timestamps are off and the
 // wall clock goes to a sidecar: same scene, build and thread count => same bytes.
 #pragma once
@@ -35,6 +35,11 @@ class RunFileWriter {
   // A snapshot of the grains (/particles/grains, time-dependent) and contacts
   // (/connectivity/contacts, padded with -1) with their forces, plus plate motion.
   void append_snapshot(const StateRecord& state, const std::vector<ContactRecord>& contacts);
+  // The same snapshot in two calls, so that the state's record can be released before
+  // the contacts are listed: the state, then (before anything else is written) its
+  // contacts. The file is the same as append_snapshot's.
+  void append_snapshot_state(const StateRecord& state);
+  void append_snapshot_contacts(const std::vector<ContactRecord>& contacts);
   // /jammap attribute `summary` (JSON text): physics outcome of preparation or run
   // (grain count, phi, relaxation, stop reason). Part of the reproducible content.
   void write_summary(const nlohmann::json& summary);
