@@ -84,11 +84,12 @@ TEST(NeighbourList, HistoryIndependentOfRebuildSchedule) {
     eager.step();
     const auto& la = lazy.neighbour_lists().grain_grain;
     const auto& lb = eager.neighbour_lists().grain_grain;
+    const std::vector<Vec3> sa = springs_per_pair(la), sb = springs_per_pair(lb);
     for (std::size_t p = 0, q = 0; p < la.pairs.size(); ++p) {
       while (q < lb.pairs.size() && lb.pairs[q].key() < la.pairs[p].key()) ++q;
-      if (norm(la.spring[p]) == 0) continue;
+      if (norm(sa[p]) == 0) continue;
       ASSERT_TRUE(q < lb.pairs.size() && lb.pairs[q].key() == la.pairs[p].key()) << "contact lost at step " << k;
-      worst_spring = std::max(worst_spring, norm(la.spring[p] - lb.spring[q]) / norm(la.spring[p]));
+      worst_spring = std::max(worst_spring, norm(sa[p] - sb[q]) / norm(sa[p]));
       ++matched;
     }
   }

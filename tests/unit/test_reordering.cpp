@@ -30,19 +30,20 @@ TEST(Reordering, SwappedEndsNegateShiftAndSpring) {
   PairList list;
   list.pairs = {{0, 2, image_code(1), image_code(-1)}, {1, 2, 0, 0}, {1, 7, 0, 0}};  // 7: a plate sphere (3 grains)
   list.shifts = ImageShifts(4, 5);
-  list.spring = {{1, 2, 3}, {4, 5, 6}, {7, 8, 9}};
+  set_springs_per_pair(list, {{1, 2, 3}, {4, 5, 6}, {7, 8, 9}});
   rename_grains(list, {2, 0, 1}, 3);  // grain 0 -> 2, 1 -> 0, 2 -> 1
+  const std::vector<Vec3> spring = springs_per_pair(list);
   ASSERT_EQ(list.pairs.size(), 3u);
   // (0, 2) became (2, 1), stored as (1, 2) with r, and so shift and spring, negated.
   EXPECT_EQ(list.pairs[0].key(), (std::uint64_t{0} << 32) | 1);  // was (1, 2)
-  EXPECT_EQ(list.spring[0], (Vec3{4, 5, 6}));
+  EXPECT_EQ(spring[0], (Vec3{4, 5, 6}));
   EXPECT_EQ(list.pairs[1].key(), (std::uint64_t{0} << 32) | 7);  // was (1, 7): plate id kept
-  EXPECT_EQ(list.spring[1], (Vec3{7, 8, 9}));
+  EXPECT_EQ(spring[1], (Vec3{7, 8, 9}));
   EXPECT_EQ(list.pairs[2].key(), (std::uint64_t{1} << 32) | 2);
   // Shifts were (-4, +5): now (+4, -5).
   EXPECT_EQ(list.shifts.x[list.pairs[2].image_x], 4.0);
   EXPECT_EQ(list.shifts.y[list.pairs[2].image_y], -5.0);
-  EXPECT_EQ(list.spring[2], (Vec3{-1, -2, -3}));
+  EXPECT_EQ(spring[2], (Vec3{-1, -2, -3}));
 }
 
 TEST(Reordering, EveryBuildAgreesWithNeverToRoundOffInOriginalIds) {
@@ -92,12 +93,13 @@ TEST(Reordering, EveryBuildAgreesWithNeverToRoundOffInOriginalIds) {
   }
   // The springs, listed in original ids, match pair for pair.
   const auto &la = never.neighbour_lists().grain_grain, &lb = always.neighbour_lists().grain_grain;
+  const std::vector<Vec3> sa = springs_per_pair(la), sb = springs_per_pair(lb);
   std::size_t live = 0;
   for (std::size_t p = 0, q = 0; p < la.pairs.size(); ++p) {
     while (q < lb.pairs.size() && lb.pairs[q].key() < la.pairs[p].key()) ++q;
-    if (norm(la.spring[p]) == 0) continue;
+    if (norm(sa[p]) == 0) continue;
     ASSERT_TRUE(q < lb.pairs.size() && lb.pairs[q].key() == la.pairs[p].key());
-    ASSERT_LT(norm(la.spring[p] - lb.spring[q]), 1e-9 * norm(la.spring[p]));
+    ASSERT_LT(norm(sa[p] - sb[q]), 1e-9 * norm(sa[p]));
     ++live;
   }
   EXPECT_GT(live, 50u);

@@ -20,29 +20,69 @@ bool any_bit_set(const Vec3& u) {
 
 }  // namespace
 
-void mark_live_springs(PairList& list) {
-  list.live.assign(list.spring.size(), 0);
-  for (std::size_t p = 0; p < list.spring.size(); ++p) list.live[p] = any_bit_set(list.spring[p]);
+std::vector<Vec3> springs_per_pair(const PairList& list) {
+  if (!has_springs(list)) return {};
+  std::vector<Vec3> out(list.pairs.size(), Vec3{});
+  for (const SpringStore& store : list.springs)
+    for (std::size_t e = 0; e < store.pair.size(); ++e) out[store.pair[e]] = store.u[e];
+  return out;
+}
+
+void set_springs_per_pair(PairList& list, const std::vector<Vec3>& per_pair) {
+  list.springs.clear();
+  if (per_pair.empty() && !list.pairs.empty()) return;
+  if (per_pair.size() != list.pairs.size()) throw std::invalid_argument("springs: expected one per pair");
+  SpringStore store;
+  store.end = per_pair.size();
+  for (std::size_t p = 0; p < per_pair.size(); ++p)
+    if (any_bit_set(per_pair[p])) {
+      store.pair.push_back(static_cast<std::uint32_t>(p));
+      store.u.push_back(per_pair[p]);
+    }
+  list.springs.push_back(std::move(store));
+}
+
+void split_springs(PairList& list, const std::vector<std::size_t>& bound) {
+  if (!has_springs(list)) return;
+  if (list.springs.size() == bound.size() - 1) {
+    bool same = true;
+    for (std::size_t r = 0; r + 1 < bound.size(); ++r)
+      same = same && list.springs[r].first == bound[r] && list.springs[r].end == bound[r + 1];
+    if (same) return;
+  }
+  std::vector<SpringStore> split(bound.size() - 1);
+  for (std::size_t r = 0; r < split.size(); ++r) split[r].first = bound[r], split[r].end = bound[r + 1];
+  std::size_t r = 0;
+  for (const SpringStore& store : list.springs)  // consecutive ranges: entries in pair order
+    for (std::size_t e = 0; e < store.pair.size(); ++e) {
+      while (r + 1 < split.size() && store.pair[e] >= split[r].end) ++r;
+      split[r].pair.push_back(store.pair[e]);
+      split[r].u.push_back(store.u[e]);
+    }
+  list.springs.swap(split);
 }
 
 void springs_to_carry(const PairList& list, std::vector<CarriedSpring>& out) {
   out.clear();
-  for (std::size_t p = 0; p < list.spring.size(); ++p)
-    if (any_bit_set(list.spring[p])) out.push_back({list.pairs[p].key(), list.spring[p]});
+  for (const SpringStore& store : list.springs)
+    for (std::size_t e = 0; e < store.pair.size(); ++e)
+      if (any_bit_set(store.u[e])) out.push_back({list.pairs[store.pair[e]].key(), store.u[e]});
 }
 
 void carry_springs_over(const std::vector<CarriedSpring>& previous, PairList& next) {
-  next.spring.assign(next.pairs.size(), Vec3{});
-  next.live.assign(next.pairs.size(), 0);
+  SpringStore store;
+  store.end = next.pairs.size();
   std::size_t a = 0;
   for (std::size_t b = 0; b < next.pairs.size() && a < previous.size(); ++b) {
     const std::uint64_t key = next.pairs[b].key();
     while (a < previous.size() && previous[a].key < key) ++a;
     if (a < previous.size() && previous[a].key == key) {
-      next.spring[b] = previous[a].spring;
-      next.live[b] = 1;
+      store.pair.push_back(static_cast<std::uint32_t>(b));
+      store.u.push_back(previous[a].spring);
     }
   }
+  next.springs.clear();
+  next.springs.push_back(std::move(store));
 }
 
 void rename_grains(std::vector<CarriedSpring>& carried, const std::vector<std::uint32_t>& new_index,
@@ -60,8 +100,8 @@ void rename_grains(std::vector<CarriedSpring>& carried, const std::vector<std::u
 }
 
 void rename_grains(PairList& list, const std::vector<std::uint32_t>& new_index, std::size_t n_grains) {
-  const bool springs = !list.spring.empty();
-  const bool live = list.live.size() == list.pairs.size();
+  const bool springs = has_springs(list);
+  std::vector<Vec3> spring = springs_per_pair(list);
   const bool images_z = !list.image_z.empty();
   for (std::size_t p = 0; p < list.pairs.size(); ++p) {
     Pair& pair = list.pairs[p];
@@ -75,7 +115,7 @@ void rename_grains(PairList& list, const std::vector<std::uint32_t>& new_index, 
       pair.image_x = opposite_image(pair.image_x);
       pair.image_y = opposite_image(pair.image_y);
       if (images_z) list.image_z[p] = static_cast<std::uint8_t>(opposite_image(list.image_z[p]));
-      if (springs) list.spring[p] = -list.spring[p];
+      if (springs) spring[p] = -spring[p];
     }
   }
   // Counting sort by i (stable), then by j within each i: O(pairs).
@@ -89,19 +129,16 @@ void rename_grains(PairList& list, const std::vector<std::uint32_t>& new_index, 
     std::sort(order.begin() + start[k], order.begin() + start[k + 1],
               [&](std::uint32_t a, std::uint32_t b) { return list.pairs[a].j < list.pairs[b].j; });
   std::vector<Pair> pairs(list.pairs.size());
-  std::vector<Vec3> spring(list.spring.size());
-  std::vector<std::uint8_t> live_marks(live ? list.live.size() : 0);
+  std::vector<Vec3> sorted_spring(spring.size());
   std::vector<std::uint8_t> image_z(list.image_z.size());
   for (std::size_t p = 0; p < order.size(); ++p) {
     pairs[p] = list.pairs[order[p]];
-    if (springs) spring[p] = list.spring[order[p]];
-    if (live) live_marks[p] = list.live[order[p]];
+    if (springs) sorted_spring[p] = spring[order[p]];
     if (images_z) image_z[p] = list.image_z[order[p]];
   }
   list.pairs.swap(pairs);
-  list.spring.swap(spring);
-  list.live.swap(live_marks);
   list.image_z.swap(image_z);
+  if (springs) set_springs_per_pair(list, sorted_spring);
 }
 
 double NeighbourBuilder::max_displacement2(const System& s, std::size_t begin, std::size_t end) const {

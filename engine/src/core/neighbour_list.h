@@ -11,7 +11,8 @@
 // builder moves the grains into cell order before listing them, so that the partners
 // of a grain sit near it in memory. The pairs of the previous lists are renamed to the
 // new indices (a pair whose ends swap order has its shift and spring negated, which is
-// exact) and re-sorted by key, so springs carry over as without reordering. Whether a
+// exact) and re-sorted by key, so springs carry over as without reordering. Springs are
+// kept only for the pairs that may have one (SpringStore). Whether a
 // build reorders depends only on the build count, which checkpoints keep.
 //
 // A pair is 8 bytes (the pass over all listed pairs each step streams them): its
@@ -53,27 +54,46 @@ struct ImageShifts {
   ImageShifts(double lx, double ly, double lz = 0) : x{0.0, -lx, lx, 0.0}, y{0.0, -ly, ly, 0.0}, z{0.0, -lz, lz, 0.0} {}
 };
 
+// The tangential springs of one range of a list's pairs (a thread's: pairs [first,
+// end)), for the pairs whose spring may be non-zero only: their pair indices in
+// increasing order, and their springs beside them (structure of arrays). Every pair of
+// the range whose spring has any bit set is here, so the others' springs are +0.
+// Between two builds these are the pairs that touched at the last force evaluation
+// (a contact that ends drops out with its spring, which dies with the overlap), plus,
+// rarely, one whose zeroed spring kept a -0 (left as it is, bit for bit). About one
+// entry per grain where a spring per listed pair took 4-5 (docs/architecture.md,
+// "Speed, fourth round").
+struct SpringStore {
+  std::size_t first = 0, end = 0;   // the range of pairs it covers
+  std::vector<std::uint32_t> pair;  // indices into PairList::pairs
+  std::vector<Vec3> u;              // the spring u_t of each
+  // Pair loop scratch: entries read ahead of the slot being rewritten (pair_forces.h).
+  std::vector<std::uint32_t> ahead_pair;
+  std::vector<Vec3> ahead_u;
+};
+
 struct PairList {
   std::vector<Pair> pairs;
-  std::vector<Vec3> spring;  // tangential spring u_t per pair; empty for frictionless laws
-  // With springs, per pair: 1 if its spring may be non-zero (it touched at the last
-  // force evaluation, or a spring was carried over to it); every non-zero spring is
-  // live. The pair loop's first pass reads this byte instead of each listed pair's
-  // 24-byte spring to find the springs that die with their overlap.
-  std::vector<std::uint8_t> live;
+  // Frictional laws: the springs, in stores over consecutive ranges that together
+  // cover every pair (one per thread, so that each updates its own); empty for
+  // frictionless laws.
+  std::vector<SpringStore> springs;
   ImageShifts shifts;        // of the box the list was built in
   // Image code in z per pair, only in a box periodic in z (the pair record has no bits
   // left); empty otherwise, so that the usual slab neither stores nor loads it.
   std::vector<std::uint8_t> image_z;
 };
 
-// Marks live every pair whose spring has any bit set (a list read from a checkpoint,
-// or made by hand); does nothing for a list without springs.
-void mark_live_springs(PairList& list);
-// True if `live` is missing for a list with springs.
-inline bool needs_live_marks(const PairList& list) {
-  return !list.spring.empty() && list.live.size() != list.pairs.size();
-}
+inline bool has_springs(const PairList& list) { return !list.springs.empty(); }
+// One spring per pair, in pair order (+0 for a pair without one); empty for a list
+// without springs. For checkpoints, views in original ids and tests.
+std::vector<Vec3> springs_per_pair(const PairList& list);
+// The inverse: one store over all pairs, of the springs with any bit set; an empty
+// `per_pair` leaves the list without springs.
+void set_springs_per_pair(PairList& list, const std::vector<Vec3>& per_pair);
+// Splits the springs into stores over the ranges [bound[r], bound[r + 1]) (bound from
+// 0 to the pair count), whatever their current ranges; does nothing without springs.
+void split_springs(PairList& list, const std::vector<std::size_t>& bound);
 
 // A spring carried from one build to the next: only those with any bit set are
 // carried (the others are zero in the new list anyway), so the previous lists need
@@ -155,8 +175,8 @@ class NeighbourBuilder {
   std::vector<CarriedSpring> carried_[3];  // grain-grain, grain-bottom, grain-top
 };
 
-// Copy springs of pairs present in both (both sorted by key); others start at zero.
-// Marks the carried ones live.
+// Copy springs of pairs present in both (both sorted by key) into one store over all
+// of `next`'s pairs; others start at zero.
 void carry_springs_over(const std::vector<CarriedSpring>& previous, PairList& next);
 // The springs of `list` with any bit set, in key order.
 void springs_to_carry(const PairList& list, std::vector<CarriedSpring>& out);

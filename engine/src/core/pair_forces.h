@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <memory>
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
@@ -186,19 +187,25 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
   const Vec3 plate_velocity = k.plate_velocity;
   const Pair* __restrict pairs = list.pairs.data();
   const ImageShifts shifts = list.shifts;
-  Vec3* __restrict springs = frictional ? list.spring.data() : nullptr;
-  std::uint8_t* __restrict live = frictional ? list.live.data() : nullptr;
+  // The springs of this range: those of the pairs that touched at the last evaluation
+  // (SpringStore), rewritten below for the pairs touching now.
+  SpringStore* store = nullptr;
+  if constexpr (frictional) {
+    for (SpringStore& candidate : list.springs)
+      if (candidate.first == begin && candidate.end == end) store = &candidate;
+    if (store == nullptr) throw std::logic_error("pair loop: no springs for this range of pairs");
+  }
   [[maybe_unused]] const std::uint8_t* __restrict image_z = PeriodicZ ? list.image_z.data() : nullptr;
   // Pass 1, without branches: which pairs overlap (most listed pairs are within the
-  // skin but not touching, in no predictable pattern), and which live springs may die
-  // with their overlap (the live marks stand in for reading every pair's spring). A NaN
-  // distance counts as touching, so that it propagates.
+  // skin but not touching, in no predictable pattern). A NaN distance counts as
+  // touching, so that it propagates. The springs are not looked at: those of the
+  // contacts that ended are found in pass 2, beside the store's others.
   // The touching pairs (in increasing order) are the same whichever pairs are scanned,
   // so the near list changes no result.
   const std::size_t n = end - begin;
   if (touching.size() < n) touching.resize(n);
   std::uint32_t* __restrict touch = touching.data();
-  std::size_t n_touch = 0, n_dead = 0;
+  std::size_t n_touch = 0;
   auto visit = [&](std::size_t p, const Vec3& r) {
     double contact2 = sigma2;
     if constexpr (Sized) {
@@ -208,12 +215,6 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
     const bool touches = !(norm2(r) >= contact2);
     touch[n_touch] = static_cast<std::uint32_t>(p);
     n_touch += touches;
-    if constexpr (frictional) {
-      const bool dying = (!touches) & (live[p] != 0);
-      touch[n - 1 - n_dead] = static_cast<std::uint32_t>(p);  // from the top: touching and dying exclude
-      n_dead += dying;
-      live[p] = touches;  // pass 2 sets the springs of the touching pairs
-    }
   };
   auto separation = [&](std::size_t p) {
     const Pair pair = pairs[p];
@@ -247,13 +248,52 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
     const std::uint32_t* __restrict in = near->index.data();
     for (std::size_t q = 0; q < near->count; ++q) visit(in[q], separation(in[q]));
   }
-  // The history of a contact dies with the overlap: a non-zero spring of a pair that
-  // no longer touches is zeroed (a zero one is left as it is, bit for bit).
-  if constexpr (frictional)
-    for (std::size_t d = 0; d < n_dead; ++d) {
-      Vec3& u = springs[touch[n - 1 - d]];
-      if ((u.x != 0) | (u.y != 0) | (u.z != 0)) u = Vec3{};
+  // The springs, rewritten in place in pair order: slot `out` gets the next entry (a
+  // touching pair with its advanced spring, or a kept -0), while the old entries are
+  // read at `old` (or from `ahead`, where those not yet read are moved before their
+  // slot is rewritten: more contacts began than ended so far). The history of a contact
+  // dies with the overlap: a pair that no longer touches leaves the store with its
+  // spring (zeroed), unless that is already zero (left as it is, bit for bit: kept if a
+  // -0 makes it non-+0).
+  [[maybe_unused]] std::size_t n_old = 0, old = 0, ahead_head = 0, out = 0;
+  if constexpr (frictional) {
+    n_old = store->pair.size();
+    store->ahead_pair.clear();
+    store->ahead_u.clear();
+  }
+  [[maybe_unused]] auto claim = [&](std::size_t slot) {  // slot is about to be written
+    for (; old <= slot && old < n_old; ++old) {
+      store->ahead_pair.push_back(store->pair[old]);
+      store->ahead_u.push_back(store->u[old]);
     }
+    if (slot >= store->pair.size()) {
+      store->pair.resize(slot + 1);
+      store->u.resize(slot + 1);
+    }
+  };
+  [[maybe_unused]] auto has_old = [&] { return ahead_head < store->ahead_pair.size() || old < n_old; };
+  [[maybe_unused]] auto old_pair = [&] {
+    return ahead_head < store->ahead_pair.size() ? store->ahead_pair[ahead_head] : store->pair[old];
+  };
+  [[maybe_unused]] auto take_old = [&] {
+    if (ahead_head < store->ahead_pair.size()) return store->ahead_u[ahead_head++];
+    return store->u[old++];
+  };
+  // Old entries of pairs before `p` (all of them for p = end) did not touch now.
+  [[maybe_unused]] auto end_contacts_before = [&](std::size_t p) {
+    while (has_old() && old_pair() < p) {
+      const std::uint32_t q = old_pair();
+      const Vec3 u = take_old();
+      const bool zero = !((u.x != 0) | (u.y != 0) | (u.z != 0));
+      if (zero && (std::signbit(u.x) | std::signbit(u.y) | std::signbit(u.z))) {
+        claim(out);
+        store->pair[out] = q;
+        store->u[out] = u;
+        ++out;
+      }
+    }
+  };
+  [[maybe_unused]] std::uint32_t slot_of[ContactBlock::size];
 
   // Pass 2, the touching pairs, in blocks: (a) gather each contact's inputs, (b) the
   // arithmetic on structure-of-arrays, where it vectorises, (c) the sums, serially in
@@ -293,7 +333,12 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
       if constexpr (frictional) {
         Vec3 w_sum = r_i * angular_velocity[i];
         if constexpr (P == Partner::grain) w_sum += r_j * angular_velocity[j];
-        const Vec3& u = springs[p];
+        end_contacts_before(p);
+        Vec3 u;  // a contact that begins now: +0
+        if (has_old() && old_pair() == p) u = take_old();
+        claim(out);
+        store->pair[out] = static_cast<std::uint32_t>(p);
+        slot_of[c] = static_cast<std::uint32_t>(out++);
         b.wx[c] = w_sum.x, b.wy[c] = w_sum.y, b.wz[c] = w_sum.z;
         b.ux[c] = u.x, b.uy[c] = u.y, b.uz[c] = u.z;
       }
@@ -310,7 +355,7 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
       }
       const Vec3 f{b.fx[c], b.fy[c], b.fz[c]};
       if constexpr (frictional) {
-        springs[p] = {b.ux[c], b.uy[c], b.uz[c]};
+        store->u[slot_of[c]] = {b.ux[c], b.uy[c], b.uz[c]};
         const Vec3 n_x_ft{b.tx[c], b.ty[c], b.tz[c]};
         double r_i = radius_i, r_j = radius_j;
         if constexpr (Sized) r_i = b.ri[c], r_j = b.rj[c];
@@ -336,7 +381,7 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
         const double delta = b.delta[c];
         ++obs->contacts;
         obs->elastic_energy += 0.5 * normal.k_n * delta * delta;
-        if constexpr (frictional) obs->elastic_energy += 0.5 * law.tangential.k_t * norm2(springs[p]);
+        if constexpr (frictional) obs->elastic_energy += 0.5 * law.tangential.k_t * norm2(Vec3{b.ux[c], b.uy[c], b.uz[c]});
         const double ra[3] = {b.rx[c], b.ry[c], b.rz[c]}, fa[3] = {f.x, f.y, f.z};
         for (int a = 0; a < 3; ++a)
           for (int d = 0; d < 3; ++d) obs->virial[3 * a + d] += ra[a] * fa[d];
@@ -354,6 +399,11 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
   if (n_touch > 0) {
     force[current] += force_i;
     if constexpr (frictional) torque[current] += torque_i;
+  }
+  if constexpr (frictional) {
+    end_contacts_before(end);
+    store->pair.resize(out);
+    store->u.resize(out);
   }
   partner_force += on_partner;
 }

@@ -158,6 +158,13 @@ void Simulation::split_among_threads() {
                            [](const Pair& p, std::size_t i) { return p.i < i; }) -
           pairs.begin());
   }
+  // Each thread updates the springs of its own pairs: one store per thread's range.
+  PairList* mutable_lists[3] = {&lists_.grain_grain, &lists_.grain_bottom, &lists_.grain_top};
+  for (int l = 0; l < 3; ++l) {
+    PairList& list = *mutable_lists[l];
+    if (law_is_frictional(settings_.law) && !has_springs(list)) set_springs_per_pair(list, std::vector<Vec3>(list.pairs.size()));
+    split_springs(list, pair_bound_[l]);
+  }
 }
 
 template <class F>
@@ -236,10 +243,6 @@ void Simulation::pair_forces_then(const Law& law, double slip_dt, bool observe, 
   }
   const Vec3* pos = s.position.data();
   PairList* lists[3] = {&lists_.grain_grain, &lists_.grain_bottom, &lists_.grain_top};
-  // Lists from the builder have their live marks; others (a checkpoint) get them here.
-  if constexpr (Law::frictional)
-    for (PairList* l : lists)
-      if (needs_live_marks(*l)) mark_live_springs(*l);
   auto work = [&](int t, std::size_t lo, std::size_t hi, auto observe_tag) {
     constexpr bool obs = decltype(observe_tag)::value;
     ThreadScratch& w = scratch_[static_cast<std::size_t>(t)];

@@ -86,7 +86,7 @@ void write_pairs(StateWriter& w, const std::string& group, const PairList& list)
   w.values(group + "/i", i);
   w.values(group + "/j", j);
   w.values(group + "/shift", shift);
-  w.vectors(group + "/spring", list.spring);
+  w.vectors(group + "/spring", springs_per_pair(list));  // one per pair, as ever (+0 for those without)
   if (!list.image_z.empty()) {  // a box periodic in z only: its z shifts, as doubles like the others
     std::vector<double> shift_z;
     for (std::uint8_t code : list.image_z) shift_z.push_back(list.shifts.z[code]);
@@ -113,8 +113,9 @@ PairList read_pairs(StateReader& r, const std::string& group, const Triple& box)
     if (j[k] >= Pair::max_particles) throw Failure(group + "/j: particle id out of range");
     list.pairs.push_back({i[k], j[k], image_of(shift[2 * k], box[0], group), image_of(shift[2 * k + 1], box[1], group)});
   }
-  list.spring = r.vectors(group + "/spring");
-  if (!list.spring.empty() && list.spring.size() != i.size()) throw Failure(group + ": springs do not match pairs");
+  const std::vector<Vec3> spring = r.vectors(group + "/spring");
+  if (!spring.empty() && spring.size() != i.size()) throw Failure(group + ": springs do not match pairs");
+  set_springs_per_pair(list, spring);
   if (r.has(group + "/shift_z")) {
     const auto shift_z = r.values<double>(group + "/shift_z");
     if (shift_z.size() != i.size()) throw Failure(group + ": z shifts do not match pairs");
