@@ -10,6 +10,7 @@
 // The parser is by hand: four subcommands with six options, every rule of which
 // (repeats refused, options per command, help per command) is tested in
 // tests/unit/test_cli.cpp; docs/architecture.md says why not CLI11 yet.
+#include <malloc.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -182,6 +183,13 @@ void warn_if_oversubscribed(int threads) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Large arrays (>= 256 KB) are mapped, not carved from the heap, so that what is
+  // released (the input packing once read, the simulation before the last frame and
+  // the commit) goes back to the system: glibc's default threshold rises to 32 MB as
+  // such arrays are freed, after which freed memory stays resident and the run's
+  // peak RSS is the sum of everything it ever held (docs/architecture.md, "Speed,
+  // fourth round"). Setting the threshold fixes it.
+  mallopt(M_MMAP_THRESHOLD, 256 * 1024);
   const std::vector<std::string> args(argv + 1, argv + argc);
   if (!args.empty() && (args[0] == "--help" || args[0] == "-h")) {
     std::fputs(usage, stdout);
