@@ -243,6 +243,13 @@ void Simulation::pair_forces_then(const Law& law, double slip_dt, bool observe, 
   }
   const Vec3* pos = s.position.data();
   PairList* lists[3] = {&lists_.grain_grain, &lists_.grain_bottom, &lists_.grain_top};
+  // One thread lists its contacts straight into `records`: room for one per listed
+  // pair first, so that the vector never grows during the loop (a reallocation holds
+  // the old records and their copy at once, beside the whole simulation: the run's
+  // peak memory). Only the pages written become resident.
+  if (records && threads == 1)
+    records->reserve(records->size() + lists_.grain_grain.pairs.size() + lists_.grain_bottom.pairs.size() +
+                     lists_.grain_top.pairs.size());
   auto work = [&](int t, std::size_t lo, std::size_t hi, auto observe_tag) {
     constexpr bool obs = decltype(observe_tag)::value;
     ThreadScratch& w = scratch_[static_cast<std::size_t>(t)];
