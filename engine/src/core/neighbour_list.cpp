@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -20,11 +21,127 @@ bool any_bit_set(const Vec3& u) {
 
 }  // namespace
 
+namespace {
+
+bool zero_with_negative_sign(const Vec3& u) {
+  return u.x == 0 && u.y == 0 && u.z == 0 && (std::signbit(u.x) || std::signbit(u.y) || std::signbit(u.z));
+}
+
+// Keeps (sorted) a pair whose spring ended as a zero with a -0.
+void keep(SpringStore& store, std::uint32_t p, const Vec3& u) {
+  const auto at = std::lower_bound(store.kept_pair.begin(), store.kept_pair.end(), p);
+  const auto k = at - store.kept_pair.begin();
+  store.kept_pair.insert(at, p);
+  store.kept_u.insert(store.kept_u.begin() + k, u);
+}
+
+// Calls f(pair, spring) for the entries of `store`, its kept ones included, in pair order.
+template <class F>
+void for_each_spring(const SpringStore& store, F&& f) {
+  std::size_t a = 0, b = 0;
+  while (a < store.pair.size() || b < store.kept_pair.size()) {
+    if (b == store.kept_pair.size() || (a < store.pair.size() && store.pair[a] < store.kept_pair[b])) {
+      f(store.pair[a], store.u[a]);
+      ++a;
+    } else {
+      f(store.kept_pair[b], store.kept_u[b]);
+      ++b;
+    }
+  }
+}
+
+}  // namespace
+
+void align_springs(SpringStore& store, const std::uint32_t* touch, std::size_t n_touch) {
+  const std::size_t n_old = store.pair.size();
+  // Most steps of a jammed state: the same contacts, nothing to move.
+  if (n_old == n_touch && std::equal(touch, touch + n_touch, store.pair.data())) return;
+  if (n_touch > n_old) {
+    store.pair.resize(n_touch);
+    store.u.resize(n_touch);
+  }
+  std::uint32_t* pair = store.pair.data();
+  Vec3* u = store.u.data();
+  // Old entries are read at k (k >= c: slot c is read before it is rewritten), or from
+  // `ahead`, where an entry is moved when its slot is about to be rewritten unread
+  // (more contacts began than ended so far); ahead holds old entries before k, in order.
+  store.ahead_pair.clear();
+  store.ahead_u.clear();
+  std::size_t k = 0, head = 0, ahead = 0;
+  const bool any_kept = !store.kept_pair.empty();
+  auto end_contact = [&](std::uint32_t q, const Vec3& v) {
+    if (zero_with_negative_sign(v)) keep(store, q, v);
+  };
+  std::size_t c = 0;
+  while (c < n_touch) {
+    if (head == ahead && !any_kept) {
+      // A run of contacts that go on: their springs move down together (if any ended
+      // before them), the pairs are touch's.
+      std::size_t run = 0;
+      const std::size_t most = std::min(n_touch - c, n_old - k);
+      while (run < most && pair[k + run] == touch[c + run]) ++run;
+      if (run > 0) {
+        if (k != c) {
+          std::memmove(u + c, u + k, run * sizeof(Vec3));
+          std::memcpy(pair + c, touch + c, run * sizeof(std::uint32_t));
+        }
+        c += run, k += run;
+        continue;
+      }
+    }
+    const std::uint32_t p = touch[c];
+    if (k <= c && k < n_old) {  // slot c is about to be rewritten: move what it holds ahead
+      store.ahead_pair.push_back(pair[k]);
+      store.ahead_u.push_back(u[k]);
+      ++k, ++ahead;
+    }
+    Vec3 v;  // a contact that begins: +0
+    bool found = false;
+    while (head < ahead) {
+      const std::uint32_t q = store.ahead_pair[head];
+      if (q > p) break;
+      if (q == p)
+        v = store.ahead_u[head], found = true;
+      else
+        end_contact(q, store.ahead_u[head]);
+      ++head;
+      if (found) break;
+    }
+    if (!found && head == ahead)
+      for (; k < n_old && pair[k] <= p; ++k) {
+        if (pair[k] == p) {
+          v = u[k], found = true;
+          ++k;
+          break;
+        }
+        end_contact(pair[k], u[k]);
+      }
+    if (!found && any_kept) {
+      const auto at = std::lower_bound(store.kept_pair.begin(), store.kept_pair.end(), p);
+      if (at != store.kept_pair.end() && *at == p) {
+        const auto e = at - store.kept_pair.begin();
+        v = store.kept_u[static_cast<std::size_t>(e)];
+        store.kept_pair.erase(at);
+        store.kept_u.erase(store.kept_u.begin() + e);
+      }
+    }
+    pair[c] = p;
+    u[c] = v;
+    ++c;
+  }
+  for (; head < ahead; ++head) end_contact(store.ahead_pair[head], store.ahead_u[head]);
+  for (; k < n_old; ++k) end_contact(pair[k], u[k]);
+  store.pair.resize(n_touch);
+  store.u.resize(n_touch);
+}
+
 std::vector<Vec3> springs_per_pair(const PairList& list) {
   if (!has_springs(list)) return {};
   std::vector<Vec3> out(list.pairs.size(), Vec3{});
-  for (const SpringStore& store : list.springs)
+  for (const SpringStore& store : list.springs) {
     for (std::size_t e = 0; e < store.pair.size(); ++e) out[store.pair[e]] = store.u[e];
+    for (std::size_t e = 0; e < store.kept_pair.size(); ++e) out[store.kept_pair[e]] = store.kept_u[e];
+  }
   return out;
 }
 
@@ -53,20 +170,21 @@ void split_springs(PairList& list, const std::vector<std::size_t>& bound) {
   std::vector<SpringStore> split(bound.size() - 1);
   for (std::size_t r = 0; r < split.size(); ++r) split[r].first = bound[r], split[r].end = bound[r + 1];
   std::size_t r = 0;
-  for (const SpringStore& store : list.springs)  // consecutive ranges: entries in pair order
-    for (std::size_t e = 0; e < store.pair.size(); ++e) {
-      while (r + 1 < split.size() && store.pair[e] >= split[r].end) ++r;
-      split[r].pair.push_back(store.pair[e]);
-      split[r].u.push_back(store.u[e]);
-    }
+  for (const SpringStore& store : list.springs)  // consecutive ranges: entries come in pair order
+    for_each_spring(store, [&](std::uint32_t p, const Vec3& u) {
+      while (r + 1 < split.size() && p >= split[r].end) ++r;
+      split[r].pair.push_back(p);
+      split[r].u.push_back(u);
+    });
   list.springs.swap(split);
 }
 
 void springs_to_carry(const PairList& list, std::vector<CarriedSpring>& out) {
   out.clear();
   for (const SpringStore& store : list.springs)
-    for (std::size_t e = 0; e < store.pair.size(); ++e)
-      if (any_bit_set(store.u[e])) out.push_back({list.pairs[store.pair[e]].key(), store.u[e]});
+    for_each_spring(store, [&](std::uint32_t p, const Vec3& u) {
+      if (any_bit_set(u)) out.push_back({list.pairs[p].key(), u});
+    });
 }
 
 void carry_springs_over(const std::vector<CarriedSpring>& previous, PairList& next) {

@@ -57,20 +57,28 @@ struct ImageShifts {
 // The tangential springs of one range of a list's pairs (a thread's: pairs [first,
 // end)), for the pairs whose spring may be non-zero only: their pair indices in
 // increasing order, and their springs beside them (structure of arrays). Every pair of
-// the range whose spring has any bit set is here, so the others' springs are +0.
-// Between two builds these are the pairs that touched at the last force evaluation
-// (a contact that ends drops out with its spring, which dies with the overlap), plus,
-// rarely, one whose zeroed spring kept a -0 (left as it is, bit for bit). About one
-// entry per grain where a spring per listed pair took 4-5 (docs/architecture.md,
-// "Speed, fourth round").
+// the range whose spring has any bit set is in `pair` or `kept`, so the others'
+// springs are +0. Between two builds `pair` is the list of the pairs that touched at
+// the last force evaluation, in the order pass 2 visits them (a contact that ends
+// drops out: its spring dies with the overlap); `kept` holds, rarely, a pair whose
+// zeroed spring kept a -0 (left as it is, bit for bit). About one entry per grain
+// where a spring per listed pair took 4-5 (docs/architecture.md, "Speed, fourth round").
 struct SpringStore {
   std::size_t first = 0, end = 0;   // the range of pairs it covers
   std::vector<std::uint32_t> pair;  // indices into PairList::pairs
   std::vector<Vec3> u;              // the spring u_t of each
-  // Pair loop scratch: entries read ahead of the slot being rewritten (pair_forces.h).
+  std::vector<std::uint32_t> kept_pair;  // not touching, spring zero but for a -0
+  std::vector<Vec3> kept_u;
+  // align_springs scratch: entries read ahead of the slot being rewritten.
   std::vector<std::uint32_t> ahead_pair;
   std::vector<Vec3> ahead_u;
 };
+
+// Rewrites `store` in place so that entry c is the spring of touch[c] (the pairs
+// touching now, increasing): the old value of a pair that touched before (or was
+// kept), +0 for a contact that begins. A pair that no longer touches leaves with its
+// spring, zeroed; a spring already zero is left as it is (kept if a -0 makes it non-+0).
+void align_springs(SpringStore& store, const std::uint32_t* touch, std::size_t n_touch);
 
 struct PairList {
   std::vector<Pair> pairs;

@@ -125,7 +125,7 @@ __attribute__((target_clones("avx2", "default"))) void compute_contacts(const La
 }
 
 // Index scratch of the pair passes, sized to a thread's pairs but written only in part
-// (touching pairs from the bottom, dying springs from the top, the near pairs): its
+// (the touching pairs, the near pairs): its
 // elements are not zeroed, so the pages never written are never resident.
 template <class T>
 struct UninitialisedAllocator : std::allocator<T> {
@@ -199,7 +199,7 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
   // Pass 1, without branches: which pairs overlap (most listed pairs are within the
   // skin but not touching, in no predictable pattern). A NaN distance counts as
   // touching, so that it propagates. The springs are not looked at: those of the
-  // contacts that ended are found in pass 2, beside the store's others.
+  // contacts that ended are found by align_springs, from the touching pairs.
   // The touching pairs (in increasing order) are the same whichever pairs are scanned,
   // so the near list changes no result.
   const std::size_t n = end - begin;
@@ -248,52 +248,13 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
     const std::uint32_t* __restrict in = near->index.data();
     for (std::size_t q = 0; q < near->count; ++q) visit(in[q], separation(in[q]));
   }
-  // The springs, rewritten in place in pair order: slot `out` gets the next entry (a
-  // touching pair with its advanced spring, or a kept -0), while the old entries are
-  // read at `old` (or from `ahead`, where those not yet read are moved before their
-  // slot is rewritten: more contacts began than ended so far). The history of a contact
-  // dies with the overlap: a pair that no longer touches leaves the store with its
-  // spring (zeroed), unless that is already zero (left as it is, bit for bit: kept if a
-  // -0 makes it non-+0).
-  [[maybe_unused]] std::size_t n_old = 0, old = 0, ahead_head = 0, out = 0;
+  // The springs: entry c of the store becomes touch[c]'s (the history of a contact
+  // dies with the overlap: those that ended leave the store).
+  [[maybe_unused]] Vec3* __restrict spring = nullptr;
   if constexpr (frictional) {
-    n_old = store->pair.size();
-    store->ahead_pair.clear();
-    store->ahead_u.clear();
+    align_springs(*store, touch, n_touch);
+    spring = store->u.data();
   }
-  [[maybe_unused]] auto claim = [&](std::size_t slot) {  // slot is about to be written
-    for (; old <= slot && old < n_old; ++old) {
-      store->ahead_pair.push_back(store->pair[old]);
-      store->ahead_u.push_back(store->u[old]);
-    }
-    if (slot >= store->pair.size()) {
-      store->pair.resize(slot + 1);
-      store->u.resize(slot + 1);
-    }
-  };
-  [[maybe_unused]] auto has_old = [&] { return ahead_head < store->ahead_pair.size() || old < n_old; };
-  [[maybe_unused]] auto old_pair = [&] {
-    return ahead_head < store->ahead_pair.size() ? store->ahead_pair[ahead_head] : store->pair[old];
-  };
-  [[maybe_unused]] auto take_old = [&] {
-    if (ahead_head < store->ahead_pair.size()) return store->ahead_u[ahead_head++];
-    return store->u[old++];
-  };
-  // Old entries of pairs before `p` (all of them for p = end) did not touch now.
-  [[maybe_unused]] auto end_contacts_before = [&](std::size_t p) {
-    while (has_old() && old_pair() < p) {
-      const std::uint32_t q = old_pair();
-      const Vec3 u = take_old();
-      const bool zero = !((u.x != 0) | (u.y != 0) | (u.z != 0));
-      if (zero && (std::signbit(u.x) | std::signbit(u.y) | std::signbit(u.z))) {
-        claim(out);
-        store->pair[out] = q;
-        store->u[out] = u;
-        ++out;
-      }
-    }
-  };
-  [[maybe_unused]] std::uint32_t slot_of[ContactBlock::size];
 
   // Pass 2, the touching pairs, in blocks: (a) gather each contact's inputs, (b) the
   // arithmetic on structure-of-arrays, where it vectorises, (c) the sums, serially in
@@ -333,12 +294,7 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
       if constexpr (frictional) {
         Vec3 w_sum = r_i * angular_velocity[i];
         if constexpr (P == Partner::grain) w_sum += r_j * angular_velocity[j];
-        end_contacts_before(p);
-        Vec3 u;  // a contact that begins now: +0
-        if (has_old() && old_pair() == p) u = take_old();
-        claim(out);
-        store->pair[out] = static_cast<std::uint32_t>(p);
-        slot_of[c] = static_cast<std::uint32_t>(out++);
+        const Vec3 u = spring[c0 + c];
         b.wx[c] = w_sum.x, b.wy[c] = w_sum.y, b.wz[c] = w_sum.z;
         b.ux[c] = u.x, b.uy[c] = u.y, b.uz[c] = u.z;
       }
@@ -355,7 +311,7 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
       }
       const Vec3 f{b.fx[c], b.fy[c], b.fz[c]};
       if constexpr (frictional) {
-        store->u[slot_of[c]] = {b.ux[c], b.uy[c], b.uz[c]};
+        spring[c0 + c] = {b.ux[c], b.uy[c], b.uz[c]};
         const Vec3 n_x_ft{b.tx[c], b.ty[c], b.tz[c]};
         double r_i = radius_i, r_j = radius_j;
         if constexpr (Sized) r_i = b.ri[c], r_j = b.rj[c];
@@ -400,11 +356,7 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
     force[current] += force_i;
     if constexpr (frictional) torque[current] += torque_i;
   }
-  if constexpr (frictional) {
-    end_contacts_before(end);
-    store->pair.resize(out);
-    store->u.resize(out);
-  }
+
   partner_force += on_partner;
 }
 
