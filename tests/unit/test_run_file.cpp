@@ -442,6 +442,46 @@ TEST_F(RunFileTest, TimingIsASidecarReplacedByTheLastCall) {
   EXPECT_EQ(bytes_a, bytes_b);  // different timing, same bytes
 }
 
+// Rows wider than one chunk (1024 contacts) are written a chunk at a time; in two
+// calls (state, then contacts) a snapshot gives the bytes of one call.
+TEST_F(RunFileTest, ContactRowsOfSeveralChunksAndSplitSnapshots) {
+  const auto first = make_contacts(1500, 1), second = make_contacts(2600, 2);
+  auto write = [&](const std::string& file, bool split) {
+    RunFileWriter writer(file, "run");
+    writer.write_parameters(make_scene(), 7);
+    if (split) {
+      writer.append_snapshot_state(make_state(kGrains, 1));
+      writer.append_snapshot_contacts(first);
+    } else {
+      writer.append_snapshot(make_state(kGrains, 1), first);
+    }
+    writer.append_snapshot(make_state(kGrains, 2), second);
+    writer.commit();
+  };
+  write(path("whole.h5"), false);
+  write(path("split.h5"), true);
+  EXPECT_TRUE(file_bytes(path("whole.h5")) == file_bytes(path("split.h5")));
+  std::vector<hsize_t> shape;
+  const auto pairs = read_dataset<std::int64_t>(path("split.h5"), "/connectivity/contacts/value", H5T_NATIVE_INT64, &shape);
+  ASSERT_EQ(shape, (std::vector<hsize_t>{2, 2600, 2}));
+  for (int i : {0, 1023, 1024, 1499, 1500, 2047, 2048, 2599}) {
+    EXPECT_EQ(pairs[2 * i + 1], i < 1500 ? first[i].pair[1] : -1) << i;
+    EXPECT_EQ(pairs[2 * (2600 + i) + 1], second[i].pair[1]) << i;
+  }
+  const auto normal = read_dataset<double>(path("split.h5"), "/observables/contacts/normal_force/value", H5T_NATIVE_DOUBLE);
+  EXPECT_TRUE(same_bits(normal[3 * (2600 + 2599) + 2], second[2599].normal_force[2]));
+  EXPECT_TRUE(same_bits(normal[3 * 1024], first[1024].normal_force[0]));
+}
+
+TEST_F(RunFileTest, SplitSnapshotMisuseFails) {
+  RunFileWriter writer(path("split_misuse.h5"), "run");
+  EXPECT_THROW(writer.append_snapshot_contacts({}), InputError);  // no state before
+  RunFileWriter other(path("split_misuse2.h5"), "run");
+  other.append_snapshot_state(make_state(kGrains, 1));
+  EXPECT_THROW(other.commit(), InputError);  // its contacts were never written
+  EXPECT_FALSE(fs::exists(path("split_misuse2.h5")));
+}
+
 TEST_F(RunFileTest, MisuseFailsAndNothingIsPublished) {
   const std::string file = path("misuse.h5");
   {
