@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -20,29 +21,186 @@ bool any_bit_set(const Vec3& u) {
 
 }  // namespace
 
-void mark_live_springs(PairList& list) {
-  list.live.assign(list.spring.size(), 0);
-  for (std::size_t p = 0; p < list.spring.size(); ++p) list.live[p] = any_bit_set(list.spring[p]);
+namespace {
+
+bool zero_with_negative_sign(const Vec3& u) {
+  return u.x == 0 && u.y == 0 && u.z == 0 && (std::signbit(u.x) || std::signbit(u.y) || std::signbit(u.z));
+}
+
+// Keeps (sorted) a pair whose spring ended as a zero with a -0.
+void keep(SpringStore& store, std::uint32_t p, const Vec3& u) {
+  const auto at = std::lower_bound(store.kept_pair.begin(), store.kept_pair.end(), p);
+  const auto k = at - store.kept_pair.begin();
+  store.kept_pair.insert(at, p);
+  store.kept_u.insert(store.kept_u.begin() + k, u);
+}
+
+// Calls f(pair, spring) for the entries of `store`, its kept ones included, in pair order.
+template <class F>
+void for_each_spring(const SpringStore& store, F&& f) {
+  std::size_t a = 0, b = 0;
+  while (a < store.pair.size() || b < store.kept_pair.size()) {
+    if (b == store.kept_pair.size() || (a < store.pair.size() && store.pair[a] < store.kept_pair[b])) {
+      f(store.pair[a], store.u[a]);
+      ++a;
+    } else {
+      f(store.kept_pair[b], store.kept_u[b]);
+      ++b;
+    }
+  }
+}
+
+}  // namespace
+
+void align_springs(SpringStore& store, const std::uint32_t* touch, std::size_t n_touch) {
+  const std::size_t n_old = store.pair.size();
+  // Most steps of a jammed state: the same contacts, nothing to move.
+  if (n_old == n_touch && std::equal(touch, touch + n_touch, store.pair.data())) return;
+  if (n_touch > n_old) {
+    store.pair.resize(n_touch);
+    store.u.resize(n_touch);
+  }
+  std::uint32_t* pair = store.pair.data();
+  Vec3* u = store.u.data();
+  // Old entries are read at k (k >= c: slot c is read before it is rewritten), or from
+  // `ahead`, where an entry is moved when its slot is about to be rewritten unread
+  // (more contacts began than ended so far); ahead holds old entries before k, in order.
+  store.ahead_pair.clear();
+  store.ahead_u.clear();
+  std::size_t k = 0, head = 0, ahead = 0;
+  const bool any_kept = !store.kept_pair.empty();
+  auto end_contact = [&](std::uint32_t q, const Vec3& v) {
+    if (zero_with_negative_sign(v)) keep(store, q, v);
+  };
+  std::size_t c = 0;
+  while (c < n_touch) {
+    if (head == ahead && !any_kept) {
+      // A run of contacts that go on: their springs move down together (if any ended
+      // before them), the pairs are touch's.
+      std::size_t run = 0;
+      const std::size_t most = std::min(n_touch - c, n_old - k);
+      while (run < most && pair[k + run] == touch[c + run]) ++run;
+      if (run > 0) {
+        if (k != c) {
+          std::memmove(u + c, u + k, run * sizeof(Vec3));
+          std::memcpy(pair + c, touch + c, run * sizeof(std::uint32_t));
+        }
+        c += run, k += run;
+        continue;
+      }
+    }
+    const std::uint32_t p = touch[c];
+    if (k <= c && k < n_old) {  // slot c is about to be rewritten: move what it holds ahead
+      store.ahead_pair.push_back(pair[k]);
+      store.ahead_u.push_back(u[k]);
+      ++k, ++ahead;
+    }
+    Vec3 v;  // a contact that begins: +0
+    bool found = false;
+    while (head < ahead) {
+      const std::uint32_t q = store.ahead_pair[head];
+      if (q > p) break;
+      if (q == p)
+        v = store.ahead_u[head], found = true;
+      else
+        end_contact(q, store.ahead_u[head]);
+      ++head;
+      if (found) break;
+    }
+    if (!found && head == ahead)
+      for (; k < n_old && pair[k] <= p; ++k) {
+        if (pair[k] == p) {
+          v = u[k], found = true;
+          ++k;
+          break;
+        }
+        end_contact(pair[k], u[k]);
+      }
+    if (!found && any_kept) {
+      const auto at = std::lower_bound(store.kept_pair.begin(), store.kept_pair.end(), p);
+      if (at != store.kept_pair.end() && *at == p) {
+        const auto e = at - store.kept_pair.begin();
+        v = store.kept_u[static_cast<std::size_t>(e)];
+        store.kept_pair.erase(at);
+        store.kept_u.erase(store.kept_u.begin() + e);
+      }
+    }
+    pair[c] = p;
+    u[c] = v;
+    ++c;
+  }
+  for (; head < ahead; ++head) end_contact(store.ahead_pair[head], store.ahead_u[head]);
+  for (; k < n_old; ++k) end_contact(pair[k], u[k]);
+  store.pair.resize(n_touch);
+  store.u.resize(n_touch);
+}
+
+std::vector<Vec3> springs_per_pair(const PairList& list) {
+  if (!has_springs(list)) return {};
+  std::vector<Vec3> out(list.pairs.size(), Vec3{});
+  for (const SpringStore& store : list.springs) {
+    for (std::size_t e = 0; e < store.pair.size(); ++e) out[store.pair[e]] = store.u[e];
+    for (std::size_t e = 0; e < store.kept_pair.size(); ++e) out[store.kept_pair[e]] = store.kept_u[e];
+  }
+  return out;
+}
+
+void set_springs_per_pair(PairList& list, const std::vector<Vec3>& per_pair) {
+  list.springs.clear();
+  if (per_pair.empty() && !list.pairs.empty()) return;
+  if (per_pair.size() != list.pairs.size()) throw std::invalid_argument("springs: expected one per pair");
+  SpringStore store;
+  store.end = per_pair.size();
+  for (std::size_t p = 0; p < per_pair.size(); ++p)
+    if (any_bit_set(per_pair[p])) {
+      store.pair.push_back(static_cast<std::uint32_t>(p));
+      store.u.push_back(per_pair[p]);
+    }
+  list.springs.push_back(std::move(store));
+}
+
+void split_springs(PairList& list, const std::vector<std::size_t>& bound) {
+  if (!has_springs(list)) return;
+  if (list.springs.size() == bound.size() - 1) {
+    bool same = true;
+    for (std::size_t r = 0; r + 1 < bound.size(); ++r)
+      same = same && list.springs[r].first == bound[r] && list.springs[r].end == bound[r + 1];
+    if (same) return;
+  }
+  std::vector<SpringStore> split(bound.size() - 1);
+  for (std::size_t r = 0; r < split.size(); ++r) split[r].first = bound[r], split[r].end = bound[r + 1];
+  std::size_t r = 0;
+  for (const SpringStore& store : list.springs)  // consecutive ranges: entries come in pair order
+    for_each_spring(store, [&](std::uint32_t p, const Vec3& u) {
+      while (r + 1 < split.size() && p >= split[r].end) ++r;
+      split[r].pair.push_back(p);
+      split[r].u.push_back(u);
+    });
+  list.springs.swap(split);
 }
 
 void springs_to_carry(const PairList& list, std::vector<CarriedSpring>& out) {
   out.clear();
-  for (std::size_t p = 0; p < list.spring.size(); ++p)
-    if (any_bit_set(list.spring[p])) out.push_back({list.pairs[p].key(), list.spring[p]});
+  for (const SpringStore& store : list.springs)
+    for_each_spring(store, [&](std::uint32_t p, const Vec3& u) {
+      if (any_bit_set(u)) out.push_back({list.pairs[p].key(), u});
+    });
 }
 
 void carry_springs_over(const std::vector<CarriedSpring>& previous, PairList& next) {
-  next.spring.assign(next.pairs.size(), Vec3{});
-  next.live.assign(next.pairs.size(), 0);
+  SpringStore store;
+  store.end = next.pairs.size();
   std::size_t a = 0;
   for (std::size_t b = 0; b < next.pairs.size() && a < previous.size(); ++b) {
     const std::uint64_t key = next.pairs[b].key();
     while (a < previous.size() && previous[a].key < key) ++a;
     if (a < previous.size() && previous[a].key == key) {
-      next.spring[b] = previous[a].spring;
-      next.live[b] = 1;
+      store.pair.push_back(static_cast<std::uint32_t>(b));
+      store.u.push_back(previous[a].spring);
     }
   }
+  next.springs.clear();
+  next.springs.push_back(std::move(store));
 }
 
 void rename_grains(std::vector<CarriedSpring>& carried, const std::vector<std::uint32_t>& new_index,
@@ -60,8 +218,8 @@ void rename_grains(std::vector<CarriedSpring>& carried, const std::vector<std::u
 }
 
 void rename_grains(PairList& list, const std::vector<std::uint32_t>& new_index, std::size_t n_grains) {
-  const bool springs = !list.spring.empty();
-  const bool live = list.live.size() == list.pairs.size();
+  const bool springs = has_springs(list);
+  std::vector<Vec3> spring = springs_per_pair(list);
   const bool images_z = !list.image_z.empty();
   for (std::size_t p = 0; p < list.pairs.size(); ++p) {
     Pair& pair = list.pairs[p];
@@ -75,7 +233,7 @@ void rename_grains(PairList& list, const std::vector<std::uint32_t>& new_index, 
       pair.image_x = opposite_image(pair.image_x);
       pair.image_y = opposite_image(pair.image_y);
       if (images_z) list.image_z[p] = static_cast<std::uint8_t>(opposite_image(list.image_z[p]));
-      if (springs) list.spring[p] = -list.spring[p];
+      if (springs) spring[p] = -spring[p];
     }
   }
   // Counting sort by i (stable), then by j within each i: O(pairs).
@@ -89,19 +247,16 @@ void rename_grains(PairList& list, const std::vector<std::uint32_t>& new_index, 
     std::sort(order.begin() + start[k], order.begin() + start[k + 1],
               [&](std::uint32_t a, std::uint32_t b) { return list.pairs[a].j < list.pairs[b].j; });
   std::vector<Pair> pairs(list.pairs.size());
-  std::vector<Vec3> spring(list.spring.size());
-  std::vector<std::uint8_t> live_marks(live ? list.live.size() : 0);
+  std::vector<Vec3> sorted_spring(spring.size());
   std::vector<std::uint8_t> image_z(list.image_z.size());
   for (std::size_t p = 0; p < order.size(); ++p) {
     pairs[p] = list.pairs[order[p]];
-    if (springs) spring[p] = list.spring[order[p]];
-    if (live) live_marks[p] = list.live[order[p]];
+    if (springs) sorted_spring[p] = spring[order[p]];
     if (images_z) image_z[p] = list.image_z[order[p]];
   }
   list.pairs.swap(pairs);
-  list.spring.swap(spring);
-  list.live.swap(live_marks);
   list.image_z.swap(image_z);
+  if (springs) set_springs_per_pair(list, sorted_spring);
 }
 
 double NeighbourBuilder::max_displacement2(const System& s, std::size_t begin, std::size_t end) const {

@@ -150,6 +150,13 @@ void Simulation::split_among_threads() {
                            [](const Pair& p, std::size_t i) { return p.i < i; }) -
           pairs.begin());
   }
+  // Each thread updates the springs of its own pairs: one store per thread's range.
+  PairList* mutable_lists[3] = {&lists_.grain_grain, &lists_.grain_bottom, &lists_.grain_top};
+  for (int l = 0; l < 3; ++l) {
+    PairList& list = *mutable_lists[l];
+    if (law_is_frictional(settings_.law) && !has_springs(list)) set_springs_per_pair(list, std::vector<Vec3>(list.pairs.size()));
+    split_springs(list, pair_bound_[l]);
+  }
 }
 
 template <class Law, bool Sized>
@@ -211,10 +218,6 @@ void Simulation::prepare_pair_passes() {
     displacement_.assign(threads, 0.0);
     speed2_.assign(threads, 0.0);
   }
-  // Lists from the builder have their live marks; others (a checkpoint) get them here.
-  if constexpr (Law::frictional)
-    for (PairList* l : {&lists_.grain_grain, &lists_.grain_bottom, &lists_.grain_top})
-      if (needs_live_marks(*l)) mark_live_springs(*l);
 }
 
 // Each thread zeroes and sums the forces of its own grains; a reaction on a grain
@@ -256,6 +259,12 @@ void Simulation::pair_forces_on_thread(const Law& law, int t, std::size_t lo, st
   // One thread lists its contacts straight into `records` (no second copy at the
   // peak of a snapshot); several each into their own, combined in thread order.
   const bool direct = records && settings_.threads == 1;
+  // Room for one record per listed pair first, so that the vector never grows during
+  // the loop (a reallocation holds the old records and their copy at once, beside the
+  // whole simulation: the run's peak memory). Only the pages written become resident.
+  if (direct)
+    records->reserve(records->size() + lists_.grain_grain.pairs.size() + lists_.grain_bottom.pairs.size() +
+                     lists_.grain_top.pairs.size());
   if (direct) w.record_begin = records->size();
   for (int l = 0; l < 3; ++l) {
     w.observation[l] = Observation{};
