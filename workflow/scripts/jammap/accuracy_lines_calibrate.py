@@ -55,8 +55,8 @@ def _states(study, name, count):
         seed = min(int(r[4]) for r in runs if float(r[1]) == phi)
         if (phi, seed) not in picks:
             picks.append((phi, seed))
-    return [(r, phi, seed) for phi, seed in picks
-            for r in runs if float(r[1]) == phi and int(r[4]) == seed][:count]
+    # one run per state (with several targets a (phi, seed) has a run at each sigma: the first)
+    return [next((r, phi, seed) for r in runs if float(r[1]) == phi and int(r[4]) == seed) for phi, seed in picks]
 
 
 def _particles(h5):
