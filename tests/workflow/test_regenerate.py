@@ -61,11 +61,13 @@ missing = [f for f in stamped if f not in covered and not f.startswith("results/
 check(not missing, "every result whose header names a revision is written by a stage"
       + (f"; not: {', '.join(missing[:5])}" if missing else ""))
 # Everything else under results/ is hand-written or an input a stage reads (the line study's
-# committed summaries and calibration); a new file there must be added to a stage or here.
+# committed summaries and calibration), or a campaign's compact set (the paper-fidelity
+# experiments' summaries, resumed across sessions, not a stage); a new file there must be
+# added to a stage or here.
 NOT_GENERATED = {"results/.gitignore", "results/README.md", "results/plates/.gitignore", "results/plates/README.md",
                  "results/experiments/discussion.md", "results/accuracy-lines/calibration/calibration.json"}
 stray = [f for f in regen.tracked_under(["results"]) if f not in covered and f not in NOT_GENERATED
-         and not f.startswith("results/accuracy-lines/summaries/")]
+         and not f.startswith(("results/accuracy-lines/summaries/", "results/experiments-paper/summaries/"))]
 check(not stray, "every committed file under results/ is written by a stage or listed as hand-written/input"
       + (f"; not: {', '.join(stray[:5])}" if stray else ""))
 for f in ("bench/RESULTS.md", "docs/validation.md", "results/paper-comparison.md"):
