@@ -157,15 +157,23 @@ def versions_lines(text):
     return [line for line in text.splitlines() if VERSIONS.match(line)]
 
 
-def stamped_revisions(path):
-    """The revisions named by the versions lines of a result (or the generated block of a
-    page: docs/validation.md, bench/RESULTS.md)."""
+def _stamp_of(path):
+    """(text, generated blocks) of a result: the blocks of a page with marked blocks
+    (docs/validation.md, bench/RESULTS.md), else None; ("", None) for a missing file."""
     if not os.path.exists(path):
-        return []
+        return "", None
     with open(path, errors="replace") as f:
         text = f.read()
     if path.endswith(".md") and "<!-- begin " in text:
-        blocks = re.findall(r"<!-- begin [^\n]*-->\n(.*?)<!-- end ", text, re.S)
+        return text, re.findall(r"<!-- begin [^\n]*-->\n(.*?)<!-- end ", text, re.S)
+    return text, None
+
+
+def stamped_revisions(path):
+    """The revisions named by the versions lines of a result (or the generated block of a
+    page: docs/validation.md, bench/RESULTS.md)."""
+    text, blocks = _stamp_of(path)
+    if blocks is not None:
         return [m for b in blocks for m in REPOSITORY.findall(b)]
     return [r for line in versions_lines(text) for r in REPOSITORY.findall(line)]
 
@@ -176,12 +184,8 @@ JAMSIM_VERSION = re.compile(r"\b(\d+\.\d+\.\d+ \([0-9a-f]+(?:-dirty)?\))")
 def stamped_jamsim(path):
     """The jamsim builds a result names ("0.1.0 (rev)"): in a table's versions line the
     builds that made its run files, in a page's block the build that was measured."""
-    if not os.path.exists(path):
-        return []
-    with open(path, errors="replace") as f:
-        text = f.read()
-    if path.endswith(".md") and "<!-- begin " in text:
-        blocks = re.findall(r"<!-- begin [^\n]*-->\n(.*?)<!-- end ", text, re.S)
+    text, blocks = _stamp_of(path)
+    if blocks is not None:
         return [m for b in blocks for m in re.findall(r"jamsim " + JAMSIM_VERSION.pattern, b)]
     return [v for line in versions_lines(text) if "ersions: jamsim " in line
             for v in JAMSIM_VERSION.findall(line.split("ersions: jamsim ", 1)[1].split("; jamana", 1)[0])]
