@@ -75,6 +75,8 @@ TARGET_RATIO, AIM_RATIO = 2.5, 3.0
 TARGET_THREADS = 1.6
 TARGET_MEMORY = 500        # bytes per particle at N ~ 1e5
 JAMSIM_SKINS = (0.1, 0.15, 0.2, 0.3)  # the skins of the jamsim skin survey (LAMMPS': 0.1/0.2/0.3)
+THREAD_PAIRS_PER_REP = 3   # 2-thread/1-thread pairs per repetition (placements vary: threads())
+NEAR_CPUS_NS = 200         # a round trip below this: the two CPUs share a cache (one L3)
 THREAD_CHECK_STEPS = 100   # threads vs one thread compared after this many steps ...
 THREAD_TOLERANCE = 1e-12   # ... to within this (D): summation-order round-off only
 TARGET_FLAT = 0.30
@@ -485,15 +487,30 @@ def skins(js, meta, steps, reps, work):
     return out
 
 
-def threads(js, st, steps, reps, work):
+def core_latency(exe):
+    """The CPUs 0 and 1 cache-line round trip in ns (bench_core_latency), or None."""
+    if not exe or not os.path.exists(exe):
+        return None
+    p = subprocess.run([exe, "0", "1", "100000"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    m = re.search(r"round trip: ([0-9.]+) ns", p.stdout)
+    return float(m.group(1)) if p.returncode == 0 and m else None
+
+
+def threads(js, st, steps, reps, work, latency_exe):
+    # The threads exchange ~10^3 cache lines a step, so the speed-up depends on how far
+    # apart the host put the two CPUs, which a VM's host may change within minutes: each
+    # pair is preceded by a measurement of the CPUs' round trip (bench_core_latency), and
+    # more pairs than for the other figures sample the placements.
     rows = []
-    for rep in range(reps):
+    for rep in range(THREAD_PAIRS_PER_REP * reps):
+        rtt = core_latency(latency_exe)
         a = js.run(work, "thr1", bench_scene(st, MU, steps), st["start"], cpus="0", threads=1)
         b = js.run(work, "thr2", bench_scene(st, MU, steps), st["start"], cpus="0,1", threads=2)
         dx = float(np.max(np.abs(a["final_pos"] - b["final_pos"])))
-        rows.append((a, b, dx))
-        log("  rep %d  1 thread %.3g, 2 threads %.3g particle-steps/s: speed-up %.2f; final positions differ by %.3g D"
-            % (rep + 1, a["pss"], b["pss"], b["pss"] / a["pss"], dx))
+        rows.append((a, b, dx, rtt))
+        log("  rep %d  1 thread %.3g, 2 threads %.3g particle-steps/s: speed-up %.2f; final positions differ by %.3g D;"
+            " CPU round trip %s" % (rep + 1, a["pss"], b["pss"], b["pss"] / a["pss"], dx,
+                                     "%.0f ns" % rtt if rtt is not None else "not measured"))
     # What this machine allows: threads split the grains evenly, so a 2-thread step
     # takes as long as the slower core's half. One thread on each core alone, in turn.
     core_speed = {}
@@ -561,6 +578,7 @@ def main():
     ap.add_argument("--sizes", help="comma-separated box sides for the scaling (default 8,16,32,64,96; --quick 8,16,32,64)")
     ap.add_argument("--refresh", action="store_true", help="prepare the reference states again")
     ap.add_argument("--retune", action="store_true", help="measure LAMMPS' neighbour settings again")
+    ap.add_argument("--core-latency", help="bench_core_latency (default: beside the jamsim build's engine/, in bench/)")
     ap.add_argument("--no-write", action="store_true", help="do not write bench/RESULTS.md and bench/results.csv")
     args = ap.parse_args()
     reps = args.reps or (1 if args.quick else 3)
@@ -605,7 +623,9 @@ def main():
     log()
     if js.threads:
         log("2 threads vs 1 (jammed state)")
-        thr, thr_short_dx, thr_cores = threads(js, meta["states"]["jammed"], steps, reps, work)
+        latency_exe = args.core_latency or os.path.join(os.path.dirname(os.path.dirname(js.path)), "bench",
+                                                         "bench_core_latency")
+        thr, thr_short_dx, thr_cores = threads(js, meta["states"]["jammed"], steps, reps, work, latency_exe)
     else:
         thr = None
         log("threads: not supported by this jamsim")
@@ -720,10 +740,22 @@ def main():
         log("  %-70s %-28s %-14s %s" % (f["quantity"], f["text"], f["target"], f["status"]))
     # threads
     if thr:
-        sp = statistics.median(b["pss"] / a["pss"] for a, b, dx in thr)
-        dx = max(dx for a, b, dx in thr)
-        fig("2-thread speed-up (jammed state, taskset -c 0,1), median of paired runs", sp, "", "%.2f" % sp,
+        sp = statistics.median(b["pss"] / a["pss"] for a, b, dx, rtt in thr)
+        dx = max(dx for a, b, dx, rtt in thr)
+        fig("2-thread speed-up (jammed state, taskset -c 0,1), median of %d paired runs" % len(thr), sp, "", "%.2f" % sp,
             ">= %g" % TARGET_THREADS, status(sp >= TARGET_THREADS))
+        # The same by where the host had put the two CPUs when the pair ran.
+        for near, label in ((True, "sharing a cache (round trip < %d ns)" % NEAR_CPUS_NS),
+                            (False, "apart (round trip >= %d ns)" % NEAR_CPUS_NS)):
+            group = [(b["pss"] / a["pss"], rtt) for a, b, dx, rtt in thr if rtt is not None and (rtt < NEAR_CPUS_NS) == near]
+            if group:
+                g_sp = statistics.median(x for x, _ in group)
+                g_rtt = statistics.median(r for _, r in group)
+                fig("2-thread speed-up with the CPUs %s: median of %d pairs, round trip %.0f ns"
+                    % (label, len(group), g_rtt), g_sp, "", "%.2f" % g_sp, ">= %g" % TARGET_THREADS,
+                    status(g_sp >= TARGET_THREADS))
+            else:
+                fig("2-thread speed-up with the CPUs %s" % label, float("nan"), "", "no pair ran so", "", "")
         cores, ceiling, both, ceiling_both = thr_cores
         fig("2-thread ceiling of this machine: 2 x (slower core / cpu 0), single-thread speeds %.3g and %.3g"
             % (cores["0"], cores["1"]), ceiling, "", "%.2f" % ceiling, "", "")
@@ -736,7 +768,7 @@ def main():
             "", "bitwise identical" if dx == 0 else "differs (round-off, amplified by the shear)")
     else:
         fig("2-thread speed-up", float("nan"), "", "threads: not supported by this jamsim", ">= %g" % TARGET_THREADS, "n/a")
-    for f in figs[-(5 if thr else 1):]:
+    for f in figs[-(7 if thr else 1):]:
         log("  %-70s %-28s %-14s %s" % (f["quantity"], f["text"], f["target"], f["status"]))
     if file_hash(js.path) != js_hash:
         log("WARNING: %s changed during this run (rebuilt?): the figures may mix two builds; run again" % js.path)

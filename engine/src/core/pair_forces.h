@@ -32,6 +32,11 @@ struct Kinematics {
   const Vec3* velocity = nullptr;
   const Vec3* angular_velocity = nullptr;
   Vec3 plate_velocity;
+  // The moving plate's sphere positions, if not those of `position`: sphere j at
+  // top_position[j - top_begin] (with several threads, each thread's own copy, so that
+  // no thread reads the lines the plate's mover wrote this step).
+  const Vec3* top_position = nullptr;
+  std::uint32_t top_begin = 0;
 };
 
 struct PairGeometry {
@@ -185,6 +190,14 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
   const Vec3* __restrict velocity = k.velocity;
   const Vec3* __restrict angular_velocity = k.angular_velocity;
   const Vec3 plate_velocity = k.plate_velocity;
+  // Where partner j's position is: the grains' array, or the moving plate's own copy.
+  [[maybe_unused]] const Vec3* __restrict top_position = k.top_position;
+  [[maybe_unused]] const std::uint32_t top_begin = k.top_begin;
+  auto partner_position = [&](std::uint32_t j) -> const Vec3& {
+    if constexpr (P == Partner::moving_plate)
+      if (top_position) return top_position[j - top_begin];
+    return position[j];
+  };
   const Pair* __restrict pairs = list.pairs.data();
   const ImageShifts shifts = list.shifts;
   // The springs of this range: those of the pairs that touched at the last evaluation
@@ -218,7 +231,7 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
   };
   auto separation = [&](std::size_t p) {
     const Pair pair = pairs[p];
-    Vec3 r = position[pair.i] - position[pair.j];
+    Vec3 r = position[pair.i] - partner_position(pair.j);
     r.x += shifts.x[pair.image_x];
     r.y += shifts.y[pair.image_y];
     if constexpr (PeriodicZ) r.z += shifts.z[image_z[p]];
@@ -270,7 +283,7 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
       const std::size_t p = touch[c0 + c];
       const Pair pair = pairs[p];
       const std::uint32_t i = pair.i, j = pair.j;
-      Vec3 r = position[i] - position[j];
+      Vec3 r = position[i] - partner_position(j);
       r.x += shifts.x[pair.image_x];
       r.y += shifts.y[pair.image_y];
       if constexpr (PeriodicZ) r.z += shifts.z[image_z[p]];

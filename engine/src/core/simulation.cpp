@@ -228,16 +228,17 @@ void Simulation::prepare_pair_passes() {
 template <class Law, bool Sized>
 void Simulation::pair_forces_on_thread(const Law& law, int t, std::size_t lo, std::size_t hi, const PairSetup& g,
                                        double slip_dt, bool observe, std::vector<ContactRecord>* records,
-                                       bool full_pass) {
+                                       bool full_pass, const Vec3* top_position) {
   if (observe)
-    pair_forces_on_thread<Law, Sized, true>(law, t, lo, hi, g, slip_dt, records, full_pass);
+    pair_forces_on_thread<Law, Sized, true>(law, t, lo, hi, g, slip_dt, records, full_pass, top_position);
   else
-    pair_forces_on_thread<Law, Sized, false>(law, t, lo, hi, g, slip_dt, records, full_pass);
+    pair_forces_on_thread<Law, Sized, false>(law, t, lo, hi, g, slip_dt, records, full_pass, top_position);
 }
 
 template <class Law, bool Sized, bool Observe>
 void Simulation::pair_forces_on_thread(const Law& law, int t, std::size_t lo, std::size_t hi, const PairSetup& g,
-                                       double slip_dt, std::vector<ContactRecord>* records, bool full_pass) {
+                                       double slip_dt, std::vector<ContactRecord>* records, bool full_pass,
+                                       const Vec3* top_position) {
   System& s = system_;
   ThreadScratch& w = scratch_[static_cast<std::size_t>(t)];
   const double margin = near_margin_per_skin * settings_.skin;
@@ -249,6 +250,8 @@ void Simulation::pair_forces_on_thread(const Law& law, int t, std::size_t lo, st
   k.velocity = s.velocity.data();
   k.angular_velocity = s.angular_velocity.data();
   k.plate_velocity = {s.top.motion.velocity[0], s.top.motion.velocity[1], 0};
+  k.top_position = top_position;
+  k.top_begin = static_cast<std::uint32_t>(s.top_begin());
   const Vec3* pos = s.position.data();
   PairList* lists[3] = {&lists_.grain_grain, &lists_.grain_bottom, &lists_.grain_top};
   Vec3* force = s.force.data();
@@ -468,7 +471,7 @@ void Simulation::steps_with(const Law& law, std::int64_t count, bool observe, st
     const ThreadRole role{t, threads == 1 ? nullptr : &team_->barrier()};
     for (std::int64_t k = 0; k < count; ++k) {
       const bool last = k + 1 == count;
-      if (!step_on_thread<Law, Sized>(law, role, observe && last, last ? records : nullptr, laps)) break;
+      if (!step_on_thread<Law, Sized>(law, role, k == 0, observe && last, last ? records : nullptr, laps)) break;
     }
   };
   if (threads == 1)
@@ -490,7 +493,7 @@ void Simulation::steps_with(const Law& law, std::int64_t count, bool observe, st
 // two. Stage times are thread 0's, so they include its waits. Returns false if the
 // build failed (failure_ holds why), on every thread.
 template <class Law, bool Sized>
-bool Simulation::step_on_thread(const Law& law, const ThreadRole& team, bool observe,
+bool Simulation::step_on_thread(const Law& law, const ThreadRole& team, bool first, bool observe,
                                 std::vector<ContactRecord>* records, StageProfile::Laps& laps) {
   System& s = system_;
   const auto t = static_cast<std::size_t>(team.t);
@@ -524,7 +527,9 @@ bool Simulation::step_on_thread(const Law& law, const ThreadRole& team, bool obs
   for (double d : displacement_) max_displacement2 = std::max(max_displacement2, d);
   for (double v2 : speed2_) max_speed2 = std::max(max_speed2, v2);
   max_displacement2 = std::max(max_displacement2, norm2(s.top.drift_since_build));
+  bool rebuilt = false;
   if (builder_.needs_rebuild_for(s, max_displacement2)) {
+    rebuilt = true;
     team.sync();  // everyone has read what the build changes
     if (lead) {
       try {
@@ -543,7 +548,8 @@ bool Simulation::step_on_thread(const Law& law, const ThreadRole& team, bool obs
   const PairSetup g = pair_setup<Sized>();  // after a build: it points into the grain arrays
   if (lead) laps.lap(Stage::neighbours);
 
-  pair_forces_on_thread<Law, Sized>(law, team.t, lo, hi, g, dt, observe, records, near.full);
+  const Vec3* top_position = own_top_positions(t, first || rebuilt);
+  pair_forces_on_thread<Law, Sized>(law, team.t, lo, hi, g, dt, observe, records, near.full, top_position);
   team.sync();  // C
   collect_halo<Law>(lo, hi);
   add_drag<Sized>(lo, hi);
@@ -562,6 +568,22 @@ bool Simulation::step_on_thread(const Law& law, const ThreadRole& team, bool obs
     time_ = static_cast<double>(step_) * dt;
   }
   return true;
+}
+
+const Vec3* Simulation::own_top_positions(std::size_t t, bool copy) {
+  const System& s = system_;
+  if (settings_.threads == 1 || s.n_top == 0) return nullptr;
+  std::vector<Vec3>& own = scratch_[t].top_position;
+  const Vec3* shared = s.position.data() + s.top_begin();
+  if (copy || own.size() != s.n_top) {
+    own.assign(shared, shared + s.n_top);
+  } else if (settings_.top_plate_free) {
+    // System::move_top_plate's additions, on this thread's copy (the plate's velocity
+    // is final from thread 0's kick until barrier C).
+    const Vec3 step{s.top.motion.velocity[0] * settings_.dt, s.top.motion.velocity[1] * settings_.dt, 0};
+    for (Vec3& p : own) p += step;
+  }
+  return own.data();
 }
 
 double Simulation::kinetic_energy() const {

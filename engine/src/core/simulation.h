@@ -148,8 +148,12 @@ class Simulation {
   // One step on thread team.t (the stages of docs/architecture.md, "The step"); false
   // if the neighbour build failed (failure_), on every thread.
   template <class Law, bool Sized>
-  bool step_on_thread(const Law& law, const ThreadRole& team, bool observe, std::vector<ContactRecord>* records,
-                      StageProfile::Laps& laps);
+  bool step_on_thread(const Law& law, const ThreadRole& team, bool first, bool observe,
+                      std::vector<ContactRecord>* records, StageProfile::Laps& laps);
+  // Several threads: thread t's copy of the top plate's sphere positions made equal to
+  // those of the system after this step's drift, by the same additions (or copied, on
+  // the first step of a call and after a build). Returns it (nullptr: one thread).
+  const Vec3* own_top_positions(std::size_t t, bool copy);
   void kick_plate();  // half-kick of a free top plate
   void drift_plate();
   // Whether this step's pass 1 scans every listed pair (when the near lists are not
@@ -183,10 +187,11 @@ class Simulation {
   // reactions on later threads' grains into its halo list.
   template <class Law, bool Sized>
   void pair_forces_on_thread(const Law& law, int t, std::size_t lo, std::size_t hi, const PairSetup& g, double slip_dt,
-                             bool observe, std::vector<ContactRecord>* records, bool full_pass);
+                             bool observe, std::vector<ContactRecord>* records, bool full_pass,
+                             const Vec3* top_position = nullptr);
   template <class Law, bool Sized, bool Observe>
   void pair_forces_on_thread(const Law& law, int t, std::size_t lo, std::size_t hi, const PairSetup& g, double slip_dt,
-                             std::vector<ContactRecord>* records, bool full_pass);
+                             std::vector<ContactRecord>* records, bool full_pass, const Vec3* top_position);
   // After every thread's pair loop: the halo reactions on grains [lo, hi), in thread order.
   template <class Law>
   void collect_halo(std::size_t lo, std::size_t hi);
@@ -209,6 +214,10 @@ class Simulation {
     std::vector<ContactRecord> records[3];  // several threads: each one's contact records
     std::size_t record_begin = 0, record_end[3] = {0, 0, 0};  // one thread: each list's in the output
     Vec3 partner_force[3];
+    // Several threads: the top plate's sphere positions, this thread's copy (the plate
+    // is moved by thread 0; reading its lines from every thread cost each step a miss
+    // per line, docs/architecture.md "Threads, fifth round").
+    std::vector<Vec3> top_position;
   };
 
   System system_;

@@ -2,9 +2,10 @@
 // the spin adapted to how long the waits turn out to be.
 //
 // A jammed 16x16x8 step takes ~45 us on each of two threads, so on a quiet machine the
-// partner arrives within microseconds and spinning catches it for the cost of a
-// cache-line transfer, where a sleep would add the wake-up (tens of microseconds in a
-// VM). On a machine busy with other jobs the partner may be descheduled for a whole
+// partner arrives within microseconds, or within ~15 us where the two CPUs are far apart
+// (the exchange of the slab faces' lines then makes one thread's part longer), and
+// spinning catches it for the cost of a cache-line transfer, where a sleep would add the
+// wake-up (tens of microseconds in a VM). On a machine busy with other jobs the partner may be descheduled for a whole
 // time slice; a thread spinning through that keeps a CPU from the very thread it waits
 // for (libgomp's default wait made two threads 10-20x slower than one at load 10). So
 // each wait spins at most `spin_`, which grows while the partners arrive within
@@ -34,7 +35,10 @@ class ThreadBarrier {
   // else default_spin_us, or none when there are more threads than CPUs to run them
   // (a spinner would hold a CPU that a thread it waits for needs; libgomp throttles
   // likewise).
-  static constexpr double default_spin_us = 10;
+  // 10 us caught the partner only with the CPUs sharing a cache: apart (a 350-450 ns
+  // round trip), 2 threads ran at 0.99x one with 10, 1.25x with 30, 100 or 300
+  // (docs/architecture.md, "Threads, fifth round"); 50 leaves a margin.
+  static constexpr double default_spin_us = 50;
   static Clock::duration default_spin(int threads) {
     double us = default_spin_us;
     if (const char* text = std::getenv("JAMMAP_SPIN_US")) {
