@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The mapping mode end to end on config/test-map.yaml (3 coarse runs + 2 rounds of 2, 30 tau
-# on a 6 x 6 x 6 D slab): rounds are recorded; an interrupted mapping resumed, and a
+# on a 6 x 6 x 6 D slab): a dry run makes nothing; rounds are recorded; an interrupted mapping resumed, and a
 # mapping whose rounds are recomputed from the same finished runs, propose the same
 # points; a second invocation of a finished mapping has nothing to do; a sigma added later
 # starts with its coarse points and every finished run is reused.
@@ -15,6 +15,12 @@ MAP=(/usr/bin/python3 "$REPO/workflow/scripts/map.py" --configfile "$REPO/config
      --config build_dir="$BUILD" --cores 2)
 R=results/test-map/work/map
 fail() { echo "FAIL: $*"; exit 1; }
+
+# 0. a dry run (Snakemake's -n, passed through) lists round 0's runs and makes none
+"${MAP[@]}" -n > dry.log 2>&1 || { cat dry.log; fail "dry run"; }
+grep -q "map: dry run: the runs of round 0" dry.log || fail "dry run did not say what it shows"
+[ -z "$(find results -name '*.h5' 2>/dev/null)" ] || fail "the dry run made run files"
+[ ! -e $R/round-1.json ] || fail "the dry run decided a round"
 
 # 1. interrupted after round 1 has run
 "${MAP[@]}" --stop-after 1 > first.log 2>&1 || { cat first.log; fail "first invocation"; }

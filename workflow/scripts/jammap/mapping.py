@@ -31,6 +31,7 @@ from jammap import cost as cost_module, summaries
 from jammap.paths import canon
 
 # Keys that only belong under map: (a grid config that has one is refused by name).
+DRY_RUN_FLAGS = ("-n", "--dry-run", "--dryrun")  # Snakemake's, passed through
 MAP_ONLY_KEYS = ("precision", "budget", "coarse", "targets", "phi_step", "max_rounds", "first_seed")
 PHI_MAX = 0.74
 # Lower estimate of jamsim CPU seconds per simulated tau of one run (a flowing run, the
@@ -430,6 +431,11 @@ def main(argv=None):
         rounds = [r0]
     if finished(rounds):
         print(f"map: finished in round {len(rounds) - 1}: {rounds[-1]['stop']['message']}", file=sys.stderr)
+    if any(x in DRY_RUN_FLAGS for x in extra):
+        # Later rounds depend on these runs' outcomes, so a dry run can only show this one.
+        k = len(rounds) - 1
+        print(f"map: dry run: the runs of round {k} (later rounds are decided from their outcomes)", file=sys.stderr)
+        return 0 if _snakemake(args, extra, "map_runs").returncode == 0 else 1
     while True:
         k = len(rounds) - 1
         n = sum(len(t["points"]) + len(t["extend"]) for t in rounds[-1]["targets"])
