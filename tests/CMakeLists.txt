@@ -91,6 +91,12 @@ set_tests_properties(workflow.paper_campaign PROPERTIES LABELS workflow TIMEOUT 
 add_test(NAME workflow.regenerate_list
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_regenerate.py)
 set_tests_properties(workflow.regenerate_list PROPERTIES LABELS workflow TIMEOUT 60)
+# The figures quoted by results/README.md, results/plates/README.md and docs/accuracy.md are
+# generated blocks that agree with the committed tables; a hand edit fails (issue 17,
+# workflow/scripts/results_prose.py --check). No simulation.
+add_test(NAME workflow.results_prose
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_results_prose.py)
+set_tests_properties(workflow.results_prose PROPERTIES LABELS workflow TIMEOUT 60)
 # A bidisperse size distribution as a config `scene:` value: dry run, generated scenes, a bad ratio.
 add_test(NAME workflow.sizes_dryrun
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_sizes_dryrun.sh ${CMAKE_BINARY_DIR})

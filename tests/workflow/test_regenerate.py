@@ -64,14 +64,26 @@ check(not missing, "every result whose header names a revision is written by a s
 # committed summaries and calibration), or a campaign's compact set (the paper-fidelity
 # experiments' summaries, resumed across sessions, not a stage); a new file there must be
 # added to a stage or here.
-NOT_GENERATED = {"results/.gitignore", "results/README.md", "results/plates/.gitignore", "results/plates/README.md",
+# results/README.md and results/plates/README.md are hand-written pages with generated
+# blocks (results_prose.py): outputs of the stages whose tables the blocks quote.
+NOT_GENERATED = {"results/.gitignore", "results/plates/.gitignore",
                  "results/experiments/discussion.md", "results/accuracy-lines/calibration/calibration.json"}
 stray = [f for f in regen.tracked_under(["results"]) if f not in covered and f not in NOT_GENERATED
          and not f.startswith(("results/accuracy-lines/summaries/", "results/experiments-paper/summaries/"))]
 check(not stray, "every committed file under results/ is written by a stage or listed as hand-written/input"
       + (f"; not: {', '.join(stray[:5])}" if stray else ""))
-for f in ("bench/RESULTS.md", "docs/validation.md", "results/paper-comparison.md"):
+for f in ("bench/RESULTS.md", "docs/validation.md", "results/paper-comparison.md", "results/README.md",
+          "results/plates/README.md", "docs/accuracy.md"):
     check(f in covered, f"{f} is written by a stage")
+# the pages' generated blocks (jammap/prose.py): each rewritten after the stages whose tables
+# it quotes, and --list says so
+p = driver("--list")
+for s in regen.STAGES:
+    blocks = [b for b in regen.prose.BLOCKS if s["name"] in b["stages"]]
+    check(s["prose"] == [b["name"] for b in blocks] and all(b["page"] in s["outputs"] for b in blocks),
+          f"{s['name']}: its blocks ({', '.join(s['prose']) or 'none'}) are rewritten after it, their pages its outputs")
+    if blocks:
+        check(f"results_prose.py --stage {s['name']}" in p.stdout, f"{s['name']}: --list shows its blocks' command")
 for s in regen.STAGES:
     files = regen.stage_files(s)
     check(bool(files) and all(o.rstrip("/") in tracked or any(f.startswith(o + "/") for f in files) for o in s["outputs"]),

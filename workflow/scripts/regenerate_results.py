@@ -31,6 +31,7 @@ import time
 ROOT = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from jammap import provenance  # noqa: E402
+from jammap import prose  # noqa: E402
 
 PY = "/usr/bin/python3"
 SNAKEMAKE = ["/usr/bin/snakemake", "-s", "workflow/Snakefile", "--profile", "workflow/profiles/local"]
@@ -89,8 +90,8 @@ STAGES = [
          + ["results/plates/plates.md", "results/plates/plates.csv", "results/plates/phi_scales.md",
             "results/plates/phi_scales.csv"],
          stamps=[f"results/plates/{p}/tables/phase_lines.md" for p in PLATES] + ["results/plates/plates.md"],
-         note="three mappings, one core each as committed (a CPU budget of 300 s each: where they stop "
-              "depends on the machine's speed), then the tables"),
+         note="three mappings, one core each as committed (a budget of 64 runs each, config/plates-*.yaml), "
+              "then the tables"),
     dict(name="accuracy", source="docs/accuracy.md, config/accuracy.yaml header",
          commands=[snakemake("config/accuracy.yaml", "accuracy")],
          dry=[snakemake("config/accuracy.yaml", "accuracy") + ["-n"]],
@@ -127,6 +128,18 @@ STAGES = [
               "fresh clone is not recorded (hours at load 8, bench/RESULTS.md)"),
 ]
 BY_NAME = {s["name"]: s for s in STAGES}
+# The hand-written pages' generated blocks (jammap/prose.py): after a stage's commands, the
+# blocks made from its tables are rewritten (results_prose.py --stage NAME), so the pages
+# are among its outputs; a block made from two stages' tables is rewritten after either.
+PROSE = [PY, "workflow/scripts/results_prose.py"]
+for _s in STAGES:
+    _s["prose"] = [b["name"] for b in prose.blocks_for([_s["name"]])]
+    _s["outputs"] = _s["outputs"] + [p for p in prose.pages_of_stage(_s["name"]) if p not in _s["outputs"]]
+
+
+def prose_command(stage):
+    """The command that rewrites the stage's blocks, or None if it has none."""
+    return PROSE + ["--stage", stage["name"]] if stage["prose"] else None
 
 # "repository REV" in a table's versions line, "| repository | REV ..." in bench/RESULTS.md's block
 REPOSITORY = re.compile(r"repository(?: \|)? ([0-9a-f]{7,}(?:-dirty)?|unknown)\b")
@@ -269,6 +282,8 @@ def list_stages():
         print(f"{'':15s} made as: {s['source']}")
         for c in s["commands"]:
             print(f"{'':15s}   {' '.join(c)}")
+        if s["prose"]:
+            print(f"{'':15s}   then: {' '.join(prose_command(s))}  (blocks: {', '.join(s['prose'])})")
         print(f"{'':15s} writes: {', '.join(s['outputs'])}"
               + (f"; retires: {', '.join(s['retires'])}" if s.get("retires") else ""))
     print(f"total estimate: ~{total:.0f} s of jamsim CPU ({total / 3600:.2f} CPU-h), at most {upper:.0f} s "
@@ -315,7 +330,7 @@ def run_stage(stage, cores, revision, jamsim):
         return 2
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.monotonic()
-    for cmd in stage["commands"]:
+    for cmd in stage["commands"] + ([prose_command(stage)] if stage["prose"] else []):
         rc = run(cmd, cores, False)
         if rc != 0:
             print(f"regenerate: {stage['name']}: failed (exit {rc}); rerun the same command to resume",
@@ -401,6 +416,12 @@ def main(argv=None):
                     print("regenerate: (not run in a dry run) " + " ".join(cmd), file=sys.stderr)
                 elif run(cmd, args.cores, True) != 0:
                     return 1
+            if s["prose"]:
+                # nothing written: the blocks checked against the tables as they are now
+                c = subprocess.run(prose_command(s) + ["--check"], cwd=ROOT, text=True, capture_output=True)
+                print("regenerate: (dry run) then " + " ".join(prose_command(s)) + ": "
+                      + {0: "its blocks agree with the committed tables",
+                         1: "its blocks would be rewritten"}.get(c.returncode, c.stderr.strip()), file=sys.stderr)
         return 0
     if not args.no_build and build() != 0:
         return 1
