@@ -22,4 +22,5 @@ test_jammap_package.py):
   mapping      the mapping mode: checks of map:, the rounds, the driver (workflow/scripts/map.py)
   summaries    a mapping's compact per-run summaries: save, restore, which runs are summarised
   experiment_summaries  the experiments' compact set: save, restore, which runs are summarised
+  prose        the generated blocks of the pages that quote committed results (results_prose.py)
 """
