@@ -11,8 +11,11 @@ Each stage runs the committed commands that made its results, as the results' ow
 headers and docs give them, into their committed places. Resumable: a stage whose outputs
 all name the current code revision (`repository REV` in their versions line, not -dirty)
 is skipped; inside a stage Snakemake's and the mapping driver's own incrementality resume
-it. The tree must be clean (the stages' own outputs aside, so that an interrupted
-regeneration can be resumed): anything else uncommitted is refused with exit 2.
+it. After a stage's commands, `results_prose.py --stage NAME` rewrites the generated blocks
+of the hand-written pages that quote its tables (jammap/prose.py: results/README.md,
+results/plates/README.md, docs/accuracy.md). The tree must be clean (the stages' own
+outputs aside, so that an interrupted regeneration can be resumed): anything else
+uncommitted is refused with exit 2.
 
 Not part of it (hours to days of CPU, run as campaigns): config/experiments-paper*.yaml and
 `accuracy_lines.py run` (config/accuracy-lines.yaml); the line-level accuracy study's stage
