@@ -399,9 +399,14 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
       }
       // The last snapshot is written after the simulation is released (below), so that
       // the engine's memory and the file's last frame never add up at the peak.
-      if ((snapshot || jammed) && !(last || jammed))
-        writer.append_snapshot(sim.stored_system().to_record(sim.step_count(), sim.time()), contacts);
-      else if (snapshot || jammed)
+      if ((snapshot || jammed) && !(last || jammed)) {
+        // Array by array from the grains' own: no whole record beside the engine and
+        // the contacts (docs/architecture.md, "Speed, fourth round").
+        const System& s = sim.stored_system();
+        writer.append_snapshot_state(s.frame_header(sim.step_count(), sim.time()), s.n_grains,
+                                     [&](GrainArray array, StateRecord& r) { s.record_grain_array(array, r); });
+        writer.append_snapshot_contacts(contacts);
+      } else if (snapshot || jammed)
         final_snapshot = true;
       if (jammed) {
         stop_reason = scene.stop.rule == StopRule::velocity
@@ -448,8 +453,21 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
   simulation.reset();
   if (end_system) {
     StageProfile::Scope timer(profile, Stage::write);
-    // The record of the state, then the system released before the contacts go in.
-    writer.append_snapshot_state(end_system->to_record(end_step, end_time));
+    // The state array by array from the grains' own (no whole record beside them), each
+    // source released once its array is made (the positions with the images, which
+    // wrap them), then the contacts (docs/architecture.md, "Speed, fourth round").
+    System& s = *end_system;
+    writer.append_snapshot_state(s.frame_header(end_step, end_time), s.n_grains, [&](GrainArray array, StateRecord& r) {
+      s.record_grain_array(array, r);
+      if (array == GrainArray::image) {
+        std::vector<Vec3>().swap(s.position);
+        std::vector<std::array<std::int32_t, 3>>().swap(s.image);
+      } else if (array == GrainArray::velocity) {
+        std::vector<Vec3>().swap(s.velocity);
+      } else if (array == GrainArray::angular_velocity) {
+        std::vector<Vec3>().swap(s.angular_velocity);
+      }
+    });
     end_system.reset();
     writer.append_snapshot_contacts(contacts);
     std::vector<ContactRecord>().swap(contacts);

@@ -58,6 +58,14 @@ struct StateRecord {
   std::vector<double> fixed_diameter;
 };
 
+// The per-grain arrays of a snapshot's state, in the order a run file stores them. A
+// state can be given one array at a time (System::record_grain_array), so that the
+// whole record never exists beside the grains' own arrays (the last frame's peak
+// memory, docs/architecture.md "Speed, fourth round").
+enum class GrainArray { position, image, velocity, angular_velocity };
+inline constexpr GrainArray kGrainArrays[] = {GrainArray::position, GrainArray::image, GrainArray::velocity,
+                                              GrainArray::angular_velocity};
+
 // One contact at a snapshot. Ids: grains 0..N-1, then bottom-plate particles,
 // then top-plate particles, then fixed grains. Forces act on particle `i`.
 struct ContactRecord {

@@ -174,42 +174,66 @@ System System::from_record(const StateRecord& r) {
   return s;
 }
 
-StateRecord System::to_record(std::int64_t step, double time) const {
+StateRecord System::frame_header(std::int64_t step, double time) const {
   StateRecord r;
   r.box = box;
   r.periodic_z = periodic_z;
   r.grain_diameter = grain_diameter;
   r.step = step;
   r.time = time;
-  r.position.resize(n_grains);
-  r.image.resize(n_grains);
-  r.velocity.resize(n_grains);
-  r.angular_velocity.resize(n_grains);
-  for (std::size_t k = 0; k < n_grains; ++k) {
-    // Written in original ids, whatever the memory order.
-    const std::size_t i = grain_id.size() == n_grains ? grain_id[k] : k;
-    // Positions in the record are wrapped, whatever the state of the neighbour build.
-    std::array<std::int32_t, 3> img = image[k];
+  r.top_mass = top.mass;
+  r.top = top.motion;
+  return r;
+}
+
+void System::record_grain_array(GrainArray array, StateRecord& r) const {
+  // Written in original ids, whatever the memory order.
+  auto original = [&](std::size_t k) { return grain_id.size() == n_grains ? grain_id[k] : k; };
+  // Positions in the record are wrapped, whatever the state of the neighbour build;
+  // the image counts the wraps.
+  auto wrapped = [&](std::size_t k, std::array<std::int32_t, 3>& img) {
+    img = image[k];
     Vec3 p = position[k];
     p.x = wrap(p.x, box[0], img[0]);
     p.y = wrap(p.y, box[1], img[1]);
     if (periodic_z) p.z = wrap(p.z, box[2], img[2]);
-    r.position[i] = to_triple(p);
-    r.image[i] = img;
-    r.velocity[i] = to_triple(velocity[k]);
-    r.angular_velocity[i] = to_triple(angular_velocity[k]);
-    if (sized()) {
-      r.diameter.resize(n_grains);
-      r.diameter[i] = size[k];
-    }
+    return p;
+  };
+  std::array<std::int32_t, 3> img;
+  switch (array) {
+    case GrainArray::position:
+      r.position.resize(n_grains);
+      for (std::size_t k = 0; k < n_grains; ++k) r.position[original(k)] = to_triple(wrapped(k, img));
+      break;
+    case GrainArray::image:
+      r.image.resize(n_grains);
+      for (std::size_t k = 0; k < n_grains; ++k) {
+        wrapped(k, img);
+        r.image[original(k)] = img;
+      }
+      break;
+    case GrainArray::velocity:
+      r.velocity.resize(n_grains);
+      for (std::size_t k = 0; k < n_grains; ++k) r.velocity[original(k)] = to_triple(velocity[k]);
+      break;
+    case GrainArray::angular_velocity:
+      r.angular_velocity.resize(n_grains);
+      for (std::size_t k = 0; k < n_grains; ++k) r.angular_velocity[original(k)] = to_triple(angular_velocity[k]);
+      break;
   }
-  if (sized())
+}
+
+StateRecord System::to_record(std::int64_t step, double time) const {
+  StateRecord r = frame_header(step, time);
+  for (GrainArray array : kGrainArrays) record_grain_array(array, r);
+  if (sized()) {
+    r.diameter.resize(n_grains);
+    for (std::size_t k = 0; k < n_grains; ++k) r.diameter[grain_id.size() == n_grains ? grain_id[k] : k] = size[k];
     for (std::size_t k = 0; k < n_fixed; ++k) r.fixed_diameter.push_back(size[fixed_begin() + k]);
+  }
   for (std::size_t k = 0; k < n_bottom; ++k) r.bottom_plate.push_back(to_triple(position[bottom_begin() + k]));
   for (const auto& t : top_reference) r.top_plate_reference.push_back(to_triple(t));
   for (std::size_t k = 0; k < n_fixed; ++k) r.fixed_grains.push_back(to_triple(position[fixed_begin() + k]));
-  r.top_mass = top.mass;
-  r.top = top.motion;
   return r;
 }
 

@@ -101,6 +101,13 @@ struct System {
 
   static System from_record(const StateRecord& r);
   StateRecord to_record(std::int64_t step, double time) const;
+  // A snapshot's record without its per-grain and plate arrays (box, periodic_z,
+  // grain_diameter, step, time, top_mass, top): what a snapshot after the first needs
+  // beside the four arrays of record_grain_array.
+  StateRecord frame_header(std::int64_t step, double time) const;
+  // Fills that one array of `record` (n_grains entries, original ids), exactly as
+  // to_record does. position and image read both position and image.
+  void record_grain_array(GrainArray array, StateRecord& record) const;
 };
 
 }  // namespace jammap

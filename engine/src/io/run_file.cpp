@@ -269,6 +269,35 @@ class SnapshotTables {
     if (motion_) motion_->append(state.top);
   }
 
+  // The same, an array at a time: each filled into `frame`, written and released
+  // before the next (RunFileWriter::append_snapshot_state). The calls to HDF5 are
+  // append_state's, in its order, so the file is the same.
+  void append_state(StateRecord& frame, std::size_t n, const RunFileWriter::GrainArrayFill& fill) {
+    auto filled = [&](const auto& values, const char* what) {
+      if (values.size() != n)
+        throw Failure(std::string("state array ") + what + " has " + std::to_string(values.size()) +
+                      " entries for " + std::to_string(n) + " grains");
+    };
+    clock_.tick(frame.step, frame.time);
+    fill(GrainArray::position, frame);
+    filled(frame.position, "position");
+    position_.append(flat(frame.position));
+    std::vector<Triple>().swap(frame.position);
+    fill(GrainArray::image, frame);
+    filled(frame.image, "image");
+    image_.append(flat(frame.image));
+    std::vector<std::array<std::int32_t, 3>>().swap(frame.image);
+    fill(GrainArray::velocity, frame);
+    filled(frame.velocity, "velocity");
+    velocity_.append(flat(frame.velocity));
+    std::vector<Triple>().swap(frame.velocity);
+    fill(GrainArray::angular_velocity, frame);
+    filled(frame.angular_velocity, "angular_velocity");
+    angular_velocity_.append(flat(frame.angular_velocity));
+    std::vector<Triple>().swap(frame.angular_velocity);
+    if (motion_) motion_->append(frame.top);
+  }
+
   // Straight from the records, a chunk at a time (no flat copy of the whole list).
   void append_contacts(const std::vector<ContactRecord>& contacts) {
     const hsize_t m = contacts.size();
@@ -508,6 +537,17 @@ struct RunFileWriter::Impl {
     contacts_due = true;
   }
 
+  void append_snapshot_state(StateRecord frame, std::size_t n, const GrainArrayFill& fill) {
+    require_no_contacts_due();
+    if (!snapshots) throw Failure("a snapshot given array by array before the first snapshot");
+    use_box(frame.box, frame.periodic_z);
+    use_grain_count(n);
+    if (frame.grain_diameter != grain_diameter)
+      throw Failure("grain diameter changed between snapshots; /particles/grains/diameter is time-independent");
+    snapshots->append_state(frame, n, fill);
+    contacts_due = true;
+  }
+
   void append_series(const SeriesRow& row) {
     require_no_contacts_due();
     if (!series) series.emplace(file.get());
@@ -583,6 +623,10 @@ void RunFileWriter::append_snapshot(const StateRecord& state, const std::vector<
 
 void RunFileWriter::append_snapshot_state(const StateRecord& state) {
   impl_->guard([&] { impl_->append_snapshot_state(state); });
+}
+
+void RunFileWriter::append_snapshot_state(StateRecord frame, std::size_t n_grains, const GrainArrayFill& fill) {
+  impl_->guard([&] { impl_->append_snapshot_state(std::move(frame), n_grains, fill); });
 }
 
 void RunFileWriter::append_snapshot_contacts(const std::vector<ContactRecord>& contacts) {

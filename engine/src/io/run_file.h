@@ -7,6 +7,8 @@
 // wall clock goes to a sidecar: same scene, build and thread count => same bytes.
 #pragma once
 
+#include <cstddef>
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -40,6 +42,16 @@ class RunFileWriter {
   // contacts. The file is the same as append_snapshot's.
   void append_snapshot_state(const StateRecord& state);
   void append_snapshot_contacts(const std::vector<ContactRecord>& contacts);
+  // The same state as append_snapshot_state(record), given array by array: `frame` is
+  // the record without its per-grain arrays (System::frame_header), and fill(array,
+  // frame) puts that one array (n_grains entries) into it. Each is written and released
+  // before the next is asked for, in kGrainArrays order, so the whole record never
+  // exists beside its source, and the caller may release its own source of an array
+  // once it has filled it (the last frame, docs/architecture.md "Speed, fourth round").
+  // Only after a first snapshot, which fixes what is time-independent. The file is the
+  // same as with the whole record.
+  using GrainArrayFill = std::function<void(GrainArray, StateRecord&)>;
+  void append_snapshot_state(StateRecord frame, std::size_t n_grains, const GrainArrayFill& fill);
   // /jammap attribute `summary` (JSON text): physics outcome of preparation or run
   // (grain count, phi, relaxation, stop reason). Part of the reproducible content.
   void write_summary(const nlohmann::json& summary);
