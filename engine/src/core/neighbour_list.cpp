@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <malloc.h>
 #include <stdexcept>
 #include <string>
 
@@ -430,6 +431,14 @@ void NeighbourBuilder::build(System& s, NeighbourLists& lists) {
     // beside the lists through every snapshot (the run's peak memory).
     for (auto& carried : carried_) std::vector<CarriedSpring>().swap(carried);
   }
+  // The cell lists are scratch of this build only (see the header).
+  std::vector<std::uint32_t>().swap(cell_start_);
+  std::vector<std::uint32_t>().swap(cell_members_);
+  std::vector<std::uint32_t>().swap(particle_cell_);
+  std::vector<Candidate>().swap(candidates_);
+  // Their blocks may lie inside the heap (taken from free space there rather than
+  // mapped), where free() keeps them resident: returned to the system explicitly.
+  malloc_trim(0);
   position_at_build_.assign(s.position.begin(), s.position.begin() + static_cast<std::ptrdiff_t>(s.n_grains));
   diameter_at_build_ = s.largest_grain_diameter();
   ++builds_;

@@ -151,6 +151,9 @@ class NeighbourBuilder {
     diameter_at_build_ = s.diameter_at_build;
     builds_ = s.builds;
   }
+  // The positions at the last build, released when no step is to follow (a run's
+  // last, Simulation::end_with_next_steps): after that, no rebuild decision can be made.
+  void release_reference_positions() { std::vector<Vec3>().swap(position_at_build_); }
   double skin() const { return skin_; }
   const std::vector<Vec3>& position_at_build() const { return position_at_build_; }
 
@@ -170,7 +173,10 @@ class NeighbourBuilder {
   std::vector<Vec3> position_at_build_;
   double diameter_at_build_ = 0;
 
-  // Cell list scratch (kept to avoid reallocation).
+  // Cell list scratch of one build: released at its end (~10 B per particle that
+  // would otherwise sit beside the lists through every step and snapshot, the run's
+  // peak memory; builds are rare in a jammed state, docs/architecture.md "Speed,
+  // fourth round").
   int nx_ = 1, ny_ = 1, nz_ = 1;
   double z_min_ = 0, cell_z_ = 1;
   std::vector<std::uint32_t> cell_start_, cell_members_;
@@ -181,6 +187,14 @@ class NeighbourBuilder {
   };
   std::vector<Candidate> candidates_;
   std::vector<CarriedSpring> carried_[3];  // grain-grain, grain-bottom, grain-top
+
+ public:
+  // Bytes the builder holds as cell-list scratch between builds (none once a build
+  // has returned), for tests.
+  std::size_t scratch_capacity_bytes() const {
+    return (cell_start_.capacity() + cell_members_.capacity() + particle_cell_.capacity()) * sizeof(std::uint32_t) +
+           candidates_.capacity() * sizeof(Candidate);
+  }
 };
 
 // Copy springs of pairs present in both (both sorted by key) into one store over all
