@@ -365,6 +365,9 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
     contacts.clear();
     if (first == fault_step && sim.stored_system().n_grains > 0)
       sim.mutable_system().velocity[sim.memory_index(0)].x = NAN;
+    // The run's last steps: the engine may release what only later steps would read
+    // before the last one lists its contacts (the run's peak memory).
+    if (last) sim.end_with_next_steps();
     sim.steps(k - first + 1, series, snapshot ? &contacts : nullptr);
     progress_line.update(sim.time(), k - first_step + 1);
     if (series || snapshot) {
@@ -395,6 +398,7 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
                           progress.arrest.update(scene.stop, sim.time(), row.plate_position, row.plate_velocity);
       if (jammed && !snapshot) {
         contacts.clear();
+        sim.end_with_next_steps();  // the run's last step (it stops early below)
         sim.step(true, &contacts);
       }
       // The last snapshot is written after the simulation is released (below), so that

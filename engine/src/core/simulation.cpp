@@ -120,6 +120,7 @@ const NeighbourLists& Simulation::neighbour_lists() const {
 }
 
 void Simulation::measure(std::vector<ContactRecord>* records) {
+  if (ended_) throw std::logic_error("simulation: measured after its last steps (end_with_next_steps)");
   invalidate_views();
   with_size_handling(system_, [&](auto sized) {
     std::visit([&](const auto& law) { compute_forces<std::decay_t<decltype(law)>, decltype(sized)::value>(law, true, records); },
@@ -242,7 +243,7 @@ void Simulation::pair_forces_on_thread(const Law& law, int t, std::size_t lo, st
   ThreadScratch& w = scratch_[static_cast<std::size_t>(t)];
   const double margin = near_margin_per_skin * settings_.skin;
   for (NearPairs& near : w.near) {
-    near.margin = margin;
+    near.margin = w.final_pass ? 0.0 : margin;
     near.full = full_pass;
   }
   Kinematics k;
@@ -429,6 +430,16 @@ Simulation::NearPass Simulation::next_near_pass(double max_speed2) const {
   return {!near_valid_ || !(2 * travel + growth <= 0.9 * margin), travel};
 }
 
+void Simulation::release_for_final_pass(std::size_t t) {
+  ThreadScratch& w = scratch_[t];
+  for (NearPairs& near : w.near) {
+    IndexScratch().swap(near.index);
+    near.count = 0;
+  }
+  w.final_pass = true;
+  if (t == 0) builder_.release_reference_positions();
+}
+
 void Simulation::commit_near_pass(NearPass pass) {
   if (pass.full) {
     near_valid_ = true;
@@ -440,7 +451,9 @@ void Simulation::commit_near_pass(NearPass pass) {
 }
 
 void Simulation::steps(std::int64_t count, bool observe, std::vector<ContactRecord>* records) {
+  if (ended_) throw std::logic_error("simulation: stepped after its last steps (end_with_next_steps)");
   if (count <= 0) return;
+  ended_ = ending_;
   invalidate_views();
   try {
     with_size_handling(system_, [&](auto sized) {
@@ -541,6 +554,7 @@ bool Simulation::step_on_thread(const Law& law, const ThreadRole& team, bool obs
   }
   const NearPass near = next_near_pass(max_speed2);
   const PairSetup g = pair_setup<Sized>();  // after a build: it points into the grain arrays
+  if (ending_ && observe) release_for_final_pass(t);  // nothing reads them after barrier A
   if (lead) laps.lap(Stage::neighbours);
 
   pair_forces_on_thread<Law, Sized>(law, team.t, lo, hi, g, dt, observe, records, near.full);

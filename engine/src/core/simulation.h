@@ -82,6 +82,14 @@ class Simulation {
   // slip added to the springs), observing, and listing the contacts if asked.
   void measure(std::vector<ContactRecord>* records = nullptr);
 
+  // The next call of steps() is the simulation's last (a run's end): its last step, if
+  // observed, first releases what only later steps would read (each thread's near
+  // lists, which that step's pass 1 does without: it scans every listed pair; the
+  // builder's reference positions), so that less of the engine sits beside the contact
+  // records at the run's peak memory (docs/architecture.md, "Speed, fourth round").
+  // The results are the same; a later step or measurement throws std::logic_error.
+  void end_with_next_steps() { ending_ = true; }
+
   // What the last observed step (or measure) measured; observables.h turns it into
   // the series row.
   const StepObservation& last_observation() const { return observation_; }
@@ -162,6 +170,9 @@ class Simulation {
   };
   NearPass next_near_pass(double max_speed2) const;
   void commit_near_pass(NearPass pass);
+  // end_with_next_steps: thread t's near lists (thread 0: the builder's reference
+  // positions too), before the last step's pair pass.
+  void release_for_final_pass(std::size_t t);
   // Forces on the top plate beyond the grains': drag (preparation) and the applied
   // stress sigma(t) l_x l_y.
   void add_plate_forces(bool observe);
@@ -209,6 +220,7 @@ class Simulation {
     std::vector<ContactRecord> records[3];  // several threads: each one's contact records
     std::size_t record_begin = 0, record_end[3] = {0, 0, 0};  // one thread: each list's in the output
     Vec3 partner_force[3];
+    bool final_pass = false;  // near lists released (end_with_next_steps): scan every pair
   };
 
   System system_;
@@ -222,6 +234,7 @@ class Simulation {
   // the particles may have closed the margin (near_travel_ bounds their displacement
   // since the full pass, near_diameter_ is the grain diameter then).
   bool near_valid_ = false;
+  bool ending_ = false, ended_ = false;  // end_with_next_steps: called; its steps done
   double near_travel_ = 0, near_diameter_ = 0;
   NeighbourBuilder builder_;
   NeighbourLists lists_;
