@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 
 #include "checkpoint.h"
@@ -103,6 +104,50 @@ TEST(Reordering, EveryBuildAgreesWithNeverToRoundOffInOriginalIds) {
     ++live;
   }
   EXPECT_GT(live, 50u);
+}
+
+// A snapshot's record array by array (frame_header, record_grain_array) is to_record's,
+// bit for bit, in original ids, for reordered grains whose positions left the box.
+TEST(Reordering, RecordArrayByArrayIsTheWholeRecord) {
+  const StateRecord start = testing::quick_packing({8, 8, 5}, 0.64);
+  Simulation sim(System::from_record(start), sheared(1));
+  for (int k = 0; k < 200; ++k) sim.step();
+  ASSERT_GT(sim.neighbour_builds(), 1u);
+  System s = sim.stored_system();
+  ASSERT_FALSE(is_identity(s.grain_id));
+  s.position[3].x += 2 * s.box[0];  // unwrapped, as between builds
+  const StateRecord whole = s.to_record(sim.step_count(), sim.time());
+  StateRecord parts = s.frame_header(sim.step_count(), sim.time());
+  EXPECT_TRUE(parts.position.empty() && parts.bottom_plate.empty());
+  EXPECT_EQ(parts.box, whole.box);
+  EXPECT_EQ(parts.step, whole.step);
+  EXPECT_EQ(parts.time, whole.time);
+  EXPECT_EQ(parts.grain_diameter, whole.grain_diameter);
+  EXPECT_EQ(parts.top_mass, whole.top_mass);
+  EXPECT_EQ(parts.top.frac, whole.top.frac);
+  EXPECT_EQ(parts.top.image, whole.top.image);
+  for (GrainArray array : kGrainArrays) s.record_grain_array(array, parts);
+  ASSERT_EQ(parts.position.size(), whole.position.size());
+  EXPECT_EQ(std::memcmp(parts.position.data(), whole.position.data(), whole.position.size() * sizeof(Triple)), 0);
+  EXPECT_EQ(parts.image, whole.image);
+  EXPECT_EQ(std::memcmp(parts.velocity.data(), whole.velocity.data(), whole.velocity.size() * sizeof(Triple)), 0);
+  EXPECT_EQ(std::memcmp(parts.angular_velocity.data(), whole.angular_velocity.data(),
+                        whole.angular_velocity.size() * sizeof(Triple)),
+            0);
+  const std::size_t moved = s.grain_id[3];
+  EXPECT_EQ(whole.image[moved][0], s.image[3][0] + 2);  // wrapped in the record, the wrap counted
+}
+
+// The cell lists are scratch of a build: none held between builds (the run's memory).
+TEST(Reordering, BuilderHoldsNoCellListsBetweenBuilds) {
+  System s = System::from_record(testing::quick_packing({8, 8, 5}, 0.64));
+  NeighbourBuilder builder(0.2, true, 1);
+  NeighbourLists lists;
+  builder.build(s, lists);
+  builder.build(s, lists);  // reordering and carrying springs over
+  EXPECT_GT(lists.grain_grain.pairs.size(), s.n_grains);
+  EXPECT_EQ(builder.scratch_capacity_bytes(), 0u);
+  EXPECT_EQ(builder.position_at_build().size(), s.n_grains);
 }
 
 TEST(Reordering, ResumeAcrossReorderingsIsBitwise) {

@@ -473,6 +473,85 @@ TEST_F(RunFileTest, ContactRowsOfSeveralChunksAndSplitSnapshots) {
   EXPECT_TRUE(same_bits(normal[3 * 1024], first[1024].normal_force[0]));
 }
 
+// A snapshot after the first, given array by array (the run's way: no whole record
+// beside the grains' arrays), is the same file as one given its whole record.
+TEST_F(RunFileTest, SnapshotArrayByArrayIsTheRecordsFile) {
+  const StateRecord first = make_state(kGrains, 1), second = make_state(kGrains, 2);
+  const std::vector<ContactRecord> contacts = make_contacts(9, 2);
+  auto write = [&](const std::string& file, bool by_array) {
+    RunFileWriter writer(file, "run");
+    writer.write_parameters(make_scene(), 7);
+    writer.append_snapshot(first, make_contacts(3, 1));
+    writer.append_series(make_row(1));
+    if (by_array) {
+      StateRecord frame;  // the header only, as System::frame_header gives it
+      frame.box = second.box;
+      frame.grain_diameter = second.grain_diameter;
+      frame.step = second.step;
+      frame.time = second.time;
+      frame.top = second.top;
+      std::vector<GrainArray> asked;
+      writer.append_snapshot_state(frame, kGrains, [&](GrainArray array, StateRecord& r) {
+        // Each array alone: the writer has released the one before.
+        EXPECT_TRUE(r.position.empty() && r.image.empty() && r.velocity.empty() && r.angular_velocity.empty());
+        asked.push_back(array);
+        if (array == GrainArray::position) r.position = second.position;
+        if (array == GrainArray::image) r.image = second.image;
+        if (array == GrainArray::velocity) r.velocity = second.velocity;
+        if (array == GrainArray::angular_velocity) r.angular_velocity = second.angular_velocity;
+      });
+      EXPECT_EQ(asked, std::vector<GrainArray>(std::begin(kGrainArrays), std::end(kGrainArrays)));
+      writer.append_snapshot_contacts(contacts);
+    } else {
+      writer.append_snapshot(second, contacts);
+    }
+    writer.commit();
+  };
+  write(path("record.h5"), false);
+  write(path("arrays.h5"), true);
+  EXPECT_TRUE(file_bytes(path("record.h5")) == file_bytes(path("arrays.h5")));
+  const RunHistory history = RunFileReader(path("arrays.h5")).history();
+  ASSERT_EQ(history.snapshots.size(), 2u);
+  EXPECT_EQ(history.snapshots[1].step, second.step);
+  for (int i = 0; i < kGrains; ++i) {
+    EXPECT_TRUE(same_bits(history.snapshots[1].position[i][1], second.position[i][1])) << i;
+    EXPECT_EQ(history.snapshots[1].image[i], second.image[i]) << i;
+    EXPECT_TRUE(same_bits(history.snapshots[1].angular_velocity[i][2], second.angular_velocity[i][2])) << i;
+  }
+}
+
+TEST_F(RunFileTest, SnapshotArrayByArrayMisuseFails) {
+  auto fill_from = [](const StateRecord& s) {
+    return [&s](GrainArray array, StateRecord& r) {
+      if (array == GrainArray::position) r.position = s.position;
+      if (array == GrainArray::image) r.image = s.image;
+      if (array == GrainArray::velocity) r.velocity = s.velocity;
+      if (array == GrainArray::angular_velocity) r.angular_velocity = s.angular_velocity;
+    };
+  };
+  const StateRecord state = make_state(kGrains, 1), shorter = make_state(kGrains - 1, 2);
+  {
+    RunFileWriter writer(path("first.h5"), "run");  // the first snapshot fixes ids, masses, diameters
+    EXPECT_THROW(writer.append_snapshot_state(state, kGrains, fill_from(state)), InputError);
+  }
+  {
+    RunFileWriter writer(path("count.h5"), "run");
+    writer.append_snapshot(state, {});
+    EXPECT_THROW(writer.append_snapshot_state(shorter, kGrains - 1, fill_from(shorter)), InputError);
+  }
+  {
+    RunFileWriter writer(path("short.h5"), "run");
+    writer.append_snapshot(state, {});
+    try {
+      writer.append_snapshot_state(state, kGrains, fill_from(shorter));  // arrays of 4 for 5 grains
+      ADD_FAILURE() << "an array of the wrong length was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("position"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_TRUE(directory_listing(dir_).empty());
+}
+
 TEST_F(RunFileTest, SplitSnapshotMisuseFails) {
   RunFileWriter writer(path("split_misuse.h5"), "run");
   EXPECT_THROW(writer.append_snapshot_contacts({}), InputError);  // no state before

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 #include <string>
 
 #include "prepare.h"
@@ -133,6 +134,32 @@ TEST(Threads, StepsInOneCallAreBitwiseSingleSteps) {
         r1.clear(), r2.clear();
       }
       EXPECT_GE(many.neighbour_builds(), builds + 4);  // the case this test is about: builds inside calls
+    }
+  }
+}
+
+// The run's last steps (end_with_next_steps) release the near lists and the builder's
+// reference positions before the last step lists its contacts: the same results, bit
+// for bit, as steps that keep them; nothing can step after them.
+TEST(Threads, LastStepsWithoutNearListsAreBitwiseTheSame) {
+  for (int threads : {1, 2}) {
+    for (bool stir : {false, true}) {
+      SCOPED_TRACE("threads " + std::to_string(threads) + (stir ? ", stirred" : ", sheared"));
+      Simulation kept = stir ? stirred(dense_packing_cached(), threads) : sheared(dense_packing_cached(), threads);
+      Simulation ending = stir ? stirred(dense_packing_cached(), threads) : sheared(dense_packing_cached(), threads);
+      std::vector<ContactRecord> r1, r2;
+      kept.steps(120, true, &r1);
+      ending.steps(120, true, &r2);
+      r1.clear(), r2.clear();
+      kept.steps(80, true, &r1);
+      ending.end_with_next_steps();
+      ending.steps(80, true, &r2);
+      expect_same_state(kept, ending);
+      expect_same_records(r1, r2);
+      EXPECT_GT(r2.size(), 0u);
+      EXPECT_TRUE(ending.stored_system().velocity.size() > 0);
+      EXPECT_THROW(ending.step(), std::logic_error);
+      EXPECT_THROW(ending.measure(), std::logic_error);
     }
   }
 }
