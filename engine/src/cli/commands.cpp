@@ -1,5 +1,7 @@
 #include "commands.h"
 
+#include <malloc.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
@@ -198,6 +200,14 @@ void remove_stale_temporaries(const std::string& path) {
   }
 }
 
+// Returns the free pages inside the heap to the system. glibc maps a large block only
+// when the heap cannot hold it (whatever M_MMAP_THRESHOLD says), so blocks freed there
+// (what reading the input left, the neighbour builder's cell lists) stay resident,
+// counted at the run's peaks, until the heap is trimmed: called before the first
+// frame's contacts are listed and before the last steps (docs/architecture.md, "Speed,
+// fourth round"). Not at every build: it walks the whole heap.
+void release_free_heap() { malloc_trim(0); }
+
 // Re-creates the output written before the checkpoint, call for call in the order the
 // run made them (series row before snapshot at the same step), so that the resumed
 // file is the one an uninterrupted run writes.
@@ -307,6 +317,7 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
     // The constructor observed this very state: exactly its contact count, no slack.
     const StepObservation& seen = simulation->last_observation();
     initial_contacts.reserve(seen.contacts_grain_grain + seen.contacts_bottom + seen.contacts_top);
+    release_free_heap();  // the first frame's contacts are one of the run's two peaks
     simulation->measure(&initial_contacts);
     writer.append_snapshot_contacts(initial_contacts);
   }
@@ -367,7 +378,10 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
       sim.mutable_system().velocity[sim.memory_index(0)].x = NAN;
     // The run's last steps: the engine may release what only later steps would read
     // before the last one lists its contacts (the run's peak memory).
-    if (last) sim.end_with_next_steps();
+    if (last) {
+      sim.end_with_next_steps();
+      release_free_heap();
+    }
     sim.steps(k - first + 1, series, snapshot ? &contacts : nullptr);
     progress_line.update(sim.time(), k - first_step + 1);
     if (series || snapshot) {

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <malloc.h>
 #include <stdexcept>
 #include <string>
 
@@ -436,9 +435,6 @@ void NeighbourBuilder::build(System& s, NeighbourLists& lists) {
   std::vector<std::uint32_t>().swap(cell_members_);
   std::vector<std::uint32_t>().swap(particle_cell_);
   std::vector<Candidate>().swap(candidates_);
-  // Their blocks may lie inside the heap (taken from free space there rather than
-  // mapped), where free() keeps them resident: returned to the system explicitly.
-  malloc_trim(0);
   position_at_build_.assign(s.position.begin(), s.position.begin() + static_cast<std::ptrdiff_t>(s.n_grains));
   diameter_at_build_ = s.largest_grain_diameter();
   ++builds_;

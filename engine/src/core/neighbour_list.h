@@ -174,8 +174,9 @@ class NeighbourBuilder {
   double diameter_at_build_ = 0;
 
   // Cell list scratch of one build: released at its end (~10 B per particle that
-  // would otherwise sit beside the lists through every step and snapshot, the run's
-  // peak memory; builds are rare in a jammed state, docs/architecture.md "Speed,
+  // would otherwise sit beside the lists through every step and snapshot; builds are
+  // rare in a jammed state). Blocks freed inside the heap stay resident until the heap
+  // is trimmed, which the run does before its peaks (docs/architecture.md "Speed,
   // fourth round").
   int nx_ = 1, ny_ = 1, nz_ = 1;
   double z_min_ = 0, cell_z_ = 1;
