@@ -1,5 +1,7 @@
 #include "commands.h"
 
+#include <malloc.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
@@ -198,6 +200,14 @@ void remove_stale_temporaries(const std::string& path) {
   }
 }
 
+// Returns the free pages inside the heap to the system. glibc maps a large block only
+// when the heap cannot hold it (whatever M_MMAP_THRESHOLD says), so blocks freed there
+// (what reading the input left, the neighbour builder's cell lists) stay resident,
+// counted at the run's peaks, until the heap is trimmed: called before the first
+// frame's contacts are listed and before the last steps (docs/architecture.md, "Speed,
+// fourth round"). Not at every build: it walks the whole heap.
+void release_free_heap() { malloc_trim(0); }
+
 // Re-creates the output written before the checkpoint, call for call in the order the
 // run made them (series row before snapshot at the same step), so that the resumed
 // file is the one an uninterrupted run writes.
@@ -307,6 +317,7 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
     // The constructor observed this very state: exactly its contact count, no slack.
     const StepObservation& seen = simulation->last_observation();
     initial_contacts.reserve(seen.contacts_grain_grain + seen.contacts_bottom + seen.contacts_top);
+    release_free_heap();  // the first frame's contacts are one of the run's two peaks
     simulation->measure(&initial_contacts);
     writer.append_snapshot_contacts(initial_contacts);
   }
@@ -365,6 +376,12 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
     contacts.clear();
     if (first == fault_step && sim.stored_system().n_grains > 0)
       sim.mutable_system().velocity[sim.memory_index(0)].x = NAN;
+    // The run's last steps: the engine may release what only later steps would read
+    // before the last one lists its contacts (the run's peak memory).
+    if (last) {
+      sim.end_with_next_steps();
+      release_free_heap();
+    }
     sim.steps(k - first + 1, series, snapshot ? &contacts : nullptr);
     progress_line.update(sim.time(), k - first_step + 1);
     if (series || snapshot) {
@@ -395,13 +412,19 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
                           progress.arrest.update(scene.stop, sim.time(), row.plate_position, row.plate_velocity);
       if (jammed && !snapshot) {
         contacts.clear();
+        sim.end_with_next_steps();  // the run's last step (it stops early below)
         sim.step(true, &contacts);
       }
       // The last snapshot is written after the simulation is released (below), so that
       // the engine's memory and the file's last frame never add up at the peak.
-      if ((snapshot || jammed) && !(last || jammed))
-        writer.append_snapshot(sim.stored_system().to_record(sim.step_count(), sim.time()), contacts);
-      else if (snapshot || jammed)
+      if ((snapshot || jammed) && !(last || jammed)) {
+        // Array by array from the grains' own: no whole record beside the engine and
+        // the contacts (docs/architecture.md, "Speed, fourth round").
+        const System& s = sim.stored_system();
+        writer.append_snapshot_state(s.frame_header(sim.step_count(), sim.time()), s.n_grains,
+                                     [&](GrainArray array, StateRecord& r) { s.record_grain_array(array, r); });
+        writer.append_snapshot_contacts(contacts);
+      } else if (snapshot || jammed)
         final_snapshot = true;
       if (jammed) {
         stop_reason = scene.stop.rule == StopRule::velocity
@@ -448,8 +471,21 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
   simulation.reset();
   if (end_system) {
     StageProfile::Scope timer(profile, Stage::write);
-    // The record of the state, then the system released before the contacts go in.
-    writer.append_snapshot_state(end_system->to_record(end_step, end_time));
+    // The state array by array from the grains' own (no whole record beside them), each
+    // source released once its array is made (the positions with the images, which
+    // wrap them), then the contacts (docs/architecture.md, "Speed, fourth round").
+    System& s = *end_system;
+    writer.append_snapshot_state(s.frame_header(end_step, end_time), s.n_grains, [&](GrainArray array, StateRecord& r) {
+      s.record_grain_array(array, r);
+      if (array == GrainArray::image) {
+        std::vector<Vec3>().swap(s.position);
+        std::vector<std::array<std::int32_t, 3>>().swap(s.image);
+      } else if (array == GrainArray::velocity) {
+        std::vector<Vec3>().swap(s.velocity);
+      } else if (array == GrainArray::angular_velocity) {
+        std::vector<Vec3>().swap(s.angular_velocity);
+      }
+    });
     end_system.reset();
     writer.append_snapshot_contacts(contacts);
     std::vector<ContactRecord>().swap(contacts);

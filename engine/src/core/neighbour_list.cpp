@@ -430,6 +430,11 @@ void NeighbourBuilder::build(System& s, NeighbourLists& lists) {
     // beside the lists through every snapshot (the run's peak memory).
     for (auto& carried : carried_) std::vector<CarriedSpring>().swap(carried);
   }
+  // The cell lists are scratch of this build only (see the header).
+  std::vector<std::uint32_t>().swap(cell_start_);
+  std::vector<std::uint32_t>().swap(cell_members_);
+  std::vector<std::uint32_t>().swap(particle_cell_);
+  std::vector<Candidate>().swap(candidates_);
   position_at_build_.assign(s.position.begin(), s.position.begin() + static_cast<std::ptrdiff_t>(s.n_grains));
   diameter_at_build_ = s.largest_grain_diameter();
   ++builds_;
