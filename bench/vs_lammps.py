@@ -590,6 +590,11 @@ def main():
         log("lmp not found: install Debian's lammps (apt-get install lammps)")
         return 2
     js = Jamsim(os.path.abspath(args.jamsim), None)
+    # bench/RESULTS.md is a published result (issue 17): never from a build of a dirty tree.
+    if not args.no_write and "-dirty" in js.version:
+        log("%s: its build is of a tree with uncommitted changes (%s); commit and rebuild, "
+            "or run with --no-write" % (args.jamsim, js.version))
+        return 2
     js_hash = file_hash(js.path)
     cache = os.path.join(HERE, "cache")
     work = os.path.join(cache, "work")

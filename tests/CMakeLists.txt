@@ -97,6 +97,10 @@ set_tests_properties(workflow.regenerate_list PROPERTIES LABELS workflow TIMEOUT
 add_test(NAME workflow.results_prose
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_results_prose.py)
 set_tests_properties(workflow.results_prose PROPERTIES LABELS workflow TIMEOUT 60)
+# bench/vs_lammps.py writes bench/RESULTS.md only from a build of a clean tree (issue 17).
+add_test(NAME workflow.bench_dirty
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_bench_dirty.py)
+set_tests_properties(workflow.bench_dirty PROPERTIES LABELS workflow TIMEOUT 60 SKIP_RETURN_CODE 77)
 # A bidisperse size distribution as a config `scene:` value: dry run, generated scenes, a bad ratio.
 add_test(NAME workflow.sizes_dryrun
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_sizes_dryrun.sh ${CMAKE_BINARY_DIR})
