@@ -8,7 +8,7 @@ fit:
 map:
   batch: 6
   budget:
-    cpu_seconds: 300
+    runs: 64
   coarse:
     phi:
     - 0.56
