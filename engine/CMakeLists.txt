@@ -40,8 +40,8 @@ target_link_libraries(jammap_core PUBLIC Threads::Threads OpenMP::OpenMP_CXX)
 # reads it), and operations may be computed speculatively, as the Coulomb cap's selects
 # need (no floating-point traps are enabled, and no exception flags are read).
 # -ffp-contract=off: never fuse a multiply-add, which would change results at round-off
-# (GCC fuses by default in C++ wherever the target has FMA: an AVX-512 clone of
-# compute_contacts did; the AVX2 one has no FMA, and neither has baseline x86-64).
+# (GCC fuses by default in C++ wherever the target has FMA, as compute_contacts'
+# AVX-512 clone's does; the AVX2 one has no FMA, and neither has baseline x86-64).
 # PUBLIC: every target built on the core (io, cli, analysis) compiles with them, as
 # before the split.
 target_compile_options(jammap_core PUBLIC -fno-math-errno -fno-trapping-math -ffp-contract=off)

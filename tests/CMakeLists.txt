@@ -19,8 +19,8 @@ endif()
 add_test(NAME stability.kill_and_resume
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stability/kill_and_resume.sh $<TARGET_FILE:jamsim>)
 set_tests_properties(stability.kill_and_resume PROPERTIES LABELS stability)
-# The AVX2 and baseline clones of the pair kernel agree bitwise (qemu-user forces the
-# baseline); label trust, not stability: not run under the sanitizers.
+# The AVX-512, AVX2 and baseline clones of the pair kernel agree bitwise (qemu-user
+# forces the AVX2 and the baseline ones); label trust, not stability: not run under the sanitizers.
 add_test(NAME trust.vectorised_clones
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stability/vectorised_clones.sh $<TARGET_FILE:jamsim>)
 set_tests_properties(trust.vectorised_clones PROPERTIES LABELS trust TIMEOUT 400 SKIP_RETURN_CODE 77)

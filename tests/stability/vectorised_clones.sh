@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
-# The engine's vectorised clones (target_clones in engine/src/core/pair_forces.h: an AVX2
-# build and a baseline one, chosen at load time by the CPU) give the same run file bit for
-# bit, so a table made on one CPU is reproduced on another (docs/workflow.md, "Reproducing
-# the published tables"). The baseline clone is forced by running jamsim under qemu-user
-# with a CPU model without AVX2 (Nehalem); Haswell has AVX2 and FMA. A clone that rounded
-# differently (e.g. one allowed to contract a*b+c into an FMA) fails here.
+# The engine's vectorised clones (target_clones in engine/src/core/pair_forces.h: an
+# AVX-512 build, an AVX2 one and a baseline one, chosen at load time by the CPU) give the
+# same run file bit for bit, so a table made on one CPU is reproduced on another
+# (docs/workflow.md, "Reproducing the published tables"). The baseline clone is forced by
+# running jamsim under qemu-user with a CPU model without AVX2 (Nehalem), the AVX2 one
+# with Haswell (AVX2 and FMA, no AVX-512); the native run takes this CPU's best (AVX-512
+# where it has it). A clone that rounded differently (e.g. one allowed to contract a*b+c
+# into an FMA) fails here.
 # usage: vectorised_clones.sh JAMSIM   (exit 77 = skipped: no qemu-x86_64)
 set -uo pipefail
 JAMSIM=$1

@@ -88,13 +88,16 @@ struct ContactBlock {
 
 // The contact law on contacts [0, m) of a block: every expression as in a one-loop
 // kernel, so each element is bitwise what the scalar code gives. Baseline x86-64 has
-// 2-double vectors (SSE2); an AVX2 clone with 4, picked at load time on CPUs that have
-// it, is the same arithmetic (AVX2 alone has no fused multiply-add to contract into).
+// 2-double vectors (SSE2); an AVX2 clone with 4 and an AVX-512 one with 8, picked at
+// load time on CPUs that have them, are the same arithmetic: AVX2 alone has no fused
+// multiply-add, and the engine is compiled with -ffp-contract=off, so the AVX-512
+// clone (whose target has FMA) never fuses either. The AVX-512 clone is 13 % of the
+// jammed step (docs/architecture.md, "Speed, sixth round").
 // What only the observables need is stored only when they are observed.
 // `Sized`: each contact's distance and reduced mass come from the block (sig, meff),
 // not from the scalars sigma and m_eff.
 template <bool Observe, class Law, bool Sized = false>
-__attribute__((target_clones("avx2", "default"))) void compute_contacts(const Law& law, double sigma, double m_eff,
+__attribute__((target_clones("avx512f", "avx2", "default"))) void compute_contacts(const Law& law, double sigma, double m_eff,
                                                                         double slip_dt, ContactBlock& b,
                                                                         std::size_t m) {
   const auto normal = law.normal;
