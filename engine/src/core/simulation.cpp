@@ -407,6 +407,68 @@ void kick_grains(System& s, double h, std::size_t lo, std::size_t hi, bool rotat
       for (std::size_t i = lo; i < hi; ++i) s.angular_velocity[i] += (h * inv_i) * s.torque[i];
 }
 
+// The start of a step on grains [lo, hi), in one pass over their arrays: the first
+// half-kick (preceded, with `deferred`, by the previous step's second, which used the
+// same forces: v + a F + a F in that order, bitwise the two kicks apart), then the drift,
+// which also measures the largest squared displacement since the build and the largest
+// squared speed (returned in max2, v2).
+template <class Law, bool Sized>
+__attribute__((target_clones("avx512f", "avx2", "default"))) void kick_and_drift(System& s, double h, double dt, std::size_t lo, std::size_t hi, bool rotate, bool deferred,
+                    const Vec3* __restrict at_build, double& max2_out, double& v2_out) {
+  Vec3* __restrict x = s.position.data();
+  Vec3* __restrict v = s.velocity.data();
+  const Vec3* __restrict f = s.force.data();
+  double max2 = 0, v2 = 0;
+  auto drift = [&](std::size_t i) {
+    x[i] += dt * v[i];
+    max2 = std::max(max2, norm2(x[i] - at_build[i]));
+    v2 = std::max(v2, norm2(v[i]));
+  };
+  if constexpr (Sized) {
+    for (std::size_t i = lo; i < hi; ++i) {
+      const double a = h / s.mass[i];
+      if (deferred) v[i] += a * f[i];
+      v[i] += a * f[i];
+      drift(i);
+    }
+  } else {
+    const double a = h * (1.0 / s.grain_mass);
+    if (deferred)
+      for (std::size_t i = lo; i < hi; ++i) {
+        v[i] += a * f[i];
+        v[i] += a * f[i];
+        drift(i);
+      }
+    else
+      for (std::size_t i = lo; i < hi; ++i) {
+        v[i] += a * f[i];
+        drift(i);
+      }
+  }
+  max2_out = max2, v2_out = v2;
+  if constexpr (Law::frictional)
+    if (rotate) {
+      Vec3* __restrict w = s.angular_velocity.data();
+      const Vec3* __restrict tq = s.torque.data();
+      if constexpr (Sized) {
+        for (std::size_t i = lo; i < hi; ++i) {
+          const double b = h / s.inertia_of(i);
+          if (deferred) w[i] += b * tq[i];
+          w[i] += b * tq[i];
+        }
+      } else {
+        const double b = h * (1.0 / s.grain_inertia());
+        if (deferred)
+          for (std::size_t i = lo; i < hi; ++i) {
+            w[i] += b * tq[i];
+            w[i] += b * tq[i];
+          }
+        else
+          for (std::size_t i = lo; i < hi; ++i) w[i] += b * tq[i];
+      }
+    }
+}
+
 }  // namespace
 
 void Simulation::kick_plate() {
@@ -484,7 +546,7 @@ void Simulation::steps_with(const Law& law, std::int64_t count, bool observe, st
     const ThreadRole role{t, threads == 1 ? nullptr : &team_->barrier()};
     for (std::int64_t k = 0; k < count; ++k) {
       const bool last = k + 1 == count;
-      if (!step_on_thread<Law, Sized>(law, role, k == 0, observe && last, last ? records : nullptr, laps)) break;
+      if (!step_on_thread<Law, Sized>(law, role, k == 0, last, observe && last, last ? records : nullptr, laps)) break;
     }
   };
   if (threads == 1)
@@ -506,7 +568,7 @@ void Simulation::steps_with(const Law& law, std::int64_t count, bool observe, st
 // two. Stage times are thread 0's, so they include its waits. Returns false if the
 // build failed (failure_ holds why), on every thread.
 template <class Law, bool Sized>
-bool Simulation::step_on_thread(const Law& law, const ThreadRole& team, bool first, bool observe,
+bool Simulation::step_on_thread(const Law& law, const ThreadRole& team, bool first, bool last, bool observe,
                                 std::vector<ContactRecord>* records, StageProfile::Laps& laps) {
   System& s = system_;
   const auto t = static_cast<std::size_t>(team.t);
@@ -515,22 +577,13 @@ bool Simulation::step_on_thread(const Law& law, const ThreadRole& team, bool fir
   const bool rotate = !settings_.rotation_frozen;
   std::size_t lo = grain_bound_[t], hi = grain_bound_[t + 1];
 
-  // First half-kick and drift. The drift also measures how far the grains moved since
-  // the last build: the largest of exact per-thread maxima, independent of the count.
+  // First half-kick and drift (and, after the first step of this call, the previous
+  // step's second half-kick of the grains, deferred to here: one pass over their arrays
+  // instead of three). The drift also measures how far the grains moved since the last
+  // build: the largest of exact per-thread maxima, independent of the count.
   if (lead) kick_plate();
-  kick_grains<Law, Sized>(s, h, lo, hi, rotate);
-  if (lead) laps.lap(Stage::kick);
-  {
-    const Vec3* at_build = builder_.position_at_build().data();
-    double max2 = 0, v2 = 0;
-    for (std::size_t i = lo; i < hi; ++i) {
-      s.position[i] += dt * s.velocity[i];
-      max2 = std::max(max2, norm2(s.position[i] - at_build[i]));
-      v2 = std::max(v2, norm2(s.velocity[i]));
-    }
-    displacement_[t] = max2;
-    speed2_[t] = v2;
-  }
+  kick_and_drift<Law, Sized>(s, h, dt, lo, hi, rotate, !first, builder_.position_at_build().data(), displacement_[t],
+                             speed2_[t]);
   if (lead) drift_plate();
   team.sync();  // A
   if (lead) laps.lap(Stage::drift);
@@ -568,7 +621,9 @@ bool Simulation::step_on_thread(const Law& law, const ThreadRole& team, bool fir
   collect_halo<Law>(lo, hi);
   add_drag<Sized>(lo, hi);
   if (lead) laps.lap(Stage::pair_forces);
-  kick_grains<Law, Sized>(s, h, lo, hi, rotate);  // second half, forces complete
+  // The second half-kick, forces complete: on the last step of this call only; the
+  // others' is done by the next step's first pass (kick_and_drift), with these forces.
+  if (last) kick_grains<Law, Sized>(s, h, lo, hi, rotate);
   if (lead) {
     laps.lap(Stage::kick);
     commit_near_pass(near);

@@ -156,7 +156,7 @@ class Simulation {
   // One step on thread team.t (the stages of docs/architecture.md, "The step"); false
   // if the neighbour build failed (failure_), on every thread.
   template <class Law, bool Sized>
-  bool step_on_thread(const Law& law, const ThreadRole& team, bool first, bool observe,
+  bool step_on_thread(const Law& law, const ThreadRole& team, bool first, bool last, bool observe,
                       std::vector<ContactRecord>* records, StageProfile::Laps& laps);
   // Several threads: thread t's copy of the top plate's sphere positions made equal to
   // those of the system after this step's drift, by the same additions (or copied, on
