@@ -23,6 +23,7 @@
 #include <limits>
 #include <optional>
 #include <string_view>
+#include <type_traits>
 #include <utility>
 
 #include "build_info.h"
@@ -273,28 +274,20 @@ class SnapshotTables {
   // before the next (RunFileWriter::append_snapshot_state). The calls to HDF5 are
   // append_state's, in its order, so the file is the same.
   void append_state(StateRecord& frame, std::size_t n, const RunFileWriter::GrainArrayFill& fill) {
-    auto filled = [&](const auto& values, const char* what) {
+    // Fill one array of the frame, check its length, write it and release it.
+    auto one = [&](GrainArray which, auto& values, auto& dataset, const char* what) {
+      fill(which, frame);
       if (values.size() != n)
         throw Failure(std::string("state array ") + what + " has " + std::to_string(values.size()) +
                       " entries for " + std::to_string(n) + " grains");
+      dataset.append(flat(values));
+      std::remove_reference_t<decltype(values)>().swap(values);
     };
     clock_.tick(frame.step, frame.time);
-    fill(GrainArray::position, frame);
-    filled(frame.position, "position");
-    position_.append(flat(frame.position));
-    std::vector<Triple>().swap(frame.position);
-    fill(GrainArray::image, frame);
-    filled(frame.image, "image");
-    image_.append(flat(frame.image));
-    std::vector<std::array<std::int32_t, 3>>().swap(frame.image);
-    fill(GrainArray::velocity, frame);
-    filled(frame.velocity, "velocity");
-    velocity_.append(flat(frame.velocity));
-    std::vector<Triple>().swap(frame.velocity);
-    fill(GrainArray::angular_velocity, frame);
-    filled(frame.angular_velocity, "angular_velocity");
-    angular_velocity_.append(flat(frame.angular_velocity));
-    std::vector<Triple>().swap(frame.angular_velocity);
+    one(GrainArray::position, frame.position, position_, "position");
+    one(GrainArray::image, frame.image, image_, "image");
+    one(GrainArray::velocity, frame.velocity, velocity_, "velocity");
+    one(GrainArray::angular_velocity, frame.angular_velocity, angular_velocity_, "angular_velocity");
     if (motion_) motion_->append(frame.top);
   }
 
