@@ -50,7 +50,10 @@ TEST(SpringStore, HoldsTheContactsAndNoEndedOne) {
       std::size_t entries = 0, non_zero = 0;
       for (const SpringStore& store : each[l]->springs) {
         entries += store.pair.size();
-        for (const Vec3& u : store.u) non_zero += (u.x != 0 || u.y != 0 || u.z != 0);
+        for (std::size_t e = 0; e < store.u.size(); ++e) {
+          const Vec3 u = store.u[e];
+          non_zero += (u.x != 0 || u.y != 0 || u.z != 0);
+        }
       }
       EXPECT_LE(non_zero, contacts[l]) << "step " << k << " list " << l;
       EXPECT_GE(entries, contacts[l]) << "step " << k << " list " << l;

@@ -61,7 +61,7 @@ void align_springs(SpringStore& store, const std::uint32_t* touch, std::size_t n
     store.u.resize(n_touch);
   }
   std::uint32_t* pair = store.pair.data();
-  Vec3* u = store.u.data();
+  SpringColumns& u = store.u;
   // Old entries are read at k (k >= c: slot c is read before it is rewritten), or from
   // `ahead`, where an entry is moved when its slot is about to be rewritten unread
   // (more contacts began than ended so far); ahead holds old entries before k, in order.
@@ -82,7 +82,7 @@ void align_springs(SpringStore& store, const std::uint32_t* touch, std::size_t n
       while (run < most && pair[k + run] == touch[c + run]) ++run;
       if (run > 0) {
         if (k != c) {
-          std::memmove(u + c, u + k, run * sizeof(Vec3));
+          u.move(c, k, run);
           std::memcpy(pair + c, touch + c, run * sizeof(std::uint32_t));
         }
         c += run, k += run;
@@ -126,7 +126,7 @@ void align_springs(SpringStore& store, const std::uint32_t* touch, std::size_t n
       }
     }
     pair[c] = p;
-    u[c] = v;
+    u.set(c, v);
     ++c;
   }
   for (; head < ahead; ++head) end_contact(store.ahead_pair[head], store.ahead_u[head]);

@@ -24,6 +24,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "system.h"
@@ -54,6 +55,22 @@ struct ImageShifts {
   ImageShifts(double lx, double ly, double lz = 0) : x{0.0, -lx, lx, 0.0}, y{0.0, -ly, ly, 0.0}, z{0.0, -lz, lz, 0.0} {}
 };
 
+// Springs as structure of arrays (one array per component): the pair loop's contact
+// law reads and advances a block of consecutive entries in place, with no copy into its
+// own block and back (docs/architecture.md, "Speed, sixth round").
+struct SpringColumns {
+  std::vector<double> x, y, z;
+  std::size_t size() const { return x.size(); }
+  void resize(std::size_t n) { x.resize(n), y.resize(n), z.resize(n); }
+  void push_back(const Vec3& u) { x.push_back(u.x), y.push_back(u.y), z.push_back(u.z); }
+  Vec3 operator[](std::size_t e) const { return {x[e], y[e], z[e]}; }
+  void set(std::size_t e, const Vec3& u) { x[e] = u.x, y[e] = u.y, z[e] = u.z; }
+  // Entries [from, from + n) moved to [to, to + n) (the ranges may overlap).
+  void move(std::size_t to, std::size_t from, std::size_t n) {
+    for (std::vector<double>* a : {&x, &y, &z}) std::memmove(a->data() + to, a->data() + from, n * sizeof(double));
+  }
+};
+
 // The tangential springs of one range of a list's pairs (a thread's: pairs [first,
 // end)), for the pairs whose spring may be non-zero only: their pair indices in
 // increasing order, and their springs beside them (structure of arrays). Every pair of
@@ -66,7 +83,7 @@ struct ImageShifts {
 struct SpringStore {
   std::size_t first = 0, end = 0;   // the range of pairs it covers
   std::vector<std::uint32_t> pair;  // indices into PairList::pairs
-  std::vector<Vec3> u;              // the spring u_t of each
+  SpringColumns u;                  // the spring u_t of each
   std::vector<std::uint32_t> kept_pair;  // not touching, spring zero but for a -0
   std::vector<Vec3> kept_u;
   // align_springs scratch: entries read ahead of the slot being rewritten.

@@ -70,13 +70,13 @@ struct HaloForce {
 // form, so that the per-contact arithmetic (compute_contacts) vectorises.
 struct ContactBlock {
   static constexpr std::size_t size = 64;
-  // In: r_ij (with its periodic shift), v_i - v_j, R_i w_i + R_j w_j, the spring u.
-  // Out: the force f on i, n x ft, the advanced spring (in u), and for the
-  // observables the normal magnitude fn, the normal n, the overlap and ft.
+  // In: r_ij (with its periodic shift), v_i - v_j, R_i w_i + R_j w_j (the springs are
+  // read and advanced where they are stored: SpringColumns).
+  // Out: the force f on i, n x ft, and for the observables the normal magnitude fn,
+  // the normal n, the overlap and ft.
   double rx[size], ry[size], rz[size];
   double vx[size], vy[size], vz[size];
   double wx[size], wy[size], wz[size];
-  double ux[size], uy[size], uz[size];
   double fx[size], fy[size], fz[size];
   double tx[size], ty[size], tz[size];
   double nx[size], ny[size], nz[size];
@@ -86,7 +86,8 @@ struct ContactBlock {
   double sig[size], meff[size], ri[size], rj[size];
 };
 
-// The contact law on contacts [0, m) of a block: every expression as in a one-loop
+// The contact law on contacts [0, m) of a block, whose springs are ux[0, m), uy, uz
+// (advanced in place; unused by a frictionless law): every expression as in a one-loop
 // kernel, so each element is bitwise what the scalar code gives. Baseline x86-64 has
 // 2-double vectors (SSE2); an AVX2 clone with 4 and an AVX-512 one with 8, picked at
 // load time on CPUs that have them, are the same arithmetic: AVX2 alone has no fused
@@ -99,7 +100,9 @@ struct ContactBlock {
 template <bool Observe, class Law, bool Sized = false>
 __attribute__((target_clones("avx512f", "avx2", "default"))) void compute_contacts(const Law& law, double sigma, double m_eff,
                                                                         double slip_dt, ContactBlock& b,
-                                                                        std::size_t m) {
+                                                                        std::size_t m, double* __restrict ux,
+                                                                        double* __restrict uy,
+                                                                        double* __restrict uz) {
   const auto normal = law.normal;
   [[maybe_unused]] const auto tan = law.tangential;
   for (std::size_t c = 0; c < m; ++c) {
@@ -116,11 +119,11 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void compute_contac
       const Vec3 w_sum{b.wx[c], b.wy[c], b.wz[c]};
       const Vec3 vc = v_rel - cross(w_sum, nrm);
       const Vec3 vt = vc - dot(vc, nrm) * nrm;
-      Vec3 u = tan.advance_spring(Vec3{b.ux[c], b.uy[c], b.uz[c]}, nrm, slip_dt * vt);
+      Vec3 u = tan.advance_spring(Vec3{ux[c], uy[c], uz[c]}, nrm, slip_dt * vt);
       const Vec3 ft = tan.force(u, vt, m_eff, fn, normal.k_n * delta);
       f += ft;
       const Vec3 n_x_ft = cross(nrm, ft);
-      b.ux[c] = u.x, b.uy[c] = u.y, b.uz[c] = u.z;
+      ux[c] = u.x, uy[c] = u.y, uz[c] = u.z;
       b.tx[c] = n_x_ft.x, b.ty[c] = n_x_ft.y, b.tz[c] = n_x_ft.z;
       if constexpr (Observe) b.ftx[c] = ft.x, b.fty[c] = ft.y, b.ftz[c] = ft.z;
     }
@@ -266,10 +269,10 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
   }
   // The springs: entry c of the store becomes touch[c]'s (the history of a contact
   // dies with the overlap: those that ended leave the store).
-  [[maybe_unused]] Vec3* __restrict spring = nullptr;
+  [[maybe_unused]] double *spring_x = nullptr, *spring_y = nullptr, *spring_z = nullptr;
   if constexpr (frictional) {
     align_springs(*store, touch, n_touch);
-    spring = store->u.data();
+    spring_x = store->u.x.data(), spring_y = store->u.y.data(), spring_z = store->u.z.data();
   }
 
   // Pass 2, the touching pairs, in blocks: (a) gather each contact's inputs, (b) the
@@ -310,12 +313,14 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
       if constexpr (frictional) {
         Vec3 w_sum = r_i * angular_velocity[i];
         if constexpr (P == Partner::grain) w_sum += r_j * angular_velocity[j];
-        const Vec3 u = spring[c0 + c];
         b.wx[c] = w_sum.x, b.wy[c] = w_sum.y, b.wz[c] = w_sum.z;
-        b.ux[c] = u.x, b.uy[c] = u.y, b.uz[c] = u.z;
       }
     }
-    compute_contacts<Observe, Law, Sized>(law, sigma, m_eff, slip_dt, b, m);
+    if constexpr (frictional)
+      compute_contacts<Observe, Law, Sized>(law, sigma, m_eff, slip_dt, b, m, spring_x + c0, spring_y + c0,
+                                            spring_z + c0);
+    else
+      compute_contacts<Observe, Law, Sized>(law, sigma, m_eff, slip_dt, b, m, nullptr, nullptr, nullptr);
     for (std::size_t c = 0; c < m; ++c) {
       const std::size_t p = touch[c0 + c];
       const std::uint32_t i = pairs[p].i, j = pairs[p].j;
@@ -327,7 +332,6 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
       }
       const Vec3 f{b.fx[c], b.fy[c], b.fz[c]};
       if constexpr (frictional) {
-        spring[c0 + c] = {b.ux[c], b.uy[c], b.uz[c]};
         const Vec3 n_x_ft{b.tx[c], b.ty[c], b.tz[c]};
         double r_i = radius_i, r_j = radius_j;
         if constexpr (Sized) r_i = b.ri[c], r_j = b.rj[c];
@@ -353,7 +357,9 @@ void add_pair_forces(const Law& law, PairList& list, std::size_t begin, std::siz
         const double delta = b.delta[c];
         ++obs->contacts;
         obs->elastic_energy += 0.5 * normal.k_n * delta * delta;
-        if constexpr (frictional) obs->elastic_energy += 0.5 * law.tangential.k_t * norm2(Vec3{b.ux[c], b.uy[c], b.uz[c]});
+        if constexpr (frictional)
+          obs->elastic_energy +=
+              0.5 * law.tangential.k_t * norm2(Vec3{spring_x[c0 + c], spring_y[c0 + c], spring_z[c0 + c]});
         const double ra[3] = {b.rx[c], b.ry[c], b.rz[c]}, fa[3] = {f.x, f.y, f.z};
         for (int a = 0; a < 3; ++a)
           for (int d = 0; d < 3; ++d) obs->virial[3 * a + d] += ra[a] * fa[d];
