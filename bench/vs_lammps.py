@@ -496,12 +496,14 @@ def core_latency(exe):
     return float(m.group(1)) if p.returncode == 0 and m else None
 
 
-def threads(js, st, steps, reps, work, latency_exe):
+def threads(js, st, steps, reps, work, latency_exe, big=None):
     # The threads exchange ~10^3 cache lines a step, so the speed-up depends on how far
     # apart the host put the two CPUs, which a VM's host may change within minutes: each
     # pair is preceded by a measurement of the CPUs' round trip (bench_core_latency), and
     # more pairs than for the other figures sample the placements.
-    rows = []
+    # big = (side, packing, steps): the same pairs on the largest box of the scaling, where
+    # the lines crossing per step (the slab faces) are a far smaller share of the work.
+    rows, big_rows = [], []
     for rep in range(THREAD_PAIRS_PER_REP * reps):
         rtt = core_latency(latency_exe)
         a = js.run(work, "thr1", bench_scene(st, MU, steps), st["start"], cpus="0", threads=1)
@@ -511,6 +513,16 @@ def threads(js, st, steps, reps, work, latency_exe):
         log("  rep %d  1 thread %.3g, 2 threads %.3g particle-steps/s: speed-up %.2f; final positions differ by %.3g D;"
             " CPU round trip %s" % (rep + 1, a["pss"], b["pss"], b["pss"] / a["pss"], dx,
                                      "%.0f ns" % rtt if rtt is not None else "not measured"))
+        if big:
+            side, packing, big_steps = big
+            sc = scene([side, side, 8], JAMMED_PHI, MU, big_steps * DT, big_steps * DT)
+            rtt = core_latency(latency_exe)
+            a = js.run(work, "thr1_big", sc, packing, cpus="0", threads=1)
+            b = js.run(work, "thr2_big", sc, packing, cpus="0,1", threads=2)
+            big_rows.append((a, b, None, rtt))
+            log("         %dx%dx8, N = %d: 1 thread %.3g, 2 threads %.3g particle-steps/s: speed-up %.2f; CPU round trip %s"
+                % (side, side, a["n"], a["pss"], b["pss"], b["pss"] / a["pss"],
+                   "%.0f ns" % rtt if rtt is not None else "not measured"))
     # What this machine allows: threads split the grains evenly, so a 2-thread step
     # takes as long as the slower core's half. One thread on each core alone, in turn.
     core_speed = {}
@@ -541,7 +553,7 @@ def threads(js, st, steps, reps, work, latency_exe):
     b = js.run(work, "thr2s", bench_scene(st, MU, THREAD_CHECK_STEPS), st["start"], cpus="0,1", threads=2)
     short_dx = float(np.max(np.abs(a["final_pos"] - b["final_pos"])))
     log("  after %d steps final positions differ by %.3g D" % (THREAD_CHECK_STEPS, short_dx))
-    return rows, short_dx, (core_speed, ceiling, both, ceiling_both)
+    return rows, short_dx, (core_speed, ceiling, both, ceiling_both), big_rows
 
 
 # ---- report ------------------------------------------------------------------------------
@@ -630,7 +642,10 @@ def main():
         log("2 threads vs 1 (jammed state)")
         latency_exe = args.core_latency or os.path.join(os.path.dirname(os.path.dirname(js.path)), "bench",
                                                          "bench_core_latency")
-        thr, thr_short_dx, thr_cores = threads(js, meta["states"]["jammed"], steps, reps, work, latency_exe)
+        side = max(sides)
+        big = (side, scaling(js, [side], args.quick, reps, work, cache, prepare_only=True)[side],
+               SCALING_STEPS.get(side, 1000) // (5 if args.quick else 1))
+        thr, thr_short_dx, thr_cores, thr_big = threads(js, meta["states"]["jammed"], steps, reps, work, latency_exe, big)
     else:
         thr = None
         log("threads: not supported by this jamsim")
@@ -749,18 +764,22 @@ def main():
         dx = max(dx for a, b, dx, rtt in thr)
         fig("2-thread speed-up (jammed state, taskset -c 0,1), median of %d paired runs" % len(thr), sp, "", "%.2f" % sp,
             ">= %g" % TARGET_THREADS, status(sp >= TARGET_THREADS))
-        # The same by where the host had put the two CPUs when the pair ran.
-        for near, label in ((True, "sharing a cache (round trip < %d ns)" % NEAR_CPUS_NS),
-                            (False, "apart (round trip >= %d ns)" % NEAR_CPUS_NS)):
-            group = [(b["pss"] / a["pss"], rtt) for a, b, dx, rtt in thr if rtt is not None and (rtt < NEAR_CPUS_NS) == near]
-            if group:
-                g_sp = statistics.median(x for x, _ in group)
-                g_rtt = statistics.median(r for _, r in group)
-                fig("2-thread speed-up with the CPUs %s: median of %d pairs, round trip %.0f ns"
-                    % (label, len(group), g_rtt), g_sp, "", "%.2f" % g_sp, ">= %g" % TARGET_THREADS,
-                    status(g_sp >= TARGET_THREADS))
-            else:
-                fig("2-thread speed-up with the CPUs %s" % label, float("nan"), "", "no pair ran so", "", "")
+        # The same by where the host had put the two CPUs when the pair ran, on the jammed
+        # state and on the largest box of the scaling.
+        big_n = thr_big[0][0]["n"] if thr_big else 0
+        for pairs, where in ((thr, ""), (thr_big, ", %dx%dx8 (N = %d)" % (max(sides), max(sides), big_n))):
+            for near, label in ((True, "sharing a cache (round trip < %d ns)" % NEAR_CPUS_NS),
+                                (False, "apart (round trip >= %d ns)" % NEAR_CPUS_NS)):
+                group = [(b["pss"] / a["pss"], rtt) for a, b, dx, rtt in pairs
+                         if rtt is not None and (rtt < NEAR_CPUS_NS) == near]
+                if group:
+                    g_sp = statistics.median(x for x, _ in group)
+                    g_rtt = statistics.median(r for _, r in group)
+                    fig("2-thread speed-up%s with the CPUs %s: median of %d pairs, round trip %.0f ns"
+                        % (where, label, len(group), g_rtt), g_sp, "", "%.2f" % g_sp, ">= %g" % TARGET_THREADS,
+                        status(g_sp >= TARGET_THREADS))
+                else:
+                    fig("2-thread speed-up%s with the CPUs %s" % (where, label), float("nan"), "", "no pair ran so", "", "")
         cores, ceiling, both, ceiling_both = thr_cores
         fig("2-thread ceiling of this machine: 2 x (slower core / cpu 0), single-thread speeds %.3g and %.3g"
             % (cores["0"], cores["1"]), ceiling, "", "%.2f" % ceiling, "", "")
@@ -773,7 +792,7 @@ def main():
             "", "bitwise identical" if dx == 0 else "differs (round-off, amplified by the shear)")
     else:
         fig("2-thread speed-up", float("nan"), "", "threads: not supported by this jamsim", ">= %g" % TARGET_THREADS, "n/a")
-    for f in figs[-(7 if thr else 1):]:
+    for f in figs[-(9 if thr else 1):]:
         log("  %-70s %-28s %-14s %s" % (f["quantity"], f["text"], f["target"], f["status"]))
     if file_hash(js.path) != js_hash:
         log("WARNING: %s changed during this run (rebuilt?): the figures may mix two builds; run again" % js.path)

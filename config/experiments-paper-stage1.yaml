@@ -50,8 +50,12 @@ experiments:
     t_ramp: 100
     t_after: 30
     sweeps:
-      # Fig. 8: paper 0.63 0.635 0.64 0.643 0.645 0.647 0.648 0.649 0.65 0.652 0.655, and 0.680, 0.687 below
-      - {sigma_max: 5.0e-3, phi: [0.68, 0.687, 0.694, 0.7019, 0.7097, 0.7145, 0.7176, 0.7208, 0.7223, 0.7239, 0.7255, 0.7286, 0.7333]}
-    rate_check: {sigma_max: 5.0e-3, phi: [0.7097, 0.7176, 0.7223], factor: 2}     # paper 0.64 0.645 0.648
+      # Fig. 8: paper 0.63 0.635 0.64 0.643 0.645 0.647 0.648 0.649 0.65 0.652 0.655 (from 0.694), and below
+      # them 0.672-0.699, where the first 50 runs put phi_j3 (eps_r > 0 up to 0.694, zero from 0.7019):
+      # the fit of b needs points below phi_j3, which the paper's values converted are not
+      - {sigma_max: 5.0e-3, phi: [0.672, 0.676, 0.68, 0.684, 0.687, 0.69, 0.692, 0.694, 0.697, 0.699, 0.7019, 0.7097, 0.7145, 0.7176, 0.7208, 0.7223, 0.7239, 0.7255, 0.7286, 0.7333]}
+    # paper 0.64 0.645 0.648, where the paper's eps_r > 0; here at the same distance below phi_j3 (at
+    # the paper's values converted eps_r is zero, and the check could not fail)
+    rate_check: {sigma_max: 5.0e-3, phi: [0.68, 0.687], factor: 2}
 resources:
   mem_mb: 1000

@@ -20,16 +20,16 @@
 #   /usr/bin/python3 workflow/scripts/experiments_summaries.py restore --configfile config/experiments-paper.yaml
 # No finished run or packing is made again; a run whose scene this file no longer makes is.
 #
-# CPU (jamsim, single-threaded, getrusage): measured at this fidelity with plates cut from a
-# packing, on this loaded machine: 0.55 CPU-s per tau (8 tau, rotate, phi 0.69, 2699 grains),
-# 0.90 (66 tau of the same state, settle until arrested), 0.28 (8 tau, phi 0.65, 2542 grains);
-# commands in docs/workflow.md. Budget at 0.90 s/tau (0.55) from
+# CPU (jamsim ad10d9e, single-threaded, getrusage): the first 50 cycle runs of stage 1 (230 tau
+# each, two jobs at once on this 2-core machine) took 4.89 CPU-h, 1.53 CPU-s per tau on average,
+# 0.64 (flowing, phi 0.68) to 1.90 (jammed, phi 0.7333); the first estimate, 0.90 s/tau from
+# short rotate runs (docs/workflow.md), was low. Budget at 1.53 s/tau from
 # workflow/scripts/campaign_budget.py, packings not counted (~5 CPU-s each):
-#   stage 1  80 cycle runs   5.35 CPU-h (3.27)
-#   stage 2  70 cycle runs   4.03 (2.46)
-#   stage 3  45 rotate runs  7.12 (4.35); 11.62 (7.10) if every settle runs to max
-#   stage 4   2 grid runs    0.10 (0.06)
-#   total 16.6-21.1 CPU-h (10.1-12.9): 8-11 h (5-6.5 h) on 2 free cores, i.e. 3-4 sessions.
+#   stage 1  110 cycle runs  11.6 CPU-h (4.89 of it done: 50 runs; the 60 left are mostly flowing, ~4.5)
+#   stage 2   70 cycle runs   6.8
+#   stage 3   45 rotate runs 12.1; 19.8 if every settle runs to max
+#   stage 4    2 grid runs    0.2
+#   total 31-38 CPU-h: 15-19 h on 2 free cores, i.e. 5-7 sessions of background work.
 # Plates: cut from a packing, 1 D thick (the paper's construction; results/plates/README.md).
 # phi: the scene's phi (l_z between the plates' surfaces), converted from the paper's values
 # on the BULK scale measured for these plates (results/plates/phi_scales.md, draft):
@@ -91,14 +91,18 @@ experiments:
     t_ramp: 100
     t_after: 30
     sweeps:
-      # Fig. 8: paper 0.63 0.635 0.64 0.643 0.645 0.647 0.648 0.649 0.65 0.652 0.655, and 0.680, 0.687 below
-      - {sigma_max: 5.0e-3, phi: [0.68, 0.687, 0.694, 0.7019, 0.7097, 0.7145, 0.7176, 0.7208, 0.7223, 0.7239, 0.7255, 0.7286, 0.7333]}
+      # Fig. 8: paper 0.63 0.635 0.64 0.643 0.645 0.647 0.648 0.649 0.65 0.652 0.655 (from 0.694), and below
+      # them 0.672-0.699, where the first 50 runs put phi_j3 (eps_r > 0 up to 0.694, zero from 0.7019):
+      # the fit of b needs points below phi_j3, which the paper's values converted are not
+      - {sigma_max: 5.0e-3, phi: [0.672, 0.676, 0.68, 0.684, 0.687, 0.69, 0.692, 0.694, 0.697, 0.699, 0.7019, 0.7097, 0.7145, 0.7176, 0.7208, 0.7223, 0.7239, 0.7255, 0.7286, 0.7333]}
       # Fig. 7: paper 0.6475 0.6477 0.648 0.6482 0.6488
       - {sigma_max: 5.0e-4, phi: [0.7215, 0.7219, 0.7223, 0.7226, 0.7236]}
       # Fig. 9: paper 0.63 0.64 0.645 0.65 0.655 (0.66 would be 0.741, beyond the engine's phi < 0.74)
       - {sigma_max: 5.0e-2, phi: [0.694, 0.7097, 0.7176, 0.7255, 0.7333]}
       # our extra sigma_m (at draft fidelity no crossover up to 5e-2: results/experiments/discussion.md)
       - {sigma_max: 0.5, phi: [0.694, 0.7097, 0.7255, 0.7333]}
-    rate_check: {sigma_max: 5.0e-3, phi: [0.7097, 0.7176, 0.7223], factor: 2}     # paper 0.64 0.645 0.648
+    # paper 0.64 0.645 0.648, where the paper's eps_r > 0; here at the same distance below phi_j3 (at
+    # the paper's values converted eps_r is zero, and the check could not fail)
+    rate_check: {sigma_max: 5.0e-3, phi: [0.68, 0.687], factor: 2}
 resources:
   mem_mb: 1000
