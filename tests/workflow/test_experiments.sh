@@ -142,6 +142,15 @@ fit = (t.case == "fit") & (t.sigma_m == 0.005) & (t.ramp_time == 20)
 assert fit.sum() == 1 and t.loc[fit, "fit_ok"].all(), t[fit]
 t.loc[fit, ["b", "b_err"]] = [1.25, 0.1]
 open(path, "w").write("".join(head) + t.to_csv(index=False))
+# the fake paper's packings get phi scales (as jammap.phi_scales records them): the page
+# must then convert with the line through them, not with the config's experiments.phi_scale
+path = "fake/tables/cycle_runs.csv"
+head = [l for l in open(path) if l.startswith("#")]
+r = pd.read_csv(path, comment="#")
+r["phi_bulk"] = 0.1 + 0.8 * r.phi + (r.seed % 2 - 0.5) * 2e-3
+r["phi_outer_centres"] = 0.9 * r.phi
+r["phi_mean_centres"] = 0.85 * r.phi
+open(path, "w").write("".join(head) + r.to_csv(index=False))
 PY
 /usr/bin/python3 "$REPO/workflow/scripts/paper_comparison.py" --config "$REPO/config/experiments.yaml" \
   --config fake.yaml --config tiny-abs.yaml -o sbs.md --discussion "$REPO/results/experiments/discussion.md" > sbs.log 2>&1 \
@@ -158,6 +167,12 @@ assert " s (26 runs)" in cells[3], cells  # the CPU of the row, from the cost fi
 # both phi scales of each config that states them; the tiny config has none
 assert "| scene φ | bulk | outer centres |" in md and "config `tiny`: the scene's φ only" in md
 assert "| 0.617 | 0.6206 | 0.5604 |" in md, "layer-0.2 conversion of the draft's 0.617"
+import re
+line = [l for l in md.splitlines() if l.startswith("φ of config `fake-paper`")]
+fake = re.search(r"measured on the (\d+) packings of this config's cycle runs", line[0]) if line else None
+assert fake and int(fake.group(1)) >= 5, line
+assert "bulk = +0.1000 + 0.800 φ (sd 0.0010); outer_centres = +0.0000 + 0.900 φ" in line[0], line
+assert "| 0.617 | 0.5936 | 0.5553 |" in md, "the measured line's conversion of the fake paper's 0.617"
 assert "experiments (draft): verdict" in md and "fake-paper (paper): verdict" in md and "## Where we disagree" in md
 print("ok side by side:", len([l for l in md.splitlines() if l.startswith("| ") and "---" not in l]), "rows")
 PY

@@ -101,6 +101,12 @@ grep -q "Nothing to be done" again.log || { cat again.log; fail "(a) a third dry
 mkdir -p ../second && cp -r results/tiny/tables ../second/ && mkdir ../second/page && cp results/tiny/paper-comparison.md ../second/page/
 /usr/bin/python3 "$REPO/workflow/scripts/compare_tables.py" ../first/tables ../second/tables || fail "(a) the tables differ"
 /usr/bin/python3 "$REPO/workflow/scripts/compare_tables.py" ../first/page ../second/page || fail "(a) the comparison page differs"
+# the packings' phi scales came from their summaries (the packing files are gone), not NaN
+/usr/bin/python3 -c "
+import sys, pandas as pd
+r = pd.read_csv('../second/tables/cycle_runs.csv', comment='#')
+ok = r.phi_bulk.notna().all() and r.phi_outer_centres.between(0.3, 0.8).all()
+sys.exit(0 if ok else 1)" || fail "(a) cycle_runs.csv lacks the packings' phi scales after the restore"
 (cd ../first && find . -type f | sort | while read -r f; do cmp -s "$f" "../second/$f" || echo "$f"; done) > ../bytes.txt
 echo "tables not byte-identical (cost lines aside they are equal): $(wc -l < ../bytes.txt) $(tr '\n' ' ' < ../bytes.txt)"
 grep -q "summarised runs without a run file not drawn" $W/logs/experiments/force_network.log \

@@ -13,7 +13,7 @@ import pandas as pd
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(REPO, "workflow", "scripts"))
 from jammap import config as jm_config, experiments, grid, jamsim, paths, provenance, scenes, stats, tables  # noqa: E402
-from jammap import cost, experiment_summaries, mapping, summaries, verdicts  # noqa: E402
+from jammap import cost, experiment_summaries, mapping, phi_scales, summaries, verdicts  # noqa: E402
 from snakemake.exceptions import WorkflowError  # noqa: E402
 
 SCHEMA = os.path.join(REPO, "workflow", "schemas", "config.schema.yaml")
@@ -279,6 +279,46 @@ class Verdicts(unittest.TestCase):
         self.assertTrue(verdicts.resolved(1.3, 0.5, 1.2, 0.2, 0.4).startswith("not resolved"))
         self.assertEqual(verdicts.resolved(float("nan"), 0.1, 1.2, 0.2, 0.4), "not measured")
         self.assertEqual(verdicts.resolved(0.6351, 0.0001, 0.6495, 0.002, 0.005), "disagrees")
+        # too coarse to agree, but 2.4 errors away: a disagreement all the same (the draft's
+        # phi_j3 on the bulk scale, 0.6314 +- 0.0076); 1.2 errors away: not resolved
+        self.assertEqual(verdicts.resolved(0.6314, 0.0076, 0.6495, 0.002, 0.005), "disagrees")
+        self.assertTrue(verdicts.resolved(0.6404, 0.0076, 0.6495, 0.002, 0.005).startswith("not resolved"))
+
+
+class PhiScales(unittest.TestCase):
+    def packing(self, d, plates=True):
+        import h5py
+        import numpy as np
+        path = os.path.join(d, "p.h5")
+        # 4 x 4 x 8 D between the plate surfaces; 10 grains near the bottom (z = 1), 20 in the
+        # bulk slab z in [2, 6) and 2 near the top (z = 7)
+        z = [1.0] * 10 + [2.0 + 0.2 * k for k in range(20)] + [7.0] * 2
+        pos = np.array([[[0.5, 0.5, zk] for zk in z]])
+        with h5py.File(path, "w") as f:
+            f["/particles/grains/box/edges"] = [4.0, 4.0, 8.0]
+            f["/particles/grains/position/value"] = pos
+            if plates:
+                f["/particles/bottom_plate/position"] = [[0, 0, -0.5], [1, 1, -0.3]]
+                f["/particles/top_plate/position"] = [[0, 0, 8.5], [1, 1, 8.3]]
+        return path
+
+    def test_four_scales_of_a_known_packing(self):
+        with tempfile.TemporaryDirectory() as d:
+            s = phi_scales.packing_scales(self.packing(d))
+            v = 32 * math.pi / 6
+            self.assertAlmostEqual(s["phi_scene"], v / (4 * 4 * 8), places=15)
+            self.assertAlmostEqual(s["phi_bulk"], 20 * math.pi / 6 / (4 * 4 * 4), places=15)
+            self.assertAlmostEqual(s["phi_outer_centres"], v / (4 * 4 * (8.3 - (-0.3))), places=15)
+            self.assertAlmostEqual(s["phi_mean_centres"], v / (4 * 4 * (8.4 - (-0.4))), places=15)
+            self.assertEqual((s["bottom_spheres"], s["top_spheres"]), (2, 2))
+            # no plates: no container, no scales
+            self.assertIsNone(phi_scales.packing_scales(self.packing(d, plates=False)))
+
+    def test_fit_line(self):
+        a, b, sd = phi_scales.fit_line([0.6, 0.65, 0.7], [0.1 + 0.8 * x for x in (0.6, 0.65, 0.7)])
+        self.assertAlmostEqual(a, 0.1, places=12)
+        self.assertAlmostEqual(b, 0.8, places=12)
+        self.assertLess(sd, 1e-12)
 
 
 class Mapping(unittest.TestCase):

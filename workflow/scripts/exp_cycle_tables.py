@@ -2,7 +2,8 @@
 `jamana cycle` of every cycle run and `jamana fit --law residual_strain` per sweep:
 
 tables/cycle_runs.{csv,md}: one row per run (epsilon_r, its ringing spread, settled, peak
-  strain, secant modulus, loop area, cost).
+  strain, secant modulus, loop area, cost, and its packing's phi on the bulk, outer-centres
+  and mean-centres scales: jammap.phi_scales, NaN where the packing's summary predates them).
 tables/cycle_summary.{csv,md}: epsilon_r per (sigma_m, ramp, phi) over seeds; the fit
   epsilon_r = a (phi_j3 - phi)^b per sweep (or why it failed); the rate check (ramp time
   x factor, i.e. the rate divided by it).
@@ -20,6 +21,8 @@ from jammap.rule import start  # noqa: E402
 from jammap.experiment_tables import md_header, per_run, provenance, write_csv  # noqa: E402
 from jammap.experiments import ramps  # noqa: E402
 from jammap.paths import params_of  # noqa: E402
+from jammap.phi_scales import SCALES, of_packing  # noqa: E402
+from jammap.summaries import packing_file  # noqa: E402
 from jammap.stats import agree, combine  # noqa: E402
 from jammap.tables import atomic_write, load_json, md_rows, md_table, plus_minus  # noqa: E402
 
@@ -27,6 +30,18 @@ sm = start(snakemake)  # noqa: F821  (injected by Snakemake)
 C = sm.params.cycle
 prov, cost = provenance(sm)
 ramp0, ramp2 = ramps(C)
+
+_scales = {}
+
+
+def scales_of(w):
+    """The φ scales of a run's packing (jammap.phi_scales: its file, else its summary)."""
+    key = (w["phi"], w["seed"])
+    if key not in _scales:
+        path = packing_file(sm.params.work, sm.params.fidelity, w["phi"], w["seed"])
+        _scales[key] = of_packing(path, sm.params.work) or {}
+    return _scales[key]
+
 
 rows = []
 for w, c, res_path, run_path in per_run(sm.input.cycle, sm.params.runs):
@@ -41,6 +56,7 @@ for w, c, res_path, run_path in per_run(sm.input.cycle, sm.params.runs):
         "settled": bool(c["settled"]), "peak_strain": c["peak_strain"], "max_strain": c["max_strain"],
         "secant_modulus": c["secant_modulus"] if c["secant_modulus"] is not None else float("nan"),
         "loop_area": c["loop_area"], "cost_run_s": cost[run_path],
+        **{name: scales_of(w).get(name, float("nan")) for name in SCALES[1:]},
         "cycle_file": os.path.relpath(res_path, os.path.dirname(sm.output.runs_csv)),
     })
 runs = pd.DataFrame(rows).sort_values(["sigma_m", "ramp_time", "phi", "seed"]).reset_index(drop=True)
@@ -103,8 +119,10 @@ write_csv(sm.output.summary_csv, summ, prov, "stress cycles summary: epsilon_r p
 md = md_header("Stress cycles: one row per run (paper Figs. 7–9)", prov)
 md += (f"σ: 0 → σ_m in {ramp0:g} τ, back to 0 in {ramp0:g} τ, then {C['t_after']:g} τ at σ = 0 (the rate check "
        f"doubles the ramp time: half the rate). ε_r = mean strain over the last 10 τ.\n\n")
-md += md_table(runs, ["phi", "sigma_m", "ramp_time", "seed", "residual_strain", "residual_strain_spread", "settled",
-                      "peak_strain", "secant_modulus", "cost_run_s"])
+md += ("phi_bulk: the packing's φ of grain centres ≥ 2 D from both plate surfaces (jammap.phi_scales; the "
+       "other scales are in the CSV).\n\n")
+md += md_table(runs, ["phi", "phi_bulk", "sigma_m", "ramp_time", "seed", "residual_strain", "residual_strain_spread",
+                      "settled", "peak_strain", "secant_modulus", "cost_run_s"])
 atomic_write(sm.output.runs_md, md)
 
 def pm(v, e):

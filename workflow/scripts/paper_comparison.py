@@ -11,7 +11,8 @@ Two ways to run it:
     each config's tables are read from its `results`/tables; rows are matched by claim
     (the claim with its φ taken out, and its order among the rows of that claim, since the
     configs list their φ in the paper's order), and each config's φ are given on the
-    scales of its `experiments.phi_scale` (results/plates/phi_scales.md)."""
+    scales of scale_of: measured on its own packings where its tables have them, else its
+    `experiments.phi_scale` (results/plates/phi_scales.md)."""
 import argparse
 import math
 import os
@@ -22,6 +23,7 @@ from types import SimpleNamespace
 
 sys.path.insert(0, os.path.dirname(__file__))
 from jammap.tables import atomic_write, missing as nan, read_table  # noqa: E402
+from jammap.phi_scales import fit_line  # noqa: E402
 from jammap.verdicts import resolved, unchanged, worst  # noqa: E402
 
 B_NEEDED = 0.35  # Fig. 8: 2 errors on b that tell b = 1.2 (paper) from 1.9 (draft): |1.9 - 1.2| / 2
@@ -37,7 +39,7 @@ def sinc2(x):
 def comparison_rows(inp, R, C, rel, scale=None):
     """[(claim, paper, ours, cost, source, verdict, why)] from the tables named in `inp`
     (attributes force, response_runs, response, cycle_runs, cycle, hessian: paths or None);
-    `scale`: the config's experiments.phi_scale, for the φ_j3 verdict on the paper's scale."""
+    `scale`: the φ scales of scale_of, for the φ_j3 verdict on the paper's scale."""
     force = read_table(inp.force)
     rruns = read_table(inp.response_runs)
     rsum = read_table(inp.response)
@@ -219,10 +221,11 @@ def comparison_rows(inp, R, C, rel, scale=None):
             vb = resolved(f.b, f.b_err, 1.2, 0.2, B_NEEDED) if bool(f.fit_ok) else "not measured (fit failed)"
             vp = "not measured" if how == "none" else resolved(pj, pe, 0.6495, 0.002, 0.005)
             row("Fig. 8: ε_r = a(φ_j3 − φ)^b with b ≈ 1.2 (σ_m = 5·10⁻³)", "b ≈ 1.2", ours, cpu(c), rel(inp.cycle), vb,
-                f"agreement: within 2 errors or 0.2, when 2 errors ≤ {B_NEEDED:g} (else not resolved)")
+                f"agreement: within 2 errors or 0.2, when 2 errors ≤ {B_NEEDED:g} (else not resolved); farther: disagrees")
             ours_pj = f"φ_j3 = {pj:.4f} ± {pe:.4f} ({'jamana fit' if how == 'fit' else 'bracket: midpoint ± half gap'})"
-            why_pj = "agreement: within 2 errors or 0.002, when 2 errors ≤ 0.005 (else not resolved)"
-            # On the paper's scale: each scale of experiments.phi_scale, its conversion's sd
+            why_pj = "agreement: within 2 errors or 0.002, when 2 errors ≤ 0.005 (else not resolved); farther: disagrees"
+            # On the paper's scale: each scale of scale_of (the config's own packings, else its
+            # experiments.phi_scale), its conversion's sd
             # (the third number) added to the error in quadrature; the verdict is the scene's
             # only where no scale is given.
             if how != "none" and scale:
@@ -234,7 +237,7 @@ def comparison_rows(inp, R, C, rel, scale=None):
                     ours_pj += f"; {name.replace('_', ' ')} scale {v_:.4f} ± {e_:.4f}"
                     verdicts.append(f"{name.replace('_', ' ')}: {resolved(v_, e_, 0.6495, 0.002, 0.005)}")
                 vp = "; ".join(verdicts)
-                why_pj += "; per φ scale of experiments.phi_scale, with its conversion's sd in the error"
+                why_pj += "; per φ scale (the page's φ table says where its conversion comes from), with its sd in the error"
             row("Fig. 8: φ_j3 ≈ 0.6495 at σ_m = 5·10⁻³", "0.6495", ours_pj, cpu(c), rel(inp.cycle), vp, why_pj)
         else:
             row(f"residual-strain fit at σ_m = {f.sigma_m:g}", "–", ours, cpu(c), rel(inp.cycle), "(no paper value)")
@@ -310,9 +313,38 @@ def row_keys(rows):
     return keys
 
 
+MIN_SCALE_PACKINGS = 5  # fewer packings with their scales: the config's experiments.phi_scale
+
+
+def measured_scale(cycle_runs):
+    """experiments.phi_scale's form ({bulk: [a, b, sd], outer_centres: [...], source}) fitted
+    to the packings of a config's own cycle runs (tables/cycle_runs.csv, one packing per
+    (φ, seed), its scales from jammap.phi_scales), or None where fewer than
+    MIN_SCALE_PACKINGS have them (tables made before the scales were recorded)."""
+    runs = read_table(cycle_runs) if cycle_runs else None
+    if runs is None or "phi_bulk" not in runs.columns:
+        return None
+    packings = runs.drop_duplicates(["phi", "seed"])
+    out = {}
+    for name in ("bulk", "outer_centres"):
+        have = packings[packings[f"phi_{name}"].notna()]
+        if len(have) < MIN_SCALE_PACKINGS:
+            return None
+        out[name] = list(fit_line([float(x) for x in have.phi], [float(y) for y in have[f"phi_{name}"]]))
+    out["source"] = (f"measured on the {len(have)} packings of this config's cycle runs, "
+                     f"φ {packings.phi.min():g}–{packings.phi.max():g} (tables/cycle_runs.csv)")
+    return out
+
+
+def scale_of(cfg, tables):
+    """The φ scales a config's page uses: measured on its own packings where its tables have
+    them, else its experiments.phi_scale (measured on other packings: its source says which)."""
+    return measured_scale(tables.get("cycle_runs")) or cfg.get("experiments", {}).get("phi_scale")
+
+
 def phi_scale_lines(cfg, tables):
-    """The config's φ on each scale of experiments.phi_scale (scene φ = the grid's axis)."""
-    scale = cfg.get("experiments", {}).get("phi_scale")
+    """The config's φ on each scale of scale_of (scene φ = the grid's axis)."""
+    scale = scale_of(cfg, tables)
     phis = set()
     for name in ("response_runs", "cycle_runs"):
         phis.update(float(p) for p in read_table(tables[name]).phi.unique())
@@ -322,7 +354,7 @@ def phi_scale_lines(cfg, tables):
         return [f"φ of config `{cfg['name']}`: the scene's φ only (no experiments.phi_scale): "
                 + ", ".join(f"{p:g}" for p in phis)]
     names = [k for k in ("bulk", "outer_centres") if k in scale]
-    out = [f"φ of config `{cfg['name']}` on the scales of its experiments.phi_scale ({scale.get('source', '')}): "
+    out = [f"φ of config `{cfg['name']}` on the φ scales ({scale.get('source', '')}): "
            + "; ".join(f"{n} = {scale[n][0]:+.4f} + {scale[n][1]:.3f} φ"
                        + (f" (sd {scale[n][2]:.4f})" if len(scale[n]) > 2 else "") for n in names), "",
            "| scene φ | " + " | ".join(n.replace("_", " ") for n in names) + " |",
@@ -371,7 +403,7 @@ VERDICT_NOTE = ("\nVerdicts: *agrees* / *disagrees* by the criterion in the last
 def single_page(inp, R, C, fid, cfg, out_path, discussion=None):
     out_dir = os.path.dirname(os.path.abspath(out_path))
     rel = lambda p: os.path.relpath(os.path.abspath(p), out_dir)  # noqa: E731
-    rows, total = comparison_rows(inp, R, C, rel, cfg.get("experiments", {}).get("phi_scale"))
+    rows, total = comparison_rows(inp, R, C, rel, scale_of(cfg, vars(inp)))
     md = "# The paper's claims beside our numbers\n\n"
     md += (f"Generated by `workflow/scripts/paper_comparison.py` (rule `paper_comparison`) from the tables of config "
            f"`{cfg['name']}`: fidelity **{fid}**")
@@ -380,7 +412,7 @@ def single_page(inp, R, C, fid, cfg, out_path, discussion=None):
     md += (f". jamsim CPU time of the runs behind this page: {total:.0f} s (single-threaded runs; packings not included; "
            f"the tables state the totals with packings). Every number below is read from the file named in its row.\n\n")
     md += versions_block(vars(inp).values())
-    if cfg.get("experiments", {}).get("phi_scale"):
+    if scale_of(cfg, vars(inp)):
         md += "\n".join(phi_scale_lines(cfg, vars(inp))) + "\n\n"
     md += "| claim (paper) | paper | ours | cost (jamsim CPU) | from | verdict | criterion / note |\n|---|---|---|---|---|---|---|\n"
     for r in rows:
@@ -419,7 +451,7 @@ def side_by_side(configs, out_path, discussion=None, repo=None):
             raise SystemExit(f"paper_comparison: {path}: no experiments section")
         t = tables_of(cfg, repo)
         rows, total = comparison_rows(SimpleNamespace(**t), cfg["experiments"]["response"], cfg["experiments"]["cycle"], rel,
-                                      cfg["experiments"].get("phi_scale"))
+                                      scale_of(cfg, t))
         pages.append((cfg, t, dict(zip(row_keys(rows), rows)), total))
     keys = []
     for _, _, by_key, _ in pages:

@@ -18,6 +18,9 @@ import os
 import subprocess
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from jammap.phi_scales import fit_line, packing_scales  # noqa: E402
+
 CONSTRUCTIONS = [  # (directory, label)
     ("layer-r02", "layer, roughness 0.2 (today's default)"),
     ("layer-r10", "layer, roughness 1.0"),
@@ -155,30 +158,6 @@ SUMMARY_FIELDS = ["phi", "seed", "regime", "velocity", "steady_velocity", "t_jam
                   "grain_z_min", "grain_z_max", "plate_z_min", "plate_z_max", "cost_run_s", "cost_packing_s"]
 
 
-def packing_scales(path):
-    """phi of one packing on four scales: the scene's (l_z between the plate surfaces),
-    the container between the planes through the plates' outermost sphere centres (max z
-    of the bottom plate, min z of the top), the container between the planes of their
-    mean centre heights, and the bulk phi of grain centres >= 2 D from both surfaces."""
-    import h5py
-    import numpy as np
-    with h5py.File(path, "r") as f:
-        g = f["/particles/grains"]
-        box = np.array(g["box/edges"][()], dtype=float)
-        pos = np.array(g["position/value"][()])[-1]
-        bottom = np.array(f["/particles/bottom_plate/position"][()])
-        top = np.array(f["/particles/top_plate/position"][()])
-    lx, ly, lz = box
-    v = len(pos) * math.pi / 6
-    z = pos[:, 2]
-    bulk = ((z >= 2) & (z < lz - 2)).sum() * math.pi / 6 / (lx * ly * (lz - 4))
-    return {"phi_scene": v / (lx * ly * lz), "phi_bulk": bulk,
-            "phi_outer_centres": v / (lx * ly * float(top[:, 2].min() - bottom[:, 2].max())),
-            "phi_mean_centres": v / (lx * ly * float(top[:, 2].mean() - bottom[:, 2].mean())),
-            "bottom_spheres": len(bottom), "top_spheres": len(top),
-            "plate_z_min": float(bottom[:, 2].min()), "plate_z_max": float(top[:, 2].max())}
-
-
 def grain_z_range(path):
     import h5py
     import numpy as np
@@ -214,18 +193,6 @@ def collect(root, commit):
 
 
 # ---- the phi scales and the bulk-phi comparison (item 2), from the summaries ---------
-
-def fit_line(xs, ys):
-    """Least squares y = a + b x, with the residual standard deviation."""
-    n = len(xs)
-    mx, my = sum(xs) / n, sum(ys) / n
-    sxx = sum((x - mx) ** 2 for x in xs)
-    b = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sxx if sxx > 0 else 0.0
-    a = my - b * mx
-    res = [y - a - b * x for x, y in zip(xs, ys)]
-    sd = math.sqrt(sum(e * e for e in res) / max(1, n - 2))
-    return a, b, sd
-
 
 def summaries(root):
     out = {}

@@ -15,7 +15,7 @@ Relative to WORK, the *compact set* is, per
 
 with summary/X.json beside the cost/X.json of each file X.h5 (jammap.summaries.file_of):
 its creator version, jamsim's timing, bytes, sha256, and the sha256 of the scene file that
-made it. Not in it: run files, packings, scenes, logs, benchmarks, cycle_fit/ (remade from
+made it; a packing's also holds its φ on every scale (jammap.phi_scales). Not in it: run files, packings, scenes, logs, benchmarks, cycle_fit/ (remade from
 the cycle_analysis JSONs).
 
 A run is *summarised* when its run file is missing, every file of its compact set is there
@@ -32,6 +32,7 @@ import subprocess
 import sys
 
 from . import experiments as exp
+from . import phi_scales
 from . import summaries
 from .grid import grid_table
 from .paths import canon
@@ -176,7 +177,11 @@ def save(config, work, dest):
             if _unfinished(u, plan):
                 raise summaries.SaveError(f"{u.measured[0]}: the packing of a finished run has no cost, file or scene; "
                                           "expected all three (run the experiments once more to remake it)")
-            summaries.put(work, out, u.h5, u.measured, u.summary, {"scene_sha256": _scene_of(u)})
+            # the packing's phi on every scale, so that the tables have them without its file
+            extra = {"scene_sha256": _scene_of(u)}
+            if os.path.exists(u.h5) and (scales := phi_scales.packing_scales(u.h5)):
+                extra["phi_scales"] = scales
+            summaries.put(work, out, u.h5, u.measured, u.summary, extra)
         files = list(summaries.tree_files(out))
         per_run = sum(os.path.getsize(os.path.join(out, os.path.relpath(p, work))) for u in saved
                       for p in u.measured + [u.summary] if p not in plan.thresholds)

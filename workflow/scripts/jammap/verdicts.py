@@ -31,9 +31,13 @@ def worst(*verdicts):
 
 def resolved(value, err, paper, tolerance, needed):
     """Agreement with a paper number by |ours − paper| ≤ max(2 err, tolerance), said only when
-    2 err ≤ needed (the measurement could tell the paper's value from one `needed` away)."""
+    2 err ≤ needed (the measurement could tell the paper's value from one `needed` away). A
+    value farther than that from the paper's disagrees whatever its error: the check has
+    failed, however coarse it was."""
     if nan(value) or nan(err):
         return "not measured"
+    if abs(value - paper) > max(2 * err, tolerance):
+        return "disagrees"
     if 2 * err > needed:
         return f"not resolved (2σ = {2 * err:.2g} > {needed:g})"
-    return "agrees" if abs(value - paper) <= max(2 * err, tolerance) else "disagrees"
+    return "agrees"
