@@ -9,8 +9,8 @@
 #       --dir results/experiments-paper/summaries
 # starts it from the runs this machine finished (docs/workflow.md, "Resuming the experiments").
 # CPU (workflow/scripts/campaign_budget.py, at the 1.53 CPU-s per tau that stage 1's first 50
-# cycle runs took here, config/experiments-paper.yaml): 653 runs (2 grid, 75 rotate, 576 cycle),
-# 79 CPU-h, 92 if every settle runs to max; packings not counted.
+# cycle runs took here, config/experiments-paper.yaml): 733 runs (2 grid, 75 rotate, 656 cycle),
+# 87 CPU-h, 100 if every settle runs to max; packings not counted.
 name: experiments-paper-cluster
 results: results/experiments-paper-cluster
 fidelity: paper
@@ -58,12 +58,15 @@ experiments:
       # Fig. 8: paper 0.63 0.635 0.64 0.643 0.645 0.647 0.648 0.649 0.65 0.652 0.655 (from 0.694), and below
       # them 0.672-0.699, where phi_j3 lies at this fidelity (config/experiments-paper.yaml)
       - {sigma_max: 5.0e-3, phi: [0.672, 0.676, 0.68, 0.684, 0.687, 0.69, 0.692, 0.694, 0.697, 0.699, 0.7019, 0.7097, 0.7145, 0.7176, 0.7208, 0.7223, 0.7239, 0.7255, 0.7286, 0.7333]}
-      # Fig. 7: paper 0.6475 0.6477 0.648 0.6482 0.6488
-      - {sigma_max: 5.0e-4, phi: [0.7215, 0.7219, 0.7223, 0.7226, 0.7236]}
-      # Fig. 9: paper 0.63 0.64 0.645 0.65 0.655 (0.66 would be 0.741, beyond the engine's phi < 0.74)
-      - {sigma_max: 5.0e-2, phi: [0.694, 0.7097, 0.7176, 0.7255, 0.7333]}
+      # Fig. 7: paper 0.6475 0.6477 0.648 0.6482 0.6488, 0.0007-0.002 below its phi_j3; converted they
+      # are 0.7215-0.7236, where stage 1 finds eps_r = 0 (phi_j3 at 5e-3 lies in (0.694, 0.7019]), so
+      # the sweep is placed where the curves can show eps_r vanishing: the stage-1 phi up to 0.7019
+      - {sigma_max: 5.0e-4, phi: [0.68, 0.684, 0.687, 0.69, 0.692, 0.694, 0.697, 0.7019]}
+      # Fig. 9: paper 0.63 0.64 0.645 0.65 0.655 (0.66 would be 0.741, beyond the engine's phi < 0.74),
+      # and 0.7019, just above phi_j3 at 5e-3, where a crossover would show first
+      - {sigma_max: 5.0e-2, phi: [0.694, 0.7019, 0.7097, 0.7176, 0.7255, 0.7333]}
       # our extra sigma_m (at draft fidelity no crossover up to 5e-2: results/experiments/discussion.md)
-      - {sigma_max: 0.5, phi: [0.694, 0.7097, 0.7255, 0.7333]}
+      - {sigma_max: 0.5, phi: [0.694, 0.7019, 0.7097, 0.7255, 0.7333]}
     # paper 0.64 0.645 0.648; here at the same distance below phi_j3 (config/experiments-paper.yaml)
     rate_check: {sigma_max: 5.0e-3, phi: [0.68, 0.687], factor: 2}
 resources:

@@ -26,10 +26,10 @@
 # short rotate runs (docs/workflow.md), was low. Budget at 1.53 s/tau from
 # workflow/scripts/campaign_budget.py, packings not counted (~5 CPU-s each):
 #   stage 1  110 cycle runs  11.6 CPU-h (4.89 of it done: 50 runs; the 60 left are mostly flowing, ~4.5)
-#   stage 2   70 cycle runs   6.8
+#   stage 2   95 cycle runs   9.3
 #   stage 3   45 rotate runs 12.1; 19.8 if every settle runs to max
 #   stage 4    2 grid runs    0.2
-#   total 31-38 CPU-h: 15-19 h on 2 free cores, i.e. 5-7 sessions of background work.
+#   total 33-41 CPU-h: 17-21 h on 2 free cores, i.e. 6-7 sessions of background work.
 # Plates: cut from a packing, 1 D thick (the paper's construction; results/plates/README.md).
 # phi: the scene's phi (l_z between the plates' surfaces), converted from the paper's values
 # on the BULK scale measured for these plates (results/plates/phi_scales.md, draft):
@@ -95,12 +95,15 @@ experiments:
       # them 0.672-0.699, where the first 50 runs put phi_j3 (eps_r > 0 up to 0.694, zero from 0.7019):
       # the fit of b needs points below phi_j3, which the paper's values converted are not
       - {sigma_max: 5.0e-3, phi: [0.672, 0.676, 0.68, 0.684, 0.687, 0.69, 0.692, 0.694, 0.697, 0.699, 0.7019, 0.7097, 0.7145, 0.7176, 0.7208, 0.7223, 0.7239, 0.7255, 0.7286, 0.7333]}
-      # Fig. 7: paper 0.6475 0.6477 0.648 0.6482 0.6488
-      - {sigma_max: 5.0e-4, phi: [0.7215, 0.7219, 0.7223, 0.7226, 0.7236]}
-      # Fig. 9: paper 0.63 0.64 0.645 0.65 0.655 (0.66 would be 0.741, beyond the engine's phi < 0.74)
-      - {sigma_max: 5.0e-2, phi: [0.694, 0.7097, 0.7176, 0.7255, 0.7333]}
+      # Fig. 7: paper 0.6475 0.6477 0.648 0.6482 0.6488, 0.0007-0.002 below its phi_j3; converted they
+      # are 0.7215-0.7236, where stage 1 finds eps_r = 0 (phi_j3 at 5e-3 lies in (0.694, 0.7019]), so
+      # the sweep is placed where the curves can show eps_r vanishing: the stage-1 phi up to 0.7019
+      - {sigma_max: 5.0e-4, phi: [0.68, 0.684, 0.687, 0.69, 0.692, 0.694, 0.697, 0.7019]}
+      # Fig. 9: paper 0.63 0.64 0.645 0.65 0.655 (0.66 would be 0.741, beyond the engine's phi < 0.74),
+      # and 0.7019, just above phi_j3 at 5e-3, where a crossover would show first
+      - {sigma_max: 5.0e-2, phi: [0.694, 0.7019, 0.7097, 0.7176, 0.7255, 0.7333]}
       # our extra sigma_m (at draft fidelity no crossover up to 5e-2: results/experiments/discussion.md)
-      - {sigma_max: 0.5, phi: [0.694, 0.7097, 0.7255, 0.7333]}
+      - {sigma_max: 0.5, phi: [0.694, 0.7019, 0.7097, 0.7255, 0.7333]}
     # paper 0.64 0.645 0.648, where the paper's eps_r > 0; here at the same distance below phi_j3 (at
     # the paper's values converted eps_r is zero, and the check could not fail)
     rate_check: {sigma_max: 5.0e-3, phi: [0.68, 0.687], factor: 2}
