@@ -29,6 +29,7 @@
 #   stage 2   95 cycle runs   9.3
 #   stage 3   45 rotate runs 12.1; 19.8 if every settle runs to max
 #   stage 4    2 grid runs    0.2
+#   stage 5   the lines at sigma = 0.5 with these plates, mapped (config/plates-packing-paper.yaml): ~1.1
 #   total 33-41 CPU-h: 17-21 h on 2 free cores, i.e. 6-7 sessions of background work.
 # Plates: cut from a packing, 1 D thick (the paper's construction; results/plates/README.md).
 # phi: the scene's phi (l_z between the plates' surfaces), converted from the paper's values
