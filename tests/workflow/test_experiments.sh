@@ -141,6 +141,12 @@ t = pd.read_csv(path, comment="#")
 fit = (t.case == "fit") & (t.sigma_m == 0.005) & (t.ramp_time == 20)
 assert fit.sum() == 1 and t.loc[fit, "fit_ok"].all(), t[fit]
 t.loc[fit, ["b", "b_err"]] = [1.25, 0.1]
+# its rate check at phi 0.62 paired (the same packings at both rates): a difference with
+# its own small error resolves what the unpaired means (22 % band) could not
+rate = (t.case == "rate_check") & (t.phi == 0.62)
+assert rate.sum() == 1, t[t.case == "rate_check"]
+t["paired_seeds"], t["paired_difference"], t["paired_difference_err"] = float("nan"), float("nan"), float("nan")
+t.loc[rate, ["paired_seeds", "paired_difference", "paired_difference_err"]] = [2, 1e-4, 5e-4]
 open(path, "w").write("".join(head) + t.to_csv(index=False))
 # the fake paper's packings get phi scales (as jammap.phi_scales records them): the page
 # must then convert with the line through them, not with the config's experiments.phi_scale
@@ -164,6 +170,12 @@ cells = [c.strip() for c in rows[0].split(" | ")]
 assert cells[4] == "disagrees" and cells[7] == "agrees", cells
 assert cells[10].startswith(("not measured", "not resolved")), cells
 assert " s (26 runs)" in cells[3], cells  # the CPU of the row, from the cost files
+# the first rate-check row: the draft's phi = 0.62 (rows are matched by order; the claim names
+# the phi of the last config that has the row)
+rate = [l for l in md.splitlines() if l.startswith("| §4: halving the ramp rate")]
+assert len(rate) == 2, rate
+cells = [c.strip() for c in rate[0].split(" | ")]
+assert cells[4] == "not resolved" and cells[7] == "agrees" and "paired difference 0.0001" in cells[5], cells
 # both phi scales of each config that states them; the tiny config has none
 assert "| scene φ | bulk | outer centres |" in md and "config `tiny`: the scene's φ only" in md
 assert "| 0.617 | 0.6206 | 0.5604 |" in md, "layer-0.2 conversion of the draft's 0.617"

@@ -269,6 +269,11 @@ class Verdicts(unittest.TestCase):
         self.assertEqual(verdicts.unchanged(0.0235, 0.0017, 0.0236, 0.002)[0], "not resolved")  # band 22 %
         self.assertEqual(verdicts.unchanged(100.0, 2.0, 101.0, 2.0)[0], "agrees")
         self.assertEqual(verdicts.unchanged(100.0, 2.0, 110.0, 2.0)[0], "disagrees")
+        # paired (the same states at both rates): the difference's own error decides; the
+        # unpaired 0.0235 +- 0.0017 vs 0.0236 +- 0.002 above was not resolved
+        self.assertEqual(verdicts.unchanged_by(1e-4, 5e-4, 0.0236)[0], "agrees")
+        self.assertEqual(verdicts.unchanged_by(4e-3, 5e-4, 0.0236)[0], "disagrees")
+        self.assertEqual(verdicts.unchanged_by(1e-4, 5e-3, 0.0236)[0], "not resolved")
         self.assertEqual(verdicts.worst("agrees", "not resolved"), "not resolved")
         self.assertEqual(verdicts.worst("not resolved", "disagrees"), "disagrees")
         self.assertEqual(verdicts.worst("agrees", "agrees"), "agrees")

@@ -105,9 +105,18 @@ for phi in rc["phi"]:
     ma, ua = combine(a.residual_strain, a.residual_strain_spread)
     mb, ub = combine(b.residual_strain, b.residual_strain_spread)
     ok = agree(ma, ua, mb, ub)
+    # Paired: the two ramps start from the same packing per seed, so the per-seed difference
+    # has the rate's effect without the seed-to-seed scatter of either mean.
+    both = a.merge(b, on="seed", suffixes=("", "_2"))
+    if len(both):
+        d, ud = combine(both.residual_strain_2 - both.residual_strain,
+                        (both.residual_strain_spread ** 2 + both.residual_strain_spread_2 ** 2) ** 0.5)
+    else:
+        d, ud = float("nan"), float("nan")
     summary.append({"case": "rate_check", "sigma_m": rc["sigma_max"], "ramp_time": ramp0, "ramp_time2": ramp2,
                     "phi": phi, "seeds": len(a), "residual_strain": ma, "residual_strain_err": ua,
                     "residual_strain2": mb, "residual_strain2_err": ub, "agrees": ok,
+                    "paired_seeds": len(both), "paired_difference": d, "paired_difference_err": ud,
                     "note": f"ramp {ramp0:g} vs {ramp2:g} tau: epsilon_r {'agrees' if ok else 'DIFFERS'} (2 sigma)"})
 summ = pd.DataFrame(summary)
 
@@ -148,10 +157,12 @@ md += "\n## φ_j3 as a bracket (where the fit cannot be made)\n\n" + md_rows(
     [[f"{r.sigma_m:g}", f"{r.ramp_time:g}", pm(r.phi_j3, r.phi_j3_err), str(r.note)]
      for _, r in summ[summ.case == "bracket"].iterrows()])
 md += "\n## Rate check: the ramp rate halved\n\n" + md_rows(
-    ["σ_m", "φ", "ramp (τ)", "ε_r", "ramp ×2 (τ)", "ε_r", "agrees (2σ)"],
+    ["σ_m", "φ", "ramp (τ)", "ε_r", "ramp ×2 (τ)", "ε_r", "agrees (2σ)", "paired difference (seeds)"],
     [[f"{r.sigma_m:g}", f"{r.phi:g}", f"{r.ramp_time:g}", pm(r.residual_strain, r.residual_strain_err),
-      f"{r.ramp_time2:g}", pm(r.residual_strain2, r.residual_strain2_err), str(r.agrees)]
+      f"{r.ramp_time2:g}", pm(r.residual_strain2, r.residual_strain2_err), str(r.agrees),
+      f"{pm(r.paired_difference, r.paired_difference_err)} ({r.paired_seeds:.0f})"]
      for _, r in summ[summ.case == "rate_check"].iterrows()])
 md += ("\nUncertainty of a mean over seeds: sqrt(SEM² + mean(spread)²/n), spread = std of the strain over the settle "
-       "window. Agreement: |a − b| ≤ 2·sqrt(u_a² + u_b²).\n")
+       "window. Agreement: |a − b| ≤ 2·sqrt(u_a² + u_b²). Paired difference: ε_r(ramp ×2) − ε_r(ramp) per seed (the "
+       "same packing), its mean over seeds and that mean's uncertainty as above.\n")
 atomic_write(sm.output.summary_md, md)

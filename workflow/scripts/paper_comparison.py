@@ -24,7 +24,7 @@ from types import SimpleNamespace
 sys.path.insert(0, os.path.dirname(__file__))
 from jammap.tables import atomic_write, missing as nan, read_table  # noqa: E402
 from jammap.phi_scales import fit_line  # noqa: E402
-from jammap.verdicts import resolved, unchanged, worst  # noqa: E402
+from jammap.verdicts import resolved, unchanged, unchanged_by, worst  # noqa: E402
 
 B_NEEDED = 0.35  # Fig. 8: 2 errors on b that tell b = 1.2 (paper) from 1.9 (draft): |1.9 - 1.2| / 2
 
@@ -269,11 +269,18 @@ def comparison_rows(inp, R, C, rel, scale=None):
 
     # 10. rate check (cycle)
     for _, r in csum[csum.case == "rate_check"].iterrows():
-        v, why = unchanged(r.residual_strain, r.residual_strain_err, r.residual_strain2, r.residual_strain2_err)
+        ours = (f"{r.residual_strain:.3g} ± {r.residual_strain_err:.2g} (ramp {r.ramp_time:g} τ) vs {r.residual_strain2:.3g} ± "
+                f"{r.residual_strain2_err:.2g} (ramp {r.ramp_time2:g} τ)")
+        # the same packings at both rates (tables older than the paired columns: unpaired)
+        if "paired_difference" in csum.columns and not nan(r.paired_difference) and r.paired_seeds >= 2:
+            v, why = unchanged_by(r.paired_difference, r.paired_difference_err,
+                                  max(abs(r.residual_strain), abs(r.residual_strain2)),
+                                  f"the paired difference over {r.paired_seeds:.0f} seeds")
+            ours += f"; paired difference {r.paired_difference:.2g} ± {r.paired_difference_err:.2g}"
+        else:
+            v, why = unchanged(r.residual_strain, r.residual_strain_err, r.residual_strain2, r.residual_strain2_err)
         row(f"§4: halving the ramp rate does not change ε_r (σ_m = {r.sigma_m:g}, φ = {r.phi:g})", "unchanged",
-            f"{r.residual_strain:.3g} ± {r.residual_strain_err:.2g} (ramp {r.ramp_time:g} τ) vs {r.residual_strain2:.3g} ± "
-            f"{r.residual_strain2_err:.2g} (ramp {r.ramp_time2:g} τ)",
-            cpu(cruns[(cruns.sigma_m == r.sigma_m) & (cruns.phi == r.phi)]), rel(inp.cycle), v, why)
+            ours, cpu(cruns[(cruns.sigma_m == r.sigma_m) & (cruns.phi == r.phi)]), rel(inp.cycle), v, why)
 
     # 11. Hessian (jamana hessian on the final states of the rotate runs)
     if inp.hessian:

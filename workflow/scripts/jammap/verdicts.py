@@ -12,13 +12,20 @@ RESOLUTION = 0.2
 
 def unchanged(a, ea, b, eb):
     """(verdict, why) for two measurements that should be equal."""
-    band = 2 * math.hypot(ea, eb)
-    scale = max(abs(a), abs(b))
+    return unchanged_by(a - b, math.hypot(ea, eb), max(abs(a), abs(b)))
+
+
+def unchanged_by(diff, err, scale, what="the difference"):
+    """(verdict, why) for a difference that should be zero, with its error `err`, against
+    the size `scale` of the values (a paired difference of the same states measured two
+    ways has its own error, smaller than that of two independent means)."""
+    band = 2 * err
+    scale = abs(scale)
     if not scale or band > RESOLUTION * scale:
-        return ("not resolved", f"2σ band of the difference ±{band:.2g} is "
+        return ("not resolved", f"2σ band of {what} ±{band:.2g} is "
                 + (f"{band / scale:.0%}" if scale else "all") + f" of the value (a check needs ≤ {RESOLUTION:.0%})")
-    verdict = "agrees" if abs(a - b) <= band else "disagrees"
-    return verdict, f"difference {a - b:.2g}, 2σ band ±{band:.2g} ({band / scale:.0%} of the value)"
+    verdict = "agrees" if abs(diff) <= band else "disagrees"
+    return verdict, f"{what} {diff:.2g}, 2σ band ±{band:.2g} ({band / scale:.0%} of the value)"
 
 
 def worst(*verdicts):
