@@ -9,8 +9,8 @@
 #       --dir results/experiments-paper/summaries
 # starts it from the runs this machine finished (docs/workflow.md, "Resuming the experiments").
 # CPU (workflow/scripts/campaign_budget.py, at the 1.53 CPU-s per tau that stage 1's first 50
-# cycle runs took here, config/experiments-paper.yaml): 733 runs (2 grid, 75 rotate, 656 cycle),
-# 87 CPU-h, 100 if every settle runs to max; packings not counted.
+# cycle runs took here, config/experiments-paper.yaml): 749 runs (2 grid, 75 rotate, 672 cycle),
+# 89 CPU-h, 102 if every settle runs to max; packings not counted.
 name: experiments-paper-cluster
 results: results/experiments-paper-cluster
 fidelity: paper
@@ -61,7 +61,7 @@ experiments:
       # Fig. 7: paper 0.6475 0.6477 0.648 0.6482 0.6488, 0.0007-0.002 below its phi_j3; converted they
       # are 0.7215-0.7236, where stage 1 finds eps_r = 0 (phi_j3 at 5e-3 lies in (0.694, 0.7019]), so
       # the sweep is placed where the curves can show eps_r vanishing: the stage-1 phi up to 0.7019
-      - {sigma_max: 5.0e-4, phi: [0.68, 0.684, 0.687, 0.69, 0.692, 0.694, 0.697, 0.7019]}
+      - {sigma_max: 5.0e-4, phi: [0.68, 0.684, 0.687, 0.69, 0.692, 0.694, 0.697, 0.699, 0.7019]}
       # Fig. 9: paper 0.63 0.64 0.645 0.65 0.655 (0.66 would be 0.741, beyond the engine's phi < 0.74),
       # and 0.7019, just above phi_j3 at 5e-3, where a crossover would show first
       - {sigma_max: 5.0e-2, phi: [0.694, 0.7019, 0.7097, 0.7176, 0.7255, 0.7333]}

@@ -26,27 +26,27 @@
 # short rotate runs (docs/workflow.md), was low. Budget at 1.53 s/tau from
 # workflow/scripts/campaign_budget.py, packings not counted (~5 CPU-s each):
 #   stage 1  110 cycle runs  11.6 CPU-h (4.89 of it done: 50 runs; the 60 left are mostly flowing, ~4.5)
-#   stage 2   95 cycle runs   9.3
+#   stage 2  100 cycle runs   9.8
 #   stage 3   45 rotate runs 12.1; 19.8 if every settle runs to max
 #   stage 4    2 grid runs    0.2
 #   stage 5   the lines at sigma = 0.5 with these plates, mapped (config/plates-packing-paper.yaml): ~1.1
-#   total 33-41 CPU-h: 17-21 h on 2 free cores, i.e. 6-7 sessions of background work.
+#   total of stages 1-4 34-41 CPU-h: 17-21 h on 2 free cores, i.e. 6-7 sessions of background work.
 # Plates: cut from a packing, 1 D thick (the paper's construction; results/plates/README.md).
 # phi: the scene's phi (l_z between the plates' surfaces), converted from the paper's values
 # on the BULK scale measured for these plates (results/plates/phi_scales.md, draft):
 #   phi_bulk = 0.1886 + 0.636 phi_scene (sd 0.008)  ->  phi_scene = (phi_paper - 0.1886) / 0.636
 # The paper's value is in the comment of each list. The outer-centres scale (the other
 # reading, phi_outer = -0.0029 + 0.889 phi_scene) would put the paper's 0.655 at 0.740, the
-# engine's limit: the comparison page shows every phi on both scales. The conversion's sd
-# (0.008 on the paper's scale, 0.013 on the scene's) is larger than the paper's spacing of
-# Fig. 7 (2e-4), so those sweeps are kept as the paper's values converted, and the Fig. 8
-# sweep is widened below (0.680, 0.687) where the draft puts phi_j3 on this scale.
+# engine's limit: the comparison page shows every phi on both scales. The page converts with
+# the line through this config's own packings once their scales are recorded (docs/workflow.md,
+# "Side by side"): 0.102 + 0.759 phi_scene (sd 0.0034) over the first 59. The Fig. 8 and 7
+# sweeps reach below the paper's values converted, to 0.672 and 0.68, where stage 1 puts phi_j3.
 #
 # Seeds (why, docs/workflow.md): cycles 5 - workflow/scripts/seed_power.py from the draft
 # runs' seed-to-seed spreads gives a 2-sigma band of b of 0.25 with 5 seeds if the spreads
 # halve in the paper box (4x the grains), < |1.9 - 1.2|/2 = 0.35, so the b verdict can fail;
 # with the draft's own spreads 5 seeds give 0.75-0.89 and the page says "not resolved"
-# (then stage 5 = more seeds, ~16). Rotate 3: each seed is its own test (closed or open,
+# (then more seeds, ~16: config/experiments-paper-cluster.yaml). Rotate 3: each seed is its own test (closed or open,
 # delta_sigma_c bracket), judged per seed, so the verdict fails with one open jammed state.
 name: experiments-paper
 results: results/experiments-paper
@@ -99,7 +99,7 @@ experiments:
       # Fig. 7: paper 0.6475 0.6477 0.648 0.6482 0.6488, 0.0007-0.002 below its phi_j3; converted they
       # are 0.7215-0.7236, where stage 1 finds eps_r = 0 (phi_j3 at 5e-3 lies in (0.694, 0.7019]), so
       # the sweep is placed where the curves can show eps_r vanishing: the stage-1 phi up to 0.7019
-      - {sigma_max: 5.0e-4, phi: [0.68, 0.684, 0.687, 0.69, 0.692, 0.694, 0.697, 0.7019]}
+      - {sigma_max: 5.0e-4, phi: [0.68, 0.684, 0.687, 0.69, 0.692, 0.694, 0.697, 0.699, 0.7019]}
       # Fig. 9: paper 0.63 0.64 0.645 0.65 0.655 (0.66 would be 0.741, beyond the engine's phi < 0.74),
       # and 0.7019, just above phi_j3 at 5e-3, where a crossover would show first
       - {sigma_max: 5.0e-2, phi: [0.694, 0.7019, 0.7097, 0.7176, 0.7255, 0.7333]}

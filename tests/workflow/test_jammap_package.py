@@ -274,6 +274,9 @@ class Verdicts(unittest.TestCase):
         self.assertEqual(verdicts.unchanged_by(1e-4, 5e-4, 0.0236)[0], "agrees")
         self.assertEqual(verdicts.unchanged_by(4e-3, 5e-4, 0.0236)[0], "disagrees")
         self.assertEqual(verdicts.unchanged_by(1e-4, 5e-3, 0.0236)[0], "not resolved")
+        # a difference beyond its 2 sigma disagrees however coarse (3.5 sigma here); NaN: not measured
+        self.assertEqual(verdicts.unchanged(0.01, 0.002, 0.02, 0.002)[0], "disagrees")
+        self.assertEqual(verdicts.unchanged_by(1e-4, float("nan"), 0.0236)[0], "not measured")
         self.assertEqual(verdicts.worst("agrees", "not resolved"), "not resolved")
         self.assertEqual(verdicts.worst("not resolved", "disagrees"), "disagrees")
         self.assertEqual(verdicts.worst("agrees", "agrees"), "agrees")
@@ -324,6 +327,33 @@ class PhiScales(unittest.TestCase):
         self.assertAlmostEqual(a, 0.1, places=12)
         self.assertAlmostEqual(b, 0.8, places=12)
         self.assertLess(sd, 1e-12)
+
+
+class MeasuredScale(unittest.TestCase):
+    def table(self, d, phis, bulk):
+        path = os.path.join(d, "cycle_runs.csv")
+        rows = [f"{p},{k},{b},{0.9 * p},{0.85 * p}" for k, (p, b) in enumerate(zip(phis, bulk))]
+        with open(path, "w") as f:
+            f.write("# a cycle_runs table\nphi,seed,phi_bulk,phi_outer_centres,phi_mean_centres\n" + "\n".join(rows) + "\n")
+        return path
+
+    def test_fit_needs_three_phi_and_gives_the_line_error(self):
+        import paper_comparison as pc
+        with tempfile.TemporaryDirectory() as d:
+            # five packings at one phi: no line
+            self.assertIsNone(pc.measured_scale(self.table(d, [0.7] * 5, [0.63] * 5)))
+            phis = [0.68, 0.68, 0.7, 0.7, 0.72, 0.72]
+            bulk = [0.1 + 0.75 * p + e for p, e in zip(phis, [1e-3, -1e-3] * 3)]
+            scale = pc.measured_scale(self.table(d, phis, bulk))
+            a, b, sd, n, mean, sxx = scale["bulk"]
+            self.assertAlmostEqual(b, 0.75, places=9)
+            self.assertAlmostEqual(a, 0.1, places=9)
+            self.assertEqual((n, round(mean, 12), round(sxx, 12)), (6, 0.7, 0.0016))
+            self.assertIn("measured on the 6 packings", scale["source"])
+            # the line's error at its mean phi is sd / sqrt(n); a configured [a, b, sd]: sd
+            self.assertAlmostEqual(pc.line_error(scale["bulk"], 0.7), sd / math.sqrt(6), places=12)
+            self.assertGreater(pc.line_error(scale["bulk"], 0.74), pc.line_error(scale["bulk"], 0.7))
+            self.assertEqual(pc.line_error([0.1886, 0.636, 0.008], 0.7), 0.008)
 
 
 class Mapping(unittest.TestCase):

@@ -3,7 +3,8 @@
 
 tables/cycle_runs.{csv,md}: one row per run (epsilon_r, its ringing spread, settled, peak
   strain, secant modulus, loop area, cost, and its packing's phi on the bulk, outer-centres
-  and mean-centres scales: jammap.phi_scales, NaN where the packing's summary predates them).
+  and mean-centres scales: jammap.phi_scales; NaN where the packing's summary predates them
+  or the packing has no plates).
 tables/cycle_summary.{csv,md}: epsilon_r per (sigma_m, ramp, phi) over seeds; the fit
   epsilon_r = a (phi_j3 - phi)^b per sweep (or why it failed); the rate check (ramp time
   x factor, i.e. the rate divided by it).
@@ -113,11 +114,15 @@ for phi in rc["phi"]:
                         (both.residual_strain_spread ** 2 + both.residual_strain_spread_2 ** 2) ** 0.5)
     else:
         d, ud = float("nan"), float("nan")
+    paired_ok = bool(abs(d) <= 2 * ud) if len(both) else None
     summary.append({"case": "rate_check", "sigma_m": rc["sigma_max"], "ramp_time": ramp0, "ramp_time2": ramp2,
                     "phi": phi, "seeds": len(a), "residual_strain": ma, "residual_strain_err": ua,
                     "residual_strain2": mb, "residual_strain2_err": ub, "agrees": ok,
                     "paired_seeds": len(both), "paired_difference": d, "paired_difference_err": ud,
-                    "note": f"ramp {ramp0:g} vs {ramp2:g} tau: epsilon_r {'agrees' if ok else 'DIFFERS'} (2 sigma)"})
+                    "paired_agrees": paired_ok,
+                    "note": f"ramp {ramp0:g} vs {ramp2:g} tau: epsilon_r {'agrees' if ok else 'DIFFERS'} (2 sigma, unpaired)"
+                            + ("" if paired_ok is None else
+                               f"; paired over {len(both)} seeds {'agrees' if paired_ok else 'DIFFERS'} (2 sigma)")})
 summ = pd.DataFrame(summary)
 
 write_csv(sm.output.runs_csv, runs, prov, "stress cycles, one row per run (jamana cycle); residual_strain = "
@@ -157,10 +162,11 @@ md += "\n## φ_j3 as a bracket (where the fit cannot be made)\n\n" + md_rows(
     [[f"{r.sigma_m:g}", f"{r.ramp_time:g}", pm(r.phi_j3, r.phi_j3_err), str(r.note)]
      for _, r in summ[summ.case == "bracket"].iterrows()])
 md += "\n## Rate check: the ramp rate halved\n\n" + md_rows(
-    ["σ_m", "φ", "ramp (τ)", "ε_r", "ramp ×2 (τ)", "ε_r", "agrees (2σ)", "paired difference (seeds)"],
+    ["σ_m", "φ", "ramp (τ)", "ε_r", "ramp ×2 (τ)", "ε_r", "agrees (2σ, unpaired)", "paired difference (seeds)",
+     "agrees (2σ, paired)"],
     [[f"{r.sigma_m:g}", f"{r.phi:g}", f"{r.ramp_time:g}", pm(r.residual_strain, r.residual_strain_err),
       f"{r.ramp_time2:g}", pm(r.residual_strain2, r.residual_strain2_err), str(r.agrees),
-      f"{pm(r.paired_difference, r.paired_difference_err)} ({r.paired_seeds:.0f})"]
+      f"{pm(r.paired_difference, r.paired_difference_err)} ({r.paired_seeds:.0f})", str(r.paired_agrees)]
      for _, r in summ[summ.case == "rate_check"].iterrows()])
 md += ("\nUncertainty of a mean over seeds: sqrt(SEM² + mean(spread)²/n), spread = std of the strain over the settle "
        "window. Agreement: |a − b| ≤ 2·sqrt(u_a² + u_b²). Paired difference: ε_r(ramp ×2) − ε_r(ramp) per seed (the "

@@ -225,19 +225,17 @@ def comparison_rows(inp, R, C, rel, scale=None):
             ours_pj = f"φ_j3 = {pj:.4f} ± {pe:.4f} ({'jamana fit' if how == 'fit' else 'bracket: midpoint ± half gap'})"
             why_pj = "agreement: within 2 errors or 0.002, when 2 errors ≤ 0.005 (else not resolved); farther: disagrees"
             # On the paper's scale: each scale of scale_of (the config's own packings, else its
-            # experiments.phi_scale), its conversion's sd
-            # (the third number) added to the error in quadrature; the verdict is the scene's
-            # only where no scale is given.
+            # experiments.phi_scale), the conversion's error at φ_j3 (line_error) added in
+            # quadrature; the verdict is the scene's only where no scale is given.
             if how != "none" and scale:
                 verdicts = []
                 for name in [k for k in ("bulk", "outer_centres") if k in scale]:
                     a_, b_ = scale[name][0], scale[name][1]
-                    sd = scale[name][2] if len(scale[name]) > 2 else 0.0
-                    v_, e_ = a_ + b_ * pj, math.hypot(b_ * pe, sd)
+                    v_, e_ = a_ + b_ * pj, math.hypot(b_ * pe, line_error(scale[name], pj))
                     ours_pj += f"; {name.replace('_', ' ')} scale {v_:.4f} ± {e_:.4f}"
                     verdicts.append(f"{name.replace('_', ' ')}: {resolved(v_, e_, 0.6495, 0.002, 0.005)}")
                 vp = "; ".join(verdicts)
-                why_pj += "; per φ scale (the page's φ table says where its conversion comes from), with its sd in the error"
+                why_pj += "; per φ scale (the page's φ table says where its conversion comes from), with the conversion's error at φ_j3 in the error"
             row("Fig. 8: φ_j3 ≈ 0.6495 at σ_m = 5·10⁻³", "0.6495", ours_pj, cpu(c), rel(inp.cycle), vp, why_pj)
         else:
             row(f"residual-strain fit at σ_m = {f.sigma_m:g}", "–", ours, cpu(c), rel(inp.cycle), "(no paper value)")
@@ -272,7 +270,8 @@ def comparison_rows(inp, R, C, rel, scale=None):
         ours = (f"{r.residual_strain:.3g} ± {r.residual_strain_err:.2g} (ramp {r.ramp_time:g} τ) vs {r.residual_strain2:.3g} ± "
                 f"{r.residual_strain2_err:.2g} (ramp {r.ramp_time2:g} τ)")
         # the same packings at both rates (tables older than the paired columns: unpaired)
-        if "paired_difference" in csum.columns and not nan(r.paired_difference) and r.paired_seeds >= 2:
+        if ("paired_difference" in csum.columns and not nan(r.paired_difference) and not nan(r.paired_difference_err)
+                and r.paired_seeds >= 2):
             v, why = unchanged_by(r.paired_difference, r.paired_difference_err,
                                   max(abs(r.residual_strain), abs(r.residual_strain2)),
                                   f"the paired difference over {r.paired_seeds:.0f} seeds")
@@ -324,23 +323,39 @@ MIN_SCALE_PACKINGS = 5  # fewer packings with their scales: the config's experim
 
 
 def measured_scale(cycle_runs):
-    """experiments.phi_scale's form ({bulk: [a, b, sd], outer_centres: [...], source}) fitted
-    to the packings of a config's own cycle runs (tables/cycle_runs.csv, one packing per
-    (φ, seed), its scales from jammap.phi_scales), or None where fewer than
-    MIN_SCALE_PACKINGS have them (tables made before the scales were recorded)."""
+    """experiments.phi_scale's form ({bulk: [a, b, sd, n, mean φ, Sxx], outer_centres: [...],
+    source}) fitted to the packings of a config's own cycle runs (tables/cycle_runs.csv, one
+    packing per (φ, seed), its scales from jammap.phi_scales), or None where fewer than
+    MIN_SCALE_PACKINGS at 3 or more φ have them (tables made before the scales were
+    recorded). n, mean φ and Sxx give the line's own error at a φ (line_error)."""
     runs = read_table(cycle_runs) if cycle_runs else None
     if runs is None or "phi_bulk" not in runs.columns:
         return None
     packings = runs.drop_duplicates(["phi", "seed"])
-    out = {}
+    out, counted = {}, None
     for name in ("bulk", "outer_centres"):
         have = packings[packings[f"phi_{name}"].notna()]
-        if len(have) < MIN_SCALE_PACKINGS:
+        if len(have) < MIN_SCALE_PACKINGS or have.phi.nunique() < 3:
             return None
-        out[name] = list(fit_line([float(x) for x in have.phi], [float(y) for y in have[f"phi_{name}"]]))
-    out["source"] = (f"measured on the {len(have)} packings of this config's cycle runs, "
-                     f"φ {packings.phi.min():g}–{packings.phi.max():g} (tables/cycle_runs.csv)")
+        xs = [float(x) for x in have.phi]
+        mean = sum(xs) / len(xs)
+        out[name] = list(fit_line(xs, [float(y) for y in have[f"phi_{name}"]])) + \
+            [len(xs), mean, sum((x - mean) ** 2 for x in xs)]
+        if counted is None or len(have) < len(counted):
+            counted = have
+    out["source"] = (f"measured on the {len(counted)} packings of this config's cycle runs, "
+                     f"φ {counted.phi.min():g}–{counted.phi.max():g} (tables/cycle_runs.csv)")
     return out
+
+
+def line_error(line, phi):
+    """The error of a conversion a + b φ at φ: the fitted line's own standard error where
+    the line says how it was fitted (measured_scale: sd √(1/n + (φ − mean)²/Sxx)), else
+    its residual sd (a config's experiments.phi_scale, [a, b, sd]), else 0."""
+    if len(line) >= 6 and line[3] > 0 and line[5] > 0:
+        sd, n, mean, sxx = line[2], line[3], line[4], line[5]
+        return sd * math.sqrt(1.0 / n + (phi - mean) ** 2 / sxx)
+    return line[2] if len(line) > 2 else 0.0
 
 
 def scale_of(cfg, tables):

@@ -179,12 +179,16 @@ def collect(root, commit):
                    "velocity": float(r["final_displacement"]) / float(r["observed_until"]),
                    "steady_velocity": r["steady_velocity"], "t_jam": r["t_jam"], "observed_until": r["observed_until"],
                    "cost_run_s": r["cost_run_s"], "cost_packing_s": r["cost_packing_s"]}
-            row.update(packing_scales(packing))
+            scales = packing_scales(packing)
+            if scales is None:
+                sys.exit(f"plates_table: {packing}: the packing has no plates (expected a bottom and a top plate "
+                         "to measure the phi scales from)")
+            row.update(scales)
             row["grain_z_min"], row["grain_z_max"] = grain_z_range(run)
             rows.append(row)
         rows.sort(key=lambda r: (float(r["phi"]), int(r["seed"])))
         out = ["# one row per run of the %s mapping (sigma = 0.5, mu = 0.8): its regime, the plate's mean velocity" % key,
-               "# (final displacement / duration, D/tau), the packing's phi on four scales (plates_table.py,",
+               "# (final displacement / duration, D/tau), the packing's phi on four scales (jammap.phi_scales,",
                "# packing_scales), the grains' final z range (none leaked through a plate), the jamsim CPU seconds",
                "# made by workflow/scripts/plates_table.py --collect at commit %s from tables/runs.csv and work/" % commit,
                ",".join(SUMMARY_FIELDS)]

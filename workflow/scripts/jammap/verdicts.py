@@ -1,6 +1,6 @@
 """Verdicts that can fail (docs/workflow.md, "The paper's experiments"): a comparison says
 "agrees" only where its uncertainty was small enough for it to have disagreed; otherwise
-"not resolved", with the number. Used by workflow/scripts/paper_comparison.py."""
+"not resolved", with the number; a difference beyond its error "disagrees" either way. Used by workflow/scripts/paper_comparison.py."""
 import math
 
 from .tables import missing as nan
@@ -18,14 +18,19 @@ def unchanged(a, ea, b, eb):
 def unchanged_by(diff, err, scale, what="the difference"):
     """(verdict, why) for a difference that should be zero, with its error `err`, against
     the size `scale` of the values (a paired difference of the same states measured two
-    ways has its own error, smaller than that of two independent means)."""
+    ways has its own error, smaller than that of two independent means). A difference
+    beyond its 2σ band disagrees however wide the band; within it, the check agrees only
+    where the band is at most RESOLUTION of the value (else it could not have failed)."""
+    if nan(diff) or nan(err) or nan(scale):
+        return "not measured", f"{what} or its error is not a number"
     band = 2 * err
     scale = abs(scale)
+    if abs(diff) > band:
+        return "disagrees", f"{what} {diff:.2g}, beyond its 2σ band ±{band:.2g}"
     if not scale or band > RESOLUTION * scale:
         return ("not resolved", f"2σ band of {what} ±{band:.2g} is "
                 + (f"{band / scale:.0%}" if scale else "all") + f" of the value (a check needs ≤ {RESOLUTION:.0%})")
-    verdict = "agrees" if abs(diff) <= band else "disagrees"
-    return verdict, f"{what} {diff:.2g}, 2σ band ±{band:.2g} ({band / scale:.0%} of the value)"
+    return "agrees", f"{what} {diff:.2g}, 2σ band ±{band:.2g} ({band / scale:.0%} of the value)"
 
 
 def worst(*verdicts):
