@@ -21,6 +21,11 @@ experiments:
   mu: 0.8
   note: "paper fidelity (16x16x8 D, k_n = 2e5), packing-cut plates, phi converted on the bulk scale; cycles 5 seeds, rotate 3 seeds; 1 settle >= 100 tau until arrested (1e-4 D for 20 tau, at most 500 tau), 2 turns of 200 tau, cycle ramps of 100 tau"
   comparison: results/experiments-paper/paper-comparison.md
+  # the paper's phi each phi above stands for (converted on the bulk scale: the header):
+  # the comparison page names the paper's phi and recognises its states (0.617, 0.606) by it
+  paper_phi: [[0.7333, 0.655], [0.694, 0.63], [0.6736, 0.617], [0.6673, 0.613], [0.6626, 0.61], [0.6563, 0.606],
+              [0.7019, 0.635], [0.7097, 0.64], [0.7145, 0.643], [0.7176, 0.645], [0.7208, 0.647], [0.7223, 0.648],
+              [0.7239, 0.649], [0.7255, 0.65], [0.7286, 0.652]]
   phi_scale:               # results/plates/phi_scales.md, plates cut from a packing (draft boxes)
     source: "results/plates/phi_scales.md, packing 1 D"
     bulk: [0.1886, 0.636, 0.0081]

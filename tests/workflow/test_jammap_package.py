@@ -355,6 +355,12 @@ class MeasuredScale(unittest.TestCase):
             self.assertGreater(pc.line_error(scale["bulk"], 0.74), pc.line_error(scale["bulk"], 0.7))
             self.assertEqual(pc.line_error([0.1886, 0.636, 0.008], 0.7), 0.008)
 
+    def test_paper_phi_of_a_converted_config(self):
+        import paper_comparison as pc
+        to_paper = pc.paper_phi_of([[0.6736, 0.617], [0.6563, 0.606]])
+        self.assertEqual((to_paper(0.6736), to_paper(0.65630000001), to_paper(0.62)), (0.617, 0.606, 0.62))
+        self.assertEqual(pc.paper_phi_of(None)(0.617), 0.617)
+
 
 class Mapping(unittest.TestCase):
     CONFIG = {"name": "m", "fidelity": "draft", "t_max": 100, "batch": {"seeds": 1},

@@ -294,6 +294,10 @@ properties:
         type: string
         minLength: 1
         description: a hand-written Markdown file appended to the comparison page (why we disagree); it holds no numbers of its own. Relative paths are taken from the repository root
+      paper_phi:
+        type: array
+        description: the paper's phi each of the config's phi stands for, [[scene phi, paper phi], ...], where the config gives the paper's values converted (config/experiments-paper.yaml); the comparison page names the paper's phi in its claims and recognises the paper's states (0.617, 0.606) by it. A phi not listed is the paper's own
+        items: {type: array, minItems: 2, maxItems: 2, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}}
       phi_scale:
         type: object
         additionalProperties: false

@@ -36,10 +36,19 @@ def sinc2(x):
     return (math.sin(x) / x) ** 2 if x else 1.0
 
 
-def comparison_rows(inp, R, C, rel, scale=None):
+def paper_phi_of(pairs):
+    """φ -> the paper's φ it stands for, from experiments.paper_phi ([[scene φ, paper φ], …]: a
+    config whose φ are the paper's converted); a φ not listed is the paper's own."""
+    known = {round(float(scene), 6): float(paper) for scene, paper in (pairs or [])}
+    return lambda phi: known.get(round(float(phi), 6), float(phi))
+
+
+def comparison_rows(inp, R, C, rel, scale=None, paper_phi=None):
     """[(claim, paper, ours, cost, source, verdict, why)] from the tables named in `inp`
     (attributes force, response_runs, response, cycle_runs, cycle, hessian: paths or None);
-    `scale`: the φ scales of scale_of, for the φ_j3 verdict on the paper's scale."""
+    `scale`: the φ scales of scale_of, for the φ_j3 verdict on the paper's scale;
+    `paper_phi`: experiments.paper_phi. A claim names the paper's φ; where the config's φ
+    differs (converted), "ours" starts with it."""
     force = read_table(inp.force)
     rruns = read_table(inp.response_runs)
     rsum = read_table(inp.response)
@@ -54,15 +63,23 @@ def comparison_rows(inp, R, C, rel, scale=None):
     def cpu(df):
         return f"{df.cost_run_s.sum():.0f} s ({len(df)} runs)"
 
+    to_paper = paper_phi_of(paper_phi)
+
+    def P(phi):  # the paper's φ of a config φ, as a claim names it
+        return f"{to_paper(phi):g}"
+
+    def scene(phi):  # "ours" names the config's φ where it is not the paper's
+        return "" if abs(to_paper(phi) - float(phi)) < 1e-9 else f"at scene φ = {float(phi):g}: "
+
 
 
 
     # 1. Force network
     for _, r in force.iterrows():
         ratio = r.anisotropy_strong / r.anisotropy_all if r.anisotropy_all > 0 else float("inf")
-        row(f"Fig. 3: all contacts isotropic, strongest 10 % anisotropic along the principal stress (φ = {r.phi:g}, σ = {r.sigma:g})",
+        row(f"Fig. 3: all contacts isotropic, strongest 10 % anisotropic along the principal stress (φ = {P(r.phi)}, σ = {r.sigma:g})",
             "qualitative (pictures)",
-            f"fabric anisotropy all {r.anisotropy_all:.3f}, strong {r.anisotropy_strong:.3f} (×{ratio:.1f}); strong principal "
+            f"{scene(r.phi)}fabric anisotropy all {r.anisotropy_all:.3f}, strong {r.anisotropy_strong:.3f} (×{ratio:.1f}); strong principal "
             f"direction ({r.principal_strong}), {r.angle_strong_to_compression_deg:.0f}° from the compressive axis (1, 0, −1)/√2; "
             f"strong network spans the plates: {r.strong_percolates}",
             f"{r.cost_run_s:.0f} s (1 run)", rel(inp.force),
@@ -139,7 +156,7 @@ def comparison_rows(inp, R, C, rel, scale=None):
     # 4. open path at 0.606
     o = rsum[rsum.case == "open"].sort_values("phi", ascending=False)
     for _, r in o.iterrows():
-        expect_open = abs(r.phi - 0.606) < 1e-9
+        expect_open = abs(to_paper(r.phi) - 0.606) < 1e-9
         g = rruns[rruns.roles.str.contains("open") & (rruns.phi == r.phi)]
         kinds = [why_open(x) for _, x in g.iterrows()]
         if expect_open:
@@ -147,9 +164,9 @@ def comparison_rows(inp, R, C, rel, scale=None):
                 "agrees only trivially: the state had not stopped under σ" if all(k == "creeping" for k in kinds) else "agrees")
         else:
             verdict = "(our extra point)"
-        row(f"Fig. 6: open path (restored flow) at φ = {r.phi:g}, δσ = 10⁻⁴" if expect_open else
-            f"extra: where does the path open at this fidelity? φ = {r.phi:g}",
-            "open" if expect_open else "–", f"{int(r.closed)}/{int(r.seeds)} closed, worst gap {r.max_gap_worst:.3g} ⟨|δr|⟩; "
+        row(f"Fig. 6: open path (restored flow) at φ = {P(r.phi)}, δσ = 10⁻⁴" if expect_open else
+            f"extra: where does the path open at this fidelity? φ = {P(r.phi)}",
+            "open" if expect_open else "–", f"{scene(r.phi)}{int(r.closed)}/{int(r.seeds)} closed, worst gap {r.max_gap_worst:.3g} ⟨|δr|⟩; "
             f"per seed: {', '.join(kinds)}",
             cpu(rruns[rruns.roles.str.contains("open") & (rruns.phi == r.phi)]), rel(inp.response), verdict)
 
@@ -171,17 +188,17 @@ def comparison_rows(inp, R, C, rel, scale=None):
                        "disagrees (open at every δσ)")
         else:
             verdict = "partly"
-        paper_phi = abs(tphi - 0.617) < 1e-9
-        row(f"§3: no fragility for δσ/σ < 10⁻³ (δσ_c/σ ≥ 10⁻³), φ = {tphi:g}" + ("" if paper_phi else " (our extra state)"),
-            "≥ 10⁻³ (at φ = 0.617)", txt, cpu(truns), rel(inp.response), verdict,
+        at_paper_phi = abs(to_paper(tphi) - 0.617) < 1e-9
+        row(f"§3: no fragility for δσ/σ < 10⁻³ (δσ_c/σ ≥ 10⁻³), φ = {P(tphi)}" + ("" if at_paper_phi else " (our extra state)"),
+            "≥ 10⁻³ (at φ = 0.617)", scene(tphi) + txt, cpu(truns), rel(inp.response), verdict,
             "δσ_c lies in (largest closed, smallest open]")
 
     # 6. rate check (rotate)
     for _, r in rsum[rsum.case == "rate_check"].iterrows():
         vg, wg = unchanged(r.G, r.G_err, r.G2, r.G2_err)
         vx, wx = unchanged(r.max_abs_xi, r.max_abs_xi_err, r.max_abs_xi2, r.max_abs_xi2_err)
-        row(f"quasi-static: period ×{r.period2 / r.period:g} gives the same G and max|ξ| (φ = {r.phi:g})", "(our check)",
-            f"G {r.G:.4g} ± {r.G_err:.2g} vs {r.G2:.4g} ± {r.G2_err:.2g}; max|ξ| {r.max_abs_xi:.3f} ± {r.max_abs_xi_err:.3f} vs "
+        row(f"quasi-static: period ×{r.period2 / r.period:g} gives the same G and max|ξ| (φ = {P(r.phi)})", "(our check)",
+            f"{scene(r.phi)}G {r.G:.4g} ± {r.G_err:.2g} vs {r.G2:.4g} ± {r.G2_err:.2g}; max|ξ| {r.max_abs_xi:.3f} ± {r.max_abs_xi_err:.3f} vs "
             f"{r.max_abs_xi2:.3f} ± {r.max_abs_xi2_err:.3f}; closed {int(r.closed)}/{int(r.seeds)} vs {int(r.closed2)}/{int(r.seeds)}",
             cpu(rruns[rruns.roles.str.contains("rate_check") & (rruns.phi == r.phi)]), rel(inp.response),
             worst(vg, vx), f"G: {vg}, {wg}; max|ξ|: {vx}, {wx}")
@@ -278,8 +295,8 @@ def comparison_rows(inp, R, C, rel, scale=None):
             ours += f"; paired difference {r.paired_difference:.2g} ± {r.paired_difference_err:.2g}"
         else:
             v, why = unchanged(r.residual_strain, r.residual_strain_err, r.residual_strain2, r.residual_strain2_err)
-        row(f"§4: halving the ramp rate does not change ε_r (σ_m = {r.sigma_m:g}, φ = {r.phi:g})", "unchanged",
-            ours, cpu(cruns[(cruns.sigma_m == r.sigma_m) & (cruns.phi == r.phi)]), rel(inp.cycle), v, why)
+        row(f"§4: halving the ramp rate does not change ε_r (σ_m = {r.sigma_m:g}, φ = {P(r.phi)})", "unchanged",
+            scene(r.phi) + ours, cpu(cruns[(cruns.sigma_m == r.sigma_m) & (cruns.phi == r.phi)]), rel(inp.cycle), v, why)
 
     # 11. Hessian (jamana hessian on the final states of the rotate runs)
     if inp.hessian:
@@ -425,7 +442,7 @@ VERDICT_NOTE = ("\nVerdicts: *agrees* / *disagrees* by the criterion in the last
 def single_page(inp, R, C, fid, cfg, out_path, discussion=None):
     out_dir = os.path.dirname(os.path.abspath(out_path))
     rel = lambda p: os.path.relpath(os.path.abspath(p), out_dir)  # noqa: E731
-    rows, total = comparison_rows(inp, R, C, rel, scale_of(cfg, vars(inp)))
+    rows, total = comparison_rows(inp, R, C, rel, scale_of(cfg, vars(inp)), cfg.get("experiments", {}).get("paper_phi"))
     md = "# The paper's claims beside our numbers\n\n"
     md += (f"Generated by `workflow/scripts/paper_comparison.py` (rule `paper_comparison`) from the tables of config "
            f"`{cfg['name']}`: fidelity **{fid}**")
@@ -473,7 +490,7 @@ def side_by_side(configs, out_path, discussion=None, repo=None):
             raise SystemExit(f"paper_comparison: {path}: no experiments section")
         t = tables_of(cfg, repo)
         rows, total = comparison_rows(SimpleNamespace(**t), cfg["experiments"]["response"], cfg["experiments"]["cycle"], rel,
-                                      scale_of(cfg, t))
+                                      scale_of(cfg, t), cfg["experiments"].get("paper_phi"))
         pages.append((cfg, t, dict(zip(row_keys(rows), rows)), total))
     keys = []
     for _, _, by_key, _ in pages:

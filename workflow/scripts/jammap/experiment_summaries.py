@@ -15,7 +15,8 @@ Relative to WORK, the *compact set* is, per
 
 with summary/X.json beside the cost/X.json of each file X.h5 (jammap.summaries.file_of):
 its creator version, jamsim's timing, bytes, sha256, and the sha256 of the scene file that
-made it; a packing's also holds its φ on every scale (jammap.phi_scales). Not in it: run files, packings, scenes, logs, benchmarks, cycle_fit/ (remade from
+made it; a packing's also holds its φ on every scale (jammap.phi_scales). Not in it: run
+files, packings, scenes, logs, benchmarks, cycle_fit/ (remade from
 the cycle_analysis JSONs).
 
 A run is *summarised* when its run file is missing, every file of its compact set is there
