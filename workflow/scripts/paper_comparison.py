@@ -71,6 +71,9 @@ def comparison_rows(inp, R, C, rel, scale=None, paper_phi=None):
     def scene(phi):  # "ours" names the config's φ where it is not the paper's
         return "" if abs(to_paper(phi) - float(phi)) < 1e-9 else f"at scene φ = {float(phi):g}: "
 
+    def named(phi):  # a config φ inside "ours", with the paper's φ it stands for
+        return f"{float(phi):g}" + ("" if abs(to_paper(phi) - float(phi)) < 1e-9 else f" (paper {to_paper(phi):g})")
+
 
 
 
@@ -92,7 +95,7 @@ def comparison_rows(inp, R, C, rel, scale=None, paper_phi=None):
         """'φ = a: x, y; φ = b: z' and the verdict over phi."""
         parts, good = [], []
         for phi, g in df.assign(v=values).groupby("phi"):
-            parts.append(f"φ = {phi:g}: " + ", ".join(f"{v:.3f}" for v in g.v))
+            parts.append(f"φ = {named(phi)}: " + ", ".join(f"{v:.3f}" for v in g.v))
             good.append(bool((g.v < 0.04).all()))
         verdict = "agrees" if all(good) else "partly" if any(good) else "disagrees"
         return "; ".join(parts), verdict
@@ -139,13 +142,13 @@ def comparison_rows(inp, R, C, rel, scale=None, paper_phi=None):
     parts, bad = [], []
     for phi, g in paths.groupby("phi", sort=False):
         kinds = [why_open(r) for _, r in g.iterrows()]
-        parts.append(f"φ = {phi:g}: " + ", ".join(kinds))
+        parts.append(f"φ = {named(phi)}: " + ", ".join(kinds))
         if any(k != "closed" for k in kinds):
             bad.append(phi)
     parts = []
     for phi in sorted(paths.phi.unique(), reverse=True):
         g = paths[paths.phi == phi]
-        parts.append(f"φ = {phi:g}: " + ", ".join(why_open(r) for _, r in g.iterrows()))
+        parts.append(f"φ = {named(phi)}: " + ", ".join(why_open(r) for _, r in g.iterrows()))
     allclosed = not bad
     row("Fig. 4a: closed paths at σ = 10⁻², δσ = 10⁻⁴, φ ∈ {0.655, 0.630, 0.617, 0.613, 0.610}", "all closed",
         "per seed: " + "; ".join(parts), cpu(paths), rel(inp.response_runs),
@@ -206,7 +209,7 @@ def comparison_rows(inp, R, C, rel, scale=None, paper_phi=None):
     # 7. G(phi)
     s = rsum[rsum.case == "paths"].sort_values("phi")
     row("§3: a well defined shear modulus G = δσ/ε", "no number given",
-        "; ".join(f"φ = {r.phi:g}: {r.G:.4g} ± {r.G_err:.2g}" for _, r in s.iterrows()),
+        "; ".join(f"φ = {named(r.phi)}: {r.G:.4g} ± {r.G_err:.2g}" for _, r in s.iterrows()),
         cpu(paths), rel(inp.response), "(no paper value)", "units m/(D τ²); draft stiffness k_n = 2·10⁴ (paper 2·10⁵)")
 
     # 8. fits; phi_j3 from the bracket where the fit fails
@@ -273,7 +276,7 @@ def comparison_rows(inp, R, C, rel, scale=None, paper_phi=None):
             elastic_small = r.phi in small.index and \
                 abs(small.loc[r.phi, "residual_strain"]) <= 2 * small.loc[r.phi, "residual_strain_err"]
             crossover += bool(plastic and elastic_small)
-            texts.append(f"φ = {r.phi:g}: {r.residual_strain:.2g} ± {r.residual_strain_err:.1g} "
+            texts.append(f"φ = {named(r.phi)}: {r.residual_strain:.2g} ± {r.residual_strain_err:.1g} "
                          f"(ε_r/peak {r.residual_strain / r.peak_strain:.2f}; at σ_m = 5·10⁻³ "
                          f"{'elastic' if elastic_small else 'already > 0'})")
         row(f"Fig. 9: at larger σ_m, ε_r > 0 also above φ_j3 (σ_m = {big:g}, φ ≥ {above:.4f})", "ε_r > 0",
@@ -304,7 +307,7 @@ def comparison_rows(inp, R, C, rel, scale=None, paper_phi=None):
         for n, g in hess.groupby("rattler_min_contacts"):
             states = g.groupby(["phi", "seed"])
             unstable = g[g.negative > 0]
-            text = "; ".join(f"φ = {phi:g} seed {seed}: " + ", ".join(
+            text = "; ".join(f"φ = {named(phi)} seed {seed}: " + ", ".join(
                 f"{r.coulomb} {int(r.negative)} negative / {int(r.zero)} zero / {int(r.positive)} positive"
                 for r in s_.itertuples()) for (phi, seed), s_ in states)
             rule_text = f"rattlers = grains with < {n} contacts"
