@@ -140,7 +140,10 @@ head = [l for l in open(path) if l.startswith("#")]
 t = pd.read_csv(path, comment="#")
 fit = (t.case == "fit") & (t.sigma_m == 0.005) & (t.ramp_time == 20)
 assert fit.sum() == 1 and t.loc[fit, "fit_ok"].all(), t[fit]
-t.loc[fit, ["b", "b_err"]] = [1.25, 0.1]
+# b agrees by its robust error (the column the page reads where a table has it): linearised
+# 0.3 alone would say not resolved (2 x 0.3 > 0.35)
+t["b_err_robust"] = float("nan")
+t.loc[fit, ["b", "b_err", "b_err_robust"]] = [1.25, 0.3, 0.1]
 # its rate check at phi 0.62 paired (the same packings at both rates): a difference with
 # its own small error resolves what the unpaired means (22 % band) could not
 rate = (t.case == "rate_check") & (t.phi == 0.62)

@@ -252,6 +252,15 @@ class Stats(unittest.TestCase):
         self.assertFalse(stats.agree(1.0, 0.1, 1.3, 0.1))
 
 
+class RobustFitError(unittest.TestCase):
+    def test_larger_of_scaled_and_bootstrap(self):
+        # the Fig. 8 fit of stage 1's first 76 runs: b = 1.90 +- 0.052, chi2/dof 9.3, bootstrap 1.48-2.24
+        self.assertAlmostEqual(stats.robust_fit_error(0.052, 9.3, 1.48, 2.24), 0.38, places=12)
+        self.assertAlmostEqual(stats.robust_fit_error(0.1, 4.0), 0.2, places=12)          # sqrt(4) x 0.1
+        self.assertAlmostEqual(stats.robust_fit_error(0.1, 0.5, 1.0, 1.1), 0.1, places=12)  # chi2 < 1: unscaled
+        self.assertEqual(stats.robust_fit_error(0.1, float("nan")), 0.1)
+
+
 class RuleParams(unittest.TestCase):
     def test_provenance_of_no_files(self):
         # a table over no run files still states its config and versions

@@ -24,7 +24,7 @@ from jammap.experiments import ramps  # noqa: E402
 from jammap.paths import params_of  # noqa: E402
 from jammap.phi_scales import SCALES, of_packing  # noqa: E402
 from jammap.summaries import packing_file  # noqa: E402
-from jammap.stats import agree, combine  # noqa: E402
+from jammap.stats import agree, combine, robust_fit_error  # noqa: E402
 from jammap.tables import atomic_write, load_json, md_rows, md_table, plus_minus  # noqa: E402
 
 sm = start(snakemake)  # noqa: F821  (injected by Snakemake)
@@ -74,9 +74,18 @@ for p in sm.input.fits:
     f = load_json(p)
     row = {"case": "fit", "sigma_m": float(w["sigma_m"]), "ramp_time": float(w["ramp"]), "fit_ok": bool(f.get("ok"))}
     if f.get("ok"):
+        chi2 = f.get("chi2_per_dof", float("nan"))
+        boot = f.get("bootstrap") or {}
         for k in ("a", "phi_j3", "b"):
             row[k], row[f"{k}_err"] = f["parameters"][k]["value"], f["parameters"][k]["error"]
-        row["chi2_per_dof"] = f.get("chi2_per_dof", float("nan"))
+            # The linearised error assumes the model fits (chi2/dof ~ 1) and the errors are
+            # right; the robust one is the larger of it scaled by sqrt(chi2/dof) when that is
+            # above 1 and half the bootstrap's 16-84 % range (seeds resampled within each phi).
+            q = boot.get(k) or {}
+            row[f"{k}_boot_p16"], row[f"{k}_boot_p84"] = q.get("p16", float("nan")), q.get("p84", float("nan"))
+            row[f"{k}_err_robust"] = robust_fit_error(row[f"{k}_err"], chi2, row[f"{k}_boot_p16"], row[f"{k}_boot_p84"])
+        row["boot_replicas"], row["boot_failed"] = boot.get("replicas", 0), boot.get("failed", 0)
+        row["chi2_per_dof"] = chi2
         row["note"] = "jamana fit --law residual_strain"
     else:
         row["note"] = f"fit failed: {f.get('failure')}"
@@ -149,14 +158,19 @@ md += "|---|---|---|---|---|---|---|\n"
 for _, r in summ[summ.case == "point"].iterrows():
     md += (f"| {r.sigma_m:g} | {r.ramp_time:g} | {r.phi:g} | {int(r.seeds)} | {int(r.settled)}/{int(r.seeds)} | "
            f"{pm(r.residual_strain, r.residual_strain_err)} | {r.peak_strain:.3g} |\n")
-md += "\n## Fit ε_r = a (φ_j3 − φ)^b (jamana fit --law residual_strain)\n\n| σ_m | ramp (τ) | a | φ_j3 | b | χ²/dof | note |\n"
-md += "|---|---|---|---|---|---|---|\n"
+md += ("\n## Fit ε_r = a (φ_j3 − φ)^b (jamana fit --law residual_strain)\n\n"
+       "± the linearised error; robust: the larger of it × √(χ²/dof) (when above 1) and half the bootstrap's "
+       "16–84 % range (seeds resampled within each φ; refits that failed are left out and counted).\n\n"
+       "| σ_m | ramp (τ) | a | φ_j3 | φ_j3 robust ± | b | b robust ± | b bootstrap 16–84 % | χ²/dof | bootstrap failed | note |\n")
+md += "|---|---|---|---|---|---|---|---|---|---|---|\n"
 for _, r in summ[summ.case == "fit"].iterrows():
     if r.fit_ok:
         md += (f"| {r.sigma_m:g} | {r.ramp_time:g} | {pm(r.a, r.a_err)} | {r.phi_j3:.4f} ± {r.phi_j3_err:.4f} | "
-               f"{r.b:.3g} ± {r.b_err:.2g} | {r.chi2_per_dof:.3g} | {r.note} |\n")
+               f"{r.phi_j3_err_robust:.2g} | {r.b:.3g} ± {r.b_err:.2g} | {r.b_err_robust:.2g} | "
+               f"{r.b_boot_p16:.3g}–{r.b_boot_p84:.3g} | {r.chi2_per_dof:.3g} | "
+               f"{int(r.boot_failed)}/{int(r.boot_replicas)} | {r.note} |\n")
     else:
-        md += f"| {r.sigma_m:g} | {r.ramp_time:g} | – | – | – | – | {r.note} |\n"
+        md += f"| {r.sigma_m:g} | {r.ramp_time:g} | – | – | – | – | – | – | – | – | {r.note} |\n"
 md += "\n## φ_j3 as a bracket (where the fit cannot be made)\n\n" + md_rows(
     ["σ_m", "ramp (τ)", "φ_j3", "note"],
     [[f"{r.sigma_m:g}", f"{r.ramp_time:g}", pm(r.phi_j3, r.phi_j3_err), str(r.note)]

@@ -65,6 +65,10 @@ def comparison_rows(inp, R, C, rel, scale=None, paper_phi=None):
 
     to_paper = paper_phi_of(paper_phi)
 
+    def robust(fit_row, k):  # a fit's robust error where the table has it (exp_cycle_tables), else linearised
+        e = fit_row.get(f"{k}_err_robust", float("nan"))
+        return fit_row[f"{k}_err"] if nan(e) else e
+
     def P(phi):  # the paper's φ of a config φ, as a claim names it
         return f"{to_paper(phi):g}"
 
@@ -221,7 +225,7 @@ def comparison_rows(inp, R, C, rel, scale=None, paper_phi=None):
         """(value, error, how) at sigma_m and the base ramp: the fit if it worked, else the bracket."""
         f = fits[(abs(fits.sigma_m - sig_m) < 1e-12) & (fits.ramp_time == ramp0)]
         if len(f) and bool(f.fit_ok.iloc[0]):
-            return f.phi_j3.iloc[0], f.phi_j3_err.iloc[0], "fit"
+            return f.phi_j3.iloc[0], robust(f.iloc[0], "phi_j3"), "fit"
         b = brackets[(abs(brackets.sigma_m - sig_m) < 1e-12) & (brackets.ramp_time == ramp0)]
         if len(b) and not nan(b.phi_j3.iloc[0]):
             return b.phi_j3.iloc[0], b.phi_j3_err.iloc[0], "bracket"
@@ -232,13 +236,16 @@ def comparison_rows(inp, R, C, rel, scale=None, paper_phi=None):
         c = cruns[(cruns.sigma_m == f.sigma_m) & (cruns.ramp_time == ramp0)]
         pj, pe, how = phi_j3_of(f.sigma_m)
         if bool(f.fit_ok):
-            ours = (f"b = {f.b:.3g} ± {f.b_err:.2g}, φ_j3 = {f.phi_j3:.4f} ± {f.phi_j3_err:.4f}, a = {f.a:.3g}, "
+            ours = (f"b = {f.b:.3g} ± {robust(f, 'b'):.2g}, φ_j3 = {f.phi_j3:.4f} ± {robust(f, 'phi_j3'):.2g}, a = {f.a:.3g}, "
                     f"χ²/dof {f.chi2_per_dof:.3g}")
+            if "b_boot_p16" in fits.columns and not nan(f.b_boot_p16):
+                ours += (f"; robust errors (tables/cycle_summary.md); b's bootstrap 16–84 %: {f.b_boot_p16:.3g}–"
+                         f"{f.b_boot_p84:.3g}, {int(f.boot_failed)}/{int(f.boot_replicas)} refits failed")
         else:
             ours = f.note + (f"; φ_j3 bracket ({pj - pe:g}, {pj + pe:g}]" if how == "bracket" else "")
         if abs(f.sigma_m - 5e-3) < 1e-12:
             # B_NEEDED is the band workflow/scripts/seed_power.py sized the seeds for
-            vb = resolved(f.b, f.b_err, 1.2, 0.2, B_NEEDED) if bool(f.fit_ok) else "not measured (fit failed)"
+            vb = resolved(f.b, robust(f, "b"), 1.2, 0.2, B_NEEDED) if bool(f.fit_ok) else "not measured (fit failed)"
             vp = "not measured" if how == "none" else resolved(pj, pe, 0.6495, 0.002, 0.005)
             row("Fig. 8: ε_r = a(φ_j3 − φ)^b with b ≈ 1.2 (σ_m = 5·10⁻³)", "b ≈ 1.2", ours, cpu(c), rel(inp.cycle), vb,
                 f"agreement: within 2 errors or 0.2, when 2 errors ≤ {B_NEEDED:g} (else not resolved); farther: disagrees")

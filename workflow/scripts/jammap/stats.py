@@ -16,3 +16,12 @@ def combine(values, errors):
 def agree(a, u_a, b, u_b):
     """Two values agree when |a - b| <= 2 sqrt(u_a^2 + u_b^2)."""
     return abs(a - b) <= 2 * math.hypot(u_a, u_b)
+
+
+def robust_fit_error(err, chi2_per_dof, p16=float("nan"), p84=float("nan")):
+    """A fitted parameter's error that does not trust the model blindly: the larger of the
+    linearised error scaled by sqrt(chi2/dof) where that is above 1 (the points scatter more
+    than their errors say) and half the bootstrap's 16-84 % range (NaN: not bootstrapped)."""
+    scaled = err * max(1.0, math.sqrt(chi2_per_dof)) if chi2_per_dof == chi2_per_dof else err
+    half = (p84 - p16) / 2
+    return max(scaled, half) if half == half else scaled
