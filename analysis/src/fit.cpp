@@ -19,9 +19,16 @@ constexpr double kMinRcond = 1e-10;
 // about a 5σ improvement, so that noise around zero is not fitted as a law.
 constexpr double kMinSignalChi2 = 25;
 
+// A point enters the log fit when it lies more than this many errors above zero: the
+// others (the zeros above φ_j3, and values that noise could have made) have no logarithm
+// worth fitting.
+constexpr double kLogSignificance = 2;
+
+bool residual_strain(FitLaw law) { return law != FitLaw::JamTime; }
+
 // The distance from the critical point on the side where the law is finite.
 double distance(FitLaw law, double phi, double critical) {
-  return law == FitLaw::ResidualStrain ? critical - phi : phi - critical;
+  return residual_strain(law) ? critical - phi : phi - critical;
 }
 
 double model(FitLaw law, const double* p, double phi) {
@@ -32,6 +39,18 @@ double model(FitLaw law, const double* p, double phi) {
   return d > 0 ? p[0] * std::pow(d, -p[2]) : 1e300;
 }
 
+// One point's residual in units of its error. The log law works in ln a (p[0]), ln ε_r
+// and the relative error; a trial φ_j3 at or below a point's φ is rejected by a huge
+// residual, as ⟨t_jam⟩'s beyond φ_j1.
+double residual(FitLaw law, const double* p, const FitPoint& pt) {
+  if (law == FitLaw::ResidualStrainLog) {
+    const double d = distance(law, pt.phi, p[1]);
+    if (!(d > 0)) return 1e150;
+    return (p[0] + p[2] * std::log(d) - std::log(pt.value)) / (pt.error / pt.value);
+  }
+  return (model(law, p, pt.phi) - pt.value) / pt.error;
+}
+
 struct Data {
   FitLaw law;
   const std::vector<FitPoint>* points;
@@ -40,17 +59,14 @@ struct Data {
 int residuals(const gsl_vector* x, void* params, gsl_vector* f) {
   const auto* data = static_cast<const Data*>(params);
   const double p[kParameters] = {gsl_vector_get(x, 0), gsl_vector_get(x, 1), gsl_vector_get(x, 2)};
-  for (std::size_t i = 0; i < data->points->size(); ++i) {
-    const FitPoint& pt = (*data->points)[i];
-    gsl_vector_set(f, i, (model(data->law, p, pt.phi) - pt.value) / pt.error);
-  }
+  for (std::size_t i = 0; i < data->points->size(); ++i) gsl_vector_set(f, i, residual(data->law, p, (*data->points)[i]));
   return GSL_SUCCESS;
 }
 
 double chi2_of(FitLaw law, const double* p, const std::vector<FitPoint>& points) {
   double chi2 = 0;
   for (const FitPoint& pt : points) {
-    const double r = (model(law, p, pt.phi) - pt.value) / pt.error;
+    const double r = residual(law, p, pt);
     chi2 += r * r;
   }
   return std::isfinite(chi2) ? chi2 : std::numeric_limits<double>::infinity();
@@ -65,15 +81,16 @@ std::vector<double> initial_guess(FitLaw law, const std::vector<FitPoint>& point
     hi = std::max(hi, pt.phi);
   }
   const double range = std::max(hi - lo, 1e-6);
-  double edge = law == FitLaw::ResidualStrain ? lo : hi;  // last φ with a positive value
+  const bool rs = residual_strain(law);
+  double edge = rs ? lo : hi;  // last φ with a positive value
   for (const FitPoint& pt : points) {
-    if (pt.value > 0) edge = law == FitLaw::ResidualStrain ? std::max(edge, pt.phi) : std::min(edge, pt.phi);
+    if (pt.value > 0) edge = rs ? std::max(edge, pt.phi) : std::min(edge, pt.phi);
   }
   std::vector<double> best{1, edge, 1};
   double best_chi2 = std::numeric_limits<double>::infinity();
   for (int k = 1; k <= 200; ++k) {
     const double offset = range * std::pow(10.0, -3.0 + 3.5 * k / 200.0);
-    const double critical = law == FitLaw::ResidualStrain ? edge + offset : edge - offset;
+    const double critical = rs ? edge + offset : edge - offset;
     double sw = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
     for (const FitPoint& pt : points) {
       const double d = distance(law, pt.phi, critical);
@@ -85,8 +102,8 @@ std::vector<double> initial_guess(FitLaw law, const std::vector<FitPoint>& point
     const double det = sw * sxx - sx * sx;
     if (sw <= 0 || std::abs(det) < 1e-300) continue;
     const double slope = (sw * sxy - sx * sy) / det, intercept = (sy - slope * sx) / sw;
-    const double exponent = law == FitLaw::ResidualStrain ? slope : -slope;
-    const double p[kParameters] = {std::exp(intercept), critical, exponent};
+    const double exponent = rs ? slope : -slope;
+    const double p[kParameters] = {law == FitLaw::ResidualStrainLog ? intercept : std::exp(intercept), critical, exponent};
     const double chi2 = chi2_of(law, p, points);
     if (chi2 < best_chi2) {
       best_chi2 = chi2;
@@ -103,7 +120,7 @@ double null_chi2(const std::vector<FitPoint>& points) {
 }
 
 std::vector<std::string> parameter_names(FitLaw law) {
-  if (law == FitLaw::ResidualStrain) return {"a", "phi_j3", "b"};
+  if (residual_strain(law)) return {"a", "phi_j3", "b"};
   return {"A", "phi_j1", "nu"};
 }
 
@@ -111,11 +128,19 @@ std::vector<std::string> parameter_names(FitLaw law) {
 
 std::optional<FitLaw> fit_law_from_name(const std::string& name) {
   if (name == "residual_strain") return FitLaw::ResidualStrain;
+  if (name == "residual_strain_log") return FitLaw::ResidualStrainLog;
   if (name == "jam_time") return FitLaw::JamTime;
   return std::nullopt;
 }
 
-std::string fit_law_name(FitLaw law) { return law == FitLaw::ResidualStrain ? "residual_strain" : "jam_time"; }
+std::string fit_law_name(FitLaw law) {
+  switch (law) {
+    case FitLaw::ResidualStrain: return "residual_strain";
+    case FitLaw::ResidualStrainLog: return "residual_strain_log";
+    case FitLaw::JamTime: break;
+  }
+  return "jam_time";
+}
 
 nlohmann::json FitResult::to_json() const {
   nlohmann::json out{{"ok", ok}};
@@ -128,15 +153,29 @@ nlohmann::json FitResult::to_json() const {
   out["parameters"] = parameters;
   out["chi2"] = chi2;
   out["dof"] = dof;
+  out["points_used"] = points_used;
   out["chi2_per_dof"] = dof > 0 ? chi2 / dof : 0.0;
   out["iterations"] = iterations;
   out["rcond"] = rcond;
   return out;
 }
 
-FitResult fit_law(FitLaw law, const std::vector<FitPoint>& points) {
+FitResult fit_law(FitLaw law, const std::vector<FitPoint>& all) {
   FitResult result;
   result.names = parameter_names(law);
+  // The log law fits only the points clearly above zero; the others have no logarithm.
+  std::vector<FitPoint> significant;
+  if (law == FitLaw::ResidualStrainLog)
+    for (const FitPoint& pt : all)
+      if (pt.value > kLogSignificance * pt.error) significant.push_back(pt);
+  const std::vector<FitPoint>& points = law == FitLaw::ResidualStrainLog ? significant : all;
+  result.points_used = static_cast<int>(points.size());
+  if (law == FitLaw::ResidualStrainLog && points.size() <= kParameters) {
+    result.failure = "need more points than the 3 parameters more than " + std::to_string(static_cast<int>(kLogSignificance)) +
+                     " errors above zero for the log fit, got " + std::to_string(points.size()) + " of " +
+                     std::to_string(all.size());
+    return result;
+  }
   const auto n = points.size();
   if (n <= kParameters) {
     result.failure = "need more points than the 3 parameters, got " + std::to_string(n);
@@ -152,7 +191,7 @@ FitResult fit_law(FitLaw law, const std::vector<FitPoint>& points) {
   for (const FitPoint& pt : points) positive += pt.value > 0 ? 1 : 0;
   if (positive < kParameters) {
     // Say which data are missing, in the law's own terms.
-    result.failure = std::string(law == FitLaw::ResidualStrain
+    result.failure = std::string(residual_strain(law)
                                      ? "fewer than 3 phi below phi_j3 with a positive residual strain"
                                      : "fewer than 3 phi above phi_j1 with a finite <t_jam>") +
                      ": have " + std::to_string(positive) + " of " + std::to_string(n) +
@@ -202,17 +241,18 @@ FitResult fit_law(FitLaw law, const std::vector<FitPoint>& points) {
       if (pt.value > 0) where += (where.empty() ? "" : ", ") + std::to_string(pt.phi);
     result.failure = "the data do not determine all three parameters (Jacobian rcond " + std::to_string(result.rcond) +
                      "): the positive values at phi = " + where +
-                     (law == FitLaw::ResidualStrain ? " do not fix both the exponent and phi_j3; points closer to "
+                     (residual_strain(law) ? " do not fix both the exponent and phi_j3; points closer to "
                                                       "phi_j3 (and one beyond it, at zero) are needed"
                                                     : " do not fix both nu and phi_j1; points closer to phi_j1 are "
                                                       "needed");
   } else if (std::any_of(result.errors.begin(), result.errors.end(), [](double e) { return !std::isfinite(e); }) ||
              std::any_of(result.values.begin(), result.values.end(), [](double v) { return !std::isfinite(v); })) {
     result.failure = "non-finite parameters or standard errors";
-  } else if (null_chi2(points) - result.chi2 < kMinSignalChi2) {
+  } else if (law != FitLaw::ResidualStrainLog && null_chi2(points) - result.chi2 < kMinSignalChi2) {
+    // (the log law's points are each more than two errors above zero already)
     result.failure =
         "no significant signal: the law improves chi2 over zero by less than " + std::to_string(kMinSignalChi2);
-  } else if (result.values[0] <= 0 || result.values[2] <= 0) {
+  } else if ((law != FitLaw::ResidualStrainLog && result.values[0] <= 0) || result.values[2] <= 0) {
     result.failure = "the best fit has a non-positive amplitude or exponent: no power law in these data";
   } else {
     double lo = points.front().phi, hi = lo;
@@ -228,6 +268,10 @@ FitResult fit_law(FitLaw law, const std::vector<FitPoint>& points) {
   if (!result.ok) {
     result.values.clear();
     result.errors.clear();
+  } else if (law == FitLaw::ResidualStrainLog) {
+    // fitted in ln a: report a and its error (to first order)
+    result.values[0] = std::exp(result.values[0]);
+    result.errors[0] *= result.values[0];
   }
   return result;
 }

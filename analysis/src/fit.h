@@ -3,6 +3,11 @@
 // (zero above φ_j3), and the divergence of the mean jamming time,
 // ⟨t_jam⟩ = A (φ − φ_j1)^(−ν). A fit that the data cannot determine is reported
 // as a failure with its reason, never as numbers.
+// The residual strain is fitted two ways, since the paper does not say how it fitted
+// its "straight line": in ε_r itself (ResidualStrain: every point, the zeros above φ_j3
+// included, weighted by 1/error²), and in log ε_r against log(φ_j3 − φ)
+// (ResidualStrainLog: the points more than two errors above zero only, each weighted by
+// its relative error, (value/error)²; the straight line of a log-log plot).
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -12,9 +17,10 @@
 
 namespace jammap::analysis {
 
-enum class FitLaw { ResidualStrain, JamTime };
+enum class FitLaw { ResidualStrain, ResidualStrainLog, JamTime };
 
-std::optional<FitLaw> fit_law_from_name(const std::string& name);  // "residual_strain", "jam_time"
+// "residual_strain", "residual_strain_log", "jam_time"
+std::optional<FitLaw> fit_law_from_name(const std::string& name);
 std::string fit_law_name(FitLaw law);
 
 struct FitPoint {
@@ -28,6 +34,7 @@ struct FitResult {
   std::vector<double> values, errors;  // best fit and standard errors from (JᵀWJ)⁻¹
   double chi2 = 0;
   int dof = 0;
+  int points_used = 0;  // the points fitted (the log law leaves out those within 2 errors of zero)
   int iterations = 0;
   double rcond = 0;  // reciprocal condition number of the Jacobian
   nlohmann::json to_json() const;

@@ -1,8 +1,8 @@
-// jamana fit TABLE.csv --law residual_strain|jam_time|jam_time_censored [--bootstrap N] [--seed S]
+// jamana fit TABLE.csv --law residual_strain|residual_strain_log|jam_time|jam_time_censored [--bootstrap N] [--seed S]
 // jam_time_censored: single runs (columns phi, t_jam, observed_until; t_jam empty when
 // the run did not jam; the outcomes CSV of `jamana phase` qualifies), censored likelihood.
 // TABLE: a header naming columns phi, value and error, optionally seed. With a
-// seed column, rows are single runs: points are per-φ means with standard errors,
+// seed column, rows are single runs: points are per-φ means with errors sqrt(SEM² + mean(error²)/n),
 // and the bootstrap resamples seeds within each φ. Without it, the bootstrap is
 // parametric (value + error × normal deviate).
 #include <algorithm>
@@ -102,9 +102,15 @@ std::vector<FitPoint> points_of(const std::vector<std::vector<Row>>& groups, boo
     double var = 0;
     for (const Row& r : rows) var += (r.value - mean) * (r.value - mean);
     const double n = static_cast<double>(rows.size());
-    double error = rows.size() > 1 ? std::sqrt(var / (n - 1) / n) : 0;
-    // One seed (or identical seeds): fall back on the rows' own errors.
-    if (!(error > 0) && rows[0].has_error) error = rows[0].error / std::sqrt(n);
+    // The scatter over seeds (SEM) and the runs' own errors (each run's measurement error,
+    // e.g. the residual strain's resolution floor) both count: sqrt(SEM² + mean(error²)/n),
+    // as jammap.stats.combine in the tables. With the SEM alone, seeds that agree by chance
+    // (the zeros above φ_j3, equal to 1e-9) got errors far below what a run can resolve.
+    const double sem2 = rows.size() > 1 ? var / (n - 1) / n : 0;
+    double own2 = 0;
+    for (const Row& r : rows) own2 += r.has_error ? r.error * r.error : 0;
+    own2 /= n;
+    const double error = std::sqrt(sem2 + own2 / n);
     points.push_back({rows[0].phi, mean, error});
   }
   return points;
@@ -169,7 +175,8 @@ int fit_command(const std::vector<std::string>& args) {
   if (cli.text("law") == "jam_time_censored") return censored_fit_command(cli);
   const auto law = fit_law_from_name(cli.text("law"));
   if (!law)
-    throw UsageError("--law: expected residual_strain, jam_time or jam_time_censored, got \"" + cli.text("law") + "\"");
+    throw UsageError("--law: expected residual_strain, residual_strain_log, jam_time or jam_time_censored, got \"" +
+                     cli.text("law") + "\"");
   const auto replicas = static_cast<int>(cli.number("bootstrap"));
   if (replicas < 0) throw UsageError("--bootstrap: expected >= 0");
   const std::string& path = cli.positional()[0];
@@ -194,7 +201,10 @@ int fit_command(const std::vector<std::string>& args) {
   out["file"] = path;
   out["law"] = fit_law_name(*law);
   out["model"] = *law == FitLaw::ResidualStrain ? "eps_r = a (phi_j3 - phi)^b for phi < phi_j3, 0 above"
-                                                : "t_jam = A (phi - phi_j1)^(-nu) for phi > phi_j1";
+                 : *law == FitLaw::ResidualStrainLog
+                     ? "ln eps_r = ln a + b ln(phi_j3 - phi), fitted to the points more than 2 errors above zero, "
+                       "each weighted by (value/error)^2"
+                     : "t_jam = A (phi - phi_j1)^(-nu) for phi > phi_j1";
   out["points"] = points.size();
   out["errors_are"] = "standard errors from the inverse of J^T W J with W = 1/error^2 (not rescaled by chi2/dof)";
   // Bootstrap: the spread of refitted parameters, a check on the linearised errors.

@@ -4,8 +4,10 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <random>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -86,6 +88,34 @@ TEST_F(Cli, FitOnATableItCannotUseIsBadInput) {
   EXPECT_NE(directory.err.find("is a directory"), std::string::npos) << directory.err;
   const Result list_directory = run("phase --list " + dir_.string());
   EXPECT_NE(list_directory.err.find("is a directory"), std::string::npos) << list_directory.err;
+}
+
+// Per-seed rows: a point's error counts each run's own error (the residual strain's
+// resolution floor), not only the scatter over seeds. Seeds that agree by chance (the zeros
+// above phi_j3, all ~1e-9) once got errors of ~1e-10, which pinned the law to zero there
+// and left the fit undetermined (or, on real sweeps, b biased high: 1.9 for 1.15).
+TEST_F(Cli, FitPerSeedCountsEachRunsOwnError) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> gauss(0, 1);
+  std::ofstream table(path("seeds.csv"));
+  table << "phi,value,error,seed\n";
+  for (int k = 0; k <= 9; ++k) {
+    const double phi = 0.600 + 0.005 * k, truth = 2.0 * std::pow(0.6495 - phi, 1.2);
+    for (int seed = 1; seed <= 4; ++seed) table << phi << "," << truth * (1 + 0.08 * gauss(rng)) << ",1e-5," << seed << "\n";
+  }
+  for (const double phi : {0.652, 0.655, 0.66, 0.665})
+    for (int seed = 1; seed <= 4; ++seed) table << phi << "," << 1e-9 * (1 + 0.1 * gauss(rng)) << ",1e-5," << seed << "\n";
+  table.close();
+  for (const char* law : {"residual_strain", "residual_strain_log"}) {
+    const Result r = run("fit " + path("seeds.csv") + " --law " + law + " --bootstrap 0 -o " + path("fit.json"));
+    ASSERT_EQ(r.code, 0) << law << ": " << r.err << r.out;
+    std::ifstream in(path("fit.json"));
+    const auto fit = nlohmann::json::parse(in);
+    const auto& b = fit["parameters"]["b"];
+    const auto& phi_j3 = fit["parameters"]["phi_j3"];
+    EXPECT_LT(std::abs(b["value"].get<double>() - 1.2), 2 * b["error"].get<double>() + 0.02) << law << ": " << fit.dump();
+    EXPECT_LT(std::abs(phi_j3["value"].get<double>() - 0.6495), 2 * phi_j3["error"].get<double>() + 0.001) << law;
+  }
 }
 
 TEST_F(Cli, TruncatedFile) {

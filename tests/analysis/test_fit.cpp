@@ -51,6 +51,33 @@ TEST(Fit, ResidualStrainRecoversParametersWithinTwoStandardErrors) {
   for (const double fraction : f) EXPECT_GE(fraction, 0.88);
 }
 
+TEST(Fit, ResidualStrainInLogRecoversParametersWithinTwoStandardErrors) {
+  // The same data plus the zeros above φ_j3 that a sweep has (value ~0, error 1e-5): the
+  // log fit leaves those out and recovers a, φ_j3 and b as the linear fit does.
+  const auto f = coverage(FitLaw::ResidualStrainLog, {kA, kPhiJ3, kB}, [](unsigned seed) {
+    auto points = residual_strain_data(seed, 0.05);
+    for (double phi = 0.650; phi < 0.6601; phi += 0.005) points.push_back({phi, 1e-9, 1e-5});
+    return points;
+  });
+  for (const double fraction : f) EXPECT_GE(fraction, 0.88);
+}
+
+TEST(Fit, ResidualStrainInLogUsesOnlyPointsClearlyAboveZero) {
+  auto points = residual_strain_data(7, 0.05);
+  const std::size_t signal = points.size();
+  points.push_back({0.649, 1e-5, 1e-5});  // 1 error above zero: left out
+  points.push_back({0.655, -2e-6, 1e-5});
+  const FitResult r = fit_law(FitLaw::ResidualStrainLog, points);
+  ASSERT_TRUE(r.ok) << r.failure;
+  EXPECT_EQ(r.points_used, static_cast<int>(signal));
+  EXPECT_GT(r.values[1], 0.645);  // beyond every fitted point
+  // too few clearly positive points: a failure that says so
+  const FitResult few = fit_law(FitLaw::ResidualStrainLog,
+                                {{0.60, 0.1, 0.01}, {0.62, 0.05, 0.01}, {0.64, 0.01, 0.01}, {0.645, 1e-5, 1e-5}, {0.65, 0, 1e-5}});
+  EXPECT_FALSE(few.ok);
+  EXPECT_NE(few.failure.find("above zero for the log fit"), std::string::npos) << few.failure;
+}
+
 TEST(Fit, JamTimeDivergenceRecoversParametersWithinTwoStandardErrors) {
   constexpr double kAmp = 0.5, kPhiJ1 = 0.585, kNu = 1.5;
   const auto f = coverage(FitLaw::JamTime, {kAmp, kPhiJ1, kNu}, [&](unsigned seed) {

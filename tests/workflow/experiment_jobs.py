@@ -42,8 +42,9 @@ if target in ("experiments", "fragility"):
     jobs.update(rotate_scene=len(rot), rotate=len(rot), response=len(rot), rotate_settle=len(rot), response_threshold=len(R["threshold"]["phi"]) * len(seeds(R["seeds"])),
                 response_tables=1, response_figures=1)
 if target in ("experiments", "cycles"):
-    jobs.update(cycle_scene=len(cyc), cycle=len(cyc), cycle_analysis=len(cyc), cycle_fit_table=len(fits),
-                cycle_fit=len(fits), cycle_tables=1, cycle_figures=1)
+    # two fits per sweep: in eps_r and in log eps_r (CYC_FIT_LAWS)
+    jobs.update(cycle_scene=len(cyc), cycle=len(cyc), cycle_analysis=len(cyc), cycle_fit_table=2 * len(fits),
+                cycle_fit=2 * len(fits), cycle_tables=1, cycle_figures=1)
 if target in ("experiments", "force_network"):
     jobs.update(run_scene=grid_runs, simulate=grid_runs, contacts=grid_runs, force_network_tables=1)
 keys = set()

@@ -166,8 +166,11 @@ PY
   || { cat sbs.log; exit 1; }
 /usr/bin/python3 - <<'PY'
 md = open("sbs.md").read()
-rows = [l for l in md.splitlines() if l.startswith("| Fig. 8: ε_r")]
+rows = [l for l in md.splitlines() if l.startswith("| Fig. 8: ε_r = a(φ_j3 − φ)^b with b ≈ 1.2 (σ_m")]
 assert len(rows) == 1, rows
+# the second fit, in log eps_r: only the tiny run's tables have it (a law column)
+logs = [l for l in md.splitlines() if l.startswith("| Fig. 8: ε_r = a(φ_j3 − φ)^b with b ≈ 1.2, fitted in log ε_r")]
+assert len(logs) == 1 and logs[0].count("not run") == 2, logs
 cells = [c.strip() for c in rows[0].split(" | ")]
 # claim, paper, then (ours, cost, verdict) per config: draft, fake paper, tiny
 assert cells[4] == "disagrees" and cells[7] == "agrees", cells

@@ -254,7 +254,8 @@ class Stats(unittest.TestCase):
 
 class RobustFitError(unittest.TestCase):
     def test_larger_of_scaled_and_bootstrap(self):
-        # the preview fit of 74 stage-1 runs (docs/workflow.md): b = 1.90 +- 0.052, chi2/dof 9.3, bootstrap 1.48-2.24
+        # the preview fit of 74 stage-1 runs with the old per-point errors (docs/workflow.md): b = 1.90 +- 0.052,
+        # chi2/dof 9.3, bootstrap 1.48-2.24
         self.assertAlmostEqual(stats.robust_fit_error(0.052, 9.3, 1.48, 2.24), 0.38, places=12)
         self.assertAlmostEqual(stats.robust_fit_error(0.1, 4.0), 0.2, places=12)          # sqrt(4) x 0.1
         self.assertAlmostEqual(stats.robust_fit_error(0.1, 0.5, 1.0, 1.1), 0.1, places=12)  # chi2 < 1: unscaled

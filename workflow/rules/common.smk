@@ -104,7 +104,7 @@ if os.environ.get("JAMMAP_PRINT_CONFIG"):  # the mapping driver reads the effect
 NUM = jm_paths.NUM
 workflow.global_wildcard_constraints(**jm_grid.wildcard_constraints())
 wildcard_constraints:
-    seeds=r"[0-9]+(_[0-9]+)*", fid=r"(draft|standard|paper)(-t[0-9]+(\.[0-9]+)?)?", law=r"jam_time|residual_strain"
+    seeds=r"[0-9]+(_[0-9]+)*", fid=r"(draft|standard|paper)(-t[0-9]+(\.[0-9]+)?)?", law=r"jam_time|residual_strain_log|residual_strain"
 
 
 def run_files(kind, ext):

@@ -250,7 +250,11 @@ else:
         script:
             "../scripts/fit.py"
 
-    CYC_FIT_FILES = [f"{WORK}/cycle_fit/sigma_m~{sm}/ramp~{ramp}/residual_strain.json" for sm, ramp in CYC_FITS]
+    # Two fits of each sweep (jamana fit, docs/analysis.md): in eps_r, and in log eps_r (the
+    # paper's "straight line", its method unstated), so the comparison shows both.
+    CYC_FIT_LAWS = ("residual_strain", "residual_strain_log")
+    CYC_FIT_FILES = [f"{WORK}/cycle_fit/sigma_m~{sm}/ramp~{ramp}/{law}.json" for sm, ramp in CYC_FITS
+                     for law in CYC_FIT_LAWS]
 
     # --- tables, figures, comparison ------------------------------------------------
     EXP_PARAMS = dict(

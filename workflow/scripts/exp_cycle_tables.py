@@ -72,7 +72,9 @@ for (s, r, phi), g in runs.groupby(["sigma_m", "ramp_time", "phi"]):
 for p in sm.input.fits:
     w = params_of(p)
     f = load_json(p)
-    row = {"case": "fit", "sigma_m": float(w["sigma_m"]), "ramp_time": float(w["ramp"]), "fit_ok": bool(f.get("ok"))}
+    law = os.path.splitext(os.path.basename(p))[0]  # residual_strain (in eps_r) or residual_strain_log
+    row = {"case": "fit", "sigma_m": float(w["sigma_m"]), "ramp_time": float(w["ramp"]), "law": law,
+           "fit_ok": bool(f.get("ok"))}
     if f.get("ok"):
         chi2 = f.get("chi2_per_dof", float("nan"))
         boot = f.get("bootstrap") or {}
@@ -86,7 +88,7 @@ for p in sm.input.fits:
             row[f"{k}_err_robust"] = robust_fit_error(row[f"{k}_err"], chi2, row[f"{k}_boot_p16"], row[f"{k}_boot_p84"])
         row["boot_replicas"], row["boot_failed"] = boot.get("replicas", 0), boot.get("failed", 0)
         row["chi2_per_dof"] = chi2
-        row["note"] = "jamana fit --law residual_strain"
+        row["note"] = f"jamana fit --law {law} ({f.get('points_used', '?')} points)"
     else:
         row["note"] = f"fit failed: {f.get('failure')}"
     summary.append(row)
@@ -161,16 +163,18 @@ for _, r in summ[summ.case == "point"].iterrows():
 md += ("\n## Fit ε_r = a (φ_j3 − φ)^b (jamana fit --law residual_strain)\n\n"
        "± the linearised error; robust: the larger of it × √(χ²/dof) (when above 1) and half the bootstrap's "
        "16–84 % range (seeds resampled within each φ; refits that failed are left out and counted).\n\n"
-       "| σ_m | ramp (τ) | a | φ_j3 | φ_j3 robust ± | b | b robust ± | b bootstrap 16–84 % | χ²/dof | bootstrap failed | note |\n")
-md += "|---|---|---|---|---|---|---|---|---|---|---|\n"
+       "Laws: `residual_strain` fits ε_r itself, every point (the zeros above φ_j3 too); `residual_strain_log` fits "
+       "ln ε_r against ln(φ_j3 − φ), the points more than 2 errors above zero only (docs/analysis.md).\n\n"
+       "| σ_m | ramp (τ) | law | a | φ_j3 | φ_j3 robust ± | b | b robust ± | b bootstrap 16–84 % | χ²/dof | bootstrap failed | note |\n")
+md += "|---|---|---|---|---|---|---|---|---|---|---|---|\n"
 for _, r in summ[summ.case == "fit"].iterrows():
     if r.fit_ok:
-        md += (f"| {r.sigma_m:g} | {r.ramp_time:g} | {pm(r.a, r.a_err)} | {r.phi_j3:.4f} ± {r.phi_j3_err:.4f} | "
+        md += (f"| {r.sigma_m:g} | {r.ramp_time:g} | {r.law} | {pm(r.a, r.a_err)} | {r.phi_j3:.4f} ± {r.phi_j3_err:.4f} | "
                f"{r.phi_j3_err_robust:.2g} | {r.b:.3g} ± {r.b_err:.2g} | {r.b_err_robust:.2g} | "
                f"{r.b_boot_p16:.3g}–{r.b_boot_p84:.3g} | {r.chi2_per_dof:.3g} | "
                f"{int(r.boot_failed)}/{int(r.boot_replicas)} | {r.note} |\n")
     else:
-        md += f"| {r.sigma_m:g} | {r.ramp_time:g} | – | – | – | – | – | – | – | – | {r.note} |\n"
+        md += f"| {r.sigma_m:g} | {r.ramp_time:g} | {r.law} | – | – | – | – | – | – | – | – | {r.note} |\n"
 md += "\n## φ_j3 as a bracket (where the fit cannot be made)\n\n" + md_rows(
     ["σ_m", "ramp (τ)", "φ_j3", "note"],
     [[f"{r.sigma_m:g}", f"{r.ramp_time:g}", pm(r.phi_j3, r.phi_j3_err), str(r.note)]

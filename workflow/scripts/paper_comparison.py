@@ -218,6 +218,25 @@ def comparison_rows(inp, R, C, rel, scale=None, paper_phi=None):
 
     # 8. fits; phi_j3 from the bracket where the fit fails
     fits = csum[csum.case == "fit"]
+    # Two fits per sweep where the table has a law column: in ε_r (the primary: φ_j3, Fig. 9)
+    # and in log ε_r (the paper's straight line on log axes; its method is not stated).
+    log_fits = fits[fits.law == "residual_strain_log"] if "law" in fits.columns else fits.iloc[0:0]
+    if "law" in fits.columns:
+        fits = fits[fits.law == "residual_strain"]
+
+    def fit_text(f):
+        if not bool(f.fit_ok):
+            return f.note
+        text = (f"b = {f.b:.3g} ± {robust(f, 'b'):.2g}, φ_j3 = {f.phi_j3:.4f} ± {robust(f, 'phi_j3'):.2g}, a = {f.a:.3g}, "
+                f"χ²/dof {f.chi2_per_dof:.3g}")
+        if "b_boot_p16" in f.index and not nan(f.b_boot_p16):
+            text += (f"; robust errors (tables/cycle_summary.md); b's bootstrap 16–84 %: {f.b_boot_p16:.3g}–"
+                     f"{f.b_boot_p84:.3g}, {int(f.boot_failed)}/{int(f.boot_replicas)} refits failed")
+        return text
+
+    def log_fit_of(sig_m):
+        g = log_fits[(abs(log_fits.sigma_m - sig_m) < 1e-12) & (log_fits.ramp_time == ramp0)]
+        return g.iloc[0] if len(g) else None
     brackets = csum[csum.case == "bracket"]
 
 
@@ -235,20 +254,23 @@ def comparison_rows(inp, R, C, rel, scale=None, paper_phi=None):
     for _, f in fits[fits.ramp_time == ramp0].iterrows():
         c = cruns[(cruns.sigma_m == f.sigma_m) & (cruns.ramp_time == ramp0)]
         pj, pe, how = phi_j3_of(f.sigma_m)
-        if bool(f.fit_ok):
-            ours = (f"b = {f.b:.3g} ± {robust(f, 'b'):.2g}, φ_j3 = {f.phi_j3:.4f} ± {robust(f, 'phi_j3'):.2g}, a = {f.a:.3g}, "
-                    f"χ²/dof {f.chi2_per_dof:.3g}")
-            if "b_boot_p16" in fits.columns and not nan(f.b_boot_p16):
-                ours += (f"; robust errors (tables/cycle_summary.md); b's bootstrap 16–84 %: {f.b_boot_p16:.3g}–"
-                         f"{f.b_boot_p84:.3g}, {int(f.boot_failed)}/{int(f.boot_replicas)} refits failed")
-        else:
-            ours = f.note + (f"; φ_j3 bracket ({pj - pe:g}, {pj + pe:g}]" if how == "bracket" else "")
+        ours = fit_text(f)
+        if not bool(f.fit_ok) and how == "bracket":
+            ours += f"; φ_j3 bracket ({pj - pe:g}, {pj + pe:g}]"
+        lf = log_fit_of(f.sigma_m)
         if abs(f.sigma_m - 5e-3) < 1e-12:
             # B_NEEDED is the band workflow/scripts/seed_power.py sized the seeds for
             vb = resolved(f.b, robust(f, "b"), 1.2, 0.2, B_NEEDED) if bool(f.fit_ok) else "not measured (fit failed)"
             vp = "not measured" if how == "none" else resolved(pj, pe, 0.6495, 0.002, 0.005)
+            why_b = f"agreement: within 2 errors or 0.2, when 2 errors ≤ {B_NEEDED:g} (else not resolved); farther: disagrees"
             row("Fig. 8: ε_r = a(φ_j3 − φ)^b with b ≈ 1.2 (σ_m = 5·10⁻³)", "b ≈ 1.2", ours, cpu(c), rel(inp.cycle), vb,
-                f"agreement: within 2 errors or 0.2, when 2 errors ≤ {B_NEEDED:g} (else not resolved); farther: disagrees")
+                why_b + "; fitted in ε_r, every point (jamana fit --law residual_strain)")
+            if lf is not None:
+                vl = resolved(lf.b, robust(lf, "b"), 1.2, 0.2, B_NEEDED) if bool(lf.fit_ok) else "not measured (fit failed)"
+                row("Fig. 8: ε_r = a(φ_j3 − φ)^b with b ≈ 1.2, fitted in log ε_r (σ_m = 5·10⁻³)", "b ≈ 1.2", fit_text(lf),
+                    cpu(c), rel(inp.cycle), vl,
+                    why_b + "; fitted as the straight line ln ε_r = ln a + b ln(φ_j3 − φ) through the points more than "
+                    "2 errors above zero (--law residual_strain_log): the paper does not say which way it fitted")
             ours_pj = f"φ_j3 = {pj:.4f} ± {pe:.4f} ({'jamana fit' if how == 'fit' else 'bracket: midpoint ± half gap'})"
             why_pj = "agreement: within 2 errors or 0.002, when 2 errors ≤ 0.005 (else not resolved); farther: disagrees"
             # On the paper's scale: each scale of scale_of (the config's own packings, else its
@@ -265,6 +287,8 @@ def comparison_rows(inp, R, C, rel, scale=None, paper_phi=None):
                 why_pj += "; per φ scale (the page's φ table says where its conversion comes from), with the conversion's error at φ_j3 in the error"
             row("Fig. 8: φ_j3 ≈ 0.6495 at σ_m = 5·10⁻³", "0.6495", ours_pj, cpu(c), rel(inp.cycle), vp, why_pj)
         else:
+            if lf is not None:
+                ours += "; fitted in log ε_r: " + fit_text(lf)
             row(f"residual-strain fit at σ_m = {f.sigma_m:g}", "–", ours, cpu(c), rel(inp.cycle), "(no paper value)")
 
     # 9. larger sigma_m: eps_r > 0 above phi_j3 (of sigma_m = 5e-3)

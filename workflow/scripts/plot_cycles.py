@@ -44,6 +44,9 @@ atomic_savefig(fig, sm.output.curves, dpi=130)
 fig, (a, b) = plt.subplots(1, 2, figsize=(12, 4.8))
 pts = summ[(summ.case == "point") & (summ.ramp_time == ramp0)]
 fits = summ[summ.case == "fit"]
+# the fit in eps_r (its phi_j3 sets the x of panel b); the fit in log eps_r is in the tables
+if "law" in fits.columns:
+    fits = fits[fits.law == "residual_strain"]
 plotted = False
 for k, s in enumerate(sorted(pts.sigma_m.unique())):
     d = pts[pts.sigma_m == s].sort_values("phi")
