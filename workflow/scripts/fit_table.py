@@ -5,8 +5,8 @@ jam_time:        t_jam of the runs that jammed after some flow or slip (Flow & J
                  then not a lower bound). error = block time of the classifier (2 tau).
 residual_strain: slip strain of every jammed run (it includes the elastic strain, ~1e-4
                  to 1e-3). error = 5e-4, about the elastic strain at draft stiffness.
-With a seed column jamana uses the scatter over seeds, so these errors only matter when
-all seeds agree."""
+With a seed column a point's error in jamana is sqrt(SEM^2 + mean(error^2)/n): the scatter
+over seeds and these errors both count (docs/analysis.md, `fit`)."""
 import os
 import sys
 
