@@ -264,6 +264,25 @@ FitResult fit_law(FitLaw law, const std::vector<FitPoint>& all) {
     } else {
       result.ok = true;
     }
+    // The log law does not see the points it left out: the law must not contradict them
+    // (a φ_j3 beyond the zeros would predict a slip where the runs measured none). The law
+    // is taken at the low end of φ_j3's 2σ range, so that a φ_j3 just past a zero within
+    // its own error is not a contradiction.
+    if (result.ok && law == FitLaw::ResidualStrainLog) {
+      const double p[kParameters] = {std::exp(result.values[0]), result.values[1] - kLogSignificance * result.errors[1],
+                                     result.values[2]};
+      for (const FitPoint& pt : all) {
+        if (pt.value > kLogSignificance * pt.error) continue;  // fitted
+        const double predicted = model(FitLaw::ResidualStrain, p, pt.phi);
+        if (std::abs(predicted - pt.value) > kLogSignificance * pt.error) {
+          result.ok = false;
+          result.failure = "the log fit contradicts the points it leaves out: at phi = " + std::to_string(pt.phi) +
+                           " it predicts " + std::to_string(predicted) + " where the data read " +
+                           std::to_string(pt.value) + " +- " + std::to_string(pt.error);
+          break;
+        }
+      }
+    }
   }
   if (!result.ok) {
     result.values.clear();

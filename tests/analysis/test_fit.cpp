@@ -71,6 +71,13 @@ TEST(Fit, ResidualStrainInLogUsesOnlyPointsClearlyAboveZero) {
   ASSERT_TRUE(r.ok) << r.failure;
   EXPECT_EQ(r.points_used, static_cast<int>(signal));
   EXPECT_GT(r.values[1], 0.645);  // beyond every fitted point
+  // a phi_j3 beyond measured zeros is refused: the fitted points end at 0.645, and zeros
+  // at 0.6451-0.646 with tiny errors contradict any phi_j3 past them
+  auto contradicted = residual_strain_data(7, 0.05);
+  contradicted.push_back({0.6455, 0, 1e-7});
+  const FitResult c = fit_law(FitLaw::ResidualStrainLog, contradicted);
+  EXPECT_FALSE(c.ok);
+  EXPECT_NE(c.failure.find("contradicts the points it leaves out"), std::string::npos) << c.failure;
   // too few clearly positive points: a failure that says so
   const FitResult few = fit_law(FitLaw::ResidualStrainLog,
                                 {{0.60, 0.1, 0.01}, {0.62, 0.05, 0.01}, {0.64, 0.01, 0.01}, {0.645, 1e-5, 1e-5}, {0.65, 0, 1e-5}});
