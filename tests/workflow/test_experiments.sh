@@ -121,7 +121,7 @@ grep -q "Nothing to be done" again.log || { echo "FAIL: second dry run has work 
 
 # 4. the comparison side by side (issue 20, item 5): the committed draft tables beside the
 # tiny run's, and beside a fake "paper" copy of the draft tables whose b agrees with the
-# paper's: the same criterion says disagrees at one fidelity and agrees at the other.
+# paper's: the same criterion says not resolved at one fidelity and agrees at the other.
 mkdir -p fake/tables
 cp "$REPO"/results/experiments/tables/*.csv fake/tables/
 /usr/bin/python3 - "$REPO" <<'PY'
@@ -139,17 +139,18 @@ path = "fake/tables/cycle_summary.csv"
 head = [l for l in open(path) if l.startswith("#")]
 t = pd.read_csv(path, comment="#")
 fit = (t.case == "fit") & (t.sigma_m == 0.005) & (t.ramp_time == 20)
+if "law" in t.columns:  # two fits per sweep: the one in eps_r is the primary
+    fit &= t.law == "residual_strain"
 assert fit.sum() == 1 and t.loc[fit, "fit_ok"].all(), t[fit]
 # b agrees by its robust error (the column the page reads where a table has it): linearised
 # 0.3 alone would say not resolved (2 x 0.3 > 0.35)
 t["b_err_robust"] = float("nan")
 t.loc[fit, ["b", "b_err", "b_err_robust"]] = [1.25, 0.3, 0.1]
-# its rate check at phi 0.62 paired (the same packings at both rates): a difference with
-# its own small error resolves what the unpaired means (22 % band) could not
+# its rate check at phi 0.62 paired (the same packings at both rates): the page judges the
+# paired difference, here made 8 errors from zero (the draft's own reads 0.2 errors)
 rate = (t.case == "rate_check") & (t.phi == 0.62)
 assert rate.sum() == 1, t[t.case == "rate_check"]
-t["paired_seeds"], t["paired_difference"], t["paired_difference_err"] = float("nan"), float("nan"), float("nan")
-t.loc[rate, ["paired_seeds", "paired_difference", "paired_difference_err"]] = [2, 1e-4, 5e-4]
+t.loc[rate, ["paired_seeds", "paired_difference", "paired_difference_err"]] = [2, 4e-3, 5e-4]
 open(path, "w").write("".join(head) + t.to_csv(index=False))
 # the fake paper's packings get phi scales (as jammap.phi_scales records them): the page
 # must then convert with the line through them, not with the config's experiments.phi_scale
@@ -168,12 +169,13 @@ PY
 md = open("sbs.md").read()
 rows = [l for l in md.splitlines() if l.startswith("| Fig. 8: ε_r = a(φ_j3 − φ)^b with b ≈ 1.2 (σ_m")]
 assert len(rows) == 1, rows
-# the second fit, in log eps_r: only the tiny run's tables have it (a law column)
+# the second fit, in log eps_r: its own row, for every config whose tables have a law column
 logs = [l for l in md.splitlines() if l.startswith("| Fig. 8: ε_r = a(φ_j3 − φ)^b with b ≈ 1.2, fitted in log ε_r")]
-assert len(logs) == 1 and logs[0].count("not run") == 2, logs
+assert len(logs) == 1 and "fitted as the straight line" in logs[0], logs
 cells = [c.strip() for c in rows[0].split(" | ")]
 # claim, paper, then (ours, cost, verdict) per config: draft, fake paper, tiny
-assert cells[4] == "disagrees" and cells[7] == "agrees", cells
+# the draft's b (1.14, bootstrap 0.51-1.86) is too coarse to judge; the fake paper's agrees
+assert cells[4].startswith("not resolved") and cells[7] == "agrees", cells
 assert cells[10].startswith(("not measured", "not resolved")), cells
 assert " s (26 runs)" in cells[3], cells  # the CPU of the row, from the cost files
 # the first rate-check row: the draft's phi = 0.62 (rows are matched by order; the claim names
@@ -181,10 +183,13 @@ assert " s (26 runs)" in cells[3], cells  # the CPU of the row, from the cost fi
 rate = [l for l in md.splitlines() if l.startswith("| §4: halving the ramp rate")]
 assert len(rate) == 2, rate
 cells = [c.strip() for c in rate[0].split(" | ")]
-assert cells[4] == "not resolved" and cells[7] == "agrees" and "paired difference 0.0001" in cells[5], cells
+assert cells[4] == "agrees" and cells[7] == "disagrees" and "paired difference 0.004" in cells[5], cells
 # both phi scales of each config that states them; the tiny config has none
 assert "| scene φ | bulk | outer centres |" in md and "config `tiny`: the scene's φ only" in md
-assert "| 0.617 | 0.6206 | 0.5604 |" in md, "layer-0.2 conversion of the draft's 0.617"
+# the draft's committed tables carry their packings' scales: its line is measured on them
+draft = [l for l in md.splitlines() if l.startswith("φ of config `experiments` on the φ scales")]
+assert draft and "measured on the 26 packings of this config's cycle runs" in draft[0], draft
+assert "| 0.617 | 0.6203 | 0.5606 |" in md, "the draft's measured conversion of its 0.617"
 import re
 line = [l for l in md.splitlines() if l.startswith("φ of config `fake-paper`")]
 fake = re.search(r"measured on the (\d+) packings of this config's cycle runs", line[0]) if line else None
