@@ -33,7 +33,7 @@ double distance(FitLaw law, double phi, double critical) {
 
 double model(FitLaw law, const double* p, double phi) {
   const double d = distance(law, phi, p[1]);
-  if (law == FitLaw::ResidualStrain) return d > 0 ? p[0] * std::pow(d, p[2]) : 0.0;
+  if (residual_strain(law)) return d > 0 ? p[0] * std::pow(d, p[2]) : 0.0;
   // ⟨t_jam⟩ is infinite at and beyond φ_j1: a huge but finite value keeps the
   // solver's trial steps there from producing NaN; such steps are rejected.
   return d > 0 ? p[0] * std::pow(d, -p[2]) : 1e300;

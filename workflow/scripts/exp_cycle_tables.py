@@ -125,7 +125,7 @@ for phi in rc["phi"]:
                         (both.residual_strain_spread ** 2 + both.residual_strain_spread_2 ** 2) ** 0.5)
     else:
         d, ud = float("nan"), float("nan")
-    paired_ok = bool(abs(d) <= 2 * ud) if len(both) else None
+    paired_ok = agree(d, ud, 0.0, 0.0) if len(both) else None
     summary.append({"case": "rate_check", "sigma_m": rc["sigma_max"], "ramp_time": ramp0, "ramp_time2": ramp2,
                     "phi": phi, "seeds": len(a), "residual_strain": ma, "residual_strain_err": ua,
                     "residual_strain2": mb, "residual_strain2_err": ub, "agrees": ok,

@@ -23,7 +23,7 @@ from types import SimpleNamespace
 
 sys.path.insert(0, os.path.dirname(__file__))
 from jammap.tables import atomic_write, missing as nan, read_table  # noqa: E402
-from jammap.phi_scales import fit_line  # noqa: E402
+from jammap.phi_scales import fit_line_full, line_error  # noqa: E402
 from jammap.verdicts import resolved, unchanged, unchanged_by, worst  # noqa: E402
 
 B_NEEDED = 0.35  # Fig. 8: 2 errors on b that tell b = 1.2 (paper) from 1.9 (draft): |1.9 - 1.2| / 2
@@ -388,25 +388,12 @@ def measured_scale(cycle_runs):
         have = packings[packings[f"phi_{name}"].notna()]
         if len(have) < MIN_SCALE_PACKINGS or have.phi.nunique() < 3:
             return None
-        xs = [float(x) for x in have.phi]
-        mean = sum(xs) / len(xs)
-        out[name] = list(fit_line(xs, [float(y) for y in have[f"phi_{name}"]])) + \
-            [len(xs), mean, sum((x - mean) ** 2 for x in xs)]
+        out[name] = list(fit_line_full([float(x) for x in have.phi], [float(y) for y in have[f"phi_{name}"]]))
         if counted is None or len(have) < len(counted):
             counted = have
     out["source"] = (f"measured on the {len(counted)} packings of this config's cycle runs, "
                      f"φ {counted.phi.min():g}–{counted.phi.max():g} (tables/cycle_runs.csv)")
     return out
-
-
-def line_error(line, phi):
-    """The error of a conversion a + b φ at φ: the fitted line's own standard error where
-    the line says how it was fitted (measured_scale: sd √(1/n + (φ − mean)²/Sxx)), else
-    its residual sd (a config's experiments.phi_scale, [a, b, sd]), else 0."""
-    if len(line) >= 6 and line[3] > 0 and line[5] > 0:
-        sd, n, mean, sxx = line[2], line[3], line[4], line[5]
-        return sd * math.sqrt(1.0 / n + (phi - mean) ** 2 / sxx)
-    return line[2] if len(line) > 2 else 0.0
 
 
 def scale_of(cfg, tables):

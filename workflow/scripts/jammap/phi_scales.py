@@ -53,9 +53,9 @@ def of_packing(path, work):
     return None
 
 
-def fit_line(xs, ys):
-    """Least squares y = a + b x, with the residual standard deviation (n - 2 degrees of
-    freedom)."""
+def fit_line_full(xs, ys):
+    """Least squares y = a + b x: (a, b, residual sd with n - 2 degrees of freedom, n, mean x,
+    Sxx), the last three for the line's own error at an x (line_error)."""
     n = len(xs)
     mx, my = sum(xs) / n, sum(ys) / n
     sxx = sum((x - mx) ** 2 for x in xs)
@@ -63,4 +63,20 @@ def fit_line(xs, ys):
     a = my - b * mx
     res = [y - a - b * x for x, y in zip(xs, ys)]
     sd = math.sqrt(sum(e * e for e in res) / max(1, n - 2))
-    return a, b, sd
+    return a, b, sd, n, mx, sxx
+
+
+def fit_line(xs, ys):
+    """Least squares y = a + b x, with the residual standard deviation (n - 2 degrees of
+    freedom)."""
+    return fit_line_full(xs, ys)[:3]
+
+
+def line_error(line, x):
+    """The error of a conversion a + b x at x: the fitted line's own standard error where the
+    line says how it was fitted ([a, b, sd, n, mean x, Sxx] of fit_line_full:
+    sd √(1/n + (x − mean)²/Sxx)), else its residual sd ([a, b, sd]), else 0."""
+    if len(line) >= 6 and line[3] > 0 and line[5] > 0:
+        sd, n, mean, sxx = line[2], line[3], line[4], line[5]
+        return sd * math.sqrt(1.0 / n + (x - mean) ** 2 / sxx)
+    return line[2] if len(line) > 2 else 0.0

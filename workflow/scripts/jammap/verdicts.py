@@ -1,6 +1,7 @@
 """Verdicts that can fail (docs/workflow.md, "The paper's experiments"): a comparison says
 "agrees" only where its uncertainty was small enough for it to have disagreed; otherwise
-"not resolved", with the number; a difference beyond its error "disagrees" either way. Used by workflow/scripts/paper_comparison.py."""
+"not resolved", with the number; a difference beyond its error "disagrees" either way.
+Used by workflow/scripts/paper_comparison.py."""
 import math
 
 from .tables import missing as nan
