@@ -85,6 +85,10 @@ add_test(NAME workflow.package
 add_test(NAME workflow.paper_campaign
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_paper_campaign.py)
 set_tests_properties(workflow.paper_campaign PROPERTIES LABELS workflow TIMEOUT 120)
+# The plates study's paper anchors: Fig. 2 brackets and container heights on a made-up mapping.
+add_test(NAME workflow.plates_table
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_plates_table.py)
+set_tests_properties(workflow.plates_table PROPERTIES LABELS workflow TIMEOUT 120)
 # The driver that regenerates every published result from one clean commit (issue 17):
 # --list names every stage, an unknown stage and a dirty tree are refused, every committed
 # result's header belongs to a stage (tests/workflow/test_regenerate.py). No simulation.

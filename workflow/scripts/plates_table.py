@@ -2,14 +2,19 @@
 """The plate-construction study's table (results/plates/README.md, issue 20 item 0):
 for each mapping in results/plates/<construction>/ (config/plates-<construction>.yaml),
 the lines at sigma = 0.5, mu = 0.8, the plate's flow velocity at phi = 0.56-0.58, and
-the jamsim CPU it cost; with --packings, also the phi scales of every packing (item 2).
+the jamsim CPU it cost; the phi scales of every packing (item 2); and which container
+reproduces the paper's Fig. 2 (paper_anchors.{csv,md}: the packing-cut plates at draft
+and, once stage 5 of the paper campaign has run, paper fidelity).
 
-    /usr/bin/python3 workflow/scripts/plates_table.py [--root results/plates] [--collect]
+    /usr/bin/python3 workflow/scripts/plates_table.py [--root results/plates] [--collect] [--collect-paper]
 
-With --collect it first writes each mapping's per-run summary.csv from its run and packing
-files under work/ (h5py; work/ is not committed). Then, from the committed files alone
-(tables/map_lines.csv, tables/runs.csv, summary.csv), it writes plates.{csv,md} and
-phi_scales.{csv,md} under --root, each under a temporary name first."""
+With --collect it first writes each draft mapping's per-run summary.csv from its run and
+packing files under work/ (h5py; work/ is not committed); --collect-paper does the same for
+the paper-fidelity mapping (packing-paper/, config/plates-packing-paper.yaml), a campaign
+of its own that the regeneration does not repeat. Then, from the committed files alone
+(tables/map_lines.csv, tables/runs.csv, summary.csv), it writes plates.{csv,md},
+phi_scales.{csv,md} and paper_anchors.{csv,md} under --root, each under a temporary name
+first."""
 import argparse
 import csv
 import glob
@@ -19,13 +24,19 @@ import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from jammap.phi_scales import fit_line, packing_scales  # noqa: E402
+from jammap.phi_scales import SCALES, fit_line, fit_line_full, line_error, packing_scales  # noqa: E402
 
 CONSTRUCTIONS = [  # (directory, label)
     ("layer-r02", "layer, roughness 0.2 (today's default)"),
     ("layer-r10", "layer, roughness 1.0"),
     ("packing", "cut from a packing, thickness 1 D"),
 ]
+# the same plates at paper fidelity (16 x 16 x 8 D, k_n = 2e5): stage 5 of the paper campaign
+PAPER_MAPPINGS = [("packing-paper", "cut from a packing, thickness 1 D, paper fidelity")]
+# the paper's Fig. 2 (sigma = 0.5, mu = 0.8): one state per regime at phi = 0.578 (Flow), 0.596
+# (Flow & Jam), 0.629 (Slip & Jam), 0.655 (Jam), so each line lies between two of them
+FIG2_BRACKETS = (("phi_j1", 0.578, 0.596), ("phi_j2", 0.596, 0.629), ("phi_j3", 0.629, 0.655))
+L_Z = 8.0  # D: the scene's gap between the plate surfaces (every mapping here)
 FLOW_PHI = (0.56, 0.57, 0.58)
 BULK_PHI = (0.56, 0.57, 0.58, 0.59, 0.60)
 
@@ -77,9 +88,9 @@ def fmt(x, digits=4):
     return "" if x is None or (isinstance(x, float) and math.isnan(x)) else ("%.*f" % (digits, x))
 
 
-def lines_table(root):
+def lines_table(root, mappings=CONSTRUCTIONS):
     rows = []
-    for key, label in CONSTRUCTIONS:
+    for key, label in mappings:
         tables = os.path.join(root, key, "tables")
         if not os.path.exists(os.path.join(tables, "map_lines.csv")):
             print("plates_table: %s: no mapping yet, skipped" % tables, file=sys.stderr)
@@ -166,8 +177,8 @@ def grain_z_range(path):
     return float(z.min()), float(z.max())
 
 
-def collect(root, commit):
-    for key, _ in CONSTRUCTIONS:
+def collect(root, commit, mappings=CONSTRUCTIONS):
+    for key, _ in mappings:
         tables = os.path.join(root, key, "tables")
         if not os.path.exists(os.path.join(tables, "runs.csv")):
             continue
@@ -198,9 +209,9 @@ def collect(root, commit):
 
 # ---- the phi scales and the bulk-phi comparison (item 2), from the summaries ---------
 
-def summaries(root):
+def summaries(root, mappings=CONSTRUCTIONS):
     out = {}
-    for key, _ in CONSTRUCTIONS:
+    for key, _ in mappings:
         path = os.path.join(root, key, "summary.csv")
         if os.path.exists(path):
             rows = read_csv(path)
@@ -291,19 +302,133 @@ def write_phi_scales(root, commit, lines_rows):
     atomic_write(os.path.join(root, "phi_scales.md"), "\n".join(md) + "\n")
 
 
+# ---- which container reproduces the paper's Fig. 2 (item 2), from the same files ------
+
+def placement(x, err, lo, hi):
+    """Where x (± err) lies against the paper's open bracket (lo, hi)."""
+    if lo < x < hi:
+        return "inside"
+    side, d = ("below", lo - x) if x <= lo else ("above", x - hi)
+    return "%s by %.4f (%.1f errors)" % (side, d, d / err) if err > 0 else "%s by %.4f" % (side, d)
+
+
+def container_heights(phi, lo, hi):
+    """The heights h (D) of a container between the plates for which the grains' volume over
+    it, phi_scene l_z / h, lies in (lo, hi)."""
+    return L_Z * phi / hi, L_Z * phi / lo
+
+
+def mapping_fidelity(root, key):
+    """The fidelity the mapping's tables name ("# config: NAME (fidelity F, ...")."""
+    for h in header_lines(os.path.join(root, key, "tables", "map_lines.csv")):
+        if h.startswith("config:") and "(fidelity " in h:
+            return h.split("(fidelity ", 1)[1].split(",", 1)[0].split(")", 1)[0]
+    return "?"
+
+
+def anchor_rows(root):
+    """Per packing-cut mapping, scale and line: the line on that scale (± its se and the
+    conversion's own error there, line_error) against the paper's Fig. 2 bracket."""
+    mappings = [m for m in CONSTRUCTIONS if m[0] == "packing"] + PAPER_MAPPINGS
+    lines = {r["construction"]: r for r in lines_table(root, mappings)}
+    data = summaries(root, mappings)
+    out = []
+    for key, label in mappings:
+        if key not in lines or key not in data:
+            continue
+        packs = list({(r["phi"], r["seed"]): r for r in data[key]}.values())
+        scene = [float(r["phi_scene"]) for r in packs]
+        fidelity = mapping_fidelity(root, key)
+        for scale in SCALES:
+            conv = None if scale == "phi_scene" else fit_line_full(scene, [float(r[scale]) for r in packs])
+            for name, lo, hi in FIG2_BRACKETS:
+                phi, se = lines[key][name], lines[key][name + "_se"]
+                if conv is None:
+                    value, err = phi, se
+                else:
+                    value = conv[0] + conv[1] * phi
+                    err = math.hypot(conv[1] * se, line_error(conv, phi))
+                out.append({"mapping": key, "label": label, "fidelity": fidelity, "packings": len(packs),
+                            "scale": scale, "conversion": conv, "line": name, "phi_scene": phi, "phi_scene_se": se,
+                            "phi": value, "err": err, "lo": lo, "hi": hi,
+                            "placement": placement(value, err, lo, hi)})
+    return out
+
+
+def write_anchors(root, commit):
+    rows = anchor_rows(root)
+    if not rows:
+        print("plates_table: no packing-cut mapping with summary.csv yet: paper_anchors not written", file=sys.stderr)
+        return
+    fields = ["mapping", "fidelity", "packings", "scale", "line", "phi_scene", "phi_scene_se", "phi", "err",
+              "bracket_lo", "bracket_hi", "placement"]
+    csv_out = ["# the packing-cut plates' lines (sigma = 0.5, mu = 0.8) on each phi scale against the paper's Fig. 2",
+               "# brackets (results/plates/paper_anchors.md); made by workflow/scripts/plates_table.py at commit %s" % commit,
+               ",".join(fields)]
+    for r in rows:
+        csv_out.append(",".join([r["mapping"], r["fidelity"], str(r["packings"]), r["scale"], r["line"],
+                                 repr(r["phi_scene"]), repr(r["phi_scene_se"]), repr(r["phi"]), repr(r["err"]),
+                                 repr(r["lo"]), repr(r["hi"]), '"%s"' % r["placement"]]))
+    atomic_write(os.path.join(root, "paper_anchors.csv"), "\n".join(csv_out) + "\n")
+
+    md = ["# Which container reproduces the paper's φ (Fig. 2)", "",
+          "The paper's Fig. 2 (σ = 0.5, μ = 0.8) shows one state per regime: φ = 0.578 Flow, 0.596 Flow & Jam,",
+          "0.629 Slip & Jam, 0.655 Jam, so on its φ φ_j1 ∈ (0.578, 0.596), φ_j2 ∈ (0.596, 0.629),",
+          "φ_j3 ∈ (0.629, 0.655). Below, the lines of the packing-cut plates (the paper's construction, 1 D",
+          "thick) at the same σ and μ, mapped at each fidelity, on each φ scale (phi_scales.md says what each",
+          "scale is), ± the line's se and the conversion's own error there in quadrature (the conversion",
+          "φ_scale = a + b φ_scene fitted over the mapping's packings). Made by `workflow/scripts/plates_table.py`",
+          "at commit %s from each mapping's tables/map_lines.csv and summary.csv." % commit]
+    keys = list(dict.fromkeys(r["mapping"] for r in rows))
+    for key in keys:
+        mine = [r for r in rows if r["mapping"] == key]
+        md += ["", "**`%s/`** (%s fidelity, %d packings):" % (key, mine[0]["fidelity"], mine[0]["packings"]), "",
+               "| scale | conversion | φ_j1 | φ_j2 | φ_j3 | lines inside the paper's brackets |", "|---|---|---|---|---|---|"]
+        for scale in SCALES:
+            cells = [r for r in mine if r["scale"] == scale]
+            conv = cells[0]["conversion"]
+            row = [scale.replace("phi_", "").replace("_", " "),
+                   "–" if conv is None else "%.4f + %.3f φ (sd %.4f)" % (conv[0], conv[1], conv[2])]
+            row += ["%.4f ± %.4f: %s" % (c["phi"], c["err"], c["placement"]) for c in cells]
+            row.append("%d of %d" % (sum(c["placement"] == "inside" for c in cells), len(cells)))
+            md.append("| " + " | ".join(row) + " |")
+    md += ["", "A container of height h instead of l_z = %g D (reaching (h − l_z)/2 into each plate) reads" % L_Z,
+           "φ_h = φ_scene l_z / h. The heights that put each line (scene scale, above) inside its bracket,",
+           "at its central value and anywhere within ± 1 se:", "",
+           "| mapping | fidelity | h for φ_j1 (D) | h for φ_j2 | h for φ_j3 | all three, central | all three, within 1 se |",
+           "|---|---|---|---|---|---|---|"]
+    for key in keys:
+        mine = [r for r in rows if r["mapping"] == key and r["scale"] == "phi_scene"]
+        central = [container_heights(r["phi_scene"], r["lo"], r["hi"]) for r in mine]
+        wide = [(container_heights(r["phi_scene"] - r["phi_scene_se"], r["lo"], r["hi"])[0],
+                 container_heights(r["phi_scene"] + r["phi_scene_se"], r["lo"], r["hi"])[1]) for r in mine]
+
+        def meet(spans):
+            lo, hi = max(s[0] for s in spans), min(s[1] for s in spans)
+            return "%.2f–%.2f" % (lo, hi) if lo < hi else "none (%.2f > %.2f)" % (lo, hi)
+        md.append("| `%s/` | %s | " % (key, mine[0]["fidelity"]) + " | ".join("%.2f–%.2f" % c for c in central) +
+                  " | %s | %s |" % (meet(central), meet(wide)))
+    atomic_write(os.path.join(root, "paper_anchors.md"), "\n".join(md) + "\n")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--root", default="results/plates")
     ap.add_argument("--collect", action="store_true",
-                    help="first write each mapping's summary.csv from its run and packing files (needs work/)")
+                    help="first write each draft mapping's summary.csv from its run and packing files (needs work/)")
+    ap.add_argument("--collect-paper", action="store_true",
+                    help="first write the paper-fidelity mapping's summary.csv the same way (needs its work/)")
     a = ap.parse_args()
     commit = subprocess.run(["git", "rev-parse", "--short=12", "HEAD"], capture_output=True, text=True).stdout.strip()
     if a.collect:
         collect(a.root, commit)
+    if a.collect_paper:
+        collect(a.root, commit, PAPER_MAPPINGS)
     rows = lines_table(a.root)
     if rows:
         write_lines(a.root, rows, commit)
     write_phi_scales(a.root, commit, rows)
+    write_anchors(a.root, commit)
     return 0
 
 

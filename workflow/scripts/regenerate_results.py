@@ -91,7 +91,7 @@ STAGES = [
          dry=[map_dry_run(f"config/plates-{p}.yaml") for p in PLATES],
          outputs=[f"results/plates/{p}/{f}" for p in PLATES for f in ("tables", "summary.csv")]
          + ["results/plates/plates.md", "results/plates/plates.csv", "results/plates/phi_scales.md",
-            "results/plates/phi_scales.csv"],
+            "results/plates/phi_scales.csv", "results/plates/paper_anchors.md", "results/plates/paper_anchors.csv"],
          stamps=[f"results/plates/{p}/tables/phase_lines.md" for p in PLATES] + ["results/plates/plates.md"],
          note="three mappings, one core each as committed (a budget of 64 runs each, config/plates-*.yaml), "
               "then the tables"),
