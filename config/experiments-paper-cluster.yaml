@@ -68,10 +68,12 @@ experiments:
       # the sweep is placed where the curves can show eps_r vanishing: the stage-1 phi up to 0.7019
       - {sigma_max: 5.0e-4, phi: [0.68, 0.684, 0.687, 0.69, 0.692, 0.694, 0.697, 0.699, 0.7019]}
       # Fig. 9: paper 0.63 0.64 0.645 0.65 0.655 (0.66 would be 0.741, beyond the engine's phi < 0.74),
-      # and 0.7019, just above phi_j3 at 5e-3, where a crossover would show first
-      - {sigma_max: 5.0e-2, phi: [0.694, 0.7019, 0.7097, 0.7176, 0.7255, 0.7333]}
+      # and 0.697-0.7019, just above phi_j3 at 5e-3, where a crossover can show: stage 1's packings are
+      # unjammed (no contact) up to 0.694-0.697 and jammed above, barely at 0.697-0.699 (largest overlap
+      # ~3e-8 D, a pressure ~ sigma_m) and deeply from 0.7019 (overlap 4e-4-4e-3 D, pressure >> 0.5)
+      - {sigma_max: 5.0e-2, phi: [0.694, 0.697, 0.699, 0.7019, 0.7097, 0.7176, 0.7255, 0.7333]}
       # our extra sigma_m (at draft fidelity no crossover up to 5e-2: results/experiments/discussion.md)
-      - {sigma_max: 0.5, phi: [0.694, 0.7019, 0.7097, 0.7255, 0.7333]}
+      - {sigma_max: 0.5, phi: [0.694, 0.697, 0.699, 0.7019, 0.7097, 0.7255, 0.7333]}
     # paper 0.64 0.645 0.648; here at the same distance below phi_j3 (config/experiments-paper.yaml)
     rate_check: {sigma_max: 5.0e-3, phi: [0.68, 0.687], factor: 2}
 resources:

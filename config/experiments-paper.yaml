@@ -26,11 +26,11 @@
 # short rotate runs (docs/workflow.md), was low. Budget at 1.53 s/tau from
 # workflow/scripts/campaign_budget.py, packings not counted (~5 CPU-s each):
 #   stage 1  110 cycle runs  11.6 CPU-h (4.89 of it done: 50 runs; the 60 left are mostly flowing, ~4.5)
-#   stage 2  100 cycle runs   9.8
+#   stage 2  120 cycle runs  11.7 (100 as first planned, 9.8; then 0.697 and 0.699 at sigma_m 5e-2 and 0.5: +20)
 #   stage 3   45 rotate runs 12.1; 19.8 if every settle runs to max
 #   stage 4    2 grid runs    0.2
 #   stage 5   the lines at sigma = 0.5 with these plates, mapped (config/plates-packing-paper.yaml): ~1.1
-#   total of stages 1-4 34-41 CPU-h: 17-21 h on 2 free cores, i.e. 6-7 sessions of background work.
+#   total of stages 1-4 36-43 CPU-h: 18-22 h on 2 free cores, i.e. 6-7 sessions of background work.
 # Plates: cut from a packing, 1 D thick (the paper's construction; results/plates/README.md).
 # phi: the scene's phi (l_z between the plates' surfaces), converted from the paper's values
 # on the BULK scale measured for these plates (results/plates/phi_scales.md, draft):
@@ -106,10 +106,12 @@ experiments:
       # the sweep is placed where the curves can show eps_r vanishing: the stage-1 phi up to 0.7019
       - {sigma_max: 5.0e-4, phi: [0.68, 0.684, 0.687, 0.69, 0.692, 0.694, 0.697, 0.699, 0.7019]}
       # Fig. 9: paper 0.63 0.64 0.645 0.65 0.655 (0.66 would be 0.741, beyond the engine's phi < 0.74),
-      # and 0.7019, just above phi_j3 at 5e-3, where a crossover would show first
-      - {sigma_max: 5.0e-2, phi: [0.694, 0.7019, 0.7097, 0.7176, 0.7255, 0.7333]}
+      # and 0.697-0.7019, just above phi_j3 at 5e-3, where a crossover can show: stage 1's packings are
+      # unjammed (no contact) up to 0.694-0.697 and jammed above, barely at 0.697-0.699 (largest overlap
+      # ~3e-8 D, a pressure ~ sigma_m) and deeply from 0.7019 (overlap 4e-4-4e-3 D, pressure >> 0.5)
+      - {sigma_max: 5.0e-2, phi: [0.694, 0.697, 0.699, 0.7019, 0.7097, 0.7176, 0.7255, 0.7333]}
       # our extra sigma_m (at draft fidelity no crossover up to 5e-2: results/experiments/discussion.md)
-      - {sigma_max: 0.5, phi: [0.694, 0.7019, 0.7097, 0.7255, 0.7333]}
+      - {sigma_max: 0.5, phi: [0.694, 0.697, 0.699, 0.7019, 0.7097, 0.7255, 0.7333]}
     # paper 0.64 0.645 0.648, where the paper's eps_r > 0; here at the same distance below phi_j3 (at
     # the paper's values converted eps_r is zero, and the check could not fail)
     rate_check: {sigma_max: 5.0e-3, phi: [0.68, 0.687], factor: 2}
