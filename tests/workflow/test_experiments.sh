@@ -102,6 +102,8 @@ for fig in force_network response_paths response_anisotropy response_open respon
     || { echo "FAIL: $f missing or not a PNG"; exit 1; }
 done
 grep -q "tables/hessian.csv" results/tiny/paper-comparison.md || { echo "FAIL: comparison lacks the Hessian row"; exit 1; }
+grep -q "(our check) Fig. 8's φ_j3 is the preparation's jamming point" results/tiny/paper-comparison.md \
+  || { echo "FAIL: comparison lacks the preparation check"; exit 1; }
 /usr/bin/python3 - <<'PY'
 import pandas as pd
 r = pd.read_csv("results/tiny/tables/response_runs.csv", comment="#")
@@ -113,6 +115,9 @@ assert (r.settle_end < 8).any(), r.settle_end
 assert (r.G > 0).all() and r.max_abs_xi.between(0, 10).all(), r
 c = pd.read_csv("results/tiny/tables/cycle_runs.csv", comment="#")
 assert len(c) == 5 and set(c.ramp_time) == {3.0, 6.0}, c
+# the state each run starts from: no stress without contacts, the preparation's jamming point between
+assert c.start_normal_stress.notna().all() and (c.start_normal_stress >= 0).all(), c.start_normal_stress
+assert ((c.start_normal_stress > 0) <= (c.start_contacts > 0)).all(), c[["start_normal_stress", "start_contacts"]]
 s = pd.read_csv("results/tiny/tables/cycle_summary.csv", comment="#")
 assert {"point", "fit", "bracket", "rate_check"} <= set(s.case), s.case
 PY

@@ -106,7 +106,9 @@ mkdir -p ../second && cp -r results/tiny/tables ../second/ && mkdir ../second/pa
 import sys, pandas as pd
 r = pd.read_csv('../second/tables/cycle_runs.csv', comment='#')
 ok = r.phi_bulk.notna().all() and r.phi_outer_centres.between(0.3, 0.8).all()
-sys.exit(0 if ok else 1)" || fail "(a) cycle_runs.csv lacks the packings' phi scales after the restore"
+# and each run's start state (normal stress, contacts at t = 0) came from its summary
+ok = ok and r.start_normal_stress.notna().all() and (r.start_normal_stress >= 0).all() and r.start_contacts.notna().all()
+sys.exit(0 if ok else 1)" || fail "(a) cycle_runs.csv lacks the packings' phi scales or the runs' start states after the restore"
 (cd ../first && find . -type f | sort | while read -r f; do cmp -s "$f" "../second/$f" || echo "$f"; done) > ../bytes.txt
 echo "tables not byte-identical (cost lines aside they are equal): $(wc -l < ../bytes.txt) $(tr '\n' ' ' < ../bytes.txt)"
 grep -q "summarised runs without a run file not drawn" $W/logs/experiments/force_network.log \

@@ -2,9 +2,10 @@
 `jamana cycle` of every cycle run and `jamana fit --law residual_strain` per sweep:
 
 tables/cycle_runs.{csv,md}: one row per run (epsilon_r, its ringing spread, settled, peak
-  strain, secant modulus, loop area, cost, and its packing's phi on the bulk, outer-centres
+  strain, secant modulus, loop area, cost, its packing's phi on the bulk, outer-centres
   and mean-centres scales: jammap.phi_scales; NaN where the packing's summary predates them
-  or the packing has no plates).
+  or the packing has no plates; and the state it starts from, normal stress and contacts at
+  t = 0: jammap.start_state, NaN where its summary predates them).
 tables/cycle_summary.{csv,md}: epsilon_r per (sigma_m, ramp, phi) over seeds; the fit
   epsilon_r = a (phi_j3 - phi)^b per sweep (or why it failed); the rate check (ramp time
   x factor, i.e. the rate divided by it).
@@ -23,6 +24,7 @@ from jammap.experiment_tables import md_header, per_run, provenance, write_csv  
 from jammap.experiments import ramps  # noqa: E402
 from jammap.paths import params_of  # noqa: E402
 from jammap.phi_scales import SCALES, of_packing  # noqa: E402
+from jammap.start_state import FIELDS as START_FIELDS, of_run as start_of_run  # noqa: E402
 from jammap.summaries import packing_file  # noqa: E402
 from jammap.stats import agree, combine, robust_fit_error  # noqa: E402
 from jammap.tables import atomic_write, load_json, md_rows, md_table, plus_minus  # noqa: E402
@@ -58,6 +60,7 @@ for w, c, res_path, run_path in per_run(sm.input.cycle, sm.params.runs):
         "secant_modulus": c["secant_modulus"] if c["secant_modulus"] is not None else float("nan"),
         "loop_area": c["loop_area"], "cost_run_s": cost[run_path],
         **{name: scales_of(w).get(name, float("nan")) for name in SCALES[1:]},
+        **{name: (start_of_run(run_path, sm.params.work) or {}).get(name, float("nan")) for name in START_FIELDS},
         "cycle_file": os.path.relpath(res_path, os.path.dirname(sm.output.runs_csv)),
     })
 runs = pd.DataFrame(rows).sort_values(["sigma_m", "ramp_time", "phi", "seed"]).reset_index(drop=True)
@@ -145,9 +148,12 @@ md = md_header("Stress cycles: one row per run (paper Figs. 7–9)", prov)
 md += (f"σ: 0 → σ_m in {ramp0:g} τ, back to 0 in {ramp0:g} τ, then {C['t_after']:g} τ at σ = 0 (the rate check "
        f"doubles the ramp time: half the rate). ε_r = mean strain over the last 10 τ.\n\n")
 md += ("phi_bulk: the packing's φ of grain centres ≥ 2 D from both plate surfaces (jammap.phi_scales; the "
-       "other scales are in the CSV).\n\n")
-md += md_table(runs, ["phi", "phi_bulk", "sigma_m", "ramp_time", "seed", "residual_strain", "residual_strain_spread",
-                      "settled", "peak_strain", "secant_modulus", "cost_run_s"])
+       "other scales are in the CSV). start_normal_stress, start_contacts: σ_zz and the mean contact number of the "
+       "run's first frame, the packing as prepared before any stress (jammap.start_state): 0 for a packing below "
+       "the preparation's jamming point.\n\n")
+md += md_table(runs, ["phi", "phi_bulk", "sigma_m", "ramp_time", "seed", "start_normal_stress", "start_contacts",
+                      "residual_strain", "residual_strain_spread", "settled", "peak_strain", "secant_modulus",
+                      "cost_run_s"])
 atomic_write(sm.output.runs_md, md)
 
 def pm(v, e):

@@ -216,6 +216,31 @@ def comparison_rows(inp, R, C, rel, scale=None, paper_phi=None):
         "; ".join(f"φ = {named(r.phi)}: {r.G:.4g} ± {r.G_err:.2g}" for _, r in s.iterrows()),
         cpu(paths), rel(inp.response), "(no paper value)", "units m/(D τ²); draft stiffness k_n = 2·10⁴ (paper 2·10⁵)")
 
+    def preparation_check(c):
+        """(text, verdict) of the check that a sweep's runs are elastic exactly where their
+        packings start jammed (normal stress > 0 at t = 0), per seed; None where the table
+        has no start state (tables made before it was recorded)."""
+        if "start_normal_stress" not in c.columns or c.start_normal_stress.isna().all():
+            return None
+        texts, mismatched = [], []
+        for seed, g in c.sort_values("phi").groupby("seed"):
+            g = g[g.start_normal_stress.notna()]
+            jammed = g[g.start_normal_stress > 0].phi
+            elastic = g[g.residual_strain.abs() <= 2 * g.residual_strain_spread].phi
+            last_free = g[g.start_normal_stress <= 0].phi.max()
+            last_plastic = g[g.residual_strain.abs() > 2 * g.residual_strain_spread].phi.max()
+
+            def bracket(below, above):
+                lo = "–" if nan(below) else named(below)
+                return f"({lo}, {named(above.min())}]" if len(above) else f"above {lo}"
+            texts.append(f"seed {int(seed)}: starts jammed in {bracket(last_free, jammed)}, "
+                         f"elastic in {bracket(last_plastic, elastic)}")
+            mismatched += [f"φ = {named(r.phi)} seed {int(seed)}" for _, r in g.iterrows()
+                           if (r.start_normal_stress > 0) != (abs(r.residual_strain) <= 2 * r.residual_strain_spread)]
+        verdict = "agrees" if not mismatched else f"disagrees ({len(mismatched)} of {len(c)} runs: " + \
+            ", ".join(mismatched[:6]) + (" …" if len(mismatched) > 6 else "") + ")"
+        return "; ".join(texts), verdict
+
     # 8. fits; phi_j3 from the bracket where the fit fails
     fits = csum[csum.case == "fit"]
     # Two fits per sweep where the table has a law column: in ε_r (the primary: φ_j3, Fig. 9)
@@ -286,10 +311,25 @@ def comparison_rows(inp, R, C, rel, scale=None, paper_phi=None):
                 vp = "; ".join(verdicts)
                 why_pj += "; per φ scale (the page's φ table says where its conversion comes from), with the conversion's error at φ_j3 in the error"
             row("Fig. 8: φ_j3 ≈ 0.6495 at σ_m = 5·10⁻³", "0.6495", ours_pj, cpu(c), rel(inp.cycle), vp, why_pj)
+            start_check = preparation_check(c)
+            if start_check is not None:
+                row("(our check) Fig. 8's φ_j3 is the preparation's jamming point: a run is elastic (ε_r ≤ 2u) "
+                    "exactly when its packing starts jammed (σ_m = 5·10⁻³)", "(our check)", start_check[0], cpu(c),
+                    rel(inp.cycle_runs), start_check[1],
+                    "per run: jammed at the start = normal stress > 0 at t = 0 (the packing as prepared, "
+                    "tables/cycle_runs.csv start_normal_stress); elastic = ε_r ≤ 2 × its spread; agrees if every "
+                    "run is both or neither")
         else:
             if lf is not None:
                 ours += "; fitted in log ε_r: " + fit_text(lf)
             row(f"residual-strain fit at σ_m = {f.sigma_m:g}", "–", ours, cpu(c), rel(inp.cycle), "(no paper value)")
+
+    def start_stress(sig_m, phi):
+        """Mean over seeds of the normal stress the runs at (sigma_m, phi) start from, or NaN."""
+        if "start_normal_stress" not in cruns.columns:
+            return float("nan")
+        g = cruns[(abs(cruns.sigma_m - sig_m) < 1e-12) & (cruns.ramp_time == ramp0) & (abs(cruns.phi - phi) < 1e-12)]
+        return float(g.start_normal_stress.mean()) if len(g) else float("nan")
 
     # 9. larger sigma_m: eps_r > 0 above phi_j3 (of sigma_m = 5e-3)
     pj3, pe3, how3 = phi_j3_of(5e-3)
@@ -307,9 +347,11 @@ def comparison_rows(inp, R, C, rel, scale=None, paper_phi=None):
             elastic_small = r.phi in small.index and \
                 abs(small.loc[r.phi, "residual_strain"]) <= 2 * small.loc[r.phi, "residual_strain_err"]
             crossover += bool(plastic and elastic_small)
+            p0 = start_stress(big, r.phi)
             texts.append(f"φ = {named(r.phi)}: {r.residual_strain:.2g} ± {r.residual_strain_err:.1g} "
                          f"(ε_r/peak {r.residual_strain / r.peak_strain:.2f}; at σ_m = 5·10⁻³ "
-                         f"{'elastic' if elastic_small else 'already > 0'})")
+                         f"{'elastic' if elastic_small else 'already > 0'}"
+                         + ("" if nan(p0) else f"; starts at σ_zz/σ_m = {p0 / big:.2g}") + ")")
         row(f"Fig. 9: at larger σ_m, ε_r > 0 also above φ_j3 (σ_m = {big:g}, φ ≥ {above:.4f})", "ε_r > 0",
             f"{crossover}/{len(pts)} φ elastic at σ_m = 5·10⁻³ with ε_r > 2u here: " + "; ".join(texts),
             cpu(cruns[cruns.sigma_m == big]), rel(inp.cycle),

@@ -15,7 +15,8 @@ Relative to WORK, the *compact set* is, per
 
 with summary/X.json beside the cost/X.json of each file X.h5 (jammap.summaries.file_of):
 its creator version, jamsim's timing, bytes, sha256, and the sha256 of the scene file that
-made it; a packing's also holds its φ on every scale (jammap.phi_scales). Not in it: run
+made it; a packing's also holds its φ on every scale (jammap.phi_scales), a run's the state
+it starts from (jammap.start_state: normal stress and contacts at t = 0). Not in it: run
 files, packings, scenes, logs, benchmarks, cycle_fit/ (remade from
 the cycle_analysis JSONs).
 
@@ -34,6 +35,7 @@ import sys
 
 from . import experiments as exp
 from . import phi_scales
+from . import start_state
 from . import summaries
 from .grid import grid_table
 from .paths import canon
@@ -171,7 +173,11 @@ def save(config, work, dest):
             raise summaries.SaveError(f"{work}: no finished experiment run to save (expected run files or summaries "
                                       "with their analyses; run the experiments first)")
         for u in saved:
-            summaries.put(work, out, u.h5, u.measured, u.summary, {"scene_sha256": _scene_of(u)})
+            extra = {"scene_sha256": _scene_of(u)}
+            # the state the run starts from (jammed or not before the stress), for the tables
+            if os.path.exists(u.h5) and (state := start_state.of_run_file(u.h5)):
+                extra["start_state"] = state
+            summaries.put(work, out, u.h5, u.measured, u.summary, extra)
         packings = sorted({plan.packing_of[(u.kind, u.key)] for u in saved}, key=lambda p: (float(p[0]), int(p[1])))
         for p in packings:
             u = plan.packings[p]
