@@ -89,6 +89,10 @@ set_tests_properties(workflow.paper_campaign PROPERTIES LABELS workflow TIMEOUT 
 add_test(NAME workflow.plates_table
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_plates_table.py)
 set_tests_properties(workflow.plates_table PROPERTIES LABELS workflow TIMEOUT 120)
+# The settle probe's table (issue 20, item 4) on a made-up run: windows, arrest test, start state.
+add_test(NAME workflow.settle_probe
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_settle_probe.py)
+set_tests_properties(workflow.settle_probe PROPERTIES LABELS workflow TIMEOUT 120)
 # The driver that regenerates every published result from one clean commit (issue 17):
 # --list names every stage, an unknown stage and a dirty tree are refused, every committed
 # result's header belongs to a stage (tests/workflow/test_regenerate.py). No simulation.
