@@ -32,6 +32,12 @@ TABLES = ("force", "force_network"), ("response_runs", "response_runs"), ("respo
     ("cycle_runs", "cycle_runs"), ("cycle", "cycle_summary"), ("hessian", "hessian")
 
 
+# A stress cycle at sigma_m = 5e-3 that leaves less residual strain than this did not slip:
+# a packing that starts jammed deforms elastically by sigma_m / G ~ 1e-7-1e-6 (stage 1 at paper
+# fidelity), one that must first build its network under sigma shears by 1e-4-1e-2.
+SLIP_STRAIN = 1e-5
+
+
 def sinc2(x):
     return (math.sin(x) / x) ** 2 if x else 1.0
 
@@ -217,28 +223,26 @@ def comparison_rows(inp, R, C, rel, scale=None, paper_phi=None):
         cpu(paths), rel(inp.response), "(no paper value)", "units m/(D τ²); draft stiffness k_n = 2·10⁴ (paper 2·10⁵)")
 
     def preparation_check(c):
-        """(text, verdict) of the check that a sweep's runs are elastic exactly where their
-        packings start jammed (normal stress > 0 at t = 0), per seed; None where the table
-        has no start state (tables made before it was recorded)."""
-        if "start_normal_stress" not in c.columns or c.start_normal_stress.isna().all():
+        """(text, verdict) of the check that a sweep's runs slip exactly where their packings
+        start unjammed, per seed; None where the table has no start state (tables made before
+        it was recorded). Jammed at the start: a contact network, mean contact number ≥ 1 at
+        t = 0 (unjammed packings have ~0, jammed ones ≥ 4); slipped: ε_r ≥ SLIP_STRAIN."""
+        if "start_contacts" not in c.columns or c.start_contacts.isna().all():
             return None
         texts, mismatched = [], []
         for seed, g in c.sort_values("phi").groupby("seed"):
-            g = g[g.start_normal_stress.notna()]
-            jammed = g[g.start_normal_stress > 0].phi
-            elastic = g[g.residual_strain.abs() <= 2 * g.residual_strain_spread].phi
-            last_free = g[g.start_normal_stress <= 0].phi.max()
-            last_plastic = g[g.residual_strain.abs() > 2 * g.residual_strain_spread].phi.max()
+            g = g[g.start_contacts.notna()]
+            jammed, slipped = g.start_contacts >= 1, g.residual_strain >= SLIP_STRAIN
 
-            def bracket(below, above):
-                lo = "–" if nan(below) else named(below)
-                return f"({lo}, {named(above.min())}]" if len(above) else f"above {lo}"
-            texts.append(f"seed {int(seed)}: starts jammed in {bracket(last_free, jammed)}, "
-                         f"elastic in {bracket(last_plastic, elastic)}")
-            mismatched += [f"φ = {named(r.phi)} seed {int(seed)}" for _, r in g.iterrows()
-                           if (r.start_normal_stress > 0) != (abs(r.residual_strain) <= 2 * r.residual_strain_spread)]
+            def bracket(up_to, from_):
+                lo = "–" if not up_to.any() else named(g.phi[up_to].max())
+                return f"({lo}, {named(g.phi[from_].min())}]" if from_.any() else f"above {lo}"
+            texts.append(f"seed {int(seed)}: starts jammed in {bracket(~jammed, jammed)}, "
+                         f"stops slipping in {bracket(slipped, ~slipped)}")
+            mismatched += [f"φ = {named(r.phi)} seed {int(seed)} (contacts {r.start_contacts:.2f}, ε_r {r.residual_strain:.2g})"
+                           for _, r in g[jammed == slipped].iterrows()]
         verdict = "agrees" if not mismatched else f"disagrees ({len(mismatched)} of {len(c)} runs: " + \
-            ", ".join(mismatched[:6]) + (" …" if len(mismatched) > 6 else "") + ")"
+            "; ".join(mismatched[:4]) + (" …" if len(mismatched) > 4 else "") + ")"
         return "; ".join(texts), verdict
 
     # 8. fits; phi_j3 from the bracket where the fit fails
@@ -313,12 +317,12 @@ def comparison_rows(inp, R, C, rel, scale=None, paper_phi=None):
             row("Fig. 8: φ_j3 ≈ 0.6495 at σ_m = 5·10⁻³", "0.6495", ours_pj, cpu(c), rel(inp.cycle), vp, why_pj)
             start_check = preparation_check(c)
             if start_check is not None:
-                row("(our check) Fig. 8's φ_j3 is the preparation's jamming point: a run is elastic (ε_r ≤ 2u) "
-                    "exactly when its packing starts jammed (σ_m = 5·10⁻³)", "(our check)", start_check[0], cpu(c),
+                row("(our check) Fig. 8's φ_j3 is the preparation's jamming point: a run slips exactly when its "
+                    "packing starts unjammed (σ_m = 5·10⁻³)", "(our check)", start_check[0], cpu(c),
                     rel(inp.cycle_runs), start_check[1],
-                    "per run: jammed at the start = normal stress > 0 at t = 0 (the packing as prepared, "
-                    "tables/cycle_runs.csv start_normal_stress); elastic = ε_r ≤ 2 × its spread; agrees if every "
-                    "run is both or neither")
+                    "per run: jammed at the start = mean contact number ≥ 1 at t = 0, the packing as prepared "
+                    f"(tables/cycle_runs.csv start_contacts); slipped = ε_r ≥ {SLIP_STRAIN:g}; agrees if every run "
+                    "that starts jammed does not slip and every other one does")
         else:
             if lf is not None:
                 ours += "; fitted in log ε_r: " + fit_text(lf)
