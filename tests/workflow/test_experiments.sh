@@ -102,7 +102,7 @@ for fig in force_network response_paths response_anisotropy response_open respon
     || { echo "FAIL: $f missing or not a PNG"; exit 1; }
 done
 grep -q "tables/hessian.csv" results/tiny/paper-comparison.md || { echo "FAIL: comparison lacks the Hessian row"; exit 1; }
-grep -q "(our check) Fig. 8.s φ_j3 is the preparation.s jamming point" results/tiny/paper-comparison.md \
+grep -q "(our check) Fig. 8's φ_j3 is where the packings jam as prepared" results/tiny/paper-comparison.md \
   || { echo "FAIL: comparison lacks the preparation check"; exit 1; }
 /usr/bin/python3 - <<'PY'
 import pandas as pd

@@ -32,12 +32,6 @@ TABLES = ("force", "force_network"), ("response_runs", "response_runs"), ("respo
     ("cycle_runs", "cycle_runs"), ("cycle", "cycle_summary"), ("hessian", "hessian")
 
 
-# A stress cycle at sigma_m = 5e-3 that leaves less residual strain than this did not slip:
-# a packing that starts jammed deforms elastically by sigma_m / G ~ 1e-7-1e-6 (stage 1 at paper
-# fidelity), one that must first build its network under sigma shears by 1e-4-1e-2.
-SLIP_STRAIN = 1e-5
-
-
 def sinc2(x):
     return (math.sin(x) / x) ** 2 if x else 1.0
 
@@ -222,28 +216,46 @@ def comparison_rows(inp, R, C, rel, scale=None, paper_phi=None):
         "; ".join(f"φ = {named(r.phi)}: {r.G:.4g} ± {r.G_err:.2g}" for _, r in s.iterrows()),
         cpu(paths), rel(inp.response), "(no paper value)", "units m/(D τ²); draft stiffness k_n = 2·10⁴ (paper 2·10⁵)")
 
-    def preparation_check(c):
-        """(text, verdict) of the check that a sweep's runs slip exactly where their packings
-        start unjammed, per seed; None where the table has no start state (tables made before
-        it was recorded). Jammed at the start: a contact network, mean contact number ≥ 1 at
-        t = 0 (unjammed packings have ~0, jammed ones ≥ 4); slipped: ε_r ≥ SLIP_STRAIN."""
+    def slip_threshold(c):
+        """The ε_r above which the tables call a run slipping (the bracket rows' slip_threshold)."""
+        b = csum[(csum.case == "bracket") & (abs(csum.sigma_m - c.sigma_m.iloc[0]) < 1e-12)]
+        if "slip_threshold" in b.columns and len(b) and not nan(b.slip_threshold.iloc[0]):
+            return float(b.slip_threshold.iloc[0])
+        return 1e-4  # exp_cycle_tables' default: 10 x cycle.strain_error (1e-5)
+
+    def preparation_check(c, pj, pe):
+        """(text, verdict) of the check that a sweep's φ_j3 is where its packings jam as
+        prepared: no run whose packing starts jammed slips, and φ_j3 (± 2 errors) meets the
+        range from the largest φ at which every packing starts unjammed to the smallest at
+        which every one starts jammed. None where the table has no start state (tables made
+        before it was recorded). Jammed at the start: a contact network, mean contact number
+        ≥ 1 at t = 0 (unjammed packings have ~0, jammed ones ≥ 4); slipped: ε_r above the slip
+        threshold of the table's φ_j3 bracket (exp_cycle_tables: 10 × cycle.strain_error)."""
         if "start_contacts" not in c.columns or c.start_contacts.isna().all():
             return None
-        texts, mismatched = [], []
+        c = c[c.start_contacts.notna()]
+        jammed, slipped = c.start_contacts >= 1, c.residual_strain > slip_threshold(c)
+        per_phi = c.assign(jammed=jammed).groupby("phi").jammed
+        all_free = [p for p, j in per_phi if not j.any()]
+        all_jammed = [p for p, j in per_phi if j.all()]
+        lo = max(all_free) if all_free else float("nan")
+        hi = min([p for p in all_jammed if nan(lo) or p > lo], default=float("nan"))
+        texts = []
         for seed, g in c.sort_values("phi").groupby("seed"):
-            g = g[g.start_contacts.notna()]
-            jammed, slipped = g.start_contacts >= 1, g.residual_strain >= SLIP_STRAIN
-
-            def bracket(up_to, from_):
-                lo = "–" if not up_to.any() else named(g.phi[up_to].max())
-                return f"({lo}, {named(g.phi[from_].min())}]" if from_.any() else f"above {lo}"
-            texts.append(f"seed {int(seed)}: starts jammed in {bracket(~jammed, jammed)}, "
-                         f"stops slipping in {bracket(slipped, ~slipped)}")
-            mismatched += [f"φ = {named(r.phi)} seed {int(seed)} (contacts {r.start_contacts:.2f}, ε_r {r.residual_strain:.2g})"
-                           for _, r in g[jammed == slipped].iterrows()]
-        verdict = "agrees" if not mismatched else f"disagrees ({len(mismatched)} of {len(c)} runs: " + \
-            "; ".join(mismatched[:4]) + (" …" if len(mismatched) > 4 else "") + ")"
-        return "; ".join(texts), verdict
+            j, s_ = g.start_contacts >= 1, g.residual_strain > slip_threshold(c)
+            first = named(g.phi[j].min()) if j.any() else "none"
+            last = named(g.phi[s_].max()) if s_.any() else "none"
+            texts.append(f"seed {int(seed)}: first starts jammed at {first}, last slips at {last}")
+        bad = [f"φ = {named(r.phi)} seed {int(r.seed)}" for _, r in c[jammed & slipped].iterrows()]
+        meets = not nan(lo) and not nan(hi) and not nan(pj) and pj + 2 * pe >= lo and pj - 2 * pe <= hi
+        text = (f"every packing starts unjammed up to {named(lo) if not nan(lo) else '–'} and jammed from "
+                f"{named(hi) if not nan(hi) else '–'}; φ_j3 = {pj:.4f} ± {pe:.4f}; of the {int(jammed.sum())} runs that "
+                f"start jammed {len(bad)} slip; " + "; ".join(texts))
+        if nan(pj):
+            return text, "not measured (no φ_j3)"
+        if bad:
+            return text, f"disagrees ({', '.join(bad[:4])}{' …' if len(bad) > 4 else ''} start jammed and slip)"
+        return text, "agrees" if meets else "disagrees (φ_j3 outside the preparation's jamming range)"
 
     # 8. fits; phi_j3 from the bracket where the fit fails
     fits = csum[csum.case == "fit"]
@@ -315,14 +327,14 @@ def comparison_rows(inp, R, C, rel, scale=None, paper_phi=None):
                 vp = "; ".join(verdicts)
                 why_pj += "; per φ scale (the page's φ table says where its conversion comes from), with the conversion's error at φ_j3 in the error"
             row("Fig. 8: φ_j3 ≈ 0.6495 at σ_m = 5·10⁻³", "0.6495", ours_pj, cpu(c), rel(inp.cycle), vp, why_pj)
-            start_check = preparation_check(c)
+            start_check = preparation_check(c, pj, pe)
             if start_check is not None:
-                row("(our check) Fig. 8's φ_j3 is the preparation's jamming point: a run slips exactly when its "
-                    "packing starts unjammed (σ_m = 5·10⁻³)", "(our check)", start_check[0], cpu(c),
-                    rel(inp.cycle_runs), start_check[1],
-                    "per run: jammed at the start = mean contact number ≥ 1 at t = 0, the packing as prepared "
-                    f"(tables/cycle_runs.csv start_contacts); slipped = ε_r ≥ {SLIP_STRAIN:g}; agrees if every run "
-                    "that starts jammed does not slip and every other one does")
+                row("(our check) Fig. 8's φ_j3 is where the packings jam as prepared (σ_m = 5·10⁻³)", "(our check)",
+                    start_check[0], cpu(c), rel(inp.cycle_runs), start_check[1],
+                    "jammed at the start = mean contact number ≥ 1 at t = 0, the packing as prepared "
+                    f"(tables/cycle_runs.csv start_contacts); slipped = ε_r > {slip_threshold(c):g} (the φ_j3 "
+                    "bracket's); agrees if no run that starts jammed slips and φ_j3 ± 2 errors meets the range "
+                    "between the last φ where every packing starts unjammed and the first where every one starts jammed")
         else:
             if lf is not None:
                 ours += "; fitted in log ε_r: " + fit_text(lf)
