@@ -16,7 +16,7 @@ results: results/experiments-paper-cluster
 fidelity: paper
 t_max: 200
 grid:                                    # the force network (Fig. 3): constant sigma
-  phi: [0.6736]                          # paper 0.617
+  phi: [0.6782]                          # paper 0.617
   sigma: [0.01, 0.5]
   mu: [0.8]
   seeds: [1]
@@ -26,17 +26,17 @@ experiments:
   mu: 0.8
   note: "paper fidelity (16x16x8 D, k_n = 2e5), packing-cut plates, phi converted on the bulk scale; cycles 16 seeds, rotate 5 seeds; 1 settle >= 100 tau until arrested (1e-4 D for 20 tau, at most 500 tau), 2 turns of 200 tau, cycle ramps of 100 tau"
   comparison: results/experiments-paper-cluster/paper-comparison.md
-  # the paper's phi each phi above stands for (converted on the bulk scale: the header):
+  # the paper's phi each phi above stands for (converted on a bulk scale: the header says which):
   # the comparison page names the paper's phi and recognises its states (0.617, 0.606) by it
-  paper_phi: [[0.7333, 0.655], [0.694, 0.63], [0.6736, 0.617], [0.6673, 0.613], [0.6626, 0.61], [0.6563, 0.606],
+  paper_phi: [[0.7285, 0.655], [0.6954, 0.63], [0.6782, 0.617], [0.6729, 0.613], [0.669, 0.61], [0.6637, 0.606],
               [0.7019, 0.635], [0.7097, 0.64], [0.7145, 0.643], [0.7176, 0.645], [0.7208, 0.647], [0.7223, 0.648],
               [0.7239, 0.649], [0.7255, 0.65], [0.7286, 0.652]]
-  phi_scale:               # results/plates/phi_scales.md, plates cut from a packing (draft boxes)
-    source: "results/plates/phi_scales.md, packing 1 D"
-    bulk: [0.1886, 0.636, 0.0081]
-    outer_centres: [-0.0029, 0.889, 0.0007]
+  phi_scale:               # the fallback where the tables lack the packings' scales (they have them)
+    source: "stage 1's 100 packings of config experiments-paper (results/experiments-paper/summaries, jammap.phi_scales)"
+    bulk: [0.1038, 0.7566, 0.0034]
+    outer_centres: [0.0000, 0.8883, 0.0002]
   hessian:
-    phi: [0.7333, 0.694, 0.6736]         # paper 0.655, 0.63, 0.617
+    phi: [0.7285, 0.6954, 0.6782]        # paper 0.655, 0.63, 0.617
     rattler_min_contacts: [2, 3]
   response:
     sigma: 0.01
@@ -51,10 +51,10 @@ experiments:
     turns: 2
     t_after: 20
     smooth: 10
-    paths: {phi: [0.7333, 0.694, 0.6736, 0.6673, 0.6626], delta_sigma: 1.0e-4}   # paper 0.655 0.63 0.617 0.613 0.61
-    threshold: {phi: [0.6736], delta_sigma: [1.0e-3, 5.0e-3, 1.0e-2, 2.5e-2, 5.0e-2, 7.5e-2, 1.0e-1]}  # paper 0.617
-    open: {phi: [0.6563], delta_sigma: 1.0e-4}                                    # paper 0.606
-    rate_check: {phi: [0.6736, 0.7333], delta_sigma: 1.0e-4, period_factor: 2}    # paper 0.617, 0.655
+    paths: {phi: [0.7285, 0.6954, 0.6782, 0.6729, 0.669], delta_sigma: 1.0e-4}   # paper 0.655 0.63 0.617 0.613 0.61
+    threshold: {phi: [0.6782], delta_sigma: [1.0e-3, 5.0e-3, 1.0e-2, 2.5e-2, 5.0e-2, 7.5e-2, 1.0e-1]}  # paper 0.617
+    open: {phi: [0.6637], delta_sigma: 1.0e-4}                                    # paper 0.606
+    rate_check: {phi: [0.6782, 0.7285], delta_sigma: 1.0e-4, period_factor: 2}    # paper 0.617, 0.655
   cycle:
     seeds: {first: 1, count: 16}
     t_ramp: 100

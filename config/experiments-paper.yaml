@@ -25,22 +25,24 @@
 # 0.64 (flowing, phi 0.68) to 1.90 (jammed, phi 0.7333); the first estimate, 0.90 s/tau from
 # short rotate runs (docs/workflow.md), was low. Budget at 1.53 s/tau from
 # workflow/scripts/campaign_budget.py, packings not counted (~5 CPU-s each):
-#   stage 1  110 cycle runs  11.6 CPU-h (4.89 of it done: 50 runs; the 60 left are mostly flowing, ~4.5)
+#   stage 1  110 cycle runs  11.6 CPU-h (done, session 11: the compact set holds all 110)
 #   stage 2  120 cycle runs  11.7 (100 as first planned, 9.8; then 0.697 and 0.699 at sigma_m 5e-2 and 0.5: +20)
-#   stage 3   45 rotate runs 12.1; 19.8 if every settle runs to max
+#   stage 3   30 rotate runs  8.7; 13.8 if every settle runs to max (45 runs, 12.1-19.8, before the settle
+#            probe showed the states at the paper's 0.610-0.630 creeping: three delta_sigma, one rate check)
 #   stage 4    2 grid runs    0.2
 #   stage 5   the lines at sigma = 0.5 with these plates, mapped (config/plates-packing-paper.yaml): ~1.1
-#   total of stages 1-4 36-43 CPU-h: 18-22 h on 2 free cores, i.e. 6-7 sessions of background work.
+#   total of stages 1-4 32-37 CPU-h: 16-19 h on 2 free cores, i.e. 5-6 sessions of background work.
 # Plates: cut from a packing, 1 D thick (the paper's construction; results/plates/README.md).
-# phi: the scene's phi (l_z between the plates' surfaces), converted from the paper's values
-# on the BULK scale measured for these plates (results/plates/phi_scales.md, draft):
-#   phi_bulk = 0.1886 + 0.636 phi_scene (sd 0.008)  ->  phi_scene = (phi_paper - 0.1886) / 0.636
-# The paper's value is in the comment of each list. The outer-centres scale (the other
-# reading, phi_outer = -0.0029 + 0.889 phi_scene) would put the paper's 0.655 at 0.740, the
-# engine's limit: the comparison page shows every phi on both scales. The page converts with
-# the line through this config's own packings once their scales are recorded (docs/workflow.md,
-# "Side by side"): 0.102 + 0.759 phi_scene (sd 0.0034) over the first 59. The Fig. 8 and 7
-# sweeps reach below the paper's values converted, to 0.672 and 0.68, where stage 1 puts phi_j3.
+# phi: the scene's phi (l_z between the plates' surfaces). The cycle sweeps were placed with the
+# draft boxes' bulk conversion (results/plates/phi_scales.md: phi_bulk = 0.1886 + 0.636 phi_scene)
+# and reach below the paper's values, to 0.672 and 0.68, where stage 1 puts phi_j3. The rotate
+# and grid phi are the paper's converted on the bulk scale of THIS config's 100 stage-1 packings
+# (16 x 16 x 8 D; jammap.phi_scales in results/experiments-paper/summaries):
+#   phi_bulk = 0.1038 + 0.7566 phi_scene (sd 0.0034)  ->  phi_scene = (phi_paper - 0.1038) / 0.7566
+# The paper's value is in the comment of each list (paper_phi below: the pairs). The outer-centres
+# scale (phi_outer = 0.0000 + 0.8883 phi_scene) would put the paper's 0.617 at 0.6946 and 0.655 at
+# 0.7374: the comparison page shows every phi on both, converting with the line through this
+# config's own packings (docs/workflow.md, "Side by side").
 #
 # Seeds (why, docs/workflow.md): cycles 5 - workflow/scripts/seed_power.py from the draft
 # runs' seed-to-seed spreads gives a 2-sigma band of b of 0.25 with 5 seeds if the spreads
@@ -53,7 +55,7 @@ results: results/experiments-paper
 fidelity: paper
 t_max: 200
 grid:                                    # the force network (Fig. 3): constant sigma
-  phi: [0.6736]                          # paper 0.617
+  phi: [0.6782]                          # paper 0.617
   sigma: [0.01, 0.5]
   mu: [0.8]
   seeds: [1]
@@ -63,17 +65,17 @@ experiments:
   mu: 0.8
   note: "paper fidelity (16x16x8 D, k_n = 2e5), packing-cut plates, phi converted on the bulk scale; cycles 5 seeds, rotate 3 seeds; 1 settle >= 100 tau until arrested (1e-4 D for 20 tau, at most 500 tau), 2 turns of 200 tau, cycle ramps of 100 tau"
   comparison: results/experiments-paper/paper-comparison.md
-  # the paper's phi each phi above stands for (converted on the bulk scale: the header):
+  # the paper's phi each phi above stands for (converted on a bulk scale: the header says which):
   # the comparison page names the paper's phi and recognises its states (0.617, 0.606) by it
-  paper_phi: [[0.7333, 0.655], [0.694, 0.63], [0.6736, 0.617], [0.6673, 0.613], [0.6626, 0.61], [0.6563, 0.606],
+  paper_phi: [[0.7285, 0.655], [0.6954, 0.63], [0.6782, 0.617], [0.6729, 0.613], [0.669, 0.61], [0.6637, 0.606],
               [0.7019, 0.635], [0.7097, 0.64], [0.7145, 0.643], [0.7176, 0.645], [0.7208, 0.647], [0.7223, 0.648],
               [0.7239, 0.649], [0.7255, 0.65], [0.7286, 0.652]]
-  phi_scale:               # results/plates/phi_scales.md, plates cut from a packing (draft boxes)
-    source: "results/plates/phi_scales.md, packing 1 D"
-    bulk: [0.1886, 0.636, 0.0081]
-    outer_centres: [-0.0029, 0.889, 0.0007]
+  phi_scale:               # the fallback where the tables lack the packings' scales (they have them)
+    source: "stage 1's 100 packings of this config (results/experiments-paper/summaries, jammap.phi_scales)"
+    bulk: [0.1038, 0.7566, 0.0034]
+    outer_centres: [0.0000, 0.8883, 0.0002]
   hessian:
-    phi: [0.7333, 0.694, 0.6736]         # paper 0.655, 0.63, 0.617
+    phi: [0.7285, 0.6954, 0.6782]        # paper 0.655, 0.63, 0.617
     rattler_min_contacts: [2, 3]
   response:
     sigma: 0.01
@@ -88,10 +90,14 @@ experiments:
     turns: 2
     t_after: 20
     smooth: 10
-    paths: {phi: [0.7333, 0.694, 0.6736, 0.6673, 0.6626], delta_sigma: 1.0e-4}   # paper 0.655 0.63 0.617 0.613 0.61
-    threshold: {phi: [0.6736], delta_sigma: [1.0e-3, 5.0e-3, 1.0e-2, 2.5e-2, 5.0e-2, 7.5e-2, 1.0e-1]}  # paper 0.617
-    open: {phi: [0.6563], delta_sigma: 1.0e-4}                                    # paper 0.606
-    rate_check: {phi: [0.6736, 0.7333], delta_sigma: 1.0e-4, period_factor: 2}    # paper 0.617, 0.655
+    paths: {phi: [0.7285, 0.6954, 0.6782, 0.6729, 0.669], delta_sigma: 1.0e-4}   # paper 0.655 0.63 0.617 0.613 0.61
+    # paper 0.617: three of the paper's seven delta_sigma (the cluster config has all seven). The
+    # settle probe (results/experiments-paper/settle-probe/) finds this state creeping under sigma
+    # alone for 500 tau, so a longer series would bracket nothing more
+    threshold: {phi: [0.6782], delta_sigma: [1.0e-3, 1.0e-2, 1.0e-1]}
+    open: {phi: [0.6637], delta_sigma: 1.0e-4}                                    # paper 0.606
+    # paper 0.655 only: a period x 2 check needs a closed path, which the creeping 0.617 cannot give
+    rate_check: {phi: [0.7285], delta_sigma: 1.0e-4, period_factor: 2}    # paper 0.655
   cycle:
     seeds: {first: 1, count: 5}
     t_ramp: 100
