@@ -44,8 +44,11 @@ def git(root, *args):
 # --- --list and --only ----------------------------------------------------------------
 p = driver("--list")
 check(p.returncode == 0, "--list exits 0")
-listed = [line.split()[0] for line in p.stdout.splitlines() if line and not line.startswith((" ", "code", "total"))]
+listed = [line.split()[0] for line in p.stdout.splitlines()
+          if line and not line.startswith((" ", "code", "total", "campaign"))]
 check(listed == EXPECTED_STAGES, f"--list names every stage in order: {listed}")
+campaigns = [line.split()[1] for line in p.stdout.splitlines() if line.startswith("campaign")]
+check(campaigns == [c["prefix"] for c in regen.CAMPAIGNS], f"--list names the campaigns it does not re-run: {campaigns}")
 check("total estimate:" in p.stdout, "--list ends with the total estimate")
 check([s["name"] for s in regen.STAGES] == EXPECTED_STAGES, "the driver's stages are the expected ones")
 p = driver("--only", "nosuch", "--dry-run")
@@ -57,19 +60,20 @@ covered = {f for s in regen.STAGES for f in regen.stage_files(s)}
 tracked = regen.tracked_under(["results", "bench", "docs"])
 stamped = [f for f in tracked if f.endswith((".md", ".csv")) and regen.stamped_revisions(os.path.join(ROOT, f))]
 check(len(stamped) > 50, f"the check sees the committed results' headers ({len(stamped)} files name a revision)")
-missing = [f for f in stamped if f not in covered and not f.startswith("results/accuracy-lines/")]
+missing = [f for f in stamped if f not in covered and not f.startswith("results/accuracy-lines/")
+           and not regen.in_campaign(f)]
 check(not missing, "every result whose header names a revision is written by a stage"
       + (f"; not: {', '.join(missing[:5])}" if missing else ""))
 # Everything else under results/ is hand-written or an input a stage reads (the line study's
-# committed summaries and calibration), or a campaign's compact set (the paper-fidelity
-# experiments' summaries, resumed across sessions, not a stage); a new file there must be
-# added to a stage or here.
+# committed summaries and calibration), or a campaign's (regen.CAMPAIGNS: the paper-fidelity
+# experiments' summaries and settle probe, stage 5's mapping; resumed across sessions, not a
+# stage); a new file there must be added to a stage, a campaign or here.
 # results/README.md and results/plates/README.md are hand-written pages with generated
 # blocks (results_prose.py): outputs of the stages whose tables the blocks quote.
 NOT_GENERATED = {"results/.gitignore", "results/plates/.gitignore",
                  "results/experiments/discussion.md", "results/accuracy-lines/calibration/calibration.json"}
 stray = [f for f in regen.tracked_under(["results"]) if f not in covered and f not in NOT_GENERATED
-         and not f.startswith(("results/accuracy-lines/summaries/", "results/experiments-paper/summaries/"))]
+         and not f.startswith("results/accuracy-lines/summaries/") and not regen.in_campaign(f)]
 check(not stray, "every committed file under results/ is written by a stage or listed as hand-written/input"
       + (f"; not: {', '.join(stray[:5])}" if stray else ""))
 for f in ("bench/RESULTS.md", "docs/validation.md", "results/paper-comparison.md", "results/README.md",

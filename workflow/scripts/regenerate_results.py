@@ -131,6 +131,20 @@ STAGES = [
               "fresh clone is not recorded (hours at load 8, bench/RESULTS.md)"),
 ]
 BY_NAME = {s["name"]: s for s in STAGES}
+# Committed results that no stage writes: campaigns of hours to days, resumed across sessions
+# from what they commit, each made by the command its source names (not re-run here).
+CAMPAIGNS = [
+    dict(prefix="results/experiments-paper/", source="config/experiments-paper.yaml header; docs/workflow.md",
+         note="the paper's experiments at paper fidelity: the compact summaries (summaries/) and the settle probe "
+              "(settle-probe/: workflow/scripts/settle_probe.py, the commands in its table's header)"),
+    dict(prefix="results/plates/packing-paper/", source="config/plates-packing-paper.yaml header",
+         note="stage 5 of the paper campaign: the lines at sigma = 0.5 at paper fidelity with the packing-cut plates; "
+              "its summary.csv by workflow/scripts/plates_table.py --collect-paper"),
+]
+
+
+def in_campaign(path):
+    return any(path.startswith(c["prefix"]) for c in CAMPAIGNS)
 # The hand-written pages' generated blocks (jammap/prose.py): after a stage's commands, the
 # blocks made from its tables are rewritten (results_prose.py --stage NAME), so the pages
 # are among its outputs; a block made from two stages' tables is rewritten after either.
@@ -289,6 +303,9 @@ def list_stages():
             print(f"{'':15s}   then: {' '.join(prose_command(s))}  (blocks: {', '.join(s['prose'])})")
         print(f"{'':15s} writes: {', '.join(s['outputs'])}"
               + (f"; retires: {', '.join(s['retires'])}" if s.get("retires") else ""))
+    for c in CAMPAIGNS:
+        print(f"{'campaign':15s} {c['prefix']}  (not re-run here)  {c['note']}")
+        print(f"{'':15s} made as: {c['source']}")
     print(f"total estimate: ~{total:.0f} s of jamsim CPU ({total / 3600:.2f} CPU-h), at most {upper:.0f} s "
           f"({upper / 3600:.2f} h), from the committed tables' cpu time lines (clock = jamsim's own wall clock "
           f"on a shared machine, an upper bound; ~ = x {CPU_PER_CLOCK} CPU per clock, results/README.md); "
