@@ -21,11 +21,13 @@ experiments:
   mu: 0.8
   note: "paper fidelity (16x16x8 D, k_n = 2e5), packing-cut plates, phi converted on the bulk scale; cycles 5 seeds, rotate 3 seeds; 1 settle >= 100 tau until arrested (1e-4 D for 20 tau, at most 500 tau), 2 turns of 200 tau, cycle ramps of 100 tau"
   comparison: results/experiments-paper/paper-comparison.md
-  # the paper's phi each phi above stands for (converted on a bulk scale: the header says which):
-  # the comparison page names the paper's phi and recognises its states (0.617, 0.606) by it
+  # the paper's phi each phi here stands for, on the bulk scale of the stage-1 packings (the header;
+  # the cycle phi were placed with the draft boxes' line, so they stand for slightly other values
+  # than their lists' comments say): the comparison page names the paper's phi and recognises its
+  # states (0.617, 0.606) by it
   paper_phi: [[0.7285, 0.655], [0.6954, 0.63], [0.6782, 0.617], [0.6729, 0.613], [0.669, 0.61], [0.6637, 0.606],
-              [0.7019, 0.635], [0.7097, 0.64], [0.7145, 0.643], [0.7176, 0.645], [0.7208, 0.647], [0.7223, 0.648],
-              [0.7239, 0.649], [0.7255, 0.65], [0.7286, 0.652]]
+              [0.694, 0.629], [0.7019, 0.635], [0.7097, 0.641], [0.7145, 0.644], [0.7176, 0.647], [0.7208, 0.649],
+              [0.7223, 0.65], [0.7239, 0.652], [0.7255, 0.653], [0.7286, 0.655], [0.7333, 0.659]]
   phi_scale:               # the fallback where the tables lack the packings' scales (they have them)
     source: "stage 1's 100 packings of config experiments-paper (results/experiments-paper/summaries, jammap.phi_scales)"
     bulk: [0.1038, 0.7566, 0.0034]

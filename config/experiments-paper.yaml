@@ -28,7 +28,7 @@
 #   stage 1  110 cycle runs  11.6 CPU-h (done, session 11: the compact set holds all 110)
 #   stage 2  120 cycle runs  11.7 (100 as first planned, 9.8; then 0.697 and 0.699 at sigma_m 5e-2 and 0.5: +20)
 #   stage 3   30 rotate runs  8.7; 13.8 if every settle runs to max (45 runs, 12.1-19.8, before the settle
-#            probe showed the states at the paper's 0.610-0.630 creeping: three delta_sigma, one rate check)
+#            probe showed the states at the paper's 0.610-0.617 creeping: three delta_sigma, one rate check)
 #   stage 4    2 grid runs    0.2
 #   stage 5   the lines at sigma = 0.5 with these plates, mapped (config/plates-packing-paper.yaml): ~1.1
 #   total of stages 1-4 32-37 CPU-h: 16-19 h on 2 free cores, i.e. 5-6 sessions of background work.
@@ -65,11 +65,13 @@ experiments:
   mu: 0.8
   note: "paper fidelity (16x16x8 D, k_n = 2e5), packing-cut plates, phi converted on the bulk scale; cycles 5 seeds, rotate 3 seeds; 1 settle >= 100 tau until arrested (1e-4 D for 20 tau, at most 500 tau), 2 turns of 200 tau, cycle ramps of 100 tau"
   comparison: results/experiments-paper/paper-comparison.md
-  # the paper's phi each phi above stands for (converted on a bulk scale: the header says which):
-  # the comparison page names the paper's phi and recognises its states (0.617, 0.606) by it
+  # the paper's phi each phi here stands for, on the bulk scale of the stage-1 packings (the header;
+  # the cycle phi were placed with the draft boxes' line, so they stand for slightly other values
+  # than their lists' comments say): the comparison page names the paper's phi and recognises its
+  # states (0.617, 0.606) by it
   paper_phi: [[0.7285, 0.655], [0.6954, 0.63], [0.6782, 0.617], [0.6729, 0.613], [0.669, 0.61], [0.6637, 0.606],
-              [0.7019, 0.635], [0.7097, 0.64], [0.7145, 0.643], [0.7176, 0.645], [0.7208, 0.647], [0.7223, 0.648],
-              [0.7239, 0.649], [0.7255, 0.65], [0.7286, 0.652]]
+              [0.694, 0.629], [0.7019, 0.635], [0.7097, 0.641], [0.7145, 0.644], [0.7176, 0.647], [0.7208, 0.649],
+              [0.7223, 0.65], [0.7239, 0.652], [0.7255, 0.653], [0.7286, 0.655], [0.7333, 0.659]]
   phi_scale:               # the fallback where the tables lack the packings' scales (they have them)
     source: "stage 1's 100 packings of this config (results/experiments-paper/summaries, jammap.phi_scales)"
     bulk: [0.1038, 0.7566, 0.0034]
@@ -114,7 +116,8 @@ experiments:
       # Fig. 9: paper 0.63 0.64 0.645 0.65 0.655 (0.66 would be 0.741, beyond the engine's phi < 0.74),
       # and 0.697-0.7019, just above phi_j3 at 5e-3, where a crossover can show: stage 1's packings are
       # unjammed (no contact) up to 0.694-0.697 and jammed above, barely at 0.697-0.699 (largest overlap
-      # ~3e-8 D, a pressure ~ sigma_m) and deeply from 0.7019 (overlap 4e-4-4e-3 D, pressure >> 0.5)
+      # 3e-9-6e-8 D, normal stress at t = 0 below 0.09 in 9 of 10) and deeply from 0.7019 (overlap
+      # 4e-4-4e-3 D, normal stress 19-2500 >> 0.5)
       - {sigma_max: 5.0e-2, phi: [0.694, 0.697, 0.699, 0.7019, 0.7097, 0.7176, 0.7255, 0.7333]}
       # our extra sigma_m (at draft fidelity no crossover up to 5e-2: results/experiments/discussion.md)
       - {sigma_max: 0.5, phi: [0.694, 0.697, 0.699, 0.7019, 0.7097, 0.7255, 0.7333]}

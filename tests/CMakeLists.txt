@@ -93,6 +93,10 @@ set_tests_properties(workflow.plates_table PROPERTIES LABELS workflow TIMEOUT 12
 add_test(NAME workflow.settle_probe
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_settle_probe.py)
 set_tests_properties(workflow.settle_probe PROPERTIES LABELS workflow TIMEOUT 120)
+# The comparison page's preparation check (Fig. 8's phi_j3 where the packings jam) on made-up sweeps.
+add_test(NAME workflow.paper_checks
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_paper_checks.py)
+set_tests_properties(workflow.paper_checks PROPERTIES LABELS workflow TIMEOUT 120)
 # The driver that regenerates every published result from one clean commit (issue 17):
 # --list names every stage, an unknown stage and a dirty tree are refused, every committed
 # result's header belongs to a stage (tests/workflow/test_regenerate.py). No simulation.

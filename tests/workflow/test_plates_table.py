@@ -51,6 +51,9 @@ class PaperAnchors(unittest.TestCase):
         self.assertEqual(plates_table.placement(0.57, 0.002, 0.578, 0.596), "below by 0.0080 (4.0 errors)")
         self.assertEqual(plates_table.placement(0.60, 0.002, 0.578, 0.596), "above by 0.0040 (2.0 errors)")
 
+    def test_a_missing_line_is_not_measured(self):
+        self.assertEqual(plates_table.placement(float("nan"), float("nan"), 0.578, 0.596), "not measured")
+
     def test_container_heights(self):
         lo, hi = plates_table.container_heights(0.62, 0.578, 0.596)
         self.assertAlmostEqual(lo, 8 * 0.62 / 0.596)
@@ -64,12 +67,13 @@ class PaperAnchors(unittest.TestCase):
             rows = plates_table.anchor_rows(root)
             self.assertEqual(len(rows), 2 * 4 * 3)  # mappings x scales x lines
             bulk = {r["line"]: r for r in rows if r["mapping"] == "packing-paper" and r["scale"] == "phi_bulk"}
-            self.assertAlmostEqual(bulk["phi_j1"]["phi"], 0.1 + 0.8 * 0.62)   # 0.596: on the edge, not inside
+            self.assertAlmostEqual(bulk["phi_j1"]["phi"], 0.1 + 0.8 * 0.62)   # 0.596: the bracket's open edge
+            self.assertNotEqual(bulk["phi_j1"]["placement"], "inside")
             self.assertAlmostEqual(bulk["phi_j2"]["phi"], 0.62)
             self.assertEqual(bulk["phi_j2"]["placement"], "inside")
             # an exact line through the packings: the conversion adds no error, 0.8 x the se
             self.assertAlmostEqual(bulk["phi_j2"]["err"], 0.8 * 0.002, places=9)
-            self.assertTrue(bulk["phi_j3"]["placement"].startswith("inside"))  # 0.644
+            self.assertEqual(bulk["phi_j3"]["placement"], "inside")  # 0.644
             self.assertEqual(rows[0]["fidelity"], "draft")
             r = subprocess.run([sys.executable, os.path.join(REPO, "workflow", "scripts", "plates_table.py"),
                                 "--root", root], capture_output=True, text=True)

@@ -66,11 +66,21 @@ class SettleProbe(unittest.TestCase):
             self.assertIn("| 0.68 | 0.01 | step | 1 | 0 / 0.00 | 60–80 τ |", md)
             self.assertIn("cpu time: 15.0 s in jamsim", md)
             self.assertIn("versions: jamsim 0.1.0 (test)", md)
+            self.assertIn("`settle_probe.py run --phi 0.68 --sigma 0.01 --how step --t 100 --seed 1`", md)
             # no run file: a one-line error, non-zero exit
             r = subprocess.run([sys.executable, os.path.join(REPO, "workflow", "scripts", "settle_probe.py"), "table",
                                 os.path.join(root, "out"), "-o", out], capture_output=True, text=True)
             self.assertNotEqual(r.returncode, 0)
             self.assertIn("no run.h5", r.stderr)
+            # a case without its cost: one line naming the file, no table rewritten
+            os.remove(os.path.join(case, "run.cost.json"))
+            before = os.path.getmtime(out + ".md")
+            r = subprocess.run([sys.executable, os.path.join(REPO, "workflow", "scripts", "settle_probe.py"), "table",
+                                os.path.join(root, "probe"), "-o", out], capture_output=True, text=True)
+            self.assertNotEqual(r.returncode, 0)
+            self.assertIn("missing run.cost.json", r.stderr)
+            self.assertEqual(len(r.stderr.strip().splitlines()), 1, r.stderr)
+            self.assertEqual(os.path.getmtime(out + ".md"), before)
         finally:
             shutil.rmtree(root)
 

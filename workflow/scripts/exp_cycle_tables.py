@@ -48,6 +48,7 @@ def scales_of(w):
 
 rows = []
 for w, c, res_path, run_path in per_run(sm.input.cycle, sm.params.runs):
+    start = start_of_run(run_path, sm.params.work) or {}  # σ_zz and contacts at t = 0
     sig_m, ramp, phi = float(w["sigma_m"]), float(w["ramp"]), float(w["phi"])
     roles = [f"sweep σ_m={sig_m:g}" for sw in C["sweeps"] if sw["sigma_max"] == sig_m and phi in sw["phi"] and ramp == ramp0]
     if sig_m == C["rate_check"]["sigma_max"] and phi in C["rate_check"]["phi"]:
@@ -60,7 +61,7 @@ for w, c, res_path, run_path in per_run(sm.input.cycle, sm.params.runs):
         "secant_modulus": c["secant_modulus"] if c["secant_modulus"] is not None else float("nan"),
         "loop_area": c["loop_area"], "cost_run_s": cost[run_path],
         **{name: scales_of(w).get(name, float("nan")) for name in SCALES[1:]},
-        **{name: (start_of_run(run_path, sm.params.work) or {}).get(name, float("nan")) for name in START_FIELDS},
+        **{name: start.get(name, float("nan")) for name in START_FIELDS},
         "cycle_file": os.path.relpath(res_path, os.path.dirname(sm.output.runs_csv)),
     })
 runs = pd.DataFrame(rows).sort_values(["sigma_m", "ramp_time", "phi", "seed"]).reset_index(drop=True)
@@ -149,8 +150,8 @@ md += (f"σ: 0 → σ_m in {ramp0:g} τ, back to 0 in {ramp0:g} τ, then {C['t_a
        f"doubles the ramp time: half the rate). ε_r = mean strain over the last 10 τ.\n\n")
 md += ("phi_bulk: the packing's φ of grain centres ≥ 2 D from both plate surfaces (jammap.phi_scales; the "
        "other scales are in the CSV). start_normal_stress, start_contacts: σ_zz and the mean contact number of the "
-       "run's first frame, the packing as prepared before any stress (jammap.start_state): 0 for a packing below "
-       "the preparation's jamming point.\n\n")
+       "run's first frame, the packing as prepared before any stress (jammap.start_state): ~0 for a packing below "
+       "the preparation's jamming point (a few contacts at most).\n\n")
 md += md_table(runs, ["phi", "phi_bulk", "sigma_m", "ramp_time", "seed", "start_normal_stress", "start_contacts",
                       "residual_strain", "residual_strain_spread", "settled", "peak_strain", "secant_modulus",
                       "cost_run_s"])

@@ -43,6 +43,45 @@ def paper_phi_of(pairs):
     return lambda phi: known.get(round(float(phi), 6), float(phi))
 
 
+def preparation_check(c, pj, pe, slip, named=lambda p: f"{p:g}"):
+    """(text, verdict) of the check that a sweep's φ_j3 is where its packings jam as prepared
+    (docs/workflow.md, "Fig. 8's φ_j3 is where the packings jam as prepared"): no run whose
+    packing starts jammed slips, and φ_j3 (± 2 errors pe) meets the range from the largest φ at
+    which every packing starts unjammed to the smallest above it at which every one starts
+    jammed. c: the sweep's rows of tables/cycle_runs.csv; slip: the ε_r above which a run
+    slips (the φ_j3 bracket's threshold); named: how a φ is written. Jammed at the start: a
+    contact network, mean contact number ≥ 1 at t = 0 (unjammed packings have ~0, jammed
+    ones ≥ 4). None where the table has no start state (tables made before it was recorded)."""
+    if "start_contacts" not in c.columns or c.start_contacts.isna().all():
+        return None
+    unknown = int(c.start_contacts.isna().sum())
+    c = c[c.start_contacts.notna()]
+    jammed, slipped = c.start_contacts >= 1, c.residual_strain > slip
+    per_phi = c.assign(jammed=jammed).groupby("phi").jammed
+    all_free = [p for p, j in per_phi if not j.any()]
+    lo = max(all_free) if all_free else float("nan")
+    hi = min([p for p, j in per_phi if j.all() and (nan(lo) or p > lo)], default=float("nan"))
+    texts = []
+    for seed, g in c.sort_values("phi").groupby("seed"):
+        j, s_ = g.start_contacts >= 1, g.residual_strain > slip
+        first = named(g.phi[j].min()) if j.any() else "none"
+        last = named(g.phi[s_].max()) if s_.any() else "none"
+        texts.append(f"seed {int(seed)}: first starts jammed at {first}, last slips at {last}")
+    bad = [f"φ = {named(r.phi)} seed {int(r.seed)}" for _, r in c[jammed & slipped].iterrows()]
+    quiet = int((~jammed & ~slipped).sum())
+    text = (f"every packing starts unjammed up to {'–' if nan(lo) else named(lo)} and jammed from "
+            f"{'–' if nan(hi) else named(hi)}; φ_j3 = {pj:.4f} ± {pe:.4f}; of the {int(jammed.sum())} runs that "
+            f"start jammed {len(bad)} slip; of the {int((~jammed).sum())} that start unjammed {quiet} do not slip"
+            + (f"; {unknown} runs without a start state left out" if unknown else "") + "; " + "; ".join(texts))
+    if nan(pj) or nan(pe):
+        return text, "not measured (no φ_j3)"
+    if bad:
+        return text, f"disagrees ({', '.join(bad[:4])}{' …' if len(bad) > 4 else ''} start jammed and slip)"
+    if nan(lo) or nan(hi):
+        return text, "not measured (the sweep does not reach both sides of the preparation's jamming point)"
+    return text, "agrees" if pj + 2 * pe >= lo and pj - 2 * pe <= hi else "disagrees (φ_j3 outside the preparation's jamming range)"
+
+
 def comparison_rows(inp, R, C, rel, scale=None, paper_phi=None):
     """[(claim, paper, ours, cost, source, verdict, why)] from the tables named in `inp`
     (attributes force, response_runs, response, cycle_runs, cycle, hessian: paths or None);
@@ -223,40 +262,6 @@ def comparison_rows(inp, R, C, rel, scale=None, paper_phi=None):
             return float(b.slip_threshold.iloc[0])
         return 1e-4  # exp_cycle_tables' default: 10 x cycle.strain_error (1e-5)
 
-    def preparation_check(c, pj, pe):
-        """(text, verdict) of the check that a sweep's φ_j3 is where its packings jam as
-        prepared: no run whose packing starts jammed slips, and φ_j3 (± 2 errors) meets the
-        range from the largest φ at which every packing starts unjammed to the smallest at
-        which every one starts jammed. None where the table has no start state (tables made
-        before it was recorded). Jammed at the start: a contact network, mean contact number
-        ≥ 1 at t = 0 (unjammed packings have ~0, jammed ones ≥ 4); slipped: ε_r above the slip
-        threshold of the table's φ_j3 bracket (exp_cycle_tables: 10 × cycle.strain_error)."""
-        if "start_contacts" not in c.columns or c.start_contacts.isna().all():
-            return None
-        c = c[c.start_contacts.notna()]
-        jammed, slipped = c.start_contacts >= 1, c.residual_strain > slip_threshold(c)
-        per_phi = c.assign(jammed=jammed).groupby("phi").jammed
-        all_free = [p for p, j in per_phi if not j.any()]
-        all_jammed = [p for p, j in per_phi if j.all()]
-        lo = max(all_free) if all_free else float("nan")
-        hi = min([p for p in all_jammed if nan(lo) or p > lo], default=float("nan"))
-        texts = []
-        for seed, g in c.sort_values("phi").groupby("seed"):
-            j, s_ = g.start_contacts >= 1, g.residual_strain > slip_threshold(c)
-            first = named(g.phi[j].min()) if j.any() else "none"
-            last = named(g.phi[s_].max()) if s_.any() else "none"
-            texts.append(f"seed {int(seed)}: first starts jammed at {first}, last slips at {last}")
-        bad = [f"φ = {named(r.phi)} seed {int(r.seed)}" for _, r in c[jammed & slipped].iterrows()]
-        meets = not nan(lo) and not nan(hi) and not nan(pj) and pj + 2 * pe >= lo and pj - 2 * pe <= hi
-        text = (f"every packing starts unjammed up to {named(lo) if not nan(lo) else '–'} and jammed from "
-                f"{named(hi) if not nan(hi) else '–'}; φ_j3 = {pj:.4f} ± {pe:.4f}; of the {int(jammed.sum())} runs that "
-                f"start jammed {len(bad)} slip; " + "; ".join(texts))
-        if nan(pj):
-            return text, "not measured (no φ_j3)"
-        if bad:
-            return text, f"disagrees ({', '.join(bad[:4])}{' …' if len(bad) > 4 else ''} start jammed and slip)"
-        return text, "agrees" if meets else "disagrees (φ_j3 outside the preparation's jamming range)"
-
     # 8. fits; phi_j3 from the bracket where the fit fails
     fits = csum[csum.case == "fit"]
     # Two fits per sweep where the table has a law column: in ε_r (the primary: φ_j3, Fig. 9)
@@ -327,7 +332,7 @@ def comparison_rows(inp, R, C, rel, scale=None, paper_phi=None):
                 vp = "; ".join(verdicts)
                 why_pj += "; per φ scale (the page's φ table says where its conversion comes from), with the conversion's error at φ_j3 in the error"
             row("Fig. 8: φ_j3 ≈ 0.6495 at σ_m = 5·10⁻³", "0.6495", ours_pj, cpu(c), rel(inp.cycle), vp, why_pj)
-            start_check = preparation_check(c, pj, pe)
+            start_check = preparation_check(c, pj, pe, slip_threshold(c), named)
             if start_check is not None:
                 row("(our check) Fig. 8's φ_j3 is where the packings jam as prepared (σ_m = 5·10⁻³)", "(our check)",
                     start_check[0], cpu(c), rel(inp.cycle_runs), start_check[1],
@@ -341,11 +346,13 @@ def comparison_rows(inp, R, C, rel, scale=None, paper_phi=None):
             row(f"residual-strain fit at σ_m = {f.sigma_m:g}", "–", ours, cpu(c), rel(inp.cycle), "(no paper value)")
 
     def start_stress(sig_m, phi):
-        """Mean over seeds of the normal stress the runs at (sigma_m, phi) start from, or NaN."""
+        """(min, max) over seeds of the normal stress the runs at (sigma_m, phi) start from
+        (it spans decades near the preparation's jamming point), or NaNs."""
         if "start_normal_stress" not in cruns.columns:
-            return float("nan")
+            return float("nan"), float("nan")
         g = cruns[(abs(cruns.sigma_m - sig_m) < 1e-12) & (cruns.ramp_time == ramp0) & (abs(cruns.phi - phi) < 1e-12)]
-        return float(g.start_normal_stress.mean()) if len(g) else float("nan")
+        g = g.start_normal_stress.dropna()
+        return (float(g.min()), float(g.max())) if len(g) else (float("nan"), float("nan"))
 
     # 9. larger sigma_m: eps_r > 0 above phi_j3 (of sigma_m = 5e-3)
     pj3, pe3, how3 = phi_j3_of(5e-3)
@@ -363,11 +370,11 @@ def comparison_rows(inp, R, C, rel, scale=None, paper_phi=None):
             elastic_small = r.phi in small.index and \
                 abs(small.loc[r.phi, "residual_strain"]) <= 2 * small.loc[r.phi, "residual_strain_err"]
             crossover += bool(plastic and elastic_small)
-            p0 = start_stress(big, r.phi)
+            p_lo, p_hi = start_stress(big, r.phi)
             texts.append(f"φ = {named(r.phi)}: {r.residual_strain:.2g} ± {r.residual_strain_err:.1g} "
                          f"(ε_r/peak {r.residual_strain / r.peak_strain:.2f}; at σ_m = 5·10⁻³ "
                          f"{'elastic' if elastic_small else 'already > 0'}"
-                         + ("" if nan(p0) else f"; starts at σ_zz/σ_m = {p0 / big:.2g}") + ")")
+                         + ("" if nan(p_lo) else f"; starts at σ_zz/σ_m = {p_lo / big:.2g}–{p_hi / big:.2g}") + ")")
         row(f"Fig. 9: at larger σ_m, ε_r > 0 also above φ_j3 (σ_m = {big:g}, φ ≥ {above:.4f})", "ε_r > 0",
             f"{crossover}/{len(pts)} φ elastic at σ_m = 5·10⁻³ with ε_r > 2u here: " + "; ".join(texts),
             cpu(cruns[cruns.sigma_m == big]), rel(inp.cycle),

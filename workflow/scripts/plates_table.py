@@ -306,6 +306,8 @@ def write_phi_scales(root, commit, lines_rows):
 
 def placement(x, err, lo, hi):
     """Where x (± err) lies against the paper's open bracket (lo, hi)."""
+    if math.isnan(x):
+        return "not measured"
     if lo < x < hi:
         return "inside"
     side, d = ("below", lo - x) if x <= lo else ("above", x - hi)
@@ -404,9 +406,15 @@ def write_anchors(root, commit):
                  container_heights(r["phi_scene"] + r["phi_scene_se"], r["lo"], r["hi"])[1]) for r in mine]
 
         def meet(spans):
+            spans = [s for s in spans if not any(map(math.isnan, s))]
+            if len(spans) < len(FIG2_BRACKETS):
+                return "not measured (a line is missing)"
             lo, hi = max(s[0] for s in spans), min(s[1] for s in spans)
             return "%.2f–%.2f" % (lo, hi) if lo < hi else "none (%.2f > %.2f)" % (lo, hi)
-        md.append("| `%s/` | %s | " % (key, mine[0]["fidelity"]) + " | ".join("%.2f–%.2f" % c for c in central) +
+
+        def span(c):
+            return "–" if any(map(math.isnan, c)) else "%.2f–%.2f" % c
+        md.append("| `%s/` | %s | " % (key, mine[0]["fidelity"]) + " | ".join(span(c) for c in central) +
                   " | %s | %s |" % (meet(central), meet(wide)))
     atomic_write(os.path.join(root, "paper_anchors.md"), "\n".join(md) + "\n")
 

@@ -134,9 +134,11 @@ BY_NAME = {s["name"]: s for s in STAGES}
 # Committed results that no stage writes: campaigns of hours to days, resumed across sessions
 # from what they commit, each made by the command its source names (not re-run here).
 CAMPAIGNS = [
-    dict(prefix="results/experiments-paper/", source="config/experiments-paper.yaml header; docs/workflow.md",
-         note="the paper's experiments at paper fidelity: the compact summaries (summaries/) and the settle probe "
-              "(settle-probe/: workflow/scripts/settle_probe.py, the commands in its table's header)"),
+    dict(prefix="results/experiments-paper/summaries/", source="config/experiments-paper.yaml header; docs/workflow.md",
+         note="the paper's experiments at paper fidelity: the compact summaries of the finished runs"),
+    dict(prefix="results/experiments-paper/settle-probe/", source="docs/workflow.md (The settle probe)",
+         note="does a state stop under sigma = 1e-2 (issue 20 item 4): workflow/scripts/settle_probe.py, the commands "
+              "in its table's header"),
     dict(prefix="results/plates/packing-paper/", source="config/plates-packing-paper.yaml header",
          note="stage 5 of the paper campaign: the lines at sigma = 0.5 at paper fidelity with the packing-cut plates; "
               "its summary.csv by workflow/scripts/plates_table.py --collect-paper"),

@@ -5,7 +5,9 @@ preset with the paper campaign's plates (cut from a packing, 1 D thick), then si
 as a step or ramped, held for --t tau; the table follows the plate and the stresses in
 windows of 20 tau: how far the plate moved, the normal stress sigma_zz on the plates
 (pressure P), sigma_zx / P, the mean contact number, and whether the settle's arrest test
-(x and y within 1e-4 D for 20 tau, config/experiments-paper.yaml response.settle) held.
+(x and y each within a band of 1e-4 D for 20 tau, config/experiments-paper.yaml response.settle)
+held over the window: an approximation of the engine's test (early_stop.h), whose 20 tau may
+start at any row.
 
     settle_probe.py run --phi 0.6785 --how step [--sigma 0.01] [--t 500] [--seed 1] --dir DIR
     settle_probe.py table DIR... -o results/experiments-paper/settle-probe/settle
@@ -60,7 +62,7 @@ def run(a):
                 [*cost, f"{d}/run.cost.json", "--", a.jamsim, "run", f"{d}/run.json", "--from", f"{d}/packing.h5",
                  "-o", f"{d}/run.h5"]):
         if subprocess.run(cmd, env=env).returncode != 0:
-            sys.exit(f"settle_probe: {' '.join(cmd[5:])}: failed")
+            sys.exit(f"settle_probe: {' '.join(cmd[6:])}: failed")
     return 0
 
 
@@ -87,70 +89,87 @@ def windows(path):
                     "band": float(max(np.ptp(xs[:, 0]), np.ptp(xs[:, 1]))),
                     "normal_stress": p, "stress_ratio": float(-s[m, 0, 2].mean() / p) if p > 0 else float("nan"),
                     "contacts": float(z[m].mean())})
-        out[-1]["arrested"] = out[-1]["band"] <= 2 * ARREST_BAND  # x, y each within ±band of a centre
+        out[-1]["arrested"] = out[-1]["band"] <= ARREST_BAND  # as early_stop.h: max - min of x and of y
     return out
+
+
+def read_case(d, case):
+    """The scene, CPU and windows of one probe case, or a one-line reason it cannot be read."""
+    paths = {k: os.path.join(d, case, k) for k in ("run.h5", "run.json", "run.cost.json", "packing.cost.json")}
+    missing = [k for k, v in paths.items() if not os.path.exists(v)]
+    if missing:
+        return None, f"{os.path.join(d, case)}: missing {', '.join(missing)} (expected the files of `settle_probe.py run`)"
+    try:
+        with open(paths["run.json"]) as f:
+            scene = json.load(f)
+        cpu = sum(json.load(open(paths[k]))["cpu_seconds"] for k in ("run.cost.json", "packing.cost.json"))
+        protocol = scene["protocol"]
+        how = "step" if protocol["type"] == "constant" else "ramp"
+        ramp_end = protocol["sigma"] / protocol["rate"] if how == "ramp" else 0.0
+        t_end = float(scene["stop"]["t_max"])
+        w = windows(paths["run.h5"])
+    except (OSError, ValueError, KeyError, ZeroDivisionError) as e:
+        return None, f"{os.path.join(d, case)}: unreadable ({e.__class__.__name__}: {e})"
+    if not w or w[-1]["t_to"] < t_end - 1e-9 or t_end < 100:
+        return None, f"{paths['run.h5']}: expected a finished run of at least 100 tau in 20 tau windows"
+    start = start_state.of_run_file(paths["run.h5"]) or {}
+    first_arrest = next((r["t_from"] for r in w if r["arrested"] and r["t_from"] >= ramp_end), None)
+    command = (f"settle_probe.py run --phi {scene['system']['phi']:g} --sigma {protocol['sigma']:g} --how {how} "
+               f"--t {t_end:g} --seed {scene['system']['seed']}")
+    return {"case": case, "phi": scene["system"]["phi"], "how": how, "sigma": protocol["sigma"],
+            "seed": scene["system"]["seed"], "t": t_end, "cpu": cpu, "start": start, "windows": w,
+            "first_arrest": first_arrest, "command": command, "version": creator_version(paths["run.h5"])}, None
 
 
 def table(a):
     fields = ["case", "phi", "how", "sigma", "seed", "start_normal_stress", "start_contacts", "t_from", "t_to",
               "sigma_applied", "displacement", "band", "normal_stress", "stress_ratio", "contacts", "arrested"]
-    rows, cases, versions = [], [], set()
+    cases = []
     for d in a.dirs:
+        if not os.path.isdir(d):
+            sys.exit(f"settle_probe: table: {d}: not a directory (expected the --dir of `settle_probe.py run`)")
         for case in sorted(os.listdir(d)):
-            path = os.path.join(d, case, "run.h5")
-            if not os.path.exists(path):
+            if not os.path.exists(os.path.join(d, case, "run.h5")):
                 continue
-            with open(os.path.join(d, case, "run.json")) as f:
-                scene = json.load(f)
-            with open(os.path.join(d, case, "run.cost.json")) as f:
-                cpu = json.load(f)["cpu_seconds"]
-            with open(os.path.join(d, case, "packing.cost.json")) as f:
-                cpu_packing = json.load(f)["cpu_seconds"]
-            versions.add(creator_version(path))
-            start = start_state.of_run_file(path) or {}
-            how = "step" if scene["protocol"]["type"] == "constant" else "ramp"
-            w = windows(path)
-            first_arrest = next((r["t_from"] for r in w if r["arrested"] and r["t_from"] >= RAMP_TIME * (how == "ramp")),
-                                None)
-            cases.append({"case": case, "phi": scene["system"]["phi"], "how": how, "sigma": scene["protocol"]["sigma"],
-                          "seed": scene["system"]["seed"], "t": scene["stop"]["t_max"], "cpu": cpu + cpu_packing,
-                          "start": start, "windows": w, "first_arrest": first_arrest})
-            for r in w:
-                rows.append({"case": case, "phi": scene["system"]["phi"], "how": how, "sigma": scene["protocol"]["sigma"],
-                             "seed": scene["system"]["seed"], **{k: start.get(k, float("nan")) for k in start_state.FIELDS},
-                             **r})
+            c, why = read_case(d, case)
+            if why:
+                sys.exit(f"settle_probe: table: {why}")
+            cases.append(c)
     if not cases:
         sys.exit("settle_probe: table: no run.h5 under " + ", ".join(a.dirs) + " (run `settle_probe.py run` first)")
+    rows = [{"case": c["case"], "phi": c["phi"], "how": c["how"], "sigma": c["sigma"], "seed": c["seed"],
+             **{k: c["start"].get(k, float("nan")) for k in start_state.FIELDS}, **r} for c in cases for r in c["windows"]]
     commit = repository_version(REPO)
-    head = [f"made by workflow/scripts/settle_probe.py table at repository {commit}",
-            "versions: jamsim " + "; ".join(sorted(versions)),
+    head = [f"made by workflow/scripts/settle_probe.py table at repository {commit}, from the runs of "
+            + "; ".join(f"`{c['command']}`" for c in cases),
+            "versions: jamsim " + "; ".join(sorted({c["version"] for c in cases})),
             f"cpu time: {sum(c['cpu'] for c in cases):.1f} s in jamsim ({len(cases)} packings and runs, getrusage)"]
     csv = ["# " + h for h in head] + [",".join(fields)]
     csv += [",".join(str(r[k]) for k in fields) for r in rows]
-    os.makedirs(os.path.dirname(os.path.abspath(a.output)), exist_ok=True)
-    atomic_write(a.output + ".csv", "\n".join(csv) + "\n")
 
     md = ["# Does the state stop under σ? (settle probe, paper fidelity)", "",
           "Paper preset (16×16×8 D, k_n = 2·10⁵), plates cut from a packing (1 D), μ = 0.8: a packing at φ (the "
           "scene's), then σ as a step at t = 0 or ramped over %g τ, held to t. Per 20 τ window: the plate's "
           "displacement over it, the normal stress σ_zz on the plates (P) and σ_zx/P, the mean contact number; "
-          "*arrested*: x and y each stayed within ±%g D (the arrest test of config/experiments-paper.yaml's "
-          "settle). start: σ_zz and contacts at t = 0, the packing as prepared (jammap.start_state)."
-          % (RAMP_TIME, ARREST_BAND), "", *["- " + h for h in head], "",
-          "| φ | σ | how | seed | start σ_zz / contacts | first arrested window | displacement per 20 τ at the end | P and σ_zx/P at the end | CPU s |",
+          "*arrested*: x and y each stayed within a band of %g D over the window (the arrest test of "
+          "config/experiments-paper.yaml's settle, on fixed windows). start: σ_zz and contacts at t = 0, the "
+          "packing as prepared (jammap.start_state)." % (RAMP_TIME, ARREST_BAND), "", *["- " + h for h in head], "",
+          "| φ | σ | how | seed | start σ_zz / contacts | first arrested window | displacement per 20 τ, last 100 τ | P and σ_zx/P at the end | CPU s |",
           "|---|---|---|---|---|---|---|---|---|"]
     for c in cases:
         last = c["windows"][-1]
         late = [r["displacement"] for r in c["windows"] if r["t_from"] >= c["t"] - 100]
+        arrest = "none by %g τ" % c["t"] if c["first_arrest"] is None else "%g–%g τ" % (c["first_arrest"], c["first_arrest"] + WINDOW)
         md.append(f"| {c['phi']:g} | {c['sigma']:g} | {c['how']} | {c['seed']} | "
                   f"{c['start'].get('start_normal_stress', float('nan')):.3g} / {c['start'].get('start_contacts', float('nan')):.2f} | "
-                  f"{'none by %g τ' % c['t'] if c['first_arrest'] is None else '%g–%g τ' % (c['first_arrest'], c['first_arrest'] + WINDOW)} | "
-                  f"{min(late):.2g}–{max(late):.2g} D (last 100 τ) | {last['normal_stress']:.3g}, {last['stress_ratio']:.3f} | {c['cpu']:.0f} |")
+                  f"{arrest} | {min(late):.2g}–{max(late):.2g} D | {last['normal_stress']:.3g}, {last['stress_ratio']:.3f} | {c['cpu']:.0f} |")
     md += ["", "Every window (the CSV has them all):", ""]
     for c in cases:
         md += [f"**{c['case']}**: " + "; ".join(f"{r['t_from']:g}: {r['displacement']:.2g} D, P {r['normal_stress']:.3g}, "
                                                 f"{r['stress_ratio']:.2f}{' (arrested)' if r['arrested'] else ''}"
                                                 for r in c["windows"]), ""]
+    os.makedirs(os.path.dirname(os.path.abspath(a.output)), exist_ok=True)
+    atomic_write(a.output + ".csv", "\n".join(csv) + "\n")
     atomic_write(a.output + ".md", "\n".join(md))
     return 0
 
