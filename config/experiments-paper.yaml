@@ -116,7 +116,7 @@ experiments:
       # Fig. 9: paper 0.63 0.64 0.645 0.65 0.655 (0.66 would be 0.741, beyond the engine's phi < 0.74),
       # and 0.697-0.7019, just above phi_j3 at 5e-3, where a crossover can show: stage 1's packings are
       # unjammed (no contact) up to 0.694-0.697 and jammed above, barely at 0.697-0.699 (largest overlap
-      # 3e-9-6e-8 D, normal stress at t = 0 below 0.09 in 9 of 10) and deeply from 0.7019 (overlap
+      # 3e-9-5e-5 D, normal stress at t = 0 below 0.09 in 9 of 10) and deeply from 0.7019 (overlap
       # 4e-4-4e-3 D, normal stress 19-2500 >> 0.5)
       - {sigma_max: 5.0e-2, phi: [0.694, 0.697, 0.699, 0.7019, 0.7097, 0.7176, 0.7255, 0.7333]}
       # our extra sigma_m (at draft fidelity no crossover up to 5e-2: results/experiments/discussion.md)
