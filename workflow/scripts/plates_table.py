@@ -20,6 +20,7 @@ import csv
 import glob
 import math
 import os
+import re
 import subprocess
 import sys
 
@@ -186,6 +187,8 @@ def collect(root, commit, mappings=CONSTRUCTIONS):
         for r in read_csv(os.path.join(tables, "runs.csv")):
             run = os.path.normpath(os.path.join(tables, r["run_file"]))
             packing = run.replace("/runs/", "/packings/").replace("/sigma~%s/mu~%s" % (r["sigma"], r["mu"]), "")
+            # a run extended to t_max = T lives in the run set FID-tT; its packing is FID's
+            packing = re.sub(r"/packings/([^/]+)-t[0-9.]+/", r"/packings/\1/", packing)
             row = {"phi": r["phi"], "seed": r["seed"], "regime": r["regime"],
                    "velocity": float(r["final_displacement"]) / float(r["observed_until"]),
                    "steady_velocity": r["steady_velocity"], "t_jam": r["t_jam"], "observed_until": r["observed_until"],
