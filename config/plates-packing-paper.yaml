@@ -8,7 +8,9 @@
 # lines at 0.6386, 0.6598, 0.6827 on the scene's scale.
 #   nice /usr/bin/python3 workflow/scripts/map.py --configfile config/plates-packing-paper.yaml --profile workflow/profiles/local --cores 2
 # CPU: ~1.1 CPU-h expected (48 runs of at most 100 tau at 0.64-0.9 CPU-s per tau for flowing
-# states, stage 1's measured cost; jammed runs stop early); not yet run.
+# states, stage 1's measured cost; jammed runs stop early). Run in session 11 (jamsim 17618a4):
+# 40 runs and their packings, 3755 CPU-s, stopped at the precision; the lines and what they say
+# about the phi scales: results/plates/README.md, "At paper fidelity".
 name: plates-packing-paper
 results: results/plates/packing-paper
 fidelity: paper
