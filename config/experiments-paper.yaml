@@ -65,6 +65,7 @@ experiments:
   mu: 0.8
   note: "paper fidelity (16x16x8 D, k_n = 2e5), packing-cut plates, phi converted on the bulk scale; cycles 5 seeds, rotate 3 seeds; 1 settle >= 100 tau until arrested (1e-4 D for 20 tau, at most 500 tau), 2 turns of 200 tau, cycle ramps of 100 tau"
   comparison: results/experiments-paper/paper-comparison.md
+  discussion: results/experiments-paper/discussion.md   # hand-written, appended to the comparison
   # the paper's phi each phi here stands for, on the bulk scale of the stage-1 packings (the header;
   # the cycle phi were placed with the draft boxes' line, so they stand for slightly other values
   # than their lists' comments say): the comparison page names the paper's phi and recognises its

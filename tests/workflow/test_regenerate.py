@@ -71,7 +71,8 @@ check(not missing, "every result whose header names a revision is written by a s
 # results/README.md and results/plates/README.md are hand-written pages with generated
 # blocks (results_prose.py): outputs of the stages whose tables the blocks quote.
 NOT_GENERATED = {"results/.gitignore", "results/plates/.gitignore",
-                 "results/experiments/discussion.md", "results/accuracy-lines/calibration/calibration.json"}
+                 "results/experiments/discussion.md", "results/experiments-paper/discussion.md",
+                 "results/accuracy-lines/calibration/calibration.json"}
 stray = [f for f in regen.tracked_under(["results"]) if f not in covered and f not in NOT_GENERATED
          and not f.startswith("results/accuracy-lines/summaries/") and not regen.in_campaign(f)]
 check(not stray, "every committed file under results/ is written by a stage or listed as hand-written/input"
