@@ -81,38 +81,30 @@ add_test(NAME workflow.accuracy_dryrun
 # The workflow's Python package (workflow/scripts/jammap): unit tests, no simulation.
 add_test(NAME workflow.package
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_jammap_package.py)
+# A Python unittest script of tests/workflow/, labelled workflow, with its timeout (seconds)
+# and any further test properties.
+function(jammap_python_test name script timeout)
+  add_test(NAME ${name} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/workflow/${script})
+  set_tests_properties(${name} PROPERTIES LABELS workflow TIMEOUT ${timeout} ${ARGN})
+endfunction()
 # The paper-fidelity campaign's configs: stages share their runs, the budget counts them.
-add_test(NAME workflow.paper_campaign
-  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_paper_campaign.py)
-set_tests_properties(workflow.paper_campaign PROPERTIES LABELS workflow TIMEOUT 120)
+jammap_python_test(workflow.paper_campaign test_paper_campaign.py 120)
 # The plates study's paper anchors: Fig. 2 brackets and container heights on a made-up mapping.
-add_test(NAME workflow.plates_table
-  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_plates_table.py)
-set_tests_properties(workflow.plates_table PROPERTIES LABELS workflow TIMEOUT 120)
+jammap_python_test(workflow.plates_table test_plates_table.py 120)
 # The settle probe's table (issue 20, item 4) on a made-up run: windows, arrest test, start state.
-add_test(NAME workflow.settle_probe
-  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_settle_probe.py)
-set_tests_properties(workflow.settle_probe PROPERTIES LABELS workflow TIMEOUT 120)
+jammap_python_test(workflow.settle_probe test_settle_probe.py 120)
 # The comparison page's preparation check (Fig. 8's phi_j3 where the packings jam) on made-up sweeps.
-add_test(NAME workflow.paper_checks
-  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_paper_checks.py)
-set_tests_properties(workflow.paper_checks PROPERTIES LABELS workflow TIMEOUT 120)
+jammap_python_test(workflow.paper_checks test_paper_checks.py 120)
 # The driver that regenerates every published result from one clean commit (issue 17):
 # --list names every stage, an unknown stage and a dirty tree are refused, every committed
 # result's header belongs to a stage (tests/workflow/test_regenerate.py). No simulation.
-add_test(NAME workflow.regenerate_list
-  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_regenerate.py)
-set_tests_properties(workflow.regenerate_list PROPERTIES LABELS workflow TIMEOUT 60)
+jammap_python_test(workflow.regenerate_list test_regenerate.py 60)
 # The figures quoted by results/README.md, results/plates/README.md and docs/accuracy.md are
 # generated blocks that agree with the committed tables; a hand edit fails (issue 17,
 # workflow/scripts/results_prose.py --check). No simulation.
-add_test(NAME workflow.results_prose
-  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_results_prose.py)
-set_tests_properties(workflow.results_prose PROPERTIES LABELS workflow TIMEOUT 60)
+jammap_python_test(workflow.results_prose test_results_prose.py 60)
 # bench/vs_lammps.py writes bench/RESULTS.md only from a build of a clean tree (issue 17).
-add_test(NAME workflow.bench_dirty
-  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_bench_dirty.py)
-set_tests_properties(workflow.bench_dirty PROPERTIES LABELS workflow TIMEOUT 60 SKIP_RETURN_CODE 77)
+jammap_python_test(workflow.bench_dirty test_bench_dirty.py 60 SKIP_RETURN_CODE 77)
 # A bidisperse size distribution as a config `scene:` value: dry run, generated scenes, a bad ratio.
 add_test(NAME workflow.sizes_dryrun
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_sizes_dryrun.sh ${CMAKE_BINARY_DIR})

@@ -129,9 +129,7 @@ def present_runs(kind, ext):
     return [f for f, r in zip(run_files(kind, ext), EFFECTIVE_KEYS) if r not in SUMMARISED_RUNS]
 
 
-def base_fid(fid):
-    """The fidelity of a run set (draft-t200 -> draft): its packings are the fidelity's."""
-    return fid.split("-t")[0]
+base_fid = mapping.base_fid
 
 
 def t_max_of(fid):

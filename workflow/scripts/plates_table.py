@@ -17,14 +17,13 @@ phi_scales.{csv,md} and paper_anchors.{csv,md} under --root, each under a tempor
 first."""
 import argparse
 import csv
-import glob
 import math
 import os
-import re
 import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from jammap.mapping import base_fid  # noqa: E402
 from jammap.phi_scales import SCALES, fit_line, fit_line_full, line_error, packing_scales  # noqa: E402
 
 CONSTRUCTIONS = [  # (directory, label)
@@ -186,9 +185,11 @@ def collect(root, commit, mappings=CONSTRUCTIONS):
         rows = []
         for r in read_csv(os.path.join(tables, "runs.csv")):
             run = os.path.normpath(os.path.join(tables, r["run_file"]))
-            packing = run.replace("/runs/", "/packings/").replace("/sigma~%s/mu~%s" % (r["sigma"], r["mu"]), "")
-            # a run extended to t_max = T lives in the run set FID-tT; its packing is FID's
-            packing = re.sub(r"/packings/([^/]+)-t[0-9.]+/", r"/packings/\1/", packing)
+            # runs/SET/phi~…/sigma~…/mu~…/seed~N.h5 -> packings/FID/phi~…/seed~N.h5 (SET: FID or FID-tT)
+            head, _, tail = run.partition("/runs/")
+            run_set, _, tail = tail.partition("/")
+            packing = os.path.join(head, "packings", base_fid(run_set),
+                                   tail.replace("/sigma~%s/mu~%s" % (r["sigma"], r["mu"]), ""))
             row = {"phi": r["phi"], "seed": r["seed"], "regime": r["regime"],
                    "velocity": float(r["final_displacement"]) / float(r["observed_until"]),
                    "steady_velocity": r["steady_velocity"], "t_jam": r["t_jam"], "observed_until": r["observed_until"],

@@ -51,6 +51,11 @@ def run_set(fid, t_max, base_t_max):
     return fid if float(t_max) == float(base_t_max) else f"{fid}-t{canon(float(t_max))}"
 
 
+def base_fid(run_set):
+    """The fidelity of a run set (draft-t200 -> draft): its packings are the fidelity's."""
+    return run_set.split("-t")[0]
+
+
 # --- validation --------------------------------------------------------------------
 def misplaced_map_key(config):
     """A mapping key on a non-mapping config: the key's path, or None."""

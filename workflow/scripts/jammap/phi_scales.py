@@ -9,7 +9,6 @@ item 2), and the straight line that converts one scale into another:
 A packing's scales are read from its file when it is there, else from its compact summary
 (jammap.experiment_summaries writes them there, so a fresh clone has them without the file)."""
 import math
-import os
 
 from . import summaries
 
@@ -45,12 +44,7 @@ def packing_scales(path):
 def of_packing(path, work):
     """The scales of a packing under WORK: from its file, else from its summary's
     "phi_scales"; None when neither has them (a summary saved before they were recorded)."""
-    if os.path.exists(path):
-        return packing_scales(path)
-    summary = summaries.file_of(path, work)
-    if os.path.exists(summary):
-        return summaries.load(summary).get("phi_scales")
-    return None
+    return summaries.measured_or_saved(path, work, packing_scales, "phi_scales")
 
 
 def fit_line_full(xs, ys):

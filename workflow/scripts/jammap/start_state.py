@@ -9,7 +9,6 @@ a jammed one, how a network already there answers a stress far below its pressur
 Read from the run file's first frame (t = 0: the packing as prepared, before the protocol
 acts), else from the run's compact summary (jammap.experiment_summaries writes it there,
 so a fresh clone has it without the file)."""
-import os
 
 from . import summaries
 
@@ -33,9 +32,4 @@ def of_run_file(path):
 def of_run(path, work):
     """The start state of a run under WORK: from its file, else from its summary's
     "start_state"; None when neither has it (a summary saved before it was recorded)."""
-    if os.path.exists(path):
-        return of_run_file(path)
-    summary = summaries.file_of(path, work)
-    if os.path.exists(summary):
-        return summaries.load(summary).get("start_state")
-    return None
+    return summaries.measured_or_saved(path, work, of_run_file, "start_state")

@@ -72,6 +72,16 @@ def file_of(path, work):
     return os.path.join(work, "summary", os.path.splitext(rel)[0] + ".json")
 
 
+def measured_or_saved(path, work, read, key):
+    """What read(path) measures on a run or packing file under WORK, from the file when it is
+    there, else the `key` its compact summary saved; None when neither has it (a summary
+    saved before that measurement was recorded)."""
+    if os.path.exists(path):
+        return read(path)
+    summary = file_of(path, work)
+    return load(summary).get(key) if os.path.exists(summary) else None
+
+
 def summarised_run(work, run):
     """The run file is missing and every summary of the run is there."""
     return not os.path.exists(run_file(work, run)) and all(map(os.path.exists, run_summaries(work, run).values()))
