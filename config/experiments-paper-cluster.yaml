@@ -9,8 +9,8 @@
 #       --dir results/experiments-paper/summaries
 # starts it from the runs this machine finished (docs/workflow.md, "Resuming the experiments").
 # CPU (workflow/scripts/campaign_budget.py, at the 1.53 CPU-s per tau that stage 1's first 50
-# cycle runs took here, config/experiments-paper.yaml): 749 runs (2 grid, 75 rotate, 672 cycle),
-# 89 CPU-h, 102 if every settle runs to max; packings not counted.
+# cycle runs took here, config/experiments-paper.yaml): 823 runs (2 grid, 85 rotate, 736 cycle),
+# 97 CPU-h, 130 if every settle runs to max; packings not counted.
 name: experiments-paper-cluster
 results: results/experiments-paper-cluster
 fidelity: paper
@@ -24,7 +24,7 @@ scene:
   plates: {construction: packing, thickness: 1}
 experiments:
   mu: 0.8
-  note: "paper fidelity (16x16x8 D, k_n = 2e5), packing-cut plates, phi converted on the bulk scale; cycles 16 seeds, rotate 5 seeds; 1 settle >= 100 tau until arrested (1e-4 D for 20 tau, at most 500 tau), 2 turns of 200 tau, cycle ramps of 100 tau"
+  note: "paper fidelity (16x16x8 D, k_n = 2e5), packing-cut plates, phi converted on the bulk scale; cycles 16 seeds, rotate 5 seeds; 1 settle >= 100 tau until arrested (1e-6 D for 50 tau, at most 1000 tau), 2 turns of 200 tau, cycle ramps of 100 tau"
   comparison: results/experiments-paper-cluster/paper-comparison.md
   # the paper's phi each phi here stands for, on the bulk scale of the stage-1 packings (the header;
   # the cycle phi were placed with the draft boxes' line, so they stand for slightly other values
@@ -44,9 +44,13 @@ experiments:
     sigma: 0.01
     seeds: {first: 1, count: 5}
     t_settle: 100
-    # item 4: delta_sigma only once the plate has stayed within 1e-4 D for 20 tau (jamsim
-    # protocol.settle), 100x stricter than stop.early's test; at most 500 tau under sigma
-    settle: {until: arrested, max: 500, displacement: 1.0e-4, duration: 20}
+    # item 4: delta_sigma only once the plate has stayed within 1e-6 D for 50 tau (jamsim
+    # protocol.settle), at most 1000 tau under sigma. The settle probe
+    # (results/experiments-paper/settle-probe/) finds the paper's 0.617 converted creeping at
+    # 4-8e-5 D/tau for 500 tau, then sticking and slipping: quiet (< 1e-6 D per 20 tau) from
+    # 560 tau for 220-520 tau at a time, 20 tau pauses between slips. 50 tau passes a quiet
+    # spell, not a pause; 1000 tau reaches the first quiet spell with room to spare
+    settle: {until: arrested, max: 1000, displacement: 1.0e-6, duration: 50}
     t_ramp: 20
     t_hold: 160         # 40 tau at sigma + delta_sigma before theta turns (>= smooth x 2 at period 400)
     period: 200
@@ -54,8 +58,14 @@ experiments:
     t_after: 20
     smooth: 10
     paths: {phi: [0.7285, 0.6954, 0.6782, 0.6729, 0.669], delta_sigma: 1.0e-4}   # paper 0.655 0.63 0.617 0.613 0.61
-    threshold: {phi: [0.6782], delta_sigma: [1.0e-3, 5.0e-3, 1.0e-2, 2.5e-2, 5.0e-2, 7.5e-2, 1.0e-1]}  # paper 0.617
+    # the paper's seven and 5e-6 (delta_sigma/sigma = 5e-4: where "never fragile below 1e-3" can fail)
+    threshold: {phi: [0.6782], delta_sigma: [5.0e-6, 1.0e-3, 5.0e-3, 1.0e-2, 2.5e-2, 5.0e-2, 7.5e-2, 1.0e-1]}  # paper 0.617
     open: {phi: [0.6637], delta_sigma: 1.0e-4}                                    # paper 0.606
+    # a quiet spell ends in a slip, and a slip during the 600 tau of a test opens its path
+    # with no delta_sigma needed: the control turns the same states with a delta_sigma 1e5 x
+    # below the paths' (its answer is ~1e-12 D), so its path is the motion under sigma alone,
+    # against which every open path of its state is judged (docs/workflow.md, "The control")
+    control: {phi: [0.6782], delta_sigma: 1.0e-9}                                # paper 0.617
     rate_check: {phi: [0.6782, 0.7285], delta_sigma: 1.0e-4, period_factor: 2}    # paper 0.617, 0.655
   cycle:
     seeds: {first: 1, count: 16}

@@ -19,7 +19,7 @@ scene:
   plates: {construction: packing, thickness: 1}
 experiments:
   mu: 0.8
-  note: "paper fidelity (16x16x8 D, k_n = 2e5), packing-cut plates, phi converted on the bulk scale; cycles 5 seeds, rotate 3 seeds; 1 settle >= 100 tau until arrested (1e-4 D for 20 tau, at most 500 tau), 2 turns of 200 tau, cycle ramps of 100 tau"
+  note: "paper fidelity (16x16x8 D, k_n = 2e5), packing-cut plates, phi converted on the bulk scale; cycles 5 seeds, rotate 3 seeds; 1 settle >= 100 tau until arrested (1e-6 D for 50 tau, at most 1000 tau), 2 turns of 200 tau, cycle ramps of 100 tau"
   comparison: results/experiments-paper/paper-comparison.md
   # the paper's phi each phi here stands for, on the bulk scale of the stage-1 packings (the header;
   # the cycle phi were placed with the draft boxes' line, so they stand for slightly other values
@@ -39,9 +39,13 @@ experiments:
     sigma: 0.01
     seeds: {first: 1, count: 3}
     t_settle: 100
-    # item 4: delta_sigma only once the plate has stayed within 1e-4 D for 20 tau (jamsim
-    # protocol.settle), 100x stricter than stop.early's test; at most 500 tau under sigma
-    settle: {until: arrested, max: 500, displacement: 1.0e-4, duration: 20}
+    # item 4: delta_sigma only once the plate has stayed within 1e-6 D for 50 tau (jamsim
+    # protocol.settle), at most 1000 tau under sigma. The settle probe
+    # (results/experiments-paper/settle-probe/) finds the paper's 0.617 converted creeping at
+    # 4-8e-5 D/tau for 500 tau, then sticking and slipping: quiet (< 1e-6 D per 20 tau) from
+    # 560 tau for 220-520 tau at a time, 20 tau pauses between slips. 50 tau passes a quiet
+    # spell, not a pause; 1000 tau reaches the first quiet spell with room to spare
+    settle: {until: arrested, max: 1000, displacement: 1.0e-6, duration: 50}
     t_ramp: 20
     t_hold: 160         # 40 tau at sigma + delta_sigma before theta turns (>= smooth x 2 at period 400)
     period: 200
@@ -49,11 +53,16 @@ experiments:
     t_after: 20
     smooth: 10
     paths: {phi: [0.7285, 0.6954, 0.6782, 0.6729, 0.669], delta_sigma: 1.0e-4}   # paper 0.655 0.63 0.617 0.613 0.61
-    # paper 0.617: three of the paper's seven delta_sigma (the cluster config has all seven). The
-    # settle probe (results/experiments-paper/settle-probe/) finds this state creeping under sigma
-    # alone for 500 tau, so a longer series would bracket nothing more
-    threshold: {phi: [0.6782], delta_sigma: [1.0e-3, 1.0e-2, 1.0e-1]}
+    # paper 0.617: three of the paper's seven delta_sigma (the cluster config has all seven) and
+    # 5e-6, i.e. delta_sigma/sigma = 5e-4: the claim "never fragile below 1e-3" can fail only at
+    # a delta_sigma below 1e-3 sigma (with the paths' 1e-4, five per seed)
+    threshold: {phi: [0.6782], delta_sigma: [5.0e-6, 1.0e-3, 1.0e-2, 1.0e-1]}
     open: {phi: [0.6637], delta_sigma: 1.0e-4}                                    # paper 0.606
+    # a quiet spell ends in a slip, and a slip during the 600 tau of a test opens its path
+    # with no delta_sigma needed: the control turns the same states with a delta_sigma 1e5 x
+    # below the paths' (its answer is ~1e-12 D), so its path is the motion under sigma alone,
+    # against which every open path of its state is judged (docs/workflow.md, "The control")
+    control: {phi: [0.6782], delta_sigma: 1.0e-9}                                # paper 0.617
     # paper 0.655 only: a period x 2 check needs a closed path, which the creeping 0.617 cannot give
     rate_check: {phi: [0.7285], delta_sigma: 1.0e-4, period_factor: 2}    # paper 0.655
   cycle:

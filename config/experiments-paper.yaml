@@ -27,11 +27,14 @@
 # workflow/scripts/campaign_budget.py, packings not counted (~5 CPU-s each):
 #   stage 1  110 cycle runs  11.6 CPU-h (done, session 11: the compact set holds all 110)
 #   stage 2  120 cycle runs  11.7 (100 as first planned, 9.8; then 0.697 and 0.699 at sigma_m 5e-2 and 0.5: +20)
-#   stage 3   30 rotate runs  8.7; 13.8 if every settle runs to max (45 runs, 12.1-19.8, before the settle
-#            probe showed the states at the paper's 0.610-0.617 creeping: three delta_sigma, one rate check)
+#   stage 3   36 rotate runs  ~10 (estimate, session 12: 27 runs at phi <= 0.6782 at the settle probe's
+#            0.73 s/tau, each settling ~700 tau (the probe's first quiet spell) and 480 tau of test; 9
+#            above at stage 1's 1.5-1.9 s/tau); 16 if every settle runs to max. Replanned twice: 45
+#            runs before the settle probe, 30 after it (settle max 500 tau); now 1000 tau, 5e-6 and
+#            the control added (the settle probe, docs/workflow.md)
 #   stage 4    2 grid runs    0.2
 #   stage 5   the lines at sigma = 0.5 with these plates, mapped (config/plates-packing-paper.yaml): ~1.1
-#   total of stages 1-4 32-37 CPU-h: 16-19 h on 2 free cores, i.e. 5-6 sessions of background work.
+#   total of stages 1-4 34-40 CPU-h: 17-20 h on 2 free cores, i.e. 6-7 sessions of background work.
 # Plates: cut from a packing, 1 D thick (the paper's construction; results/plates/README.md).
 # phi: the scene's phi (l_z between the plates' surfaces). The cycle sweeps were placed with the
 # draft boxes' bulk conversion (results/plates/phi_scales.md: phi_bulk = 0.1886 + 0.636 phi_scene)
@@ -63,7 +66,7 @@ scene:
   plates: {construction: packing, thickness: 1}
 experiments:
   mu: 0.8
-  note: "paper fidelity (16x16x8 D, k_n = 2e5), packing-cut plates, phi converted on the bulk scale; cycles 5 seeds, rotate 3 seeds; 1 settle >= 100 tau until arrested (1e-4 D for 20 tau, at most 500 tau), 2 turns of 200 tau, cycle ramps of 100 tau"
+  note: "paper fidelity (16x16x8 D, k_n = 2e5), packing-cut plates, phi converted on the bulk scale; cycles 5 seeds, rotate 3 seeds; 1 settle >= 100 tau until arrested (1e-6 D for 50 tau, at most 1000 tau), 2 turns of 200 tau, cycle ramps of 100 tau"
   comparison: results/experiments-paper/paper-comparison.md
   discussion: results/experiments-paper/discussion.md   # hand-written, appended to the comparison
   # the paper's phi each phi here stands for, on the bulk scale of the stage-1 packings (the header;
@@ -84,9 +87,13 @@ experiments:
     sigma: 0.01
     seeds: {first: 1, count: 3}
     t_settle: 100
-    # item 4: delta_sigma only once the plate has stayed within 1e-4 D for 20 tau (jamsim
-    # protocol.settle), 100x stricter than stop.early's test; at most 500 tau under sigma
-    settle: {until: arrested, max: 500, displacement: 1.0e-4, duration: 20}
+    # item 4: delta_sigma only once the plate has stayed within 1e-6 D for 50 tau (jamsim
+    # protocol.settle), at most 1000 tau under sigma. The settle probe
+    # (results/experiments-paper/settle-probe/) finds the paper's 0.617 converted creeping at
+    # 4-8e-5 D/tau for 500 tau, then sticking and slipping: quiet (< 1e-6 D per 20 tau) from
+    # 560 tau for 220-520 tau at a time, 20 tau pauses between slips. 50 tau passes a quiet
+    # spell, not a pause; 1000 tau reaches the first quiet spell with room to spare
+    settle: {until: arrested, max: 1000, displacement: 1.0e-6, duration: 50}
     t_ramp: 20
     t_hold: 160         # 40 tau at sigma + delta_sigma before theta turns (>= smooth x 2 at period 400)
     period: 200
@@ -94,11 +101,16 @@ experiments:
     t_after: 20
     smooth: 10
     paths: {phi: [0.7285, 0.6954, 0.6782, 0.6729, 0.669], delta_sigma: 1.0e-4}   # paper 0.655 0.63 0.617 0.613 0.61
-    # paper 0.617: three of the paper's seven delta_sigma (the cluster config has all seven). The
-    # settle probe (results/experiments-paper/settle-probe/) finds this state creeping under sigma
-    # alone for 500 tau, so a longer series would bracket nothing more
-    threshold: {phi: [0.6782], delta_sigma: [1.0e-3, 1.0e-2, 1.0e-1]}
+    # paper 0.617: three of the paper's seven delta_sigma (the cluster config has all seven) and
+    # 5e-6, i.e. delta_sigma/sigma = 5e-4: the claim "never fragile below 1e-3" can fail only at
+    # a delta_sigma below 1e-3 sigma (with the paths' 1e-4, five per seed)
+    threshold: {phi: [0.6782], delta_sigma: [5.0e-6, 1.0e-3, 1.0e-2, 1.0e-1]}
     open: {phi: [0.6637], delta_sigma: 1.0e-4}                                    # paper 0.606
+    # a quiet spell ends in a slip, and a slip during the 600 tau of a test opens its path
+    # with no delta_sigma needed: the control turns the same states with a delta_sigma 1e5 x
+    # below the paths' (its answer is ~1e-12 D), so its path is the motion under sigma alone,
+    # against which every open path of its state is judged (docs/workflow.md, "The control")
+    control: {phi: [0.6782], delta_sigma: 1.0e-9}                                # paper 0.617
     # paper 0.655 only: a period x 2 check needs a closed path, which the creeping 0.617 cannot give
     rate_check: {phi: [0.7285], delta_sigma: 1.0e-4, period_factor: 2}    # paper 0.655
   cycle:

@@ -25,6 +25,7 @@ cases = [(phi, R["paths"]["delta_sigma"], p0) for phi in R["paths"]["phi"]]
 cases += [(phi, ds, p0) for phi in R["threshold"]["phi"] for ds in R["threshold"]["delta_sigma"]]
 cases += [(phi, R["open"]["delta_sigma"], p0) for phi in R["open"]["phi"]]
 cases += [(phi, R["rate_check"]["delta_sigma"], p) for phi in R["rate_check"]["phi"] for p in (p0, p2)]
+cases += [(phi, R["control"]["delta_sigma"], p0) for phi in R.get("control", {}).get("phi", [])]
 rot = {(canon(phi), canon(ds), canon(p), s) for phi, ds, p in cases for s in seeds(R["seeds"])}
 r0 = float(C.get("t_ramp", 20))
 r2 = r0 * C["rate_check"].get("factor", 2)

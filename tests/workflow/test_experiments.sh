@@ -77,6 +77,7 @@ experiments:
     threshold: {phi: [0.64], delta_sigma: [1.0e-3]}
     open: {phi: [0.6], delta_sigma: 1.0e-4}
     rate_check: {phi: [0.64], delta_sigma: 1.0e-4}
+    control: {phi: [0.64], delta_sigma: 1.0e-9}
   cycle:
     seeds: [1]
     t_ramp: 3
@@ -104,15 +105,27 @@ done
 grep -q "tables/hessian.csv" results/tiny/paper-comparison.md || { echo "FAIL: comparison lacks the Hessian row"; exit 1; }
 grep -q "(our check) Fig. 8's φ_j3 is where the packings jam as prepared" results/tiny/paper-comparison.md \
   || { echo "FAIL: comparison lacks the preparation check"; exit 1; }
+grep -q "(our check) the state at φ = 0.64 holds still under σ alone through a test (control" results/tiny/paper-comparison.md \
+  || { echo "FAIL: comparison lacks the control row"; exit 1; }
 /usr/bin/python3 - <<'PY'
 import pandas as pd
 r = pd.read_csv("results/tiny/tables/response_runs.csv", comment="#")
-assert len(r) == 4 and set(r.period) == {8.0, 16.0}, r
+assert len(r) == 5 and set(r.period) == {8.0, 16.0}, r
+# the control (delta_sigma 1e-9): its per-turn motion in D, against every other period-8 run
+# of its state; the threshold state's jamana response brackets over the two others only
+ctl = r[r.roles == "control"]
+assert len(ctl) == 1 and (ctl.max_gap_D >= 0).all() and ctl.control_over_allowed.isna().all(), ctl
+same = r[(r.phi == 0.64) & (r.period == 8.0) & (r.roles != "control")]
+assert len(same) == 2 and (same.control_over_allowed >= 0).all(), same
+import glob, json
+(tfile,) = glob.glob("results/tiny/work/response/*/threshold/**/*.json", recursive=True)
+assert sorted(x["protocol"]["delta_sigma"] for x in json.load(open(tfile))["runs"]) == [1e-4, 1e-3], tfile
 # the settle waited for the arrest test: each run's delta_sigma came in at the first series
 # row at or after t_settle = 4 once the plate was quiet, or at max = 8 (the flowing phi = 0.6)
 assert r.settle_end.between(4, 8.05).all(), r.settle_end
 assert (r.settle_end < 8).any(), r.settle_end
-assert (r.G > 0).all() and r.max_abs_xi.between(0, 10).all(), r
+rr = r[r.roles != "control"]  # a control answers no delta_sigma: its xi is not a response
+assert (rr.G > 0).all() and rr.max_abs_xi.between(0, 10).all(), rr
 c = pd.read_csv("results/tiny/tables/cycle_runs.csv", comment="#")
 assert len(c) == 5 and set(c.ramp_time) == {3.0, 6.0}, c
 # the state each run starts from: no stress without contacts, the preparation's jamming point between

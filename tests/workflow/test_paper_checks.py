@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """paper_comparison.preparation_check (docs/workflow.md, "Fig. 8's φ_j3 is where the packings
-jam as prepared") on made-up sweeps: it agrees, disagrees and says "not measured" when it
-should. No simulation. Run: /usr/bin/python3 tests/workflow/test_paper_checks.py"""
+jam as prepared") on made-up sweeps, and why_open and threshold_verdict (the fragility claim,
+with the control: docs/workflow.md, "The control") on made-up rotate runs: each agrees,
+disagrees and says "not measured" when it should. No simulation. Run: /usr/bin/python3 tests/workflow/test_paper_checks.py"""
 import os
 import sys
 import unittest
@@ -10,7 +11,7 @@ import pandas as pd
 
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(REPO, "workflow", "scripts"))
-from paper_comparison import preparation_check  # noqa: E402
+from paper_comparison import preparation_check, threshold_verdict, why_open  # noqa: E402
 
 SLIP = 1e-4
 
@@ -50,6 +51,56 @@ class PreparationCheck(unittest.TestCase):
         self.assertEqual(verdict, "not measured (no φ_j3)")
         old = sweep(GOOD).drop(columns=["start_contacts"])
         self.assertIsNone(preparation_check(old, 0.6942, 0.0001, SLIP))
+
+
+SIGMA = 0.01
+
+
+def rotate_runs(rows):
+    """rows: (seed, delta_sigma, closed, creep/dr, control/allowed); noise/dr 0.01."""
+    return pd.DataFrame([dict(seed=s, delta_sigma=d, closed=c, creep_over_dr=cr, noise_over_dr=0.01,
+                              control_over_allowed=ctl) for s, d, c, cr, ctl in rows])
+
+
+NAN = float("nan")
+
+
+class FragilityVerdict(unittest.TestCase):
+    def test_why_open_classes(self):
+        runs = rotate_runs([(1, 1e-4, True, 0.5, 5.0), (1, 1e-4, False, 0.5, 5.0), (1, 1e-4, False, 1e-3, 5.0),
+                            (1, 1e-4, False, 1e-3, 0.2), (1, 1e-4, False, 1e-3, NAN)])
+        self.assertEqual([why_open(r) for r in runs.itertuples()], ["closed", "creeping", "slipping", "open", "open"])
+        ringing = runs.iloc[3].copy()
+        ringing["noise_over_dr"] = 0.5
+        self.assertEqual(why_open(ringing), "ringing")
+
+    def test_closed_at_every_seed_agrees(self):
+        runs = rotate_runs([(1, 5e-6, True, 1e-3, 0.1), (1, 1e-1, False, 1e-3, 1e-4),
+                            (2, 5e-6, True, 1e-3, 0.3), (2, 1e-4, True, 1e-3, 0.01)])
+        text, verdict = threshold_verdict(runs, SIGMA)
+        self.assertEqual(verdict, "agrees")
+        self.assertIn("seed 1: 0.0005 closed, 10 open", text)
+
+    def test_open_in_answer_to_a_small_delta_sigma_disagrees(self):
+        # seed 2 opens at 5e-4 of sigma with a quiet control: a counterexample, whatever seed 1 does
+        runs = rotate_runs([(1, 5e-6, True, 1e-3, 0.1), (2, 5e-6, False, 1e-3, 0.1), (2, 1e-4, False, 1e-3, 0.01)])
+        _, verdict = threshold_verdict(runs, SIGMA)
+        self.assertEqual(verdict, "disagrees (1 of 2 seeds open in answer to δσ/σ < 10⁻³)")
+
+    def test_open_only_where_sigma_alone_slips_is_not_measured(self):
+        # the same opening, but the control moved more than the closed test allows: not fragility
+        runs = rotate_runs([(1, 5e-6, False, 1e-3, 3.0), (1, 1e-4, False, 1e-3, 1.5),
+                            (2, 5e-6, False, 1e-3, 2.0), (2, 1e-4, False, 0.5, 0.9)])
+        _, verdict = threshold_verdict(runs, SIGMA)
+        self.assertEqual(verdict, "not measured: the state was still creeping under σ; the state slips under σ alone (control)")
+
+    def test_large_delta_sigma_opening_is_no_counterexample(self):
+        # open in answer to delta_sigma only at 10^-2 of sigma and above: nothing closed, nothing against
+        runs = rotate_runs([(1, 1e-4, False, 1e-3, 0.1), (1, 1e-3, False, 1e-3, 0.01)])
+        _, verdict = threshold_verdict(runs, SIGMA)
+        self.assertEqual(verdict, "not measured: open at every δσ, none below 10⁻³ tried")
+        runs = rotate_runs([(1, 1e-4, True, 1e-3, 0.1), (2, 1e-4, False, 1e-3, 0.1)])
+        self.assertEqual(threshold_verdict(runs, SIGMA)[1], "partly (1 of 2 seeds closed at some δσ)")
 
 
 if __name__ == "__main__":

@@ -161,12 +161,12 @@ else:
             "../scripts/exp_rotate_settle.py"
 
     def _threshold_runs(w):
-        """Every rotate run of the threshold state (phi, sigma, period, mu, seed), all delta_sigma;
-        none when the state's runs are summarised (its JSON is kept)."""
+        """Every rotate run of the threshold state (phi, sigma, period, mu, seed), all delta_sigma
+        but its control's; none when the state's runs are summarised (its JSON is kept)."""
         state = jm_exp.THRESHOLD
         if f"{WORK}/response/{w.fid}/threshold/" + jm_exp.THRESHOLD_LEVELS.format(**w) + ".json" in EXP_SUMMARISED_THRESHOLDS:
             return []
-        return rot_files("rotate", "h5", [r for r in ROT_RUNS if all(r[k] == w[k] for k in state)])
+        return rot_files("rotate", "h5", jm_exp.threshold_members(EXP, ROT_RUNS, {k: w[k] for k in state}))
 
     rule response_threshold:
         # jamana response over several delta_sigma of one state: the delta_sigma_c bracket.

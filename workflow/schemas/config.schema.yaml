@@ -360,6 +360,14 @@ properties:
               phi: {$ref: "#/definitions/phis"}
               delta_sigma: {type: number, exclusiveMinimum: 0}
               period_factor: {type: number, exclusiveMinimum: 1, default: 2}
+          control:
+            type: object
+            additionalProperties: false
+            description: the same states turned with a delta_sigma far below any response (the protocol needs delta_sigma > 0) - how far the plate moves under sigma alone during a test, against which an open path at these phi is judged (docs/workflow.md, "The control")
+            required: [phi, delta_sigma]
+            properties:
+              phi: {$ref: "#/definitions/phis"}
+              delta_sigma: {type: number, exclusiveMinimum: 0}
       cycle:
         type: object
         additionalProperties: false

@@ -21,7 +21,7 @@ import pandas as pd
 sys.path.insert(0, os.path.dirname(__file__))
 from jammap.rule import start  # noqa: E402
 from jammap.experiment_tables import md_header, per_run, provenance, write_csv  # noqa: E402
-from jammap.experiments import periods  # noqa: E402
+from jammap.experiments import control_cases, periods  # noqa: E402
 from jammap.paths import params_of  # noqa: E402
 from jammap.stats import agree, combine  # noqa: E402
 from jammap.tables import atomic_write, load_json, md_rows, md_table, plus_minus  # noqa: E402
@@ -42,7 +42,12 @@ def roles(phi, ds, period):
         out.append("open")
     if ds == R["rate_check"]["delta_sigma"] and phi in R["rate_check"]["phi"] and period in (period0, period2):
         out.append("rate_check")
+    if period == period0 and (phi, ds) in CONTROLS:
+        out.append("control")
     return ",".join(out)
+
+
+CONTROLS = [(float(p), float(d)) for p, d in control_cases(R)]
 
 
 rows = []
@@ -55,7 +60,10 @@ for (w, r, res_path, run_path), settle_path in zip(per_run(sm.input.response, sm
         "phi": phi, "sigma": float(w["sigma"]), "delta_sigma": ds, "period": period, "seed": int(w["seed"]),
         "roles": roles(phi, ds, period),
         "phi_achieved": r["parameters"].get("phi_achieved", float("nan")),
-        "closed": bool(r["closed"]), "max_gap": r["max_gap"], "max_abs_xi": r["max_abs_xi"], "rms_xi": r["rms_xi"],
+        "closed": bool(r["closed"]), "max_gap": r["max_gap"],
+        # the largest per-turn gap in D, and the gap the closed test allows (jamana's tolerance)
+        "max_gap_D": r["max_gap"] * r["mean_displacement"],
+        "gap_allowed_D": r.get("options", {}).get("gap_tolerance", 0.1) * r["mean_displacement"], "max_abs_xi": r["max_abs_xi"], "rms_xi": r["rms_xi"],
         "mean_displacement": r["mean_displacement"], "G": r["modulus"],
         "G_spread": r["modulus_spread"] if r["modulus_spread"] is not None else float("nan"),
         "axis_ratio": ell["axis_ratio"], "phase_lag": r["phase_lag"], "residual_rms": r["residual_rms"],
@@ -70,6 +78,14 @@ for (w, r, res_path, run_path), settle_path in zip(per_run(sm.input.response, sm
         "cost_run_s": cost[run_path], "response_file": os.path.relpath(res_path, os.path.dirname(sm.output.runs_csv)),
     })
 runs = pd.DataFrame(rows).sort_values(["period", "delta_sigma", "phi", "seed"]).reset_index(drop=True)
+# The control (response.control): the same state turned with a delta_sigma far below any
+# response, so its largest per-turn gap in D is how far the plate moves under sigma alone in a
+# turn. control_over_allowed: that over the gap this run's closed test allows; >= 1 means the
+# motion under sigma alone would open this run's path without any delta_sigma.
+runs["control_over_allowed"] = float("nan")
+for _, c in runs[runs.roles.str.contains("control")].iterrows():
+    same = (runs.phi == c.phi) & (runs.seed == c.seed) & (runs.period == c.period) & ~runs.roles.str.contains("control")
+    runs.loc[same, "control_over_allowed"] = c.max_gap_D / runs.loc[same, "gap_allowed_D"]
 
 
 summary = []
@@ -107,6 +123,13 @@ for phi, g in opened.groupby("phi"):
                     "seeds": len(g), "closed": int(g.closed.sum()), "max_gap_worst": g.max_gap.max(),
                     "max_abs_xi": g.max_abs_xi.mean(), "creep_over_dr_worst": g.creep_over_dr.max(),
                     "note": "open" if not g.closed.any() else ("closed" if g.closed.all() else "mixed")})
+for phi, g in runs[runs.roles.str.contains("control")].groupby("phi"):
+    others = runs[(runs.phi == phi) & ~runs.roles.str.contains("control") & (runs.period == period0)]
+    summary.append({"case": "control", "phi": phi, "delta_sigma": g.delta_sigma.iloc[0], "period": period0,
+                    "seeds": len(g), "max_gap_D_worst": g.max_gap_D.max(), "max_gap_D_least": g.max_gap_D.min(),
+                    "control_over_allowed_worst": others.control_over_allowed.max(),
+                    "note": "motion under sigma alone per turn (D), worst and least seed; worst over the "
+                            "state's other runs of it over the gap their closed test allows"})
 rate = runs[runs.roles.str.contains("rate_check")]
 for phi, g in rate.groupby("phi"):
     a, b = g[g.period == period0], g[g.period == period2]
@@ -143,7 +166,7 @@ md += (f"σ = {R['sigma']:g}; t_settle {R['t_settle']:g} τ under σ alone, δσ
        "points, which the gap compares, are filtered like the rest).\n\n")
 md += md_table(runs, ["phi", "delta_sigma", "period", "seed", "roles", "closed", "max_gap", "max_abs_xi", "G", "G_spread",
                       "axis_ratio", "phase_lag", "creep_over_dr", "noise_over_dr", "smooth_support",
-                      "cost_run_s"])
+                      "control_over_allowed", "cost_run_s"])
 atomic_write(sm.output.runs_md, md)
 
 md = md_header("Rotating perturbation: summary", prov)
@@ -164,6 +187,14 @@ md += f"\n## Open paths (paper Fig. 6: φ = 0.606 open), δσ = {R['open']['delt
 md += md_rows(["φ", "seeds", "closed", "worst gap", "verdict"],
               [[f"{r.phi:g}", f"{int(r.seeds)}", f"{int(r.closed)}/{int(r.seeds)}", f"{r.max_gap_worst:.3g}", str(r.note)]
                for _, r in summ[summ.case == "open"].iterrows()])
+if len(summ) and (summ.case == "control").any():
+    md += ("\n## Control: the state under σ alone over a test (δσ far below any response)\n\n"
+           "The largest per-turn gap of the control run in D (how far the plate moves in a turn with no δσ to answer), "
+           "and, over the state's other runs, its largest ratio to the gap their closed test allows (0.1 ⟨|δr|⟩): "
+           "≥ 1 means the motion under σ alone opens such a path by itself.\n\n")
+    md += md_rows(["φ", "δσ", "seeds", "per-turn gap, worst seed (D)", "least seed (D)", "worst control/allowed"],
+                  [[f"{r.phi:g}", f"{r.delta_sigma:g}", f"{int(r.seeds)}", f"{r.max_gap_D_worst:.3g}", f"{r.max_gap_D_least:.3g}",
+                    f3(r.control_over_allowed_worst)] for _, r in summ[summ.case == "control"].iterrows()])
 md += "\n## Rate check: the same runs with the period doubled\n\n" + md_rows(
     ["φ", "δσ", "period", "G", "max\\|ξ\\|", "period ×2", "G", "max\\|ξ\\|", "G agrees", "max\\|ξ\\| agrees"],
     [[f"{r.phi:g}", f"{r.delta_sigma:g}", f"{r.period:g}", fmt_pm(r.G, r.G_err), fmt_pm(r.max_abs_xi, r.max_abs_xi_err),

@@ -82,6 +82,57 @@ def preparation_check(c, pj, pe, slip, named=lambda p: f"{p:g}"):
     return text, "agrees" if pj + 2 * pe >= lo and pj - 2 * pe <= hi else "disagrees (φ_j3 outside the preparation's jamming range)"
 
 
+CREEP_MAX = 0.01  # creep/δr above which the state had not stopped under σ before δσ (~0.1 ⟨|δr|⟩ per turn)
+FRAGILE_BELOW = 1e-3  # §3: "never ... fragile ... when δσ_c/σ < 10⁻³"
+
+
+def why_open(r):
+    """'closed', or why a rotate run's path is open, from its row of tables/response_runs.csv:
+    creeping = the state had not stopped under σ before δσ (creep/δr > CREEP_MAX); slipping =
+    the control of its state (response.control) moved more under σ alone in a turn than this
+    run's closed test allows, so σ alone opens the path; ringing = the filtered plate motion
+    under σ alone is > 0.1 ⟨|δr|⟩ (the gap test is not resolved); open = none of these: the
+    path opened in answer to δσ."""
+    if r.closed:
+        return "closed"
+    if r.creep_over_dr > CREEP_MAX:
+        return "creeping"
+    if getattr(r, "control_over_allowed", float("nan")) >= 1:
+        return "slipping"
+    if r.noise_over_dr > 0.1:
+        return "ringing"
+    return "open"
+
+
+def threshold_verdict(runs, sigma):
+    """(per-seed text, verdict) of §3's "no fragility for δσ/σ < 10⁻³" on one threshold
+    state's runs (rows of tables/response_runs.csv: every δσ of the state, the control left
+    out). Per seed, only an "open" path (why_open: opened in answer to δσ) counts against the
+    claim, and only below FRAGILE_BELOW; a closed path counts for it. disagrees: some seed has
+    such an open path; agrees: every seed has a closed path and none such; not measured: no
+    seed has a closed path (the reasons: the open paths' classes)."""
+    texts, refuted, confirmed, kinds = [], 0, 0, set()
+    for seed, g in runs.sort_values("delta_sigma").groupby("seed"):
+        why = [(r.delta_sigma / sigma, why_open(r)) for _, r in g.iterrows()]
+        bad = [x for x, k in why if k == "open" and x < FRAGILE_BELOW]
+        good = [x for x, k in why if k == "closed"]
+        refuted += bool(bad)
+        confirmed += bool(good) and not bad
+        kinds |= {k for _, k in why if k != "closed"}
+        texts.append(f"seed {int(seed)}: " + ", ".join(f"{x:.3g} {k}" for x, k in why))
+    text = "δσ/σ per seed: " + "; ".join(texts)
+    seeds = runs.seed.nunique()
+    if refuted:
+        return text, f"disagrees ({refuted} of {seeds} seeds open in answer to δσ/σ < 10⁻³)"
+    if seeds and confirmed == seeds:
+        return text, "agrees"
+    if confirmed:
+        return text, f"partly ({confirmed} of {seeds} seeds closed at some δσ)"
+    reasons = {"creeping": "the state was still creeping under σ", "slipping": "the state slips under σ alone (control)",
+               "ringing": "ringing under σ alone", "open": "open at every δσ, none below 10⁻³ tried"}
+    return text, "not measured: " + "; ".join(reasons[k] for k in ("creeping", "slipping", "ringing", "open") if k in kinds)
+
+
 def comparison_rows(inp, R, C, rel, scale=None, paper_phi=None):
     """[(claim, paper, ours, cost, source, verdict, why)] from the tables named in `inp`
     (attributes force, response_runs, response, cycle_runs, cycle, hessian: paths or None);
@@ -169,19 +220,7 @@ def comparison_rows(inp, R, C, rel, scale=None, paper_phi=None):
             cpu(still), rel(inp.response_runs), verdict,
             "q = axis_ratio of jamana's least-squares ellipse (not filtered); first-order max|ξ| of an ellipse")
 
-    # 3. closed paths at the listed phi. An open run is classed by what the settle window shows:
-    # "creeping" (the state had not stopped under sigma: creep/dr > 0.1), "ringing" (the filtered
-    # plate motion under sigma alone is > 0.1 <|dr|>: the gap test is not resolved), or "open".
-    def why_open(r):
-        if r.closed:
-            return "closed"
-        if r.creep_over_dr > 0.01:
-            return "creeping"
-        if r.noise_over_dr > 0.1:
-            return "ringing"
-        return "open"
-
-
+    # 3. closed paths at the listed phi; an open run classed by why_open
     parts, bad = [], []
     for phi, g in paths.groupby("phi", sort=False):
         kinds = [why_open(r) for _, r in g.iterrows()]
@@ -196,8 +235,9 @@ def comparison_rows(inp, R, C, rel, scale=None, paper_phi=None):
     row("Fig. 4a: closed paths at σ = 10⁻², δσ = 10⁻⁴, φ ∈ {0.655, 0.630, 0.617, 0.613, 0.610}", "all closed",
         "per seed: " + "; ".join(parts), cpu(paths), rel(inp.response_runs),
         "agrees" if allclosed else ("partly" if len(bad) < paths.phi.nunique() else "disagrees"),
-        "open runs classed: creeping = the state had not stopped under σ before δσ (low-passed drift over 5 τ > 0.01 ⟨|δr|⟩, i.e. > 0.1 ⟨|δr|⟩ per turn); ringing = the "
-        "filtered plate motion under σ alone exceeds 0.1 ⟨|δr|⟩ (not resolved); open = neither (see the discussion)")
+        "open runs classed: creeping = the state had not stopped under σ before δσ (low-passed drift over 5 τ > 0.01 ⟨|δr|⟩, i.e. > 0.1 ⟨|δr|⟩ per turn); "
+        "slipping = the state's control (δσ far below any response) moved more in a turn under σ alone than the run's closed test allows; ringing = the "
+        "filtered plate motion under σ alone exceeds 0.1 ⟨|δr|⟩ (not resolved); open = none of these (see the discussion)")
 
     # 4. open path at 0.606
     o = rsum[rsum.case == "open"].sort_values("phi", ascending=False)
@@ -216,28 +256,42 @@ def comparison_rows(inp, R, C, rel, scale=None, paper_phi=None):
             f"per seed: {', '.join(kinds)}",
             cpu(rruns[rruns.roles.str.contains("open") & (rruns.phi == r.phi)]), rel(inp.response), verdict)
 
-    # 5. delta_sigma_c / sigma >= 1e-3, per threshold state
+    # 5. delta_sigma_c / sigma >= 1e-3, per threshold state: jamana's bracket per seed, and the
+    # verdict from the state's runs, each classed by why_open (threshold_verdict)
+    period0 = float(R["period"])
+    not_control = ~rruns.roles.str.contains("control")
     for tphi in sorted(rsum[rsum.case == "threshold"].phi.unique()):
         t = rsum[(rsum.case == "threshold") & (rsum.phi == tphi)]
-        truns = rruns[rruns.roles.str.contains("threshold") & (rruns.phi == tphi)]
-        small = truns[truns.delta_sigma == truns.delta_sigma.min()]
-        lows = [v for v in t.dsc_lower_over_sigma if not nan(v)]
+        state = rruns[(rruns.phi == tphi) & (rruns.period == period0) & not_control]
         txt = "; ".join(f"seed {int(r.seed)}: δσ_c/σ ∈ ({'–' if nan(r.dsc_lower_over_sigma) else f'{r.dsc_lower_over_sigma:.3g}'}, "
                         f"{'–' if nan(r.dsc_upper_over_sigma) else f'{r.dsc_upper_over_sigma:.3g}'}]"
                         + ("" if r.monotonic else " (not monotonic)") for _, r in t.iterrows())
-        creep = small.creep_over_dr.max()
-        txt += f"; creep before δσ at the smallest δσ: up to {creep:.3g} ⟨|δr|⟩"
-        if len(t) and all(not nan(v) for v in t.dsc_lower_over_sigma):
-            verdict = "agrees" if min(lows) >= 1e-3 else "disagrees"
-        elif len(t) and all(nan(v) for v in t.dsc_lower_over_sigma):
-            verdict = ("not measured: the state was still creeping under σ" if creep > 0.01 else
-                       "disagrees (open at every δσ)")
-        else:
-            verdict = "partly"
+        classes, verdict = threshold_verdict(state, float(R["sigma"]))
+        small = state[state.delta_sigma == state.delta_sigma.min()]
+        txt += f"; {classes}; creep before δσ at the smallest δσ: up to {small.creep_over_dr.max():.3g} ⟨|δr|⟩"
         at_paper_phi = abs(to_paper(tphi) - 0.617) < 1e-9
         row(f"§3: no fragility for δσ/σ < 10⁻³ (δσ_c/σ ≥ 10⁻³), φ = {P(tphi)}" + ("" if at_paper_phi else " (our extra state)"),
-            "≥ 10⁻³ (at φ = 0.617)", scene(tphi) + txt, cpu(truns), rel(inp.response), verdict,
-            "δσ_c lies in (largest closed, smallest open]")
+            "≥ 10⁻³ (at φ = 0.617)", scene(tphi) + txt, cpu(state), rel(inp.response), verdict,
+            "δσ_c lies in (largest closed, smallest open] (jamana, every run of the state); the verdict counts a closed path "
+            "for the claim and only a path opened in answer to δσ (class open) below δσ/σ = 10⁻³ against it")
+
+    # 5b. the control: does the state hold still under sigma alone for a test's length?
+    for _, c in rsum[rsum.case == "control"].iterrows():
+        ctl = rruns[rruns.roles.str.contains("control") & (rruns.phi == c.phi)]
+        state = rruns[(rruns.phi == c.phi) & (rruns.period == period0) & not_control]
+        held, texts = 0, []
+        for seed, g in state.groupby("seed"):
+            worst_ratio = g.control_over_allowed.max()
+            gap = ctl[ctl.seed == seed].max_gap_D.max()
+            held += bool(worst_ratio < 1)
+            texts.append(f"seed {int(seed)}: {gap:.3g} D per turn, {worst_ratio:.3g}× the gap the closed test allows "
+                         f"(worst of δσ = {', '.join(f'{d:g}' for d in sorted(g.delta_sigma))})")
+        n = state.seed.nunique()
+        row(f"(our check) the state at φ = {P(c.phi)} holds still under σ alone through a test (control, δσ = {c.delta_sigma:g})",
+            "(our check)", scene(c.phi) + "; ".join(texts), cpu(ctl), rel(inp.response_runs),
+            "agrees" if n and held == n else ("disagrees" if not held else f"partly ({held} of {n} seeds)"),
+            "the control run's largest per-turn gap in D against 0.1 ⟨|δr|⟩ of each run of its state: below it in every run, "
+            "motion under σ alone cannot open their paths")
 
     # 6. rate check (rotate)
     for _, r in rsum[rsum.case == "rate_check"].iterrows():

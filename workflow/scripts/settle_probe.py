@@ -5,7 +5,8 @@ preset with the paper campaign's plates (cut from a packing, 1 D thick), then si
 as a step or ramped, held for --t tau; the table follows the plate and the stresses in
 windows of 20 tau: how far the plate moved, the normal stress sigma_zz on the plates
 (pressure P), sigma_zx / P, the mean contact number, and whether the settle's arrest test
-(x and y each within a band of 1e-4 D for 20 tau, config/experiments-paper.yaml response.settle)
+(x and y each within a band of 1e-4 D for 20 tau: the settle's test when the probe ran; from its
+findings the config's settle now asks 1e-6 D for 50 tau, docs/workflow.md "The settle probe")
 held over the window: an approximation of the engine's test (early_stop.h), whose 20 tau may
 start at any row.
 
@@ -29,8 +30,8 @@ from jammap.provenance import creator_version, repository_version  # noqa: E402
 from jammap.tables import atomic_write  # noqa: E402
 
 REPO = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
-WINDOW = 20.0             # tau: the arrest test's duration, and the table's window
-ARREST_BAND = 1.0e-4      # D: the arrest test's band (response.settle.displacement)
+WINDOW = 20.0             # tau: the table's window, and the probe's arrest test's duration
+ARREST_BAND = 1.0e-4      # D: the probe's arrest test's band (what response.settle asked when it ran)
 PLATES = {"construction": "packing", "thickness": 1}
 RAMP_TIME = 100.0         # tau: --how ramp raises sigma linearly over this time
 
@@ -151,8 +152,7 @@ def table(a):
           "Paper preset (16×16×8 D, k_n = 2·10⁵), plates cut from a packing (1 D), μ = 0.8: a packing at φ (the "
           "scene's), then σ as a step at t = 0 or ramped over %g τ, held to t. Per 20 τ window: the plate's "
           "displacement over it, the normal stress σ_zz on the plates (P) and σ_zx/P, the mean contact number; "
-          "*arrested*: x and y each stayed within a band of %g D over the window (the arrest test of "
-          "config/experiments-paper.yaml's settle, on fixed windows). start: σ_zz and contacts at t = 0, the "
+          "*arrested*: x and y each stayed within a band of %g D over the window (on fixed windows). start: σ_zz and contacts at t = 0, the "
           "packing as prepared (jammap.start_state)." % (RAMP_TIME, ARREST_BAND), "", *["- " + h for h in head], "",
           "| φ | σ | how | seed | start σ_zz / contacts | first arrested window | displacement per 20 τ, last 100 τ | P and σ_zx/P at the end | CPU s |",
           "|---|---|---|---|---|---|---|---|---|"]

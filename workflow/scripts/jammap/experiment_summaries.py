@@ -76,7 +76,7 @@ class Plan:
         self.threshold_of = {}
         for t in exp.threshold_states(E, fixed):
             tfile = f"{w}/response/{fid}/threshold/" + exp.THRESHOLD_LEVELS.format(**t) + ".json"
-            members = [key(exp.ROTATE_LEVELS, r) for r in rotate if all(r[k] == t[k] for k in exp.THRESHOLD)]
+            members = [key(exp.ROTATE_LEVELS, r) for r in exp.threshold_members(E, rotate, t)]
             self.thresholds[tfile] = members
             for m in members:
                 self.threshold_of[m] = tfile

@@ -64,6 +64,7 @@ def rotate_runs(exp, fixed=None):
     cases += [(phi, resp["open"]["delta_sigma"], period0) for phi in resp["open"]["phi"]]
     for phi in resp["rate_check"]["phi"]:
         cases += [(phi, resp["rate_check"]["delta_sigma"], p) for p in (period0, period2)]
+    cases += [(phi, ds, period0) for phi, ds in control_cases(resp)]
     return _unique(cases, seeds(resp["seeds"]), ("phi", "sigma", "dsigma", "period", "mu", "seed"),
                    lambda c, s: (canon(c[0]), canon(resp["sigma"]), canon(c[1]), c[2], mu, canon(s)), fixed or {})
 
@@ -85,6 +86,33 @@ def threshold_states(exp, fixed=None):
     return [{"phi": canon(phi), "sigma": canon(resp["sigma"]), "period": canon(resp["period"]),
              "mu": canon(exp["mu"]), **(fixed or {}), "seed": canon(s)}
             for phi in resp["threshold"]["phi"] for s in seeds(resp["seeds"])]
+
+
+def control_cases(resp):
+    """(phi, delta_sigma) of the control runs (response.control, optional): the state turned
+    with a delta_sigma far below any response, so that its path is the plate's motion under
+    sigma alone over a test's length (docs/workflow.md, "The control")."""
+    ctl = resp.get("control")
+    return [(phi, ctl["delta_sigma"]) for phi in ctl["phi"]] if ctl else []
+
+
+def is_control(resp, run):
+    """A run that is only a control (its delta_sigma is no other case's at its phi)."""
+    phi, ds = float(run["phi"]), float(run["dsigma"])
+    if (phi, ds) not in [(float(p), float(d)) for p, d in control_cases(resp)]:
+        return False
+    others = [(p, resp["paths"]["delta_sigma"]) for p in resp["paths"]["phi"]]
+    others += [(p, d) for p in resp["threshold"]["phi"] for d in resp["threshold"]["delta_sigma"]]
+    others += [(p, resp["open"]["delta_sigma"]) for p in resp["open"]["phi"]]
+    others += [(p, resp["rate_check"]["delta_sigma"]) for p in resp["rate_check"]["phi"]]
+    return (phi, ds) not in [(float(p), float(d)) for p, d in others]
+
+
+def threshold_members(exp, rotate, state):
+    """The rotate runs one threshold state's `jamana response` brackets delta_sigma_c over:
+    every run of the state but its control (a control's path is motion under sigma alone,
+    not a response to delta_sigma)."""
+    return [r for r in rotate if all(r[k] == state[k] for k in THRESHOLD) and not is_control(exp["response"], r)]
 
 
 def hessian_runs(exp, rotate):
