@@ -19,6 +19,10 @@ endif()
 add_test(NAME stability.kill_and_resume
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stability/kill_and_resume.sh $<TARGET_FILE:jamsim>)
 set_tests_properties(stability.kill_and_resume PROPERTIES LABELS stability)
+# One settle, many delta_sigma: `jamsim settle` + `run --settled` is bitwise the run on its own.
+add_test(NAME stability.settle_and_branch
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stability/settle_and_branch.sh $<TARGET_FILE:jamsim>)
+set_tests_properties(stability.settle_and_branch PROPERTIES LABELS stability TIMEOUT 300)
 # The AVX-512, AVX2 and baseline clones of the pair kernel agree bitwise (qemu-user
 # forces the AVX2 and the baseline ones); label trust, not stability: not run under the sanitizers.
 add_test(NAME trust.vectorised_clones

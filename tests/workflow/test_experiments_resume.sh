@@ -65,7 +65,7 @@ ES=(/usr/bin/python3 "$REPO/workflow/scripts/experiments_summaries.py")
 W=results/tiny/work
 SAVED=$WORK/saved
 # the rules that make a run, a packing or a run's analysis: none may run for a summarised run
-MAKERS='^(rule|localrule) (rotate|cycle|simulate|prepare|rotate_scene|cycle_scene|run_scene|prepare_scene|response|rotate_settle|response_threshold|hessian|cycle_analysis|contacts)[: ]'
+MAKERS='^(rule|localrule) (rotate|rotate_settled|cycle|simulate|prepare|rotate_scene|cycle_scene|run_scene|prepare_scene|response|rotate_settle|response_threshold|hessian|cycle_analysis|contacts)[: ]'
 
 # the first pass, and its compact set
 mkdir a && cd a
@@ -87,7 +87,9 @@ PY
   || fail "the Hessian of the summarised run is not in the set"
 
 # (a) in place: run files and packings gone, the set restored, the experiments again
-find $W/rotate $W/cycle $W/runs $W/packings -name '*.h5' -o -name '*.timing.json' | xargs rm -f
+# (the settled states of the shared settles too: like run files, the set does not hold them)
+[ -n "$(find $W/settled -name '*.h5')" ] || fail "the first pass left no settled state (jamsim settle)"
+find $W/rotate $W/cycle $W/runs $W/packings $W/settled -name '*.h5' -o -name '*.timing.json' | xargs rm -f
 "${ES[@]}" restore --dir "$SAVED" --configfile ../tiny.yaml --config build_dir="$BUILD" > restore.log 2>&1 \
   || { cat restore.log; fail "(a) restore in place"; }
 "${SM[@]}" --configfile ../tiny.yaml -n experiments > dry.log 2>&1 || { cat dry.log; fail "(a) dry run after the restore"; }
@@ -135,7 +137,7 @@ mkdir ../c && cd ../c
 grep -q "3 runs of the set were made from another scene .* made again" restore.log || { cat restore.log; fail "(c) restore message"; }
 "${SM[@]}" --configfile ../other.yaml -n experiments > dry.log 2>&1 || { cat dry.log; fail "(c) dry run"; }
 [ "$(grep -Ec '^rule cycle:' dry.log)" -eq 3 ] || fail "(c) expected the 3 cycle runs of the changed protocol made again: $(grep -E '^(rule|localrule) ' dry.log | sort | uniq -c)"
-if grep -Eq "^rule (rotate|response|rotate_settle|response_threshold|hessian|simulate|contacts):" dry.log; then
+if grep -Eq "^rule (rotate|rotate_settled|response|rotate_settle|response_threshold|hessian|simulate|contacts):" dry.log; then
   fail "(c) rotate or constant runs would be made again: $(grep -E '^(rule|localrule) ' dry.log | sort | uniq -c)"
 fi
 echo "ok (c): a changed protocol makes its 3 runs again, the other runs stay summarised"

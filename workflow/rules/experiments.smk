@@ -30,6 +30,8 @@ if EXP is None:
         input: _no_experiments
 
 else:
+    import shlex
+
     from jammap import experiments as jm_exp
 
     RESP = EXP["response"]
@@ -114,14 +116,64 @@ else:
         shell:
             "printf '%s\\n' {params.scene:q} > {output} 2> {log}"
 
+    # One settle per state (docs/architecture.md, "One settle, many delta_sigma"): with a
+    # settle that waits for the arrest test, `jamsim settle` runs it once for the state's
+    # runs (which differ only in delta_sigma), and each continues it with `run --settled`:
+    # the same run files, one settle's CPU instead of one per delta_sigma. Each run's cost is
+    # its own CPU and its share of the settle's (jammap.cost run --share).
+    SHARED_SETTLE = jm_exp.shares_settle(RESP)
+    SETTLED = f"{WORK}/settled/{{fid}}/{jm_exp.THRESHOLD_LEVELS}.h5"
+    SETTLED_COST = f"{WORK}/cost/settled/{{fid}}/{jm_exp.THRESHOLD_LEVELS}.json"
+
+    def _state_of(w):
+        return {k: w[k] for k in jm_exp.THRESHOLD}
+
+    if SHARED_SETTLE:
+        rule rotate_settled:
+            input:
+                # the scene of the state's first run: its settle is every run's of the state
+                scene=lambda w: f"{WORK}/scenes/{w.fid}/rotate/"
+                + ROT_PATTERN.format(**jm_exp.state_runs(ROT_RUNS, _state_of(w))[0]) + "/run.json",
+                packing=PACKING,
+            output:
+                state=SETTLED,
+                cost=SETTLED_COST,
+            log:
+                f"{WORK}/logs/rotate_settled/{{fid}}/{jm_exp.THRESHOLD_LEVELS}.log",
+            benchmark:
+                f"{WORK}/benchmarks/rotate_settled/{{fid}}/{jm_exp.THRESHOLD_LEVELS}.tsv"
+            threads: 1
+            resources:
+                mem_mb=config["resources"]["mem_mb"],
+                runtime=lambda w: run_minutes(1, float(RESP["t_settle"]) + jm_exp.settle_delay_max(RESP)),
+            shell:
+                "{COST} run {output.cost:q} -- {JAMSIM:q} settle {input.scene} --from {input.packing} -o {output.state} > {log} 2>&1"
+
+    def _rotate_start(w):
+        """What a rotate run starts from: its state's settled state (and that settle's cost), or its packing."""
+        if SHARED_SETTLE:
+            state = _state_of(w)
+            return {"settled": SETTLED.format(fid=w.fid, **state), "settled_cost": SETTLED_COST.format(fid=w.fid, **state)}
+        return {"packing": PACKING.format(**dict(w.items()))}
+
+    def _rotate_start_flags(w, input):
+        q = shlex.quote
+        if SHARED_SETTLE:
+            runs = len(jm_exp.state_runs(ROT_RUNS, _state_of(w)))
+            return (f"--share {q(input.settled_cost)} {runs} -- {q(JAMSIM)} run {q(input.scene)} "
+                    f"--settled {q(input.settled)}")
+        return f"-- {q(JAMSIM)} run {q(input.scene)} --from {q(input.packing)}"
+
     rule rotate:
         input:
+            unpack(_rotate_start),
             scene=rules.rotate_scene.output[0],
-            packing=PACKING,
         output:
             run=f"{WORK}/rotate/{{fid}}/{ROT_PATTERN}.h5",
             # jamsim's CPU seconds (jammap.cost: getrusage), at the path jammap.cost.file_of gives
             cost=f"{WORK}/cost/rotate/{{fid}}/{ROT_PATTERN}.json",
+        params:
+            start=_rotate_start_flags,
         log:
             f"{WORK}/logs/rotate/{{fid}}/{ROT_PATTERN}.log",
         benchmark:
@@ -131,7 +183,7 @@ else:
             mem_mb=config["resources"]["mem_mb"],
             runtime=lambda w: run_minutes(1, jm_exp.rotate_t_max(RESP, w.period) + jm_exp.settle_delay_max(RESP)),
         shell:
-            "{COST} run {output.cost:q} -- {JAMSIM:q} run {input.scene} --from {input.packing} -o {output.run} > {log} 2>&1"
+            "{COST} run {output.cost:q} {params.start} -o {output.run} > {log} 2>&1"
 
     rule response:
         input:

@@ -247,15 +247,37 @@ void replay(const std::vector<std::uint8_t>& image, const StateRecord& plates, c
   }
 }
 
-}  // namespace
+// A scene without protocol.delta_sigma: what the runs that share one settled state
+// must agree on (delta_sigma acts only after the settle, docs/architecture.md, "One
+// settle, many delta_sigma").
+nlohmann::json without_delta_sigma(nlohmann::json scene) {
+  if (scene.contains("protocol")) scene["protocol"].erase("delta_sigma");
+  return scene;
+}
 
-void run_command(const Scene& scene, const std::string& from, const std::string& output, bool resume, int threads) {
+// Checks that `state` (read from `path`) is a settled state this run may continue.
+void check_settled_state(const Checkpoint& state, const std::string& path, const nlohmann::json& scene, int threads) {
+  if (!std::isfinite(state.progress.settle_end))
+    throw InputError(path + ": not a settled state (its settle has not ended; jamsim settle writes one)");
+  if (without_delta_sigma(state.scene) != without_delta_sigma(scene))
+    throw std::invalid_argument(path + ": settled state of a different scene (the runs that share a settle may differ "
+                                "only in protocol.delta_sigma)");
+  if (state.origin.value("threads", 1) != threads)
+    throw std::invalid_argument(path + ": settled with --threads " + std::to_string(state.origin.value("threads", 1)) +
+                                "; continue with the same count (results depend on it at round-off)");
+}
+
+// The run loop of `jamsim run` and `jamsim settle`. settle_only: stop where the
+// settle ends and write the state there to `output` (a checkpoint file, no run file);
+// settled: continue such a state instead of starting from `from`.
+void run_loop(const Scene& scene, const std::string& from, const std::string& output, bool resume, int threads,
+              const std::string& settled, bool settle_only) {
   const auto start = WallClock::now();
   install_interrupt_handlers();
   const std::string checkpoint_path = checkpoint_path_for(output);
   remove_stale_temporaries(output);
   remove_stale_temporaries(checkpoint_path);
-  const bool have_checkpoint = resume && std::filesystem::exists(checkpoint_path);
+  const bool have_checkpoint = !settle_only && resume && std::filesystem::exists(checkpoint_path);
   if (resume && !have_checkpoint && std::filesystem::exists(output)) {
     std::printf("jamsim run: %s is complete; nothing to resume\n", output.c_str());
     return;
@@ -267,6 +289,10 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
   const RotatingStress* rotate = std::get_if<RotatingStress>(&scene.protocol);
   const bool gated_settle = settles_until_arrested(scene.protocol);
   progress.settle_end = gated_settle ? INFINITY : rotate ? rotate->t_settle : 0.0;
+  if ((settle_only || !settled.empty()) && !gated_settle)
+    throw std::invalid_argument(std::string(settle_only ? "jamsim settle" : "--settled") +
+                                ": the scene's protocol has no settle that waits for the arrest test (expected protocol "
+                                "rotate with settle.until \"arrested\")");
 
   SimulationSettings settings;
   settings.law = make_contact_law(scene.contact);
@@ -281,7 +307,19 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
   const nlohmann::json effective_scene = scene_to_json(scene);
   nlohmann::json origin;
   std::optional<Simulation> simulation;
-  if (have_checkpoint) {
+  std::optional<std::int64_t> settled_at;  // the step a --settled run continued from
+  if (!have_checkpoint && !settled.empty()) {
+    // The settle is deterministic and delta_sigma enters only after it, so continuing
+    // the shared state is bit for bit the run that settled on its own.
+    Checkpoint state = read_checkpoint(settled);
+    check_settled_state(state, settled, effective_scene, threads);
+    const StateRecord plates = state.simulation.system.to_record(0, 0.0);
+    replay(state.run_file_image, plates, output, scene, writer);
+    origin = std::move(state.origin);
+    settled_at = state.simulation.step;
+    progress = state.progress;
+    simulation.emplace(std::move(state.simulation), settings);
+  } else if (have_checkpoint) {
     Checkpoint checkpoint = read_checkpoint(checkpoint_path);
     if (checkpoint.scene != effective_scene)
       throw std::invalid_argument(checkpoint_path + ": checkpoint of a different scene; remove it to start afresh");
@@ -344,7 +382,7 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
   const std::int64_t snapshot_every =
       scene.output.snapshot_interval > 0 ? steps_for(scene.output.snapshot_interval, dt) : 0;
   const std::int64_t checkpoint_every =
-      scene.output.checkpoint_interval > 0 ? steps_for(scene.output.checkpoint_interval, dt) : 0;
+      scene.output.checkpoint_interval > 0 && !settle_only ? steps_for(scene.output.checkpoint_interval, dt) : 0;
 
   // Testing hook: JAMMAP_FAULT_NAN_AT_STEP=k poisons grain 0's velocity at step k, so
   // that the failure path (exit 3, checkpoint kept) can be tested end to end.
@@ -433,6 +471,18 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
         break;
       }
     }
+    if (settle_only && std::isfinite(progress.settle_end)) {
+      // Where a periodic checkpoint would be: between two whole steps, after this
+      // step's row (the one that ended the settle) and snapshot.
+      progress_line.finish(sim.time());
+      write_checkpoint(output, {sim.state(), progress, effective_scene, origin, writer.flushed_image()});
+      std::printf("jamsim settle: wrote %s: the settle ended at t = %s tau (%s), step %lld, %s s wall\n",
+                  output.c_str(), format_number(progress.settle_end).c_str(),
+                  progress.settle_arrested ? "arrested" : "at settle.max, not arrested",
+                  static_cast<long long>(sim.step_count()), format_number(seconds_since(start)).c_str());
+      std::fflush(stdout);
+      return;
+    }
     if (checkpoint_every > 0 && k % checkpoint_every == 0 && !last) {
       StageProfile::Scope timer(sim.profile(), Stage::write);
       write_checkpoint(checkpoint_path, {sim.state(), progress, effective_scene, origin, writer.flushed_image()});
@@ -506,6 +556,10 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
   nlohmann::json timing = timing_json(profile, end_particles, end_builds, seconds_since(run_start), end_step - first_step + 1);
   timing["total_wall_seconds"] = seconds_since(start);
   if (origin.contains("resumed_at_step")) timing["resumed_at_step"] = origin["resumed_at_step"];
+  if (settled_at) {
+    timing["settled_state"] = settled;
+    timing["settled_at_step"] = *settled_at;
+  }
   writer.write_timing(timing);
   std::vector<ContactRecord>().swap(contacts);
   writer.commit();
@@ -513,11 +567,24 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
   std::string resumed;
   if (origin.contains("resumed_at_step"))
     resumed = " (resumed at step " + std::to_string(origin["resumed_at_step"].get<std::int64_t>()) + ")";
+  else if (settled_at)
+    resumed = " (continued from " + settled + " at step " + std::to_string(*settled_at) + ")";
   std::printf("jamsim run: wrote %s: t = %s tau, %lld steps%s, %s s wall; stopped: %s\n", output.c_str(),
               format_number(end_time).c_str(), static_cast<long long>(end_step), resumed.c_str(),
               format_number(seconds_since(start)).c_str(),
               stop_reason == "t_max" ? "t_max reached" : stop_reason.c_str());
   std::fflush(stdout);
+}
+
+}  // namespace
+
+void run_command(const Scene& scene, const std::string& from, const std::string& output, bool resume, int threads,
+                 const std::string& settled) {
+  run_loop(scene, from, output, resume, threads, settled, false);
+}
+
+void settle_command(const Scene& scene, const std::string& from, const std::string& output, int threads) {
+  run_loop(scene, from, output, false, threads, "", true);
 }
 
 }  // namespace jammap

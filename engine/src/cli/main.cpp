@@ -1,13 +1,14 @@
 // jamsim: the jammap engine's command line (docs/engine.md).
 //   jamsim check SCENE [--print]            validate only
 //   jamsim prepare SCENE -o packing.h5      frictionless preparation
-//   jamsim run SCENE [--from FILE] [--resume] -o run.h5
+//   jamsim run SCENE [--from FILE | --settled STATE] [--resume] -o run.h5
+//   jamsim settle SCENE [--from FILE] -o STATE.h5   a rotate run's settle, its end state
 //   jamsim batch LIST [--resume] [--threads N]  one `run` per line of LIST: SCENE FROM OUT
 //   jamsim [COMMAND] --help | --version
 // Exit codes: 0 ok, 2 bad input (one line on stderr), 3 numerical failure, 4 an output
 // that could not be written (disk full), 128 + N after signal N (SIGTERM, SIGINT, SIGHUP).
 //
-// The parser is by hand: four subcommands with six options, every rule of which
+// The parser is by hand: five subcommands with seven options, every rule of which
 // (repeats refused, options per command, help per command) is tested in
 // tests/unit/test_cli.cpp; docs/architecture.md says why not CLI11 yet.
 #include <malloc.h>
@@ -33,7 +34,8 @@ namespace {
 constexpr const char* usage =
     "usage: jamsim check SCENE [--print]\n"
     "       jamsim prepare SCENE [--threads N] -o PACKING.h5\n"
-    "       jamsim run SCENE [--from PACKING.h5|RUN.h5] [--resume] [--threads N] -o RUN.h5\n"
+    "       jamsim run SCENE [--from PACKING.h5|RUN.h5 | --settled STATE.h5] [--resume] [--threads N] -o RUN.h5\n"
+    "       jamsim settle SCENE [--from PACKING.h5|RUN.h5] [--threads N] -o STATE.h5\n"
     "       jamsim batch LIST [--resume] [--threads N]\n"
     "       jamsim [COMMAND] --help | --version\n";
 
@@ -60,16 +62,29 @@ const std::map<std::string, std::string> command_help = {
      "  --threads N   threads of the pair loop, 1..256 (results are bitwise reproducible per N)\n"
      "  example:      jamsim prepare examples/shear.json -o packing.h5\n"},
     {"run",
-     "jamsim run SCENE [--from PACKING.h5|RUN.h5] [--resume] [--threads N] -o RUN.h5\n"
+     "jamsim run SCENE [--from PACKING.h5|RUN.h5 | --settled STATE.h5] [--resume] [--threads N] -o RUN.h5\n"
      "  Switches friction on and applies the scene's protocol until stop.t_max or the early\n"
      "  stop; writes the run file (H5MD) and its wall clock beside it (RUN.timing.json).\n"
      "  With output.checkpoint_interval > 0 a checkpoint RUN.state.h5 is kept while it runs.\n"
      "  -o FILE       the run file to write\n"
      "  --from FILE   start from a packing or run file (default: prepare first, or the scene's\n"
      "                explicit particles)\n"
+     "  --settled STATE  continue the state `jamsim settle` wrote for a scene that differs from\n"
+     "                this one at most in protocol.delta_sigma: the run file is the one this\n"
+     "                scene writes settling on its own, bit for bit\n"
      "  --resume      continue from RUN.state.h5 if present, bit for bit as if uninterrupted\n"
      "  --threads N   threads of the pair loop, 1..256; a checkpoint resumes with the same N\n"
      "  example:      jamsim run examples/shear.json --from packing.h5 -o run.h5\n"},
+    {"settle",
+     "jamsim settle SCENE [--from PACKING.h5|RUN.h5] [--threads N] -o STATE.h5\n"
+     "  Runs a rotate scene whose settle waits for the arrest test (protocol.settle.until\n"
+     "  \"arrested\") until that settle ends, and writes the state there (a checkpoint file):\n"
+     "  every run of the same state under another delta_sigma continues it (run --settled),\n"
+     "  so a delta_sigma series settles once. Writes no run file.\n"
+     "  -o FILE       the settled state to write\n"
+     "  --from FILE   as for run\n"
+     "  --threads N   as for run; the runs that continue the state use the same N\n"
+     "  example:      jamsim settle rotate.json --from packing.h5 -o settled.h5\n"},
     {"batch",
      "jamsim batch LIST [--resume] [--threads N]\n"
      "  One `jamsim run` per line of LIST, in order, in one process: 'SCENE FROM RUN.h5' per\n"
@@ -85,7 +100,7 @@ struct UsageError : std::runtime_error {
 };
 
 struct Arguments {
-  std::string command, scene, output, from;
+  std::string command, scene, output, from, settled;
   bool resume = false;
   bool print = false;
   bool help = false;
@@ -109,11 +124,11 @@ int parse_threads(const std::string& text) {
 bool known_command(const std::string& c) { return command_help.count(c) > 0; }
 
 Arguments parse_arguments(const std::vector<std::string>& args) {
-  if (args.empty()) throw UsageError("expected a command (check, prepare, run, batch)");
+  if (args.empty()) throw UsageError("expected a command (check, prepare, run, settle, batch)");
   Arguments a;
   a.command = args[0];
   if (!known_command(a.command))
-    throw UsageError("unknown command '" + a.command + "' (expected check, prepare, run or batch; see jamsim --help)");
+    throw UsageError("unknown command '" + a.command + "' (expected check, prepare, run, settle or batch; see jamsim --help)");
   const bool runs = a.command == "run" || a.command == "batch";
   bool threads_given = false;
   for (std::size_t k = 1; k < args.size(); ++k) {
@@ -131,7 +146,7 @@ Arguments parse_arguments(const std::vector<std::string>& args) {
       a.help = true;
     } else if (arg == "--version") {
       a.version = true;
-    } else if ((arg == "-o" || arg == "--output") && (a.command == "prepare" || a.command == "run")) {
+    } else if ((arg == "-o" || arg == "--output") && (a.command == "prepare" || a.command == "run" || a.command == "settle")) {
       once(a.output, false, "-o");
       a.output = value("-o");
     } else if ((arg == "-o" || arg == "--output") && a.command == "check") {
@@ -139,9 +154,12 @@ Arguments parse_arguments(const std::vector<std::string>& args) {
                        "effective scene)");
     } else if ((arg == "-o" || arg == "--output") && a.command == "batch") {
       throw UsageError("batch: -o is not an option of batch (each line of LIST names its own output)");
-    } else if (arg == "--from" && a.command == "run") {
+    } else if (arg == "--from" && (a.command == "run" || a.command == "settle")) {
       once(a.from, false, "--from");
       a.from = value("--from");
+    } else if (arg == "--settled" && a.command == "run") {
+      once(a.settled, false, "--settled");
+      a.settled = value("--settled");
     } else if (arg == "--print" && a.command == "check") {
       a.print = true;
     } else if (arg == "--resume" && runs) {
@@ -161,7 +179,10 @@ Arguments parse_arguments(const std::vector<std::string>& args) {
   }
   if (a.help || a.version) return a;
   if (a.scene.empty()) throw UsageError(a.command + (a.command == "batch" ? ": expected a batch list" : ": expected a scene file"));
-  if ((a.command == "prepare" || a.command == "run") && a.output.empty()) throw UsageError(a.command + ": expected -o OUTPUT");
+  if ((a.command == "prepare" || a.command == "run" || a.command == "settle") && a.output.empty())
+    throw UsageError(a.command + ": expected -o OUTPUT");
+  if (!a.from.empty() && !a.settled.empty())
+    throw UsageError("run: --from and --settled both given (a settled state holds the start already)");
   return a;
 }
 
@@ -220,7 +241,7 @@ int main(int argc, char** argv) {
     }
     warn_if_oversubscribed(a.threads);
     if (a.command == "batch") return jammap::batch_command(jammap::read_batch_list(a.scene), a.resume, a.threads);
-    if (!a.output.empty()) jammap::check_output_path(a.output, {a.scene, a.from});
+    if (!a.output.empty()) jammap::check_output_path(a.output, {a.scene, a.from, a.settled});
     const jammap::Scene scene = jammap::load_scene(a.scene);
     if (a.command == "check") {
       if (a.print)
@@ -229,8 +250,10 @@ int main(int argc, char** argv) {
         std::printf("%s: ok\n", a.scene.c_str());
     } else if (a.command == "prepare") {
       jammap::prepare_command(scene, a.output, a.threads);
+    } else if (a.command == "settle") {
+      jammap::settle_command(scene, a.from, a.output, a.threads);
     } else {
-      jammap::run_command(scene, a.from, a.output, a.resume, a.threads);
+      jammap::run_command(scene, a.from, a.output, a.resume, a.threads, a.settled);
     }
     return 0;
   } catch (const UsageError& e) {

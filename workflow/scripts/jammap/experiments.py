@@ -108,11 +108,24 @@ def is_control(resp, run):
     return (phi, ds) not in [(float(p), float(d)) for p, d in others]
 
 
+def state_runs(rotate, state):
+    """The rotate runs of one state (phi, sigma, period, mu, the fixed axes, seed): they differ
+    only in delta_sigma, so they share the settle before it."""
+    return [r for r in rotate if all(r[k] == state[k] for k in THRESHOLD)]
+
+
 def threshold_members(exp, rotate, state):
     """The rotate runs one threshold state's `jamana response` brackets delta_sigma_c over:
     every run of the state but its control (a control's path is motion under sigma alone,
     not a response to delta_sigma)."""
-    return [r for r in rotate if all(r[k] == state[k] for k in THRESHOLD) and not is_control(exp["response"], r)]
+    return [r for r in state_runs(rotate, state) if not is_control(exp["response"], r)]
+
+
+def shares_settle(resp):
+    """Whether the rotate runs of a state continue one shared settle (`jamsim settle`, then
+    `jamsim run --settled`; docs/architecture.md, "One settle, many delta_sigma"): with a
+    settle that waits for the arrest test, the one jamsim shares."""
+    return (resp.get("settle") or {}).get("until") == "arrested"
 
 
 def hessian_runs(exp, rotate):

@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# One settle, many delta_sigma (docs/architecture.md): `jamsim settle` runs a rotate scene's
+# gated settle to its end and writes the state there; `jamsim run --settled` continues it
+# under any delta_sigma. Asserts:
+# - a run continued from the shared state is h5diff-identical to the same scene run on its
+#   own, for the delta_sigma the state was settled with and for another one, with a settle
+#   that ends by the arrest test after t_settle and with one that runs to settle.max;
+# - it simulated only the steps after the settle (its timing names the state and the step);
+# - refusals, one line each, nothing written: a scene that differs in more than
+#   delta_sigma, a settle that does not wait for the arrest test, a checkpoint whose settle
+#   has not ended, --from with --settled, a different --threads.
+set -euo pipefail
+jamsim=$1
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+fail() { echo "FAIL: $*"; exit 1; }
+
+scene() {  # scene DELTA_SIGMA SIGMA BAND MAX [CHECKPOINT_INTERVAL]
+  printf '{"contact":{"mu":0.8},"fidelity":"draft","protocol":{"type":"rotate","sigma":%s,"delta_sigma":%s,"t_settle":2,"settle":{"until":"arrested","displacement":%s,"duration":1,"max":%s},"t_ramp":1,"t_hold":5,"period":6,"turns":1},"stop":{"t_max":13},"output":{"checkpoint_interval":%s},"system":{"box":[6,6,5],"phi":0.64,"seed":3},"prepare":{"t_grow":2,"t_relax_max":3}}\n' \
+    "$2" "$1" "$3" "$4" "${5:-0}"
+}
+"$jamsim" prepare <(scene 1e-4 0.01 1e-2 6) -o packing.h5 > /dev/null
+
+for case in "arrested 0.02 1e-4 8" "at_max 0.02 1e-9 5"; do
+  read -r name sigma band max <<< "$case"
+  scene 1e-4 "$sigma" "$band" "$max" > a.json
+  scene 3e-3 "$sigma" "$band" "$max" > b.json
+  "$jamsim" run a.json --from packing.h5 -o a.h5 > /dev/null
+  "$jamsim" run b.json --from packing.h5 -o b.h5 > /dev/null
+  "$jamsim" settle a.json --from packing.h5 -o state.h5 > settle.log
+  grep -q "jamsim settle: wrote state.h5" settle.log || fail "$name: $(cat settle.log)"
+  [ ! -e a.timing.json.tmp ] && [ ! -e state.timing.json ] || fail "$name: settle wrote a run file's companions"
+  for x in a b; do
+    "$jamsim" run $x.json --settled state.h5 -o $x-shared.h5 > /dev/null
+    h5diff -q $x.h5 $x-shared.h5 || fail "$name: $x continued from the shared settle differs from $x run on its own"
+  done
+  /usr/bin/python3 - "$name" <<'PY' || fail "$name: the continued runs did not start at the settle's end"
+import json, sys
+own, shared = (json.load(open(f)) for f in ("b.timing.json", "b-shared.timing.json"))
+summary = json.loads(__import__("h5py").File("b.h5")["jammap"].attrs["summary"])
+settle_end, arrested = summary["settle_end"], summary["settle_arrested"]
+step = shared["settled_at_step"]
+assert shared["settled_state"] == "state.h5" and 0 < step < own["steps"], shared
+assert shared["steps"] == own["steps"] - step, (shared["steps"], own["steps"], step)
+# the settle ended by the arrest test well after t_settle = 2, or at settle.max
+if sys.argv[1] == "arrested":
+    assert arrested and 2.5 < settle_end < 7.9, (arrested, settle_end)
+else:
+    assert not arrested and abs(settle_end - 5) < 0.02, (arrested, settle_end)
+print(f"{sys.argv[1]}: settle ended at t = {settle_end:.4g}, continued from step {step} of {own['steps']}")
+PY
+done
+
+refuse() {  # refuse WHAT EXPECTED_TEXT COMMAND...
+  local what=$1 text=$2; shift 2
+  rm -f out.h5
+  if "$@" > refuse.log 2>&1; then fail "$what accepted"; fi
+  [ "$(wc -l < refuse.log)" = 1 ] || fail "$what: not one line: $(cat refuse.log)"
+  grep -qF -- "$text" refuse.log || fail "$what: $(cat refuse.log)"
+  [ ! -e out.h5 ] || fail "$what: wrote out.h5"
+  echo "ok refused $what: $(cat refuse.log)"
+}
+scene 1e-4 0.03 1e-9 5 > other.json
+refuse "another sigma" "settled state of a different scene" "$jamsim" run other.json --settled state.h5 -o out.h5
+sed 's/"until":"arrested"/"until":"time"/' a.json > timed.json
+refuse "a timed settle" "no settle that waits for the arrest test" "$jamsim" settle timed.json --from packing.h5 -o out.h5
+refuse "--from and --settled" "--from and --settled both given" "$jamsim" run a.json --from packing.h5 --settled state.h5 -o out.h5
+refuse "another --threads" "settled with --threads 1" "$jamsim" run a.json --settled state.h5 --threads 2 -o out.h5
+# a checkpoint of a run still settling: the fault hook ends it (exit 3) at t ~ 1.3 tau, the
+# checkpoint of t = 0.5 kept, its settle (band 1e-9: never quiet) not ended
+scene 1e-4 0.02 1e-9 5 0.5 > slow.json
+rc=0; JAMMAP_FAULT_NAN_AT_STEP=2000 "$jamsim" run slow.json --from packing.h5 -o slow.h5 > /dev/null 2>&1 || rc=$?
+[ "$rc" = 3 ] && [ -e slow.state.h5 ] || fail "no checkpoint to test with (exit $rc)"
+refuse "an unsettled checkpoint" "not a settled state" "$jamsim" run slow.json --settled slow.state.h5 -o out.h5
+echo "settle_and_branch: ok"
