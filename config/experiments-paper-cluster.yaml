@@ -10,7 +10,7 @@
 # starts it from the runs this machine finished (docs/workflow.md, "Resuming the experiments").
 # CPU (workflow/scripts/campaign_budget.py, at the 1.53 CPU-s per tau that stage 1's first 50
 # cycle runs took here, config/experiments-paper.yaml): 823 runs (2 grid, 85 rotate, 736 cycle),
-# 97 CPU-h, 130 if every settle runs to max; packings not counted.
+# 96 CPU-h, 111 if every settle runs to max (one shared settle per rotate state); packings not counted.
 name: experiments-paper-cluster
 results: results/experiments-paper-cluster
 fidelity: paper

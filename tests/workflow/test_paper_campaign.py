@@ -61,12 +61,17 @@ class PaperCampaign(unittest.TestCase):
             self.assertEqual(sum(1 for k in runs if k[0] == "grid"), int(jobs["simulate"]), name)
             resp, cyc = cfg["experiments"]["response"], cfg["experiments"]["cycle"]
             extra = float(resp["settle"]["max"]) - float(resp["t_settle"])
+            settled = set()  # the states whose shared settle is counted (with their first run)
             for (kind, key), (tau, worst) in runs.items():
                 k = dict(key) if kind != "grid" else {}
                 if kind == "rotate":
-                    self.assertEqual(tau, float(resp["t_hold"]) + float(resp["turns"]) * float(k["period"])
-                                     + float(resp["t_after"]))
-                    self.assertEqual(worst, tau + extra)
+                    whole = float(resp["t_hold"]) + float(resp["turns"]) * float(k["period"]) + float(resp["t_after"])
+                    state = tuple(k[n] for n in experiments.THRESHOLD)
+                    if state in settled:  # the settle is the state's first run's
+                        self.assertEqual((tau, worst), (whole - float(resp["t_settle"]),) * 2)
+                    else:
+                        self.assertEqual((tau, worst), (whole, whole + extra))
+                    settled.add(state)
                 elif kind == "cycle":
                     self.assertEqual(tau, 2 * float(k["ramp"]) + float(cyc["t_after"]))
                 else:

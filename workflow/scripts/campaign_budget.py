@@ -1,7 +1,8 @@
 """The jamsim CPU an experiments config asks for, from a measured cost per simulated tau
 (issue 20, item 1): every run the config's targets make (grid, rotate, cycle), each once,
 its simulated time (rotate: t_hold + turns x period + t_after, plus at most
-settle.max - t_settle when the settle waits for the arrest test; cycle: 2 ramp + t_after;
+settle.max - t_settle when the settle waits for the arrest test, whose settle the runs of a
+state share: counted once, with the state's first run; cycle: 2 ramp + t_after;
 grid: t_max), times the cost per tau. With several configs, each line counts only the runs
 the configs before it did not have (the stages of one campaign share their run files).
 A config may name its Snakemake target, CONFIG:TARGET (cycles, fragility, force_network,
@@ -35,9 +36,18 @@ def runs_of(config):
                     t = float(config["t_max"])
                     out[("grid", (phi, sigma, mu, s))] = (t, t)
     extra = jm_exp.settle_delay_max(resp)
+    # a shared settle (jamsim settle, rule rotate_settled) is counted once per state, with the
+    # state's first run; the others simulate only what comes after it
+    shared, settled = jm_exp.shares_settle(resp), set()
     for r in jm_exp.rotate_runs(exp):
         t = jm_exp.rotate_t_max(resp, r["period"])
-        out[("rotate", tuple(sorted(r.items())))] = (t, t + extra)
+        state = tuple(r[k] for k in jm_exp.THRESHOLD)
+        if shared and state in settled:
+            t_settle = float(resp["t_settle"])
+            out[("rotate", tuple(sorted(r.items())))] = (t - t_settle, t - t_settle)
+        else:
+            out[("rotate", tuple(sorted(r.items())))] = (t, t + extra)
+        settled.add(state)
     for r in jm_exp.cycle_runs(exp):
         t = jm_exp.cycle_t_max(cyc, r["ramp"])
         out[("cycle", tuple(sorted(r.items())))] = (t, t)
