@@ -496,6 +496,8 @@ void run_loop(const Scene& scene, const std::string& from, const std::string& ou
       if (checkpoint_every > 0) {
         write_checkpoint(checkpoint_path, {sim.state(), progress, effective_scene, origin, writer.flushed_image()});
         what += "checkpoint " + checkpoint_path + " written: rerun with --resume to continue";
+      } else if (settle_only) {
+        what += "jamsim settle keeps no checkpoint: " + output + " not written, a rerun settles afresh";
       } else {
         what += "no checkpoint (output.checkpoint_interval is 0): " + output + " not written, a rerun starts afresh";
       }

@@ -218,6 +218,7 @@ int main(int argc, char** argv) {
                "  check     validate a scene\n"
                "  prepare   make a frictionless packing file\n"
                "  run       run a scene's protocol to a run file\n"
+               "  settle    a rotate scene's settle, to the state there (run --settled continues it)\n"
                "  batch     several runs in one process\n"
                "\nexample: jamsim run examples/shear.json -o run.h5\n\n",
                stdout);
