@@ -11,7 +11,7 @@ import pandas as pd
 
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(REPO, "workflow", "scripts"))
-from paper_comparison import preparation_check, threshold_verdict, why_open  # noqa: E402
+from paper_comparison import preparation_check, threshold_verdict, vanishing_check, why_open  # noqa: E402
 
 SLIP = 1e-4
 
@@ -101,6 +101,32 @@ class FragilityVerdict(unittest.TestCase):
         self.assertEqual(verdict, "not measured: open at every δσ, none below 10⁻³ tried")
         runs = rotate_runs([(1, 1e-4, True, 1e-3, 0.1), (2, 1e-4, False, 1e-3, 0.1)])
         self.assertEqual(threshold_verdict(runs, SIGMA)[1], "partly (1 of 2 seeds closed at some δσ)")
+
+
+def points(rows):
+    """rows: (phi, eps_r, u)."""
+    return pd.DataFrame(rows, columns=["phi", "residual_strain", "residual_strain_err"])
+
+
+class Fig7Vanishing(unittest.TestCase):
+    def test_falls_and_vanishes(self):
+        text, verdict = vanishing_check(points([(0.68, 2e-2, 1e-3), (0.69, 4e-3, 5e-4), (0.70, 1e-8, 1e-8)]))
+        self.assertEqual(verdict, "agrees")
+        self.assertIn("first φ with ε_r ≤ 2u: 0.7", text)
+
+    def test_a_rise_or_no_zero_disagrees(self):
+        rise = points([(0.68, 2e-2, 1e-3), (0.69, 4e-2, 1e-3), (0.70, 1e-8, 1e-8)])
+        self.assertEqual(vanishing_check(rise)[1], "disagrees (ε_r rises with φ)")
+        # a rise inside 2 combined errors is no rise
+        noisy = points([(0.68, 2e-2, 5e-3), (0.69, 3e-2, 5e-3), (0.70, 1e-8, 1e-8)])
+        self.assertEqual(vanishing_check(noisy)[1], "agrees")
+        never = points([(0.68, 2e-2, 1e-3), (0.69, 4e-3, 5e-4), (0.70, 1e-4, 1e-6)])
+        self.assertEqual(vanishing_check(never)[1], "disagrees (ε_r > 2u at every φ)")
+
+    def test_not_measured(self):
+        self.assertTrue(vanishing_check(points([(0.68, 2e-2, 1e-3), (0.70, 0, 1e-8)]))[1].startswith("not measured"))
+        flat = points([(0.68, 1e-9, 1e-8), (0.69, 0, 1e-8), (0.70, 0, 1e-8)])
+        self.assertEqual(vanishing_check(flat)[1], "not measured (ε_r ≤ 2u already at the lowest φ)")
 
 
 if __name__ == "__main__":

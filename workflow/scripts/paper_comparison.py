@@ -133,6 +133,32 @@ def threshold_verdict(runs, sigma):
     return text, "not measured: " + "; ".join(reasons[k] for k in ("creeping", "slipping", "ringing", "open") if k in kinds)
 
 
+def vanishing_check(points, named=lambda p: f"{p:g}"):
+    """(text, verdict) of Fig. 7's "the residual strain becomes smaller as the density
+    increases, and appears to critically vanish": points = one sweep's rows of
+    tables/cycle_summary.csv (case point: phi, residual_strain, residual_strain_err, the
+    mean over seeds and its error u). agrees: ε_r never rises by more than 2 combined
+    errors from one φ to the next, is > 2u at the lowest φ and ≤ 2u at the highest;
+    disagrees: it rises, or it is > 2u at every φ although it starts > 2u; not measured:
+    fewer than 3 φ, or ε_r is not > 2u at the lowest φ (nothing to vanish)."""
+    p = points.sort_values("phi")
+    if len(p) < 3:
+        return f"{len(p)} φ", "not measured (fewer than 3 φ)"
+    e, u = list(p.residual_strain), list(p.residual_strain_err)
+    rises = [f"{named(p.phi.iloc[k])} → {named(p.phi.iloc[k + 1])}" for k in range(len(p) - 1)
+             if e[k + 1] - e[k] > 2 * math.hypot(u[k], u[k + 1])]
+    zero = [abs(x) <= 2 * y for x, y in zip(e, u)]
+    first_zero = next((named(p.phi.iloc[k]) for k, z in enumerate(zero) if z), "none")
+    text = (f"ε_r from {e[0]:.2g} ± {u[0]:.1g} at φ = {named(p.phi.iloc[0])} to {e[-1]:.2g} ± {u[-1]:.1g} at "
+            f"{named(p.phi.iloc[-1])}; first φ with ε_r ≤ 2u: {first_zero}; rises by more than 2 errors: "
+            + (", ".join(rises) if rises else "none"))
+    if zero[0]:
+        return text, "not measured (ε_r ≤ 2u already at the lowest φ)"
+    if rises:
+        return text, "disagrees (ε_r rises with φ)"
+    return text, "agrees" if zero[-1] else "disagrees (ε_r > 2u at every φ)"
+
+
 def comparison_rows(inp, R, C, rel, scale=None, paper_phi=None):
     """[(claim, paper, ours, cost, source, verdict, why)] from the tables named in `inp`
     (attributes force, response_runs, response, cycle_runs, cycle, hessian: paths or None);
@@ -398,6 +424,15 @@ def comparison_rows(inp, R, C, rel, scale=None, paper_phi=None):
             if lf is not None:
                 ours += "; fitted in log ε_r: " + fit_text(lf)
             row(f"residual-strain fit at σ_m = {f.sigma_m:g}", "–", ours, cpu(c), rel(inp.cycle), "(no paper value)")
+
+    # 8b. Fig. 7: at the small sigma_m the residual strain falls with phi and vanishes
+    for sig_m in sorted(sw["sigma_max"] for sw in C["sweeps"] if sw["sigma_max"] < 5e-3):
+        pts = csum[(csum.case == "point") & (abs(csum.sigma_m - sig_m) < 1e-12) & (csum.ramp_time == ramp0)]
+        text, verdict = vanishing_check(pts, named)
+        row(f"Fig. 7: at small σ_m ε_r falls as φ rises and vanishes (σ_m = {sig_m:g})", "vanishes", text,
+            cpu(cruns[(abs(cruns.sigma_m - sig_m) < 1e-12) & (cruns.ramp_time == ramp0)]), rel(inp.cycle), verdict,
+            "ε_r and u per φ as in tables/cycle_summary.md (mean over seeds); agrees if it never rises by more than 2 "
+            "combined errors from one φ to the next, is > 2u at the lowest φ and ≤ 2u at the highest")
 
     def start_stress(sig_m, phi):
         """(min, max) over seeds of the normal stress the runs at (sigma_m, phi) start from
