@@ -27,7 +27,7 @@
 # workflow/scripts/campaign_budget.py, packings not counted (~5 CPU-s each):
 #   stage 1  110 cycle runs  11.6 CPU-h (done, session 11: the compact set holds all 110)
 #   stage 2  120 cycle runs  11.7 (100 as first planned, 9.8; then 0.697 and 0.699 at sigma_m 5e-2 and 0.5: +20)
-#   stage 3   36 rotate runs, 18 shared settles (jamsim settle: one per state, rule rotate_settled)
+#   stage 3   36 rotate runs, 21 shared settles (jamsim settle: one per state, rule rotate_settled)
 #            20 580 tau, 39 480 if every settle runs to max; ~8 CPU-h (estimate, session 12: 27 runs
 #            at phi <= 0.6782 at the settle probe's 0.73 s/tau, settling ~700 tau (the probe's first
 #            quiet spell) once per state and 480 tau of test each; 9 above at stage 1's 1.5-1.9
@@ -35,7 +35,8 @@
 #            tau); now 1000 tau, 5e-6 and the control added (the settle probe, docs/workflow.md)
 #   stage 4    2 grid runs    0.2
 #   stage 5   the lines at sigma = 0.5 with these plates, mapped (config/plates-packing-paper.yaml): ~1.1
-#   total of stages 1-4 32-36 CPU-h: 16-18 h on 2 free cores, i.e. 6 sessions of background work.
+#   total of stages 1-4 32-40 CPU-h at 1.53 s/tau (campaign_budget.py), less at the probe's rate below
+#   phi = 0.68: 16-20 h on 2 free cores, i.e. 6-7 sessions of background work.
 # Plates: cut from a packing, 1 D thick (the paper's construction; results/plates/README.md).
 # phi: the scene's phi (l_z between the plates' surfaces). The cycle sweeps were placed with the
 # draft boxes' bulk conversion (results/plates/phi_scales.md: phi_bulk = 0.1886 + 0.636 phi_scene)

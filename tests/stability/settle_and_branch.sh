@@ -4,7 +4,8 @@
 # under any delta_sigma. Asserts:
 # - a run continued from the shared state is h5diff-identical to the same scene run on its
 #   own, for the delta_sigma the state was settled with and for another one, with a settle
-#   that ends by the arrest test after t_settle and with one that runs to settle.max;
+#   that ends by the arrest test after t_settle, with one that runs to settle.max, and with
+#   the settle's last step a snapshot and a checkpoint step, on two threads;
 # - it simulated only the steps after the settle (its timing names the state and the step);
 # - refusals, one line each, nothing written: a scene that differs in more than
 #   delta_sigma, a settle that does not wait for the arrest test, a checkpoint whose settle
@@ -16,23 +17,25 @@ trap 'rm -rf "$work"' EXIT
 cd "$work"
 fail() { echo "FAIL: $*"; exit 1; }
 
-scene() {  # scene DELTA_SIGMA SIGMA BAND MAX [CHECKPOINT_INTERVAL]
-  printf '{"contact":{"mu":0.8},"fidelity":"draft","protocol":{"type":"rotate","sigma":%s,"delta_sigma":%s,"t_settle":2,"settle":{"until":"arrested","displacement":%s,"duration":1,"max":%s},"t_ramp":1,"t_hold":5,"period":6,"turns":1},"stop":{"t_max":13},"output":{"checkpoint_interval":%s},"system":{"box":[6,6,5],"phi":0.64,"seed":3},"prepare":{"t_grow":2,"t_relax_max":3}}\n' \
-    "$2" "$1" "$3" "$4" "${5:-0}"
+scene() {  # scene DELTA_SIGMA SIGMA BAND MAX [CHECKPOINT_INTERVAL [SNAPSHOT_INTERVAL]]
+  printf '{"contact":{"mu":0.8},"fidelity":"draft","protocol":{"type":"rotate","sigma":%s,"delta_sigma":%s,"t_settle":2,"settle":{"until":"arrested","displacement":%s,"duration":1,"max":%s},"t_ramp":1,"t_hold":5,"period":6,"turns":1},"stop":{"t_max":13},"output":{"checkpoint_interval":%s,"snapshot_interval":%s},"system":{"box":[6,6,5],"phi":0.64,"seed":3},"prepare":{"t_grow":2,"t_relax_max":3}}\n' \
+    "$2" "$1" "$3" "$4" "${5:-0}" "${6:-0}"
 }
 "$jamsim" prepare <(scene 1e-4 0.01 1e-2 6) -o packing.h5 > /dev/null
 
-for case in "arrested 0.02 1e-4 8" "at_max 0.02 1e-9 5"; do
-  read -r name sigma band max <<< "$case"
-  scene 1e-4 "$sigma" "$band" "$max" > a.json
-  scene 3e-3 "$sigma" "$band" "$max" > b.json
-  "$jamsim" run a.json --from packing.h5 -o a.h5 > /dev/null
-  "$jamsim" run b.json --from packing.h5 -o b.h5 > /dev/null
-  "$jamsim" settle a.json --from packing.h5 -o state.h5 > settle.log
+one_case() {  # one_case NAME SIGMA BAND MAX CHECKPOINT_INTERVAL SNAPSHOT_INTERVAL THREADS
+  local name=$1 sigma=$2 band=$3 max=$4 checkpoints=$5 snapshots=$6 threads=$7
+  scene 1e-4 "$sigma" "$band" "$max" "$checkpoints" "$snapshots" > a.json
+  scene 3e-3 "$sigma" "$band" "$max" "$checkpoints" "$snapshots" > b.json
+  local T=(--threads "$threads")
+  "$jamsim" run a.json --from packing.h5 "${T[@]}" -o a.h5 > /dev/null
+  "$jamsim" run b.json --from packing.h5 "${T[@]}" -o b.h5 > /dev/null
+  rm -f state*
+  "$jamsim" settle a.json --from packing.h5 "${T[@]}" -o state.h5 > settle.log
   grep -q "jamsim settle: wrote state.h5" settle.log || fail "$name: $(cat settle.log)"
-  [ ! -e a.timing.json.tmp ] && [ ! -e state.timing.json ] || fail "$name: settle wrote a run file's companions"
+  [ "$(ls state*)" = state.h5 ] || fail "$name: settle wrote more than its state: $(ls state*)"
   for x in a b; do
-    "$jamsim" run $x.json --settled state.h5 -o $x-shared.h5 > /dev/null
+    "$jamsim" run $x.json --settled state.h5 "${T[@]}" -o $x-shared.h5 > /dev/null
     h5diff -q $x.h5 $x-shared.h5 || fail "$name: $x continued from the shared settle differs from $x run on its own"
   done
   /usr/bin/python3 - "$name" <<'PY' || fail "$name: the continued runs did not start at the settle's end"
@@ -44,13 +47,22 @@ step = shared["settled_at_step"]
 assert shared["settled_state"] == "state.h5" and 0 < step < own["steps"], shared
 assert shared["steps"] == own["steps"] - step, (shared["steps"], own["steps"], step)
 # the settle ended by the arrest test well after t_settle = 2, or at settle.max
-if sys.argv[1] == "arrested":
+if sys.argv[1].startswith("arrested"):
     assert arrested and 2.5 < settle_end < 7.9, (arrested, settle_end)
 else:
     assert not arrested and abs(settle_end - 5) < 0.02, (arrested, settle_end)
 print(f"{sys.argv[1]}: settle ended at t = {settle_end:.4g}, continued from step {step} of {own['steps']}")
 PY
-done
+}
+one_case arrested 0.02 1e-4 8 0 0 1
+one_case at_max 0.02 1e-9 5 0 0 1
+# the arrested settle's last step (8192 here) on a snapshot step (every 1024) and a periodic
+# checkpoint step (every 2048), with two threads
+dt=$(/usr/bin/python3 -c 'import h5py, json; print(repr(json.loads(h5py.File("b.h5")["jammap"].attrs["summary"])["dt"]))')
+every() { /usr/bin/python3 -c "print(repr($1 * $dt))"; }
+one_case arrested_outputs 0.02 1e-4 8 "$(every 2048)" "$(every 1024)" 2
+/usr/bin/python3 -c 'import json; t = json.load(open("b-shared.timing.json")); assert t["settled_at_step"] % 2048 == 0, t' \
+  || fail "the third case's settle did not end on a checkpoint step"
 
 refuse() {  # refuse WHAT EXPECTED_TEXT COMMAND...
   local what=$1 text=$2; shift 2
@@ -61,12 +73,14 @@ refuse() {  # refuse WHAT EXPECTED_TEXT COMMAND...
   [ ! -e out.h5 ] || fail "$what: wrote out.h5"
   echo "ok refused $what: $(cat refuse.log)"
 }
-scene 1e-4 0.03 1e-9 5 > other.json
+# (state.h5 is the third case's: two threads; other.json differs from a.json in sigma alone)
+scene 1e-4 0.03 1e-4 8 "$(every 2048)" "$(every 1024)" > other.json
+[ "$(diff <(tr , '\n' < a.json) <(tr , '\n' < other.json) | grep -c '^>')" = 1 ] || fail "other.json differs in more than sigma"
 refuse "another sigma" "settled state of a different scene" "$jamsim" run other.json --settled state.h5 -o out.h5
 sed 's/"until":"arrested"/"until":"time"/' a.json > timed.json
 refuse "a timed settle" "no settle that waits for the arrest test" "$jamsim" settle timed.json --from packing.h5 -o out.h5
 refuse "--from and --settled" "--from and --settled both given" "$jamsim" run a.json --from packing.h5 --settled state.h5 -o out.h5
-refuse "another --threads" "settled with --threads 1" "$jamsim" run a.json --settled state.h5 --threads 2 -o out.h5
+refuse "another --threads" "settled with --threads 2" "$jamsim" run a.json --settled state.h5 --threads 1 -o out.h5
 # a checkpoint of a run still settling: the fault hook ends it (exit 3) at t ~ 1.3 tau, the
 # checkpoint of t = 0.5 kept, its settle (band 1e-9: never quiet) not ended
 scene 1e-4 0.02 1e-9 5 0.5 > slow.json

@@ -227,7 +227,7 @@ TEST(Cli, BatchListIsCheckedBeforeAnyRun) {
 const std::string kCollision = std::string(JAMMAP_SOURCE_DIR) + "/examples/collision.json";
 
 TEST(Cli, EveryCommandAnswersHelpWithAnExampleExitCodesAndTheDocs) {
-  for (const std::string command : {"", "check ", "prepare ", "run ", "batch "}) {
+  for (const std::string command : {"", "check ", "prepare ", "run ", "settle ", "batch "}) {
     const Result r = jamsim(command + "--help");
     EXPECT_EQ(r.exit_code, 0) << command << r.err;
     EXPECT_NE(r.out.find("example"), std::string::npos) << command << r.out;
@@ -240,7 +240,7 @@ TEST(Cli, EveryCommandAnswersHelpWithAnExampleExitCodesAndTheDocs) {
 }
 
 TEST(Cli, VersionAfterAnyCommand) {
-  for (const std::string command : {"", "check ", "prepare ", "run ", "batch "}) {
+  for (const std::string command : {"", "check ", "prepare ", "run ", "settle ", "batch "}) {
     const Result r = jamsim(command + "--version");
     EXPECT_EQ(r.exit_code, 0) << command;
     EXPECT_EQ(r.out.rfind("jamsim ", 0), 0u) << command << r.out;
@@ -256,6 +256,13 @@ TEST(Cli, RepeatedOptionsAndCheckOutputAreRefused) {
       {"run " + kCollision + " --threads 1 --threads 2 -o " + a.string(), "--threads given twice"},
       {"check " + kCollision + " -o " + a.string(), "-o is not an option of check"},
       {"run " + kCollision + " " + kCollision + " -o " + a.string(), "unexpected argument"},
+      {"run " + kCollision + " --settled x.h5 --settled y.h5 -o " + a.string(), "--settled given twice"},
+      {"run " + kCollision + " --from x.h5 --settled y.h5 -o " + a.string(), "--from and --settled both given"},
+      {"settle " + kCollision + " --resume -o " + a.string(), "unknown option '--resume' for settle"},
+      {"settle " + kCollision + " --settled x.h5 -o " + a.string(), "unknown option '--settled' for settle"},
+      {"settle " + kCollision, "settle: expected -o OUTPUT"},
+      // a scene without a settle that waits for the arrest test has nothing to share
+      {"settle " + kCollision + " -o " + a.string(), "no settle that waits for the arrest test"},
   };
   for (const auto& [args, message] : cases) {
     const Result r = jamsim(args);

@@ -41,7 +41,7 @@ grid_keys = [(canon(phi), s) for phi in g["phi"] for s in seeds(g["seeds"])]
 jobs = {}
 if target in ("experiments", "fragility"):
     if (R.get("settle") or {}).get("until") == "arrested":  # one shared settle per state (phi, period, seed)
-        jobs["rotate_settled"] = len({(k[0], k[2], k[3]) for k in rot})
+        jobs["rotate_settled"] = jobs["rotate_settled_scene"] = len({(k[0], k[2], k[3]) for k in rot})
     jobs.update(rotate_scene=len(rot), rotate=len(rot), response=len(rot), rotate_settle=len(rot), response_threshold=len(R["threshold"]["phi"]) * len(seeds(R["seeds"])),
                 response_tables=1, response_figures=1)
 if target in ("experiments", "cycles"):

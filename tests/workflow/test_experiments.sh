@@ -120,13 +120,18 @@ assert len(same) == 2 and (same.control_over_allowed >= 0).all(), same
 import glob, json
 (tfile,) = glob.glob("results/tiny/work/response/*/threshold/**/*.json", recursive=True)
 assert sorted(x["protocol"]["delta_sigma"] for x in json.load(open(tfile))["runs"]) == [1e-4, 1e-3], tfile
-# one settle per state (jamsim settle): the state's three period-8 runs continued it, and
-# their costs carry a third of its CPU each
+# one settle per state (jamsim settle): the state's three period-8 runs continued it, their
+# cost files name it, and the table gives each its own CPU and a third of the settle's
 (sfile,) = glob.glob("results/tiny/work/settled/*/phi~0.64/sigma~0.01/period~8/**/*.h5", recursive=True)
-costs = [json.load(open(f)) for f in glob.glob("results/tiny/work/cost/rotate/*/phi~0.64/sigma~0.01/*/period~8/**/*.json", recursive=True)]
-settle_cpu = json.load(open(sfile.replace("/settled/", "/cost/settled/").replace(".h5", ".json")))["cpu_seconds"]
-assert len(costs) == 3 and all(c["shared_with"] == 3 for c in costs), costs
-assert all(abs(c["cpu_seconds"] - c["own_cpu_seconds"] - settle_cpu / 3) < 1e-9 for c in costs), (costs, settle_cpu)
+cfiles = glob.glob("results/tiny/work/cost/rotate/*/phi~0.64/sigma~0.01/*/period~8/**/*.json", recursive=True)
+costs = {f: json.load(open(f)) for f in cfiles}
+scost = sfile.replace("/settled/", "/cost/settled/").replace(".h5", ".json")
+settle_cpu = json.load(open(scost))["cpu_seconds"]
+assert len(costs) == 3 and all(c["shared_cost"] == scost and c["shared_cpu_seconds"] == settle_cpu
+                               for c in costs.values()), costs
+for _, row in pd.concat([same, ctl]).iterrows():
+    (own,) = [c["cpu_seconds"] for f, c in costs.items() if f"dsigma~{row.delta_sigma:g}/" in f]
+    assert abs(row.cost_run_s - own - settle_cpu / 3) < 1e-6, (row.cost_run_s, own, settle_cpu)
 timings = [json.load(open(f)) for f in glob.glob("results/tiny/work/rotate/*/phi~0.64/**/period~8/**/*.timing.json", recursive=True)]
 assert len(timings) == 3 and all(t["settled_state"] == sfile and t["settled_at_step"] > 0 for t in timings), timings
 # the settle waited for the arrest test: each run's delta_sigma came in at the first series

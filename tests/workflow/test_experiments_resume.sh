@@ -65,7 +65,7 @@ ES=(/usr/bin/python3 "$REPO/workflow/scripts/experiments_summaries.py")
 W=results/tiny/work
 SAVED=$WORK/saved
 # the rules that make a run, a packing or a run's analysis: none may run for a summarised run
-MAKERS='^(rule|localrule) (rotate|rotate_settled|cycle|simulate|prepare|rotate_scene|cycle_scene|run_scene|prepare_scene|response|rotate_settle|response_threshold|hessian|cycle_analysis|contacts)[: ]'
+MAKERS='^(rule|localrule) (rotate|rotate_settled|rotate_settled_scene|cycle|simulate|prepare|rotate_scene|cycle_scene|run_scene|prepare_scene|response|rotate_settle|response_threshold|hessian|cycle_analysis|contacts)[: ]'
 
 # the first pass, and its compact set
 mkdir a && cd a

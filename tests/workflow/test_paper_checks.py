@@ -56,10 +56,12 @@ class PreparationCheck(unittest.TestCase):
 SIGMA = 0.01
 
 
-def rotate_runs(rows):
-    """rows: (seed, delta_sigma, closed, creep/dr, control/allowed); noise/dr 0.01."""
+def rotate_runs(rows, gap=1e-6, control_gap=1e-6):
+    """rows: (seed, delta_sigma, closed, creep/dr, control/allowed); noise/dr 0.01; every run's
+    widest gap `gap` D, its control's `control_gap` D."""
     return pd.DataFrame([dict(seed=s, delta_sigma=d, closed=c, creep_over_dr=cr, noise_over_dr=0.01,
-                              control_over_allowed=ctl) for s, d, c, cr, ctl in rows])
+                              control_over_allowed=ctl, max_gap_D=gap, control_gap_D=control_gap)
+                         for s, d, c, cr, ctl in rows])
 
 
 NAN = float("nan")
@@ -73,6 +75,12 @@ class FragilityVerdict(unittest.TestCase):
         ringing = runs.iloc[3].copy()
         ringing["noise_over_dr"] = 0.5
         self.assertEqual(why_open(ringing), "ringing")
+        # a gap 50 times what sigma alone moves is an answer to delta_sigma, however much it moves
+        wide = rotate_runs([(1, 1e-4, False, 1e-3, 5.0)], gap=5e-5, control_gap=1e-6)
+        self.assertEqual(why_open(wide.iloc[0]), "open")
+        # and a table without the control's columns (made before it) never says slipping
+        old = runs.drop(columns=["control_over_allowed", "max_gap_D", "control_gap_D"])
+        self.assertEqual(why_open(old.iloc[2]), "open")
 
     def test_closed_at_every_seed_agrees(self):
         runs = rotate_runs([(1, 5e-6, True, 1e-3, 0.1), (1, 1e-1, False, 1e-3, 1e-4),
@@ -80,6 +88,10 @@ class FragilityVerdict(unittest.TestCase):
         text, verdict = threshold_verdict(runs, SIGMA)
         self.assertEqual(verdict, "agrees")
         self.assertIn("seed 1: 0.0005 closed, 10 open", text)
+        # closed only at 10^-2 of sigma and above: agrees, saying on what
+        runs = rotate_runs([(1, 5e-6, False, 0.5, 0.1), (1, 1e-4, True, 1e-3, 0.01)])
+        self.assertEqual(threshold_verdict(runs, SIGMA)[1],
+                         "agrees, from closed paths at δσ/σ ≥ 0.01 only (none below 10⁻³ resolved)")
 
     def test_open_in_answer_to_a_small_delta_sigma_disagrees(self):
         # seed 2 opens at 5e-4 of sigma with a quiet control: a counterexample, whatever seed 1 does
@@ -99,6 +111,10 @@ class FragilityVerdict(unittest.TestCase):
         runs = rotate_runs([(1, 1e-4, False, 1e-3, 0.1), (1, 1e-3, False, 1e-3, 0.01)])
         _, verdict = threshold_verdict(runs, SIGMA)
         self.assertEqual(verdict, "not measured: open at every δσ, none below 10⁻³ tried")
+        runs = rotate_runs([(1, 5e-6, False, 0.5, 0.1), (1, 1e-3, False, 1e-3, 0.01)])
+        self.assertEqual(threshold_verdict(runs, SIGMA)[1], "not measured: the state was still creeping under σ; "
+                         "open in answer to δσ only at δσ/σ ≥ 10⁻³")
+        self.assertEqual(threshold_verdict(rotate_runs([]), SIGMA)[1], "not measured (no runs)")
         runs = rotate_runs([(1, 1e-4, True, 1e-3, 0.1), (2, 1e-4, False, 1e-3, 0.1)])
         self.assertEqual(threshold_verdict(runs, SIGMA)[1], "partly (1 of 2 seeds closed at some δσ)")
 

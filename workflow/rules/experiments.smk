@@ -30,8 +30,6 @@ if EXP is None:
         input: _no_experiments
 
 else:
-    import shlex
-
     from jammap import experiments as jm_exp
 
     RESP = EXP["response"]
@@ -119,8 +117,11 @@ else:
     # One settle per state (docs/architecture.md, "One settle, many delta_sigma"): with a
     # settle that waits for the arrest test, `jamsim settle` runs it once for the state's
     # runs (which differ only in delta_sigma), and each continues it with `run --settled`:
-    # the same run files, one settle's CPU instead of one per delta_sigma. Each run's cost is
-    # its own CPU and its share of the settle's (jammap.cost run --share).
+    # the same run files, one settle's CPU instead of one per delta_sigma. Each run's cost
+    # file names the settle's (jammap.cost run --share), and the tables split that CPU over
+    # the runs that share it (jammap.cost.with_shares). The settle has a scene of its own
+    # (the state's, at the paths' delta_sigma), so that adding a delta_sigma to a state
+    # changes neither the settle's inputs nor any run's command.
     SHARED_SETTLE = jm_exp.shares_settle(RESP)
     SETTLED = f"{WORK}/settled/{{fid}}/{jm_exp.THRESHOLD_LEVELS}.h5"
     SETTLED_COST = f"{WORK}/cost/settled/{{fid}}/{jm_exp.THRESHOLD_LEVELS}.json"
@@ -129,11 +130,22 @@ else:
         return {k: w[k] for k in jm_exp.THRESHOLD}
 
     if SHARED_SETTLE:
+        rule rotate_settled_scene:
+            output:
+                f"{WORK}/scenes/{{fid}}/settled/{jm_exp.THRESHOLD_LEVELS}/run.json",
+            params:
+                scene=lambda w: scene_text(jm_exp.settle_scene(config, _state_of(w))),
+            log:
+                f"{WORK}/logs/rotate_settled_scene/{{fid}}/{jm_exp.THRESHOLD_LEVELS}.log",
+            shell:
+                "printf '%s\\n' {params.scene:q} > {output} 2> {log}"
+
+        localrules:
+            rotate_settled_scene,
+
         rule rotate_settled:
             input:
-                # the scene of the state's first run: its settle is every run's of the state
-                scene=lambda w: f"{WORK}/scenes/{w.fid}/rotate/"
-                + ROT_PATTERN.format(**jm_exp.state_runs(ROT_RUNS, _state_of(w))[0]) + "/run.json",
+                scene=rules.rotate_settled_scene.output[0],
                 packing=PACKING,
             output:
                 state=SETTLED,
@@ -156,13 +168,9 @@ else:
             return {"settled": SETTLED.format(fid=w.fid, **state), "settled_cost": SETTLED_COST.format(fid=w.fid, **state)}
         return {"packing": PACKING.format(**dict(w.items()))}
 
-    def _rotate_start_flags(w, input):
-        q = shlex.quote
-        if SHARED_SETTLE:
-            runs = len(jm_exp.state_runs(ROT_RUNS, _state_of(w)))
-            return (f"--share {q(input.settled_cost)} {runs} -- {q(JAMSIM)} run {q(input.scene)} "
-                    f"--settled {q(input.settled)}")
-        return f"-- {q(JAMSIM)} run {q(input.scene)} --from {q(input.packing)}"
+    ROTATE_COMMAND = (
+        "{COST} run {output.cost:q} --share {input.settled_cost:q} -- {JAMSIM:q} run {input.scene} --settled {input.settled}"
+        if SHARED_SETTLE else "{COST} run {output.cost:q} -- {JAMSIM:q} run {input.scene} --from {input.packing}")
 
     rule rotate:
         input:
@@ -172,8 +180,6 @@ else:
             run=f"{WORK}/rotate/{{fid}}/{ROT_PATTERN}.h5",
             # jamsim's CPU seconds (jammap.cost: getrusage), at the path jammap.cost.file_of gives
             cost=f"{WORK}/cost/rotate/{{fid}}/{ROT_PATTERN}.json",
-        params:
-            start=_rotate_start_flags,
         log:
             f"{WORK}/logs/rotate/{{fid}}/{ROT_PATTERN}.log",
         benchmark:
@@ -183,7 +189,7 @@ else:
             mem_mb=config["resources"]["mem_mb"],
             runtime=lambda w: run_minutes(1, jm_exp.rotate_t_max(RESP, w.period) + jm_exp.settle_delay_max(RESP)),
         shell:
-            "{COST} run {output.cost:q} {params.start} -o {output.run} > {log} 2>&1"
+            ROTATE_COMMAND + " -o {output.run} > {log} 2>&1"
 
     rule response:
         input:

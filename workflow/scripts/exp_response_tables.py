@@ -21,7 +21,7 @@ import pandas as pd
 sys.path.insert(0, os.path.dirname(__file__))
 from jammap.rule import start  # noqa: E402
 from jammap.experiment_tables import md_header, per_run, provenance, write_csv  # noqa: E402
-from jammap.experiments import control_cases, periods  # noqa: E402
+from jammap.experiments import is_control, periods  # noqa: E402
 from jammap.paths import params_of  # noqa: E402
 from jammap.stats import agree, combine  # noqa: E402
 from jammap.tables import atomic_write, load_json, md_rows, md_table, plus_minus  # noqa: E402
@@ -42,12 +42,9 @@ def roles(phi, ds, period):
         out.append("open")
     if ds == R["rate_check"]["delta_sigma"] and phi in R["rate_check"]["phi"] and period in (period0, period2):
         out.append("rate_check")
-    if period == period0 and (phi, ds) in CONTROLS:
-        out.append("control")
+    if period == period0 and is_control(R, {"phi": phi, "dsigma": ds}):
+        out.append("control")  # only a control: a run that is also another case's is judged as that
     return ",".join(out)
-
-
-CONTROLS = [(float(p), float(d)) for p, d in control_cases(R)]
 
 
 rows = []
@@ -82,9 +79,11 @@ runs = pd.DataFrame(rows).sort_values(["period", "delta_sigma", "phi", "seed"]).
 # response, so its largest per-turn gap in D is how far the plate moves under sigma alone in a
 # turn. control_over_allowed: that over the gap this run's closed test allows; >= 1 means the
 # motion under sigma alone would open this run's path without any delta_sigma.
-runs["control_over_allowed"] = float("nan")
-for _, c in runs[runs.roles.str.contains("control")].iterrows():
-    same = (runs.phi == c.phi) & (runs.seed == c.seed) & (runs.period == c.period) & ~runs.roles.str.contains("control")
+# control_gap_D: the control's own max_gap_D, beside each run of its state.
+runs["control_gap_D"] = runs["control_over_allowed"] = float("nan")
+for _, c in runs[runs.roles == "control"].iterrows():
+    same = (runs.phi == c.phi) & (runs.seed == c.seed) & (runs.period == c.period) & (runs.roles != "control")
+    runs.loc[same, "control_gap_D"] = c.max_gap_D
     runs.loc[same, "control_over_allowed"] = c.max_gap_D / runs.loc[same, "gap_allowed_D"]
 
 
@@ -123,8 +122,8 @@ for phi, g in opened.groupby("phi"):
                     "seeds": len(g), "closed": int(g.closed.sum()), "max_gap_worst": g.max_gap.max(),
                     "max_abs_xi": g.max_abs_xi.mean(), "creep_over_dr_worst": g.creep_over_dr.max(),
                     "note": "open" if not g.closed.any() else ("closed" if g.closed.all() else "mixed")})
-for phi, g in runs[runs.roles.str.contains("control")].groupby("phi"):
-    others = runs[(runs.phi == phi) & ~runs.roles.str.contains("control") & (runs.period == period0)]
+for phi, g in runs[runs.roles == "control"].groupby("phi"):
+    others = runs[(runs.phi == phi) & (runs.roles != "control") & (runs.period == period0)]
     summary.append({"case": "control", "phi": phi, "delta_sigma": g.delta_sigma.iloc[0], "period": period0,
                     "seeds": len(g), "max_gap_D_worst": g.max_gap_D.max(), "max_gap_D_least": g.max_gap_D.min(),
                     "control_over_allowed_worst": others.control_over_allowed.max(),

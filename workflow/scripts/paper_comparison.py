@@ -83,6 +83,7 @@ def preparation_check(c, pj, pe, slip, named=lambda p: f"{p:g}"):
 
 
 CREEP_MAX = 0.01  # creep/δr above which the state had not stopped under σ before δσ (~0.1 ⟨|δr|⟩ per turn)
+SLIP_LIKE = 3.0  # an open path no wider than this many times the control's motion is that motion
 FRAGILE_BELOW = 1e-3  # §3: "never ... fragile ... when δσ_c/σ < 10⁻³"
 
 
@@ -90,14 +91,16 @@ def why_open(r):
     """'closed', or why a rotate run's path is open, from its row of tables/response_runs.csv:
     creeping = the state had not stopped under σ before δσ (creep/δr > CREEP_MAX); slipping =
     the control of its state (response.control) moved more under σ alone in a turn than this
-    run's closed test allows, so σ alone opens the path; ringing = the filtered plate motion
-    under σ alone is > 0.1 ⟨|δr|⟩ (the gap test is not resolved); open = none of these: the
-    path opened in answer to δσ."""
+    run's closed test allows, and this run's widest gap is no more than SLIP_LIKE times the
+    control's: σ alone would open the path as wide; ringing = the filtered plate motion under
+    σ alone is > 0.1 ⟨|δr|⟩ (the gap test is not resolved); open = none of these: the path
+    opened in answer to δσ (a gap far wider than σ alone makes counts, whatever the control)."""
     if r.closed:
         return "closed"
     if r.creep_over_dr > CREEP_MAX:
         return "creeping"
-    if getattr(r, "control_over_allowed", float("nan")) >= 1:
+    if (getattr(r, "control_over_allowed", float("nan")) >= 1
+            and getattr(r, "max_gap_D", float("inf")) <= SLIP_LIKE * getattr(r, "control_gap_D", float("nan"))):
         return "slipping"
     if r.noise_over_dr > 0.1:
         return "ringing"
@@ -109,15 +112,20 @@ def threshold_verdict(runs, sigma):
     state's runs (rows of tables/response_runs.csv: every δσ of the state, the control left
     out). Per seed, only an "open" path (why_open: opened in answer to δσ) counts against the
     claim, and only below FRAGILE_BELOW; a closed path counts for it. disagrees: some seed has
-    such an open path; agrees: every seed has a closed path and none such; not measured: no
-    seed has a closed path (the reasons: the open paths' classes)."""
-    texts, refuted, confirmed, kinds = [], 0, 0, set()
+    such an open path; agrees: every seed has a closed path and none such (said "from closed
+    paths at δσ/σ ≥ X only" where no seed has one below FRAGILE_BELOW: the claim then rests on
+    a path closing at larger δσ closing at smaller ones too); not measured: no seed has a
+    closed path (the reasons: the classes of its paths)."""
+    if not len(runs):
+        return "no runs", "not measured (no runs)"
+    texts, refuted, confirmed, kinds, lowest = [], 0, 0, set(), []
     for seed, g in runs.sort_values("delta_sigma").groupby("seed"):
         why = [(r.delta_sigma / sigma, why_open(r)) for _, r in g.iterrows()]
         bad = [x for x, k in why if k == "open" and x < FRAGILE_BELOW]
         good = [x for x, k in why if k == "closed"]
         refuted += bool(bad)
         confirmed += bool(good) and not bad
+        lowest += good[:1]
         kinds |= {k for _, k in why if k != "closed"}
         texts.append(f"seed {int(seed)}: " + ", ".join(f"{x:.3g} {k}" for x, k in why))
     text = "δσ/σ per seed: " + "; ".join(texts)
@@ -125,11 +133,15 @@ def threshold_verdict(runs, sigma):
     if refuted:
         return text, f"disagrees ({refuted} of {seeds} seeds open in answer to δσ/σ < 10⁻³)"
     if seeds and confirmed == seeds:
-        return text, "agrees"
+        low = min(lowest)
+        return text, ("agrees" if low < FRAGILE_BELOW else
+                      f"agrees, from closed paths at δσ/σ ≥ {low:.3g} only (none below 10⁻³ resolved)")
     if confirmed:
         return text, f"partly ({confirmed} of {seeds} seeds closed at some δσ)"
+    tried_below = (runs.delta_sigma / sigma < FRAGILE_BELOW).any()
     reasons = {"creeping": "the state was still creeping under σ", "slipping": "the state slips under σ alone (control)",
-               "ringing": "ringing under σ alone", "open": "open at every δσ, none below 10⁻³ tried"}
+               "ringing": "ringing under σ alone",
+               "open": "open in answer to δσ only at δσ/σ ≥ 10⁻³" if tried_below else "open at every δσ, none below 10⁻³ tried"}
     return text, "not measured: " + "; ".join(reasons[k] for k in ("creeping", "slipping", "ringing", "open") if k in kinds)
 
 
@@ -285,7 +297,7 @@ def comparison_rows(inp, R, C, rel, scale=None, paper_phi=None):
     # 5. delta_sigma_c / sigma >= 1e-3, per threshold state: jamana's bracket per seed, and the
     # verdict from the state's runs, each classed by why_open (threshold_verdict)
     period0 = float(R["period"])
-    not_control = ~rruns.roles.str.contains("control")
+    not_control = rruns.roles != "control"
     for tphi in sorted(rsum[rsum.case == "threshold"].phi.unique()):
         t = rsum[(rsum.case == "threshold") & (rsum.phi == tphi)]
         state = rruns[(rruns.phi == tphi) & (rruns.period == period0) & not_control]
@@ -303,10 +315,10 @@ def comparison_rows(inp, R, C, rel, scale=None, paper_phi=None):
 
     # 5b. the control: does the state hold still under sigma alone for a test's length?
     for _, c in rsum[rsum.case == "control"].iterrows():
-        ctl = rruns[rruns.roles.str.contains("control") & (rruns.phi == c.phi)]
-        state = rruns[(rruns.phi == c.phi) & (rruns.period == period0) & not_control]
+        ctl = rruns[(rruns.roles == "control") & (rruns.phi == c.phi)]
+        state = rruns[(rruns.phi == c.phi) & (rruns.period == period0) & not_control & rruns.seed.isin(ctl.seed)]
         held, texts = 0, []
-        for seed, g in state.groupby("seed"):
+        for seed, g in state.groupby("seed"):  # the seeds that have a control
             worst_ratio = g.control_over_allowed.max()
             gap = ctl[ctl.seed == seed].max_gap_D.max()
             held += bool(worst_ratio < 1)

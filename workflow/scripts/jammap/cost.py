@@ -1,13 +1,13 @@
 """The cost of a jamsim process is its CPU time: user + system seconds of the child from
 getrusage (os.wait4), not the wall time of a job that may have shared its core.
 
-    python3 -m jammap.cost run COST.json [--share SHARED.json N] -- jamsim run SCENE --from PACKING -o RUN.h5
+    python3 -m jammap.cost run COST.json [--share SHARED.json] -- jamsim run SCENE --from PACKING -o RUN.h5
         runs the command, waits for it with wait4 and writes COST.json
         {"cpu_seconds", "user_seconds", "system_seconds", "wall_seconds", "max_rss_kb"}
         atomically, only if the command succeeded; exits with the command's status.
-        --share: the command continues a process N runs share (a settled state, jamsim
-        settle): its cost SHARED.json / N is added to the seconds (own_cpu_seconds and
-        shared_cpu_seconds keep the two parts), so the runs' costs add up to all the CPU.
+        --share: the command continues a process that several runs share (a settled state,
+        jamsim settle): COST.json also records that process's CPU (shared_cpu_seconds) and
+        its cost file (shared_cost); with_shares splits it over the runs that name it.
     python3 -m jammap.cost share BATCH_DIR SEED COST.json
         one run's share of a `jamsim batch` process: the batch's CPU seconds split over its
         runs in proportion to each run's own clock (RUN.timing.json total_wall_seconds;
@@ -82,32 +82,39 @@ def share(batch_dir, seed, out):
     atomic_json(out, cost)
 
 
-def add_share(cost, shared_path, runs):
-    """cost plus 1/runs of the shared process's (its CPU, user, system and wall seconds)."""
-    shared, n = load(shared_path), int(runs)
-    if n < 1:
-        raise ValueError(f"--share {shared_path} {runs}: expected a run count >= 1")
-    out = dict(cost, own_cpu_seconds=cost["cpu_seconds"], shared_cpu_seconds=shared["cpu_seconds"] / n,
-               shared_with=n, shared_cost=shared_path)
-    for k in ("cpu_seconds", "user_seconds", "system_seconds", "wall_seconds"):
-        out[k] = cost[k] + shared[k] / n
+def with_shares(costs):
+    """{file: jamsim CPU seconds} from {file: its cost dict}: a run's own seconds, plus, where
+    it continued a shared process (shared_cost), that process's CPU split evenly over the runs
+    here that name the same one. Taken where the costs are read, not when a run is made, so
+    that a later run of the same state (a delta_sigma added) changes no run's recorded cost:
+    the seconds of the files given add up to all the CPU they needed."""
+    sharing = {}
+    for f, c in costs.items():
+        if "shared_cost" in c:
+            sharing.setdefault(c["shared_cost"], []).append(f)
+    out = {f: float(c["cpu_seconds"]) for f, c in costs.items()}
+    for members in sharing.values():
+        for f in members:
+            out[f] += float(costs[f]["shared_cpu_seconds"]) / len(members)
     return out
 
 
 def main(argv):
-    share_of = None
-    if len(argv) >= 7 and argv[0] == "run" and argv[2] == "--share" and argv[5] == "--":
-        share_of, argv = (argv[3], argv[4]), argv[:2] + argv[5:]
+    shared = None
+    if len(argv) >= 6 and argv[0] == "run" and argv[2] == "--share" and argv[4] == "--":
+        shared, argv = argv[3], argv[:2] + argv[4:]
     if len(argv) >= 4 and argv[0] == "run" and argv[2] == "--":
         status, cost = measure(argv[3:])
         if status == 0:
             cost["command"] = argv[3:]
-            atomic_json(argv[1], add_share(cost, *share_of) if share_of else cost)
+            if shared:
+                cost.update(shared_cost=shared, shared_cpu_seconds=cpu_seconds(shared))
+            atomic_json(argv[1], cost)
         return status
     if len(argv) == 4 and argv[0] == "share":
         share(*argv[1:])
         return 0
-    print("usage: python3 -m jammap.cost run COST.json [--share SHARED.json N] -- COMMAND... | share BATCH_DIR SEED COST.json",
+    print("usage: python3 -m jammap.cost run COST.json [--share SHARED.json] -- COMMAND... | share BATCH_DIR SEED COST.json",
           file=sys.stderr)
     return 2
 

@@ -183,6 +183,13 @@ def rotate_scene(config, run):
     return scene
 
 
+def settle_scene(config, state):
+    """The scene `jamsim settle` runs for a state (phi, sigma, period, mu, the fixed axes,
+    seed): the state's rotate scene at the paths' delta_sigma, which acts only after the settle
+    (so every run of the state continues it), whichever delta_sigma the state's runs have."""
+    return rotate_scene(config, dict(state, dsigma=canon(config["experiments"]["response"]["paths"]["delta_sigma"])))
+
+
 def settle_delay_max(resp):
     """The longest a settle `until: arrested` can add to a rotate run (tau): for the job's
     runtime and the CPU budget."""

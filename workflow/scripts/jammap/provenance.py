@@ -147,7 +147,9 @@ def provenance(params, runs, packings, note=None, cpu=None, extra_cpu=0.0, recor
 
     config = params.config
     recorded = recorded or {}
-    seconds = ((lambda p: cost_module.cpu_seconds(cpu[p])) if cpu else
+    # a run that continued a shared settle carries its share of that settle's CPU (with_shares)
+    shared = cost_module.with_shares({p: cost_module.load(cpu[p]) for p in list(runs) + list(packings)}) if cpu else {}
+    seconds = ((lambda p: shared[p]) if cpu else
                (lambda p: profile_timing(recorded[p]["timing"])[0] if p in recorded else wall_seconds(p)))
     run_cost = {p: seconds(p) for p in runs}
     pack_cost = {p: seconds(p) for p in packings}
