@@ -83,7 +83,7 @@ def preparation_check(c, pj, pe, slip, named=lambda p: f"{p:g}"):
 
 
 CREEP_MAX = 0.01  # creep/δr above which the state had not stopped under σ before δσ (~0.1 ⟨|δr|⟩ per turn)
-SLIP_LIKE = 3.0  # an open path no wider than this many times the control's motion is that motion
+SLIP_LIKE = 3.0  # (the Fig. 4a row's text says 3x) an open path no wider than this many times the control's motion is that motion
 FRAGILE_BELOW = 1e-3  # §3: "never ... fragile ... when δσ_c/σ < 10⁻³"
 
 
@@ -274,7 +274,8 @@ def comparison_rows(inp, R, C, rel, scale=None, paper_phi=None):
         "per seed: " + "; ".join(parts), cpu(paths), rel(inp.response_runs),
         "agrees" if allclosed else ("partly" if len(bad) < paths.phi.nunique() else "disagrees"),
         "open runs classed: creeping = the state had not stopped under σ before δσ (low-passed drift over 5 τ > 0.01 ⟨|δr|⟩, i.e. > 0.1 ⟨|δr|⟩ per turn); "
-        "slipping = the state's control (δσ far below any response) moved more in a turn under σ alone than the run's closed test allows; ringing = the "
+        "slipping = the state's control (δσ far below any response) moved more in a turn under σ alone than the run's closed test allows, and the run's "
+        "gap is no wider than 3× the control's; ringing = the "
         "filtered plate motion under σ alone exceeds 0.1 ⟨|δr|⟩ (not resolved); open = none of these (see the discussion)")
 
     # 4. open path at 0.606
