@@ -221,10 +221,9 @@ else:
     def _threshold_runs(w):
         """Every rotate run of the threshold state (phi, sigma, period, mu, seed), all delta_sigma
         but its control's; none when the state's runs are summarised (its JSON is kept)."""
-        state = jm_exp.THRESHOLD
         if f"{WORK}/response/{w.fid}/threshold/" + jm_exp.THRESHOLD_LEVELS.format(**w) + ".json" in EXP_SUMMARISED_THRESHOLDS:
             return []
-        return rot_files("rotate", "h5", jm_exp.threshold_members(EXP, ROT_RUNS, {k: w[k] for k in state}))
+        return rot_files("rotate", "h5", jm_exp.threshold_members(EXP, ROT_RUNS, _state_of(w)))
 
     rule response_threshold:
         # jamana response over several delta_sigma of one state: the delta_sigma_c bracket.

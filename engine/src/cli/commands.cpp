@@ -255,16 +255,22 @@ nlohmann::json without_delta_sigma(nlohmann::json scene) {
   return scene;
 }
 
-// Checks that `state` (read from `path`) is a settled state this run may continue.
-void check_settled_state(const Checkpoint& state, const std::string& path, const nlohmann::json& scene, int threads) {
-  if (!std::isfinite(state.progress.settle_end))
+// Checks that the checkpoint `c` (read from `path`) is one this run may continue: its own
+// (--resume: the same scene) or a settled state (--settled: the same scene but for
+// delta_sigma, its settle over); either way made with the same thread count.
+void check_continuable(const Checkpoint& c, const std::string& path, const nlohmann::json& scene, int threads,
+                       bool settled) {
+  if (settled && !std::isfinite(c.progress.settle_end))
     throw InputError(path + ": not a settled state (its settle has not ended; jamsim settle writes one)");
-  if (without_delta_sigma(state.scene) != without_delta_sigma(scene))
-    throw std::invalid_argument(path + ": settled state of a different scene (the runs that share a settle may differ "
-                                "only in protocol.delta_sigma)");
-  if (state.origin.value("threads", 1) != threads)
-    throw std::invalid_argument(path + ": settled with --threads " + std::to_string(state.origin.value("threads", 1)) +
-                                "; continue with the same count (results depend on it at round-off)");
+  if (settled ? without_delta_sigma(c.scene) != without_delta_sigma(scene) : c.scene != scene)
+    throw std::invalid_argument(path + (settled ? ": settled state of a different scene (the runs that share a settle "
+                                                  "may differ only in protocol.delta_sigma)"
+                                                : ": checkpoint of a different scene; remove it to start afresh"));
+  const int made_with = c.origin.value("threads", 1);
+  if (made_with != threads)
+    throw std::invalid_argument(path + (settled ? ": settled with --threads " : ": checkpoint made with --threads ") +
+                                std::to_string(made_with) + (settled ? "; continue" : "; resume") +
+                                " with the same count (results depend on it at round-off)");
 }
 
 // The run loop of `jamsim run` and `jamsim settle`. settle_only: stop where the
@@ -308,30 +314,21 @@ void run_loop(const Scene& scene, const std::string& from, const std::string& ou
   nlohmann::json origin;
   std::optional<Simulation> simulation;
   std::optional<std::int64_t> settled_at;  // the step a --settled run continued from
-  if (!have_checkpoint && !settled.empty()) {
-    // The settle is deterministic and delta_sigma enters only after it, so continuing
-    // the shared state is bit for bit the run that settled on its own.
-    Checkpoint state = read_checkpoint(settled);
-    check_settled_state(state, settled, effective_scene, threads);
-    const StateRecord plates = state.simulation.system.to_record(0, 0.0);
-    replay(state.run_file_image, plates, output, scene, writer);
-    origin = std::move(state.origin);
-    settled_at = state.simulation.step;
-    progress = state.progress;
-    simulation.emplace(std::move(state.simulation), settings);
-  } else if (have_checkpoint) {
-    Checkpoint checkpoint = read_checkpoint(checkpoint_path);
-    if (checkpoint.scene != effective_scene)
-      throw std::invalid_argument(checkpoint_path + ": checkpoint of a different scene; remove it to start afresh");
-    if (checkpoint.origin.value("threads", 1) != threads)
-      throw std::invalid_argument(checkpoint_path + ": checkpoint made with --threads " +
-                                  std::to_string(checkpoint.origin.value("threads", 1)) +
-                                  "; resume with the same count (results depend on it at round-off)");
+  if (have_checkpoint || !settled.empty()) {
+    // Its own checkpoint (--resume), or the shared settled state (--settled): the settle
+    // is deterministic and delta_sigma enters only after it, so continuing the shared
+    // state is bit for bit the run that settled on its own.
+    const std::string& path = have_checkpoint ? checkpoint_path : settled;
+    Checkpoint checkpoint = read_checkpoint(path);
+    check_continuable(checkpoint, path, effective_scene, threads, !have_checkpoint);
     // The plates are static: the checkpointed system has them as the run began.
     const StateRecord plates = checkpoint.simulation.system.to_record(0, 0.0);
     replay(checkpoint.run_file_image, plates, output, scene, writer);
     origin = std::move(checkpoint.origin);
-    origin["resumed_at_step"] = checkpoint.simulation.step;
+    if (have_checkpoint)
+      origin["resumed_at_step"] = checkpoint.simulation.step;
+    else
+      settled_at = checkpoint.simulation.step;
     progress = checkpoint.progress;
     if (!gated_settle) progress.settle_end = rotate ? rotate->t_settle : 0.0;  // older checkpoints have none
     simulation.emplace(std::move(checkpoint.simulation), settings);

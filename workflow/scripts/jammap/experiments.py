@@ -56,15 +56,21 @@ def ramps(cyc):
     return ramp, ramp * cyc["rate_check"].get("factor", 2)
 
 
+def rotate_cases(resp):
+    """(role, phi, delta_sigma, period) of every rotate case of the response section, the
+    control's last (a run several cases share is run once: rotate_runs)."""
+    period0, period2 = (canon(p) for p in periods(resp))
+    cases = [("paths", phi, resp["paths"]["delta_sigma"], period0) for phi in resp["paths"]["phi"]]
+    cases += [("threshold", phi, ds, period0) for phi in resp["threshold"]["phi"] for ds in resp["threshold"]["delta_sigma"]]
+    cases += [("open", phi, resp["open"]["delta_sigma"], period0) for phi in resp["open"]["phi"]]
+    for phi in resp["rate_check"]["phi"]:
+        cases += [("rate_check", phi, resp["rate_check"]["delta_sigma"], p) for p in (period0, period2)]
+    return cases + [("control", phi, ds, period0) for phi, ds in control_cases(resp)]
+
+
 def rotate_runs(exp, fixed=None):
     resp, mu = exp["response"], canon(exp["mu"])
-    period0, period2 = (canon(p) for p in periods(resp))
-    cases = [(phi, resp["paths"]["delta_sigma"], period0) for phi in resp["paths"]["phi"]]
-    cases += [(phi, ds, period0) for phi in resp["threshold"]["phi"] for ds in resp["threshold"]["delta_sigma"]]
-    cases += [(phi, resp["open"]["delta_sigma"], period0) for phi in resp["open"]["phi"]]
-    for phi in resp["rate_check"]["phi"]:
-        cases += [(phi, resp["rate_check"]["delta_sigma"], p) for p in (period0, period2)]
-    cases += [(phi, ds, period0) for phi, ds in control_cases(resp)]
+    cases = [case[1:] for case in rotate_cases(resp)]
     return _unique(cases, seeds(resp["seeds"]), ("phi", "sigma", "dsigma", "period", "mu", "seed"),
                    lambda c, s: (canon(c[0]), canon(resp["sigma"]), canon(c[1]), c[2], mu, canon(s)), fixed or {})
 
@@ -98,14 +104,9 @@ def control_cases(resp):
 
 def is_control(resp, run):
     """A run that is only a control (its delta_sigma is no other case's at its phi)."""
-    phi, ds = float(run["phi"]), float(run["dsigma"])
-    if (phi, ds) not in [(float(p), float(d)) for p, d in control_cases(resp)]:
-        return False
-    others = [(p, resp["paths"]["delta_sigma"]) for p in resp["paths"]["phi"]]
-    others += [(p, d) for p in resp["threshold"]["phi"] for d in resp["threshold"]["delta_sigma"]]
-    others += [(p, resp["open"]["delta_sigma"]) for p in resp["open"]["phi"]]
-    others += [(p, resp["rate_check"]["delta_sigma"]) for p in resp["rate_check"]["phi"]]
-    return (phi, ds) not in [(float(p), float(d)) for p, d in others]
+    here = (float(run["phi"]), float(run["dsigma"]))
+    roles = {role for role, phi, ds, _ in rotate_cases(resp) if (float(phi), float(ds)) == here}
+    return roles == {"control"}
 
 
 def state_runs(rotate, state):
