@@ -19,7 +19,7 @@ endif()
 add_test(NAME stability.kill_and_resume
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stability/kill_and_resume.sh $<TARGET_FILE:jamsim>)
 set_tests_properties(stability.kill_and_resume PROPERTIES LABELS stability)
-# One settle, many delta_sigma: `jamsim settle` + `run --settled` is bitwise the run on its own.
+# One settle, many delta_sigma and periods: `jamsim settle` + `run --settled` is bitwise the run on its own.
 add_test(NAME stability.settle_and_branch
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stability/settle_and_branch.sh $<TARGET_FILE:jamsim>)
 set_tests_properties(stability.settle_and_branch PROPERTIES LABELS stability TIMEOUT 300)

@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # One settle, many delta_sigma (docs/architecture.md): `jamsim settle` runs a rotate scene's
 # gated settle to its end and writes the state there; `jamsim run --settled` continues it
-# under any delta_sigma. Asserts:
+# under any delta_sigma and schedule. Asserts:
 # - a run continued from the shared state is h5diff-identical to the same scene run on its
-#   own, for the delta_sigma the state was settled with and for another one, with a settle
+#   own, for the delta_sigma the state was settled with, for another one, and for another
+#   one with another schedule (t_ramp, t_hold, period, turns, t_max), with a settle
 #   that ends by the arrest test after t_settle, with one that runs to settle.max, and with
 #   the settle's last step a snapshot and a checkpoint step, on two threads;
 # - it simulated only the steps after the settle (its timing names the state and the step);
 # - refusals, one line each, nothing written: a scene that differs in more than
-#   delta_sigma, a settle that does not wait for the arrest test, a checkpoint whose settle
+#   delta_sigma and the schedule (sigma; t_settle), a settle that does not wait for the arrest test, a checkpoint whose settle
 #   has not ended, --from with --settled, a different --threads.
 set -euo pipefail
 jamsim=$1
@@ -17,8 +18,11 @@ trap 'rm -rf "$work"' EXIT
 cd "$work"
 fail() { echo "FAIL: $*"; exit 1; }
 
-scene() {  # scene DELTA_SIGMA SIGMA BAND MAX [CHECKPOINT_INTERVAL [SNAPSHOT_INTERVAL]]
-  printf '{"contact":{"mu":0.8},"fidelity":"draft","protocol":{"type":"rotate","sigma":%s,"delta_sigma":%s,"t_settle":2,"settle":{"until":"arrested","displacement":%s,"duration":1,"max":%s},"t_ramp":1,"t_hold":5,"period":6,"turns":1},"stop":{"t_max":13},"output":{"checkpoint_interval":%s,"snapshot_interval":%s},"system":{"box":[6,6,5],"phi":0.64,"seed":3},"prepare":{"t_grow":2,"t_relax_max":3}}\n' \
+# the schedule after the settle (delta_sigma's ramp, the turns, the run's end), and another
+SCHEDULE='"t_ramp":1,"t_hold":5,"period":6,"turns":1},"stop":{"t_max":13}'
+SCHEDULE2='"t_ramp":2,"t_hold":6,"period":3,"turns":2},"stop":{"t_max":14}'
+scene() {  # [SCHEDULE=...] scene DELTA_SIGMA SIGMA BAND MAX [CHECKPOINT_INTERVAL [SNAPSHOT_INTERVAL]]
+  printf '{"contact":{"mu":0.8},"fidelity":"draft","protocol":{"type":"rotate","sigma":%s,"delta_sigma":%s,"t_settle":2,"settle":{"until":"arrested","displacement":%s,"duration":1,"max":%s},'"$SCHEDULE"',"output":{"checkpoint_interval":%s,"snapshot_interval":%s},"system":{"box":[6,6,5],"phi":0.64,"seed":3},"prepare":{"t_grow":2,"t_relax_max":3}}\n' \
     "$2" "$1" "$3" "$4" "${5:-0}" "${6:-0}"
 }
 "$jamsim" prepare <(scene 1e-4 0.01 1e-2 6) -o packing.h5 > /dev/null
@@ -27,25 +31,26 @@ one_case() {  # one_case NAME SIGMA BAND MAX CHECKPOINT_INTERVAL SNAPSHOT_INTERV
   local name=$1 sigma=$2 band=$3 max=$4 checkpoints=$5 snapshots=$6 threads=$7
   scene 1e-4 "$sigma" "$band" "$max" "$checkpoints" "$snapshots" > a.json
   scene 3e-3 "$sigma" "$band" "$max" "$checkpoints" "$snapshots" > b.json
-  local T=(--threads "$threads")
-  "$jamsim" run a.json --from packing.h5 "${T[@]}" -o a.h5 > /dev/null
-  "$jamsim" run b.json --from packing.h5 "${T[@]}" -o b.h5 > /dev/null
+  SCHEDULE=$SCHEDULE2 scene 3e-3 "$sigma" "$band" "$max" "$checkpoints" "$snapshots" > c.json
+  local T=(--threads "$threads") x
+  for x in a b c; do "$jamsim" run $x.json --from packing.h5 "${T[@]}" -o $x.h5 > /dev/null; done
   rm -f state*
   "$jamsim" settle a.json --from packing.h5 "${T[@]}" -o state.h5 > settle.log
   grep -q "jamsim settle: wrote state.h5" settle.log || fail "$name: $(cat settle.log)"
   [ "$(ls state*)" = state.h5 ] || fail "$name: settle wrote more than its state: $(ls state*)"
-  for x in a b; do
+  for x in a b c; do
     "$jamsim" run $x.json --settled state.h5 "${T[@]}" -o $x-shared.h5 > /dev/null
     h5diff -q $x.h5 $x-shared.h5 || fail "$name: $x continued from the shared settle differs from $x run on its own"
   done
   /usr/bin/python3 - "$name" <<'PY' || fail "$name: the continued runs did not start at the settle's end"
 import json, sys
-own, shared = (json.load(open(f)) for f in ("b.timing.json", "b-shared.timing.json"))
+for x in "bc":
+    own, shared = (json.load(open(f)) for f in (f"{x}.timing.json", f"{x}-shared.timing.json"))
+    step = shared["settled_at_step"]
+    assert shared["settled_state"] == "state.h5" and 0 < step < own["steps"], shared
+    assert shared["steps"] == own["steps"] - step, (x, shared["steps"], own["steps"], step)
 summary = json.loads(__import__("h5py").File("b.h5")["jammap"].attrs["summary"])
 settle_end, arrested = summary["settle_end"], summary["settle_arrested"]
-step = shared["settled_at_step"]
-assert shared["settled_state"] == "state.h5" and 0 < step < own["steps"], shared
-assert shared["steps"] == own["steps"] - step, (shared["steps"], own["steps"], step)
 # the settle ended by the arrest test well after t_settle = 2, or at settle.max
 if sys.argv[1].startswith("arrested"):
     assert arrested and 2.5 < settle_end < 7.9, (arrested, settle_end)
@@ -77,7 +82,13 @@ refuse() {  # refuse WHAT EXPECTED_TEXT COMMAND...
 scene 1e-4 0.03 1e-4 8 "$(every 2048)" "$(every 1024)" > other.json
 [ "$(diff <(tr , '\n' < a.json) <(tr , '\n' < other.json) | grep -c '^>')" = 1 ] || fail "other.json differs in more than sigma"
 refuse "another sigma" "settled state of a different scene" "$jamsim" run other.json --settled state.h5 -o out.h5
+sed 's/"t_settle":2,/"t_settle":1,/' a.json > early.json  # t_settle: when the arrest test may end the settle
+refuse "another t_settle" "may differ only in protocol.delta_sigma, t_ramp, t_hold, period, turns and stop.t_max" \
+  "$jamsim" run early.json --settled state.h5 -o out.h5
 sed 's/"until":"arrested"/"until":"time"/' a.json > timed.json
+sed 's/"t_max":13/"t_max":2/' a.json > ends.json
+refuse "a settle scene that ends with its settle" "stop.t_max: jamsim settle needs a number > protocol.t_settle = 2" \
+  "$jamsim" settle ends.json --from packing.h5 -o out.h5
 refuse "a timed settle" "no settle that waits for the arrest test" "$jamsim" settle timed.json --from packing.h5 -o out.h5
 refuse "--from and --settled" "--from and --settled both given" "$jamsim" run a.json --from packing.h5 --settled state.h5 -o out.h5
 refuse "another --threads" "settled with --threads 2" "$jamsim" run a.json --settled state.h5 --threads 1 -o out.h5

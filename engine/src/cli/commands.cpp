@@ -247,25 +247,34 @@ void replay(const std::vector<std::uint8_t>& image, const StateRecord& plates, c
   }
 }
 
-// A scene without protocol.delta_sigma: what the runs that share one settled state
-// must agree on (delta_sigma acts only after the settle, docs/architecture.md, "One
-// settle, many delta_sigma").
-nlohmann::json without_delta_sigma(nlohmann::json scene) {
-  if (scene.contains("protocol")) scene["protocol"].erase("delta_sigma");
+// What acts only after a gated settle has ended: the protocol's delta_sigma and its
+// schedule (t_ramp, t_hold, period, turns; each moved by the settle's delay), and the
+// run's end. Before settle_end the stress is sigma alone and the loop reads none of them
+// (docs/architecture.md, "One settle, many delta_sigma"), so the runs that share one
+// settled state may differ in these and nothing else.
+constexpr const char* kAfterSettleProtocol[] = {"delta_sigma", "t_ramp", "t_hold", "period", "turns"};
+const char* const kAfterSettleList = "protocol.delta_sigma, t_ramp, t_hold, period, turns and stop.t_max";
+
+// The scene without what acts only after the settle: what a settled state and the runs
+// continuing it must agree on.
+nlohmann::json before_settle_end(nlohmann::json scene) {
+  if (scene.contains("protocol"))
+    for (const char* key : kAfterSettleProtocol) scene["protocol"].erase(key);
+  if (scene.contains("stop")) scene["stop"].erase("t_max");
   return scene;
 }
 
 // Checks that the checkpoint `c` (read from `path`) is one this run may continue: its own
-// (--resume: the same scene) or a settled state (--settled: the same scene but for
-// delta_sigma, its settle over); either way made with the same thread count.
+// (--resume: the same scene) or a settled state (--settled: the same scene but for what
+// acts after the settle, its settle over); either way made with the same thread count.
 void check_continuable(const Checkpoint& c, const std::string& path, const nlohmann::json& scene, int threads,
                        bool settled) {
   if (settled && !std::isfinite(c.progress.settle_end))
     throw InputError(path + ": not a settled state (its settle has not ended; jamsim settle writes one)");
-  if (settled ? without_delta_sigma(c.scene) != without_delta_sigma(scene) : c.scene != scene)
-    throw std::invalid_argument(path + (settled ? ": settled state of a different scene (the runs that share a settle "
-                                                  "may differ only in protocol.delta_sigma)"
-                                                : ": checkpoint of a different scene; remove it to start afresh"));
+  if (settled ? before_settle_end(c.scene) != before_settle_end(scene) : c.scene != scene)
+    throw std::invalid_argument(path + (settled ? std::string(": settled state of a different scene (the runs that share a "
+                                                              "settle may differ only in ") + kAfterSettleList + ")"
+                                                : std::string(": checkpoint of a different scene; remove it to start afresh")));
   const int made_with = c.origin.value("threads", 1);
   if (made_with != threads)
     throw std::invalid_argument(path + (settled ? ": settled with --threads " : ": checkpoint made with --threads ") +
@@ -299,6 +308,12 @@ void run_loop(const Scene& scene, const std::string& from, const std::string& ou
     throw std::invalid_argument(std::string(settle_only ? "jamsim settle" : "--settled") +
                                 ": the scene's protocol has no settle that waits for the arrest test (expected protocol "
                                 "rotate with settle.until \"arrested\")");
+  // With stop.t_max > t_settle the loop's end lies beyond settle.max while the settle lasts,
+  // whatever the schedule after it: so the settle's steps are those of every run continuing it.
+  if (settle_only && !(scene.stop.t_max > rotate->t_settle))
+    throw InputError("stop.t_max: jamsim settle needs a number > protocol.t_settle = " + format_number(rotate->t_settle) +
+                     " (a run that ends with its settle leaves nothing to continue), got " +
+                     format_number(scene.stop.t_max));
 
   SimulationSettings settings;
   settings.law = make_contact_law(scene.contact);
