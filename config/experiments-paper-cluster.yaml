@@ -9,8 +9,9 @@
 #       --dir results/experiments-paper/summaries
 # starts it from the runs this machine finished (docs/workflow.md, "Resuming the experiments").
 # CPU (workflow/scripts/campaign_budget.py, at the 1.53 CPU-s per tau that stage 1's first 50
-# cycle runs took here, config/experiments-paper.yaml): 823 runs (2 grid, 85 rotate, 736 cycle),
-# 96 CPU-h, 111 if every settle runs to max (one shared settle per rotate state); packings not counted.
+# cycle runs took here, config/experiments-paper.yaml): 873 runs (2 grid, 135 rotate, 736 cycle),
+# 99 CPU-h, 110 if every settle runs to max (one shared settle per rotate state, at every period);
+# packings not counted.
 name: experiments-paper-cluster
 results: results/experiments-paper-cluster
 fidelity: paper
@@ -66,6 +67,11 @@ experiments:
     # below the paths' (its answer is ~1e-12 D), so its path is the motion under sigma alone,
     # against which every open path of its state is judged (docs/workflow.md, "The control")
     control: {phi: [0.6782], delta_sigma: 1.0e-9}                                # paper 0.617
+    # the paper gives no rotation rate: at 0.6782 the states stick for 220-520 tau between slips
+    # (the settle probe), and a test of period 200 (60 + 400 + 20 tau after the settle) outlasts
+    # most quiet spells. The same settled states are tested again with turns of 50 tau (180 tau
+    # after the settle): the threshold series, the paths' delta_sigma and the control
+    short_period: {phi: [0.6782], period: 50}                                     # paper 0.617
     rate_check: {phi: [0.6782, 0.7285], delta_sigma: 1.0e-4, period_factor: 2}    # paper 0.617, 0.655
   cycle:
     seeds: {first: 1, count: 16}

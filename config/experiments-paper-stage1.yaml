@@ -63,6 +63,7 @@ experiments:
     # below the paths' (its answer is ~1e-12 D), so its path is the motion under sigma alone,
     # against which every open path of its state is judged (docs/workflow.md, "The control")
     control: {phi: [0.6782], delta_sigma: 1.0e-9}                                # paper 0.617
+    short_period: {phi: [0.6782], period: 50}    # paper 0.617 (as experiments-paper.yaml, which says why)
     # paper 0.655 only: a period x 2 check needs a closed path, which the creeping 0.617 cannot give
     rate_check: {phi: [0.7285], delta_sigma: 1.0e-4, period_factor: 2}    # paper 0.655
   cycle:

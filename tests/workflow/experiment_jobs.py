@@ -26,6 +26,12 @@ cases += [(phi, ds, p0) for phi in R["threshold"]["phi"] for ds in R["threshold"
 cases += [(phi, R["open"]["delta_sigma"], p0) for phi in R["open"]["phi"]]
 cases += [(phi, R["rate_check"]["delta_sigma"], p) for phi in R["rate_check"]["phi"] for p in (p0, p2)]
 cases += [(phi, R["control"]["delta_sigma"], p0) for phi in R.get("control", {}).get("phi", [])]
+S = R.get("short_period")  # the same states again at another period: threshold, paths and control delta_sigma
+short_phi = S["phi"] if S else []
+for phi in short_phi:
+    cases += [(phi, ds, S["period"]) for ds in (R["threshold"]["delta_sigma"] if phi in R["threshold"]["phi"] else [])]
+    cases += [(phi, R["paths"]["delta_sigma"], S["period"])] if phi in R["paths"]["phi"] else []
+    cases += [(phi, R["control"]["delta_sigma"], S["period"])] if phi in R.get("control", {}).get("phi", []) else []
 rot = {(canon(phi), canon(ds), canon(p), s) for phi, ds, p in cases for s in seeds(R["seeds"])}
 r0 = float(C.get("t_ramp", 20))
 r2 = r0 * C["rate_check"].get("factor", 2)
@@ -40,9 +46,10 @@ pack = lambda keys: len({(k[0], k[-1]) for k in keys})  # noqa: E731
 grid_keys = [(canon(phi), s) for phi in g["phi"] for s in seeds(g["seeds"])]
 jobs = {}
 if target in ("experiments", "fragility"):
-    if (R.get("settle") or {}).get("until") == "arrested":  # one shared settle per state (phi, period, seed)
-        jobs["rotate_settled"] = jobs["rotate_settled_scene"] = len({(k[0], k[2], k[3]) for k in rot})
-    jobs.update(rotate_scene=len(rot), rotate=len(rot), response=len(rot), rotate_settle=len(rot), response_threshold=len(R["threshold"]["phi"]) * len(seeds(R["seeds"])),
+    if (R.get("settle") or {}).get("until") == "arrested":  # one shared settle per state (phi, seed), every period
+        jobs["rotate_settled"] = jobs["rotate_settled_scene"] = len({(k[0], k[3]) for k in rot})
+    thresholds = len(R["threshold"]["phi"]) + len(short_phi)  # states: at the period, and at the short test's
+    jobs.update(rotate_scene=len(rot), rotate=len(rot), response=len(rot), rotate_settle=len(rot), response_threshold=thresholds * len(seeds(R["seeds"])),
                 response_tables=1, response_figures=1)
 if target in ("experiments", "cycles"):
     # two fits per sweep: in eps_r and in log eps_r (CYC_FIT_LAWS)

@@ -78,6 +78,7 @@ experiments:
     open: {phi: [0.6], delta_sigma: 1.0e-4}
     rate_check: {phi: [0.64], delta_sigma: 1.0e-4}
     control: {phi: [0.64], delta_sigma: 1.0e-9}
+    short_period: {phi: [0.64], period: 4}
   cycle:
     seeds: [1]
     t_ramp: 3
@@ -107,33 +108,45 @@ grep -q "(our check) Fig. 8's φ_j3 is where the packings jam as prepared" resul
   || { echo "FAIL: comparison lacks the preparation check"; exit 1; }
 grep -q "(our check) the state at φ = 0.64 holds still under σ alone through a test (control" results/tiny/paper-comparison.md \
   || { echo "FAIL: comparison lacks the control row"; exit 1; }
+grep -q "(δσ_c/σ ≥ 10⁻³), φ = 0.64, turns of 4 τ (not 8)" results/tiny/paper-comparison.md \
+  && grep -q "holds still under σ alone through a test, turns of 4 τ (not 8) (control" results/tiny/paper-comparison.md \
+  || { echo "FAIL: comparison lacks the short test's rows"; exit 1; }
 /usr/bin/python3 - <<'PY'
 import pandas as pd
 r = pd.read_csv("results/tiny/tables/response_runs.csv", comment="#")
-assert len(r) == 5 and set(r.period) == {8.0, 16.0}, r
-# the control (delta_sigma 1e-9): its per-turn motion in D, against every other period-8 run
-# of its state; the threshold state's jamana response brackets over the two others only
-ctl = r[r.roles == "control"]
-assert len(ctl) == 1 and (ctl.max_gap_D >= 0).all() and ctl.control_over_allowed.isna().all(), ctl
-same = r[(r.phi == 0.64) & (r.period == 8.0) & (r.roles != "control")]
-assert len(same) == 2 and (same.control_over_allowed >= 0).all(), same
+assert len(r) == 8 and set(r.period) == {4.0, 8.0, 16.0}, r
+# the control (delta_sigma 1e-9) at each period: its per-turn motion in D, against every other
+# run of its state at that period; each threshold state's jamana response brackets over the two
+# others only. The short test (period 4) has the state's threshold, paths and control delta_sigma.
+for period in (8.0, 4.0):
+    ctl = r[(r.roles == "control") & (r.period == period)]
+    assert len(ctl) == 1 and (ctl.max_gap_D >= 0).all() and ctl.control_over_allowed.isna().all(), ctl
+    same = r[(r.phi == 0.64) & (r.period == period) & (r.roles != "control")]
+    assert len(same) == 2 and (same.control_over_allowed >= 0).all(), same
+assert set(r[r.period == 4.0].roles) == {"short_period", "control"}, r[r.period == 4.0]
 import glob, json
-(tfile,) = glob.glob("results/tiny/work/response/*/threshold/**/*.json", recursive=True)
-assert sorted(x["protocol"]["delta_sigma"] for x in json.load(open(tfile))["runs"]) == [1e-4, 1e-3], tfile
-# one settle per state (jamsim settle): the state's three period-8 runs continued it, their
-# cost files name it, and the table gives each its own CPU and a third of the settle's
-(sfile,) = glob.glob("results/tiny/work/settled/*/phi~0.64/sigma~0.01/period~8/**/*.h5", recursive=True)
-cfiles = glob.glob("results/tiny/work/cost/rotate/*/phi~0.64/sigma~0.01/*/period~8/**/*.json", recursive=True)
+tfiles = sorted(glob.glob("results/tiny/work/response/*/threshold/**/*.json", recursive=True))
+assert [f.split("period~")[1].split("/")[0] for f in tfiles] == ["4", "8"], tfiles
+for tfile in tfiles:
+    assert sorted(x["protocol"]["delta_sigma"] for x in json.load(open(tfile))["runs"]) == [1e-4, 1e-3], tfile
+s = pd.read_csv("results/tiny/tables/response_summary.csv", comment="#")
+assert sorted(s[s.case == "threshold"].period) == [4.0, 8.0] and sorted(s[s.case == "control"].period) == [4.0, 8.0], s
+# one settle per state (jamsim settle), at the config's period: the state's seven runs at the
+# three periods (8; the rate check's 16; the short test's 4) continued it, their cost files
+# name it, and the table gives each its own CPU and a seventh of the settle's
+(sfile,) = glob.glob("results/tiny/work/settled/*/phi~0.64/**/*.h5", recursive=True)
+assert "/phi~0.64/sigma~0.01/period~8/" in sfile, sfile
+cfiles = glob.glob("results/tiny/work/cost/rotate/*/phi~0.64/sigma~0.01/**/*.json", recursive=True)
 costs = {f: json.load(open(f)) for f in cfiles}
 scost = sfile.replace("/settled/", "/cost/settled/").replace(".h5", ".json")
 settle_cpu = json.load(open(scost))["cpu_seconds"]
-assert len(costs) == 3 and all(c["shared_cost"] == scost and c["shared_cpu_seconds"] == settle_cpu
+assert len(costs) == 7 and all(c["shared_cost"] == scost and c["shared_cpu_seconds"] == settle_cpu
                                for c in costs.values()), costs
-for _, row in pd.concat([same, ctl]).iterrows():
-    (own,) = [c["cpu_seconds"] for f, c in costs.items() if f"dsigma~{row.delta_sigma:g}/" in f]
-    assert abs(row.cost_run_s - own - settle_cpu / 3) < 1e-6, (row.cost_run_s, own, settle_cpu)
-timings = [json.load(open(f)) for f in glob.glob("results/tiny/work/rotate/*/phi~0.64/**/period~8/**/*.timing.json", recursive=True)]
-assert len(timings) == 3 and all(t["settled_state"] == sfile and t["settled_at_step"] > 0 for t in timings), timings
+for _, row in r[r.phi == 0.64].iterrows():
+    (own,) = [c["cpu_seconds"] for f, c in costs.items() if f"dsigma~{row.delta_sigma:g}/period~{row.period:g}/" in f]
+    assert abs(row.cost_run_s - own - settle_cpu / 7) < 1e-6, (row.cost_run_s, own, settle_cpu)
+timings = [json.load(open(f)) for f in glob.glob("results/tiny/work/rotate/*/phi~0.64/**/*.timing.json", recursive=True)]
+assert len(timings) == 7 and all(t["settled_state"] == sfile and t["settled_at_step"] > 0 for t in timings), timings
 # the settle waited for the arrest test: each run's delta_sigma came in at the first series
 # row at or after t_settle = 4 once the plate was quiet, or at max = 8 (the flowing phi = 0.6)
 assert r.settle_end.between(4, 8.05).all(), r.settle_end

@@ -158,6 +158,28 @@ class Experiments(unittest.TestCase):
         self.assertEqual(cyc["stop"]["t_max"], 2 * 3 + 11)
         self.assertEqual(experiments.smooth_for(EXPERIMENTS["response"], 16), 2.0)
 
+    def test_short_test_and_its_settle(self):
+        resp = dict(EXPERIMENTS["response"], control={"phi": [0.64], "delta_sigma": 1e-9},
+                    short_period={"phi": [0.64], "period": 4})
+        short = [(phi, ds, p) for role, phi, ds, p in experiments.rotate_cases(resp) if p == "4"]
+        # the threshold series (1e-3, 1e-4; 1e-4 is also the paths'), then the control
+        self.assertEqual(short, [(0.64, 1e-3, "4"), (0.64, 1e-4, "4"), (0.64, 1e-9, "4")])
+        self.assertTrue(experiments.is_control(resp, {"phi": "0.64", "dsigma": "1e-09"}))
+        exp = dict(EXPERIMENTS, response=resp)
+        states = experiments.threshold_states(exp)
+        self.assertEqual([(s["period"], s["seed"]) for s in states], [("8", "1"), ("8", "2"), ("4", "1"), ("4", "2")])
+        # every run of a (phi, seed), at every period, continues the settle made at the config's period
+        runs = experiments.rotate_runs(exp)
+        settles = {tuple(experiments.settle_state(resp, r).items()) for r in runs if r["phi"] == "0.64"}
+        self.assertEqual({dict(s)["period"] for s in settles}, {"8"})
+        self.assertEqual(len(settles), 2)
+        for bad, message in (({"phi": [0.64], "period": 8}, r"short_period.period = 8: expected a period other than "
+                                                             r"the config's 8 and its rate check's 16"),
+                             ({"phi": [0.6], "period": 4}, r"short_period.phi: 0.6 is in neither threshold.phi nor paths.phi")):
+            with self.assertRaisesRegex(WorkflowError, message):
+                experiments.check_short_period(dict(resp, short_period=bad))
+        experiments.check_short_period(resp)
+
     def test_short_hold_is_refused(self):
         with self.assertRaisesRegex(WorkflowError, r"experiments.response.t_after = 1: expected >= 2"):
             experiments.check_holds(dict(EXPERIMENTS["response"], t_after=1))

@@ -61,12 +61,12 @@ class PaperCampaign(unittest.TestCase):
             self.assertEqual(sum(1 for k in runs if k[0] == "grid"), int(jobs["simulate"]), name)
             resp, cyc = cfg["experiments"]["response"], cfg["experiments"]["cycle"]
             extra = float(resp["settle"]["max"]) - float(resp["t_settle"])
-            settled = set()  # the states whose shared settle is counted (with their first run)
+            settled = set()  # the states (every period) whose shared settle is counted (with their first run)
             for (kind, key), (tau, worst) in runs.items():
                 k = dict(key) if kind != "grid" else {}
                 if kind == "rotate":
                     whole = float(resp["t_hold"]) + float(resp["turns"]) * float(k["period"]) + float(resp["t_after"])
-                    state = tuple(k[n] for n in experiments.THRESHOLD)
+                    state = tuple(k[n] for n in experiments.THRESHOLD if n != "period")
                     if state in settled:  # the settle is the state's first run's
                         self.assertEqual((tau, worst), (whole - float(resp["t_settle"]),) * 2)
                     else:

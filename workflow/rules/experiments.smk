@@ -41,6 +41,7 @@ else:
     if DISCUSSION and not os.path.isabs(DISCUSSION):
         DISCUSSION = os.path.join(REPO, DISCUSSION)
     jm_exp.check_holds(RESP)
+    jm_exp.check_short_period(RESP)
     ROT_PATTERN = jm_exp.ROTATE_LEVELS
     CYC_PATTERN = jm_exp.CYCLE_LEVELS
 
@@ -116,12 +117,13 @@ else:
 
     # One settle per state (docs/architecture.md, "One settle, many delta_sigma"): with a
     # settle that waits for the arrest test, `jamsim settle` runs it once for the state's
-    # runs (which differ only in delta_sigma), and each continues it with `run --settled`:
-    # the same run files, one settle's CPU instead of one per delta_sigma. Each run's cost
-    # file names the settle's (jammap.cost run --share), and the tables split that CPU over
-    # the runs that share it (jammap.cost.with_shares). The settle has a scene of its own
-    # (the state's, at the paths' delta_sigma), so that adding a delta_sigma to a state
-    # changes neither the settle's inputs nor any run's command.
+    # runs (which differ only in delta_sigma and period, both acting after it), and each
+    # continues it with `run --settled`: the same run files, one settle's CPU instead of one
+    # per run. Each run's cost file names the settle's (jammap.cost run --share), and the
+    # tables split that CPU over the runs that share it (jammap.cost.with_shares). The settle
+    # has a scene of its own (the state's, at the paths' delta_sigma and the config's period:
+    # jm_exp.settle_state), so that adding a delta_sigma or a period changes neither the
+    # settle's inputs nor any run's command.
     SHARED_SETTLE = jm_exp.shares_settle(RESP)
     SETTLED = f"{WORK}/settled/{{fid}}/{jm_exp.THRESHOLD_LEVELS}.h5"
     SETTLED_COST = f"{WORK}/cost/settled/{{fid}}/{jm_exp.THRESHOLD_LEVELS}.json"
@@ -164,7 +166,7 @@ else:
     def _rotate_start(w):
         """What a rotate run starts from: its state's settled state (and that settle's cost), or its packing."""
         if SHARED_SETTLE:
-            state = _state_of(w)
+            state = jm_exp.settle_state(RESP, w)
             return {"settled": SETTLED.format(fid=w.fid, **state), "settled_cost": SETTLED_COST.format(fid=w.fid, **state)}
         return {"packing": PACKING.format(**dict(w.items()))}
 

@@ -360,6 +360,14 @@ properties:
               phi: {$ref: "#/definitions/phis"}
               delta_sigma: {type: number, exclusiveMinimum: 0}
               period_factor: {type: number, exclusiveMinimum: 1, default: 2}
+          short_period:
+            type: object
+            additionalProperties: false
+            description: the states at these phi tested once more with turns of another period (the threshold series, the paths' delta_sigma and the control where they have them), continuing the same settled states - a test short enough to fit between two slips (docs/workflow.md, "The short test")
+            required: [phi, period]
+            properties:
+              phi: {$ref: "#/definitions/phis"}
+              period: {type: number, exclusiveMinimum: 0}
           control:
             type: object
             additionalProperties: false

@@ -2,7 +2,7 @@
 (issue 20, item 1): every run the config's targets make (grid, rotate, cycle), each once,
 its simulated time (rotate: t_hold + turns x period + t_after, plus at most
 settle.max - t_settle when the settle waits for the arrest test, whose settle the runs of a
-state share: counted once, with the state's first run; cycle: 2 ramp + t_after;
+state share at every delta_sigma and period: counted once, with the state's first run; cycle: 2 ramp + t_after;
 grid: t_max), times the cost per tau. With several configs, each line counts only the runs
 the configs before it did not have (the stages of one campaign share their run files).
 A config may name its Snakemake target, CONFIG:TARGET (cycles, fragility, force_network,
@@ -41,7 +41,7 @@ def runs_of(config):
     shared, settled = jm_exp.shares_settle(resp), set()
     for r in jm_exp.rotate_runs(exp):
         t = jm_exp.rotate_t_max(resp, r["period"])
-        state = tuple(r[k] for k in jm_exp.THRESHOLD)
+        state = tuple(sorted(jm_exp.settle_state(resp, r).items()))
         if shared and state in settled:
             t_settle = float(resp["t_settle"])
             out[("rotate", tuple(sorted(r.items())))] = (t - t_settle, t - t_settle)

@@ -5,7 +5,8 @@ tables/response_runs.{csv,md}: one row per run (closed/open, gaps, max|xi|, G, e
   phase lag) and whether the plate had stopped under sigma alone before delta_sigma came in
   (creep over the last 5 tau of the settle: the per-run files of rule rotate_settle).
 tables/response_summary.{csv,md}: G(phi) and max|xi| over seeds for the paths case;
-  the delta_sigma_c bracket per seed; the open-path case; the rate check (period x2).
+  the delta_sigma_c bracket per seed (at the period, and at the short test's); the open-path
+  case; the control; the rate check (period x2).
 
 Uncertainties. One run's G: modulus_spread (jamana: the std over theta of
 delta_sigma l_z/|dr(theta)|), an upper bound on the error of the theta average. One run's
@@ -21,7 +22,7 @@ import pandas as pd
 sys.path.insert(0, os.path.dirname(__file__))
 from jammap.rule import start  # noqa: E402
 from jammap.experiment_tables import md_header, per_run, provenance, write_csv  # noqa: E402
-from jammap.experiments import is_control, periods  # noqa: E402
+from jammap.experiments import is_control, periods, short_cases, short_period  # noqa: E402
 from jammap.paths import params_of  # noqa: E402
 from jammap.stats import agree, combine  # noqa: E402
 from jammap.tables import atomic_write, load_json, md_rows, md_table, plus_minus  # noqa: E402
@@ -30,6 +31,8 @@ sm = start(snakemake)  # noqa: F821  (injected by Snakemake)
 R = sm.params.response
 prov, cost = provenance(sm)
 period0, period2 = periods(R)
+short = float(short_period(R)) if short_period(R) else None
+short_runs = {(float(phi), float(ds)) for phi, ds in short_cases(R)}
 
 
 def roles(phi, ds, period):
@@ -42,7 +45,9 @@ def roles(phi, ds, period):
         out.append("open")
     if ds == R["rate_check"]["delta_sigma"] and phi in R["rate_check"]["phi"] and period in (period0, period2):
         out.append("rate_check")
-    if period == period0 and is_control(R, {"phi": phi, "dsigma": ds}):
+    if period == short and (phi, ds) in short_runs:
+        out.append("short_period")
+    if period in (period0, short) and is_control(R, {"phi": phi, "dsigma": ds}):
         out.append("control")  # only a control: a run that is also another case's is judged as that
     return ",".join(out)
 
@@ -109,7 +114,8 @@ for tpath in sm.input.threshold:
     th = t["threshold"]
     lo, hi = th["largest_closed_delta_sigma"], th["smallest_open_delta_sigma"]
     sigma = t["parameters"]["sigma"]
-    summary.append({"case": "threshold", "phi": float(params_of(tpath)["phi"]), "delta_sigma": float("nan"), "period": period0,
+    summary.append({"case": "threshold", "phi": float(params_of(tpath)["phi"]), "delta_sigma": float("nan"),
+                    "period": float(params_of(tpath)["period"]),
                     "seeds": 1, "closed": sum(bool(x["closed"]) for x in t["runs"]),
                     "dsc_lower": lo if lo is not None else float("nan"), "dsc_upper": hi if hi is not None else float("nan"),
                     "dsc_lower_over_sigma": lo / sigma if lo is not None else float("nan"),
@@ -122,9 +128,9 @@ for phi, g in opened.groupby("phi"):
                     "seeds": len(g), "closed": int(g.closed.sum()), "max_gap_worst": g.max_gap.max(),
                     "max_abs_xi": g.max_abs_xi.mean(), "creep_over_dr_worst": g.creep_over_dr.max(),
                     "note": "open" if not g.closed.any() else ("closed" if g.closed.all() else "mixed")})
-for phi, g in runs[runs.roles == "control"].groupby("phi"):
-    others = runs[(runs.phi == phi) & (runs.roles != "control") & (runs.period == period0)]
-    summary.append({"case": "control", "phi": phi, "delta_sigma": g.delta_sigma.iloc[0], "period": period0,
+for (phi, period), g in runs[runs.roles == "control"].groupby(["phi", "period"]):
+    others = runs[(runs.phi == phi) & (runs.roles != "control") & (runs.period == period)]
+    summary.append({"case": "control", "phi": phi, "delta_sigma": g.delta_sigma.iloc[0], "period": period,
                     "seeds": len(g), "max_gap_D_worst": g.max_gap_D.max(), "max_gap_D_least": g.max_gap_D.min(),
                     "control_over_allowed_worst": others.control_over_allowed.max(),
                     "note": "motion under sigma alone per turn (D), worst and least seed; worst over the "
@@ -151,7 +157,7 @@ summ = pd.DataFrame(summary)
 write_csv(sm.output.runs_csv, runs, prov, "rotating perturbation, one row per run (jamana response --smooth "
           f"{R['smooth']}); G = delta_sigma l_z/<|dr|>; closed iff every per-turn gap < 0.1 <|dr|>")
 write_csv(sm.output.summary_csv, summ, prov, "rotating perturbation summary: paths (G(phi), max|xi|), threshold "
-          "(delta_sigma_c bracket per seed), open, rate_check; errors: see docs/workflow.md")
+          "(delta_sigma_c bracket per seed and period), open, control (per period), rate_check; errors: see docs/workflow.md")
 
 f3 = lambda v: "–" if isinstance(v, float) and math.isnan(v) else f"{v:.3g}"  # noqa: E731
 md = md_header("Rotating perturbation: one row per run (paper Figs. 4–6)", prov)
@@ -178,9 +184,14 @@ for _, r in summ[summ.case == "paths"].iterrows():
            f"{r.max_abs_xi_worst:.3f} | {r.max_gap_worst:.3f} | {r.creep_over_dr_worst:.3g} | {r.noise_over_dr_worst:.3g} |\n")
 md += (f"\n## δσ_c (δσ ∈ {R['threshold']['delta_sigma']}, and the paths' {R['paths']['delta_sigma']:g} where φ is "
        "shared; creep: worst creep/δr of the state's runs)\n\n")
-md += "| φ | seed | closed runs | largest closed δσ | smallest open δσ | δσ_c/σ in | monotonic |\n|---|---|---|---|---|---|---|\n"
+if short:
+    md += (f"At φ = {', '.join(f'{float(p):g}' for p in R['short_period']['phi'])} the same states are tested once more with "
+           f"turns of {short:g} τ (response.short_period), continuing the same settled states: a test that fits between "
+           "two slips.\n\n")
+md += ("| φ | period | seed | closed runs | largest closed δσ | smallest open δσ | δσ_c/σ in | monotonic |\n"
+       "|---|---|---|---|---|---|---|---|\n")
 for _, r in summ[summ.case == "threshold"].iterrows():
-    md += (f"| {r.phi:g} | {int(r.seed)} | {int(r.closed)} | {f3(r.dsc_lower)} | {f3(r.dsc_upper)} | ({f3(r.dsc_lower_over_sigma)}, "
+    md += (f"| {r.phi:g} | {r.period:g} | {int(r.seed)} | {int(r.closed)} | {f3(r.dsc_lower)} | {f3(r.dsc_upper)} | ({f3(r.dsc_lower_over_sigma)}, "
            f"{f3(r.dsc_upper_over_sigma)}] | {r.monotonic} |\n")
 md += f"\n## Open paths (paper Fig. 6: φ = 0.606 open), δσ = {R['open']['delta_sigma']:g}\n\n"
 md += md_rows(["φ", "seeds", "closed", "worst gap", "verdict"],
@@ -191,8 +202,8 @@ if len(summ) and (summ.case == "control").any():
            "The largest per-turn gap of the control run in D (how far the plate moves in a turn with no δσ to answer), "
            "and, over the state's other runs, its largest ratio to the gap their closed test allows (0.1 ⟨|δr|⟩): "
            "≥ 1 means the motion under σ alone opens such a path by itself.\n\n")
-    md += md_rows(["φ", "δσ", "seeds", "per-turn gap, worst seed (D)", "least seed (D)", "worst control/allowed"],
-                  [[f"{r.phi:g}", f"{r.delta_sigma:g}", f"{int(r.seeds)}", f"{r.max_gap_D_worst:.3g}", f"{r.max_gap_D_least:.3g}",
+    md += md_rows(["φ", "period", "δσ", "seeds", "per-turn gap, worst seed (D)", "least seed (D)", "worst control/allowed"],
+                  [[f"{r.phi:g}", f"{r.period:g}", f"{r.delta_sigma:g}", f"{int(r.seeds)}", f"{r.max_gap_D_worst:.3g}", f"{r.max_gap_D_least:.3g}",
                     f3(r.control_over_allowed_worst)] for _, r in summ[summ.case == "control"].iterrows()])
 md += "\n## Rate check: the same runs with the period doubled\n\n" + md_rows(
     ["φ", "δσ", "period", "G", "max\\|ξ\\|", "period ×2", "G", "max\\|ξ\\|", "G agrees", "max\\|ξ\\| agrees"],

@@ -299,9 +299,15 @@ def comparison_rows(inp, R, C, rel, scale=None, paper_phi=None):
     # verdict from the state's runs, each classed by why_open (threshold_verdict)
     period0 = float(R["period"])
     not_control = rruns.roles != "control"
-    for tphi in sorted(rsum[rsum.case == "threshold"].phi.unique()):
-        t = rsum[(rsum.case == "threshold") & (rsum.phi == tphi)]
-        state = rruns[(rruns.phi == tphi) & (rruns.period == period0) & not_control]
+
+    def at_period(period):
+        # the states tested at another period than the config's (response.short_period): named in the row
+        return "" if float(period) == period0 else f", turns of {float(period):g} τ (not {period0:g})"
+
+    thresholds = rsum[rsum.case == "threshold"]
+    for tphi, tperiod in sorted({(r.phi, float(r.period)) for _, r in thresholds.iterrows()}, key=lambda k: (k[0], -k[1])):
+        t = thresholds[(thresholds.phi == tphi) & (thresholds.period == tperiod)]
+        state = rruns[(rruns.phi == tphi) & (rruns.period == tperiod) & not_control]
         txt = "; ".join(f"seed {int(r.seed)}: δσ_c/σ ∈ ({'–' if nan(r.dsc_lower_over_sigma) else f'{r.dsc_lower_over_sigma:.3g}'}, "
                         f"{'–' if nan(r.dsc_upper_over_sigma) else f'{r.dsc_upper_over_sigma:.3g}'}]"
                         + ("" if r.monotonic else " (not monotonic)") for _, r in t.iterrows())
@@ -309,15 +315,17 @@ def comparison_rows(inp, R, C, rel, scale=None, paper_phi=None):
         small = state[state.delta_sigma == state.delta_sigma.min()]
         txt += f"; {classes}; creep before δσ at the smallest δσ: up to {small.creep_over_dr.max():.3g} ⟨|δr|⟩"
         at_paper_phi = abs(to_paper(tphi) - 0.617) < 1e-9
-        row(f"§3: no fragility for δσ/σ < 10⁻³ (δσ_c/σ ≥ 10⁻³), φ = {P(tphi)}" + ("" if at_paper_phi else " (our extra state)"),
+        row(f"§3: no fragility for δσ/σ < 10⁻³ (δσ_c/σ ≥ 10⁻³), φ = {P(tphi)}{at_period(tperiod)}"
+            + ("" if at_paper_phi else " (our extra state)"),
             "≥ 10⁻³ (at φ = 0.617)", scene(tphi) + txt, cpu(state), rel(inp.response), verdict,
             "δσ_c lies in (largest closed, smallest open] (jamana, every run of the state); the verdict counts a closed path "
             "for the claim and only a path opened in answer to δσ (class open) below δσ/σ = 10⁻³ against it")
 
     # 5b. the control: does the state hold still under sigma alone for a test's length?
     for _, c in rsum[rsum.case == "control"].iterrows():
-        ctl = rruns[(rruns.roles == "control") & (rruns.phi == c.phi)]
-        state = rruns[(rruns.phi == c.phi) & (rruns.period == period0) & not_control & rruns.seed.isin(ctl.seed)]
+        c_period = float(c.period) if "period" in c and not nan(c.period) else period0
+        ctl = rruns[(rruns.roles == "control") & (rruns.phi == c.phi) & (rruns.period == c_period)]
+        state = rruns[(rruns.phi == c.phi) & (rruns.period == c_period) & not_control & rruns.seed.isin(ctl.seed)]
         held, texts = 0, []
         for seed, g in state.groupby("seed"):  # the seeds that have a control
             worst_ratio = g.control_over_allowed.max()
@@ -326,7 +334,8 @@ def comparison_rows(inp, R, C, rel, scale=None, paper_phi=None):
             texts.append(f"seed {int(seed)}: {gap:.3g} D per turn, {worst_ratio:.3g}× the gap the closed test allows "
                          f"(worst of δσ = {', '.join(f'{d:g}' for d in sorted(g.delta_sigma))})")
         n = state.seed.nunique()
-        row(f"(our check) the state at φ = {P(c.phi)} holds still under σ alone through a test (control, δσ = {c.delta_sigma:g})",
+        row(f"(our check) the state at φ = {P(c.phi)} holds still under σ alone through a test{at_period(c_period)} "
+            f"(control, δσ = {c.delta_sigma:g})",
             "(our check)", scene(c.phi) + "; ".join(texts), cpu(ctl), rel(inp.response_runs),
             "agrees" if n and held == n else ("disagrees" if not held else f"partly ({held} of {n} seeds)"),
             "the control run's largest per-turn gap in D against 0.1 ⟨|δr|⟩ of each run of its state: below it in every run, "

@@ -56,16 +56,40 @@ def ramps(cyc):
     return ramp, ramp * cyc["rate_check"].get("factor", 2)
 
 
+def short_period(resp):
+    """The period of response.short_period (optional; None without it), canonical: the states
+    at its phi tested once more with turns of this period (docs/workflow.md, "The short test")."""
+    sp = resp.get("short_period")
+    return canon(sp["period"]) if sp else None
+
+
+def short_cases(resp):
+    """(phi, delta_sigma) of the short test: at each of its phi, the delta_sigma the state has at
+    the period (the threshold series and the paths'), in that order, each once."""
+    sp = resp.get("short_period")
+    out = []
+    for phi in (sp["phi"] if sp else []):
+        here = [ds for ds in resp["threshold"]["delta_sigma"] if float(phi) in map(float, resp["threshold"]["phi"])]
+        if float(phi) in map(float, resp["paths"]["phi"]):
+            here.append(resp["paths"]["delta_sigma"])
+        out += [(phi, ds) for ds in dict.fromkeys(float(d) for d in here)]
+    return out
+
+
 def rotate_cases(resp):
     """(role, phi, delta_sigma, period) of every rotate case of the response section, the
-    control's last (a run several cases share is run once: rotate_runs)."""
+    controls' last (a run several cases share is run once: rotate_runs)."""
     period0, period2 = (canon(p) for p in periods(resp))
     cases = [("paths", phi, resp["paths"]["delta_sigma"], period0) for phi in resp["paths"]["phi"]]
     cases += [("threshold", phi, ds, period0) for phi in resp["threshold"]["phi"] for ds in resp["threshold"]["delta_sigma"]]
     cases += [("open", phi, resp["open"]["delta_sigma"], period0) for phi in resp["open"]["phi"]]
     for phi in resp["rate_check"]["phi"]:
         cases += [("rate_check", phi, resp["rate_check"]["delta_sigma"], p) for p in (period0, period2)]
-    return cases + [("control", phi, ds, period0) for phi, ds in control_cases(resp)]
+    short = short_period(resp)
+    cases += [("short_period", phi, ds, short) for phi, ds in short_cases(resp)]
+    cases += [("control", phi, ds, period0) for phi, ds in control_cases(resp)]
+    short_phi = [float(p) for p in (resp["short_period"]["phi"] if short else [])]
+    return cases + [("control", phi, ds, short) for phi, ds in control_cases(resp) if float(phi) in short_phi]
 
 
 def rotate_runs(exp, fixed=None):
@@ -87,11 +111,14 @@ def cycle_runs(exp, fixed=None):
 
 def threshold_states(exp, fixed=None):
     """The (phi, sigma, period, mu, seed) of each threshold state: one `jamana response`
-    over all its delta_sigma."""
+    over all its delta_sigma; at the period, and at the short test's for its phi."""
     resp = exp["response"]
-    return [{"phi": canon(phi), "sigma": canon(resp["sigma"]), "period": canon(resp["period"]),
+    cases = [(phi, canon(resp["period"])) for phi in resp["threshold"]["phi"]]
+    if short_period(resp):
+        cases += [(phi, short_period(resp)) for phi in dict.fromkeys(phi for phi, _ in short_cases(resp))]
+    return [{"phi": canon(phi), "sigma": canon(resp["sigma"]), "period": period,
              "mu": canon(exp["mu"]), **(fixed or {}), "seed": canon(s)}
-            for phi in resp["threshold"]["phi"] for s in seeds(resp["seeds"])]
+            for phi, period in cases for s in seeds(resp["seeds"])]
 
 
 def control_cases(resp):
@@ -111,8 +138,17 @@ def is_control(resp, run):
 
 def state_runs(rotate, state):
     """The rotate runs of one state (phi, sigma, period, mu, the fixed axes, seed): they differ
-    only in delta_sigma, so they share the settle before it."""
+    only in delta_sigma (one threshold bracket)."""
     return [r for r in rotate if all(r[k] == state[k] for k in THRESHOLD)]
+
+
+def settle_state(resp, run):
+    """The state whose settle a rotate run continues (phi, sigma, period, mu, the fixed axes,
+    seed): its own at the paths' period. Nothing after the settle acts before it ends (the
+    delta_sigma, the period and the schedule; docs/architecture.md, "One settle, many
+    delta_sigma"), so the runs of one (phi, sigma, mu, seed) at every period and delta_sigma
+    share one settle, made with the scene at the period of the config (settle_scene)."""
+    return dict({k: run[k] for k in THRESHOLD}, period=canon(resp["period"]))
 
 
 def threshold_members(exp, rotate, state):
@@ -151,6 +187,23 @@ def check_holds(resp):
                                 "stress on both sides of the turns for jamana response --smooth)")
 
 
+def check_short_period(resp):
+    """response.short_period tests states the config has at the period (its threshold or paths
+    phi) at a period of its own: one the config's other runs do not already have."""
+    short = short_period(resp)
+    if not short:
+        return
+    taken = [float(p) for p in periods(resp)]
+    if float(short) in taken:
+        raise WorkflowError(f"invalid config: experiments.response.short_period.period = {float(short):g}: expected a "
+                            f"period other than the config's {taken[0]:g} and its rate check's {taken[1]:g}")
+    have = {float(p) for p in list(resp["threshold"]["phi"]) + list(resp["paths"]["phi"])}
+    for phi in resp["short_period"]["phi"]:
+        if float(phi) not in have:
+            raise WorkflowError(f"invalid config: experiments.response.short_period.phi: {float(phi):g} is in neither "
+                                "threshold.phi nor paths.phi (expected a state the config tests at its period)")
+
+
 def smooth_for(resp, period):
     """`--smooth` scales with the period: the filter then keeps each harmonic of theta by
     the same factor sinc^2(k pi T/period) at every period, so a rate check compares the
@@ -186,8 +239,8 @@ def rotate_scene(config, run):
 
 def settle_scene(config, state):
     """The scene `jamsim settle` runs for a state (phi, sigma, period, mu, the fixed axes,
-    seed): the state's rotate scene at the paths' delta_sigma, which acts only after the settle
-    (so every run of the state continues it), whichever delta_sigma the state's runs have."""
+    seed; settle_state): the state's rotate scene at the paths' delta_sigma, which acts only
+    after the settle (so every run of the state continues it, at every period and delta_sigma)."""
     return rotate_scene(config, dict(state, dsigma=canon(config["experiments"]["response"]["paths"]["delta_sigma"])))
 
 
