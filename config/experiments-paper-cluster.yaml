@@ -9,8 +9,8 @@
 #       --dir results/experiments-paper/summaries
 # starts it from the runs this machine finished (docs/workflow.md, "Resuming the experiments").
 # CPU (workflow/scripts/campaign_budget.py, at the 1.53 CPU-s per tau that stage 1's first 50
-# cycle runs took here, config/experiments-paper.yaml): 873 runs (2 grid, 135 rotate, 736 cycle),
-# 99 CPU-h, 110 if every settle runs to max (one shared settle per rotate state, at every period);
+# cycle runs took here, config/experiments-paper.yaml): 888 runs (2 grid, 150 rotate, 736 cycle),
+# 102 CPU-h, 114 if every settle runs to max (one shared settle per rotate state, at every period);
 # packings not counted.
 name: experiments-paper-cluster
 results: results/experiments-paper-cluster
@@ -66,7 +66,10 @@ experiments:
     # with no delta_sigma needed: the control turns the same states with a delta_sigma 1e5 x
     # below the paths' (its answer is ~1e-12 D), so its path is the motion under sigma alone,
     # against which every open path of its state is judged (docs/workflow.md, "The control")
-    control: {phi: [0.6782], delta_sigma: 1.0e-9}                                # paper 0.617
+    # at every phi below the first that stops at once (0.6954, the paper's 0.63): the paths' 0.613
+    # and 0.610 arrest and still open their paths by ~2e-3 D a turn, and the open case's 0.606 is
+    # restored flow only if it moves more than under sigma alone
+    control: {phi: [0.6782, 0.6729, 0.669, 0.6637], delta_sigma: 1.0e-9}        # paper 0.617 0.613 0.61 0.606
     # the paper gives no rotation rate: at 0.6782 the states stick for 220-520 tau between slips
     # (the settle probe), and a test of period 200 (60 + 400 + 20 tau after the settle) outlasts
     # most quiet spells. The same settled states are tested again with turns of 50 tau (180 tau

@@ -27,18 +27,19 @@
 # workflow/scripts/campaign_budget.py, packings not counted (~5 CPU-s each):
 #   stage 1  110 cycle runs  11.6 CPU-h (done, session 11: the compact set holds all 110)
 #   stage 2  120 cycle runs  11.7 (100 as first planned, 9.8; then 0.697 and 0.699 at sigma_m 5e-2 and 0.5: +20)
-#   stage 3   54 rotate runs, 18 shared settles (jamsim settle: one per state and every period, rule
-#            rotate_settled); 23 520 tau, 39 720 if every settle runs to max; ~8.7 CPU-h (estimate,
-#            session 13: the 18 runs of the short test, 180 tau each at 0.73 s/tau, add 0.7 to session 12's: 27 runs
+#   stage 3   63 rotate runs, 18 shared settles (jamsim settle: one per state and every period, rule
+#            rotate_settled); 27 840 tau, 44 040 if every settle runs to max; ~9.6 CPU-h (estimate,
+#            session 13: the 18 runs of the short test, 180 tau each, and 9 more controls, 480 tau
+#            each, at 0.73 s/tau add 1.5 to session 12's: 27 runs
 #            at phi <= 0.6782 at the settle probe's 0.73 s/tau, settling ~700 tau (the probe's first
 #            quiet spell) once per state and 480 tau of test each; 9 above at stage 1's 1.5-1.9
 #            s/tau). Replanned twice: 45 runs before the settle probe, 30 after it (settle max 500
 #            tau); now 1000 tau, 5e-6 and the control added (the settle probe, docs/workflow.md); then
-#            the short test (period 50) at 0.6782, on the same settles
+#            the short test (period 50) at 0.6782 and controls at 0.6729, 0.669, 0.6637, on the same settles
 #   stage 4    2 grid runs    0.2
 #   stage 5   the lines at sigma = 0.5 with these plates, mapped (config/plates-packing-paper.yaml): ~1.1
-#   total of stages 1-4 33.5-40.4 CPU-h at 1.53 s/tau (campaign_budget.py), less at the probe's rate below
-#   phi = 0.68: 16-20 h on 2 free cores, i.e. 6-7 sessions of background work.
+#   total of stages 1-4 35.3-42.2 CPU-h at 1.53 s/tau (campaign_budget.py), less at the probe's rate below
+#   phi = 0.68: 18-21 h on 2 free cores, i.e. 7-8 sessions of background work.
 # Plates: cut from a packing, 1 D thick (the paper's construction; results/plates/README.md).
 # phi: the scene's phi (l_z between the plates' surfaces). The cycle sweeps were placed with the
 # draft boxes' bulk conversion (results/plates/phi_scales.md: phi_bulk = 0.1886 + 0.636 phi_scene)
@@ -114,7 +115,10 @@ experiments:
     # with no delta_sigma needed: the control turns the same states with a delta_sigma 1e5 x
     # below the paths' (its answer is ~1e-12 D), so its path is the motion under sigma alone,
     # against which every open path of its state is judged (docs/workflow.md, "The control")
-    control: {phi: [0.6782], delta_sigma: 1.0e-9}                                # paper 0.617
+    # at every phi below the first that stops at once (0.6954, the paper's 0.63): the paths' 0.613
+    # and 0.610 arrest and still open their paths by ~2e-3 D a turn, and the open case's 0.606 is
+    # restored flow only if it moves more than under sigma alone
+    control: {phi: [0.6782, 0.6729, 0.669, 0.6637], delta_sigma: 1.0e-9}        # paper 0.617 0.613 0.61 0.606
     # the paper gives no rotation rate: at 0.6782 the states stick for 220-520 tau between slips
     # (the settle probe), and a test of period 200 (60 + 400 + 20 tau after the settle) outlasts
     # most quiet spells. The same settled states are tested again with turns of 50 tau (180 tau

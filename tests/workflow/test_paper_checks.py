@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """paper_comparison.preparation_check (docs/workflow.md, "Fig. 8's φ_j3 is where the packings
 jam as prepared") on made-up sweeps, and why_open and threshold_verdict (the fragility claim,
-with the control: docs/workflow.md, "The control") on made-up rotate runs: each agrees,
+with the control: docs/workflow.md, "The control") and open_verdict (Fig. 6) on made-up rotate
+runs: each agrees,
 disagrees and says "not measured" when it should. No simulation. Run: /usr/bin/python3 tests/workflow/test_paper_checks.py"""
 import os
 import sys
@@ -11,7 +12,7 @@ import pandas as pd
 
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(REPO, "workflow", "scripts"))
-from paper_comparison import preparation_check, threshold_verdict, vanishing_check, why_open  # noqa: E402
+from paper_comparison import open_verdict, preparation_check, threshold_verdict, vanishing_check, why_open  # noqa: E402
 
 SLIP = 1e-4
 
@@ -143,6 +144,19 @@ class Fig7Vanishing(unittest.TestCase):
         self.assertTrue(vanishing_check(points([(0.68, 2e-2, 1e-3), (0.70, 0, 1e-8)]))[1].startswith("not measured"))
         flat = points([(0.68, 1e-9, 1e-8), (0.69, 0, 1e-8), (0.70, 0, 1e-8)])
         self.assertEqual(vanishing_check(flat)[1], "not measured (ε_r ≤ 2u already at the lowest φ)")
+
+
+
+class OpenVerdict(unittest.TestCase):
+    """Fig. 6: the paper's open path at 0.606 is restored flow; ours counts only where it opened
+    in answer to delta_sigma (why_open 'open'), not where the state moved as much under sigma alone."""
+
+    def test_each_way(self):
+        self.assertEqual(open_verdict(0, ["open", "slipping"]), "agrees")
+        self.assertEqual(open_verdict(1, ["open", "closed"]), "disagrees")
+        self.assertEqual(open_verdict(0, ["creeping", "creeping"]), "agrees only trivially: the state had not stopped under σ")
+        self.assertEqual(open_verdict(0, ["slipping", "creeping"]),
+                         "agrees only trivially: the state moves as much under σ alone (control)")
 
 
 if __name__ == "__main__":

@@ -107,6 +107,18 @@ def why_open(r):
     return "open"
 
 
+def open_verdict(closed, kinds):
+    """Fig. 6's verdict (an open path, the paper's restored flow) from the runs' closed count
+    and why_open classes: an open path counts only where it opened in answer to δσ."""
+    if closed:
+        return "disagrees"
+    if all(k == "creeping" for k in kinds):
+        return "agrees only trivially: the state had not stopped under σ"
+    if all(k in ("creeping", "slipping") for k in kinds):
+        return "agrees only trivially: the state moves as much under σ alone (control)"
+    return "agrees"
+
+
 def threshold_verdict(runs, sigma):
     """(per-seed text, verdict) of §3's "no fragility for δσ/σ < 10⁻³" on one threshold
     state's runs (rows of tables/response_runs.csv: every δσ of the state, the control left
@@ -285,8 +297,7 @@ def comparison_rows(inp, R, C, rel, scale=None, paper_phi=None):
         g = rruns[rruns.roles.str.contains("open") & (rruns.phi == r.phi)]
         kinds = [why_open(x) for _, x in g.iterrows()]
         if expect_open:
-            verdict = "disagrees" if r.closed else (
-                "agrees only trivially: the state had not stopped under σ" if all(k == "creeping" for k in kinds) else "agrees")
+            verdict = open_verdict(int(r.closed), kinds)
         else:
             verdict = "(our extra point)"
         row(f"Fig. 6: open path (restored flow) at φ = {P(r.phi)}, δσ = 10⁻⁴" if expect_open else
