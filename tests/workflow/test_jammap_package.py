@@ -634,6 +634,18 @@ class Cost(unittest.TestCase):
         self.assertGreater(c["cpu_seconds"], 0.15)
         self.assertGreater(c["wall_seconds"], c["cpu_seconds"] + 0.2)
 
+    def test_shares_split_over_the_runs_of_each_process(self):
+        costs = {"a": {"cpu_seconds": 1.0, "shared_cost": "s.json", "shared_cpu_seconds": 30.0},
+                 "b": {"cpu_seconds": 2.0, "shared_cost": "s.json", "shared_cpu_seconds": 30.0},
+                 "c": {"cpu_seconds": 3.0, "shared_cost": "s.json", "shared_cpu_seconds": 30.0},
+                 "d": {"cpu_seconds": 4.0}}
+        self.assertEqual(cost.with_shares(costs), {"a": 11.0, "b": 12.0, "c": 13.0, "d": 4.0})
+        # the same state settled again (12 s) for a run made again: two processes, all the CPU counted
+        costs["c"] = dict(costs["c"], shared_cpu_seconds=12.0)
+        out = cost.with_shares(costs)
+        self.assertEqual(out, {"a": 16.0, "b": 17.0, "c": 15.0, "d": 4.0})
+        self.assertEqual(sum(out.values()), 10.0 + 30.0 + 12.0)
+
     def test_failure_writes_nothing(self):
         with tempfile.TemporaryDirectory() as d:
             out = os.path.join(d, "c.json")

@@ -87,11 +87,14 @@ def with_shares(costs):
     it continued a shared process (shared_cost), that process's CPU split evenly over the runs
     here that name the same one. Taken where the costs are read, not when a run is made, so
     that a later run of the same state (a delta_sigma added) changes no run's recorded cost:
-    the seconds of the files given add up to all the CPU they needed."""
+    the seconds of the files given add up to all the CPU they needed. A process is its cost
+    file and the CPU it recorded: a state settled again (a fresh machine making some of its
+    runs again, the others kept as summaries) is a second process at the same path, and its
+    CPU is split over the runs that continued it, beside the first's over theirs."""
     sharing = {}
     for f, c in costs.items():
         if "shared_cost" in c:
-            sharing.setdefault(c["shared_cost"], []).append(f)
+            sharing.setdefault((c["shared_cost"], float(c["shared_cpu_seconds"])), []).append(f)
     out = {f: float(c["cpu_seconds"]) for f, c in costs.items()}
     for members in sharing.values():
         for f in members:
