@@ -69,7 +69,8 @@ def short_cases(resp):
     sp = resp.get("short_period")
     out = []
     for phi in (sp["phi"] if sp else []):
-        here = [ds for ds in resp["threshold"]["delta_sigma"] if float(phi) in map(float, resp["threshold"]["phi"])]
+        in_threshold = float(phi) in map(float, resp["threshold"]["phi"])
+        here = list(resp["threshold"]["delta_sigma"]) if in_threshold else []
         if float(phi) in map(float, resp["paths"]["phi"]):
             here.append(resp["paths"]["delta_sigma"])
         out += [(phi, ds) for ds in dict.fromkeys(float(d) for d in here)]
@@ -144,7 +145,7 @@ def state_runs(rotate, state):
 
 def settle_state(resp, run):
     """The state whose settle a rotate run continues (phi, sigma, period, mu, the fixed axes,
-    seed): its own at the paths' period. Nothing after the settle acts before it ends (the
+    seed): its own at the config's period. Nothing after the settle acts before it ends (the
     delta_sigma, the period and the schedule; docs/architecture.md, "One settle, many
     delta_sigma"), so the runs of one (phi, sigma, mu, seed) at every period and delta_sigma
     share one settle, made with the scene at the period of the config (settle_scene)."""
