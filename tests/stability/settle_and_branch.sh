@@ -5,8 +5,9 @@
 # - a run continued from the shared state is h5diff-identical to the same scene run on its
 #   own, for the delta_sigma the state was settled with, for another one, and for another
 #   one with another schedule (t_ramp, t_hold, period, turns, t_max), with a settle
-#   that ends by the arrest test after t_settle, with one that runs to settle.max, and with
-#   the settle's last step a snapshot and a checkpoint step, on two threads;
+#   that ends by the arrest test after t_settle, with one that runs to settle.max, with
+#   the settle's last step a snapshot and a checkpoint step, on two threads, and for a run
+#   whose stop.t_max lies less than a series interval after t_settle;
 # - it simulated only the steps after the settle (its timing names the state and the step);
 # - refusals, one line each, nothing written: a scene that differs in more than
 #   delta_sigma and the schedule (sigma; t_settle), a settle that does not wait for the arrest test, a checkpoint whose settle
@@ -68,6 +69,19 @@ every() { /usr/bin/python3 -c "print(repr($1 * $dt))"; }
 one_case arrested_outputs 0.02 1e-4 8 "$(every 2048)" "$(every 1024)" 2
 /usr/bin/python3 -c 'import json; t = json.load(open("b-shared.timing.json")); assert t["settled_at_step"] % 2048 == 0, t' \
   || fail "the third case's settle did not end on a checkpoint step"
+
+# a run that ends soon after its settle: stop.t_max - t_settle = 0.3 tau, below one series
+# interval (1 tau), and a settle that runs to settle.max = 6.5 (between two rows). The settle
+# ends at the row of t ~ 7 whatever stop.t_max is, so this scene run on its own completes, and
+# is the run continued from a state settled with stop.t_max = 13
+scene 1e-4 0.02 1e-9 6.5 | sed 's/"output":{/"output":{"series_interval":1,/' > long.json
+sed 's/"t_max":13/"t_max":2.3/' long.json > brief.json
+"$jamsim" settle long.json --from packing.h5 -o long-state.h5 > settle.log || fail "brief: $(cat settle.log)"
+grep -Eq "the settle ended at t = (6\.99[0-9]*|7) tau" settle.log || fail "brief: the settle did not end at the row of t = 7: $(cat settle.log)"
+"$jamsim" run brief.json --from packing.h5 -o brief.h5 > brief.log 2>&1 || fail "brief: run on its own: $(cat brief.log)"
+"$jamsim" run brief.json --settled long-state.h5 -o brief-shared.h5 > brief.log 2>&1 || fail "brief: continued: $(cat brief.log)"
+h5diff -q brief.h5 brief-shared.h5 || fail "brief: continued from the shared settle differs from the run on its own"
+echo "brief: a run 0.3 tau longer than t_settle settled to t ~ 7 and ended 0.3 tau later, alike both ways"
 
 refuse() {  # refuse WHAT EXPECTED_TEXT COMMAND...
   local what=$1 text=$2; shift 2

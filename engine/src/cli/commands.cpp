@@ -382,7 +382,21 @@ void run_loop(const Scene& scene, const std::string& from, const std::string& ou
     return std::isfinite(progress.settle_end) ? progress.settle_end - rotate->t_settle
                                               : std::max(rotate->settle.max, rotate->t_settle) - rotate->t_settle;
   };
-  auto planned_end_step = [&] { return std::llround((scene.stop.t_max + settle_delay()) / dt); };
+  const std::int64_t series_every = steps_for(scene.output.series_interval, dt);
+  // While a gated settle lasts, the run may not end before it: the settle ends at the first
+  // row at or after settle.max, up to a series interval later, and a run end there (a short
+  // stop.t_max) would make that step the last one. So the loop's end is then beyond that
+  // row (one more interval for the round-off of the time), whatever stop.t_max is, and
+  // every scene settles alike.
+  const std::int64_t settle_rows_end = [&]() -> std::int64_t {
+    if (!gated_settle) return 0;
+    const auto latest = static_cast<std::int64_t>(std::ceil(std::max(rotate->settle.max, rotate->t_settle) / dt));
+    return (latest + series_every - 1) / series_every * series_every + series_every + 1;
+  }();
+  auto planned_end_step = [&] {
+    const std::int64_t end = std::llround((scene.stop.t_max + settle_delay()) / dt);
+    return gated_settle && !std::isfinite(progress.settle_end) ? std::max(end, settle_rows_end) : end;
+  };
   std::int64_t n_steps = planned_end_step();
   StopSpec settle_test;  // the arrest test of stop.rule "displacement" with the settle's band
   if (gated_settle) {
@@ -390,7 +404,6 @@ void run_loop(const Scene& scene, const std::string& from, const std::string& ou
     settle_test.jam_displacement = rotate->settle.displacement;
     settle_test.jam_duration = rotate->settle.duration;
   }
-  const std::int64_t series_every = steps_for(scene.output.series_interval, dt);
   const std::int64_t snapshot_every =
       scene.output.snapshot_interval > 0 ? steps_for(scene.output.snapshot_interval, dt) : 0;
   const std::int64_t checkpoint_every =

@@ -29,7 +29,8 @@ void run_command(const Scene& scene, const std::string& from, const std::string&
 // until arrested), from `from` until that settle ends; writes the state there (a
 // checkpoint file, atomically) to `output`, and no run file. Every run of one state (the
 // same scene but for delta_sigma and the schedule after the settle) can continue it with
-// `jamsim run --settled`: one settle for a whole delta_sigma series, at any period (docs/architecture.md, "One settle, many delta_sigma").
+// `jamsim run --settled`: one settle for a whole delta_sigma series, at any period
+// (docs/architecture.md, "One settle, many delta_sigma").
 void settle_command(const Scene& scene, const std::string& from, const std::string& output, int threads = 1);
 
 }  // namespace jammap
