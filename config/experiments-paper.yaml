@@ -111,7 +111,7 @@ experiments:
     # a delta_sigma below 1e-3 sigma (with the paths' 1e-4, five per seed)
     threshold: {phi: [0.6782], delta_sigma: [5.0e-6, 1.0e-3, 1.0e-2, 1.0e-1]}
     open: {phi: [0.6637], delta_sigma: 1.0e-4}                                    # paper 0.606
-    # a quiet spell ends in a slip, and a slip during the 600 tau of a test opens its path
+    # a quiet spell ends in a slip, and a slip during the 480 tau of a test opens its path
     # with no delta_sigma needed: the control turns the same states with a delta_sigma 1e5 x
     # below the paths' (its answer is ~1e-12 D), so its path is the motion under sigma alone,
     # against which every open path of its state is judged (docs/workflow.md, "The control")

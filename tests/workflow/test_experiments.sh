@@ -127,8 +127,10 @@ assert set(r[r.period == 4.0].roles) == {"short_period", "control"}, r[r.period 
 import glob, json
 tfiles = sorted(glob.glob("results/tiny/work/response/*/threshold/**/*.json", recursive=True))
 assert [f.split("period~")[1].split("/")[0] for f in tfiles] == ["4", "8"], tfiles
-for tfile in tfiles:
-    assert sorted(x["protocol"]["delta_sigma"] for x in json.load(open(tfile))["runs"]) == [1e-4, 1e-3], tfile
+for tfile, smooth in zip(tfiles, (0.5, 1.0)):  # --smooth scales with the period, as each run's own
+    t = json.load(open(tfile))
+    assert sorted(x["protocol"]["delta_sigma"] for x in t["runs"]) == [1e-4, 1e-3], tfile
+    assert t["options"]["smooth"] == smooth, (tfile, t["options"])
 s = pd.read_csv("results/tiny/tables/response_summary.csv", comment="#")
 assert sorted(s[s.case == "threshold"].period) == [4.0, 8.0] and sorted(s[s.case == "control"].period) == [4.0, 8.0], s
 # one settle per state (jamsim settle), at the config's period: the state's seven runs at the

@@ -175,10 +175,13 @@ class Experiments(unittest.TestCase):
         self.assertEqual(len(settles), 2)
         for bad, message in (({"phi": [0.64], "period": 8}, r"short_period.period = 8: expected a period other than "
                                                              r"the config's 8 and its rate check's 16"),
-                             ({"phi": [0.6], "period": 4}, r"short_period.phi: 0.6 is in neither threshold.phi nor paths.phi")):
+                             ({"phi": [0.6], "period": 4}, r"short_period.phi: 0.6 is not in threshold.phi")):
             with self.assertRaisesRegex(WorkflowError, message):
                 experiments.check_short_period(dict(resp, short_period=bad))
         experiments.check_short_period(resp)
+        # a short test longer than the rate check's period needs the hold its filter does
+        with self.assertRaisesRegex(WorkflowError, r"t_hold - t_settle - t_ramp = 2: expected >= 3 \(smooth x the longest period"):
+            experiments.check_holds(dict(resp, short_period={"phi": [0.64], "period": 24}))
 
     def test_short_hold_is_refused(self):
         with self.assertRaisesRegex(WorkflowError, r"experiments.response.t_after = 1: expected >= 2"):

@@ -157,6 +157,9 @@ class OpenVerdict(unittest.TestCase):
         self.assertEqual(open_verdict(0, ["creeping", "creeping"]), "agrees only trivially: the state had not stopped under σ")
         self.assertEqual(open_verdict(0, ["slipping", "creeping"]),
                          "agrees only trivially: the state moves as much under σ alone (control)")
+        # ringing: the gap test is not resolved, so no path is known to have opened in answer
+        self.assertEqual(open_verdict(0, ["ringing", "slipping"]),
+                         "not resolved: no path opened in answer to δσ (ringing, slipping)")
 
 
 if __name__ == "__main__":

@@ -234,7 +234,8 @@ else:
         output:
             f"{WORK}/response/{{fid}}/threshold/{jm_exp.THRESHOLD_LEVELS}.json",
         params:
-            smooth=RESP["smooth"],
+            # as each run's own `response`: the filter scales with the state's period
+            smooth=lambda w: canon(jm_exp.smooth_for(RESP, w.period)),
         log:
             f"{WORK}/logs/response_threshold/{{fid}}/{jm_exp.THRESHOLD_LEVELS}.log",
         shell:

@@ -363,7 +363,7 @@ properties:
           short_period:
             type: object
             additionalProperties: false
-            description: the states at these phi tested once more with turns of another period (the threshold series, the paths' delta_sigma and the control where they have them), continuing the same settled states - a test short enough to fit between two slips (docs/workflow.md, "The short test")
+            description: the threshold states at these phi tested once more with turns of another period (the threshold series, the paths' delta_sigma where the phi has it, and the control where it has one), continuing the same settled states - a test short enough to fit between two slips (docs/workflow.md, "The short test")
             required: [phi, period]
             properties:
               phi: {$ref: "#/definitions/phis"}

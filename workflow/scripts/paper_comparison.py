@@ -116,6 +116,8 @@ def open_verdict(closed, kinds):
         return "agrees only trivially: the state had not stopped under σ"
     if all(k in ("creeping", "slipping") for k in kinds):
         return "agrees only trivially: the state moves as much under σ alone (control)"
+    if "open" not in kinds:
+        return "not resolved: no path opened in answer to δσ (" + ", ".join(sorted(set(kinds))) + ")"
     return "agrees"
 
 

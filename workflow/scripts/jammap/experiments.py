@@ -64,13 +64,13 @@ def short_period(resp):
 
 
 def short_cases(resp):
-    """(phi, delta_sigma) of the short test: at each of its phi, the delta_sigma the state has at
-    the period (the threshold series and the paths'), in that order, each once."""
+    """(phi, delta_sigma) of the short test: at each of its phi (a threshold state's:
+    check_short_period), the delta_sigma the state has at the period (the threshold series and
+    the paths'), in that order, each once."""
     sp = resp.get("short_period")
     out = []
     for phi in (sp["phi"] if sp else []):
-        in_threshold = float(phi) in map(float, resp["threshold"]["phi"])
-        here = list(resp["threshold"]["delta_sigma"]) if in_threshold else []
+        here = list(resp["threshold"]["delta_sigma"])
         if float(phi) in map(float, resp["paths"]["phi"]):
             here.append(resp["paths"]["delta_sigma"])
         out += [(phi, ds) for ds in dict.fromkeys(float(d) for d in here)]
@@ -178,19 +178,24 @@ def check_holds(resp):
     """`jamana response --smooth T` filters the path with rows at constant stress beyond
     both ends of the turns; without them the end points, which the gap test compares, are
     estimated from one side and carry the plate's ringing (docs/analysis.md). T scales
-    with the period, so the rate check's longer period needs the longest hold."""
-    longest = float(resp["smooth"]) * max(1.0, float(period_factor(resp)))
+    with the period, so the longest period (the rate check's, or the short test's if it is
+    longer) needs the longest hold."""
+    short = short_period(resp)
+    longest = float(resp["smooth"]) * max(1.0, float(period_factor(resp)),
+                                          float(short) / float(resp["period"]) if short else 0.0)
     hold_on = float(resp["t_hold"]) - float(resp["t_settle"]) - float(resp["t_ramp"])
     for key, value in (("t_hold - t_settle - t_ramp", hold_on), ("t_after", float(resp["t_after"]))):
         if value < longest:
             raise WorkflowError(f"invalid config: experiments.response.{key} = {value:g}: expected >= "
-                                f"{longest:g} (smooth x the rate check's period_factor, tau: rows at constant "
-                                "stress on both sides of the turns for jamana response --smooth)")
+                                f"{longest:g} (smooth x the longest period over the period: the rate check's "
+                                "period_factor or the short test's; tau: rows at constant stress on both sides of "
+                                "the turns for jamana response --smooth)")
 
 
 def check_short_period(resp):
-    """response.short_period tests states the config has at the period (its threshold or paths
-    phi) at a period of its own: one the config's other runs do not already have."""
+    """response.short_period tests threshold states of the config again at a period of its own:
+    one the config's other runs do not already have (each phi gets the same threshold series,
+    so that its bracket has a twin at the period)."""
     short = short_period(resp)
     if not short:
         return
@@ -198,11 +203,11 @@ def check_short_period(resp):
     if float(short) in taken:
         raise WorkflowError(f"invalid config: experiments.response.short_period.period = {float(short):g}: expected a "
                             f"period other than the config's {taken[0]:g} and its rate check's {taken[1]:g}")
-    have = {float(p) for p in list(resp["threshold"]["phi"]) + list(resp["paths"]["phi"])}
+    have = {float(p) for p in resp["threshold"]["phi"]}
     for phi in resp["short_period"]["phi"]:
         if float(phi) not in have:
-            raise WorkflowError(f"invalid config: experiments.response.short_period.phi: {float(phi):g} is in neither "
-                                "threshold.phi nor paths.phi (expected a state the config tests at its period)")
+            raise WorkflowError(f"invalid config: experiments.response.short_period.phi: {float(phi):g} is not in "
+                                "threshold.phi (expected a threshold state of the config, tested again at this period)")
 
 
 def smooth_for(resp, period):
