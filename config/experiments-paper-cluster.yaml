@@ -67,8 +67,8 @@ experiments:
     # below the paths' (its answer is ~1e-12 D), so its path is the motion under sigma alone,
     # against which every open path of its state is judged (docs/workflow.md, "The control")
     # at every phi below the first that stops at once (0.6954, the paper's 0.63): the paths' 0.613
-    # and 0.610 arrest and still open their paths by ~2e-3 D a turn, and the open case's 0.606 is
-    # restored flow only if it moves more than under sigma alone
+    # arrest and still open their paths by ~2e-3 D a turn, 0.610 does not arrest in 1000 tau, and
+    # the open case's 0.606 is restored flow only if it moves more than under sigma alone
     control: {phi: [0.6782, 0.6729, 0.669, 0.6637], delta_sigma: 1.0e-9}        # paper 0.617 0.613 0.61 0.606
     # the paper gives no rotation rate: at 0.6782 the states stick for 220-520 tau between slips
     # (the settle probe), and a test of period 200 (60 + 400 + 20 tau after the settle) outlasts
