@@ -22,7 +22,7 @@ import pandas as pd
 sys.path.insert(0, os.path.dirname(__file__))
 from jammap.rule import start  # noqa: E402
 from jammap.experiment_tables import md_header, per_run, provenance, write_csv  # noqa: E402
-from jammap.experiments import is_control, periods, short_cases, short_period  # noqa: E402
+from jammap.experiments import periods, rotate_cases, short_period  # noqa: E402
 from jammap.paths import params_of  # noqa: E402
 from jammap.stats import agree, combine  # noqa: E402
 from jammap.tables import atomic_write, load_json, md_rows, md_table, plus_minus  # noqa: E402
@@ -32,24 +32,15 @@ R = sm.params.response
 prov, cost = provenance(sm)
 period0, period2 = periods(R)
 short = float(short_period(R)) if short_period(R) else None
-short_runs = {(float(phi), float(ds)) for phi, ds in short_cases(R)}
+CASES = rotate_cases(R)
 
 
 def roles(phi, ds, period):
-    out = []
-    if period == period0 and ds == R["paths"]["delta_sigma"] and phi in R["paths"]["phi"]:
-        out.append("paths")
-    if period == period0 and phi in R["threshold"]["phi"] and ds in R["threshold"]["delta_sigma"]:
-        out.append("threshold")
-    if period == period0 and ds == R["open"]["delta_sigma"] and phi in R["open"]["phi"]:
-        out.append("open")
-    if ds == R["rate_check"]["delta_sigma"] and phi in R["rate_check"]["phi"] and period in (period0, period2):
-        out.append("rate_check")
-    if period == short and (phi, ds) in short_runs:
-        out.append("short_period")
-    if period in (period0, short) and is_control(R, {"phi": phi, "dsigma": ds}):
-        out.append("control")  # only a control: a run that is also another case's is judged as that
-    return ",".join(out)
+    """The cases a run serves, in rotate_cases' order (the one list of them); a control only
+    when it is no other case's run (a run that is also another case's is judged as that)."""
+    out = [role for role, p, d, per in CASES if (float(p), float(d), float(per)) == (phi, ds, period)]
+    out = list(dict.fromkeys(out))
+    return ",".join(r for r in out if r != "control" or out == ["control"])
 
 
 rows = []
