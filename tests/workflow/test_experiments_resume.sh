@@ -8,9 +8,11 @@
 #       no job that makes a run, a packing or a run's analysis, the second pass makes no run
 #       file or packing, a third dry run has nothing to do, and every table and the
 #       comparison page equal the first pass's (compare_tables.py: cost aside);
-#   (b) a fresh results directory with only the set: the same dry run;
+#   (b) a fresh results directory with only the set: the same dry run; `tables` there makes
+#       the tables and the page (no run file) equal to the first pass's;
 #   (c) a config whose cycle protocol differs (t_after): restored, its cycle runs are made
 #       again and nothing else (a summarised run is one whose scene is this config's);
+#       `tables` refuses it (exit 2, naming a run to make) and makes nothing;
 #   (d) bad input: a missing set, a changed file, a manifest that is not JSON, a set of
 #       another config (another box: no run shares its scene), a save over a directory that
 #       is not a set: one line, exit 2, nothing copied.
@@ -129,6 +131,14 @@ if grep -Eq "$MAKERS" dry.log; then
 fi
 grep -Eq "^(rule|localrule) (response_tables|cycle_tables|cycle_fit)[: ]" dry.log || fail "(b) the tables would not be made: $(cat dry.log)"
 echo "ok (b): a fresh directory restored, only tables, fits and figures to make"
+# ... and `tables` makes them (no jamsim: --allowed-rules), equal to the first pass's
+"${ES[@]}" tables --dir "$SAVED" --configfile ../tiny.yaml --config build_dir="$BUILD" --cores 2 > tables.log 2>&1 \
+  || { cat tables.log; fail "(b) tables"; }
+[ -z "$(find $W -name '*.h5')" ] || fail "(b) tables made run files or packings: $(find $W -name '*.h5' | head -3)"
+mkdir -p ../third/page && cp -r results/tiny/tables ../third/ && cp results/tiny/paper-comparison.md ../third/page/
+/usr/bin/python3 "$REPO/workflow/scripts/compare_tables.py" ../first/tables ../third/tables || fail "(b) tables: the tables differ"
+/usr/bin/python3 "$REPO/workflow/scripts/compare_tables.py" ../first/page ../third/page || fail "(b) tables: the page differs"
+echo "ok (b): tables made the tables and the page from the set alone, equal to the first pass's"
 
 # (c) the cycle protocol changed: restored, its cycle runs are made again, nothing else
 mkdir ../c && cd ../c
@@ -141,6 +151,14 @@ if grep -Eq "^rule (rotate|rotate_settled|response|rotate_settle|response_thresh
   fail "(c) rotate or constant runs would be made again: $(grep -E '^(rule|localrule) ' dry.log | sort | uniq -c)"
 fi
 echo "ok (c): a changed protocol makes its 3 runs again, the other runs stay summarised"
+# `tables` cannot make them without jamsim: refused, naming a missing run, nothing made
+set +e; "${ES[@]}" tables --dir "$SAVED" --configfile ../other.yaml --config build_dir="$BUILD" --cores 2 > tables.log 2>&1
+rc=$?; set -e
+[ "$rc" -eq 2 ] || { cat tables.log; fail "(c) tables with 3 runs to make: exit $rc, expected 2"; }
+grep -q "3 of the config's runs are in neither .* (first cycle/draft/phi~0.6.*): the campaign is not finished" tables.log \
+  || { cat tables.log; fail "(c) tables: the refusal does not name the missing runs"; }
+[ ! -e results/tiny/tables ] && [ -z "$(find $W -name '*.h5')" ] || fail "(c) tables made something before refusing"
+echo "ok (c): tables refused: $(tail -1 tables.log)"
 
 # (d) bad input: one line naming the problem, exit 2, nothing copied
 mkdir ../d && cd ../d

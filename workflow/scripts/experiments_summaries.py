@@ -7,8 +7,10 @@ the experiments on another machine"):
     git add results/experiments-paper/summaries && git commit -m "experiments-paper: the summaries after stage K"
     # on a fresh clone, built
     /usr/bin/python3 workflow/scripts/experiments_summaries.py restore --configfile config/experiments-paper.yaml
+    # once every run is in the set: its tables, figures and page, with no jamsim run
+    /usr/bin/python3 workflow/scripts/experiments_summaries.py tables --configfile config/experiments-paper.yaml --cores 2
 
-Every argument other than save|restore, --dir and --snakefile goes to each Snakemake
+Every argument other than save|restore|tables, --dir and --snakefile goes to each Snakemake
 invocation. The logic is in jammap/experiment_summaries.py."""
 import os
 import sys

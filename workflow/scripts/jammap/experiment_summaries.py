@@ -283,6 +283,18 @@ def _analyses(u, plan):
 # the rules that make a finished run's analyses: all a save may run (jamana, never jamsim)
 ANALYSIS_RULES = ("experiment_analyses", "response", "rotate_settle", "response_threshold", "hessian", "cycle_analysis",
                   "contacts")
+# and what `tables` may run besides: the tables, fits, figures and the page (never jamsim)
+TABLE_RULES = ANALYSIS_RULES + ("force_network_tables", "response_tables", "response_figures", "cycle_tables",
+                                "cycle_figures", "cycle_fit", "cycle_fit_table", "hessian_tables", "hessian_modes",
+                                "paper_comparison", "force_network", "fragility", "cycles", "experiments")
+
+
+def missing_runs(config, work):
+    """The runs of the config that are neither summarised nor here as a run file: what
+    `tables` cannot make without jamsim (["KIND/KEY", ...])."""
+    plan = Plan(config, work)
+    done = plan.status()[0]
+    return [f"{u.kind}/{u.key}" for u in plan.runs if (u.kind, u.key) not in done and not os.path.exists(u.h5)]
 
 
 def main(argv=None):
@@ -293,16 +305,18 @@ def main(argv=None):
     ap = argparse.ArgumentParser(prog="workflow/scripts/experiments_summaries.py", description=(
         "save: make the analyses of the finished runs that lack theirs (jamana only), then write the compact set "
         "of every finished run of the experiments config into DIR; restore: copy such a set into the work "
-        "directory, so that Snakemake makes none of those runs again. Every other argument (--configfile, "
+        "directory, so that Snakemake makes none of those runs again; tables: restore, then make the tables, "
+        "figures and the comparison page (target experiments) without running jamsim, refused while a run "
+        "of the config is in neither the set nor the work directory. Every other argument (--configfile, "
         "--config, --cores, --profile ...) goes to Snakemake."))
-    ap.add_argument("command", choices=("save", "restore"))
+    ap.add_argument("command", choices=("save", "restore", "tables"))
     ap.add_argument("--dir", default=None, help="the saved set (default: RESULTS/summaries, beside RESULTS/work)")
     ap.add_argument("--snakefile", default=os.path.join(os.path.dirname(__file__), "..", "..", "Snakefile"))
     args, extra = ap.parse_known_args(argv)
     args.snakefile = os.path.abspath(args.snakefile)
     me = f"experiments_summaries: {args.command}"
 
-    if args.command == "restore" and args.dir:
+    if args.command in ("restore", "tables") and args.dir:
         # a set that is missing or not as saved is refused before Snakemake loads the config
         try:
             summaries.read_manifest(args.dir, WRITTEN_BY)
@@ -349,5 +363,20 @@ def main(argv=None):
     if failed:
         print(f"{me}: {failed}", file=sys.stderr)
         return 1
-    print(f"{me}: restored {n} files from {where} into {work}; run the experiments' targets as before", file=sys.stderr)
+    if args.command == "restore":
+        print(f"{me}: restored {n} files from {where} into {work}; run the experiments' targets as before",
+              file=sys.stderr)
+        return 0
+    missing = missing_runs(config, work)
+    if missing:
+        print(f"{me}: {len(missing)} of the config's runs are in neither {where} nor {work} (first {missing[0]}): "
+              "the campaign is not finished; run its stages first (the config's header)", file=sys.stderr)
+        return 2
+    made = subprocess.run(["/usr/bin/snakemake", "-s", args.snakefile, "experiments", "--allowed-rules", *TABLE_RULES]
+                          + extra, text=True, capture_output=True)
+    if made.returncode != 0:
+        print(f"{me}: making the tables failed: {mapping._first_error(made)}", file=sys.stderr)
+        return 1
+    print(f"{me}: restored {n} files from {where}; the tables, figures and page made from them "
+          f"({config['results']}, no jamsim run)", file=sys.stderr)
     return 0
