@@ -2,8 +2,9 @@
 """paper_comparison.preparation_check (docs/workflow.md, "Fig. 8's φ_j3 is where the packings
 jam as prepared") on made-up sweeps, and why_open and threshold_verdict (the fragility claim,
 with the control: docs/workflow.md, "The control") and open_verdict (Fig. 6) on made-up rotate
-runs: each agrees,
-disagrees and says "not measured" when it should. No simulation. Run: /usr/bin/python3 tests/workflow/test_paper_checks.py"""
+runs, the Hessian row's
+jammed states and the rotate rate check's paired verdicts: each agrees, disagrees and says
+"not measured" when it should. No simulation. Run: /usr/bin/python3 tests/workflow/test_paper_checks.py"""
 import os
 import sys
 import unittest
@@ -12,7 +13,8 @@ import pandas as pd
 
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(REPO, "workflow", "scripts"))
-from paper_comparison import open_verdict, preparation_check, threshold_verdict, vanishing_check, why_open  # noqa: E402
+from paper_comparison import (hessian_state, hessian_verdict, jammed_states, open_verdict, preparation_check,  # noqa: E402
+                              rate_check_verdicts, threshold_verdict, vanishing_check, why_open)
 
 SLIP = 1e-4
 
@@ -160,6 +162,60 @@ class OpenVerdict(unittest.TestCase):
         # ringing: the gap test is not resolved, so no path is known to have opened in answer
         self.assertEqual(open_verdict(0, ["ringing", "slipping"]),
                          "not resolved: no path opened in answer to δσ (ringing, slipping)")
+
+
+
+class HessianOfJammedStates(unittest.TestCase):
+    """§3's "no unstable modes" is judged on the states whose path closed only."""
+
+    RUNS = pd.DataFrame([dict(phi=0.70, seed=1, delta_sigma=1e-4, period=200.0, roles="paths", closed=True),
+                         dict(phi=0.70, seed=2, delta_sigma=1e-4, period=200.0, roles="paths,rate_check", closed=True),
+                         dict(phi=0.68, seed=1, delta_sigma=1e-4, period=200.0, roles="paths", closed=False),
+                         # neither the control nor another period's run is the state the Hessian reads
+                         dict(phi=0.68, seed=2, delta_sigma=1e-4, period=50.0, roles="short_period", closed=True),
+                         dict(phi=0.68, seed=2, delta_sigma=1e-9, period=200.0, roles="control", closed=True)])
+
+    def hess(self, negatives):
+        return pd.DataFrame([dict(phi=p, seed=s, dsigma=1e-4, negative=n) for (p, s), n in negatives.items()])
+
+    def test_only_closed_paths_are_judged(self):
+        jammed = jammed_states(self.RUNS, 200.0)
+        self.assertEqual(jammed, {(0.7, 1, 1e-4): True, (0.7, 2, 1e-4): True, (0.68, 1, 1e-4): False})
+        self.assertEqual(hessian_state(jammed, 0.70, 2, 1e-4), "")
+        self.assertEqual(hessian_state(jammed, 0.68, 1, 1e-4), " (path open: not judged)")
+        self.assertEqual(hessian_state(jammed, 0.68, 2, 1e-4), " (no path run: not judged)")
+
+    def test_verdicts(self):
+        hess = self.hess({(0.70, 1): 0, (0.70, 2): 0})
+        self.assertEqual(hessian_verdict(hess, 2), "agrees")
+        hess = self.hess({(0.70, 1): 0, (0.70, 2): 3})
+        self.assertEqual(hessian_verdict(hess, 2), "disagrees (1 of 2 jammed states)")
+        self.assertEqual(hessian_verdict(hess.iloc[:0], 0), "not measured (no jammed state: no path closed)")
+
+
+class RotateRateCheck(unittest.TestCase):
+    """Period x 2: judged on the paired differences where the table has them."""
+
+    ROW = dict(G=4.886e4, G_err=290.0, G2=4.888e4, G2_err=320.0, max_abs_xi=0.0094, max_abs_xi_err=0.004,
+               max_abs_xi2=0.0099, max_abs_xi2_err=0.004)
+
+    def test_paired(self):
+        r = pd.Series({**self.ROW, "paired_seeds": 3, "G_paired_difference": 16.0, "G_paired_difference_err": 36.0,
+                       "xi_paired_difference": 4.8e-4, "xi_paired_difference_err": 5.6e-5})
+        (vg, _), (vx, wx), text = rate_check_verdicts(r)
+        self.assertEqual((vg, vx), ("agrees", "disagrees"))
+        self.assertIn("paired difference over 3 seeds", wx)
+        self.assertIn("paired differences G 16 ± 36", text)
+        # a paired difference inside its band, which is small against the value, agrees
+        r["xi_paired_difference"] = 5e-5
+        self.assertEqual(rate_check_verdicts(r)[1][0], "agrees")
+
+    def test_unpaired_fallback(self):
+        # the theta spreads as errors: max|xi|'s band is wider than the value, the check cannot fail
+        (vg, _), (vx, _), text = rate_check_verdicts(pd.Series(self.ROW))
+        self.assertEqual((vg, vx, text), ("agrees", "not resolved", ""))
+        r = pd.Series({**self.ROW, "G_paired_difference": float("nan")})
+        self.assertEqual(rate_check_verdicts(r)[1][0], "not resolved")
 
 
 if __name__ == "__main__":

@@ -137,10 +137,20 @@ for phi, g in rate.groupby("phi"):
     Xb, uXb = combine(b.max_abs_xi, b.rms_xi)
     okG = agree(Ga, uGa, Gb, uGb)
     okX = agree(Xa, uXa, Xb, uXb)
+    # Paired: both periods continue the same settled state per seed, so the per-seed
+    # difference has the rate's effect without the seed-to-seed scatter; its error is the
+    # scatter of the differences over the seeds (G_spread and rms_xi are spreads over θ,
+    # the same in both runs of a state, not errors of the difference).
+    both = a.merge(b, on="seed", suffixes=("", "_2"))
+    zero = [0.0] * len(both)
+    dG, udG = combine(both.G_2 - both.G, zero) if len(both) > 1 else (float("nan"), float("nan"))
+    dX, udX = combine(both.max_abs_xi_2 - both.max_abs_xi, zero) if len(both) > 1 else (float("nan"), float("nan"))
     summary.append({"case": "rate_check", "phi": phi, "delta_sigma": g.delta_sigma.iloc[0], "period": period0,
                     "period2": period2, "seeds": len(a), "closed": int(a.closed.sum()), "closed2": int(b.closed.sum()),
                     "G": Ga, "G_err": uGa, "G2": Gb, "G2_err": uGb, "max_abs_xi": Xa, "max_abs_xi_err": uXa,
                     "max_abs_xi2": Xb, "max_abs_xi2_err": uXb, "G_agrees": okG, "xi_agrees": okX,
+                    "paired_seeds": len(both), "G_paired_difference": dG, "G_paired_difference_err": udG,
+                    "xi_paired_difference": dX, "xi_paired_difference_err": udX,
                     "note": f"period {period0:g} vs {period2:g}: G {'agrees' if okG else 'DIFFERS'}, "
                             f"max|xi| {'agrees' if okX else 'DIFFERS'} (2 sigma)"})
 summ = pd.DataFrame(summary)
@@ -197,10 +207,14 @@ if len(summ) and (summ.case == "control").any():
                   [[f"{r.phi:g}", f"{r.period:g}", f"{r.delta_sigma:g}", f"{int(r.seeds)}", f"{r.max_gap_D_worst:.3g}", f"{r.max_gap_D_least:.3g}",
                     f3(r.control_over_allowed_worst)] for _, r in summ[summ.case == "control"].iterrows()])
 md += "\n## Rate check: the same runs with the period doubled\n\n" + md_rows(
-    ["φ", "δσ", "period", "G", "max\\|ξ\\|", "period ×2", "G", "max\\|ξ\\|", "G agrees", "max\\|ξ\\| agrees"],
+    ["φ", "δσ", "period", "G", "max\\|ξ\\|", "period ×2", "G", "max\\|ξ\\|", "G agrees", "max\\|ξ\\| agrees",
+     "paired ΔG (seeds)", "paired Δmax\\|ξ\\|"],
     [[f"{r.phi:g}", f"{r.delta_sigma:g}", f"{r.period:g}", fmt_pm(r.G, r.G_err), fmt_pm(r.max_abs_xi, r.max_abs_xi_err),
-      f"{r.period2:g}", fmt_pm(r.G2, r.G2_err), fmt_pm(r.max_abs_xi2, r.max_abs_xi2_err), str(r.G_agrees), str(r.xi_agrees)]
+      f"{r.period2:g}", fmt_pm(r.G2, r.G2_err), fmt_pm(r.max_abs_xi2, r.max_abs_xi2_err), str(r.G_agrees), str(r.xi_agrees),
+      f"{fmt_pm(r.G_paired_difference, r.G_paired_difference_err)} ({r.paired_seeds:.0f})",
+      fmt_pm(r.xi_paired_difference, r.xi_paired_difference_err)]
      for _, r in summ[summ.case == "rate_check"].iterrows()])
 md += ("\nUncertainties: one run's G ± modulus_spread (std over θ), max|ξ| ± rms_xi; over seeds the mean with "
-       "sqrt(SEM² + mean error²/n). Agreement: |a − b| ≤ 2·sqrt(u_a² + u_b²).\n")
+       "sqrt(SEM² + mean error²/n). Agreement: |a − b| ≤ 2·sqrt(u_a² + u_b²). Paired: the mean over seeds of "
+       "(period ×2 − period) ± its SEM (both continue one settled state per seed).\n")
 atomic_write(sm.output.summary_md, md)

@@ -159,6 +159,43 @@ def threshold_verdict(runs, sigma):
     return text, "not measured: " + "; ".join(reasons[k] for k in ("creeping", "slipping", "ringing", "open") if k in kinds)
 
 
+def rate_check_verdicts(r):
+    """((verdict, why) of G, (verdict, why) of max|ξ|, text) of the rotate rate check from its
+    row of tables/response_summary.csv: the paired differences over seeds where the table has
+    them (both periods continue one settled state per seed), else the two means."""
+    if not nan(r.get("G_paired_difference", float("nan"))):
+        what = f"the paired difference over {r.paired_seeds:.0f} seeds"
+        return (unchanged_by(r.G_paired_difference, r.G_paired_difference_err, max(abs(r.G), abs(r.G2)), what),
+                unchanged_by(r.xi_paired_difference, r.xi_paired_difference_err,
+                             max(abs(r.max_abs_xi), abs(r.max_abs_xi2)), what),
+                f"; paired differences G {r.G_paired_difference:.2g} ± {r.G_paired_difference_err:.2g}, "
+                f"max|ξ| {r.xi_paired_difference:.2g} ± {r.xi_paired_difference_err:.2g}")
+    return (unchanged(r.G, r.G_err, r.G2, r.G2_err),
+            unchanged(r.max_abs_xi, r.max_abs_xi_err, r.max_abs_xi2, r.max_abs_xi2_err), "")
+
+
+def jammed_states(rruns, period):
+    """{(φ, seed, δσ): path closed?} of the rotate runs at the config's period whose final
+    state `jamana hessian` reads (the paths' runs; the control and short test left out)."""
+    paths = rruns[(rruns.period == period) & rruns.roles.str.split(",").apply(lambda r: "paths" in r)]
+    return {(round(float(r.phi), 9), int(r.seed), float(r.delta_sigma)): bool(r.closed) for r in paths.itertuples()}
+
+
+def hessian_state(jammed, phi, seed, dsigma):
+    """How a Hessian state is counted: '' when jammed (its path closed), else why not."""
+    closed = jammed.get((round(float(phi), 9), int(seed), float(dsigma)))
+    return "" if closed is True else (" (path open: not judged)" if closed is False else " (no path run: not judged)")
+
+
+def hessian_verdict(judged, n_states):
+    """§3's "no unstable modes" over the Hessians of the jammed states (rows of
+    tables/hessian.csv whose state's path closed)."""
+    if not n_states:
+        return "not measured (no jammed state: no path closed)"
+    unstable = judged[judged.negative > 0].groupby(["phi", "seed"]).ngroups
+    return "agrees" if not unstable else f"disagrees ({unstable} of {n_states} jammed states)"
+
+
 def vanishing_check(points, named=lambda p: f"{p:g}"):
     """(text, verdict) of Fig. 7's "the residual strain becomes smaller as the density
     increases, and appears to critically vanish": points = one sweep's rows of
@@ -356,11 +393,11 @@ def comparison_rows(inp, R, C, rel, scale=None, paper_phi=None):
 
     # 6. rate check (rotate)
     for _, r in rsum[rsum.case == "rate_check"].iterrows():
-        vg, wg = unchanged(r.G, r.G_err, r.G2, r.G2_err)
-        vx, wx = unchanged(r.max_abs_xi, r.max_abs_xi_err, r.max_abs_xi2, r.max_abs_xi2_err)
+        (vg, wg), (vx, wx), extra = rate_check_verdicts(r)
         row(f"quasi-static: period ×{r.period2 / r.period:g} gives the same G and max|ξ| (φ = {P(r.phi)})", "(our check)",
             f"{scene(r.phi)}G {r.G:.4g} ± {r.G_err:.2g} vs {r.G2:.4g} ± {r.G2_err:.2g}; max|ξ| {r.max_abs_xi:.3f} ± {r.max_abs_xi_err:.3f} vs "
-            f"{r.max_abs_xi2:.3f} ± {r.max_abs_xi2_err:.3f}; closed {int(r.closed)}/{int(r.seeds)} vs {int(r.closed2)}/{int(r.seeds)}",
+            f"{r.max_abs_xi2:.3f} ± {r.max_abs_xi2_err:.3f}; closed {int(r.closed)}/{int(r.seeds)} vs {int(r.closed2)}/{int(r.seeds)}"
+            + extra,
             cpu(rruns[rruns.roles.str.contains("rate_check") & (rruns.phi == r.phi)]), rel(inp.response),
             worst(vg, vx), f"G: {vg}, {wg}; max|ξ|: {vx}, {wx}")
 
@@ -524,16 +561,22 @@ def comparison_rows(inp, R, C, rel, scale=None, paper_phi=None):
     # 11. Hessian (jamana hessian on the final states of the rotate runs)
     if inp.hessian:
         hess = read_table(inp.hessian)
+        jammed = jammed_states(rruns, period0)
         for n, g in hess.groupby("rattler_min_contacts"):
             states = g.groupby(["phi", "seed"])
-            unstable = g[g.negative > 0]
-            text = "; ".join(f"φ = {named(phi)} seed {seed}: " + ", ".join(
-                f"{r.coulomb} {int(r.negative)} negative / {int(r.zero)} zero / {int(r.positive)} positive"
-                for r in s_.itertuples()) for (phi, seed), s_ in states)
+            judged = g[[jammed.get((round(float(r.phi), 9), int(r.seed), float(r.dsigma))) is True
+                        for r in g.itertuples()]]
+            text = "; ".join(f"φ = {named(phi)} seed {seed}{hessian_state(jammed, phi, seed, s_.dsigma.iloc[0])}: "
+                             + ", ".join(f"{r.coulomb} {int(r.negative)} negative / {int(r.zero)} zero / "
+                                         f"{int(r.positive)} positive" for r in s_.itertuples())
+                             for (phi, seed), s_ in states)
             rule_text = f"rattlers = grains with < {n} contacts"
+            n_judged = judged.groupby(["phi", "seed"]).ngroups
             row(f"§3: the Hessian of the jammed states has no unstable modes ({rule_text})",
-                "no unstable modes", text, f"{len(states)} states", rel(inp.hessian),
-                "agrees" if unstable.empty else "disagrees",
+                "no unstable modes", text, f"{len(states)} states ({n_judged} jammed)", rel(inp.hessian),
+                hessian_verdict(judged, n_judged),
+                "judged on the jammed states only: those whose path at the paths' δσ closed (a state that was still "
+                "moving, path open, is listed but not judged: it need not sit at an energy minimum); "
                 "negative = unstable. With the frictional default (< 2 contacts) a grain held by exactly two "
                 "contacts can roll on both without straining a spring, and the prestress term −(f_n/r)|PΔu|² makes "
                 "that mode negative (docs/analysis.md, hessian); counting such grains as rattlers (< 3) is the "
