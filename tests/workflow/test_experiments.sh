@@ -225,6 +225,11 @@ cells = [c.strip() for c in rows[0].split(" | ")]
 assert cells[4].startswith("not resolved") and cells[7] == "agrees", cells
 assert cells[10].startswith(("not measured", "not resolved")), cells
 assert " s (26 runs)" in cells[3], cells  # the CPU of the row, from the cost files
+# a row one config does not have (the draft's extra threshold state at 0.63) is not a failed measurement
+extra = [l for l in md.splitlines() if l.startswith("| §3: no fragility for δσ/σ < 10⁻³ (δσ_c/σ ≥ 10⁻³), φ = 0.63 (our extra")]
+assert len(extra) == 1, extra
+cells = [c.strip() for c in extra[0].split(" | ")]
+assert cells[10] == "not in this config" and cells[8:10] == ["–", "–"], cells
 # the first rate-check row: the draft's phi = 0.62 (rows are matched by order; the claim names
 # the phi of the last config that has the row)
 rate = [l for l in md.splitlines() if l.startswith("| §4: halving the ramp rate")]

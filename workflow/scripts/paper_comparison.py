@@ -767,7 +767,7 @@ def side_by_side(configs, out_path, discussion=None, repo=None):
         first = next(r for r in reversed(present) if r)  # the claim as the last (paper) config states it
         cells = [first[0], first[1]]
         for r in present:
-            cells += [r[2], r[3], r[5]] if r else ["not run", "–", "not measured"]
+            cells += [r[2], r[3], r[5]] if r else ["–", "–", "not in this config"]
         cells += [first[6], ", ".join(sorted({r[4] for r in present if r}))]
         md += "| " + " | ".join(str(x).replace("|", "\\|") for x in cells) + " |\n"
     md += VERDICT_NOTE
