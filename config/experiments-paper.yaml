@@ -35,8 +35,10 @@
 #            quiet spell) once per state and 480 tau of test each; 9 above at stage 1's 1.5-1.9
 #            s/tau). Replanned twice: 45 runs before the settle probe, 30 after it (settle max 500
 #            tau); now 1000 tau, 5e-6 and the control added (the settle probe, docs/workflow.md); then
-#            the short test (period 50) at 0.6782 and controls at 0.6729, 0.669, 0.6637, on the same settles
-#   stage 4    2 grid runs    0.2
+#            the short test (period 50) at 0.6782 and controls at 0.6729, 0.669, 0.6637, on the same settles.
+#            Measured (done, session 14; tables/response_summary.md): 30 020 CPU-s = 8.3 CPU-h for the 63
+#            runs with their settles' shares, + 126 s for 18 packings
+#   stage 4    2 grid runs    0.2 (measured: 295 CPU-s, tables/force_network.md)
 #   stage 5   the lines at sigma = 0.5 with these plates, mapped (config/plates-packing-paper.yaml): ~1.1
 #   total of stages 1-4 35.3-42.2 CPU-h at 1.53 s/tau (campaign_budget.py), less at the probe's rate below
 #   phi = 0.68: 18-21 h on 2 free cores, i.e. 7-8 sessions of background work.
