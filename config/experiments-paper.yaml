@@ -25,7 +25,8 @@
 # 0.64 (flowing, phi 0.68) to 1.90 (jammed, phi 0.7333); the first estimate, 0.90 s/tau from
 # short rotate runs (docs/workflow.md), was low. Budget at 1.53 s/tau from
 # workflow/scripts/campaign_budget.py, packings not counted (~5 CPU-s each):
-#   stage 1  110 cycle runs  11.6 CPU-h (done, session 11: the compact set holds all 110)
+#   stage 1  110 cycle runs  11.6 CPU-h (done, session 11: the compact set holds all 110; measured
+#            33 410 CPU-s = 9.3 CPU-h for the runs + 1349 s for 100 packings, tables/cycle_summary.md)
 #   stage 2  120 cycle runs  11.7 (100 as first planned, 9.8; then 0.697 and 0.699 at sigma_m 5e-2 and 0.5: +20)
 #   stage 3   63 rotate runs, 18 shared settles (jamsim settle: one per state and every period, rule
 #            rotate_settled); 27 840 tau, 44 040 if every settle runs to max; ~9.6 CPU-h (estimate,
