@@ -577,11 +577,11 @@ def comparison_rows(inp, R, C, rel, scale=None, paper_phi=None):
                 hessian_verdict(judged, n_judged),
                 "judged on the jammed states only: those whose path at the paths' δσ closed (a state that was still "
                 "moving, path open, is listed but not judged: it need not sit at an energy minimum); "
-                "negative = unstable. With the frictional default (< 2 contacts) a grain held by exactly two "
-                "contacts can roll on both without straining a spring, and the prestress term −(f_n/r)|PΔu|² makes "
-                "that mode negative (docs/analysis.md, hessian); counting such grains as rattlers (< 3) is the "
-                "other reading of the paper's 'rattlers removed'" if n < 3 else
-                "rattlers removed iteratively as in jamana contacts, with the stricter rule")
+                + ("negative = unstable. With the frictional default (< 2 contacts) a grain held by exactly two "
+                   "contacts can roll on both without straining a spring, and the prestress term −(f_n/r)|PΔu|² makes "
+                   "that mode negative (docs/analysis.md, hessian); counting such grains as rattlers (< 3) is the "
+                   "other reading of the paper's 'rattlers removed'" if n < 3 else
+                   "rattlers removed iteratively as in jamana contacts, with the stricter rule"))
     else:
         row("§3: the Hessian of the jammed states has no unstable modes", "no unstable modes",
             "not run (the config has no experiments.hessian section)", "–", "–", "not measured", "")
