@@ -26,7 +26,7 @@ from jammap.paths import params_of  # noqa: E402
 from jammap.phi_scales import SCALES, of_packing  # noqa: E402
 from jammap.start_state import FIELDS as START_FIELDS, of_run as start_of_run  # noqa: E402
 from jammap.summaries import packing_file  # noqa: E402
-from jammap.stats import agree, combine, robust_fit_error  # noqa: E402
+from jammap.stats import agree, combine, paired_difference, robust_fit_error  # noqa: E402
 from jammap.tables import atomic_write, load_json, md_rows, md_table, plus_minus  # noqa: E402
 
 sm = start(snakemake)  # noqa: F821  (injected by Snakemake)
@@ -123,21 +123,16 @@ for phi in rc["phi"]:
     ok = agree(ma, ua, mb, ub)
     # Paired: the two ramps start from the same packing per seed, so the per-seed difference
     # has the rate's effect without the seed-to-seed scatter of either mean.
-    both = a.merge(b, on="seed", suffixes=("", "_2"))
-    if len(both):
-        d, ud = combine(both.residual_strain_2 - both.residual_strain,
-                        (both.residual_strain_spread ** 2 + both.residual_strain_spread_2 ** 2) ** 0.5)
-    else:
-        d, ud = float("nan"), float("nan")
-    paired_ok = agree(d, ud, 0.0, 0.0) if len(both) else None
+    n_paired, d, ud = paired_difference(a, b, "residual_strain", "residual_strain_spread")
+    paired_ok = agree(d, ud, 0.0, 0.0) if n_paired else None
     summary.append({"case": "rate_check", "sigma_m": rc["sigma_max"], "ramp_time": ramp0, "ramp_time2": ramp2,
                     "phi": phi, "seeds": len(a), "residual_strain": ma, "residual_strain_err": ua,
                     "residual_strain2": mb, "residual_strain2_err": ub, "agrees": ok,
-                    "paired_seeds": len(both), "paired_difference": d, "paired_difference_err": ud,
+                    "paired_seeds": n_paired, "paired_difference": d, "paired_difference_err": ud,
                     "paired_agrees": paired_ok,
                     "note": f"ramp {ramp0:g} vs {ramp2:g} tau: epsilon_r {'agrees' if ok else 'DIFFERS'} (2 sigma, unpaired)"
                             + ("" if paired_ok is None else
-                               f"; paired over {len(both)} seeds {'agrees' if paired_ok else 'DIFFERS'} (2 sigma)")})
+                               f"; paired over {n_paired} seeds {'agrees' if paired_ok else 'DIFFERS'} (2 sigma)")})
 summ = pd.DataFrame(summary)
 
 write_csv(sm.output.runs_csv, runs, prov, "stress cycles, one row per run (jamana cycle); residual_strain = "

@@ -24,7 +24,7 @@ from jammap.rule import start  # noqa: E402
 from jammap.experiment_tables import md_header, per_run, provenance, write_csv  # noqa: E402
 from jammap.experiments import periods, rotate_cases, short_period  # noqa: E402
 from jammap.paths import params_of  # noqa: E402
-from jammap.stats import agree, combine  # noqa: E402
+from jammap.stats import agree, combine, paired_difference  # noqa: E402
 from jammap.tables import atomic_write, load_json, md_rows, md_table, plus_minus  # noqa: E402
 
 sm = start(snakemake)  # noqa: F821  (injected by Snakemake)
@@ -141,15 +141,13 @@ for phi, g in rate.groupby("phi"):
     # difference has the rate's effect without the seed-to-seed scatter; its error is the
     # scatter of the differences over the seeds (G_spread and rms_xi are spreads over θ,
     # the same in both runs of a state, not errors of the difference).
-    both = a.merge(b, on="seed", suffixes=("", "_2"))
-    zero = [0.0] * len(both)
-    dG, udG = combine(both.G_2 - both.G, zero) if len(both) > 1 else (float("nan"), float("nan"))
-    dX, udX = combine(both.max_abs_xi_2 - both.max_abs_xi, zero) if len(both) > 1 else (float("nan"), float("nan"))
+    n_paired, dG, udG = paired_difference(a, b, "G", min_seeds=2)
+    _, dX, udX = paired_difference(a, b, "max_abs_xi", min_seeds=2)
     summary.append({"case": "rate_check", "phi": phi, "delta_sigma": g.delta_sigma.iloc[0], "period": period0,
                     "period2": period2, "seeds": len(a), "closed": int(a.closed.sum()), "closed2": int(b.closed.sum()),
                     "G": Ga, "G_err": uGa, "G2": Gb, "G2_err": uGb, "max_abs_xi": Xa, "max_abs_xi_err": uXa,
                     "max_abs_xi2": Xb, "max_abs_xi2_err": uXb, "G_agrees": okG, "xi_agrees": okX,
-                    "paired_seeds": len(both), "G_paired_difference": dG, "G_paired_difference_err": udG,
+                    "paired_seeds": n_paired, "G_paired_difference": dG, "G_paired_difference_err": udG,
                     "xi_paired_difference": dX, "xi_paired_difference_err": udX,
                     "note": f"period {period0:g} vs {period2:g}: G {'agrees' if okG else 'DIFFERS'}, "
                             f"max|xi| {'agrees' if okX else 'DIFFERS'} (2 sigma)"})

@@ -174,16 +174,24 @@ def rate_check_verdicts(r):
             unchanged(r.max_abs_xi, r.max_abs_xi_err, r.max_abs_xi2, r.max_abs_xi2_err), "")
 
 
+def _state(phi, seed, dsigma):
+    return round(float(phi), 9), int(seed), float(dsigma)
+
+
 def jammed_states(rruns, period):
     """{(φ, seed, δσ): path closed?} of the rotate runs at the config's period whose final
     state `jamana hessian` reads (the paths' runs; the control and short test left out)."""
     paths = rruns[(rruns.period == period) & rruns.roles.str.split(",").apply(lambda r: "paths" in r)]
-    return {(round(float(r.phi), 9), int(r.seed), float(r.delta_sigma)): bool(r.closed) for r in paths.itertuples()}
+    return {_state(r.phi, r.seed, r.delta_sigma): bool(r.closed) for r in paths.itertuples()}
+
+
+def is_jammed(jammed, phi, seed, dsigma):
+    return jammed.get(_state(phi, seed, dsigma)) is True
 
 
 def hessian_state(jammed, phi, seed, dsigma):
     """How a Hessian state is counted: '' when jammed (its path closed), else why not."""
-    closed = jammed.get((round(float(phi), 9), int(seed), float(dsigma)))
+    closed = jammed.get(_state(phi, seed, dsigma))
     return "" if closed is True else (" (path open: not judged)" if closed is False else " (no path run: not judged)")
 
 
@@ -564,8 +572,7 @@ def comparison_rows(inp, R, C, rel, scale=None, paper_phi=None):
         jammed = jammed_states(rruns, period0)
         for n, g in hess.groupby("rattler_min_contacts"):
             states = g.groupby(["phi", "seed"])
-            judged = g[[jammed.get((round(float(r.phi), 9), int(r.seed), float(r.dsigma))) is True
-                        for r in g.itertuples()]]
+            judged = g[[is_jammed(jammed, r.phi, r.seed, r.dsigma) for r in g.itertuples()]]
             text = "; ".join(f"φ = {named(phi)} seed {seed}{hessian_state(jammed, phi, seed, s_.dsigma.iloc[0])}: "
                              + ", ".join(f"{r.coulomb} {int(r.negative)} negative / {int(r.zero)} zero / "
                                          f"{int(r.positive)} positive" for r in s_.itertuples())

@@ -297,6 +297,15 @@ def missing_runs(config, work):
     return [f"{u.kind}/{u.key}" for u in plan.runs if (u.kind, u.key) not in done and not os.path.exists(u.h5)]
 
 
+def _make_only(snakefile, target, rules, extra):
+    """Snakemake's target with only these rules allowed (never jamsim's): why it failed, or None."""
+    from .mapping import _first_error
+
+    made = subprocess.run(["/usr/bin/snakemake", "-s", snakefile, target, "--allowed-rules", *rules] + extra,
+                          text=True, capture_output=True)
+    return _first_error(made) if made.returncode != 0 else None
+
+
 def main(argv=None):
     """workflow/scripts/experiments_summaries.py save|restore (docs/workflow.md, Resuming the
     experiments on another machine)."""
@@ -334,10 +343,9 @@ def main(argv=None):
     work = os.path.join(config["results"], "work")
     where = args.dir or os.path.join(config["results"], "summaries")
     if args.command == "save":
-        made = subprocess.run(["/usr/bin/snakemake", "-s", args.snakefile, "experiment_analyses", "--allowed-rules",
-                               *ANALYSIS_RULES] + extra, text=True, capture_output=True)
-        if made.returncode != 0:
-            print(f"{me}: making the finished runs' analyses failed: {mapping._first_error(made)}", file=sys.stderr)
+        failed = _make_only(args.snakefile, "experiment_analyses", ANALYSIS_RULES, extra)
+        if failed:
+            print(f"{me}: making the finished runs' analyses failed: {failed}", file=sys.stderr)
             return 1
         try:
             m = save(config, work, where)
@@ -372,10 +380,9 @@ def main(argv=None):
         print(f"{me}: {len(missing)} of the config's runs are in neither {where} nor {work} (first {missing[0]}): "
               "the campaign is not finished; run its stages first (the config's header)", file=sys.stderr)
         return 2
-    made = subprocess.run(["/usr/bin/snakemake", "-s", args.snakefile, "experiments", "--allowed-rules", *TABLE_RULES]
-                          + extra, text=True, capture_output=True)
-    if made.returncode != 0:
-        print(f"{me}: making the tables failed: {mapping._first_error(made)}", file=sys.stderr)
+    failed = _make_only(args.snakefile, "experiments", TABLE_RULES, extra)
+    if failed:
+        print(f"{me}: making the tables failed: {failed}", file=sys.stderr)
         return 1
     print(f"{me}: restored {n} files from {where}; the tables, figures and page made from them "
           f"({config['results']}, no jamsim run)", file=sys.stderr)

@@ -13,6 +13,18 @@ def combine(values, errors):
     return float(v.mean()), float(math.sqrt(sem ** 2 + np.nanmean(e) ** 2 / n))
 
 
+def paired_difference(a, b, value, error=None, min_seeds=1):
+    """(seeds, mean, u) over seeds of b[value] - a[value] for the seeds in both: the same
+    state measured two ways, so the difference has the change without the seed-to-seed
+    scatter. Each difference's error is a[error] and b[error] in quadrature, or none (error
+    None: u is the differences' SEM alone). (n, NaN, NaN) below min_seeds seeds."""
+    both = a.merge(b, on="seed", suffixes=("", "_2"))
+    if len(both) < max(min_seeds, 1):
+        return len(both), float("nan"), float("nan")
+    errors = ((both[error] ** 2 + both[error + "_2"] ** 2) ** 0.5) if error else [0.0] * len(both)
+    return (len(both),) + combine(both[value + "_2"] - both[value], errors)
+
+
 def agree(a, u_a, b, u_b):
     """Two values agree when |a - b| <= 2 sqrt(u_a^2 + u_b^2)."""
     return abs(a - b) <= 2 * math.hypot(u_a, u_b)
